@@ -1,0 +1,7 @@
+"""``python -m ccbook``: see :mod:`ccbook.cli`."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

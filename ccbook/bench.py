@@ -1,0 +1,89 @@
+"""The speed figures of DESIGN.md section 6, measured by ``python -m ccbook bench``.
+
+Speed is a lesson of the workbook (a slider must answer at once) but it is measured here, on
+demand, and never asserted in tests: absolute times on shared machines drift. Ratios measured in
+the same run (rebuild ÷ re-solve) are the robust figures.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from statistics import median
+
+import numpy as np
+
+from .cases import get_case
+from .controllers import SaturatedLinear
+from .models import LinearPlant
+from .plotting import agg_figure
+from .simulate import simulate
+
+__all__ = ["bench_case", "bench_engine", "TARGETS"]
+
+#: Targets the issues set (milliseconds), reported beside the measurements.
+TARGETS = {"engine": {"simulate_ms": 20.0}}
+
+
+def _times(fn: Callable[[int], object], runs: int) -> list[float]:
+    out = []
+    for i in range(runs):
+        start = time.perf_counter()
+        fn(i)
+        out.append(1e3 * (time.perf_counter() - start))
+    return out
+
+
+def bench_engine(runs: int = 20) -> dict:
+    """A 10 s Euler run at dt = 1e-3 of a 3-state plant under a saturated linear law.
+
+    The plant is the saturation demo's inverted pendulum with an integral state (ẋ₃ = −x₁); the gain
+    is python-control's LQR gain for Q = I, R = 1.
+    """
+    from control import lqr
+
+    A = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    B = np.array([[0.0], [1.0], [0.0]])
+    K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
+    plant = LinearPlant(A, B)
+    law = SaturatedLinear(-np.asarray(K), 1.0)
+    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], 10.0, 1e-3), runs)
+    return {"simulate_ms": median(ms), "runs": runs, "target_ms": TARGETS["engine"]["simulate_ms"]}
+
+
+def bench_case(name: str, runs: int = 20) -> dict:
+    """Medians over ``runs`` of the design, re-solve, rebuild, simulation and slider cycle of a case.
+
+    Returns
+    -------
+    dict
+        ``first_design_ms`` (one cold build and solve, including compilation), ``resolve_ms``,
+        ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms`` (re-solve, simulate
+        and redraw on an Agg canvas), ``rebuild_over_resolve`` and ``runs``.
+    """
+    case = get_case(name)
+    settings = [case.parse(s) for s in case.bench_settings]
+    start = time.perf_counter()
+    design = case.design(settings[0])
+    first = 1e3 * (time.perf_counter() - start)
+    resolve = _times(lambda i: case.design(settings[i % len(settings)]), runs)
+    rebuild = _times(lambda i: case.rebuild(settings[i % len(settings)]), runs)
+    ten = dict(settings[0], t_final=10.0)
+    sim = _times(lambda i: case.simulate(ten, design=design), runs)
+    fig = agg_figure(figsize=(10, 4))
+    artists = case.explore_figure(fig, settings[0])
+
+    def cycle(i):
+        case.explore_render(artists, case.explore_compute(settings[i % len(settings)]))
+        fig.canvas.draw()
+
+    cyc = _times(cycle, runs)
+    return {
+        "first_design_ms": first,
+        "resolve_ms": median(resolve),
+        "rebuild_ms": median(rebuild),
+        "simulate_ms": median(sim),
+        "cycle_ms": median(cyc),
+        "rebuild_over_resolve": median(rebuild) / median(resolve),
+        "runs": runs,
+    }

@@ -1,0 +1,208 @@
+"""Case ``saturation-demo`` (chapter 2): the largest invariant ellipsoid under input saturation.
+
+The plant is the normalised linearised inverted pendulum ẍ₁ = x₁ + σ(u), i.e.
+
+    A = [[0, 1], [1, 0]],  B = [[0], [1]],
+
+unstable (eigenvalues ±1) and null-controllable only in the strip |x₁ + x₂| < u_max. The design
+of :mod:`ccbook.sector` finds K and the ellipsoid ℰ(R) ⊂ {|x_i| ≤ x̄_i} through x0 in which
+u = σ(Kx) keeps the state and brings it to the origin, although the input saturates.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from .. import plotting
+from ..controllers import SampleAndHold, SaturatedLinear
+from ..design import Design
+from ..errors import InvalidInput
+from ..models import LinearPlant
+from ..sector import SaturationDesign
+from ..sets import Ellipsoid, Polytope
+from ..simulate import metrics, simulate
+from .base import Case, Param
+
+__all__ = ["SaturationDemo", "A", "B"]
+
+A = np.array([[0.0, 1.0], [1.0, 0.0]])
+B = np.array([[0.0], [1.0]])
+
+
+class _Zero:
+    """u = 0: the open loop."""
+
+    def reset(self) -> None:
+        """Nothing is held."""
+
+    def __call__(self, t, x):
+        return (0.0,)
+
+
+class SaturationDemo(Case):
+    """Invariant ellipsoid of ẋ = Ax + Bσ(Kx) for the normalised inverted pendulum."""
+
+    name = "saturation-demo"
+    chapter = 2
+    title = "Largest invariant ellipsoid of a saturated linear system (Lemma 3 with G0)"
+    params = (
+        Param("u_max", 1.0, "actuator limit |u| ≤ u_max", low=0.0, slider=(0.3, 3.0, 0.05)),
+        Param("x0", (0.5, 0.0), "initial state; the safe set must contain it"),
+        Param("x_bar", (2.0, 2.0), "state box |x_i| ≤ x̄_i", low=0.0),
+        Param("t_final", 10.0, "simulated time [s]", low=0.0),
+        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
+        Param("h", 0.1, "sampling period of the sample-hold controller [s]", low=0.0),
+        Param("n_boundary", 6, "number of runs started on the boundary of ℰ(R)", low=0.0, high=65.0),
+    )
+    controllers = ("saturated", "sample-hold", "open-loop")
+    forms = ("classical",)
+    bench_settings = ({"u_max": 1.0}, {"u_max": 1.2})
+
+    def __init__(self):
+        self._designer: SaturationDesign | None = None
+        self._box: tuple[float, ...] | None = None
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """x0 must lie strictly inside the state box."""
+        if np.any(np.abs(params["x0"]) >= np.asarray(params["x_bar"])):
+            raise InvalidInput("x0", params["x0"], "must lie strictly inside the box |x_i| < x_bar_i")
+
+    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+        """The state box as a polytope {x : b x ≤ 1}."""
+        return Polytope.box(params["x_bar"])
+
+    def _design_object(self, params: Mapping[str, Any], fresh: bool = False) -> SaturationDesign:
+        box = tuple(params["x_bar"])
+        if fresh or self._designer is None or self._box != box:
+            designer = SaturationDesign(A, B, self.polytope(params), through_x0=True)
+            if fresh:
+                return designer
+            self._designer, self._box = designer, box
+        return self._designer
+
+    def design(self, params, form=None, solver="CLARABEL") -> Design:
+        """Re-solve the compiled design for these parameters."""
+        self.check_form(form)
+        return self._design_object(params).solve(params["u_max"], params["x0"], solver)
+
+    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
+        """Build the cvxpy problem again and solve it."""
+        self.check_form(form)
+        return self._design_object(params, fresh=True).solve(params["u_max"], params["x0"], solver)
+
+    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+        """The named control law built from a design."""
+        law = SaturatedLinear(design.matrices["K"], params["u_max"])
+        if name == "sample-hold":
+            return SampleAndHold(law, params["h"])
+        if name == "open-loop":
+            return _Zero()
+        return law
+
+    def run(self, design: Design, params: Mapping[str, Any], x0, controller: str = "saturated"):
+        """One closed-loop run of the saturating plant from ``x0``."""
+        plant = LinearPlant(A, B, u_max=params["u_max"])
+        law = self.controller(controller, design, params)
+        return simulate(plant, law, x0, params["t_final"], params["dt"])
+
+    def boundary_starts(self, design: Design, count: int) -> np.ndarray:
+        """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
+        ring = Ellipsoid(design.matrices["R"]).boundary(count + 1)
+        return ring[:-1]
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from x0 and report the command line's metrics."""
+        name = self.check_controller(controller)
+        design = design or self.design(params)
+        traj = self.run(design, params, params["x0"], name)
+        return traj, metrics(traj, self.polytope(params), params["u_max"])
+
+    def explore_compute(self, params):
+        """The design, the run from x0 and the runs from the boundary of ℰ(R)."""
+        design = self.design(params)
+        starts = self.boundary_starts(design, int(params["n_boundary"]))
+        runs = [self.run(design, params, x) for x in starts]
+        return {"design": design, "x0_run": self.run(design, params, params["x0"]), "runs": runs,
+                "params": dict(params)}
+
+    def explore_figure(self, fig, params):
+        """Phase plane (ℰ(R), box, runs) on the left, the control from x0 on the right."""
+        ax_phase, ax_u = fig.subplots(1, 2)
+        box = self.polytope(params)
+        plotting.plot_polytope(ax_phase, box, label="state box")
+        artists = {"axes": (ax_phase, ax_u), "ellipse": None, "runs": [], "x0": None, "u": None}
+        ax_phase.set_title("safe set ℰ(R) and runs from its boundary")
+        ax_u.set_title("control from x0")
+        return artists
+
+    def explore_render(self, artists, result) -> str:
+        """Update the drawing in place; returns the status line."""
+        ax_phase, ax_u = artists["axes"]
+        design, params = result["design"], result["params"]
+        safe = Ellipsoid(design.matrices["R"])
+        box = self.polytope(params)
+        artists["ellipse"] = plotting.plot_ellipsoid(ax_phase, safe, artists=artists["ellipse"], label="ℰ(R)")
+        runs = result["runs"]
+        while len(artists["runs"]) < len(runs):
+            artists["runs"].append(plotting.plot_phase(ax_phase, runs[len(artists["runs"])], polytope=box, lw=0.8))
+        for art, traj in zip(artists["runs"], runs):
+            plotting.plot_phase(ax_phase, traj, polytope=box, artists=art)
+        for art in artists["runs"][len(runs):]:
+            for line in art.values():
+                line.set_data([], [])
+        x0_run = result["x0_run"]
+        artists["x0"] = plotting.plot_phase(ax_phase, x0_run, polytope=box, artists=artists["x0"], color="k")
+        u = x0_run.u[:, 0]
+        artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, params["u_max"], artists=artists["u"])
+        ax_u.relim()
+        ax_u.autoscale_view()
+        ax_phase.relim()
+        ax_phase.autoscale_view()
+        K = design.matrices["K"][0]
+        return (f"K = ({K[0]:.3f}, {K[1]:.3f}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
+                f"x0ᵀRx0 = {design.checks['x0_in_safe_set'].value:.3f}")
+
+    def figures(self, params=None):
+        """The thesis's Figure 3 (a barrier Lyapunov function, over this case's ℰ(R)) and the case's own."""
+        params = self.parse(params)
+        result = self.explore_compute(params)
+        design = result["design"]
+        out = {"fig03_blf": self._blf_figure(design)}
+        fig = plotting.agg_figure(figsize=(10, 4))
+        arts = self.explore_figure(fig, params)
+        self.explore_render(arts, result)
+        out["saturation_demo_explore"] = fig
+        fig, ax = plotting.new_figure()
+        for name, style in (("saturated", {}), ("sample-hold", {"ls": "--"})):
+            traj = self.run(design, params, params["x0"], name)
+            plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label=f"u ({name})", **style)
+        ax.legend()
+        out["saturation_demo_control"] = fig
+        return out
+
+    @staticmethod
+    def _blf_figure(design: Design):
+        """V(x) = ln(1/(1 − xᵀRx)) over ℰ(R): contours, and a cut through the origin."""
+        safe = Ellipsoid(design.matrices["R"])
+        fig, (ax_c, ax_cut) = plotting.new_figure(1, 2, figsize=(10, 4))
+        edge = safe.boundary(400)
+        grid = np.linspace(-1.0, 1.0, 201)
+        X, Y = np.meshgrid(grid * np.max(np.abs(edge[:, 0])), grid * np.max(np.abs(edge[:, 1])))
+        level = safe.level(np.column_stack([X.ravel(), Y.ravel()])).reshape(X.shape)
+        V = np.where(level < 1.0, -np.log(np.clip(1.0 - level, 1e-12, None)), np.nan)
+        ax_c.contourf(X, Y, V, levels=np.linspace(0, 5, 21), extend="max")
+        ax_c.plot(edge[:, 0], edge[:, 1], color=plotting.WARNING, label="∂ℰ(R): V → ∞")
+        ax_c.set_title("V(x) = ln(1/(1 − xᵀRx)) on ℰ(R)")
+        ax_c.legend(loc="upper right")
+        direction = edge[0] / np.sqrt(safe.level(edge[0]))
+        s = np.linspace(-0.999, 0.999, 400)
+        ax_cut.plot(s, -np.log(1.0 - s**2), color=plotting.SAFE)
+        ax_cut.axvline(-1, color=plotting.WARNING, ls="--")
+        ax_cut.axvline(1, color=plotting.WARNING, ls="--")
+        ax_cut.set_xlabel(f"s, along x = s·({direction[0]:.2f}, {direction[1]:.2f})")
+        ax_cut.set_ylabel("V")
+        ax_cut.set_title("a barrier: V grows without bound at the boundary")
+        return fig

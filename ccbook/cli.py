@@ -1,0 +1,182 @@
+"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
+
+Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
+design, one line naming the case, the parameters and a hint. Never a traceback for these.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .cases import CASES, case_names, cases_of_chapter, get_case
+from .errors import InfeasibleDesign, InvalidInput
+
+__all__ = ["main"]
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit status 2."""
+
+    def error(self, message):
+        raise InvalidInput("command line", " ".join(sys.argv[1:]), message)
+
+
+def _overrides(pairs: list[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise InvalidInput("--set", pair, "must be KEY=VALUE")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _cmd_cases(args) -> int:
+    if args.json:
+        listing = {
+            name: {
+                "chapter": CASES[name].chapter,
+                "title": CASES[name].title,
+                "forms": list(CASES[name].forms),
+                "controllers": list(CASES[name].controllers),
+                "params": {p.name: {"default": p.default, "doc": p.doc} for p in CASES[name].params},
+            }
+            for name in case_names()
+        }
+        print(json.dumps(listing, indent=2))
+        return EXIT_OK
+    for name in case_names():
+        cls = CASES[name]
+        print(f"{name}  (chapter {cls.chapter}): {cls.title}")
+        print(f"  forms: {', '.join(cls.forms)}; controllers: {', '.join(cls.controllers)}")
+        for p in cls.params:
+            print(f"    {p.name} = {p.default!s:<14} {p.doc}")
+    return EXIT_OK
+
+
+def _cmd_design(args) -> int:
+    case = get_case(args.case)
+    params = case.parse(_overrides(args.set))
+    form = case.check_form(args.form)
+    design = case.design(params, form=form, solver=args.solver)
+    record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
+    if args.json:
+        print(json.dumps(record, indent=2))
+        return EXIT_OK
+    print(f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
+          f"{'certified' if design.certified else 'NOT certified: ' + ', '.join(design.failures())}")
+    for key, mat in design.matrices.items():
+        print(f"  {key} = {mat.round(6).tolist()}")
+    for key, m in design.margins.items():
+        print(f"  LMI {key}: largest eigenvalue {m.max_eig:.3e} (needs ≤ {m.bound:.1e}) "
+              f"{'ok' if m.passed else 'FAILS'}")
+    for key, c in design.checks.items():
+        print(f"  {key}: {'ok' if c.passed else 'FAILS'} ({c.detail}; value {c.value:.6g})")
+    return EXIT_OK
+
+
+def _cmd_simulate(args) -> int:
+    case = get_case(args.case)
+    params = case.parse(_overrides(args.set))
+    controller = case.check_controller(args.controller)
+    traj, metrics = case.simulate(params, controller)
+    record = {"case": case.name, "controller": controller, "params": params,
+              "t_final": float(traj.t[-1]), "dt": traj.dt, "metrics": metrics}
+    if args.json:
+        print(json.dumps(record, indent=2))
+    else:
+        print(f"{case.name} with {controller}: {traj.t[-1]:.3g} s at dt = {traj.dt:g}")
+        for key, value in metrics.items():
+            print(f"  {key}: {value}")
+    return EXIT_OK
+
+
+def _cmd_figures(args) -> int:
+    chapters = sorted({cls.chapter for cls in CASES.values()})
+    if args.chapter != "all":
+        try:
+            chapter = int(args.chapter)
+        except ValueError:
+            raise InvalidInput("CHAPTER", args.chapter, "must be a chapter number or 'all'") from None
+        if chapter not in chapters:
+            raise InvalidInput("CHAPTER", chapter, "has no figures yet",
+                               hint="chapters with figures: " + ", ".join(map(str, chapters)))
+        chapters = [chapter]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    from .plotting import book_style
+
+    for chapter in chapters:
+        for name in cases_of_chapter(chapter):
+            with book_style():
+                figures = get_case(name).figures()
+                for fig_name, fig in figures.items():
+                    path = out / f"ch{chapter:02d}_{fig_name}.png"
+                    fig.savefig(path, dpi=120, bbox_inches="tight")
+                    print(path)
+    return EXIT_OK
+
+
+def _cmd_bench(args) -> int:
+    from .bench import bench_case, bench_engine
+
+    names = [get_case(args.case).name] if args.case else case_names()
+    report = {"engine": bench_engine(args.runs), "cases": {n: bench_case(n, args.runs) for n in names}}
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return EXIT_OK
+    eng = report["engine"]
+    print(f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
+          f"(target {eng['target_ms']:.0f} ms)")
+    for name, row in report["cases"].items():
+        print(f"{name} (medians over {row['runs']} runs):")
+        for key, value in row.items():
+            if key != "runs":
+                print(f"  {key:<22} {value:10.2f}")
+    return EXIT_OK
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("cases", help="the case names and their parameters")
+    p.add_argument("--json", action="store_true")
+    for name, helptext in (("design", "solve a case's design and re-check it"),
+                           ("simulate", "simulate a case in closed loop")):
+        p = sub.add_parser(name, help=helptext)
+        p.add_argument("case")
+        p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+        p.add_argument("--json", action="store_true")
+        if name == "design":
+            p.add_argument("--form", default=None)
+            p.add_argument("--solver", default="CLARABEL")
+        else:
+            p.add_argument("--controller", default=None)
+    p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
+    p.add_argument("chapter")
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
+    p.add_argument("case", nargs="?")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--runs", type=int, default=20)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    commands = {"cases": _cmd_cases, "design": _cmd_design, "simulate": _cmd_simulate,
+                "figures": _cmd_figures, "bench": _cmd_bench}
+    try:
+        args = _parser().parse_args(argv)
+        return commands[args.command](args)
+    except InvalidInput as exc:
+        print(f"ccbook: bad input: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except InfeasibleDesign as exc:
+        print(f"ccbook: infeasible: {exc}", file=sys.stderr)
+        return EXIT_INFEASIBLE

@@ -1,0 +1,209 @@
+"""Drawing sets, trajectories and control signals on a given matplotlib axes.
+
+Every ``plot_*`` takes ``ax`` first and returns its artists. Functions that draw data which a
+slider changes accept ``artists=`` (what an earlier call returned) and then update those artists in
+place with ``set_data`` instead of drawing new ones; the caller then calls ``draw_idle``.
+Parts of a trajectory that break a state constraint, and parts of a control signal outside the
+saturation band, are drawn again on top in :data:`WARNING`. Nothing here calls ``plt.show()`` or
+writes ``rcParams``; :func:`book_style` is a context manager.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.patches import Polygon
+
+from .errors import InvalidInput
+
+__all__ = [
+    "WARNING",
+    "SAFE",
+    "ATTRACTIVE",
+    "CONSTRAINT",
+    "book_style",
+    "plot_ellipsoid",
+    "plot_ellipsoid3d",
+    "plot_polytope",
+    "plot_state",
+    "plot_phase",
+    "plot_control",
+    "new_figure",
+    "agg_figure",
+]
+
+WARNING = "#d62728"
+SAFE = "#1f77b4"
+ATTRACTIVE = "#2ca02c"
+CONSTRAINT = "#555555"
+TRAJECTORY = "#444444"
+
+_STYLE = {
+    "figure.figsize": (6.4, 4.0),
+    "figure.dpi": 100,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "lines.linewidth": 1.5,
+    "legend.frameon": False,
+    "font.size": 10,
+}
+
+
+@contextmanager
+def book_style():
+    """The workbook's plot style, applied only inside the ``with`` block."""
+    with mpl.rc_context(_STYLE):
+        yield
+
+
+def agg_figure(**kwargs):
+    """An empty figure with its own Agg canvas, made without pyplot (no global figure list)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
+    """An Agg figure (see :func:`agg_figure`) and its axes."""
+    fig = agg_figure(**kwargs)
+    return fig, fig.subplots(nrows, ncols, squeeze=True)
+
+
+def _masked(values: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """Values where ``bad`` (and at the samples next to it, so short breaches show), else NaN."""
+    show = bad.copy()
+    show[1:] |= bad[:-1]
+    show[:-1] |= bad[1:]
+    return np.where(show, values, np.nan)
+
+
+def _ellipse_xy(ellipsoid, coords) -> np.ndarray:
+    ell = ellipsoid if ellipsoid.n == 2 and tuple(coords) == (0, 1) else ellipsoid.project(coords)
+    return ell.boundary()
+
+
+def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), artists=None, **style):
+    """Draw the boundary of ℰ (projected onto ``coords`` when n > 2); returns the Line2D."""
+    xy = _ellipse_xy(ellipsoid, coords)
+    if artists is not None:
+        artists.set_data(xy[:, 0], xy[:, 1])
+        return artists
+    style.setdefault("color", SAFE)
+    (line,) = ax.plot(xy[:, 0], xy[:, 1], **style)
+    return line
+
+
+def plot_ellipsoid3d(ax, ellipsoid, num: int = 30, **style):
+    """Draw a translucent surface of a 3-D ellipsoid on a 3-D axes; returns the surface."""
+    X, Y, Z = ellipsoid.surface(num)
+    style.setdefault("color", SAFE)
+    style.setdefault("alpha", 0.15)
+    return ax.plot_surface(X, Y, Z, linewidth=0, **style)
+
+
+def plot_polytope(ax, polytope, coords=(0, 1), **style):
+    """Draw a bounded polytope (projected onto ``coords`` when n > 2) as an outlined patch."""
+    poly = polytope if polytope.n == 2 and tuple(coords) == (0, 1) else polytope.project(coords)
+    if poly.n != 2:
+        raise InvalidInput("coords", coords, "must select two coordinates")
+    style.setdefault("edgecolor", CONSTRAINT)
+    style.setdefault("facecolor", "none")
+    style.setdefault("linestyle", "--")
+    patch = Polygon(poly.vertices(), closed=True, **style)
+    ax.add_patch(patch)
+    ax.update_datalim(poly.vertices())
+    ax.autoscale_view()
+    return patch
+
+
+def _face_bounds(polytope, i: int) -> list[float]:
+    """Values of x_i at the faces that involve coordinate i alone."""
+    b = polytope.b
+    alone = (b[:, i] != 0) & (np.count_nonzero(b, axis=1) == 1)
+    return sorted(1.0 / b[alone, i])
+
+
+def _breaches(polytope, x: np.ndarray, coords) -> np.ndarray:
+    """Samples at which a face involving any of ``coords`` is broken."""
+    involved = np.any(polytope.b[:, list(coords)] != 0, axis=1)
+    return np.any(x @ polytope.b[involved].T > 1.0 + 1e-12, axis=1)
+
+
+def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
+    """x_i(t) with the constraint lines of the faces on x_i; breaches in :data:`WARNING`.
+
+    Returns a dict of artists (``line``, ``breach``, ``bounds``) that ``artists=`` accepts.
+    """
+    x = traj.x[:, i]
+    bad = np.zeros(x.size, bool) if polytope is None else _breaches(polytope, traj.x, [i])
+    if artists is not None:
+        artists["line"].set_data(traj.t, x)
+        artists["breach"].set_data(traj.t, _masked(x, bad))
+        return artists
+    style.setdefault("color", TRAJECTORY)
+    (line,) = ax.plot(traj.t, x, **style)
+    (breach,) = ax.plot(traj.t, _masked(x, bad), color=WARNING, lw=2.5, label="constraint broken")
+    bounds = []
+    if polytope is not None:
+        bounds = [ax.axhline(v, color=CONSTRAINT, ls="--", lw=1) for v in _face_bounds(polytope, i)]
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(f"$x_{i + 1}$")
+    return {"line": line, "breach": breach, "bounds": bounds}
+
+
+def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
+    """The path of (x_i, x_j); samples outside the polytope in :data:`WARNING`.
+
+    Returns a dict of artists (``line``, ``breach``, ``start``) that ``artists=`` accepts.
+    """
+    i, j = coords
+    xi, xj = traj.x[:, i], traj.x[:, j]
+    bad = np.zeros(xi.size, bool) if polytope is None else _breaches(polytope, traj.x, range(traj.x.shape[1]))
+    if artists is not None:
+        artists["line"].set_data(xi, xj)
+        artists["breach"].set_data(_masked(xi, bad), _masked(xj, bad))
+        artists["start"].set_data([xi[0]], [xj[0]])
+        return artists
+    style.setdefault("color", TRAJECTORY)
+    (line,) = ax.plot(xi, xj, **style)
+    (breach,) = ax.plot(_masked(xi, bad), _masked(xj, bad), color=WARNING, lw=2.5)
+    (start,) = ax.plot([xi[0]], [xj[0]], "o", color=style["color"], ms=4)
+    ax.set_xlabel(f"$x_{i + 1}$")
+    ax.set_ylabel(f"$x_{j + 1}$")
+    return {"line": line, "breach": breach, "start": start}
+
+
+def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
+    """A control signal u(t) with the saturation band ±u_max; excursions in :data:`WARNING`.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+    u : ndarray, shape (N,)
+        One input channel.
+    u_max : float, optional
+    """
+    u = np.asarray(u, dtype=float)
+    bad = np.zeros(u.size, bool) if u_max is None else np.abs(u) > u_max * (1 + 1e-9)
+    if artists is not None:
+        artists["line"].set_data(t, u)
+        artists["breach"].set_data(t, _masked(u, bad))
+        for line, sign in zip(artists["band"], (1, -1)):
+            line.set_ydata([sign * u_max] * 2)
+        return artists
+    style.setdefault("color", SAFE)
+    (line,) = ax.plot(t, u, label=label, **style)
+    (breach,) = ax.plot(t, _masked(u, bad), color=WARNING, lw=2.5)
+    band = []
+    if u_max is not None:
+        band = [ax.axhline(s * u_max, color=CONSTRAINT, ls="--", lw=1) for s in (1, -1)]
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(label)
+    return {"line": line, "breach": breach, "band": band}

@@ -1,0 +1,84 @@
+"""The command line contract (DESIGN.md section 5): output, JSON and exit codes."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ccbook.cli import main
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "ccbook", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_design_json_reports_a_rechecked_feasible_design():
+    proc = _run("design", "saturation-demo", "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["case"] == "saturation-demo" and out["feasible"] is True
+    for key in ("params", "form", "solver", "solve_ms", "matrices", "scalars", "checks"):
+        assert key in out
+    assert {"R", "K"} <= set(out["matrices"])
+    assert out["checks"]["x0_in_safe_set"] and out["checks"]["safe_set_in_constraints"]
+    assert all(v < 0 for v in out["checks"]["lmi_margins"].values())
+
+
+@pytest.mark.parametrize(
+    "args, code, words",
+    [
+        (("design", "no-such-case"), 2, "unknown case"),
+        (("design", "saturation-demo", "--set", "nokey=1"), 2, "nokey"),
+        (("design", "saturation-demo", "--set", "u_max=-2"), 2, "u_max"),
+        (("design", "saturation-demo", "--set", "u_max"), 2, "KEY=VALUE"),
+        (("design", "saturation-demo", "--form", "thesis"), 2, "form"),
+        (("simulate", "saturation-demo", "--controller", "magic"), 2, "controller"),
+        (("design", "saturation-demo", "--set", "u_max=0.3"), 3, "hint"),
+        (("figures", "9", "--out", "unused"), 2, "chapter"),
+        (("nonsense",), 2, "invalid choice"),
+    ],
+)
+def test_errors_are_one_line_with_the_right_exit_code(args, code, words, capsys):
+    assert main(list(args)) == code
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err and words in err
+
+
+def test_infeasible_exit_from_a_real_process():
+    proc = _run("design", "saturation-demo", "--set", "u_max=0.3")
+    assert proc.returncode == 3
+    assert proc.stderr.count("\n") == 1 and "saturation-demo" in proc.stderr and "u_max" in proc.stderr
+
+
+def test_simulate_json_metrics(capsys):
+    assert main(["simulate", "saturation-demo", "--json", "--set", "t_final=5"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    m = out["metrics"]
+    assert out["controller"] == "saturated" and out["t_final"] == pytest.approx(5.0)
+    assert m["max_constraint"] <= 1.0 and m["max_abs_u"][0] <= m["u_max"][0]
+    assert m["final_error_norm"] < 1e-2 and m["updates"] == 5000
+    assert main(["simulate", "saturation-demo", "--json", "--controller", "sample-hold",
+                 "--set", "t_final=5", "--set", "h=0.2"]) == 0
+    m = json.loads(capsys.readouterr().out)["metrics"]
+    assert m["updates"] == 25 and m["min_inter_update"] == pytest.approx(0.2)
+
+
+def test_cases_and_figures(tmp_path, capsys):
+    assert main(["cases", "--json"]) == 0
+    listing = json.loads(capsys.readouterr().out)
+    assert listing["saturation-demo"]["params"]["u_max"]["default"] == 1.0
+    assert main(["figures", "2", "--out", str(tmp_path)]) == 0
+    written = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert "ch02_fig03_blf.png" in written and len(written) >= 3
+    assert all((tmp_path / name).stat().st_size > 10_000 for name in written)
+
+
+def test_bench_reports_every_figure(capsys):
+    assert main(["bench", "saturation-demo", "--json", "--runs", "2"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    row = report["cases"]["saturation-demo"]
+    for key in ("first_design_ms", "resolve_ms", "rebuild_ms", "simulate_ms", "cycle_ms",
+                "rebuild_over_resolve"):
+        assert row[key] > 0
+    assert report["engine"]["simulate_ms"] > 0
