@@ -68,13 +68,17 @@ def _cmd_design(args) -> int:
     if args.json:
         print(json.dumps(record, indent=2))
         return EXIT_OK
-    print(f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
-          f"{'certified' if design.certified else 'NOT certified: ' + ', '.join(design.failures())}")
+    print(
+        f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
+        f"{'certified' if design.certified else 'NOT certified: ' + ', '.join(design.failures())}"
+    )
     for key, mat in design.matrices.items():
         print(f"  {key} = {mat.round(6).tolist()}")
     for key, m in design.margins.items():
-        print(f"  LMI {key}: largest eigenvalue {m.max_eig:.3e} (needs ≤ {m.bound:.1e}) "
-              f"{'ok' if m.passed else 'FAILS'}")
+        print(
+            f"  LMI {key}: largest eigenvalue {m.max_eig:.3e} (needs ≤ {m.bound:.1e}) "
+            f"{'ok' if m.passed else 'FAILS'}"
+        )
     for key, c in design.checks.items():
         print(f"  {key}: {'ok' if c.passed else 'FAILS'} ({c.detail}; value {c.value:.6g})")
     return EXIT_OK
@@ -85,8 +89,14 @@ def _cmd_simulate(args) -> int:
     params = case.parse(_overrides(args.set))
     controller = case.check_controller(args.controller)
     traj, metrics = case.simulate(params, controller)
-    record = {"case": case.name, "controller": controller, "params": params,
-              "t_final": float(traj.t[-1]), "dt": traj.dt, "metrics": metrics}
+    record = {
+        "case": case.name,
+        "controller": controller,
+        "params": params,
+        "t_final": float(traj.t[-1]),
+        "dt": traj.dt,
+        "metrics": metrics,
+    }
     if args.json:
         print(json.dumps(record, indent=2))
     else:
@@ -104,8 +114,12 @@ def _cmd_figures(args) -> int:
         except ValueError:
             raise InvalidInput("CHAPTER", args.chapter, "must be a chapter number or 'all'") from None
         if chapter not in chapters:
-            raise InvalidInput("CHAPTER", chapter, "has no figures yet",
-                               hint="chapters with figures: " + ", ".join(map(str, chapters)))
+            raise InvalidInput(
+                "CHAPTER",
+                chapter,
+                "has no figures yet",
+                hint="chapters with figures: " + ", ".join(map(str, chapters)),
+            )
         chapters = [chapter]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -131,8 +145,10 @@ def _cmd_bench(args) -> int:
         print(json.dumps(report, indent=2))
         return EXIT_OK
     eng = report["engine"]
-    print(f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
-          f"(target {eng['target_ms']:.0f} ms)")
+    print(
+        f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
+        f"(target {eng['target_ms']:.0f} ms)"
+    )
     for name, row in report["cases"].items():
         print(f"{name} (medians over {row['runs']} runs):")
         for key, value in row.items():
@@ -146,8 +162,10 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     p = sub.add_parser("cases", help="the case names and their parameters")
     p.add_argument("--json", action="store_true")
-    for name, helptext in (("design", "solve a case's design and re-check it"),
-                           ("simulate", "simulate a case in closed loop")):
+    for name, helptext in (
+        ("design", "solve a case's design and re-check it"),
+        ("simulate", "simulate a case in closed loop"),
+    ):
         p = sub.add_parser(name, help=helptext)
         p.add_argument("case")
         p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -169,8 +187,13 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    commands = {"cases": _cmd_cases, "design": _cmd_design, "simulate": _cmd_simulate,
-                "figures": _cmd_figures, "bench": _cmd_bench}
+    commands = {
+        "cases": _cmd_cases,
+        "design": _cmd_design,
+        "simulate": _cmd_simulate,
+        "figures": _cmd_figures,
+        "bench": _cmd_bench,
+    }
     try:
         args = _parser().parse_args(argv)
         return commands[args.command](args)

@@ -19,6 +19,7 @@ for analysis and plots.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+
 import numpy as np
 
 from .affine import columns, compile_affine

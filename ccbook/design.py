@@ -115,9 +115,7 @@ class Design:
     @property
     def certified(self) -> bool:
         """Every LMI re-check and every set-level check passed."""
-        return all(m.passed for m in self.margins.values()) and all(
-            c.passed for c in self.checks.values()
-        )
+        return all(m.passed for m in self.margins.values()) and all(c.passed for c in self.checks.values())
 
     def failures(self) -> list[str]:
         """Names of the LMIs and checks that did not pass."""

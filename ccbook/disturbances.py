@@ -51,7 +51,9 @@ class Sinusoid:
         try:
             parts = np.broadcast_arrays(*vectors)
         except ValueError:
-            raise InvalidInput("amplitude", amplitude, "omega, bias and phase must match its length") from None
+            raise InvalidInput(
+                "amplitude", amplitude, "omega, bias and phase must match its length"
+            ) from None
         self._terms = tuple(zip(*(tuple(float(v) for v in arr) for arr in parts)))
         self.q = len(self._terms)
         self.bound = np.abs(parts[0]) + np.abs(parts[2])

@@ -30,6 +30,7 @@ __all__ = [
     "plot_state",
     "plot_phase",
     "plot_control",
+    "plot_barrier",
     "new_figure",
     "agg_figure",
 ]
@@ -207,3 +208,32 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
     ax.set_xlabel("t [s]")
     ax.set_ylabel(label)
     return {"line": line, "breach": breach, "band": band}
+
+
+def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
+    """The barrier Lyapunov function V(x) = ln(1/(1 − xᵀRx)) of section 2.3 over a 2-D ℰ(R).
+
+    ``ax_map`` gets filled contours of V inside ℰ(R) with its boundary (where V → ∞) in
+    :data:`WARNING`; ``ax_cut`` gets V along the line through the centre and the boundary point of
+    the first axis direction, x = s·x_b with −1 < s < 1, where V = ln(1/(1 − s²)).
+    Returns the contour set.
+    """
+    edge = ellipsoid.boundary(400)
+    reach = np.max(np.abs(edge - ellipsoid.center), axis=0)
+    g = np.linspace(-1.0, 1.0, 201)
+    X, Y = np.meshgrid(ellipsoid.center[0] + g * reach[0], ellipsoid.center[1] + g * reach[1])
+    level = ellipsoid.level(np.column_stack([X.ravel(), Y.ravel()])).reshape(X.shape)
+    V = np.where(level < 1.0, -np.log(np.clip(1.0 - level, 1e-12, None)), np.nan)
+    cs = ax_map.contourf(X, Y, V, levels=np.linspace(0, 5, levels), extend="max")
+    ax_map.plot(edge[:, 0], edge[:, 1], color=WARNING, label="boundary: V → ∞")
+    ax_map.set_title("V(x) = ln(1/(1 − xᵀRx)) on ℰ(R)")
+    ax_map.legend(loc="upper right")
+    point = edge[0] - ellipsoid.center
+    s = np.linspace(-0.999, 0.999, 400)
+    ax_cut.plot(s, -np.log(1.0 - s**2), color=SAFE)
+    for side in (-1, 1):
+        ax_cut.axvline(side, color=WARNING, ls="--")
+    ax_cut.set_xlabel(f"s, along x = s·({point[0]:.2f}, {point[1]:.2f})")
+    ax_cut.set_ylabel("V")
+    ax_cut.set_title("a barrier: V grows without bound at the boundary")
+    return cs

@@ -109,8 +109,12 @@ class SaturationDesign:
         if self.polytope is not None:
             for i, b_i in enumerate(self.polytope.b):
                 lmis.append(
-                    Lmi(f"constraint[{i}]", lambda v, b_i=b_i: b_i @ v["W"] @ b_i - 1.0,
-                        strict=False, elementwise=True)
+                    Lmi(
+                        f"constraint[{i}]",
+                        lambda v, b_i=b_i: b_i @ v["W"] @ b_i - 1.0,
+                        strict=False,
+                        elementwise=True,
+                    )
                 )
         if self.through_x0:
             lmis.append(
@@ -151,7 +155,10 @@ class SaturationDesign:
             sol = self.program.solve(values, solver=solver)
         except InfeasibleDesign as exc:
             raise InfeasibleDesign(
-                self.name, exc.reason, params, status=exc.status,
+                self.name,
+                exc.reason,
+                params,
+                status=exc.status,
                 hint="u_max is too small to hold an invariant ellipsoid through x0: raise u_max "
                 "or move x0 towards the origin",
             ) from None
@@ -166,7 +173,9 @@ class SaturationDesign:
         checks = {}
         sector = np.sqrt(np.einsum("ij,jk,ik->i", G0, W, G0)) / lim
         checks["sector_region"] = Check(
-            "sector_region", bool(np.all(sector <= 1.0)), float(np.max(sector)),
+            "sector_region",
+            bool(np.all(sector <= 1.0)),
+            float(np.max(sector)),
             "max_j |G0_j x| / u_max,j over ℰ(R) ≤ 1: Lemma 3 applies in the whole safe set",
         )
         if x0 is not None:

@@ -57,9 +57,7 @@ def as_matrix(name: str, value: Any, shape: tuple[int | None, int | None] = (Non
     arr = as_array(name, value, ndim=2)
     for axis, want in enumerate(shape):
         if want is not None and arr.shape[axis] != want:
-            raise InvalidInput(
-                name, value, f"must have shape {_shape_text(shape)}, has shape {arr.shape}"
-            )
+            raise InvalidInput(name, value, f"must have shape {_shape_text(shape)}, has shape {arr.shape}")
     return arr
 
 
@@ -87,9 +85,7 @@ def as_spd(name: str, value: Any, n: int | None = None) -> np.ndarray:
     arr = 0.5 * (arr + arr.T)
     lam_min = float(np.linalg.eigvalsh(arr)[0])
     if not lam_min > 0.0:
-        raise InvalidInput(
-            name, value, f"must be positive definite (smallest eigenvalue {lam_min:.3g})"
-        )
+        raise InvalidInput(name, value, f"must be positive definite (smallest eigenvalue {lam_min:.3g})")
     return arr
 
 

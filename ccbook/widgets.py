@@ -35,16 +35,19 @@ _BAD = "#d62728"
 
 
 def _control(param: Param, value: Any):
-    common = {"description": param.name, "continuous_update": False, "tooltip": param.doc,
-              "style": {"description_width": "initial"}}
+    common = {
+        "description": param.name,
+        "continuous_update": False,
+        "tooltip": param.doc,
+        "style": {"description_width": "initial"},
+    }
     if param.choices is not None:
         common.pop("continuous_update")
         return widgets.ToggleButtons(options=list(param.choices), value=value, **common)
     lo, hi, step = param.slider
     if param.kind == "int":
         return widgets.IntSlider(min=int(lo), max=int(hi), step=int(step), value=int(value), **common)
-    return widgets.FloatSlider(min=lo, max=hi, step=step, value=float(value),
-                               readout_format=".3g", **common)
+    return widgets.FloatSlider(min=lo, max=hi, step=step, value=float(value), readout_format=".3g", **common)
 
 
 def _interactive_backend() -> bool:
@@ -89,9 +92,13 @@ class ExplorePanel:
             control.observe(self._changed, names="value")
         self.update()
         view = self.fig.canvas if self.interactive else self.output
-        self.widget = widgets.VBox([widgets.HBox(list(self.controls.values()),
-                                                 layout=widgets.Layout(flex_flow="row wrap")),
-                                    self.status, view])
+        self.widget = widgets.VBox(
+            [
+                widgets.HBox(list(self.controls.values()), layout=widgets.Layout(flex_flow="row wrap")),
+                self.status,
+                view,
+            ]
+        )
 
     def _figure(self, figsize):
         if self.interactive:
@@ -121,16 +128,17 @@ class ExplorePanel:
         except CcbookError as exc:
             self.error = exc
             kept = " The drawing shows the last feasible setting." if self.result is not None else ""
-            self.status.value = (f"<b style='color:{_BAD}'>Infeasible:</b> "
-                                 f"{html.escape(str(exc))}.{kept}")
+            self.status.value = f"<b style='color:{_BAD}'>Infeasible:</b> {html.escape(str(exc))}.{kept}"
             return False
         text = self.case.explore_render(self.artists, result)
         self.result, self.error = result, None
         self._redraw()
         solve_ms = 1e3 * result["design"].solve_time
         total_ms = 1e3 * (time.perf_counter() - start)
-        self.status.value = (f"<b style='color:{_OK}'>Feasible</b> — solve {solve_ms:.1f} ms, "
-                             f"whole update {total_ms:.0f} ms. {html.escape(text)}")
+        self.status.value = (
+            f"<b style='color:{_OK}'>Feasible</b> — solve {solve_ms:.1f} ms, "
+            f"whole update {total_ms:.0f} ms. {html.escape(text)}"
+        )
         return True
 
     def _redraw(self) -> None:

@@ -16,9 +16,15 @@ def test_registry_and_fresh_instances():
 
 @pytest.mark.parametrize(
     "overrides, key",
-    [({"u_max": "abc"}, "u_max"), ({"u_max": "0"}, "u_max"), ({"u_max": "nan"}, "u_max"),
-     ({"x0": "1,2,3"}, "x0"), ({"x0": "3,0"}, "x0"), ({"n_boundary": "2.5"}, "n_boundary"),
-     ({"bogus": "1"}, "key")],
+    [
+        ({"u_max": "abc"}, "u_max"),
+        ({"u_max": "0"}, "u_max"),
+        ({"u_max": "nan"}, "u_max"),
+        ({"x0": "1,2,3"}, "x0"),
+        ({"x0": "3,0"}, "x0"),
+        ({"n_boundary": "2.5"}, "n_boundary"),
+        ({"bogus": "1"}, "key"),
+    ],
 )
 def test_bad_parameters_name_the_key(overrides, key):
     with pytest.raises(InvalidInput) as info:

@@ -10,7 +10,9 @@ from ccbook.cli import main
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "ccbook", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "ccbook", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_design_json_reports_a_rechecked_feasible_design():
@@ -58,8 +60,22 @@ def test_simulate_json_metrics(capsys):
     assert out["controller"] == "saturated" and out["t_final"] == pytest.approx(5.0)
     assert m["max_constraint"] <= 1.0 and m["max_abs_u"][0] <= m["u_max"][0]
     assert m["final_error_norm"] < 1e-2 and m["updates"] == 5000
-    assert main(["simulate", "saturation-demo", "--json", "--controller", "sample-hold",
-                 "--set", "t_final=5", "--set", "h=0.2"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "saturation-demo",
+                "--json",
+                "--controller",
+                "sample-hold",
+                "--set",
+                "t_final=5",
+                "--set",
+                "h=0.2",
+            ]
+        )
+        == 0
+    )
     m = json.loads(capsys.readouterr().out)["metrics"]
     assert m["updates"] == 25 and m["min_inter_update"] == pytest.approx(0.2)
 
@@ -78,7 +94,13 @@ def test_bench_reports_every_figure(capsys):
     assert main(["bench", "saturation-demo", "--json", "--runs", "2"]) == 0
     report = json.loads(capsys.readouterr().out)
     row = report["cases"]["saturation-demo"]
-    for key in ("first_design_ms", "resolve_ms", "rebuild_ms", "simulate_ms", "cycle_ms",
-                "rebuild_over_resolve"):
+    for key in (
+        "first_design_ms",
+        "resolve_ms",
+        "rebuild_ms",
+        "simulate_ms",
+        "cycle_ms",
+        "rebuild_over_resolve",
+    ):
         assert row[key] > 0
     assert report["engine"]["simulate_ms"] > 0

@@ -3,8 +3,15 @@
 import numpy as np
 import pytest
 
-from ccbook.controllers import (EventTriggered, Linear, SampleAndHold, SaturatedLinear, Switched,
-                                dead_zone, saturation)
+from ccbook.controllers import (
+    EventTriggered,
+    Linear,
+    SampleAndHold,
+    SaturatedLinear,
+    Switched,
+    dead_zone,
+    saturation,
+)
 from ccbook.errors import InvalidInput
 
 
@@ -33,8 +40,9 @@ def test_linear_laws_match_numpy(rng):
     for _ in range(20):
         x = tuple(rng.normal(scale=3, size=3))
         np.testing.assert_allclose(Linear(K)(0.0, x), K @ np.array(x), rtol=1e-12)
-        np.testing.assert_allclose(SaturatedLinear(K, [1.0, 0.5])(0.0, x),
-                                   np.clip(K @ np.array(x), [-1, -0.5], [1, 0.5]), rtol=1e-12)
+        np.testing.assert_allclose(
+            SaturatedLinear(K, [1.0, 0.5])(0.0, x), np.clip(K @ np.array(x), [-1, -0.5], [1, 0.5]), rtol=1e-12
+        )
     with pytest.raises(InvalidInput, match="u_max"):
         SaturatedLinear(K, [1.0, -1.0])
     with pytest.raises(InvalidInput, match="K"):

@@ -28,8 +28,13 @@ print(json.dumps(report))
 
 
 def _probe(template, module):
-    out = subprocess.run([sys.executable, "-c", template.format(module=module)], capture_output=True,
-                         text=True, timeout=120, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", template.format(module=module)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=True,
+    )
     return json.loads(out.stdout)
 
 
@@ -47,7 +52,15 @@ def test_only_widgets_imports_ipywidgets():
 
 
 def test_no_module_writes_printoptions_filters_or_rcparams_at_import():
-    modules = ["ccbook.lmi", "ccbook.sector", "ccbook.simulate", "ccbook.plotting", "ccbook.cases",
-               "ccbook.widgets", "ccbook.cli", "ccbook.bench"]
+    modules = [
+        "ccbook.lmi",
+        "ccbook.sector",
+        "ccbook.simulate",
+        "ccbook.plotting",
+        "ccbook.cases",
+        "ccbook.widgets",
+        "ccbook.cli",
+        "ccbook.bench",
+    ]
     report = _probe(STATE, repr(modules))
     assert report == {name: [True, True, True] for name in modules}

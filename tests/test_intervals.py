@@ -7,8 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from ccbook.errors import InvalidInput
-from ccbook.intervals import (interval_product_bounds, is_metzler, neg, pos, product_bounds,
-                              require_metzler)
+from ccbook.intervals import interval_product_bounds, is_metzler, neg, pos, product_bounds, require_metzler
 
 small = st.integers(-30, 30).map(lambda v: v / 10)
 
@@ -20,8 +19,11 @@ def test_positive_and_negative_parts():
     np.testing.assert_array_equal(pos(A) - neg(A), A)
 
 
-@given(arrays(float, (3, 2), elements=small), arrays(float, 2, elements=small),
-       arrays(float, 2, elements=st.integers(0, 30).map(lambda v: v / 10)))
+@given(
+    arrays(float, (3, 2), elements=small),
+    arrays(float, 2, elements=small),
+    arrays(float, 2, elements=st.integers(0, 30).map(lambda v: v / 10)),
+)
 def test_bounds_6_hold_and_are_tight(A, lo, width):
     hi = lo + width
     low, up = product_bounds(A, lo, hi)
@@ -34,8 +36,12 @@ def test_bounds_6_hold_and_are_tight(A, lo, width):
     np.testing.assert_allclose((corners @ A.T).max(axis=0), up, atol=1e-12)
 
 
-@given(arrays(float, (2, 3), elements=small), arrays(float, (2, 3), elements=st.integers(0, 20).map(lambda v: v / 10)),
-       arrays(float, 3, elements=small), arrays(float, 3, elements=st.integers(0, 20).map(lambda v: v / 10)))
+@given(
+    arrays(float, (2, 3), elements=small),
+    arrays(float, (2, 3), elements=st.integers(0, 20).map(lambda v: v / 10)),
+    arrays(float, 3, elements=small),
+    arrays(float, 3, elements=st.integers(0, 20).map(lambda v: v / 10)),
+)
 def test_bounds_7_hold_by_sampling(A_lo, A_w, x_lo, x_w):
     A_hi, x_hi = A_lo + A_w, x_lo + x_w
     low, up = interval_product_bounds(A_lo, A_hi, x_lo, x_hi)

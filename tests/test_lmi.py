@@ -27,9 +27,13 @@ def test_block_fills_the_lower_triangle_and_is_symmetric(rng):
     s = cp.Variable(1)
 
     def build(v):
-        return block([[he(A @ v["W"] + B @ v["Y"]), B @ diag(v["s"]) - v["Y"].T, np.zeros((3, 2))],
-                      [None, -2 * diag(v["s"]), np.ones((1, 2))],
-                      [None, None, 3.0 * np.eye(2)]])
+        return block(
+            [
+                [he(A @ v["W"] + B @ v["Y"]), B @ diag(v["s"]) - v["Y"].T, np.zeros((3, 2))],
+                [None, -2 * diag(v["s"]), np.ones((1, 2))],
+                [None, None, 3.0 * np.eye(2)],
+            ]
+        )
 
     expr = build({"W": W, "Y": Y, "s": s})
     assert isinstance(expr, cp.Expression) and expr.shape == (6, 6)
@@ -47,9 +51,12 @@ def test_block_rejects_missing_upper_blocks():
 
 
 def test_recheck_reports_eigenvalues_and_verdicts():
-    lmis = [Lmi("strict", lambda v: v["M"]), Lmi("weak", lambda v: v["N"], strict=False),
-            Lmi("pos", lambda v: v["M"], strict=False, positive=True),
-            Lmi("scalar", lambda v: v["c"] - 1.0, strict=False, elementwise=True)]
+    lmis = [
+        Lmi("strict", lambda v: v["M"]),
+        Lmi("weak", lambda v: v["N"], strict=False),
+        Lmi("pos", lambda v: v["M"], strict=False, positive=True),
+        Lmi("scalar", lambda v: v["c"] - 1.0, strict=False, elementwise=True),
+    ]
     vals = {"M": np.diag([-1.0, -2e-7]), "N": np.diag([0.0, -1.0]), "c": np.array(1.5)}
     out = recheck(lmis, vals, margin=1e-6)
     assert out["strict"].max_eig == pytest.approx(-2e-7)
@@ -68,10 +75,11 @@ def _lyapunov_program(margin=1e-6):
     A = np.array([[-1.0, 2.0], [0.0, -1.0]])
     X = cp.Variable((2, 2), symmetric=True)
     a = cp.Parameter(nonneg=True)
-    lmis = [Lmi("decay", lambda v: he(v["X"] @ (A + v["a"] * np.eye(2)))),
-            Lmi("X>0", lambda v: v["X"] - np.eye(2), strict=False, positive=True)]
-    return LmiProgram("lyap", {"X": X}, {"a": a}, lmis, objective=lambda v: -cp.trace(v["X"]),
-                      margin=margin)
+    lmis = [
+        Lmi("decay", lambda v: he(v["X"] @ (A + v["a"] * np.eye(2)))),
+        Lmi("X>0", lambda v: v["X"] - np.eye(2), strict=False, positive=True),
+    ]
+    return LmiProgram("lyap", {"X": X}, {"a": a}, lmis, objective=lambda v: -cp.trace(v["X"]), margin=margin)
 
 
 def test_program_solves_and_resolves_with_parameters():

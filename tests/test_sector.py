@@ -27,8 +27,12 @@ def test_design_is_certified_and_its_numbers_agree(designer, u_max):
     np.testing.assert_allclose(R @ W, np.eye(2), atol=1e-9)
     # the decrease LMI re-derived here in the original coordinates: He{R(A+BK)}, RB - (K-G0)^T Delta
     Delta = d.matrices["Delta"]
-    M = np.block([[R @ (A + B @ K) + (R @ (A + B @ K)).T, R @ B - (K - G0).T @ Delta],
-                  [(R @ B - (K - G0).T @ Delta).T, -2 * Delta]])
+    M = np.block(
+        [
+            [R @ (A + B @ K) + (R @ (A + B @ K)).T, R @ B - (K - G0).T @ Delta],
+            [(R @ B - (K - G0).T @ Delta).T, -2 * Delta],
+        ]
+    )
     assert np.max(np.linalg.eigvalsh(M)) < 0
     assert BOX.contains_ellipsoid(Ellipsoid(R))
     assert np.sqrt(G0 @ W @ G0.T)[0, 0] <= u_max * (1 + 1e-9)

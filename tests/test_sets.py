@@ -23,7 +23,11 @@ def spd(draw, n=None):
 @st.composite
 def ellipsoids(draw, n=None, centered=False):
     P = draw(spd(n))
-    c = None if centered else draw(arrays(float, P.shape[0], elements=st.integers(-10, 10).map(lambda v: v / 10)))
+    c = (
+        None
+        if centered
+        else draw(arrays(float, P.shape[0], elements=st.integers(-10, 10).map(lambda v: v / 10)))
+    )
     return Ellipsoid(P, c)
 
 
@@ -104,8 +108,9 @@ def test_thesis_containment_formula_centered():
     R = np.array([[2.0, 0.3], [0.3, 1.0]])
     b = np.array([[0.5, 0.0], [0.0, 0.9]])
     E = Ellipsoid(R)
-    np.testing.assert_allclose(Polytope(b).ellipsoid_margins(E) ** 2,
-                               np.einsum("ij,jk,ik->i", b, np.linalg.inv(R), b))
+    np.testing.assert_allclose(
+        Polytope(b).ellipsoid_margins(E) ** 2, np.einsum("ij,jk,ik->i", b, np.linalg.inv(R), b)
+    )
 
 
 @given(ellipsoids(n=2), ellipsoids(n=2))
@@ -209,8 +214,10 @@ def test_ellipsoid_bad_input_names_the_argument(P, center, match):
     assert info.value.argument in ("P", "center")
 
 
-@pytest.mark.parametrize("b, match", [(np.zeros((0, 2)), "empty"), ([[np.nan, 1.0]], "NaN"),
-                                      ([1.0, 2.0], "dimension"), ("abc", "numeric")])
+@pytest.mark.parametrize(
+    "b, match",
+    [(np.zeros((0, 2)), "empty"), ([[np.nan, 1.0]], "NaN"), ([1.0, 2.0], "dimension"), ("abc", "numeric")],
+)
 def test_polytope_bad_input_names_the_argument(b, match):
     with pytest.raises(InvalidInput, match=match) as info:
         Polytope(b)

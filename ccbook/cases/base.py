@@ -85,7 +85,9 @@ class Param:
             else:
                 value = float(raw)
         except (TypeError, ValueError):
-            raise InvalidInput(self.name, raw, f"must be {'an integer' if kind == 'int' else 'a number'}") from None
+            raise InvalidInput(
+                self.name, raw, f"must be {'an integer' if kind == 'int' else 'a number'}"
+            ) from None
         for v in np.atleast_1d(value):
             if not np.isfinite(v):
                 raise InvalidInput(self.name, raw, "must be finite")
@@ -118,8 +120,12 @@ class Case:
         for p in self.params:
             if p.name == key:
                 return p
-        raise InvalidInput("key", key, f"is not a parameter of case {self.name}",
-                           hint="keys: " + ", ".join(p.name for p in self.params))
+        raise InvalidInput(
+            "key",
+            key,
+            f"is not a parameter of case {self.name}",
+            hint="keys: " + ", ".join(p.name for p in self.params),
+        )
 
     def defaults(self) -> dict[str, Any]:
         """Every parameter at its default."""
@@ -163,7 +169,9 @@ class Case:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
         raise NotImplementedError
 
-    def simulate(self, params: Mapping[str, Any], controller: str | None = None, design: Design | None = None):
+    def simulate(
+        self, params: Mapping[str, Any], controller: str | None = None, design: Design | None = None
+    ):
         """Return ``(trajectory, metrics)`` for one controller."""
         raise NotImplementedError
 

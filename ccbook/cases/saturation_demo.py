@@ -125,8 +125,12 @@ class SaturationDemo(Case):
         design = self.design(params)
         starts = self.boundary_starts(design, int(params["n_boundary"]))
         runs = [self.run(design, params, x) for x in starts]
-        return {"design": design, "x0_run": self.run(design, params, params["x0"]), "runs": runs,
-                "params": dict(params)}
+        return {
+            "design": design,
+            "x0_run": self.run(design, params, params["x0"]),
+            "runs": runs,
+            "params": dict(params),
+        }
 
     def explore_figure(self, fig, params):
         """Phase plane (ℰ(R), box, runs) on the left, the control from x0 on the right."""
@@ -147,10 +151,12 @@ class SaturationDemo(Case):
         artists["ellipse"] = plotting.plot_ellipsoid(ax_phase, safe, artists=artists["ellipse"], label="ℰ(R)")
         runs = result["runs"]
         while len(artists["runs"]) < len(runs):
-            artists["runs"].append(plotting.plot_phase(ax_phase, runs[len(artists["runs"])], polytope=box, lw=0.8))
+            artists["runs"].append(
+                plotting.plot_phase(ax_phase, runs[len(artists["runs"])], polytope=box, lw=0.8)
+            )
         for art, traj in zip(artists["runs"], runs):
             plotting.plot_phase(ax_phase, traj, polytope=box, artists=art)
-        for art in artists["runs"][len(runs):]:
+        for art in artists["runs"][len(runs) :]:
             for line in art.values():
                 line.set_data([], [])
         x0_run = result["x0_run"]
@@ -162,15 +168,19 @@ class SaturationDemo(Case):
         ax_phase.relim()
         ax_phase.autoscale_view()
         K = design.matrices["K"][0]
-        return (f"K = ({K[0]:.3f}, {K[1]:.3f}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
-                f"x0ᵀRx0 = {design.checks['x0_in_safe_set'].value:.3f}")
+        return (
+            f"K = ({K[0]:.3f}, {K[1]:.3f}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
+            f"x0ᵀRx0 = {design.checks['x0_in_safe_set'].value:.3f}"
+        )
 
     def figures(self, params=None):
         """The thesis's Figure 3 (a barrier Lyapunov function, over this case's ℰ(R)) and the case's own."""
         params = self.parse(params)
         result = self.explore_compute(params)
         design = result["design"]
-        out = {"fig03_blf": self._blf_figure(design)}
+        fig, axes = plotting.new_figure(1, 2, figsize=(10, 4))
+        plotting.plot_barrier(axes[0], axes[1], Ellipsoid(design.matrices["R"]))
+        out = {"fig03_blf": fig}
         fig = plotting.agg_figure(figsize=(10, 4))
         arts = self.explore_figure(fig, params)
         self.explore_render(arts, result)
@@ -182,27 +192,3 @@ class SaturationDemo(Case):
         ax.legend()
         out["saturation_demo_control"] = fig
         return out
-
-    @staticmethod
-    def _blf_figure(design: Design):
-        """V(x) = ln(1/(1 − xᵀRx)) over ℰ(R): contours, and a cut through the origin."""
-        safe = Ellipsoid(design.matrices["R"])
-        fig, (ax_c, ax_cut) = plotting.new_figure(1, 2, figsize=(10, 4))
-        edge = safe.boundary(400)
-        grid = np.linspace(-1.0, 1.0, 201)
-        X, Y = np.meshgrid(grid * np.max(np.abs(edge[:, 0])), grid * np.max(np.abs(edge[:, 1])))
-        level = safe.level(np.column_stack([X.ravel(), Y.ravel()])).reshape(X.shape)
-        V = np.where(level < 1.0, -np.log(np.clip(1.0 - level, 1e-12, None)), np.nan)
-        ax_c.contourf(X, Y, V, levels=np.linspace(0, 5, 21), extend="max")
-        ax_c.plot(edge[:, 0], edge[:, 1], color=plotting.WARNING, label="∂ℰ(R): V → ∞")
-        ax_c.set_title("V(x) = ln(1/(1 − xᵀRx)) on ℰ(R)")
-        ax_c.legend(loc="upper right")
-        direction = edge[0] / np.sqrt(safe.level(edge[0]))
-        s = np.linspace(-0.999, 0.999, 400)
-        ax_cut.plot(s, -np.log(1.0 - s**2), color=plotting.SAFE)
-        ax_cut.axvline(-1, color=plotting.WARNING, ls="--")
-        ax_cut.axvline(1, color=plotting.WARNING, ls="--")
-        ax_cut.set_xlabel(f"s, along x = s·({direction[0]:.2f}, {direction[1]:.2f})")
-        ax_cut.set_ylabel("V")
-        ax_cut.set_title("a barrier: V grows without bound at the boundary")
-        return fig
