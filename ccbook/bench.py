@@ -59,7 +59,8 @@ def bench_case(name: str, runs: int = 20) -> dict:
     dict
         ``first_design_ms`` (one cold build and solve, including compilation), ``resolve_ms``,
         ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms`` (re-solve, simulate
-        and redraw on an Agg canvas), ``rebuild_over_resolve`` and ``runs``.
+        and redraw on an Agg canvas), ``rebuild_over_resolve``, the case's ``bench_extra`` figures,
+        ``runs`` and ``targets`` (the issue's targets for some of these keys).
     """
     case = get_case(name)
     settings = [case.parse(s) for s in case.bench_settings]
@@ -78,12 +79,15 @@ def bench_case(name: str, runs: int = 20) -> dict:
         fig.canvas.draw()
 
     cyc = _times(cycle, runs)
-    return {
+    row = {
         "first_design_ms": first,
         "resolve_ms": median(resolve),
         "rebuild_ms": median(rebuild),
         "simulate_ms": median(sim),
         "cycle_ms": median(cyc),
         "rebuild_over_resolve": median(rebuild) / median(resolve),
-        "runs": runs,
     }
+    row.update(case.bench_extra(settings, runs))
+    row["runs"] = runs
+    row["targets"] = dict(case.bench_targets)
+    return row

@@ -151,9 +151,11 @@ def _cmd_bench(args) -> int:
     )
     for name, row in report["cases"].items():
         print(f"{name} (medians over {row['runs']} runs):")
+        targets = row["targets"]
         for key, value in row.items():
-            if key != "runs":
-                print(f"  {key:<22} {value:10.2f}")
+            if key not in ("runs", "targets"):
+                goal = f"   target {targets[key]:g}" if key in targets else ""
+                print(f"  {key:<24} {value:10.2f}{goal}")
     return EXIT_OK
 
 

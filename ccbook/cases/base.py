@@ -114,6 +114,8 @@ class Case:
     controllers: tuple[str, ...] = ()
     #: slider settings the benchmark alternates between (overrides of the defaults)
     bench_settings: tuple[Mapping[str, Any], ...] = ({},)
+    #: speed targets set by the issues, key of the bench row → milliseconds (or a ratio)
+    bench_targets: Mapping[str, float] = {}
 
     def param(self, key: str) -> Param:
         """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""
@@ -180,7 +182,11 @@ class Case:
         raise NotImplementedError
 
     def explore_compute(self, params: Mapping[str, Any]):
-        """Everything an Explore panel draws for ``params``; raises a ccbook error if infeasible."""
+        """Everything an Explore panel draws for ``params``; raises a ccbook error if infeasible.
+
+        Returns a dict with at least ``"design"`` (the :class:`Design` whose ``solve_time`` the
+        status line reports) and ``"params"``.
+        """
         raise NotImplementedError
 
     def explore_figure(self, fig, params: Mapping[str, Any]):
@@ -190,6 +196,10 @@ class Case:
     def explore_render(self, artists, result) -> str:
         """Update ``artists`` in place from ``result``; returns the status text."""
         raise NotImplementedError
+
+    def bench_extra(self, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[str, float]:
+        """Case-specific speed figures for ``python -m ccbook bench`` (e.g. one MPC step)."""
+        return {}
 
     def slider_params(self) -> Sequence[Param]:
         """The parameters that get a slider (or a toggle for choices)."""
