@@ -35,7 +35,7 @@ __all__ = [
     "he",
     "diag",
     "recheck",
-    "inscribed_ellipsoid",
+    "logdet",
     "Design",
     "Margin",
 ]
@@ -57,6 +57,14 @@ def he(M):
 def diag(x):
     """A diagonal matrix from a vector (numpy or cvxpy)."""
     return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
+
+
+def logdet(X):
+    """log det X (numpy, via slogdet; −inf if X is not positive definite) or cvxpy's concave log_det."""
+    if _is_cvx(X):
+        return cp.log_det(X)
+    sign, value = np.linalg.slogdet(np.asarray(X, dtype=float))
+    return float(value) if sign > 0 else -np.inf
 
 
 def block(rows: Sequence[Sequence[Any]]):
@@ -186,6 +194,11 @@ class LmiProgram:
         ``objective(v)`` returns a concave expression to maximise (feasibility problem if None).
     margin, tighten : float
         See the module notes.
+    maximize_margin : bool
+        For pure feasibility questions: impose the strict LMIs as G ⪯ −t·I with a variable
+        t ≤ 1 and maximise t, so that the answer is the largest certified margin. A solver that
+        calls an infeasible problem "optimal" then returns t ≤ 0, which the re-check rejects
+        (strict LMIs pass only with λ_max ≤ −margin/2). The value is reported as ``values["t"]``.
     """
 
     def __init__(
@@ -197,9 +210,12 @@ class LmiProgram:
         objective: Callable[[Mapping[str, Any]], Any] | None = None,
         margin: float = DEFAULT_MARGIN,
         tighten: float = DEFAULT_TIGHTEN,
+        maximize_margin: bool = False,
     ):
         self.name = name
         self.variables = dict(variables)
+        if maximize_margin:
+            self.variables["t"] = cp.Variable(name="t")
         self.parameters = dict(parameters)
         self.lmis = tuple(lmis)
         self.margin = margin
@@ -207,12 +223,18 @@ class LmiProgram:
         constraints = []
         for lmi in self.lmis:
             G = lmi.normalized(ns)
-            shift = margin if lmi.strict else tighten
+            shift = tighten
+            if lmi.strict:
+                shift = ns["t"] if maximize_margin else margin
             if lmi.elementwise:
                 constraints.append(G <= -shift)
             else:
                 constraints.append(G << -shift * np.eye(G.shape[0]))
-        goal = cp.Maximize(objective(ns)) if objective else cp.Minimize(0)
+        if maximize_margin:
+            constraints.append(ns["t"] <= 1.0)
+            goal = cp.Maximize(ns["t"])
+        else:
+            goal = cp.Maximize(objective(ns)) if objective else cp.Minimize(0)
         self.problem = cp.Problem(goal, constraints)
         if self.parameters and not self.problem.is_dpp():
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
@@ -268,45 +290,3 @@ def _as_numpy(value: Any) -> np.ndarray:
 def _first_line(exc: Exception) -> str:
     text = str(exc).strip().splitlines()
     return text[0].split(". ")[0].rstrip(".") if text else type(exc).__name__
-
-
-def inscribed_ellipsoid(polytope, centered: bool = True, solver: str = "CLARABEL"):
-    """The largest-volume ellipsoid inside a bounded polytope {x : b x ≤ 1}.
-
-    Parameters
-    ----------
-    polytope : ccbook.sets.Polytope
-    centered : bool
-        Centre fixed at the origin (the thesis's ℰ(R)): max log det X s.t. b_i X b_iᵀ ≤ 1, R = X⁻¹.
-        Otherwise ℰ = {c + E u : ‖u‖ ≤ 1}: max log det E s.t. ‖E b_iᵀ‖ + b_i c ≤ 1, P = E⁻².
-
-    Returns
-    -------
-    ccbook.sets.Ellipsoid
-        Checked after the solve with the exact containment test.
-    """
-    from .errors import InvalidInput
-    from .sets import Ellipsoid
-
-    if not polytope.is_bounded():
-        raise InvalidInput("polytope", polytope.b, "is unbounded: its largest ellipsoid is unbounded")
-    n, b = polytope.n, polytope.b
-    if centered:
-        X = cp.Variable((n, n), symmetric=True)
-        cons = [cp.sum(cp.multiply(b @ X, b), axis=1) <= 1 - DEFAULT_TIGHTEN]
-        cp.Problem(cp.Maximize(cp.log_det(X)), cons).solve(solver=solver)
-        if X.value is None:
-            raise InfeasibleDesign("inscribed ellipsoid", "the solver returned no point")
-        ell = Ellipsoid(np.linalg.inv(0.5 * (X.value + X.value.T)))
-    else:
-        E = cp.Variable((n, n), PSD=True)
-        c = cp.Variable(n)
-        cons = [cp.norm(E @ b[i], 2) + b[i] @ c <= 1 - DEFAULT_TIGHTEN for i in range(b.shape[0])]
-        cp.Problem(cp.Maximize(cp.log_det(E)), cons).solve(solver=solver)
-        if E.value is None:
-            raise InfeasibleDesign("inscribed ellipsoid", "the solver returned no point")
-        Einv = np.linalg.inv(0.5 * (E.value + E.value.T))
-        ell = Ellipsoid(Einv @ Einv, c.value)
-    if not polytope.contains_ellipsoid(ell):
-        raise InfeasibleDesign("inscribed ellipsoid", "the returned ellipsoid leaves the polytope")
-    return ell

@@ -312,9 +312,9 @@ class Polytope:
     def largest_ellipsoid(self, centered: bool = True, solver: str = "CLARABEL") -> Ellipsoid:
         """The largest-volume ellipsoid inside 𝒫 (centred at the origin unless ``centered=False``).
 
-        Solved as a max-log-det problem by :func:`ccbook.lmi.inscribed_ellipsoid` and checked after
-        the solve with the exact containment test.
+        Solved as a max-log-det problem by :func:`ccbook.inscribed.inscribed_ellipsoid` and checked
+        after the solve with the exact containment test.
         """
-        from .lmi import inscribed_ellipsoid
+        from .inscribed import inscribed_ellipsoid
 
         return inscribed_ellipsoid(self, centered=centered, solver=solver)

@@ -6,7 +6,7 @@ import pytest
 
 from ccbook.design import Check, Design
 from ccbook.errors import CcbookError, InfeasibleDesign
-from ccbook.lmi import Lmi, LmiProgram, block, diag, he, recheck
+from ccbook.lmi import Lmi, LmiProgram, block, diag, he, logdet, recheck
 
 
 def _random_values(variables, rng):
@@ -152,3 +152,25 @@ def test_design_record_is_frozen_and_serialisable():
         d.matrices["K"] = np.eye(2)
     out = d.to_dict()
     assert out["feasible"] is False and out["checks"]["x0"] is False and out["checks"]["values"]["x0"] == 1.5
+
+
+def test_margin_maximisation_certifies_feasibility_and_rejects_infeasibility():
+    A = np.array([[-1.0, 2.0], [0.0, -1.0]])
+    X = cp.Variable((2, 2), symmetric=True)
+    a = cp.Parameter(nonneg=True)
+    lmis = [
+        Lmi("decay", lambda v: he(v["X"] @ (A + v["a"] * np.eye(2)))),
+        Lmi("X>I", lambda v: v["X"] - np.eye(2), strict=False, positive=True),
+        Lmi("X<10I", lambda v: v["X"] - 10 * np.eye(2), strict=False),
+    ]
+    prog = LmiProgram("feasibility", {"X": X}, {"a": a}, lmis, maximize_margin=True)
+    sol = prog.solve({"a": 0.2})
+    assert sol.values["t"] > 1e-3 and sol.margins["decay"].max_eig <= -sol.values["t"] * 0.99
+    with pytest.raises(InfeasibleDesign):
+        prog.solve({"a": 1.2})
+
+
+def test_logdet_dispatch():
+    assert logdet(np.diag([2.0, 3.0])) == pytest.approx(np.log(6.0))
+    assert logdet(-np.eye(2)) == -np.inf
+    assert isinstance(logdet(cp.Variable((2, 2), symmetric=True)), cp.Expression)
