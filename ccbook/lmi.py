@@ -60,11 +60,14 @@ def diag(x):
 
 
 def logdet(X):
-    """log det X (numpy, via slogdet; −inf if X is not positive definite) or cvxpy's concave log_det."""
+    """log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
     if _is_cvx(X):
         return cp.log_det(X)
-    sign, value = np.linalg.slogdet(np.asarray(X, dtype=float))
-    return float(value) if sign > 0 else -np.inf
+    try:
+        L = np.linalg.cholesky(np.asarray(X, dtype=float))
+    except np.linalg.LinAlgError:
+        return -np.inf
+    return float(2.0 * np.sum(np.log(np.diag(L))))
 
 
 def block(rows: Sequence[Sequence[Any]]):
