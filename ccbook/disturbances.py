@@ -59,6 +59,9 @@ class Sinusoid:
         self.bound = np.abs(parts[0]) + np.abs(parts[2])
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        if self.q == 1:
+            a, om, b, ph = self._terms[0]
+            return (a * math.sin(om * t + ph) + b,)
         return tuple([a * math.sin(om * t + ph) + b for a, om, b, ph in self._terms])
 
 

@@ -17,6 +17,7 @@ outside, and accepted only if λ_max(F) ≤ 0. Every re-check reports λ_max per
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -254,7 +255,10 @@ class LmiProgram:
             par.value = values[key]
         start = time.perf_counter()
         try:
-            self.problem.solve(solver=solver, **options)
+            with warnings.catch_warnings():
+                # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+                self.problem.solve(solver=solver, **options)
         except cp.error.SolverError as exc:
             raise InfeasibleDesign(
                 self.name,

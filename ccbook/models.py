@@ -8,13 +8,15 @@ A plant is a callable ``plant(t, x, u, w) -> dx`` on tuples of Python floats (se
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .affine import columns, compile_affine
 from .errors import InvalidInput
 from .validation import as_matrix, as_square
 
-__all__ = ["LinearPlant", "require_controllable"]
+__all__ = ["LinearPlant", "Pendulum", "require_controllable"]
 
 
 def require_controllable(A, B, name: str = "(A, B)") -> None:
@@ -67,3 +69,51 @@ class LinearPlant:
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
         return self._rhs(t, x, u, w)
+
+
+# Chapter 3: the perturbed pendulum (26) with the integral state of (12).
+class Pendulum:
+    """The pendulum (26) with the integral state x_r of (12): z = (x1, x2, x_r).
+
+    ẋ1 = x2 + d1 w,  ẋ2 = σ(u)/J − (mgl/(2J) + δ_p) sin x1 + d2 w,  ẋ_r = r − x1.
+
+    Parameters
+    ----------
+    m, l, J, g : float
+        Mass [kg], length [m], inertia [kg m²], gravity [m/s²] (section 3.4: 1, 0.707, 0.5, 9.815).
+    delta_p : float
+        The parameter uncertainty δ_p [1/s²] (10 % is 0.1734).
+    r : float
+        Reference for x1 [rad].
+    u_max : float
+        Actuator limit of σ.
+    D : (float, float)
+        Where w enters: (0, 1) as in (26b), matched; a non-zero first entry makes it unmatched.
+    """
+
+    n, p, q = 3, 1, 1
+
+    def __init__(self, m=1.0, l=0.707, J=0.5, g=9.815, delta_p=0.1734, r=0.0, u_max=6.0, D=(0.0, 1.0)):  # noqa: E741
+        self.m, self.l, self.J, self.g = (float(v) for v in (m, l, J, g))
+        for name, value in (("m", m), ("l", l), ("J", J), ("g", g), ("u_max", u_max)):
+            if not np.isfinite(value) or value <= 0:
+                raise InvalidInput(name, value, "must be positive and finite")
+        self.delta_p, self.r, self.u_max = float(delta_p), float(r), float(u_max)
+        self.d1, self.d2 = (float(v) for v in D)
+        self.c = self.m * self.g * self.l / (2.0 * self.J)
+
+    def linearization(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A, B, C of section 3.4 (the linearization at the upright equilibrium, without δ_p)."""
+        A = np.array([[0.0, 1.0], [-self.c, 0.0]])
+        return A, np.array([[0.0], [1.0 / self.J]]), np.array([[1.0, 0.0]])
+
+    def __call__(self, t: float, z: tuple, u: tuple, w: tuple) -> tuple:
+        x1, x2, _ = z
+        m = self.u_max
+        v = u[0]
+        us = m if v > m else (-m if v < -m else v)
+        return (
+            x2 + self.d1 * w[0],
+            us / self.J - (self.c + self.delta_p) * math.sin(x1) + self.d2 * w[0],
+            self.r - x1,
+        )

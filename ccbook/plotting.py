@@ -31,6 +31,8 @@ __all__ = [
     "plot_phase",
     "plot_control",
     "plot_barrier",
+    "envelope",
+    "decimate",
     "new_figure",
     "agg_figure",
 ]
@@ -77,12 +79,51 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
     return fig, fig.subplots(nrows, ncols, squeeze=True)
 
 
-def _masked(values: np.ndarray, bad: np.ndarray) -> np.ndarray:
-    """Values where ``bad`` (and at the samples next to it, so short breaches show), else NaN."""
+def envelope(t, y, max_points: int = 1000):
+    """Bin a signal for drawing: bin times, minimum, maximum and mean, at most ``max_points`` bins.
+
+    A chattering signal (the discontinuous ISM switches every step) cannot be simplified by the
+    renderer: 10 000 zig-zags cost more than the rest of the figure. Drawn as the band
+    [minimum, maximum] with the bin mean on top it looks the same, and the mean of a chattering
+    u_I is its equivalent control. For a smooth signal the band is invisible and the mean is the
+    signal.
+
+    Returns
+    -------
+    t, lo, hi, mean : ndarray, shape (M,)
+    """
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    k = max(1, int(np.ceil(y.size / max_points)))
+    m = (y.size // k) * k
+    if m == 0:
+        return t, y, y, y
+    yb = y[:m].reshape(-1, k)
+    return t[:m].reshape(-1, k)[:, 0], yb.min(axis=1), yb.max(axis=1), yb.mean(axis=1)
+
+
+def decimate(x: np.ndarray, max_points: int = 2000) -> np.ndarray:
+    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` remain."""
+    k = max(1, int(np.ceil(len(x) / max_points)))
+    return x if k == 1 else np.concatenate([x[::k], x[-1:]])
+
+
+def _breach_runs(bad: np.ndarray, *signals: np.ndarray) -> list[np.ndarray]:
+    """Only the samples of each breach run (with a neighbour on each side), NaN between runs.
+
+    Keeps the warning overlay exact (every broken sample is drawn) and short (the rest is not).
+    """
     show = bad.copy()
     show[1:] |= bad[:-1]
     show[:-1] |= bad[1:]
-    return np.where(show, values, np.nan)
+    idx = np.flatnonzero(show)
+    if idx.size == 0:
+        return [np.array([np.nan]) for _ in signals]
+    gaps = np.flatnonzero(np.diff(idx) > 1) + 1
+    out = []
+    for sig in signals:
+        parts = np.split(sig[idx], gaps)
+        out.append(np.concatenate([np.append(p, np.nan) for p in parts]))
+    return out
 
 
 def _ellipse_xy(ellipsoid, coords) -> np.ndarray:
@@ -144,13 +185,14 @@ def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
     """
     x = traj.x[:, i]
     bad = np.zeros(x.size, bool) if polytope is None else _breaches(polytope, traj.x, [i])
+    t_bad, x_bad = _breach_runs(bad, traj.t, x)
     if artists is not None:
-        artists["line"].set_data(traj.t, x)
-        artists["breach"].set_data(traj.t, _masked(x, bad))
+        artists["line"].set_data(decimate(traj.t), decimate(x))
+        artists["breach"].set_data(t_bad, x_bad)
         return artists
     style.setdefault("color", TRAJECTORY)
-    (line,) = ax.plot(traj.t, x, **style)
-    (breach,) = ax.plot(traj.t, _masked(x, bad), color=WARNING, lw=2.5, label="constraint broken")
+    (line,) = ax.plot(decimate(traj.t), decimate(x), **style)
+    (breach,) = ax.plot(t_bad, x_bad, color=WARNING, lw=2.5, label="constraint broken")
     bounds = []
     if polytope is not None:
         bounds = [ax.axhline(v, color=CONSTRAINT, ls="--", lw=1) for v in _face_bounds(polytope, i)]
@@ -167,14 +209,15 @@ def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
     i, j = coords
     xi, xj = traj.x[:, i], traj.x[:, j]
     bad = np.zeros(xi.size, bool) if polytope is None else _breaches(polytope, traj.x, range(traj.x.shape[1]))
+    bi, bj = _breach_runs(bad, xi, xj)
     if artists is not None:
-        artists["line"].set_data(xi, xj)
-        artists["breach"].set_data(_masked(xi, bad), _masked(xj, bad))
+        artists["line"].set_data(decimate(xi), decimate(xj))
+        artists["breach"].set_data(bi, bj)
         artists["start"].set_data([xi[0]], [xj[0]])
         return artists
     style.setdefault("color", TRAJECTORY)
-    (line,) = ax.plot(xi, xj, **style)
-    (breach,) = ax.plot(_masked(xi, bad), _masked(xj, bad), color=WARNING, lw=2.5)
+    (line,) = ax.plot(decimate(xi), decimate(xj), **style)
+    (breach,) = ax.plot(bi, bj, color=WARNING, lw=2.5)
     (start,) = ax.plot([xi[0]], [xj[0]], "o", color=style["color"], ms=4)
     ax.set_xlabel(f"$x_{i + 1}$")
     ax.set_ylabel(f"$x_{j + 1}$")
@@ -184,6 +227,10 @@ def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
 def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
     """A control signal u(t) with the saturation band ±u_max; excursions in :data:`WARNING`.
 
+    The signal is drawn by :func:`envelope`: its binned mean as a line and its min–max band shaded
+    (a collection, which ``relim`` ignores: set the y-limits when the band matters), so chattering
+    stays visible and cheap to draw.
+
     Parameters
     ----------
     t : ndarray, shape (N,)
@@ -191,23 +238,27 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
         One input channel.
     u_max : float, optional
     """
-    u = np.asarray(u, dtype=float)
-    bad = np.zeros(u.size, bool) if u_max is None else np.abs(u) > u_max * (1 + 1e-9)
+    tb, lo, hi, mean = envelope(t, u)
+    limit = np.inf if u_max is None else u_max * (1 + 1e-9)
+    over = np.where(hi > limit, hi, np.where(lo < -limit, lo, np.nan))
+    verts = np.concatenate([np.column_stack([tb, lo]), np.column_stack([tb[::-1], hi[::-1]])])
     if artists is not None:
-        artists["line"].set_data(t, u)
-        artists["breach"].set_data(t, _masked(u, bad))
+        artists["line"].set_data(tb, mean)
+        artists["spread"].set_verts([verts])
+        artists["breach"].set_data(tb, over)
         for line, sign in zip(artists["band"], (1, -1)):
             line.set_ydata([sign * u_max] * 2)
         return artists
     style.setdefault("color", SAFE)
-    (line,) = ax.plot(t, u, label=label, **style)
-    (breach,) = ax.plot(t, _masked(u, bad), color=WARNING, lw=2.5)
+    (line,) = ax.plot(tb, mean, label=label, **style)
+    spread = ax.fill_between(tb, lo, hi, color=line.get_color(), alpha=0.25, lw=0)
+    (breach,) = ax.plot(tb, over, color=WARNING, lw=2.5)
     band = []
     if u_max is not None:
         band = [ax.axhline(s * u_max, color=CONSTRAINT, ls="--", lw=1) for s in (1, -1)]
     ax.set_xlabel("t [s]")
     ax.set_ylabel(label)
-    return {"line": line, "breach": breach, "band": band}
+    return {"line": line, "spread": spread, "breach": breach, "band": band}
 
 
 def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):

@@ -15,6 +15,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .affine import columns, compile_affine
 from .disturbances import Zero
 from .errors import InvalidInput
 from .validation import as_positive, as_vector
@@ -104,6 +105,8 @@ def simulate(
     track_updates = hasattr(controller, "updated")
     has_signals = hasattr(controller, "signals")
     euler = method == "euler"
+    n = len(x)
+    step = compile_affine(np.hstack([np.eye(n), dt * np.eye(n)]), columns(("x", n), ("d", n)), "x, d")
     xs, us, ws, sig, ups = [x], [], [], [], []
     diverged = False
     for k in range(steps):
@@ -115,7 +118,7 @@ def simulate(
         if has_signals:
             sig.append(controller.signals)
         if euler:
-            x = tuple([a + dt * b for a, b in zip(x, plant(t, x, u, w))])
+            x = step(x, plant(t, x, u, w))  # x + dt·f(t, x, u, w), compiled for this n and dt
         else:
             x = _rk4_step(plant, wfun, t, x, u, w, dt)
         us.append(u)

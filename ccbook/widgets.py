@@ -82,6 +82,7 @@ class ExplorePanel:
         self.params = self.case.parse(overrides)
         self.controls = {p.name: _control(p, self.params[p.name]) for p in self.case.slider_params()}
         self.status = widgets.HTML()
+        self.summary = widgets.HTML()
         self.interactive = _interactive_backend()
         self.fig = self._figure(figsize)
         self.artists = self.case.explore_figure(self.fig, self.params)
@@ -124,6 +125,7 @@ class ExplorePanel:
         start = time.perf_counter()
         try:
             params = self.case.parse(self.values())
+            self.summary.value = self.case.explore_summary(params)
             result = self.case.explore_compute(params)
         except CcbookError as exc:
             self.error = exc

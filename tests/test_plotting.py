@@ -17,16 +17,36 @@ def _traj(x, u=None):
 
 def test_state_breaches_are_drawn_in_the_warning_colour():
     x = np.column_stack([np.linspace(0, 2, 21), np.zeros(21)])  # crosses x1 = 1 half-way
+    traj = _traj(x)
     box = Polytope.box([1.0, 1.0])
     fig, ax = plotting.new_figure()
-    art = plotting.plot_state(ax, _traj(x), 0, polytope=box)
-    ydata = np.asarray(art["breach"].get_ydata(), float)
-    shown = ~np.isnan(ydata)
+    art = plotting.plot_state(ax, traj, 0, polytope=box)
+    t_b = np.asarray(art["breach"].get_xdata(), float)
+    y_b = np.asarray(art["breach"].get_ydata(), float)
     assert art["breach"].get_color() == plotting.WARNING
-    assert np.all(x[shown, 0] >= 0.9 - 1e-12) and np.all(shown[x[:, 0] > 1])
+    assert set(np.round(traj.t[x[:, 0] > 1], 12)) <= set(np.round(t_b[~np.isnan(t_b)], 12))
+    assert np.all(y_b[~np.isnan(y_b)] >= 0.9 - 1e-12)  # only the breach and its neighbours
     assert sorted(line.get_ydata()[0] for line in art["bounds"]) == [-1.0, 1.0]
     inside = plotting.plot_state(ax, _traj(x * 0.4), 0, polytope=box)
     assert np.all(np.isnan(np.asarray(inside["breach"].get_ydata(), float)))
+
+
+def test_a_single_broken_sample_in_a_long_run_is_still_drawn():
+    x = np.zeros((10001, 2))
+    x[7000, 1] = 1.5  # one sample outside |x2| <= 1
+    art = plotting.plot_phase(plotting.new_figure()[1], _traj(x), polytope=Polytope.box([1.0, 1.0]))
+    assert np.nanmax(np.asarray(art["breach"].get_ydata(), float)) == 1.5
+    assert len(art["line"].get_xdata()) <= 2002  # the main line is decimated
+
+
+def test_envelope_keeps_the_band_of_a_chattering_signal():
+    t = np.linspace(0, 10, 10001)
+    y = np.where(np.arange(t.size) % 2, 4.0, -4.0) + np.sin(t)  # bang-bang on a slow mean
+    tb, lo, hi, mean = plotting.envelope(t, y, max_points=500)
+    assert tb.size <= 500 and np.all(lo <= mean) and np.all(mean <= hi)
+    assert lo.min() == y.min() and hi.max() == y.max()
+    # the mean is the equivalent signal, up to one unpaired ±4 sample in a bin of 21: 4/21 < 0.2
+    np.testing.assert_allclose(mean, np.sin(tb), atol=0.25)
 
 
 def test_phase_and_control_update_in_place():
@@ -41,10 +61,11 @@ def test_phase_and_control_update_in_place():
     assert np.count_nonzero(~np.isnan(np.asarray(art["breach"].get_xdata(), float))) >= 1
     u = np.array([0.0, 0.5, 1.5, 0.5, 0.0])
     cu = plotting.plot_control(ax, np.arange(5.0), u, 1.0)
-    shown = ~np.isnan(np.asarray(cu["breach"].get_ydata(), float))
-    assert shown[2] and not shown[0]
+    over = np.asarray(cu["breach"].get_ydata(), float)
+    assert over[2] == 1.5 and np.isnan(over[0])
     plotting.plot_control(ax, np.arange(5.0), u * 0, 2.0, artists=cu)
     assert cu["band"][0].get_ydata()[0] == 2.0
+    assert np.all(np.isnan(np.asarray(cu["breach"].get_ydata(), float)))
 
 
 def test_sets_are_drawn_where_they_are():

@@ -197,6 +197,10 @@ class Case:
         """Update ``artists`` in place from ``result``; returns the status text."""
         raise NotImplementedError
 
+    def explore_summary(self, params: Mapping[str, Any]) -> str:
+        """HTML shown under the status line of the Explore panel (for any setting, feasible or not)."""
+        return ""
+
     def bench_extra(self, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[str, float]:
         """Case-specific speed figures for ``python -m ccbook bench`` (e.g. one MPC step)."""
         return {}

@@ -1,0 +1,238 @@
+"""Case ``pendulum`` (chapter 3, section 3.4): ISM + attractive-ellipsoid regulation of (26).
+
+The design acts on the linearization of (26) at the upright equilibrium, A = [[0, 1], [−mgl/2J, 0]],
+B = [[0], [1/J]], C = [1, 0], with the matched uncertainty Δ = [[0, 0], [−δ_p, 0]] = E Δ_c F_u. The
+simulations use the nonlinear pendulum.
+
+Matched perturbation bound. In (26b) w enters ẋ2 directly, i.e. through D = (0, 1)ᵀ = B·J, so in
+the input units of (10a) it is J·w; the linearization error (mgl/2)(x1 − sin x1) is matched too and
+bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = J w̄ + that bound; the
+thesis form uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ..design import Design
+from ..disturbances import Sinusoid
+from ..errors import InfeasibleDesign, InvalidInput
+from ..ism import IsmController
+from ..ism_design import SPLITS, IsmDesign
+from ..models import Pendulum as PendulumPlant
+from ..sets import Polytope
+from ..simulate import metrics, simulate
+from .base import Case, Param
+from .pendulum_views import PendulumViews
+
+__all__ = ["PendulumCase", "THESIS"]
+
+#: Numbers printed in section 3.4 (for the side-by-side tables and the CLI's thesis checks).
+THESIS = {
+    "R": np.array([[41.4277, 5.1529, -45.8358], [5.1529, 1.9253, -4.9642], [-45.8358, -4.9642, 63.3021]]),
+    "P": np.array([[3.2452, 1.0895, -3.2507], [1.0895, 0.5252, -1.0206], [-3.2507, -1.0206, 3.6626]]),
+    "K": np.array([[-20.5211, -7.4427, 20.2369]]),
+    "K_sim": np.array([[-3.2637, -2.0919, 1.7694]]),
+    "R_p": np.array([[8.2389, 1.5585], [1.5585, 1.5360]]),
+    "u_Imax": 4.1761,
+    "u0max": 1.8239,
+    "gamma": 50.0,
+    "delta": 0.6809,
+}
+
+
+class PendulumCase(PendulumViews, Case):
+    """The perturbed pendulum of section 3.4 under the controller (14)."""
+
+    name = "pendulum"
+    chapter = 3
+    title = "ISM + attractive ellipsoids: output regulation of the perturbed pendulum (section 3.4)"
+    forms = ("valid", "thesis")
+    controllers = ("ism", "ism-continuous", "linear")
+    params = (
+        Param("u_max", 6.0, "actuator limit |u| ≤ u_max [N m]", low=0.0, slider=(2.0, 10.0, 0.1)),
+        Param(
+            "w_bar",
+            4.0,
+            "design bound |w| ≤ w̄ of the disturbance in (26b)",
+            low=0.0,
+            closed=True,
+            slider=(0.0, 8.0, 0.1),
+        ),
+        Param("w_amp", 2.0, "applied disturbance w = w_amp sin(w_omega t) + w_bias", slider=(0.0, 4.0, 0.1)),
+        Param("w_bias", 2.0, "bias of the applied disturbance", slider=(-4.0, 4.0, 0.1)),
+        Param("w_omega", 2.0, "frequency of the applied disturbance [rad/s]", low=0.0, closed=True),
+        Param(
+            "delta_p",
+            0.1734,
+            "uncertainty δ_p (design bound δ̄ = |δ_p|, applied in the plant)",
+            slider=(-0.5, 0.5, 0.01),
+        ),
+        Param("r", math.pi / 18, "reference for x1 [rad]", slider=(-0.6, 0.6, 0.01)),
+        Param("alpha", 0.1, "ISM convergence margin α of (19)", low=0.0, slider=(0.01, 1.0, 0.01)),
+        Param("gamma", 50.0, "γ of (23a) (fixed: it multiplies X1)", low=0.0, slider=(1.0, 100.0, 1.0)),
+        Param("tau", 0.02, "τ of the continuous ISM (25)", low=0.0, slider=(0.002, 0.2, 0.002)),
+        Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
+        Param(
+            "controller",
+            "ism",
+            "controller simulated",
+            choices=("ism", "ism-continuous", "linear"),
+            toggle=True,
+        ),
+        Param("G", "transpose", "sliding matrix G = B̄ᵀ or B̄†", choices=("transpose", "pinv")),
+        Param("split", "corrected", "how u_max is split between u_I and u_0", choices=SPLITS),
+        Param("u_Imax", THESIS["u_Imax"], "u_Imax for split=fixed", low=0.0),
+        Param("nu", 0.2, "ν of Algorithm 3.1", low=0.0, high=1.0),
+        Param("two_stage", False, "second stage: same safe set, smallest gains"),
+        Param("through_z0", True, "require z(0) ∈ ℰ(R) (Theorem 1 assumes it)"),
+        Param("z0", (-15 * math.pi / 180, 12 * math.pi / 45, 0.0), "initial z = (x1, x2, x_r)"),
+        Param(
+            "x_bar", (10 * math.pi / 45, 10 * math.pi / 35, 2.5), "constraints |x1|, |x2|, |x_r| ≤ x̄", low=0.0
+        ),
+        Param("D", (0.0, 1.0), "where w enters (ẋ1, ẋ2): (0, 1) is matched"),
+        Param("t_final", 10.0, "simulated time [s]", low=0.0),
+        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
+    )
+    bench_settings = ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5})
+    bench_targets = {"resolve_ms": 10.0, "rebuild_over_resolve": 5.0, "cycle_ms": 80.0}
+
+    def __init__(self):
+        self._designers: dict[tuple, IsmDesign] = {}
+        self._maps: dict[tuple, Any] = {}
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """The reference and z(0) must respect the constraints."""
+        x_bar = params["x_bar"]
+        if abs(params["r"]) >= x_bar[0]:
+            raise InvalidInput("r", params["r"], f"must lie inside the constraint |x1| < {x_bar[0]:.4g}")
+        if np.any(np.abs(params["z0"]) >= np.asarray(x_bar)):
+            raise InvalidInput("z0", params["z0"], "must lie inside the constraints |z_i| < x_bar_i")
+
+    def plant(self, params: Mapping[str, Any]) -> PendulumPlant:
+        """The nonlinear pendulum (26) with the integral state, as simulated."""
+        return PendulumPlant(delta_p=params["delta_p"], r=params["r"], u_max=params["u_max"], D=params["D"])
+
+    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+        """𝒫 of (13) in z coordinates."""
+        return Polytope.box(params["x_bar"])
+
+    def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
+        """w̄ in the input units of (10a) (see the module notes)."""
+        if form == "thesis":
+            return params["w_bar"]
+        p = self.plant(params)
+        x1 = params["x_bar"][0]
+        return p.J * params["w_bar"] + 0.5 * p.m * p.g * p.l * (x1 - math.sin(x1))
+
+    def designer(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False) -> IsmDesign:
+        """The compiled design for the structural choices (form, G, stages, z0 constraint, box)."""
+        form = self.check_form(form or params["form"])
+        key = (form, params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
+        if fresh or key not in self._designers:
+            A, B, C = self.plant(params).linearization()
+            E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
+            built = IsmDesign(
+                A,
+                B,
+                C,
+                self.polytope(params),
+                (E, Fu),
+                params["G"],
+                form,
+                params["through_z0"],
+                params["two_stage"],
+                name=self.name,
+            )
+            if fresh:
+                return built
+            self._designers[key] = built
+        return self._designers[key]
+
+    def _solve(self, designer: IsmDesign, params, form, solver) -> Design:
+        return designer.solve(
+            params["u_max"],
+            self.matched_bound(params, form),
+            abs(params["delta_p"]),
+            params["r"],
+            params["alpha"],
+            params["gamma"],
+            params["z0"],
+            params["split"],
+            params["u_Imax"],
+            params["nu"],
+            solver,
+        )
+
+    def design(self, params, form=None, solver="CLARABEL") -> Design:
+        """Re-solve the compiled design."""
+        form = self.check_form(form or params["form"])
+        return self._solve(self.designer(params, form), params, form, solver)
+
+    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
+        """Build the cvxpy problems again and solve."""
+        form = self.check_form(form or params["form"])
+        return self._solve(self.designer(params, form, fresh=True), params, form, solver)
+
+    def controller(self, design: Design, params: Mapping[str, Any], name: str, K=None):
+        """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``)."""
+        d = self.designer(params, design.form)
+        return IsmController(
+            design.matrices["K"] if K is None else K,
+            d.G,
+            d.Abar,
+            d.Bbar,
+            d.F,
+            params["r"],
+            design.scalars["u0max"],
+            d.gain(design),
+            params["dt"],
+            name,
+            params["tau"],
+        )
+
+    def disturbance(self, params: Mapping[str, Any]):
+        """The applied w(t) = w_amp sin(w_omega t) + w_bias (section 3.4: 2 sin 2t + 2)."""
+        return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
+
+    def run(self, design: Design, params, controller: str, z0=None, disturbance=None, K=None):
+        """One run of the nonlinear pendulum from ``z0`` (default: params["z0"])."""
+        law = self.controller(design, params, controller, K)
+        w = disturbance or self.disturbance(params)
+        return simulate(
+            self.plant(params), law, params["z0"] if z0 is None else z0, params["t_final"], params["dt"], w
+        )
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from z(0); metrics with the regulation error e_y = r − x1."""
+        name = self.check_controller(controller or params["controller"])
+        design = design or self.design(params)
+        traj = self.run(design, params, name)
+        return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
+
+    def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
+        """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).
+
+        Memoized on this instance for the other parameters, so moving u_max or w̄ costs nothing.
+        """
+        key = tuple(
+            (k, v)
+            for k, v in sorted(params.items())
+            if k not in ("u_max", "w_bar", "controller", "w_amp", "w_bias", "tau")
+        )
+        key += (tuple(u_values), tuple(w_values))
+        if key not in self._maps:
+            grid = np.zeros((len(w_values), len(u_values)), bool)
+            for i, w in enumerate(w_values):
+                for j, u in enumerate(u_values):
+                    try:
+                        self.design(dict(params, u_max=u, w_bar=w))
+                        grid[i, j] = True
+                    except InfeasibleDesign:
+                        grid[i, j] = False
+            self._maps[key] = grid
+        return self._maps[key]
