@@ -39,6 +39,10 @@ class Margin:
     passed: bool
     strict: bool
 
+    def __post_init__(self):
+        object.__setattr__(self, "max_eig", float(self.max_eig))
+        object.__setattr__(self, "passed", bool(self.passed))
+
 
 @dataclass(frozen=True)
 class Check:
@@ -58,6 +62,11 @@ class Check:
     passed: bool
     value: float | None = None
     detail: str = ""
+
+    def __post_init__(self):
+        object.__setattr__(self, "passed", bool(self.passed))
+        if self.value is not None:
+            object.__setattr__(self, "value", float(self.value))
 
 
 def _frozen_arrays(mats: Mapping[str, Any]) -> Mapping[str, np.ndarray]:

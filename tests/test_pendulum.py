@@ -1,0 +1,109 @@
+"""The pendulum case: certificate by simulation, the controllers' behaviour, CLI and panel."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.cases.pendulum import THESIS
+from ccbook.cli import main
+from ccbook.disturbances import Constant, RandomPiecewise, WorstCase
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.sets import Ellipsoid
+
+
+@pytest.fixture(scope="module")
+def case():
+    return get_case("pendulum")
+
+
+def test_certificate_by_simulation_from_the_boundary(case, rng):
+    params = case.parse({"t_final": 6.0})
+    design = case.design(params)
+    assert design.certified, design.failures()
+    safe, box = Ellipsoid(design.matrices["R"]), case.polytope(params)
+    starts = np.vstack([safe.sample_boundary(rng, 5) * (1 - 1e-9), params["z0"]])
+    w_bar = params["w_bar"]
+    e2R = np.array([[0.0, 1.0, 0.0]]) @ design.matrices["R"]
+    for z in starts:
+        for delta_p, w in (
+            (0.1734, Constant([w_bar])),
+            (-0.1734, Constant([-w_bar])),
+            (0.1734, WorstCase(e2R, w_bar)),
+            (-0.1734, RandomPiecewise(w_bar, 0.05, rng, 6.0)),
+        ):
+            for controller in ("ism", "ism-continuous"):
+                traj = case.run(design, dict(params, delta_p=delta_p), controller, z0=z, disturbance=w)
+                assert np.max(box.max_constraint(traj.x)) <= 1.0
+                assert np.max(np.abs(traj.u)) <= params["u_max"]
+                assert np.max(safe.level(traj.x)) <= 1.0 + 1e-6
+
+
+def test_ism_removes_the_biased_disturbance_and_the_linear_part_does_not(case):
+    params = case.parse({"t_final": 20.0})
+    design = case.design(params)
+    late = {}
+    for name in case.controllers:
+        traj, m = case.simulate(params, name, design)
+        late[name] = np.max(np.abs(params["r"] - traj.x[-3000:, 0]))
+    assert late["ism"] < 2e-4
+    assert late["ism-continuous"] < 2e-3
+    assert late["linear"] > 1e-2
+
+
+def test_thesis_simulation_gain_breaks_the_x2_bound_without_ism(case):
+    params = case.parse({})
+    design = case.design(params)
+    linear = case.run(design, params, "linear", K=THESIS["K_sim"])
+    ism = case.run(design, params, "ism", K=THESIS["K_sim"])
+    x2_bar = params["x_bar"][1]
+    assert linear.x[:, 1].max() > x2_bar and ism.x[:, 1].max() < x2_bar
+
+
+def test_thesis_form_safe_set_is_not_invariant(case, rng):
+    params = case.parse({"form": "thesis", "t_final": 6.0})
+    design = case.design(params)
+    safe = Ellipsoid(design.matrices["R"])
+    worst = 0.0
+    for z in safe.sample_boundary(rng, 6) * 0.999:
+        traj = case.run(design, params, "ism", z0=z, disturbance=Constant([-4.0]))
+        worst = max(worst, float(np.max(safe.level(traj.x))))
+    assert worst > 1.0  # a run leaves the printed form's "safe" set
+
+
+def test_bad_and_infeasible_settings(case):
+    for key, value in (("u_max", "0"), ("w_bar", "-1"), ("r", "1.0"), ("alpha", "nan"), ("z0", "1,0,0")):
+        with pytest.raises(InvalidInput) as info:
+            case.parse({key: value})
+        assert info.value.argument in (key, "z0", "r")
+    with pytest.raises(InfeasibleDesign, match="exceeds u_max"):
+        case.design(case.parse({"u_max": "2", "w_bar": "6"}))
+
+
+def test_cli_design_and_simulate(capsys):
+    assert main(["design", "pendulum", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["feasible"] and out["form"] == "valid" and out["checks"]["x0_in_safe_set"]
+    assert {"R", "P", "K", "P_r"} <= set(out["matrices"]) and out["scalars"]["u_Imax"] > 0
+    assert main(["design", "pendulum", "--form", "thesis", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["form"] == "thesis"
+    assert main(["design", "pendulum", "--set", "u_max=2", "--set", "w_bar=6"]) == 3
+    assert "exceeds u_max" in capsys.readouterr().err
+    assert main(["simulate", "pendulum", "--controller", "linear", "--json", "--set", "t_final=3"]) == 0
+    m = json.loads(capsys.readouterr().out)["metrics"]
+    assert m["max_abs_u"][0] > 0 and m["updates"] == 3000
+
+
+def test_panel_keeps_the_last_good_design_and_shows_the_map():
+    from ccbook.widgets import explore_case
+
+    panel = explore_case("pendulum", t_final=3.0)
+    assert panel.error is None and "★" in panel.summary.value
+    good = panel.result
+    panel.controls["u_max"].value = 2.0
+    panel.controls["w_bar"].value = 8.0
+    assert panel.error is not None and "exceeds u_max" in panel.status.value and panel.result is good
+    panel.controls["u_max"].value = 7.0
+    panel.controls["w_bar"].value = 3.0
+    assert panel.error is None and panel.result is not good
