@@ -192,7 +192,8 @@ def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
         return artists
     style.setdefault("color", TRAJECTORY)
     (line,) = ax.plot(decimate(traj.t), decimate(x), **style)
-    (breach,) = ax.plot(t_bad, x_bad, color=WARNING, lw=2.5, label="constraint broken")
+    label = "constraint broken" if np.any(bad) else "_nolegend_"
+    (breach,) = ax.plot(t_bad, x_bad, color=WARNING, lw=2.5, label=label)
     bounds = []
     if polytope is not None:
         bounds = [ax.axhline(v, color=CONSTRAINT, ls="--", lw=1) for v in _face_bounds(polytope, i)]
