@@ -218,7 +218,9 @@ class IsmDesign:
             rho_peak_printed=printed_peak,
             iterations=iterations,
         )
-        mats = dict(design.matrices, G=self.G, Gamma=self.Gamma)
+        n = self.Abar.shape[0] - 1
+        R_p = np.linalg.inv(np.linalg.inv(R)[:n, :n])  # the shadow ℰ(R_p) on x (section 3.3)
+        mats = dict(design.matrices, G=self.G, Gamma=self.Gamma, R_p=R_p)
         return replace(design, name=self.name, matrices=mats, scalars=scalars, checks=checks, params=params)
 
     def gain(self, design: Design) -> IsmGain:
