@@ -112,4 +112,4 @@ def test_panel_keeps_the_last_good_design_and_shows_the_map():
 def test_cli_writes_the_counterparts_of_figures_5_to_13(tmp_path, capsys):
     assert main(["figures", "3", "--out", str(tmp_path)]) == 0
     names = sorted(p.stem for p in tmp_path.glob("*.png"))
-    assert [n[:9] for n in names] == [f"ch03_fig{k:02d}" for k in range(5, 14)]
+    assert [n[:10] for n in names] == [f"ch03_fig{k:02d}" for k in range(5, 14)]
