@@ -31,7 +31,7 @@ import numpy as np
 
 from .design import Check, Design
 from .errors import InvalidInput
-from .lmi import DEFAULT_TIGHTEN, Lmi, LmiProgram, block, diag, he, logdet
+from .lmi import Lmi, LmiProgram, block, diag, he, logdet
 from .sets import Ellipsoid, Polytope
 from .validation import as_matrix
 
@@ -299,13 +299,11 @@ class AemDesign:
     def check_printed(self, X1, X2, Y, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
         """Re-check printed numbers (R, P, K, δ, γ): search only the unprinted Z (and λ) for the best margin.
 
-        Returns the margins of every LMI at the best Z found (numpy re-check), whether or not they
-        pass; the printed numbers satisfy this form exactly when every margin passes.
+        Returns ``(margins, point)``: the numpy re-check of every LMI at the Z that maximises the
+        margin of the strict ones, whether or not they pass; the printed numbers satisfy this form
+        exactly when every margin passes.
         """
-        from .lmi import recheck
-
-        p = self.B.shape[1]
-        N = self.B.shape[0]
+        p, N = self.B.shape[1], self.B.shape[0]
         fixed = {
             "X1": np.asarray(X1, float),
             "X2": np.asarray(X2, float),
@@ -316,24 +314,11 @@ class AemDesign:
         free = {"Z": cp.Variable((p, N))}
         if self.young:
             free["lam"] = cp.Variable()
-        t = cp.Variable()
-        ns = {**fixed, **free}
-        cons = [t <= 1.0]
-        for lmi in self.lmis:
-            G = lmi.normalized(ns)
-            if not isinstance(G, cp.Expression):
-                continue  # fixed by the printed numbers alone: the re-check below reports it
-            shift = t if lmi.strict else DEFAULT_TIGHTEN
-            cons.append(G <= -shift if lmi.elementwise else G << -shift * np.eye(G.shape[0]))
-        cp.Problem(cp.Maximize(t), cons).solve(solver=solver)
-        point = dict(fixed)
-        point.update(
-            {
-                k: (np.zeros(v.shape) if v.value is None else np.asarray(v.value, float))
-                for k, v in free.items()
-            }
+        lmis = [replace(lmi, build=lambda v, lmi=lmi: lmi.build({**fixed, **v})) for lmi in self.lmis]
+        sol = LmiProgram("printed numbers", free, {}, lmis, maximize_margin=True).solve(
+            {}, solver, require=False
         )
-        return recheck(self.lmis, point, self.program.margin), point
+        return sol.margins, {**fixed, **sol.values}
 
 
 def _zeros(a, b):

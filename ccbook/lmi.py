@@ -227,6 +227,8 @@ class LmiProgram:
         constraints = []
         for lmi in self.lmis:
             G = lmi.normalized(ns)
+            if not isinstance(G, cp.Expression):
+                continue  # fixed by constants alone: only the re-check can judge it
             shift = tighten
             if lmi.strict:
                 shift = ns["t"] if maximize_margin else margin
@@ -243,13 +245,25 @@ class LmiProgram:
         if self.parameters and not self.problem.is_dpp():
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
 
-    def solve(self, values: Mapping[str, Any], solver: str = "CLARABEL", **options) -> Solution:
+    def solve(
+        self, values: Mapping[str, Any], solver: str = "CLARABEL", require: bool = True, **options
+    ) -> Solution:
         """Set the Parameters, solve, re-check with numpy.
+
+        Parameters
+        ----------
+        values : mapping
+            A value for every Parameter.
+        solver : str
+        require : bool
+            Raise when the re-check fails (default). ``False`` returns the margins anyway: for
+            questions such as "how far are these printed numbers from satisfying the LMIs?".
 
         Raises
         ------
         InfeasibleDesign
-            On a SolverError, any status but ``optimal``, or a point that fails the re-check.
+            On a SolverError, any status but ``optimal``, or (with ``require``) a point that fails
+            the re-check.
         """
         for key, par in self.parameters.items():
             par.value = values[key]
@@ -274,7 +288,7 @@ class LmiProgram:
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
         margins = recheck(self.lmis, point, self.margin)
         failed = [m for m in margins.values() if not m.passed]
-        if failed:
+        if failed and require:
             worst = max(failed, key=lambda m: m.max_eig - m.bound)
             raise InfeasibleDesign(
                 self.name,
