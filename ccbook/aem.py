@@ -29,6 +29,7 @@ from dataclasses import replace
 import cvxpy as cp
 import numpy as np
 
+from .conditions import contains_point, inside_polytope, sector_region
 from .design import Check, Design
 from .errors import InvalidInput
 from .lmi import Lmi, LmiProgram, block, diag, he, logdet
@@ -175,35 +176,12 @@ class AemDesign:
             Lmi(f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)", self._decrease(A))
             for k, A in enumerate(self.vertices)
         ]
-        for j in range(p):
-            lmis.append(
-                Lmi(
-                    f"(23b)[{j}]" if p > 1 else "(23b)",
-                    lambda v, j=j: block([[v["X1"], v["Z"][j : j + 1, :].T], [None, v["u2"][j]]]),
-                    strict=False,
-                    positive=True,
-                )
-            )
-        for i, b_i in enumerate(self.polytope.b):
-            lmis.append(
-                Lmi(
-                    f"(23c)[{i}]",
-                    lambda v, b_i=b_i: b_i @ v["X1"] @ b_i - 1.0,
-                    strict=False,
-                    elementwise=True,
-                )
-            )
+        lmis += sector_region(p)
+        lmis += inside_polytope(self.polytope.b)
         if self.F is not None:
             lmis.append(Lmi("(23d)", lambda v: v["r2"] * v["X2"] - v["X1"]))
         if self.through_z0:
-            lmis.append(
-                Lmi(
-                    "z0 in E(R)",
-                    lambda v: block([[1.0, v["z0"].T], [None, v["X1"]]]),
-                    strict=False,
-                    positive=True,
-                )
-            )
+            lmis.append(contains_point())
         return lmis
 
     def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import cvxpy as cp
 import numpy as np
 
+from .conditions import contains_point, inside_polytope, sector_region
 from .design import Check, Design
 from .errors import InfeasibleDesign, InvalidInput
 from .lmi import Lmi, LmiProgram, block, diag, he
@@ -97,29 +98,11 @@ class SaturationDesign:
                 ),
             )
         ]
-        for j in range(p):
-            lmis.append(
-                Lmi(
-                    f"saturation[{j}]",
-                    lambda v, j=j: block([[v["W"], v["Z"][j : j + 1, :].T], [None, v["u2"][j]]]),
-                    strict=False,
-                    positive=True,
-                )
-            )
+        lmis += sector_region(p, X="W", label="saturation")
         if self.polytope is not None:
-            for i, b_i in enumerate(self.polytope.b):
-                lmis.append(
-                    Lmi(
-                        f"constraint[{i}]",
-                        lambda v, b_i=b_i: b_i @ v["W"] @ b_i - 1.0,
-                        strict=False,
-                        elementwise=True,
-                    )
-                )
+            lmis += inside_polytope(self.polytope.b, X="W", label="constraint")
         if self.through_x0:
-            lmis.append(
-                Lmi("x0", lambda v: block([[1.0, v["x0"].T], [None, v["W"]]]), strict=False, positive=True)
-            )
+            lmis.append(contains_point("x0", X="W", label="x0"))
         return lmis
 
     def solve(self, u_max, x0=None, solver: str = "CLARABEL") -> Design:
