@@ -62,7 +62,7 @@ def _cmd_cases(args) -> int:
 def _cmd_design(args) -> int:
     case = get_case(args.case)
     params = case.parse(_overrides(args.set))
-    form = case.check_form(args.form)
+    form = case.check_form(args.form or params.get("form"))
     design = case.design(params, form=form, solver=args.solver)
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
     if args.json:

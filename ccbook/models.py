@@ -67,3 +67,66 @@ class LinearPlant:
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
         return self._rhs(t, x, u, w)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Chapter 5: the nonlinear example of section 5.4
+# ---------------------------------------------------------------------------------------------------------
+
+
+class EtExamplePlant:
+    """ẋ1 = −x1 + (1 + x1) x2 + w,  ẋ2 = (2 x1 − 1) x2 + u + w  (section 5.4).
+
+    n = 2 states, p = 1 input, q = 1 disturbance; B = (0, 1)ᵀ and D = (1, 1)ᵀ. The input is applied as
+    given (no actuator limit inside the plant), so a simulation shows whether a law respects |u| ≤ u_max.
+    :func:`et_example_lpv` gives its polytopic description (Assumption 6).
+    """
+
+    n, p, q = 2, 1, 1
+    A0 = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    B = np.array([[0.0], [1.0]])
+    D = np.array([[1.0], [1.0]])
+
+    def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
+        x1, x2 = x
+        w0 = w[0]
+        return (-x1 + (1.0 + x1) * x2 + w0, (2.0 * x1 - 1.0) * x2 + u[0] + w0)
+
+    @staticmethod
+    def field(x) -> np.ndarray:
+        """The drift f(x) without input and disturbance, vectorized: x shape (..., 2) → (..., 2)."""
+        x = np.asarray(x, dtype=float)
+        x1, x2 = x[..., 0], x[..., 1]
+        return np.stack([-x1 + (1.0 + x1) * x2, (2.0 * x1 - 1.0) * x2], axis=-1)
+
+
+def et_example_lpv(x_bar=(2.0, 1.0)):
+    """The polytopic description f(x) = (A0 + Σ_j α_j(x) A_j) x of the section 5.4 plant on a box.
+
+    Parameters
+    ----------
+    x_bar : array_like, shape (2,)
+        Half-widths of the box |x_i| ≤ x̄_i on which the description holds (the thesis: (2, 1)).
+
+    Returns
+    -------
+    ccbook.lpv.PolytopicModel
+        Scheduling θ1 = x1 at entry (1, 2) and θ2 = 2 x2 at entry (2, 1), A0 = [[−1, 1], [0, −1]]:
+        f1 = −x1 + x2 + θ1 x2 and f2 = −x2 + θ2 x1. On the thesis's box the four vertices are the
+        printed A_1 … A_4 (up to order).
+    """
+    from .lpv import Scheduling, affine_range, polytopic_model
+    from .validation import as_vector
+
+    x_bar = as_vector("x_bar", x_bar, 2)
+    if np.any(x_bar <= 0):
+        raise InvalidInput("x_bar", x_bar, "must be positive half-widths")
+    E12 = np.array([[0.0, 1.0], [0.0, 0.0]])
+    E21 = np.array([[0.0, 0.0], [1.0, 0.0]])
+    lo1, hi1 = affine_range([1.0, 0.0], x_bar)
+    lo2, hi2 = affine_range([0.0, 2.0], x_bar)
+    terms = [
+        Scheduling("x1 at (1, 2)", E12, lambda x: x[..., 0], lo1, hi1),
+        Scheduling("2 x2 at (2, 1)", E21, lambda x: 2.0 * x[..., 1], lo2, hi2),
+    ]
+    return polytopic_model(EtExamplePlant.A0, terms)

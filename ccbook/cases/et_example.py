@@ -1,0 +1,329 @@
+"""Case ``et-example`` (chapter 5, section 5.4): event-triggered and periodic sampled control.
+
+The plant ẋ1 = −x1 + (1 + x1)x2 + w, ẋ2 = (2x1 − 1)x2 + u + w with |u| ≤ u_max, the box |x1| < 2,
+|x2| < 1 and x(0) = (−1.2, 0.45). The chain of designs: Lemma 7 (K, ℰ(R), ℰ(P)) → Lemma 8 (the hold
+h_min, with (77)) → Lemma 9 by Algorithm 5.2 (h̄, K2, ℰ(P_c)), then the threshold ε of the forced
+hold and the independent check of h̄ (:mod:`ccbook.zoh`). Lemmas 7 and 9 produce the gains: when
+one fails, ``InfeasibleDesign`` names it. Lemma 8 is a check of the Lemma 7 design: when (72) or
+(77) fails, the design is returned *not certified*, with the failed check "Lemma 8 (72)" or
+"Lemma 8 (77)" named.
+
+The defaults are the *nearest feasible setting* of the valid forms (see notebook 05): the thesis's
+w_max = 0.4 and h_min = 0.1 admit no design in the valid forms; here w_max = 0.3, h_min = 0.05,
+the polytopic description is taken on the box 0.65·(2, 1) that ℰ(R) must fit in, γ = 0.3,
+P = 1.5 R, κ2 = 0.3, γ3 = 3, ε = 0.2. The disturbance keeps the thesis's shape,
+w(t) = (w_max/2) sin 3t + w_max/2 (the thesis: 0.2 sin 3t + 0.2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from ..controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ..design import Check, Design
+from ..disturbances import Sinusoid, WorstCase
+from ..errors import InvalidInput
+from ..event_trigger import (
+    Rule73,
+    SwitchedSampler,
+    erosion_boundary,
+    excursion_radius,
+    thesis_epsilon,
+    threshold_level,
+)
+from ..models import EtExamplePlant, et_example_lpv
+from ..sampled import Lemma7Design
+from ..sampling_period import Lemma8Check, Lemma9Design
+from ..sets import Polytope
+from ..simulate import metrics, simulate
+from ..zoh import sampled_check
+from . import et_example_plots as plots
+from .base import Case, Param
+
+__all__ = ["EtExample"]
+
+B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
+
+
+class EtExample(Case):
+    """Lemmas 7–9 and the switched sampled law (68) on the section 5.4 example."""
+
+    name = "et-example"
+    chapter = 5
+    title = "Event-triggered and periodic sampled control with a minimum inter-sample time (Lemmas 7-9)"
+    params = (
+        Param(
+            "form",
+            "valid",
+            "LMI forms: the workbook's valid ones or the printed ones",
+            choices=("valid", "thesis"),
+            toggle=True,
+        ),
+        Param(
+            "h_min", 0.05, "minimum inter-sample time [s] (thesis: 0.1)", low=0.0, slider=(0.02, 0.15, 0.005)
+        ),
+        Param("u_max", 2.0, "actuator limit |u| ≤ u_max", low=0.0, slider=(1.0, 4.0, 0.1)),
+        Param(
+            "w_max", 0.3, "disturbance bound |w| ≤ w_max (thesis: 0.4)", low=0.0, slider=(0.05, 0.45, 0.01)
+        ),
+        Param("rho", 1.0, "ρ of the trigger rule (73)", low=0.0, slider=(0.2, 3.0, 0.1)),
+        Param("kappa1", 0.2, "decay rate κ1 of Lemma 8", low=0.0, slider=(0.02, 1.0, 0.02)),
+        Param("gamma2", 3.0, "gain γ2 of Lemma 8", low=0.0, slider=(0.5, 10.0, 0.1)),
+        Param("kappa2", 0.3, "decay rate κ2 of Lemma 9", low=0.0, slider=(0.05, 1.0, 0.05)),
+        Param("gamma3", 3.0, "gain γ3 of Lemma 9", low=0.0, slider=(0.5, 20.0, 0.5)),
+        Param(
+            "shift",
+            2.0,
+            "thesis form: A_max in A_ψ = A0 + A_max I (its definition gives 2)",
+            low=0.0,
+            closed=True,
+            slider=(0.0, 2.5, 0.05),
+        ),
+        Param("gamma", 0.3, "γ of Lemma 7 (thesis: 0.2)", low=0.0),
+        Param("delta", 0.4486, "δ of Lemma 7 (thesis: 0.4486)", low=0.0),
+        Param("p_ratio", 1.5, "c in P = c R, the switching set (the printed P is 2R)", low=1.0),
+        Param(
+            "lpv_scale",
+            0.65,
+            "valid form: the LPV description on the box lpv_scale·x_bar",
+            low=0.0,
+            high=1.0001,
+        ),
+        Param("epsilon", 0.2, "ε of the descriptor method, P3 = εP2 (thesis: 0.5)", low=0.0),
+        Param("h_max", 0.5, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
+        Param("tol", 0.01, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
+        Param("x0", (-1.2, 0.45), "initial state"),
+        Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=0.0),
+        Param("t_final", 10.0, "simulated time [s]", low=0.0),
+        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
+        Param(
+            "disturbance",
+            "sinusoid",
+            "w(t) = (w_max/2)(sin 3t + 1), or the worst case w_max·sign(DᵀRx)",
+            choices=("sinusoid", "worst-case"),
+        ),
+    )
+    forms = ("valid", "thesis")
+    controllers = ("switched", "event", "periodic")
+    bench_settings = ({}, {"u_max": 2.1, "w_max": 0.29})
+    bench_targets = {"lemma7_resolve_ms": 5.0, "lemma9_bisection_ms": 60.0, "cycle_ms": 150.0}
+
+    def __init__(self):
+        self._objects: dict[str, dict] = {}
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """x0 strictly inside the box; h_max above h_min."""
+        if np.any(np.abs(params["x0"]) >= np.asarray(params["x_bar"])):
+            raise InvalidInput("x0", params["x0"], "must lie strictly inside the box |x_i| < x_bar_i")
+        if params["h_max"] <= params["h_min"]:
+            raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
+
+    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+        """The state constraints (65) as a polytope."""
+        return Polytope.box(params["x_bar"])
+
+    def _form(self, params, form):
+        """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
+        return self.check_form(form if form is not None else params.get("form"))
+
+    def lemma_objects(self, form: str, fresh: bool = False) -> dict:
+        """The compiled Lemma 7, 8 and 9 problems of a form (built once per case instance)."""
+        if fresh or form not in self._objects:
+            box = Polytope.box([2.0, 1.0])
+            count = 4 if form == "valid" else 1
+            built = {
+                "lemma7": Lemma7Design(A0, B, D, box, count, form),
+                "lemma8": Lemma8Check(B, D, count, form),
+                "lemma9": Lemma9Design(B, D, count, form),
+            }
+            if fresh:
+                return built
+            self._objects[form] = built
+        return self._objects[form]
+
+    def chain(
+        self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
+    ) -> dict:
+        """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
+        form = self._form(params, form)
+        obj = self.lemma_objects(form, fresh)
+        p = params
+        x_bar = np.asarray(p["x_bar"], dtype=float)
+        box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
+        model = et_example_lpv(box)
+        verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
+        l7 = obj["lemma7"].solve(
+            verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver
+        )
+        K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
+        l8 = obj["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
+        model_p = et_example_lpv(np.sqrt(np.diag(X2)))
+        verts9 = model_p.vertex_systems() if form == "valid" else verts
+        l9 = obj["lemma9"].solve(
+            verts9, X2, p["h_min"], p["h_max"], p["kappa2"], p["gamma3"], p["epsilon"], p["w_max"],
+            p["u_max"], p["tol"], solver=solver,
+        )  # fmt: skip
+        check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], l9.scalars["h_bar"])
+        if form == "valid":
+            eps = excursion_radius(model.vertex_systems(), X1, B, D, p["u_max"], p["w_max"], p["h_min"])
+            radius, Rs = eps, np.eye(2) / eps**2
+        else:
+            eps = thesis_epsilon(A0, p["shift"], K, R, D, p["w_max"], p["h_min"])["epsilon"]
+            radius, Rs = np.sqrt(eps), np.eye(2) / eps
+        edge = erosion_boundary(R, radius)
+        x0_level = threshold_level(R, radius, p["x0"])
+        design = self._combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver)
+        out = {"design": design, "lemma7": l7, "lemma8": l8, "lemma9": l9, "check": check, "radius": radius}
+        out.update(edge=edge, x0_threshold_level=x0_level, model=model, model_P=model_p)
+        return out
+
+    def _combine(self, form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Design:
+        margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
+        checks = dict(l7.checks)
+        for lemma in (l8, l9):
+            checks.update(
+                {f"{lemma.name} {k}": replace(c, name=f"{lemma.name} {k}") for k, c in lemma.checks.items()}
+            )
+        checks["sampled_check"] = Check(
+            "sampled_check",
+            check["passed"],
+            check["worst"],
+            "ρ(Φ_j(h)) < 1 at every vertex of the box around ℰ(P) for h ≤ h̄ (exact discretisation)",
+        )
+        checks["threshold_set_nonempty"] = Check(
+            "threshold_set_nonempty", len(edge) > 0, float(len(edge)), "ℰ(R) − ℰ(R_s) is not empty"
+        )
+        mats = dict(l7.matrices)
+        mats.update({k: l9.matrices[k] for k in ("K2", "P1", "P2", "P_c")})
+        mats["R_s"] = Rs
+        scalars = {
+            "h_bar": l9.scalars["h_bar"],
+            "lemma9_tests": l9.scalars["tests"],
+            "lemma9_t": l9.scalars["t"],
+            "lemma8_t": l8.scalars["t"],
+            "varepsilon": eps,
+            "worst_rho": check["worst"],
+            "x0_threshold_level": x0_level,
+            "volume": l7.scalars["volume"],
+        }
+        return Design(
+            name=self.name,
+            form=form,
+            matrices=mats,
+            scalars=scalars,
+            solver=solver,
+            status=l9.status,
+            solve_time=l7.solve_time + l8.solve_time + l9.solve_time,
+            margins=margins,
+            checks=checks,
+            params={
+                k: p[k] for k in ("h_min", "u_max", "w_max", "rho", "kappa1", "gamma2", "kappa2", "gamma3")
+            },
+        )
+
+    def design(self, params, form=None, solver="CLARABEL") -> Design:
+        """The whole chain, re-solving the compiled problems."""
+        return self.chain(params, form, solver)["design"]
+
+    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
+        """The whole chain with every cvxpy problem built again."""
+        return self.chain(params, form, solver, fresh=True)["design"]
+
+    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+        """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
+        K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
+        trigger = Rule73(R, B, K, u_max, params["rho"])
+        h_bar = design.scalars["h_bar"]
+        if name == "event":
+            return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
+        if name == "periodic":
+            return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
+        return SwitchedSampler(
+            K, u_max, trigger, design.matrices["K2"], design.matrices["P"], params["h_min"], h_bar
+        )
+
+    def disturbance(self, design: Design, params: Mapping[str, Any]):
+        """The thesis's w(t) scaled to w_max, or the worst case w_max·sign(DᵀRx)."""
+        w = params["w_max"]
+        if params["disturbance"] == "worst-case":
+            return WorstCase(D.T @ design.matrices["R"], w)
+        return Sinusoid(0.5 * w, 3.0, 0.5 * w)
+
+    def run(self, design: Design, params, x0, controller: str = "switched", disturbance=None):
+        """One closed-loop run of the nonlinear plant."""
+        law = self.controller(controller, design, params)
+        w = disturbance if disturbance is not None else self.disturbance(design, params)
+        return simulate(EtExamplePlant(), law, x0, params["t_final"], params["dt"], w)
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
+        name = self.check_controller(controller)
+        design = design or self.design(params)
+        traj = self.run(design, params, params["x0"], name)
+        out = metrics(traj, self.polytope(params), params["u_max"])
+        level = np.einsum("ij,jk,ik->i", traj.x, design.matrices["R"], traj.x)
+        out["max_safe_level"] = float(level.max())
+        out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
+        return traj, out
+
+    def explore_compute(self, params):
+        """The chain and the switched run from x0."""
+        result = self.chain(params)
+        result["traj"] = self.run(result["design"], params, params["x0"])
+        result["params"] = dict(params)
+        return result
+
+    def explore_figure(self, fig, params):
+        """Phase portrait (left), states and control with the update instants (right)."""
+        return plots.explore_figure(fig, self.polytope(params))
+
+    def explore_render(self, artists, result) -> str:
+        """Redraw in place; the status line gives h̄ and the updates sent."""
+        plots.explore_render(artists, result, self.polytope(result["params"]))
+        d, traj, p = result["design"], result["traj"], result["params"]
+        gaps = np.diff(traj.updates)
+        gap = gaps.min() if gaps.size else float("nan")
+        K, K2 = d.matrices["K"][0], d.matrices["K2"][0]
+        return (
+            f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
+            f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
+            f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
+            f"K = ({K[0]:.2f}, {K[1]:.2f}), K2 = ({K2[0]:.2f}, {K2[1]:.2f}), "
+            f"{'certified' if d.certified else 'NOT certified: ' + ', '.join(d.failures())}"
+        )
+
+    def figures(self, params=None):
+        """Counterparts of Figures 20–22, the update instants, and the Explore view."""
+        params = self.parse(params)
+        result = self.explore_compute(params)
+        return plots.figures(self, result, params)
+
+    def bench_extra(self, settings, runs: int) -> dict[str, float]:
+        """Lemma 7 re-solve and the whole Lemma 9 bisection, medians over ``runs``."""
+        from statistics import median
+        from time import perf_counter
+
+        chains = [self.chain(s) for s in settings]
+        obj = self.lemma_objects(self._form(settings[0], None))
+        l7_times, l9_times = [], []
+        for i in range(runs):
+            s, c = settings[i % len(settings)], chains[i % len(chains)]
+            box = s["lpv_scale"] * np.asarray(s["x_bar"])
+            verts = c["model"].vertex_systems()
+            start = perf_counter()
+            obj["lemma7"].solve(
+                verts, s["u_max"], s["w_max"], s["gamma"], s["delta"], s["p_ratio"], box, s["x0"]
+            )
+            l7_times.append(1e3 * (perf_counter() - start))
+            start = perf_counter()
+            X2 = c["lemma7"].matrices["X2"]
+            obj["lemma9"].solve(
+                c["model_P"].vertex_systems(), X2, s["h_min"], s["h_max"], s["kappa2"], s["gamma3"],
+                s["epsilon"], s["w_max"], s["u_max"], s["tol"],
+            )  # fmt: skip
+            l9_times.append(1e3 * (perf_counter() - start))
+        return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}

@@ -1,0 +1,166 @@
+"""Case et-example: the whole chain, its certificate by simulation, the CLI and the Explore panel."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.cli import main
+from ccbook.disturbances import WorstCase
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.models import EtExamplePlant
+from ccbook.sets import Ellipsoid
+
+
+@pytest.fixture(scope="module")
+def example():
+    case = get_case("et-example")
+    params = case.parse({})
+    return case, params, case.chain(params)
+
+
+def test_default_chain_is_certified(example):
+    _, _, chain = example
+    design = chain["design"]
+    assert design.certified, design.failures()
+    assert design.scalars["h_bar"] > 0.05 and chain["check"]["passed"]
+    for key in ("R", "P", "K", "K2", "P1", "P2", "P_c", "R_s"):
+        assert key in design.matrices
+    assert Ellipsoid(design.matrices["P"]).contains_ellipsoid(Ellipsoid(design.matrices["P_c"]))
+
+
+def test_switched_loop_from_the_threshold_boundary_with_worst_case_w(example):
+    """From ∂(ℰ(R) − ℰ(R_s)), |w| ≤ w_max pushing xᵀRx up: ℰ(R), the box, |u| ≤ u_max, gaps ≥ h_min."""
+    case, params, chain = example
+    design = chain["design"]
+    R, edge = design.matrices["R"], chain["edge"]
+    box = case.polytope(params)
+    worst = WorstCase(EtExamplePlant.D.T @ R, params["w_max"])
+    for x0 in edge[:: max(1, len(edge) // 8)]:
+        run = case.run(design, dict(params, t_final=6.0), x0, "switched", worst)
+        assert Ellipsoid(R).level(run.x).max() <= 1.0
+        assert np.all(box.contains(run.x)) and np.abs(run.u).max() <= params["u_max"]
+        assert np.diff(run.updates).min() >= params["h_min"] - 1e-9
+
+
+def test_event_law_from_the_safe_set_boundary_stays_safe(example):
+    """Outside the theorem's hypothesis (x(0) on ∂ℰ(R)), still checked: the event law keeps ℰ(R)."""
+    case, params, chain = example
+    design = chain["design"]
+    R = design.matrices["R"]
+    worst = WorstCase(EtExamplePlant.D.T @ R, params["w_max"])
+    for x0 in 0.999 * Ellipsoid(R).boundary(9)[:-1]:
+        run = case.run(design, dict(params, t_final=6.0), x0, "event", worst)
+        assert Ellipsoid(R).level(run.x).max() <= 1.0
+        assert np.abs(run.u).max() <= params["u_max"]
+
+
+def test_event_triggering_saves_communication(example):
+    case, params, chain = example
+    for name in ("event", "switched"):
+        _, m = case.simulate(params, name, chain["design"])
+        assert m["updates"] < m["periodic_h_min_updates"]
+        assert m["min_inter_update"] >= params["h_min"] - 1e-9
+        assert m["max_constraint"] <= 1.0 and m["max_safe_level"] <= 1.0 + 1e-9
+
+
+@pytest.mark.parametrize(
+    "overrides, argument",
+    [
+        ({"h_min": "0"}, "h_min"),
+        ({"h_min": "-0.1"}, "h_min"),
+        ({"w_max": "-0.1"}, "w_max"),
+        ({"rho": "0"}, "rho"),
+    ],
+)
+def test_bad_parameters(overrides, argument):
+    with pytest.raises(InvalidInput) as info:
+        get_case("et-example").parse(overrides)
+    assert info.value.argument == argument
+
+
+@pytest.mark.parametrize(
+    "overrides, form, lemma",
+    [
+        ({"w_max": "0.45"}, "valid", "Lemma 7"),
+        ({}, "thesis", "Lemma 7"),
+        ({"kappa2": "1.0"}, "valid", "Lemma 9"),
+    ],
+)
+def test_an_infeasible_setting_names_its_lemma(overrides, form, lemma):
+    case = get_case("et-example")
+    with pytest.raises(InfeasibleDesign) as info:
+        case.chain(case.parse(overrides), form)
+    assert info.value.case == lemma and lemma in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "overrides, failed",
+    [
+        ({"h_min": "0.1"}, "Lemma 8 (72)"),
+        ({"gamma2": "1.0"}, "Lemma 8 (72)"),
+        ({"gamma2": "5.0"}, "Lemma 8 (77)"),
+    ],
+)
+def test_a_failed_lemma8_leaves_the_design_uncertified(overrides, failed):
+    case = get_case("et-example")
+    design = case.chain(case.parse(overrides))["design"]
+    assert not design.certified and failed in design.failures()
+
+
+def test_cli_design_simulate_and_infeasible_exit():
+    proc = subprocess.run(
+        [sys.executable, "-m", "ccbook", "design", "et-example", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["feasible"] is True and out["form"] == "valid"
+    assert {"R", "P", "K", "K2"} <= set(out["matrices"]) and out["scalars"]["h_bar"] > 0.05
+    assert all(v < 0 for v in out["checks"]["lmi_margins"].values())
+    proc = subprocess.run(
+        [sys.executable, "-m", "ccbook", "design", "et-example", "--set", "w_max=0.45"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 3 and "Lemma 7" in proc.stderr and proc.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("controller", ["switched", "event", "periodic"])
+def test_cli_simulate_metrics(controller, capsys):
+    assert main(["simulate", "et-example", "--json", "--controller", controller, "--set", "t_final=4"]) == 0
+    m = json.loads(capsys.readouterr().out)["metrics"]
+    assert m["updates"] > 1 and m["min_inter_update"] >= 0.05 - 1e-9
+    assert m["max_abs_u"][0] <= 2.0
+
+
+def test_cli_form_key_selects_the_printed_form(capsys):
+    """The printed (72) needs A_ψ Hurwitz in its (1, 1) block: with A_max = 0.5 it is not certified."""
+    assert main(["design", "et-example", "--set", "form=thesis", "--set", "shift=0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "form thesis" in out and "NOT certified" in out and "Lemma 8 (72)" in out
+    assert main(["design", "et-example", "--set", "h_min=0.1"]) == 0
+    assert "NOT certified: Lemma 8 (72)" in capsys.readouterr().out
+
+
+def test_explore_panel_runs_and_keeps_the_last_drawing(example):
+    from ccbook.widgets import explore_case
+
+    panel = explore_case("et-example")
+    assert panel.error is None and "h̄" in panel.status.value
+    assert {"h_min", "u_max", "w_max", "rho", "kappa1", "gamma2", "kappa2", "gamma3", "form"} <= set(
+        panel.controls
+    )
+    good = panel.result
+    panel.controls["w_max"].value = 0.45  # Lemma 7 fails there
+    assert panel.error is not None and "Lemma 7" in panel.status.value and panel.result is good
+    panel.controls["w_max"].value = 0.28
+    assert panel.error is None and panel.result is not good
+    panel.controls["h_min"].value = 0.1  # Lemma 8 fails: drawn, but not certified
+    assert panel.error is None and "NOT certified" in panel.status.value and "Lemma 8" in panel.status.value
