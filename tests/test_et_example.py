@@ -164,3 +164,19 @@ def test_explore_panel_runs_and_keeps_the_last_drawing(example):
     assert panel.error is None and panel.result is not good
     panel.controls["h_min"].value = 0.1  # Lemma 8 fails: drawn, but not certified
     assert panel.error is None and "NOT certified" in panel.status.value and "Lemma 8" in panel.status.value
+
+
+def test_cli_figures_of_chapter_5(tmp_path, capsys):
+    assert main(["figures", "5", "--out", str(tmp_path)]) == 0
+    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert {"ch05_fig20_states.png", "ch05_fig21_control.png", "ch05_fig22_phase.png"} <= set(names)
+    assert all((tmp_path / n).stat().st_size > 10_000 for n in names)
+
+
+def test_a_wider_state_box_is_a_new_problem_and_keeps_the_design_inside_it():
+    case = get_case("et-example")
+    params = case.parse({"x_bar": "1.8,0.9", "lpv_scale": "0.72"})
+    chain = case.chain(params)
+    assert chain["design"].certified
+    assert case.polytope(params).contains_ellipsoid(Ellipsoid(chain["design"].matrices["R"]))
+    assert len(case._objects) == 1

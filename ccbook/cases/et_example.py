@@ -113,7 +113,7 @@ class EtExample(Case):
     bench_targets = {"lemma7_resolve_ms": 5.0, "lemma9_bisection_ms": 60.0, "cycle_ms": 150.0}
 
     def __init__(self):
-        self._objects: dict[str, dict] = {}
+        self._objects: dict[tuple, dict] = {}
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 strictly inside the box; h_max above h_min."""
@@ -130,28 +130,28 @@ class EtExample(Case):
         """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
         return self.check_form(form if form is not None else params.get("form"))
 
-    def lemma_objects(self, form: str, fresh: bool = False) -> dict:
-        """The compiled Lemma 7, 8 and 9 problems of a form (built once per case instance)."""
-        if fresh or form not in self._objects:
-            box = Polytope.box([2.0, 1.0])
+    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False) -> dict:
+        """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
+        key = (form, tuple(float(v) for v in x_bar))
+        if fresh or key not in self._objects:
             count = 4 if form == "valid" else 1
             built = {
-                "lemma7": Lemma7Design(A0, B, D, box, count, form),
+                "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form),
                 "lemma8": Lemma8Check(B, D, count, form),
                 "lemma9": Lemma9Design(B, D, count, form),
             }
             if fresh:
                 return built
-            self._objects[form] = built
-        return self._objects[form]
+            self._objects[key] = built
+        return self._objects[key]
 
     def chain(
         self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self._form(params, form)
-        obj = self.lemma_objects(form, fresh)
         p = params
+        obj = self.lemma_objects(form, p["x_bar"], fresh)
         x_bar = np.asarray(p["x_bar"], dtype=float)
         box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
         model = et_example_lpv(box)
@@ -308,7 +308,7 @@ class EtExample(Case):
         from time import perf_counter
 
         chains = [self.chain(s) for s in settings]
-        obj = self.lemma_objects(self._form(settings[0], None))
+        obj = self.lemma_objects(self._form(settings[0], None), settings[0]["x_bar"])
         l7_times, l9_times = [], []
         for i in range(runs):
             s, c = settings[i % len(settings)], chains[i % len(chains)]

@@ -111,7 +111,8 @@ def figures(case, result, params) -> dict:
     traj, design = result["traj"], result["design"]
     event = case.run(design, params, params["x0"], "event")
     out = {}
-    fig, axes = plotting.new_figure(2, 1, figsize=(7, 5), layout="constrained", sharex=True)
+    fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
     for i, ax in enumerate(axes):
         plotting.plot_state(ax, traj, i, polytope=box, label="switched (68)")
         ax.plot(event.t, event.x[:, i], "--", color=plotting.SAFE, lw=1, label="event-triggered (73) only")
