@@ -65,15 +65,15 @@ class Rule73:
         self._sat = compile_affine(np.eye(B.shape[1]), columns(("u", B.shape[1])), "u", self.u_max)
 
     def w(self, x: tuple, u: tuple) -> float:
-        """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx)."""
-        level = sum([a * b for a, b in zip(x, self._Rx(x))])
-        return sum([a * b for a, b in zip(self._BtRx(x), self._sat(u))]) / (1.0 - level)
+        """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
+        gap = 1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])
+        return sum([a * b for a, b in zip(self._BtRx(x), self._sat(u))]) / (gap or 1e-300)
 
     def __call__(self, t: float, x: tuple, u_held: tuple) -> bool:
-        level = sum([a * b for a, b in zip(x, self._Rx(x))])
+        gap = (1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])) or 1e-300
         s = self._BtRx(x)
-        held = sum([a * b for a, b in zip(s, self._sat(u_held))]) / (1.0 - level)
-        now = sum([a * b for a, b in zip(s, self._u_now(x))]) / (1.0 - level)
+        held = sum([a * b for a, b in zip(s, self._sat(u_held))]) / gap
+        now = sum([a * b for a, b in zip(s, self._u_now(x))]) / gap
         return held > self.rho * now
 
 

@@ -24,7 +24,8 @@ Congruence with T = diag(X1, Δ, I), X1 = R⁻¹, Y = K X1, Z = G0 X1, and M ⪰
 because the (1, 3) block is X1·R·D = D (the thesis prints X1·D: its proof writes D for RD in (82)),
 and (70a) is affine in A, so it holds for every convex mix Ã when it holds at the vertices. The
 thesis instead writes one LMI with A_ψ = A0 + A_max I; ‖Ã‖ ≤ A_max does not give
-xᵀRÃx ≤ A_max xᵀRx, so that form (``form="thesis"``, kept with its X1·D) is not a certificate.
+xᵀRÃx ≤ A_max xᵀRx, so that form (``form="thesis"``, kept with its X1·D; its He{X1A_ψ} is read
+as He{A_ψX1}, which the same congruence gives) is not a certificate.
 (70b) [X1, Z_iᵀ; Z_i, ū_i²] ⪰ 0 puts ℰ(R) inside {|G0_i x| ≤ ū_i}; (70c) [M, γX1; γX1, γX2] ≻ 0
 is M ⪰ γ X1 X2⁻¹ X1; (70e) b_j X1 b_jᵀ ≤ 1 puts ℰ(R) inside the constraints. The box faces
 X1_ii ≤ x̄_i² keep ℰ(R) where the polytopic description holds.

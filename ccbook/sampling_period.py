@@ -14,7 +14,7 @@ from .design import Check, Design
 from .errors import InfeasibleDesign, InvalidInput
 from .krasovskii import MarginProgram, largest_feasible, lemma8_lmis, lemma9_lmis
 from .sampled import FORMS
-from .validation import as_matrix, as_positive
+from .validation import as_matrix, as_positive, as_spd
 
 __all__ = ["Lemma8Check", "Lemma9Design"]
 
@@ -125,6 +125,11 @@ class Lemma9Design:
     form : {"valid", "thesis"}
     input_bound : bool
         Valid form: also require |K2 x| ≤ u_max on ℰ(P), where (78) is used without saturation.
+
+    Notes
+    -----
+    The returned ``P1`` and ``P2`` are the design variables P̄ and X of :mod:`ccbook.krasovskii` (the
+    thesis's names in (79)); in the valid form P2 is a general (non-symmetric) invertible matrix.
     """
 
     name = "Lemma 9"
@@ -176,7 +181,9 @@ class Lemma9Design:
         """The Parameter values of every h-independent quantity (checked)."""
         n, p = self.B.shape
         mats = _vertices(vertices, self.count, n)
-        X2 = as_matrix("X2", X2, (n, n))
+        X2 = as_spd("X2", X2)
+        if X2.shape != (n, n):
+            raise InvalidInput("X2", X2, f"must have shape ({n}, {n})")
         kappa2, gamma3 = as_positive("kappa2", kappa2), as_positive("gamma3", gamma3)
         epsilon, w_max = as_positive("epsilon", epsilon), as_positive("w_max", w_max)
         out = {}
@@ -191,6 +198,8 @@ class Lemma9Design:
             X2=0.5 * (X2 + X2.T),
         )
         if self.input_bound:
+            if u_max is None:
+                raise InvalidInput("u_max", u_max, "is required: the valid form bounds |K2 x| on ℰ(P)")
             lim = np.broadcast_to(np.asarray(u_max, dtype=float), (p,))
             out["u2"] = np.array([as_positive("u_max", v) for v in lim]) ** 2
         return out

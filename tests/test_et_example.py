@@ -180,3 +180,16 @@ def test_a_wider_state_box_is_a_new_problem_and_keeps_the_design_inside_it():
     assert chain["design"].certified
     assert case.polytope(params).contains_ellipsoid(Ellipsoid(chain["design"].matrices["R"]))
     assert len(case._objects) == 1
+
+
+def test_periodic_law_alone_from_the_switching_set_boundary_with_worst_case_w(example):
+    """The worst-case simulation check of h̄: (78) every h̄ from ∂ℰ(P) ends in ℰ(P_c) ⊂ ℰ(P)."""
+    case, params, chain = example
+    design = chain["design"]
+    P, P_c = design.matrices["P"], design.matrices["P_c"]
+    worst = WorstCase(EtExamplePlant.D.T @ P_c, params["w_max"])
+    for x0 in Ellipsoid(P).boundary(7)[:-1]:
+        run = case.run(design, dict(params, t_final=10.0), x0, "periodic", worst)
+        assert np.all(case.polytope(params).contains(run.x)) and np.abs(run.u).max() <= params["u_max"]
+        assert Ellipsoid(P_c).level(run.x[-2000:]).max() <= 1.0
+        assert np.allclose(np.diff(run.updates), design.scalars["h_bar"], atol=1.5e-3)

@@ -129,3 +129,11 @@ def test_sampled_check_flags_an_unstable_vertex():
     assert not bad["passed"] and bad["worst"] > 1 and bad["h"] > 1.7
     with pytest.raises(InvalidInput, match="vertex_systems"):
         spectral_radii(np.eye(2), B_B, K_B, [0.1])
+
+
+def test_rule73_on_the_boundary_of_the_safe_set_does_not_divide_by_zero():
+    R1 = np.eye(2)
+    rule = Rule73(R1, B, K, 2.0, 1.0)
+    x = (0.6, 0.8)  # xᵀRx = 1 exactly; σ(Kx) = −2 pushes inwards, a held +1 outwards
+    assert np.isfinite(rule.w(x, (1.0,))) and rule.w(x, (1.0,)) > 0 > rule.w(x, (-2.0,))
+    assert rule(0.0, x, (1.0,)) is True and rule(0.0, x, (-2.0,)) is False
