@@ -55,6 +55,8 @@ def explore_figure(fig, box) -> dict:
     ax_phase.set_ylabel("$x_2$")
     (rug,) = ax_u.plot([], [], "|", color="k", ms=8, label="updates")
     ax_phase.set_title("sets and the switched run from x(0)")
+    for ax in (ax_phase, ax_x, ax_u):
+        ax.locator_params(nbins=5)  # text is most of a redraw: fewer tick labels, a faster panel
     return {
         "axes": (ax_phase, ax_x, ax_u),
         "sets": sets,
