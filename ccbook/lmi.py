@@ -35,6 +35,7 @@ __all__ = [
     "block",
     "he",
     "diag",
+    "diagonal",
     "recheck",
     "logdet",
     "Design",
@@ -58,6 +59,11 @@ def he(M):
 def diag(x):
     """A diagonal matrix from a vector (numpy or cvxpy)."""
     return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
+
+
+def diagonal(M):
+    """The diagonal of a square matrix as a vector (numpy or cvxpy)."""
+    return cp.diag(M) if _is_cvx(M) else np.diag(np.asarray(M, dtype=float))
 
 
 def logdet(X):
@@ -246,7 +252,13 @@ class LmiProgram:
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
 
     def solve(
-        self, values: Mapping[str, Any], solver: str = "CLARABEL", require: bool = True, **options
+        self,
+        values: Mapping[str, Any],
+        solver: str = "CLARABEL",
+        require: bool = True,
+        params: Mapping[str, Any] | None = None,
+        hint: str | None = None,
+        **options,
     ) -> Solution:
         """Set the Parameters, solve, re-check with numpy.
 
@@ -258,6 +270,8 @@ class LmiProgram:
         require : bool
             Raise when the re-check fails (default). ``False`` returns the margins anyway: for
             questions such as "how far are these printed numbers from satisfying the LMIs?".
+        params, hint
+            The setting and the advice an ``InfeasibleDesign`` should carry for the reader.
 
         Raises
         ------
@@ -278,12 +292,16 @@ class LmiProgram:
                 self.name,
                 f"the solver {solver} stopped without a solution ({_first_line(exc)}); "
                 "Clarabel reports most infeasible problems this way",
+                params,
+                hint,
                 status="solver_error",
             ) from None
         elapsed = time.perf_counter() - start
         status = self.problem.status
         if status != cp.OPTIMAL:
-            raise InfeasibleDesign(self.name, f"solver {solver} returned status {status!r}", status=status)
+            raise InfeasibleDesign(
+                self.name, f"solver {solver} returned status {status!r}", params, hint, status
+            )
         point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
         margins = recheck(self.lmis, point, self.margin)
@@ -294,8 +312,9 @@ class LmiProgram:
                 self.name,
                 f"solver {solver} returned a point that fails the numpy re-check: LMI "
                 f"{worst.name!r} has largest eigenvalue {worst.max_eig:.3g} (needs ≤ {worst.bound:.3g})",
+                params,
+                hint or "try solver='CLARABEL' or a larger margin",
                 status="recheck_failed",
-                hint="try solver='CLARABEL' or a larger margin",
             )
         return Solution(point, float(self.problem.value), status, solver, elapsed, margins)
 

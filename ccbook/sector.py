@@ -30,7 +30,7 @@ import numpy as np
 
 from .conditions import contains_point, inside_polytope, sector_region
 from .design import Check, Design
-from .errors import InfeasibleDesign, InvalidInput
+from .errors import InvalidInput
 from .lmi import Lmi, LmiProgram, block, diag, he
 from .models import require_controllable
 from .sets import Ellipsoid, Polytope
@@ -134,17 +134,13 @@ class SaturationDesign:
             x0 = as_vector("x0", x0, n)
             values["x0"] = x0.reshape(n, 1)
             params["x0"] = x0.tolist()
-        try:
-            sol = self.program.solve(values, solver=solver)
-        except InfeasibleDesign as exc:
-            raise InfeasibleDesign(
-                self.name,
-                exc.reason,
-                params,
-                status=exc.status,
-                hint="u_max is too small to hold an invariant ellipsoid through x0: raise u_max "
-                "or move x0 towards the origin",
-            ) from None
+        sol = self.program.solve(
+            values,
+            solver,
+            params=params,
+            hint="u_max is too small to hold an invariant ellipsoid through x0: raise u_max "
+            "or move x0 towards the origin",
+        )
         return self._design(sol, lim, x0, params, solver)
 
     def _design(self, sol, lim, x0, params, solver) -> Design:

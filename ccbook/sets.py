@@ -166,11 +166,13 @@ class Ellipsoid:
         def slope(mu):
             return 1.0 - np.sum(g2 / (mu - lam) ** 2)
 
-        lo, hi = top, top + np.sqrt(np.sum(g2)) + 1e-300
-        step = max(hi - lo, 1e-300)
-        while slope(lo + step) > 0 and step > 1e-300:
-            step *= 0.5
-        mu = optimize.brentq(slope, lo + step, hi, xtol=1e-14, rtol=1e-14) if step > 0 else hi
+        # slope > 0 at hi (each term is at most g_i²/(2‖g‖)²) and → −∞ as mu → top⁺
+        norm_g = float(np.sqrt(np.sum(g2)))
+        hi = top + 2.0 * norm_g
+        lo = top + norm_g
+        while slope(lo) > 0:
+            lo = top + 0.5 * (lo - top)
+        mu = optimize.brentq(slope, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
         return float(mu + d @ d + np.sum(g2 / (mu - lam)))
 
     def _map_unit(self, u: np.ndarray) -> np.ndarray:

@@ -238,3 +238,11 @@ def test_sets_do_not_alias_caller_arrays():
     assert E.P[0, 0] == 1.0
     with pytest.raises(ValueError):
         E.P[0, 0] = 3.0
+
+
+def test_ellipsoid_in_ellipsoid_equal_shapes_apart():
+    """Equal shapes: the slope of the dual has its root exactly at top + ‖g‖ (a former brentq failure)."""
+    E1, E2 = Ellipsoid(np.eye(2), [0.0, 0.0]), Ellipsoid(np.eye(2), [0.3, -0.4])
+    assert E1.max_level_on(E2) == pytest.approx((1 + 0.5) ** 2)
+    E3 = Ellipsoid(np.diag([1.0, 4.0]), [0.2, 0.0])
+    assert E3.max_level_on(E3) == pytest.approx(np.max(E3.level(E3.boundary(4000))), rel=1e-6)
