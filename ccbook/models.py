@@ -67,3 +67,64 @@ class LinearPlant:
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
         return self._rhs(t, x, u, w)
+
+
+# --- Chapter 4: the nonlinear example of section 4.4 ---------------------------------------------
+
+
+class IpExamplePlant:
+    """The nonlinear system of section 4.4 (chapter 4).
+
+        ẋ₁ = −x₁ + (1 + c12 x₁) x₂ + w,
+        ẋ₂ = (c21 x₁ − 1) x₂ + u + w.
+
+    The thesis prints c12 = 0.01, c21 = 0.2 and, as its polytopic description on |x_i| < 7,
+    vertices with ±0.07 at (1, 2) and ±0.14 at (2, 1); the latter follow from c21 = 0.02, not 0.2
+    (chapter 4's notebook shows both readings). A0 = [[−1, 1], [0, −1]], B = (0, 1)ᵀ, D = (1, 1)ᵀ.
+
+    Parameters
+    ----------
+    c12, c21 : float
+        Coefficients of the products x₁x₂ in ẋ₁ and ẋ₂.
+    """
+
+    n, p, q = 2, 1, 1
+    A0 = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    B = np.array([[0.0], [1.0]])
+    D = np.array([[1.0], [1.0]])
+
+    def __init__(self, c12: float = 0.01, c21: float = 0.02):
+        self.c12 = float(np.asarray(c12, dtype=float))
+        self.c21 = float(np.asarray(c21, dtype=float))
+        if not (np.isfinite(self.c12) and np.isfinite(self.c21)):
+            raise InvalidInput("c21", (c12, c21), "coefficients must be finite")
+
+    def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
+        x1, x2 = x
+        return (-x1 + (1.0 + self.c12 * x1) * x2 + w[0], (self.c21 * x1 - 1.0) * x2 + u[0] + w[0])
+
+    def field(self, x) -> np.ndarray:
+        """The drift f(x) (u = w = 0) for x of shape (..., 2), vectorized."""
+        x = np.asarray(x, dtype=float)
+        x1, x2 = x[..., 0], x[..., 1]
+        return np.stack([-x1 + (1.0 + self.c12 * x1) * x2, (self.c21 * x1 - 1.0) * x2], axis=-1)
+
+    def scheduling(self, x_bar):
+        """The factorization f(x) = (A0 + θ₁E₁₂ + θ₂E₂₁)x with θ₁ = c12 x₁, θ₂ = c21 x₂ on |x_i| ≤ x̄_i.
+
+        Returns the two :class:`ccbook.lpv.Scheduling` terms for :func:`ccbook.lpv.polytopic_model`.
+        """
+        from .lpv import Scheduling, affine_range
+
+        x_bar = np.asarray(x_bar, dtype=float)
+        E12 = np.array([[0.0, 1.0], [0.0, 0.0]])
+        E21 = np.array([[0.0, 0.0], [1.0, 0.0]])
+        c12, c21 = self.c12, self.c21
+        return [
+            Scheduling(
+                f"{c12:g} x1 at (1, 2)", E12, lambda x: c12 * x[..., 0], *affine_range([c12, 0.0], x_bar)
+            ),
+            Scheduling(
+                f"{c21:g} x2 at (2, 1)", E21, lambda x: c21 * x[..., 1], *affine_range([0.0, c21], x_bar)
+            ),
+        ]

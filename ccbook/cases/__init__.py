@@ -11,11 +11,12 @@ instance, so re-solving with new slider values does not rebuild it, and two inst
 from __future__ import annotations
 
 from .base import Case, Param
+from .ip_example import IpExample
 from .saturation_demo import SaturationDemo
 
 __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter"]
 
-CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo,)}
+CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, IpExample)}
 
 
 def case_names() -> list[str]:
