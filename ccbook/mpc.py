@@ -94,7 +94,7 @@ class IntervalMPC:
         Most QP solves per call.
     """
 
-    def __init__(self, n, p, polytope, N=10, W=None, H=None, M=None, max_iter: int = 8):
+    def __init__(self, n, p, polytope, N=10, W=None, H=None, M=None, max_iter: int = 20):
         if int(N) != N or N < 1:
             raise InvalidInput("N", N, "must be an integer ≥ 1")
         self.n, self.p, self.N, self.max_iter = n, p, int(N), int(max_iter)

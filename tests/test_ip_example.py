@@ -1,0 +1,130 @@
+"""Case ip-example: the closed loop for every thesis h, inclusion, the blind controller, the CLI."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.cases.ip_example import inclusion_violations
+from ccbook.cli import main
+from ccbook.disturbances import RandomPiecewise
+from ccbook.errors import InvalidInput
+from ccbook.widgets import explore_case
+
+HS = [0.1, 0.2, 0.3, 0.5]
+
+
+@pytest.fixture(scope="module")
+def case():
+    return get_case("ip-example")
+
+
+@pytest.fixture(scope="module")
+def designs(case):
+    return {h: case.design(case.parse({"h": h, "tuning": "grid"})) for h in HS}
+
+
+@pytest.mark.parametrize("h", HS)
+def test_switched_law_keeps_state_input_and_inclusion(case, designs, h):
+    params = case.parse({"h": h, "tuning": "grid"})
+    traj, m = case.simulate(params, "switched", designs[h])
+    assert m["max_constraint"] <= 1.0 and m["max_abs_u"][0] <= params["u_max"]
+    assert m["inclusion_violations"] == 0 and m["max_sample_gap"] <= 0.0
+    assert 0 < m["mpc_steps"] < m["samples"] and len(m["switching_times"]) >= 1
+    assert m["max_level_in_safe_set"] <= 1.0  # once inside ℛ the predictor stayed there
+    assert m["final_error_norm"] < 0.5
+
+
+@pytest.mark.parametrize("h", HS)
+def test_inclusion_under_random_admissible_disturbances_and_initial_states(case, designs, h, rng):
+    params = case.parse({"h": h, "tuning": "grid", "t_final": 6.0})
+    z0 = np.array(params["z0"])
+    for _ in range(3):
+        x0 = rng.uniform(z0[:2], z0[2:])
+        w = RandomPiecewise(params["w_hi"], rng.uniform(0.01, 0.5), rng, 6.0, lower=params["w_lo"])
+        traj, _ = case.run(params, "switched", designs[h], x0=x0, disturbance=w)
+        assert inclusion_violations(traj) == 0
+        assert np.all(case.polytope(params).contains(traj.x))
+
+
+def test_a_disturbance_outside_the_assumed_bounds_breaks_the_inclusion(case, designs):
+    params = case.parse({"w_bias": 2.0, "t_final": 4.0})  # w ≈ 2 ≫ w_hi = 0.25
+    traj, _ = case.run(params, "switched", designs[0.2])
+    assert inclusion_violations(traj) > 0  # the check can fail: Assumption 4 matters
+
+
+def test_the_controller_ignores_the_state_it_is_given(case, designs):
+    params = case.parse({})
+    a = case.controller("switched", designs[0.2], params)
+    b = case.controller("switched", designs[0.2], params)
+    a.reset()
+    b.reset()
+    rng = np.random.default_rng(0)
+    for k in range(1500):
+        t = k * 1e-3
+        assert a(t, (5.0, 5.0)) == b(t, tuple(rng.normal(scale=100.0, size=2)))
+
+
+def test_printed_model_reading_has_no_design(case):
+    params = case.parse({"c21": 0.2, "tuning": "grid"})
+    assert case.predictor(params).width_abscissa() > 0
+    with pytest.raises(Exception) as info:
+        case.design(params)
+    assert "no design" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "overrides, argument",
+    [
+        ({"w_lo": 0.3}, "w_lo"),
+        ({"z0": "5.5,3.2,6.8,6.9"}, "z0"),
+        ({"z0": "3.2,3.2,4.8,6.9"}, "z0"),
+        ({"N": 0}, "N"),
+        ({"h": 0}, "h"),
+        ({"h": -0.1}, "h"),
+        ({"h": 0.2005}, "h"),
+    ],
+)
+def test_bad_parameters(case, overrides, argument):
+    with pytest.raises(InvalidInput) as info:
+        case.parse(overrides)
+    assert info.value.argument == argument
+
+
+def test_cli_simulate_reports_inclusion_and_mpc_steps(capsys):
+    for controller in ("switched", "mpc", "feedback"):
+        assert (
+            main(["simulate", "ip-example", "--json", "--controller", controller, "--set", "t_final=3"]) == 0
+        )
+        out = json.loads(capsys.readouterr().out)
+        m = out["metrics"]
+        assert out["controller"] == controller and m["inclusion_violations"] == 0
+        assert m["samples"] == 15 and m["updates"] == 15
+        assert m["mpc_steps"] == {"switched": m["mpc_steps"], "mpc": 15, "feedback": 0}[controller]
+
+
+@pytest.mark.parametrize(
+    "args, code, words",
+    [
+        (("simulate", "ip-example", "--set", "w_lo=0.5"), 2, "w_lo"),
+        (("simulate", "ip-example", "--set", "N=0"), 2, "N"),
+        (("design", "ip-example", "--set", "z0=0,0,1,1"), 2, "z0"),
+        (("design", "ip-example", "--form", "thesis", "--set", "alpha=1e4"), 3, "lemma 6"),
+        (("design", "ip-example", "--set", "h=0.1"), 3, "hint"),
+    ],
+)
+def test_cli_errors(args, code, words, capsys):
+    assert main(list(args)) == code
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err
+
+
+def test_explore_panel_runs_and_reports(case):
+    panel = explore_case("ip-example", t_final=3.0)
+    assert panel.error is None and "inclusion violations 0" in panel.status.value
+    good = panel.result
+    panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) has no design at h = 0.1
+    assert panel.error is not None and panel.result is good
+    panel.controls["tuning"].value = "grid"
+    assert panel.error is None and panel.result is not good
