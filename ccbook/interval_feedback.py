@@ -45,6 +45,7 @@ import numpy as np
 
 from .design import Design
 from .errors import InfeasibleDesign, InvalidInput
+from .lemma6_printed import printed_lmis, stack
 from .lmi import Lmi, LmiProgram, block, diag
 from .predictor import SampledPredictor, sign_patterns
 from .safe_set import design_record, interval_faces
@@ -103,7 +104,7 @@ class IntervalFeedbackDesign:
         else:
             par["gamma"] = cp.Parameter(nonneg=True, name="gamma")
             var.update({k: cp.Variable(m, name=k) for k in ("q0", "q1", "q2", "r1", "r2", "r3")})
-            lmis = self._thesis_lmis(m)
+            lmis = printed_lmis(m)
         self.lmis = lmis
         self.program = LmiProgram(
             f"lemma 6 ({form})", var, par, lmis, objective=lambda v: cp.sum(cp.log(v["x1"]))
@@ -131,13 +132,13 @@ class IntervalFeedbackDesign:
             Lmi("(38) decrease", decrease, strict=False),
             Lmi(
                 "multipliers >= 0",
-                lambda v: -_stack(v["N"], v["N1"], v["N2"]),
+                lambda v: -stack(v["N"], v["N1"], v["N2"]),
                 strict=False,
                 elementwise=True,
             ),
             Lmi(
                 "0 <= R0~ <= mu X1",
-                lambda v: _stack(-v["r0"], v["r0"] - v["mu"] * v["x1"]),
+                lambda v: stack(-v["r0"], v["r0"] - v["mu"] * v["x1"]),
                 strict=False,
                 elementwise=True,
             ),
@@ -174,48 +175,6 @@ class IntervalFeedbackDesign:
                 )
             )
         return lmis
-
-    def _thesis_lmis(self, m: int) -> list[Lmi]:
-        Z = np.zeros((m, m))
-        eye = np.eye(m)
-
-        def printed_38a(v):
-            X1, Bb = diag(v["x1"]), v["Bbar"]
-            col = [
-                X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
-                X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
-                X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
-                X1 + v["Y3"] @ Bb.T,
-                X1,
-                v["Y3"] @ Bb.T,
-            ]
-            g = v["gamma"] * eye
-            return block(
-                [
-                    [-X1 + diag(v["q0"]), diag(v["r1"]), diag(v["r2"]), Z, Z, Z, col[0]],
-                    [None, diag(v["q1"]), diag(v["r3"]), Z, Z, Z, col[1]],
-                    [None, None, diag(v["q2"]), Z, Z, Z, col[2]],
-                    [None, None, None, -diag(v["r0"]), Z, Z, col[3]],
-                    [None, None, None, None, -g, Z, col[4]],
-                    [None, None, None, None, None, -g, col[5]],
-                    [None, None, None, None, None, None, -X1],
-                ]
-            )
-
-        def printed_38b(v):
-            lhs = v["q0"] + _minimum(v["q1"], v["q2"]) + 2 * _minimum(v["r1"], v["r2"])
-            return v["alpha"] * v["x1"] - lhs
-
-        return [
-            Lmi("(38a) printed", printed_38a, strict=False),
-            Lmi("(38b) printed", printed_38b, strict=False, elementwise=True),
-            Lmi(
-                "signs of Lemma 6",
-                lambda v: _stack(-v["x1"], -v["q0"], v["q1"], v["q2"], -v["r0"], -v["r1"], -v["r2"]),
-                elementwise=True,
-            ),
-            Lmi("R0~ <= mu I", lambda v: v["r0"] - v["mu"], strict=False, elementwise=True),
-        ]
 
     def parameter_values(self, sampled: SampledPredictor, alpha, r0_bound, gamma=1e2) -> dict:
         """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks)."""
@@ -322,17 +281,6 @@ def _d_at_origin(sampled: SampledPredictor, u_bound) -> np.ndarray:
     """Entrywise bound of |d_k| at ẑ_k = 0 when |u_k| ≤ u_bound: |δ_k| + Φ*(|δ| + |ℬ| u_bound)."""
     ip = sampled.ip
     return np.abs(sampled.delta_k) + sampled.Phi @ (np.abs(ip.delta) + np.abs(ip.calB) @ u_bound)
-
-
-def _stack(*parts):
-    """Flatten and concatenate (numpy or cvxpy) arrays into one vector."""
-    if any(isinstance(x, cp.Expression) for x in parts):
-        return cp.hstack([cp.vec(x, order="F") for x in parts])
-    return np.concatenate([np.asarray(x, dtype=float).reshape(-1, order="F") for x in parts])
-
-
-def _minimum(a, b):
-    return cp.minimum(a, b) if isinstance(a, cp.Expression) else np.minimum(a, b)
 
 
 def _ys(v, s, j):

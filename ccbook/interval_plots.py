@@ -159,10 +159,9 @@ def chapter4_figures(runs: dict, open_loop: dict, polytope, u_max: float) -> dic
         plotting.plot_ellipsoid(ax, ell, coords=(2, 3), label="ℛ on (x̄₁, x̄₂)")
         plotting.plot_phase(ax, run["switched"][0], polytope=polytope, color="k", lw=1)
         plotting.plot_phase(ax, run["mpc"][0], polytope=polytope, color=MPC_COLOUR, lw=1, ls="--")
-        ax.set_title(f"h = {h:g}")
+        ax.set_title(f"Fig. 17, h = {h:g}: switched (black), MPC always (dashed)", fontsize=8)
         ax.set_aspect("equal")
     np.atleast_1d(axes)[0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("Fig. 17: phase portraits, switched (black) and MPC always (dashed)")
     out["fig17_phase"] = fig
     fig = plotting.agg_figure(figsize=(8, 1.9 * len(runs)), layout="constrained")
     axes = fig.subplots(len(runs), 1, sharex=True, squeeze=False)[:, 0]

@@ -18,10 +18,10 @@ restricted to one region sequence by linear sign constraints, so its prediction 
 plan shifted) and descends: where a sign constraint binds (zero slack, positive multiplier: the
 optimum presses against a region boundary), the neighbouring regions across it are tried and kept
 if the cost drops; with no binding sign constraint the point satisfies the KKT conditions of the
-piecewise problem and the search stops. The cost decreases strictly
-at every accepted move, so the search ends, at a point optimal in its region that no boundary move
-improves (a local optimum of Problem 1). The tests compare it with a brute-force grid search over the
-inputs for short horizons.
+piecewise problem and the search stops. The cost decreases strictly at every accepted move, so the
+search ends: at a point optimal in its region that no boundary move improves (a local optimum of
+Problem 1), or once a move gains less than ``rel_tol`` of the cost. The tests compare it with a
+brute-force grid search over the inputs for short horizons.
 
 The terminal constraint iii) is softened by a slack with an exact-penalty weight (from far away it
 cannot be met in N steps, and Problem 1 would be infeasible); i) is softened the same way so the
@@ -58,7 +58,8 @@ class MpcStep:
     cost : float
         The true cost of Problem 1 (with the exact slacks) along ``trajectory``.
     status : str
-        ``"local optimum"`` (no boundary move improves) or ``"iteration limit"``.
+        ``"local optimum"`` (no boundary move improves), ``"within tolerance"`` (the last move improved
+        the cost by less than ``rel_tol``) or ``"iteration limit"``.
     iterations : int
         QP solves used.
     terminal_slack, state_slack : float
@@ -92,12 +93,16 @@ class IntervalMPC:
     M : array_like, shape (p, p), symmetric positive definite
     max_iter : int
         Most QP solves per call.
+    rel_tol : float
+        Stop when a boundary move lowers the cost by less than this fraction.
     """
 
-    def __init__(self, n, p, polytope, N=10, W=None, H=None, M=None, max_iter: int = 20):
+    def __init__(
+        self, n, p, polytope, N=10, W=None, H=None, M=None, max_iter: int = 20, rel_tol: float = 1e-4
+    ):
         if int(N) != N or N < 1:
             raise InvalidInput("N", N, "must be an integer ≥ 1")
-        self.n, self.p, self.N, self.max_iter = n, p, int(N), int(max_iter)
+        self.n, self.p, self.N, self.max_iter, self.rel_tol = n, p, int(N), int(max_iter), float(rel_tol)
         m = 2 * n
         self.W = _weight("W", np.eye(m) if W is None else W, m)
         self.H = _weight("H", 1e3 * np.eye(m) if H is None else H, m)
@@ -216,7 +221,11 @@ class IntervalMPC:
             if best is not None and cost >= best.cost - 1e-9 * (1.0 + abs(best.cost)):
                 status = "local optimum"
                 break
+            small_step = best is not None and cost >= best.cost * (1.0 - self.rel_tol)
             best = MpcStep(u_new, traj, cost, status, it, sT, sX, spent)
+            if small_step:
+                status = "within tolerance"
+                break
             slack = SG @ u_new.reshape(-1) + Sc
             dual = np.asarray(self._signs.dual_value, dtype=float)
             active = (np.abs(slack) <= 1e-7 * (1.0 + np.max(np.abs(Sc)))) & (

@@ -50,7 +50,7 @@ def test_the_result_is_the_true_predictor_and_respects_the_input_bound(setup, rn
         np.testing.assert_allclose(step.trajectory, sampled.run(z0, step.u), atol=1e-12)
         assert step.cost == pytest.approx(mpc.true_cost(step.trajectory, step.u)[0])
         assert np.all(np.abs(step.u) <= sampled.u_max * (1 + 1e-9))
-        assert step.status == "local optimum"
+        assert step.status in ("local optimum", "within tolerance")
 
 
 @pytest.mark.parametrize("h", [0.1, 0.2, 0.3, 0.5])
