@@ -67,7 +67,7 @@ class IntervalFeedbackDesign:
         The state constraints 𝒳 = {x : b x ≤ 1} of (29).
     form : {"valid", "thesis"}
     theta : float
-        Share of u_max granted to the state part of û in Assumption 5 (the rest to S1 δ_k).
+        Share of u_max granted to the state part of û in Assumption 5 (the rest to S1 d_k).
     """
 
     def __init__(self, n: int, p: int, polytope: Polytope, form: str = "valid", theta: float = 0.9):

@@ -135,7 +135,8 @@ class IpExample(Case):
         """(35) for the parameters' h, u_max and Euler step."""
         return self.predictor(params).sample(params["h"], params["u_max"], params["dt"])
 
-    def _designer(self, params, form, fresh=False) -> IntervalFeedbackDesign:
+    def designer(self, params, form: str = "valid", fresh: bool = False) -> IntervalFeedbackDesign:
+        """The compiled Lemma 6 problem for this form and constraint box (kept on the instance)."""
         key = (form, tuple(params["x_bar"]))
         if fresh or key not in self._designers:
             designer = IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
@@ -153,12 +154,12 @@ class IpExample(Case):
     def design(self, params, form=None, solver="CLARABEL"):
         """Re-solve Lemma 6 (the compiled problem) for these parameters."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self._designer(params, form), params)
+        return self._solve(self.designer(params, form), params)
 
     def rebuild(self, params, form=None, solver="CLARABEL"):
         """Compile Lemma 6 again and solve it."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self._designer(params, form, fresh=True), params)
+        return self._solve(self.designer(params, form, fresh=True), params)
 
     def mpc(self, params) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M))."""
