@@ -227,17 +227,10 @@ class AemDesign:
         if self.F is not None and r != 0:
             mats["P_r"] = P / r**2
         scalars = {"log_det_X1": logdet(X1), "gamma": vals["gamma"], "delta": float(sol.values["s"][0])}
-        design = Design(
-            self.name,
-            self.form,
-            mats,
-            scalars,
-            solver,
-            sol.status,
-            elapsed,
-            sol.margins,
-            {},
-            {"form": self.form},
+        design = replace(
+            sol.to_design(self.name, self.form, mats, scalars, params={"form": self.form}),
+            solver=solver,
+            solve_time=elapsed,
         )
         return replace(design, checks=self.checks(design, r, z0))
 

@@ -190,6 +190,21 @@ class Solution:
     solve_time: float
     margins: Mapping[str, Margin] = field(default_factory=dict)
 
+    def to_design(self, name, form, matrices, scalars=None, checks=None, params=None) -> Design:
+        """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
+        return Design(
+            name,
+            form,
+            matrices,
+            scalars or {},
+            self.solver,
+            self.status,
+            self.solve_time,
+            self.margins,
+            checks or {},
+            params or {},
+        )
+
 
 class LmiProgram:
     """A cvxpy problem compiled once from named LMIs and re-solved with new Parameter values.

@@ -16,7 +16,15 @@ from .affine import columns, compile_affine
 from .errors import InvalidInput
 from .validation import as_matrix, as_square
 
-__all__ = ["LinearPlant", "Pendulum", "EtExamplePlant", "et_example_lpv", "require_controllable"]
+__all__ = [
+    "LinearPlant",
+    "Pendulum",
+    "BilinearPlant",
+    "IpExamplePlant",
+    "EtExamplePlant",
+    "et_example_lpv",
+    "require_controllable",
+]
 
 
 def require_controllable(A, B, name: str = "(A, B)") -> None:
@@ -119,15 +127,18 @@ class Pendulum:
         )
 
 
-# Chapter 5: the nonlinear example of section 5.4.
+# Chapters 4 and 5: the nonlinear examples of sections 4.4 and 5.4.
+class BilinearPlant:
+    """ẋ₁ = −x₁ + (1 + c12 x₁) x₂ + w,  ẋ₂ = (c21 x₁ − 1) x₂ + u + w.
 
+    The examples of section 4.4 (printed c12 = 0.01, c21 = 0.2) and section 5.4 (c12 = 1, c21 = 2).
+    A0 = [[−1, 1], [0, −1]], B = (0, 1)ᵀ, D = (1, 1)ᵀ; n = 2, p = 1, q = 1. The input is applied as
+    given (no actuator limit inside the plant), so a simulation shows whether a law respects u_max.
 
-class EtExamplePlant:
-    """ẋ1 = −x1 + (1 + x1) x2 + w,  ẋ2 = (2 x1 − 1) x2 + u + w  (section 5.4).
-
-    n = 2 states, p = 1 input, q = 1 disturbance; B = (0, 1)ᵀ and D = (1, 1)ᵀ. The input is applied as
-    given (no actuator limit inside the plant), so a simulation shows whether a law respects |u| ≤ u_max.
-    :func:`et_example_lpv` gives its polytopic description (Assumption 6).
+    Parameters
+    ----------
+    c12, c21 : float
+        Coefficients of the products x₁x₂ in ẋ₁ and ẋ₂.
     """
 
     n, p, q = 2, 1, 1
@@ -135,17 +146,59 @@ class EtExamplePlant:
     B = np.array([[0.0], [1.0]])
     D = np.array([[1.0], [1.0]])
 
+    def __init__(self, c12: float, c21: float):
+        self.c12 = float(np.asarray(c12, dtype=float))
+        self.c21 = float(np.asarray(c21, dtype=float))
+        if not (np.isfinite(self.c12) and np.isfinite(self.c21)):
+            raise InvalidInput("c21", (c12, c21), "coefficients must be finite")
+
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
         x1, x2 = x
-        w0 = w[0]
-        return (-x1 + (1.0 + x1) * x2 + w0, (2.0 * x1 - 1.0) * x2 + u[0] + w0)
+        return (-x1 + (1.0 + self.c12 * x1) * x2 + w[0], (self.c21 * x1 - 1.0) * x2 + u[0] + w[0])
 
-    @staticmethod
-    def field(x) -> np.ndarray:
-        """The drift f(x) without input and disturbance, vectorized: x shape (..., 2) → (..., 2)."""
+    def field(self, x) -> np.ndarray:
+        """The drift f(x) (u = w = 0) for x of shape (..., 2), vectorized."""
         x = np.asarray(x, dtype=float)
         x1, x2 = x[..., 0], x[..., 1]
-        return np.stack([-x1 + (1.0 + x1) * x2, (2.0 * x1 - 1.0) * x2], axis=-1)
+        return np.stack([-x1 + (1.0 + self.c12 * x1) * x2, (self.c21 * x1 - 1.0) * x2], axis=-1)
+
+    def scheduling(self, x_bar):
+        """The factorization f(x) = (A0 + θ₁E₁₂ + θ₂E₂₁)x with θ₁ = c12 x₁, θ₂ = c21 x₂ on |x_i| ≤ x̄_i.
+
+        Returns the two :class:`ccbook.lpv.Scheduling` terms for :func:`ccbook.lpv.polytopic_model`.
+        """
+        from .lpv import Scheduling, affine_range
+
+        x_bar = np.asarray(x_bar, dtype=float)
+        E12 = np.array([[0.0, 1.0], [0.0, 0.0]])
+        E21 = np.array([[0.0, 0.0], [1.0, 0.0]])
+        c12, c21 = self.c12, self.c21
+        return [
+            Scheduling(
+                f"{c12:g} x1 at (1, 2)", E12, lambda x: c12 * x[..., 0], *affine_range([c12, 0.0], x_bar)
+            ),
+            Scheduling(
+                f"{c21:g} x2 at (2, 1)", E21, lambda x: c21 * x[..., 1], *affine_range([0.0, c21], x_bar)
+            ),
+        ]
+
+
+class IpExamplePlant(BilinearPlant):
+    """Section 4.4 with c12 = 0.01 and, by default, c21 = 0.02.
+
+    The thesis prints c21 = 0.2, but its printed vertices (±0.14 at (2, 1) on |x_i| < 7) follow from
+    c21 = 0.02; chapter 4's notebook shows both readings and why the workbook uses 0.02.
+    """
+
+    def __init__(self, c12: float = 0.01, c21: float = 0.02):
+        super().__init__(c12, c21)
+
+
+class EtExamplePlant(BilinearPlant):
+    """Section 5.4: c12 = 1, c21 = 2 (the printed A_j follow from this model on |x1| < 2, |x2| < 1)."""
+
+    def __init__(self):
+        super().__init__(1.0, 2.0)
 
 
 def et_example_lpv(x_bar=(2.0, 1.0)):
@@ -159,22 +212,13 @@ def et_example_lpv(x_bar=(2.0, 1.0)):
     Returns
     -------
     ccbook.lpv.PolytopicModel
-        Scheduling θ1 = x1 at entry (1, 2) and θ2 = 2 x2 at entry (2, 1), A0 = [[−1, 1], [0, −1]]:
-        f1 = −x1 + x2 + θ1 x2 and f2 = −x2 + θ2 x1. On the thesis's box the four vertices are the
-        printed A_1 … A_4 (up to order).
+        Scheduling θ1 = x1 at entry (1, 2) and θ2 = 2 x2 at entry (2, 1): on the thesis's box the
+        four vertices are the printed A_1 … A_4 (up to order).
     """
-    from .lpv import Scheduling, affine_range, polytopic_model
+    from .lpv import polytopic_model
     from .validation import as_vector
 
     x_bar = as_vector("x_bar", x_bar, 2)
     if np.any(x_bar <= 0):
         raise InvalidInput("x_bar", x_bar, "must be positive half-widths")
-    E12 = np.array([[0.0, 1.0], [0.0, 0.0]])
-    E21 = np.array([[0.0, 0.0], [1.0, 0.0]])
-    lo1, hi1 = affine_range([1.0, 0.0], x_bar)
-    lo2, hi2 = affine_range([0.0, 2.0], x_bar)
-    terms = [
-        Scheduling("x1 at (1, 2)", E12, lambda x: x[..., 0], lo1, hi1),
-        Scheduling("2 x2 at (2, 1)", E21, lambda x: 2.0 * x[..., 1], lo2, hi2),
-    ]
-    return polytopic_model(EtExamplePlant.A0, terms)
+    return polytopic_model(BilinearPlant.A0, EtExamplePlant().scheduling(x_bar))

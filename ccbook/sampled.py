@@ -252,17 +252,13 @@ class Lemma7Design:
                 "max of xᵀRx over ℰ(P) ≤ 1",
             ),
         }
-        return Design(
-            name=self.name,
-            form=self.form,
-            matrices={"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X1 / p_ratio, "Y": sol.values["Y"]},
-            scalars={"log_det_X1": float(np.linalg.slogdet(X1)[1]), "volume": safe.volume()},
-            solver=solver,
-            status=sol.status,
-            solve_time=sol.solve_time,
-            margins=sol.margins,
-            checks=checks,
-            params=params,
+        return sol.to_design(
+            self.name,
+            self.form,
+            {"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X1 / p_ratio, "Y": sol.values["Y"]},
+            {"log_det_X1": float(np.linalg.slogdet(X1)[1]), "volume": safe.volume()},
+            checks,
+            params,
         )
 
 

@@ -165,17 +165,13 @@ class SaturationDesign:
             checks["safe_set_in_constraints"] = Check(
                 "safe_set_in_constraints", worst <= 1.0, worst, "max_i b_i x over ℰ(R) ≤ 1"
             )
-        return Design(
-            name=self.name,
-            form="classical",
-            matrices={"R": R, "K": K, "G0": G0, "W": W, "Delta": np.diag(1.0 / sol.values["s"])},
-            scalars={"log_det_W": float(np.linalg.slogdet(W)[1]), "volume": safe.volume()},
-            solver=solver,
-            status=sol.status,
-            solve_time=sol.solve_time,
-            margins=sol.margins,
-            checks=checks,
-            params=params,
+        return sol.to_design(
+            self.name,
+            "classical",
+            {"R": R, "K": K, "G0": G0, "W": W, "Delta": np.diag(1.0 / sol.values["s"])},
+            {"log_det_W": float(np.linalg.slogdet(W)[1]), "volume": safe.volume()},
+            checks,
+            params,
         )
 
 

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 from .base import Case, Param
 from .et_example import EtExample
+from .ip_example import IpExample
 from .pendulum import PendulumCase
 from .saturation_demo import SaturationDemo
 
 __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter"]
 
-CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, PendulumCase, EtExample)}
+CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample)}
 
 
 def case_names() -> list[str]:
