@@ -1,12 +1,81 @@
 """ccbook: an interactive workbook on robust control of systems with input saturation and state
 constraints, after the thesis *New Robust Control Strategies for Dynamical Systems with Input
-Saturation and State Constraints*.
+Saturation and State Constraints* (A. Gutiérrez Ortega).
 
-The package is a set of small modules, imported explicitly (``from ccbook.sets import Ellipsoid``);
-importing ``ccbook`` itself loads nothing heavy. Layers, left to right:
+Architecture
+------------
+Subpackages are layers; each imports only the layers below it (``lint-imports`` checks this):
 
-errors, validation → sets, intervals → lmi, design modules (sector, ...) → controllers, models,
-disturbances → simulate → plotting → cases → widgets → cli.
+============  ======================================================================================
+``cases``     the named thesis examples: parameters, design, simulation, figures, Explore panel (top)
+``views``     plotting (matplotlib), per-example drawings and the Explore panel (ipywidgets)
+``methods``   one folder per thesis chapter: ``saturation`` (ch. 2), ``ism`` (ch. 3), ``interval``
+              (ch. 4), ``sampled`` (ch. 5); each holds its LMIs, its design objects and its own law
+``thesis``    what the thesis printed: numbers and printed forms of the LMIs, in one place
+``sim``       the simulation engine, the plants, generic controllers and disturbances
+``lmi``       the LMI machinery (cvxpy), the shared set conditions and the ``Design`` record
+``core``      sets, interval arithmetic, LPV descriptions, compiled affine maps (numpy and scipy only)
+============  ======================================================================================
+
+``errors`` and ``validation`` sit under everything; ``cli`` and ``bench`` sit on top. The data flow is
+model (``sim.plants``) → design (``methods``, solved with ``lmi``) → certificate (``Design.checks``)
+→ simulation (``sim.engine``) → picture (``views``) → panel (``views.panel`` via ``cases``).
+
+Public imports
+--------------
+Everything a notebook needs is importable from the top, lazily (``import ccbook`` loads nothing
+heavy; ``from ccbook import Ellipsoid`` loads only ``ccbook.core.sets``)::
+
+    from ccbook import Ellipsoid, Polytope, get_case, explore_case, simulate
+
+``ccbook.__all__`` lists these names. Deeper module paths are the package's own business and may move.
 """
 
+from importlib import import_module
+
 __version__ = "0.1.0"
+
+_PUBLIC = {
+    "ccbook.errors": ("CcbookError", "InvalidInput", "InfeasibleDesign"),
+    "ccbook.core.sets": ("Ellipsoid", "Polytope"),
+    "ccbook.core.intervals": ("pos", "neg", "product_bounds", "interval_product_bounds", "require_metzler"),
+    "ccbook.core.lpv": ("polytopic_model",),
+    "ccbook.lmi.program": ("Lmi", "LmiProgram", "block", "diag", "he", "recheck"),
+    "ccbook.lmi.record": ("Design", "Check", "Margin"),
+    "ccbook.lmi.inscribed": ("inscribed_ellipsoid",),
+    "ccbook.sim.engine": ("simulate", "metrics", "Trajectory"),
+    "ccbook.sim.controllers": ("Linear", "SaturatedLinear", "SampleAndHold", "saturation", "dead_zone"),
+    "ccbook.sim.disturbances": ("Zero", "Constant", "Sinusoid", "RandomPiecewise", "WorstCase"),
+    "ccbook.sim.plants": ("LinearPlant", "Pendulum", "IpExamplePlant", "EtExamplePlant", "et_example_lpv"),
+    "ccbook.methods.saturation": ("SaturationDesign",),
+    "ccbook.methods.ism.law": ("IsmGain", "IsmController", "extended_system", "projector", "sliding_matrix"),
+    "ccbook.methods.ism.theorem1": ("IsmDesign",),
+    "ccbook.methods.interval.feedback": ("IntervalFeedbackDesign",),
+    "ccbook.methods.interval.mpc": ("IntervalMPC",),
+    "ccbook.methods.interval.controller": ("feedback_law",),
+    "ccbook.methods.sampled.lemma7": ("Lemma7Design",),
+    "ccbook.methods.sampled.period": ("Lemma8Check", "Lemma9Design"),
+    "ccbook.methods.sampled.krasovskii": ("largest_feasible",),
+    "ccbook.methods.sampled.trigger": ("Rule73", "excursion_radius", "thesis_epsilon", "threshold_level"),
+    "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
+    "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
+    "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
+}
+_WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
+_WHERE["plotting"] = "ccbook.views.plotting"
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name):
+    """Import a public name on first use (PEP 562), so ``import ccbook`` stays light."""
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'ccbook' has no attribute {name!r}")
+    if name == "plotting":
+        return import_module(module)
+    return getattr(import_module(module), name)
+
+
+def __dir__():
+    return __all__

@@ -13,11 +13,11 @@ from statistics import median
 
 import numpy as np
 
-from .cases import get_case
-from .controllers import SaturatedLinear
-from .models import LinearPlant
-from .plotting import agg_figure
-from .simulate import simulate
+from ccbook.cases import get_case
+from ccbook.sim.controllers import SaturatedLinear
+from ccbook.sim.engine import simulate
+from ccbook.sim.plants import LinearPlant
+from ccbook.views.plotting import agg_figure
 
 __all__ = ["bench_case", "bench_engine", "TARGETS"]
 

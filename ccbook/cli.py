@@ -11,8 +11,8 @@ import json
 import sys
 from pathlib import Path
 
-from .cases import CASES, case_names, cases_of_chapter, get_case
-from .errors import InfeasibleDesign, InvalidInput
+from ccbook.cases import CASES, case_names, cases_of_chapter, get_case
+from ccbook.errors import InfeasibleDesign, InvalidInput
 
 __all__ = ["main"]
 
@@ -123,7 +123,7 @@ def _cmd_figures(args) -> int:
         chapters = [chapter]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    from .plotting import book_style
+    from ccbook.views.plotting import book_style
 
     for chapter in chapters:
         for name in cases_of_chapter(chapter):
@@ -137,7 +137,7 @@ def _cmd_figures(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from .bench import bench_case, bench_engine
+    from ccbook.bench import bench_case, bench_engine
 
     names = [get_case(args.case).name] if args.case else case_names()
     report = {"engine": bench_engine(args.runs), "cases": {n: bench_case(n, args.runs) for n in names}}

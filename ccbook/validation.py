@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InvalidInput
+from ccbook.errors import InvalidInput
 
 __all__ = [
     "as_array",

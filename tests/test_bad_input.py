@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from ccbook.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
-from ccbook.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase
+from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.models import LinearPlant
-from ccbook.sector import SaturationDesign
-from ccbook.sets import Ellipsoid, Polytope
+from ccbook.methods.saturation import SaturationDesign
+from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase
+from ccbook.sim.plants import LinearPlant
 
 NAN2 = np.array([[1.0, np.nan], [0.0, 1.0]])
 A = np.array([[0.0, 1.0], [1.0, 0.0]])

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from ccbook.controllers import (
+from ccbook.errors import InvalidInput
+from ccbook.sim.controllers import (
     EventTriggered,
     Linear,
     SampleAndHold,
@@ -12,7 +13,6 @@ from ccbook.controllers import (
     dead_zone,
     saturation,
 )
-from ccbook.errors import InvalidInput
 
 
 def test_saturation_and_dead_zone():

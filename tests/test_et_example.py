@@ -9,10 +9,10 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.cli import main
-from ccbook.disturbances import WorstCase
+from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.models import EtExamplePlant
-from ccbook.sets import Ellipsoid
+from ccbook.sim.disturbances import WorstCase
+from ccbook.sim.plants import EtExamplePlant
 
 
 @pytest.fixture(scope="module")
@@ -150,7 +150,7 @@ def test_cli_form_key_selects_the_printed_form(capsys):
 
 
 def test_explore_panel_runs_and_keeps_the_last_drawing(example):
-    from ccbook.widgets import explore_case
+    from ccbook.cases import explore_case
 
     panel = explore_case("et-example")
     assert panel.error is None and "h̄" in panel.status.value

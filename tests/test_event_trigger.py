@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 
-from ccbook.controllers import EventTriggered, SaturatedLinear
-from ccbook.disturbances import RandomPiecewise, Sinusoid
+from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InvalidInput
-from ccbook.event_trigger import (
+from ccbook.methods.sampled.trigger import (
     Rule73,
     SwitchedSampler,
     erosion_boundary,
@@ -14,10 +13,11 @@ from ccbook.event_trigger import (
     thesis_epsilon,
     threshold_level,
 )
-from ccbook.models import EtExamplePlant, et_example_lpv
-from ccbook.sets import Ellipsoid
-from ccbook.simulate import simulate
-from ccbook.zoh import c2d_check, sampled_check, spectral_radii, transition
+from ccbook.methods.sampled.zoh import c2d_check, sampled_check, spectral_radii, transition
+from ccbook.sim.controllers import EventTriggered, SaturatedLinear
+from ccbook.sim.disturbances import RandomPiecewise, Sinusoid
+from ccbook.sim.engine import simulate
+from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
 R = np.array([[0.68, 0.49], [0.49, 2.72]])

@@ -39,7 +39,7 @@ def _probe(template, module):
 
 
 def test_import_sets_loads_neither_matplotlib_cvxpy_nor_ipywidgets():
-    assert _probe(HEAVY, "ccbook.sets") == []
+    assert _probe(HEAVY, "ccbook.core.sets") == []
 
 
 def test_import_ccbook_loads_nothing_heavy():
@@ -47,18 +47,18 @@ def test_import_ccbook_loads_nothing_heavy():
 
 
 def test_only_widgets_imports_ipywidgets():
-    for module in ("ccbook.cases", "ccbook.cli", "ccbook.plotting", "ccbook.sector"):
+    for module in ("ccbook.cases", "ccbook.cli", "ccbook.views.plotting", "ccbook.methods.saturation"):
         assert "ipywidgets" not in _probe(HEAVY, module), module
 
 
 def test_no_module_writes_printoptions_filters_or_rcparams_at_import():
     modules = [
-        "ccbook.lmi",
-        "ccbook.sector",
-        "ccbook.simulate",
-        "ccbook.plotting",
+        "ccbook.lmi.program",
+        "ccbook.methods.saturation",
+        "ccbook.sim.engine",
+        "ccbook.views.plotting",
         "ccbook.cases",
-        "ccbook.widgets",
+        "ccbook.views.panel",
         "ccbook.cli",
         "ccbook.bench",
     ]

@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
+from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.interval_feedback import IntervalFeedbackDesign
-from ccbook.ip_controller import feedback_law
-from ccbook.lmi import recheck
-from ccbook.safe_set import orthant_gains
-from ccbook.sets import Ellipsoid
+from ccbook.lmi.program import recheck
+from ccbook.methods.interval.controller import feedback_law
+from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.safe_set import orthant_gains
 
 # The printed solution of section 4.4 (h = 0.2, gamma = 1e2, alpha = 1e4)
 PRINTED = {

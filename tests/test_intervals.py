@@ -6,8 +6,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from ccbook.core.intervals import (
+    interval_product_bounds,
+    is_metzler,
+    neg,
+    pos,
+    product_bounds,
+    require_metzler,
+)
 from ccbook.errors import InvalidInput
-from ccbook.intervals import interval_product_bounds, is_metzler, neg, pos, product_bounds, require_metzler
 
 small = st.integers(-30, 30).map(lambda v: v / 10)
 

@@ -5,12 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from ccbook.cases import get_case
+from ccbook.cases import explore_case, get_case
 from ccbook.cases.ip_example import inclusion_violations
 from ccbook.cli import main
-from ccbook.disturbances import RandomPiecewise
 from ccbook.errors import InvalidInput
-from ccbook.widgets import explore_case
+from ccbook.sim.disturbances import RandomPiecewise
 
 HS = [0.1, 0.2, 0.3, 0.5]
 

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from ccbook.aem import AemDesign
 from ccbook.cases.pendulum import THESIS
+from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.ism import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
-from ccbook.ism_design import IsmDesign
-from ccbook.sets import Ellipsoid, Polytope
+from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
+from ccbook.methods.ism.theorem1 import IsmDesign
 
 C_P = 1.0 * 9.815 * 0.707 / (2 * 0.5)
 A = np.array([[0.0, 1.0], [-C_P, 0.0]])
@@ -160,7 +160,7 @@ def test_infeasible_and_bad_settings(valid):
 
 
 def test_one_shot_design_matches_the_compiled_one(valid):
-    from ccbook.ism_design import design_ism
+    from ccbook.methods.ism.theorem1 import design_ism
 
     once = design_ism(A, B, C, BOX, 6.0, 2.19, 0.1734, R_REF, z0=Z0, uncertainty=(E, FU))
     again = valid.solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)

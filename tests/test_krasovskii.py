@@ -1,4 +1,4 @@
-"""The descriptor-method LMIs (ccbook.krasovskii): a known benchmark, the search, and Lemmas 8–9."""
+"""The descriptor-method LMIs (ccbook.methods.sampled.krasovskii): a known benchmark, the search, and Lemmas 8–9."""
 
 import cvxpy as cp
 import numpy as np
@@ -7,11 +7,11 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.krasovskii import MarginProgram, largest_feasible, lemma8_lmis
-from ccbook.lmi import Lmi
-from ccbook.models import EtExamplePlant, et_example_lpv
-from ccbook.sampling_period import Lemma8Check, Lemma9Design
-from ccbook.zoh import sampled_check, spectral_radii
+from ccbook.lmi.program import Lmi
+from ccbook.methods.sampled.krasovskii import MarginProgram, largest_feasible, lemma8_lmis
+from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
+from ccbook.methods.sampled.zoh import sampled_check, spectral_radii
+from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 # Fridman's benchmark: ẋ = Ax + BKx(t_k) is stable under periodic sampling up to h ≈ 1.72 only.
 A_B = np.array([[0.0, 1.0], [0.0, -0.1]])

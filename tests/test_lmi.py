@@ -4,9 +4,9 @@ import cvxpy as cp
 import numpy as np
 import pytest
 
-from ccbook.design import Check, Design
 from ccbook.errors import CcbookError, InfeasibleDesign
-from ccbook.lmi import Lmi, LmiProgram, block, diag, he, logdet, recheck
+from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet, recheck
+from ccbook.lmi.record import Check, Design, Margin
 
 
 def _random_values(variables, rng):
@@ -174,3 +174,18 @@ def test_logdet_dispatch():
     assert logdet(np.diag([2.0, 3.0])) == pytest.approx(np.log(6.0))
     assert logdet(-np.eye(2)) == -np.inf
     assert isinstance(logdet(cp.Variable((2, 2), symmetric=True)), cp.Expression)
+
+
+def test_feasible_means_lmis_rechecked_and_certified_means_every_hypothesis():
+    ok = Margin("decrease", -1e-3, -5e-7, True, True)
+    bad = Margin("decrease", 2e-3, -5e-7, False, True)
+    x0 = Check("x0_in_safe_set", False, 1.2, "x0ᵀRx0 ≤ 1")
+    d = Design("demo", "valid", {"R": np.eye(2)}, margins={"decrease": ok}, checks={"x0_in_safe_set": x0})
+    assert d.feasible and not d.certified
+    rows = d.hypotheses()
+    assert [r["name"] for r in rows] == ["LMI decrease", "x0_in_safe_set"]
+    assert rows[1] == {"name": "x0_in_safe_set", "passed": False, "value": 1.2, "meaning": "x0ᵀRx0 ≤ 1"}
+    out = d.to_dict()
+    assert out["feasible"] is True and out["certified"] is False
+    d2 = Design("demo", "valid", {"R": np.eye(2)}, margins={"decrease": bad})
+    assert not d2.feasible and not d2.certified

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from ccbook.core.lpv import Scheduling, affine_range, polytopic_model
 from ccbook.errors import InvalidInput
-from ccbook.lpv import Scheduling, affine_range, polytopic_model
 
 E12 = np.array([[0.0, 1.0], [0.0, 0.0]])
 E21 = np.array([[0.0, 0.0], [1.0, 0.0]])

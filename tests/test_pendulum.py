@@ -8,9 +8,9 @@ import pytest
 from ccbook.cases import get_case
 from ccbook.cases.pendulum import THESIS
 from ccbook.cli import main
-from ccbook.disturbances import Constant, RandomPiecewise, WorstCase
+from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sets import Ellipsoid
+from ccbook.sim.disturbances import Constant, RandomPiecewise, WorstCase
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_cli_design_and_simulate(capsys):
 
 
 def test_panel_keeps_the_last_good_design_and_shows_the_map():
-    from ccbook.widgets import explore_case
+    from ccbook.cases import explore_case
 
     panel = explore_case("pendulum", t_final=3.0)
     assert panel.error is None and "★" in panel.summary.value

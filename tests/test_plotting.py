@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from ccbook import plotting
-from ccbook.sets import Ellipsoid, Polytope
-from ccbook.simulate import Trajectory
+from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.sim.engine import Trajectory
 
 
 def _traj(x, u=None):

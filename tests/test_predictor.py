@@ -5,10 +5,10 @@ import pytest
 from control import c2d, ss
 from scipy.integrate import solve_ivp
 
+from ccbook.core.lpv import polytopic_model
 from ccbook.errors import InvalidInput
-from ccbook.lpv import polytopic_model
-from ccbook.models import IpExamplePlant
-from ccbook.predictor import IntervalPredictor
+from ccbook.methods.interval.predictor import IntervalPredictor
+from ccbook.sim.plants import IpExamplePlant
 
 PRINTED_AJ = [np.array(m, float) for m in ([[0, 0.07], [0.14, 0]], [[0, 0.07], [-0.14, 0]],
                                            [[0, -0.07], [0.14, 0]], [[0, -0.07], [-0.14, 0]])]  # fmt: skip

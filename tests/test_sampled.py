@@ -1,15 +1,15 @@
-"""Lemma 7 (ccbook.sampled): the valid vertex form, the printed shift form, checks and bad input."""
+"""Lemma 7 (ccbook.methods.sampled.lemma7): the valid vertex form, the printed shift form, checks and bad input."""
 
 import numpy as np
 import pytest
 
-from ccbook.controllers import SaturatedLinear
-from ccbook.disturbances import WorstCase
+from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.models import EtExamplePlant, et_example_lpv
-from ccbook.sampled import Lemma7Design
-from ccbook.sets import Ellipsoid, Polytope
-from ccbook.simulate import simulate
+from ccbook.methods.sampled.lemma7 import Lemma7Design
+from ccbook.sim.controllers import SaturatedLinear
+from ccbook.sim.disturbances import WorstCase
+from ccbook.sim.engine import simulate
+from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D
 BOX = Polytope.box([2.0, 1.0])

@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from ccbook.cases.saturation_demo import A, B
-from ccbook.controllers import SaturatedLinear, dead_zone
+from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.models import LinearPlant
-from ccbook.sector import SaturationDesign, design_saturation
-from ccbook.sets import Ellipsoid, Polytope
-from ccbook.simulate import simulate
+from ccbook.methods.saturation import SaturationDesign, design_saturation
+from ccbook.sim.controllers import SaturatedLinear, dead_zone
+from ccbook.sim.engine import simulate
+from ccbook.sim.plants import LinearPlant
 
 BOX = Polytope.box([2.0, 2.0])
 

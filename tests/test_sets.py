@@ -6,8 +6,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.sets import Ellipsoid, Polytope
+from ccbook.lmi.inscribed import inscribed_ellipsoid
 
 finite = st.integers(-20, 20).map(lambda v: v / 10)  # no subnormal or huge entries
 
@@ -187,13 +188,13 @@ def test_unbounded_polytope_and_zero_face():
 
 
 def test_largest_ellipsoid_in_boxes():
-    E = Polytope.box([2.0, 1.0]).largest_ellipsoid()
+    E = inscribed_ellipsoid(Polytope.box([2.0, 1.0]))
     np.testing.assert_allclose(E.P, np.diag([1 / 4, 1.0]), atol=1e-5)
-    F = Polytope.box([3.0, 1.0], lower=[-1.0, -1.0]).largest_ellipsoid(centered=False)
+    F = inscribed_ellipsoid(Polytope.box([3.0, 1.0], lower=[-1.0, -1.0]), centered=False)
     np.testing.assert_allclose(F.center, [1.0, 0.0], atol=1e-5)
     np.testing.assert_allclose(F.P, np.diag([1 / 4, 1.0]), atol=1e-4)
     with pytest.raises(InvalidInput, match="unbounded"):
-        Polytope([[1.0, 0.0]]).largest_ellipsoid()
+        inscribed_ellipsoid(Polytope([[1.0, 0.0]]))
 
 
 @pytest.mark.parametrize(

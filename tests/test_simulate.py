@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from ccbook.controllers import Linear, SampleAndHold, SaturatedLinear
-from ccbook.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
+from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.models import LinearPlant
-from ccbook.sets import Polytope
-from ccbook.simulate import metrics, simulate
+from ccbook.sim.controllers import Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.plants import LinearPlant
 
 A = np.array([[0.0, 1.0], [-2.0, -0.5]])
 B = np.array([[0.0], [1.0]])

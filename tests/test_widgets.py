@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ccbook.widgets import explore_case
+from ccbook.cases import explore_case
 
 
 def test_panel_runs_once_with_defaults_and_reports_feasible():

@@ -10,13 +10,13 @@ instance, so re-solving with new slider values does not rebuild it, and two inst
 
 from __future__ import annotations
 
-from .base import Case, Param
-from .et_example import EtExample
-from .ip_example import IpExample
-from .pendulum import PendulumCase
-from .saturation_demo import SaturationDemo
+from ccbook.cases.base import Case, Param
+from ccbook.cases.et_example import EtExample
+from ccbook.cases.ip_example import IpExample
+from ccbook.cases.pendulum import PendulumCase
+from ccbook.cases.saturation_demo import SaturationDemo
 
-__all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter"]
+__all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter", "explore_case"]
 
 CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample)}
 
@@ -34,7 +34,7 @@ def get_case(name: str) -> Case:
     InvalidInput
         For an unknown name (the message lists the known ones).
     """
-    from ..errors import InvalidInput
+    from ccbook.errors import InvalidInput
 
     if name not in CASES:
         raise InvalidInput("case", name, "unknown case", hint="known cases: " + ", ".join(case_names()))
@@ -44,3 +44,14 @@ def get_case(name: str) -> Case:
 def cases_of_chapter(chapter: int) -> list[str]:
     """Names of the cases that belong to a thesis chapter."""
     return [name for name in case_names() if CASES[name].chapter == chapter]
+
+
+def explore_case(case: Case | str, **overrides):
+    """The Explore panel of a case, e.g. ``explore_case("saturation-demo", u_max=0.8)``.
+
+    ``case`` is a case name or a :class:`Case` instance (whose compiled problem the panel re-solves);
+    ``overrides`` set the starting value of any parameter. Needs ipywidgets.
+    """
+    from ccbook.views.panel import explore
+
+    return explore(get_case(case) if isinstance(case, str) else case, **overrides)

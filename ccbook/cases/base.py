@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from ..design import Design
-from ..errors import InvalidInput
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Design
 
 __all__ = ["Param", "Case"]
 

@@ -3,7 +3,7 @@
 The plant ẋ1 = −x1 + (1 + x1)x2 + w, ẋ2 = (2x1 − 1)x2 + u + w with |u| ≤ u_max, the box |x1| < 2,
 |x2| < 1 and x(0) = (−1.2, 0.45). The chain of designs: Lemma 7 (K, ℰ(R), ℰ(P)) → Lemma 8 (the hold
 h_min, with (77)) → Lemma 9 by Algorithm 5.2 (h̄, K2, ℰ(P_c)), then the threshold ε of the forced
-hold and the independent check of h̄ (:mod:`ccbook.zoh`). Lemmas 7 and 9 produce the gains: when
+hold and the independent check of h̄ (:mod:`ccbook.methods.sampled.zoh`). Lemmas 7 and 9 produce the gains: when
 one fails, ``InfeasibleDesign`` names it. Lemma 8 is a check of the Lemma 7 design: when (72) or
 (77) fails, the design is returned *not certified*, with the failed check "Lemma 8 (72)" or
 "Lemma 8 (77)" named.
@@ -23,11 +23,13 @@ from typing import Any
 
 import numpy as np
 
-from ..controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
-from ..design import Check, Design
-from ..disturbances import Sinusoid, WorstCase
-from ..errors import InvalidInput
-from ..event_trigger import (
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Check, Design
+from ccbook.methods.sampled.lemma7 import Lemma7Design
+from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
+from ccbook.methods.sampled.trigger import (
     Rule73,
     SwitchedSampler,
     erosion_boundary,
@@ -35,14 +37,12 @@ from ..event_trigger import (
     thesis_epsilon,
     threshold_level,
 )
-from ..models import EtExamplePlant, et_example_lpv
-from ..sampled import Lemma7Design
-from ..sampling_period import Lemma8Check, Lemma9Design
-from ..sets import Polytope
-from ..simulate import metrics, simulate
-from ..zoh import sampled_check
-from . import et_example_plots as plots
-from .base import Case, Param
+from ccbook.methods.sampled.zoh import sampled_check
+from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.disturbances import Sinusoid, WorstCase
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.plants import EtExamplePlant, et_example_lpv
+from ccbook.views import et_example as plots
 
 __all__ = ["EtExample"]
 

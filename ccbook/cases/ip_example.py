@@ -1,10 +1,10 @@
 """Case ``ip-example`` (chapter 4): interval predictor + MPC switched control of the section-4.4 system.
 
 The plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w is described on the box
-|x_i| < x̄_i by the convex polytopic method (:mod:`ccbook.lpv`), predicted by (31)/(35)
-(:mod:`ccbook.predictor`), stabilised by Lemma 6 (:mod:`ccbook.interval_feedback`) inside the safe
-set ℛ and by the MPC of Problem 1 (:mod:`ccbook.mpc`) outside it. The controller measures nothing:
-it runs the predictor from the initial interval (:mod:`ccbook.ip_controller`). The true plant is
+|x_i| < x̄_i by the convex polytopic method (:mod:`ccbook.core.lpv`), predicted by (31)/(35)
+(:mod:`ccbook.methods.interval.predictor`), stabilised by Lemma 6 (:mod:`ccbook.methods.interval.feedback`) inside the safe
+set ℛ and by the MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The controller measures nothing:
+it runs the predictor from the initial interval (:mod:`ccbook.methods.interval.controller`). The true plant is
 integrated by explicit Euler with w(t) = a sin(ωt) + b.
 
 c21 defaults to 0.02, the value for which the thesis's printed vertices (±0.14 at (2, 1)) are the
@@ -19,18 +19,18 @@ from typing import Any
 
 import numpy as np
 
-from ..controllers import Linear
-from ..disturbances import Sinusoid
-from ..errors import InvalidInput
-from ..interval_feedback import IntervalFeedbackDesign
-from ..ip_controller import IntervalPredictorController
-from ..lpv import polytopic_model
-from ..models import IpExamplePlant
-from ..mpc import IntervalMPC
-from ..predictor import IntervalPredictor
-from ..sets import Polytope
-from ..simulate import metrics, simulate
-from .base import Case, Param
+from ccbook.cases.base import Case, Param
+from ccbook.core.lpv import polytopic_model
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.methods.interval.controller import IntervalPredictorController
+from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.mpc import IntervalMPC
+from ccbook.methods.interval.predictor import IntervalPredictor
+from ccbook.sim.controllers import Linear
+from ccbook.sim.disturbances import Sinusoid
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.plants import IpExamplePlant
 
 __all__ = ["IpExample", "inclusion_violations"]
 
@@ -210,13 +210,13 @@ class IpExample(Case):
 
     def explore_figure(self, fig, params):
         """Four panels: x1 and x2 with the interval tube, the phase plane with ℛ, the control."""
-        from ..interval_plots import explore_axes
+        from ccbook.views.intervals import explore_axes
 
         return explore_axes(fig, self.polytope(params))
 
     def explore_render(self, artists, result) -> str:
         """Redraw the tube, state, safe-set projection and control; returns the status line."""
-        from ..interval_plots import render_explore
+        from ccbook.views.intervals import render_explore
 
         render_explore(artists, result, self.polytope(result["params"]))
         d, log = result["design"], result["log"]
@@ -246,7 +246,7 @@ class IpExample(Case):
 
     def figures(self, params=None):
         """Counterparts of the thesis's Figures 15–18 (Agg figures)."""
-        from ..interval_plots import chapter4_figures
+        from ccbook.views.intervals import chapter4_figures
 
         params = self.parse(params)
         open_loop = {f"c21 = {c:g}": self.open_loop(params, c) for c in (0.2, params["c21"])}

@@ -18,16 +18,16 @@ from typing import Any
 
 import numpy as np
 
-from ..design import Design
-from ..disturbances import Sinusoid
-from ..errors import InfeasibleDesign, InvalidInput
-from ..ism import IsmController
-from ..ism_design import SPLITS, IsmDesign
-from ..models import Pendulum as PendulumPlant
-from ..sets import Polytope
-from ..simulate import metrics, simulate
-from .base import Case, Param
-from .pendulum_views import PendulumViews
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Polytope
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.record import Design
+from ccbook.methods.ism.law import IsmController
+from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
+from ccbook.sim.disturbances import Sinusoid
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.plants import Pendulum as PendulumPlant
+from ccbook.views.pendulum import PendulumViews
 
 __all__ = ["PendulumCase", "THESIS"]
 

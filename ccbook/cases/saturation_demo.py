@@ -5,7 +5,7 @@ The plant is the normalised linearised inverted pendulum ẍ₁ = x₁ + σ(u), 
     A = [[0, 1], [1, 0]],  B = [[0], [1]],
 
 unstable (eigenvalues ±1) and null-controllable only in the strip |x₁ + x₂| < u_max. The design
-of :mod:`ccbook.sector` finds K and the ellipsoid ℰ(R) ⊂ {|x_i| ≤ x̄_i} through x0 in which
+of :mod:`ccbook.methods.saturation` finds K and the ellipsoid ℰ(R) ⊂ {|x_i| ≤ x̄_i} through x0 in which
 u = σ(Kx) keeps the state and brings it to the origin, although the input saturates.
 """
 
@@ -16,15 +16,15 @@ from typing import Any
 
 import numpy as np
 
-from .. import plotting
-from ..controllers import SampleAndHold, SaturatedLinear
-from ..design import Design
-from ..errors import InvalidInput
-from ..models import LinearPlant
-from ..sector import SaturationDesign
-from ..sets import Ellipsoid, Polytope
-from ..simulate import metrics, simulate
-from .base import Case, Param
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Design
+from ccbook.methods.saturation import SaturationDesign
+from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.plants import LinearPlant
+from ccbook.views import plotting
 
 __all__ = ["SaturationDemo", "A", "B"]
 

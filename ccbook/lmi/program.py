@@ -1,0 +1,347 @@
+"""Shared LMI machinery: symmetric block assembly, margins, solving, and the numpy re-check.
+
+An LMI is written once, as a function ``build(v)`` of a mapping ``v`` from names to values. At
+compile time ``v`` holds cvxpy Variables and Parameters and ``build`` returns a cvxpy expression;
+after the solve the same function is called with plain numpy arrays, so the re-check evaluates
+exactly the matrix the solver saw, with numpy alone. :func:`block`, :func:`he` and :func:`diag`
+work on both kinds of value.
+
+Margins
+-------
+A strict inequality F ≺ 0 is imposed as F ⪯ −margin·I (default margin 1e-6) and accepted by the
+re-check only if λ_max(F) ≤ −margin/2 at the returned point. A non-strict one F ⪯ 0 is imposed as
+F ⪯ −tighten·I (default 1e-7), so that rounding in the solver cannot push the returned point
+outside, and accepted only if λ_max(F) ≤ 0. Every re-check reports λ_max per named LMI.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.errors import CcbookError, InfeasibleDesign
+from ccbook.lmi.record import Design, Margin
+
+__all__ = [
+    "Lmi",
+    "LmiProgram",
+    "Solution",
+    "block",
+    "he",
+    "diag",
+    "diagonal",
+    "recheck",
+    "logdet",
+    "Design",
+    "Margin",
+]
+
+DEFAULT_MARGIN = 1e-6
+DEFAULT_TIGHTEN = 1e-7
+_SYMMETRY_RTOL = 1e-9
+
+
+def _is_cvx(x: Any) -> bool:
+    return isinstance(x, cp.Expression)
+
+
+def he(M):
+    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions."""
+    return M + M.T
+
+
+def diag(x):
+    """A diagonal matrix from a vector (numpy or cvxpy)."""
+    return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
+
+
+def diagonal(M):
+    """The diagonal of a square matrix as a vector (numpy or cvxpy)."""
+    return cp.diag(M) if _is_cvx(M) else np.diag(np.asarray(M, dtype=float))
+
+
+def logdet(X):
+    """log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
+    if _is_cvx(X):
+        return cp.log_det(X)
+    try:
+        L = np.linalg.cholesky(np.asarray(X, dtype=float))
+    except np.linalg.LinAlgError:
+        return -np.inf
+    return float(2.0 * np.sum(np.log(np.diag(L))))
+
+
+def block(rows: Sequence[Sequence[Any]]):
+    """Assemble a symmetric block matrix from its upper triangle.
+
+    Parameters
+    ----------
+    rows : sequence of sequences
+        Square grid of blocks; entries below the diagonal may be ``None`` (the ⋆ of the thesis) and
+        are then filled with the transpose of the mirrored block. Scalars on the diagonal are
+        promoted to 1 × 1 blocks.
+
+    Returns
+    -------
+    numpy.ndarray or cvxpy.Expression
+        The assembled matrix (cvxpy if any block is a cvxpy expression).
+    """
+    m = len(rows)
+    grid = [[None] * m for _ in range(m)]
+    for i in range(m):
+        if len(rows[i]) != m:
+            raise CcbookError(f"block(): row {i} has {len(rows[i])} blocks, expected {m}")
+        for j in range(m):
+            entry = rows[i][j]
+            if entry is None:
+                if j >= i:
+                    raise CcbookError(f"block(): block ({i}, {j}) on or above the diagonal is None")
+                entry = grid[j][i].T
+            elif i == j and np.ndim(entry) == 0 and not _is_cvx(entry):
+                entry = np.array([[float(entry)]])
+            elif _is_cvx(entry) and entry.ndim < 2:
+                entry = cp.reshape(entry, (1, 1), order="C")
+            grid[i][j] = entry
+    if any(_is_cvx(e) for row in grid for e in row):
+        return cp.bmat(grid)
+    return np.block([[np.asarray(e, dtype=float) for e in row] for row in grid])
+
+
+@dataclass(frozen=True)
+class Lmi:
+    """A named matrix inequality F(v) ≺ 0 (or ⪯ 0, or elementwise ≤ 0).
+
+    Parameters
+    ----------
+    name : str
+        Name used in re-checks and error messages, e.g. ``"(23a)"`` or ``"decrease"``.
+    build : callable
+        ``build(v) -> F``; ``v`` maps names to cvxpy objects or numpy arrays.
+    strict : bool
+        F ≺ 0 (imposed with a margin) instead of F ⪯ 0.
+    elementwise : bool
+        F is a vector of scalar inequalities F_i ≤ 0 instead of a symmetric matrix.
+    positive : bool
+        The thesis writes the inequality as F ≻ 0 (or ⪰ 0); it is stored as −F ≺ 0.
+    """
+
+    name: str
+    build: Callable[[Mapping[str, Any]], Any]
+    strict: bool = True
+    elementwise: bool = False
+    positive: bool = False
+
+    def normalized(self, values: Mapping[str, Any]):
+        """The matrix G with the constraint read as G ≺ 0 (or ⪯ 0)."""
+        F = self.build(values)
+        return -F if self.positive else F
+
+
+def recheck(
+    lmis: Sequence[Lmi],
+    values: Mapping[str, Any],
+    margin: float = DEFAULT_MARGIN,
+) -> dict[str, Margin]:
+    """Evaluate each LMI at ``values`` with numpy and report its largest eigenvalue.
+
+    Parameters
+    ----------
+    lmis : sequence of Lmi
+    values : mapping
+        Numpy values of every variable and parameter the builders use.
+    margin : float
+        The margin strict LMIs were imposed with; they pass when λ_max ≤ −margin/2.
+
+    Returns
+    -------
+    dict
+        name → :class:`Margin` (λ_max of the normalized matrix, the bound it must meet, pass/fail).
+    """
+    out = {}
+    for lmi in lmis:
+        G = np.asarray(lmi.normalized(values), dtype=float)
+        if lmi.elementwise:
+            top = float(np.max(G))
+        else:
+            G = np.atleast_2d(G)
+            scale = 1.0 + float(np.max(np.abs(G)))
+            if G.shape[0] != G.shape[1] or np.max(np.abs(G - G.T)) > _SYMMETRY_RTOL * scale:
+                raise CcbookError(f"LMI {lmi.name!r} is not symmetric: an assembly error")
+            top = float(np.linalg.eigvalsh(0.5 * (G + G.T))[-1])
+        bound = -0.5 * margin if lmi.strict else 0.0
+        out[lmi.name] = Margin(lmi.name, top, bound, top <= bound, lmi.strict)
+    return out
+
+
+@dataclass(frozen=True)
+class Solution:
+    """What :meth:`LmiProgram.solve` returns: numpy values, status and re-check."""
+
+    values: Mapping[str, np.ndarray]
+    objective: float
+    status: str
+    solver: str
+    solve_time: float
+    margins: Mapping[str, Margin] = field(default_factory=dict)
+
+    def to_design(self, name, form, matrices, scalars=None, checks=None, params=None) -> Design:
+        """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
+        return Design(
+            name,
+            form,
+            matrices,
+            scalars or {},
+            self.solver,
+            self.status,
+            self.solve_time,
+            self.margins,
+            checks or {},
+            params or {},
+        )
+
+
+class LmiProgram:
+    """A cvxpy problem compiled once from named LMIs and re-solved with new Parameter values.
+
+    Parameters
+    ----------
+    name : str
+        Design name used in error messages.
+    variables, parameters : mapping of name → cvxpy Variable / Parameter
+    lmis : sequence of Lmi
+    objective : callable, optional
+        ``objective(v)`` returns a concave expression to maximise (feasibility problem if None).
+    margin, tighten : float
+        See the module notes.
+    maximize_margin : bool
+        For pure feasibility questions: impose the strict LMIs as G ⪯ −t·I with a variable
+        t ≤ 1 and maximise t, so that the answer is the largest certified margin. A solver that
+        calls an infeasible problem "optimal" then returns t ≤ 0, which the re-check rejects
+        (strict LMIs pass only with λ_max ≤ −margin/2). The value is reported as ``values["t"]``.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        variables: Mapping[str, cp.Variable],
+        parameters: Mapping[str, cp.Parameter],
+        lmis: Sequence[Lmi],
+        objective: Callable[[Mapping[str, Any]], Any] | None = None,
+        margin: float = DEFAULT_MARGIN,
+        tighten: float = DEFAULT_TIGHTEN,
+        maximize_margin: bool = False,
+    ):
+        self.name = name
+        self.variables = dict(variables)
+        if maximize_margin:
+            self.variables["t"] = cp.Variable(name="t")
+        self.parameters = dict(parameters)
+        self.lmis = tuple(lmis)
+        self.margin = margin
+        ns = {**self.variables, **self.parameters}
+        constraints = []
+        for lmi in self.lmis:
+            G = lmi.normalized(ns)
+            if not isinstance(G, cp.Expression):
+                continue  # fixed by constants alone: only the re-check can judge it
+            shift = tighten
+            if lmi.strict:
+                shift = ns["t"] if maximize_margin else margin
+            if lmi.elementwise:
+                constraints.append(G <= -shift)
+            else:
+                constraints.append(G << -shift * np.eye(G.shape[0]))
+        if maximize_margin:
+            constraints.append(ns["t"] <= 1.0)
+            goal = cp.Maximize(ns["t"])
+        else:
+            goal = cp.Maximize(objective(ns)) if objective else cp.Minimize(0)
+        self.problem = cp.Problem(goal, constraints)
+        if self.parameters and not self.problem.is_dpp():
+            raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
+
+    def solve(
+        self,
+        values: Mapping[str, Any],
+        solver: str = "CLARABEL",
+        require: bool = True,
+        params: Mapping[str, Any] | None = None,
+        hint: str | None = None,
+        **options,
+    ) -> Solution:
+        """Set the Parameters, solve, re-check with numpy.
+
+        Parameters
+        ----------
+        values : mapping
+            A value for every Parameter.
+        solver : str
+        require : bool
+            Raise when the re-check fails (default). ``False`` returns the margins anyway: for
+            questions such as "how far are these printed numbers from satisfying the LMIs?".
+        params, hint
+            The setting and the advice an ``InfeasibleDesign`` should carry for the reader.
+
+        Raises
+        ------
+        InfeasibleDesign
+            On a SolverError, any status but ``optimal``, or (with ``require``) a point that fails
+            the re-check.
+        """
+        for key, par in self.parameters.items():
+            par.value = values[key]
+        start = time.perf_counter()
+        try:
+            with warnings.catch_warnings():
+                # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+                self.problem.solve(solver=solver, **options)
+        except cp.error.SolverError as exc:
+            raise InfeasibleDesign(
+                self.name,
+                f"the solver {solver} stopped without a solution ({_first_line(exc)}); "
+                "Clarabel reports most infeasible problems this way",
+                params,
+                hint,
+                status="solver_error",
+            ) from None
+        elapsed = time.perf_counter() - start
+        status = self.problem.status
+        if status != cp.OPTIMAL:
+            raise InfeasibleDesign(
+                self.name, f"solver {solver} returned status {status!r}", params, hint, status
+            )
+        point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
+        point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
+        margins = recheck(self.lmis, point, self.margin)
+        failed = [m for m in margins.values() if not m.passed]
+        if failed and require:
+            worst = max(failed, key=lambda m: m.max_eig - m.bound)
+            raise InfeasibleDesign(
+                self.name,
+                f"solver {solver} returned a point that fails the numpy re-check: LMI "
+                f"{worst.name!r} has largest eigenvalue {worst.max_eig:.3g} (needs ≤ {worst.bound:.3g})",
+                params,
+                hint or "try solver='CLARABEL' or a larger margin",
+                status="recheck_failed",
+            )
+        return Solution(point, float(self.problem.value), status, solver, elapsed, margins)
+
+
+def _as_numpy(value: Any) -> np.ndarray:
+    if value is None:
+        raise CcbookError("a variable has no value after an optimal solve")
+    if hasattr(value, "toarray"):
+        value = value.toarray()
+    return np.array(value, dtype=float)
+
+
+def _first_line(exc: Exception) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0].split(". ")[0].rstrip(".") if text else type(exc).__name__

@@ -1,0 +1,296 @@
+"""Attractive ellipsoids with a barrier Lyapunov function under saturation: Lemma 5 (23)–(24).
+
+The linear part u0 = Kz of the chapter 3 controller acts on the sliding-mode dynamics (21),
+ż = (Ā + ΓΔ̄)z + B̄σ(u0) + F r. The LMIs give the safe set ℰ(R), R = X1⁻¹, the attractive set
+ℰ(P_r), P_r = P/r² with P = X2⁻¹, and the gain K = Y R. Chapters 6 and 7 reuse them (Lemma 11,
+(114a)); several sliding-mode matrices (vertices of an LPV model) give one decrease LMI each.
+
+Notes
+-----
+With V = ln(1/(1 − zᵀRz)), φ = σ(u0) − u0 and Lemma 3 (ᾱ = Kz, β̄ = (K − G0)z, Δ = S⁻¹), the
+proof needs, after adding γS_z(r² − zᵀPz) and subtracting it,
+
+    Ω = [He{R(A + B̄K)} + γP, RB̄ − (K − G0)ᵀS⁻¹, RF; ⋆, −2S⁻¹, 0; ⋆, ⋆, −γ] ≺ 0.
+
+Congruence with diag(X1, S, 1), Y = KX1, Z = G0X1 gives γX1PX1 = γX1X2⁻¹X1 in the (1,1) block, i.e.
+the Schur column (γX1; −γX2). The thesis prints (X1; −X2) in (23a), which is the γ = 1 case of
+that term while γ also weights r²: the two forms differ (``form="thesis"`` keeps the printed one).
+
+Uncertainty Γ Δ̄ with Δ̄ = E Δ_c F_u, ‖Δ_c‖ ≤ δ̄ (Assumption 1) is bounded rigorously by Young's
+inequality, He{ΓEΔ_cF_uX1} ⪯ λΓEEᵀΓᵀ + (δ̄²/λ) X1F_uᵀF_uX1, i.e. a term λΓEEᵀΓᵀ in ψ and a Schur
+column (δ̄X1F_uᵀ; −λI). When the uncertainty is matched, ΓE = 0 and the term vanishes exactly. The
+printed ψ1 has Γδ̄X1 + X1δ̄Γᵀ instead, which bounds nothing in general.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet
+from ccbook.lmi.record import Check, Design
+from ccbook.validation import as_matrix
+
+__all__ = ["AemDesign", "FORMS"]
+
+FORMS = ("valid", "thesis")
+_MATCHED_TOL = 1e-10
+
+
+class AemDesign:
+    """The LMIs (23a)–(23d) with max log det X1 (24), compiled once with Parameters.
+
+    Parameters
+    ----------
+    vertices : sequence of ndarray, shape (N, N)
+        Sliding-mode matrices (Ā for chapter 3; Ā + ΓA_j for an LPV model).
+    B : array_like, shape (N, p)
+    polytope : Polytope
+        The constraints 𝒫 of (13), in z coordinates.
+    F : array_like, shape (N, 1), optional
+        Reference input (the attractive set is then ℰ(P_r) with the (23d) link to r).
+    Gamma : array_like, shape (N, N), optional
+        The projector Γ = I − B̄(GB̄)⁻¹G of (21); needed with ``uncertainty``.
+    uncertainty : (E, F_u), optional
+        Structure of Δ̄ = E Δ_c F_u with ‖Δ_c‖ ≤ δ̄; E of shape (N, q_e), F_u of shape (q_f, N).
+    form : {"valid", "thesis"}
+    through_z0 : bool
+        Add z0 ∈ ℰ(R) as a constraint (Theorem 1 assumes it).
+    two_stage : bool
+        Second stage: keep log det X1 within ``tolerance`` of its optimum and minimise ‖Y‖ + ‖Z‖,
+        which makes the gains reproducible (the first stage fixes the ellipsoid, not the gains).
+    tolerance : float
+        Allowed loss of log det X1 in the second stage.
+    """
+
+    def __init__(
+        self,
+        vertices,
+        B,
+        polytope: Polytope,
+        F=None,
+        Gamma=None,
+        uncertainty=None,
+        form: str = "valid",
+        through_z0: bool = True,
+        two_stage: bool = False,
+        tolerance: float = 1e-3,
+        margin: float = 1e-6,
+        name: str = "aem",
+    ):
+        if form not in FORMS:
+            raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+        self.vertices = [as_matrix("vertices", V) for V in vertices]
+        N = self.vertices[0].shape[0]
+        self.B = as_matrix("B", B, (N, None))
+        self.F = None if F is None else as_matrix("F", F, (N, 1))
+        if polytope.n != N:
+            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {N}")
+        self.polytope, self.form, self.name = polytope, form, name
+        self.through_z0, self.two_stage, self.tolerance = through_z0, two_stage, tolerance
+        self.Gamma = np.eye(N) if Gamma is None else as_matrix("Gamma", Gamma, (N, N))
+        self.E, self.Fu = (
+            (None, None)
+            if uncertainty is None
+            else (as_matrix("E", uncertainty[0], (N, None)), as_matrix("F_u", uncertainty[1], (None, N)))
+        )
+        self.young = (
+            form == "valid" and self.E is not None and np.linalg.norm(self.Gamma @ self.E) > _MATCHED_TOL
+        )
+        p = self.B.shape[1]
+        var = {
+            "X1": cp.Variable((N, N), symmetric=True, name="X1"),
+            "X2": cp.Variable((N, N), symmetric=True, name="X2"),
+            "Y": cp.Variable((p, N), name="Y"),
+            "Z": cp.Variable((p, N), name="Z"),
+            "s": cp.Variable(p, name="delta"),
+        }
+        if self.young:
+            var["lam"] = cp.Variable(name="lambda")
+        par = {"u2": cp.Parameter(p, nonneg=True), "gamma": cp.Parameter(nonneg=True)}
+        if self.F is not None:
+            par["r2"] = cp.Parameter(nonneg=True)
+        if self.E is not None:
+            par["dbar"] = cp.Parameter(nonneg=True)
+        if through_z0:
+            par["z0"] = cp.Parameter((N, 1))
+        self.lmis = self._lmis(N, p)
+        self.program = LmiProgram(name, var, par, self.lmis, lambda v: cp.log_det(v["X1"]), margin)
+        self.stage2 = None
+        if two_stage:
+            par2 = dict(par, L=cp.Parameter())
+            keep = Lmi(
+                "log det X1 near its optimum",
+                lambda v: v["L"] - logdet(v["X1"]),
+                strict=False,
+                elementwise=True,
+            )
+            self.stage2 = LmiProgram(
+                name,
+                var,
+                par2,
+                [*self.lmis, keep],
+                lambda v: -cp.norm(v["Y"], "fro") - cp.norm(v["Z"], "fro"),
+                margin,
+            )
+
+    def _decrease(self, A):
+        B, F, Gam = self.B, self.F, self.Gamma
+        thesis = self.form == "thesis"
+
+        def build(v):
+            X1, S = v["X1"], diag(v["s"])
+            psi = he(A @ X1 + B @ v["Y"])
+            if self.E is not None and thesis:
+                psi = psi + v["dbar"] * he(Gam @ X1)
+            if self.young:
+                GE = Gam @ self.E
+                psi = psi + v["lam"] * (GE @ GE.T)
+            cols = [B @ S - v["Y"].T + v["Z"].T]
+            diagonal = [-2 * S]
+            if F is not None:
+                cols.append(F)
+                diagonal.append(-v["gamma"] * np.eye(1))
+            cols.append(X1 if thesis else v["gamma"] * X1)
+            diagonal.append(-v["X2"] if thesis else -v["gamma"] * v["X2"])
+            if self.young:
+                cols.append(v["dbar"] * X1 @ self.Fu.T)
+                diagonal.append(-v["lam"] * np.eye(self.Fu.shape[0]))
+            m = len(cols)
+            rows = [[psi, *cols]]
+            for i in range(m):
+                rows.append(
+                    [None] * (i + 1) + [diagonal[i]] + [_zeros(cols[i], cols[j]) for j in range(i + 1, m)]
+                )
+            return block(rows)
+
+        return build
+
+    def _lmis(self, N: int, p: int) -> list[Lmi]:
+        lmis = [
+            Lmi(f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)", self._decrease(A))
+            for k, A in enumerate(self.vertices)
+        ]
+        lmis += sector_region(p)
+        lmis += inside_polytope(self.polytope.b)
+        if self.F is not None:
+            lmis.append(Lmi("(23d)", lambda v: v["r2"] * v["X2"] - v["X1"]))
+        if self.through_z0:
+            lmis.append(contains_point())
+        return lmis
+
+    def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:
+        """The Parameter values for a solve (u0max per input; r and z0 where the design has them)."""
+        p = self.B.shape[1]
+        out = {"u2": np.broadcast_to(np.asarray(u0max, float), (p,)) ** 2, "gamma": float(gamma)}
+        if self.F is not None:
+            out["r2"] = float(r) ** 2
+        if self.E is not None:
+            out["dbar"] = float(dbar)
+        if self.through_z0:
+            if z0 is None:
+                raise InvalidInput("z0", z0, "is required: the design was built through z0")
+            out["z0"] = np.asarray(z0, float).reshape(-1, 1)
+        return out
+
+    def solve(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver: str = "CLARABEL") -> Design:
+        """Solve (24) (and the second stage) and return the checked design.
+
+        ``z0`` is a constraint when the design was built ``through_z0``; otherwise it is only
+        checked (a design whose z(0) lies outside ℰ(R) is flagged by ``x0_in_safe_set``).
+
+        Raises
+        ------
+        InfeasibleDesign
+            No certificate for these values (or a point that fails the numpy re-check).
+        """
+        vals = self.values(u0max, gamma, r, dbar, z0)
+        sol = self.program.solve(vals, solver=solver)
+        elapsed = sol.solve_time
+        if self.stage2 is not None:
+            vals["L"] = logdet(sol.values["X1"]) - self.tolerance
+            sol = self.stage2.solve(vals, solver=solver)
+            elapsed += sol.solve_time
+        return self._design(sol, vals, r, z0, solver, elapsed)
+
+    def _design(self, sol, vals, r, z0, solver, elapsed) -> Design:
+        X1, X2 = sol.values["X1"], sol.values["X2"]
+        R, P = np.linalg.inv(X1), np.linalg.inv(X2)
+        R, P = 0.5 * (R + R.T), 0.5 * (P + P.T)
+        K, G0 = sol.values["Y"] @ R, sol.values["Z"] @ R
+        mats = {"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X2, "u0max": np.sqrt(vals["u2"])}
+        if self.F is not None and r != 0:
+            mats["P_r"] = P / r**2
+        scalars = {"log_det_X1": logdet(X1), "gamma": vals["gamma"], "delta": float(sol.values["s"][0])}
+        design = replace(
+            sol.to_design(self.name, self.form, mats, scalars, params={"form": self.form}),
+            solver=solver,
+            solve_time=elapsed,
+        )
+        return replace(design, checks=self.checks(design, r, z0))
+
+    def checks(self, design: Design, r=0.0, z0=None) -> dict[str, Check]:
+        """The set-level facts Theorem 1 needs, for any (R, P, K, G0), e.g. the thesis's printed ones."""
+        R, K = design.matrices["R"], design.matrices["K"]
+        safe = Ellipsoid(R)
+        out = {}
+        worst = float(np.max(self.polytope.ellipsoid_margins(safe)))
+        out["safe_set_in_constraints"] = Check(
+            "safe_set_in_constraints", worst <= 1.0, worst, "max_i b_i z over ℰ(R) ≤ 1"
+        )
+        if z0 is not None:
+            lev = safe.level(np.asarray(z0, float))
+            out["x0_in_safe_set"] = Check("x0_in_safe_set", lev <= 1.0, lev, "z(0)ᵀ R z(0) ≤ 1")
+        if "G0" in design.matrices:
+            G0 = design.matrices["G0"]
+            reach = float(
+                np.max(np.sqrt(np.einsum("ij,jk,ik->i", G0, safe.inverse, G0)) / design.matrices["u0max"])
+            )
+            out["sector_region"] = Check(
+                "sector_region", reach <= 1.0, reach, "max |G0 z| / u0max over ℰ(R) ≤ 1: Lemma 3 applies"
+            )
+        if self.F is not None and r != 0 and "P" in design.matrices:
+            attractive = Ellipsoid(design.matrices["P"] / r**2)
+            level = safe.max_level_on(attractive)
+            out["attractive_in_safe_set"] = Check(
+                "attractive_in_safe_set", level <= 1.0, level, "max of zᵀRz over ℰ(P_r) ≤ 1 (Remark 2)"
+            )
+            zc = [np.linalg.solve(A + self.B @ K, -self.F[:, 0] * r) for A in self.vertices]
+            lev = float(max(attractive.level(z) for z in zc))
+            out["equilibrium_in_attractive_set"] = Check(
+                "equilibrium_in_attractive_set", lev <= 1.0, lev, "z_cᵀ P_r z_c ≤ 1 for every vertex"
+            )
+        return out
+
+    def check_printed(self, X1, X2, Y, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
+        """Re-check printed numbers (R, P, K, δ, γ): search only the unprinted Z (and λ) for the best margin.
+
+        Returns ``(margins, point)``: the numpy re-check of every LMI at the Z that maximises the
+        margin of the strict ones, whether or not they pass; the printed numbers satisfy this form
+        exactly when every margin passes.
+        """
+        p, N = self.B.shape[1], self.B.shape[0]
+        fixed = {
+            "X1": np.asarray(X1, float),
+            "X2": np.asarray(X2, float),
+            "Y": np.asarray(Y, float),
+            "s": np.broadcast_to(np.asarray(delta, float), (p,)).copy(),
+        }
+        fixed.update(self.values(u0max, gamma, r, dbar, z0))
+        free = {"Z": cp.Variable((p, N))}
+        if self.young:
+            free["lam"] = cp.Variable()
+        lmis = [replace(lmi, build=lambda v, lmi=lmi: lmi.build({**fixed, **v})) for lmi in self.lmis]
+        sol = LmiProgram("printed numbers", free, {}, lmis, maximize_margin=True).solve(
+            {}, solver, require=False
+        )
+        return sol.margins, {**fixed, **sol.values}
+
+
+def _zeros(a, b):
+    return np.zeros((a.shape[1], b.shape[1]))

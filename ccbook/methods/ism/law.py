@@ -1,0 +1,185 @@
+"""Integral sliding-mode control of chapter 3: the extended system, sliding variable, gain and law.
+
+The controller (14) is u = σ(u0) + u_I: the linear part u0 = Kz (designed by :mod:`ccbook.methods.ism.aem`)
+sees the sliding-mode dynamics (21); the integral sliding mode u_I = −ρ(z) sign(s) (18) removes the
+matched perturbations from t = 0 on, because s(0) = 0 by construction (16).
+
+Notes
+-----
+Extended system (12): z = (x, x_r), x_r = ∫(r − Cx), Ā = [A 0; −C 0], B̄ = [B; 0], F = [0; 1].
+Sliding variable (16): s = G(z − z(0)) − G∫(Āz + B̄σ(u0) + Fr), so (17) ṡ = GB̄(u_I + w) + GΔ̄z.
+With ρ(z) = α + w̄ + δ̄‖G‖‖z‖/‖GB̄‖ (19), s ṡ ≤ −α|GB̄||s|: s stays at 0. On ℰ(R) the gain never
+exceeds α + w̄ + δ̄‖G‖/(‖GB̄‖ λ_min(R)^½), because max ‖z‖ over ℰ(R) is λ_min(R)^(−½); (20) prints
+λ_max, the other end, so the printed condition can hold while |u_I| exceeds u_Imax.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ccbook.core.affine import columns, compile_affine
+from ccbook.errors import InvalidInput
+from ccbook.validation import as_matrix, as_nonnegative, as_positive
+
+__all__ = ["extended_system", "sliding_matrix", "projector", "IsmGain", "IsmController"]
+
+
+def extended_system(A, B, C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Ā, B̄, F of (12) for ẋ = Ax + Bu, y_r = Cx (one regulated output).
+
+    Returns
+    -------
+    Abar : ndarray, shape (n+1, n+1)
+    Bbar : ndarray, shape (n+1, p)
+    F : ndarray, shape (n+1, 1)
+    """
+    A = as_matrix("A", A)
+    n = A.shape[0]
+    B = as_matrix("B", B, (n, None))
+    C = as_matrix("C", C, (1, n))
+    Abar = np.block([[A, np.zeros((n, 1))], [-C, np.zeros((1, 1))]])
+    Bbar = np.vstack([B, np.zeros((1, B.shape[1]))])
+    F = np.zeros((n + 1, 1))
+    F[-1, 0] = 1.0
+    return Abar, Bbar, F
+
+
+def sliding_matrix(Bbar, kind: str = "transpose") -> np.ndarray:
+    """G of (16): B̄ᵀ (``"transpose"``, [32]) or the left pseudoinverse B̄† (``"pinv"``, [33]).
+
+    Raises ``InvalidInput`` if G B̄ is singular (then no sliding mode exists).
+    """
+    Bbar = as_matrix("Bbar", Bbar)
+    if kind == "transpose":
+        G = Bbar.T.copy()
+    elif kind == "pinv":
+        G = np.linalg.pinv(Bbar)
+    else:
+        raise InvalidInput("G", kind, "must be 'transpose' or 'pinv'")
+    return require_nonsingular(G, Bbar)
+
+
+def require_nonsingular(G, Bbar) -> np.ndarray:
+    """Return G if det(G B̄) ≠ 0 (relative to ‖G‖‖B̄‖), else raise ``InvalidInput`` naming G."""
+    G = as_matrix("G", G, (None, np.shape(Bbar)[0]))
+    GB = G @ Bbar
+    scale = np.linalg.norm(G, 2) * np.linalg.norm(Bbar, 2)
+    if GB.shape[0] != GB.shape[1] or np.min(np.linalg.svd(GB, compute_uv=False)) <= 1e-10 * scale:
+        raise InvalidInput("G", G, "G B̄ is singular: no integral sliding mode (det(G B̄) must be ≠ 0)")
+    return G
+
+
+def projector(Bbar, G) -> np.ndarray:
+    """Γ = I − B̄(GB̄)⁻¹G of (21): what of Δ̄z the sliding mode cannot remove."""
+    Bbar = np.asarray(Bbar, float)
+    return np.eye(Bbar.shape[0]) - Bbar @ np.linalg.solve(G @ Bbar, G)
+
+
+@dataclass(frozen=True)
+class IsmGain:
+    """ρ(z) = α + w̄ + c‖z‖ with c = δ̄‖G‖/‖GB̄‖, the gain (19) of Lemma 4.
+
+    Attributes
+    ----------
+    alpha : float
+        Convergence margin α > 0.
+    w_bar : float
+        Bound of the matched perturbation in input units (|w| ≤ w̄ in (10a)).
+    c : float
+        Coefficient of ‖z‖.
+    """
+
+    alpha: float
+    w_bar: float
+    c: float
+
+    @classmethod
+    def from_bounds(cls, alpha, w_bar, delta_bar, G, Bbar) -> IsmGain:
+        """(19) from α, w̄, δ̄ and G; validates the bounds."""
+        alpha = as_positive("alpha", alpha)
+        w_bar = as_nonnegative("w_bar", w_bar)
+        delta_bar = as_nonnegative("delta_bar", delta_bar)
+        c = delta_bar * np.linalg.norm(G, 2) / np.linalg.norm(G @ Bbar, 2)
+        return cls(alpha, w_bar, float(c))
+
+    def rho(self, z) -> np.ndarray | float:
+        """ρ(z) for z of shape (N,) or (M, N)."""
+        return self.alpha + self.w_bar + self.c * np.linalg.norm(np.asarray(z, float), axis=-1)
+
+    def peak(self, R, end: str = "min") -> float:
+        """max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``)."""
+        lam = np.linalg.eigvalsh(np.asarray(R, float))
+        radius = lam[0] ** -0.5 if end == "min" else lam[-1] ** -0.5
+        return float(self.alpha + self.w_bar + self.c * radius)
+
+
+class IsmController:
+    """u = σ(Kz) + u_I with the ISM (18) or its continuous version (25), or the linear part alone.
+
+    Parameters
+    ----------
+    K : array_like, shape (1, N)
+    G : array_like, shape (1, N)
+    Abar, Bbar, F : arrays of (12)
+    r : float
+        Reference.
+    u0max : float
+        Level of the saturation σ applied to u0 = Kz.
+    gain : IsmGain
+    dt : float
+        The simulation step: the integral of (16) is accumulated by explicit Euler, once per call.
+    mode : {"ism", "ism-continuous", "linear"}
+        "linear" sends u = Kz unsaturated (the actuator still saturates).
+    tau : float
+        τ of (25), for "ism-continuous".
+
+    Notes
+    -----
+    The controller receives the extended state z = (x, x_r); x_r belongs to the controller but is
+    simulated as a plant state, which gives it the same Euler step. Signals ``s``, ``u_0`` (the
+    applied σ(u0)) and ``u_I`` are recorded. Works in plain floats for speed.
+    """
+
+    def __init__(self, K, G, Abar, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
+        if mode not in ("ism", "ism-continuous", "linear"):
+            raise InvalidInput("mode", mode, "must be 'ism', 'ism-continuous' or 'linear'")
+        K, G = as_matrix("K", K, (1, None)), as_matrix("G", G, (1, None))
+        N = K.shape[1]
+        # one compiled call gives (Kz, Gz, GĀz): see ccbook.core.affine
+        self._maps = compile_affine(np.vstack([K, G, G @ Abar]), columns(("z", N)), "z")
+        self._g = G
+        self._gb = float((G @ Bbar)[0, 0])
+        self._gfr = float((G @ F)[0, 0]) * float(r)
+        self.u0max, self.gain, self.mode = as_positive("u0max", u0max), gain, mode
+        self.dt, self.tau = as_positive("dt", dt), as_positive("tau", tau)
+        self.sign = 1.0 if self._gb > 0 else -1.0
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget z(0) and the integral of (16)."""
+        self._gz0 = None
+        self._integral = 0.0
+        self.signals = {"s": 0.0, "u_0": 0.0, "u_I": 0.0}
+
+    def __call__(self, t: float, z: tuple) -> tuple:
+        v, gz, gaz = self._maps(z)
+        if self._gz0 is None:
+            self._gz0 = gz
+        if self.mode == "linear":
+            self.signals = {"s": 0.0, "u_0": v, "u_I": 0.0}
+            return (v,)
+        m = self.u0max
+        u0 = m if v > m else (-m if v < -m else v)
+        s = gz - self._gz0 - self._integral
+        self._integral += self.dt * (gaz + self._gb * u0 + self._gfr)
+        g = self.gain
+        rho = g.alpha + g.w_bar + g.c * math.hypot(*z)
+        if self.mode == "ism":
+            u_i = -rho * self.sign * (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+        else:
+            u_i = -rho * self.sign * s / (abs(s) + self.tau)
+        self.signals = {"s": s, "u_0": u0, "u_I": u_i}
+        return (u0 + u_i,)

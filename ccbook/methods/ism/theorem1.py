@@ -1,0 +1,251 @@
+"""Theorem 1 / Corollary 1: the complete chapter-3 design and the split of u_max (Algorithm 3.1).
+
+u_max is shared between the sliding-mode part, |u_I| ≤ u_Imax, and the linear part,
+|σ(u0)| ≤ u0max, with u_Imax + u0max ≤ u_max (Remark 1). The LMIs of Lemma 5 need u0max; the
+condition (20) on u_Imax needs the safe set they return. Three ways to close that loop:
+
+``"corrected"`` (default)
+    ℰ(R) ⊂ 𝒫 bounds ‖z‖ on ℰ(R) a priori by z̄ = max ‖v‖ over the vertices v of 𝒫, so
+    u_Imax = α + w̄ + c z̄ satisfies (20) before any solve; one solve with u0max = u_max − u_Imax.
+``"algorithm"``
+    Algorithm 3.1 as printed: u_Imax = u_max(1 − ν)^k until the LMIs are feasible and the printed
+    loop condition (with λ_max) stops. The symbol ∧ is read as OR (section 2.1) for the LMI and
+    (20) terms; the term "u_Imax > 0" can only be a guard (read as OR it never lets the loop end).
+``"algorithm-corrected"``
+    The same loop, stopped by the exact test max ρ over ℰ(R) = α + w̄ + c λ_min(R)^(−½) ≤ u_Imax.
+``"fixed"``
+    A given u_Imax (e.g. the thesis's printed 4.1761).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import linprog
+
+from ccbook.core.sets import Polytope
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.record import Check, Design
+from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
+from ccbook.sim.plants import require_controllable
+from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
+
+__all__ = ["IsmDesign", "SPLITS", "design_ism"]
+
+SPLITS = ("corrected", "algorithm", "algorithm-corrected", "fixed")
+
+
+class IsmDesign:
+    """The chapter-3 design for (10): extended system, G, Lemma 5 LMIs, ISM gain and split.
+
+    Parameters
+    ----------
+    A, B, C : arrays of (10)
+    polytope : Polytope
+        𝒫 of (13) in z = (x, x_r) coordinates.
+    uncertainty : (E, F_u), optional
+        Δ̄ = E Δ_c F_u in z coordinates, ‖Δ_c‖ ≤ δ̄.
+    G : {"transpose", "pinv"}
+    form : {"valid", "thesis"}
+    through_z0, two_stage : bool
+        See :class:`ccbook.methods.ism.aem.AemDesign`.
+    """
+
+    def __init__(
+        self,
+        A,
+        B,
+        C,
+        polytope: Polytope,
+        uncertainty=None,
+        G: str = "transpose",
+        form: str = "valid",
+        through_z0: bool = True,
+        two_stage: bool = False,
+        name: str = "ism",
+    ):
+        self.Abar, self.Bbar, self.F = extended_system(A, B, C)
+        require_controllable(self.Abar, self.Bbar, "(Ā, B̄)")
+        self.G = sliding_matrix(self.Bbar, G)
+        self.Gamma = projector(self.Bbar, self.G)
+        self.polytope, self.form, self.name = polytope, form, name
+        self.aem = AemDesign(
+            [self.Abar],
+            self.Bbar,
+            polytope,
+            self.F,
+            self.Gamma,
+            uncertainty,
+            form,
+            through_z0,
+            two_stage,
+            name=name,
+        )
+        self.z_radius = float(np.max(np.linalg.norm(polytope.vertices(), axis=1)))
+        c_out = np.append(np.asarray(C, float).reshape(-1), 0.0)
+        ones = np.ones(polytope.k)
+        low = linprog(c_out, A_ub=polytope.b, b_ub=ones, bounds=(None, None)).fun
+        high = -linprog(-c_out, A_ub=polytope.b, b_ub=ones, bounds=(None, None)).fun
+        self.r_range = (float(low), float(high))
+
+    def solve(
+        self,
+        u_max,
+        w_bar,
+        delta_bar,
+        r,
+        alpha,
+        gamma,
+        z0=None,
+        split: str = "corrected",
+        u_Imax=None,
+        nu: float = 0.2,
+        solver: str = "CLARABEL",
+    ) -> Design:
+        """The design for one setting; raises ``InfeasibleDesign`` with a hint when there is none."""
+        u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
+        delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
+        r = as_scalar("r", r)
+        if not self.r_range[0] < r < self.r_range[1]:
+            raise InvalidInput("r", r, f"must lie strictly inside the output constraints {self.r_range}")
+        if z0 is not None:
+            z0 = as_vector("z0", z0, self.Abar.shape[0])
+        if split not in SPLITS:
+            raise InvalidInput("split", split, "must be one of " + ", ".join(SPLITS))
+        gain = IsmGain.from_bounds(alpha, w_bar, delta_bar, self.G, self.Bbar)
+        params = {
+            "u_max": u_max,
+            "w_bar": w_bar,
+            "delta_bar": delta_bar,
+            "r": r,
+            "alpha": gain.alpha,
+            "gamma": gamma,
+            "split": split,
+            "form": self.form,
+        }
+
+        def attempt(u_i):
+            return self.aem.solve(u_max - u_i, gamma, r, delta_bar, z0, solver)
+
+        iterations = 1
+        if split in ("corrected", "fixed"):
+            if split == "fixed":
+                u_i = as_positive("u_Imax", u_Imax)
+            else:
+                u_i = gain.alpha + gain.w_bar + gain.c * self.z_radius
+            if u_i >= u_max:
+                raise InfeasibleDesign(
+                    self.name,
+                    f"u_Imax needed for w̄ = {w_bar:g} is {u_i:.4g}, which exceeds u_max = {u_max:g}",
+                    params,
+                    hint="raise u_max or lower w̄, δ̄ or α",
+                )
+            try:
+                design = attempt(u_i)
+            except InfeasibleDesign as exc:
+                raise InfeasibleDesign(
+                    self.name,
+                    f"{exc.reason} (u0max = {u_max - u_i:.4g})",
+                    params,
+                    hint="the linear part has too little input: raise u_max, lower w̄ or γ",
+                    status=exc.status,
+                ) from None
+        else:
+            design, u_i, iterations = self._algorithm(
+                attempt, gain, u_max, nu, delta_bar, printed=split == "algorithm", params=params
+            )
+        return self._finish(design, gain, u_max, u_i, params, iterations)
+
+    def _algorithm(self, attempt, gain, u_max, nu, delta_bar, printed, params):
+        nu = as_positive("nu", nu)
+        if nu >= 1:
+            raise InvalidInput("nu", nu, "must lie in (0, 1)")
+        u_i, k = u_max, 0
+        while u_i > 1e-6 * u_max and k < 200:
+            k += 1
+            try:
+                design = attempt(u_i)
+            except InfeasibleDesign:
+                design = None
+            if design is not None and self._stops(design, gain, u_i, delta_bar, printed):
+                return design, u_i, k
+            u_i -= nu * u_i
+        raise InfeasibleDesign(
+            self.name,
+            f"Algorithm 3.1 ended after {k} steps without a design",
+            params,
+            hint="raise u_max or lower w̄",
+        )
+
+    def _stops(self, design, gain, u_i, delta_bar, printed) -> bool:
+        R = design.matrices["R"]
+        if not printed:
+            return gain.peak(R, "min") <= u_i
+        slack = u_i - gain.w_bar - gain.alpha
+        if delta_bar == 0:
+            return slack > 0
+        ratio = np.linalg.norm(self.G @ self.Bbar, 2) / (delta_bar * np.linalg.norm(self.G, 2))
+        return not np.sqrt(np.linalg.eigvalsh(R)[-1]) > ratio * slack
+
+    def _finish(self, design, gain, u_max, u_i, params, iterations) -> Design:
+        R = design.matrices["R"]
+        peak, printed_peak = gain.peak(R, "min"), gain.peak(R, "max")
+        checks = dict(design.checks)
+        checks["(20)"] = Check("(20)", peak <= u_i, peak, "max of ρ over ℰ(R) (λ_min) ≤ u_Imax")
+        checks["(20) as printed"] = Check(
+            "(20) as printed",
+            printed_peak <= u_i,
+            printed_peak,
+            "the printed test with λ_max (not sufficient)",
+        )
+        checks["budget"] = Check(
+            "budget",
+            u_i + design.matrices["u0max"][0] <= u_max * (1 + 1e-12),
+            u_i + design.matrices["u0max"][0],
+            "u_Imax + u0max ≤ u_max",
+        )
+        scalars = dict(
+            design.scalars,
+            u_max=u_max,
+            u_Imax=u_i,
+            u0max=float(design.matrices["u0max"][0]),
+            alpha=gain.alpha,
+            w_bar=gain.w_bar,
+            rho_c=gain.c,
+            rho_peak=peak,
+            rho_peak_printed=printed_peak,
+            iterations=iterations,
+        )
+        n = self.Abar.shape[0] - 1
+        R_p = np.linalg.inv(np.linalg.inv(R)[:n, :n])  # the shadow ℰ(R_p) on x (section 3.3)
+        mats = dict(design.matrices, G=self.G, Gamma=self.Gamma, R_p=R_p)
+        return replace(design, name=self.name, matrices=mats, scalars=scalars, checks=checks, params=params)
+
+    def gain(self, design: Design) -> IsmGain:
+        """The ρ of (19) a design was made with."""
+        s = design.scalars
+        return IsmGain(s["alpha"], s["w_bar"], s["rho_c"])
+
+
+def design_ism(
+    A,
+    B,
+    C,
+    polytope,
+    u_max,
+    w_bar,
+    delta_bar,
+    r,
+    alpha=0.1,
+    gamma=50.0,
+    z0=None,
+    uncertainty=None,
+    form: str = "valid",
+    split: str = "corrected",
+    solver: str = "CLARABEL",
+) -> Design:
+    """One-shot :class:`IsmDesign` (builds and solves; use the class to re-solve for new values)."""
+    design = IsmDesign(A, B, C, polytope, uncertainty, form=form, through_z0=z0 is not None)
+    return design.solve(u_max, w_bar, delta_bar, r, alpha, gamma, z0, split, solver=solver)

@@ -1,0 +1,272 @@
+"""Chapter 5, Lemma 7: the saturated feedback u = σ(Kx), its safe set ℰ(R) and switching set ℰ(P).
+
+The plant is the LPV system (67), ẋ = (A0 + Σ_j α_j(x) A_j) x + B u + D w with |w| ≤ w_max, on a
+box where the polytopic description holds (Assumption 6, :mod:`ccbook.core.lpv`). The design is compiled
+once; every slider quantity (the vertices, u_max², δ, γ, γ/w_max², γ/c, the box, x0) is a Parameter.
+
+Notes
+-----
+With φ = σ(Kx) − Kx, V = ln(1/(1 − xᵀRx)) and S_e = 1/(1 − xᵀRx), (82) reads
+V̇ = 2 S_e xᵀR[(A0 + Ã + BK)x + Bφ + Dw]. Add the S-procedure terms γ S_e(1 − wᵀQ_w w) ≥ 0 (with
+Q_w = I/w_max², so that wᵀQ_w w ≤ 1) and −2 S_e φᵀΔ⁻¹[φ + (K − G0)x] ≥ 0 (Lemma 3, valid where
+G0 x ∈ 𝒰), and γ S_e(xᵀPx − xᵀPx). Then V̇ ≤ γ S_e(1 − xᵀPx) + S_e ηᵀΣη, η = (x, φ, w), with
+
+    Σ = [ He{R(A + BK)} + γP    RB − (K − G0)ᵀΔ⁻¹    RD    ]
+        [        ⋆                   −2Δ⁻¹            0     ]
+        [        ⋆                     ⋆            −γQ_w   ].
+
+Congruence with T = diag(X1, Δ, I), X1 = R⁻¹, Y = K X1, Z = G0 X1, and M ⪰ γ X1 P X1 gives
+
+    (70a)  [ He{A X1 + BY} + M    BΔ − Yᵀ + Zᵀ    D     ]
+           [        ⋆                −2Δ           0     ]  ≺ 0     for every vertex A = A0 + A_j,
+           [        ⋆                 ⋆          −γQ_w   ]
+
+because the (1, 3) block is X1·R·D = D (the thesis prints X1·D: its proof writes D for RD in (82)),
+and (70a) is affine in A, so it holds for every convex mix Ã when it holds at the vertices. The
+thesis instead writes one LMI with A_ψ = A0 + A_max I; ‖Ã‖ ≤ A_max does not give
+xᵀRÃx ≤ A_max xᵀRx, so that form (``form="thesis"``, kept with its X1·D; its He{X1A_ψ} is read
+as He{A_ψX1}, which the same congruence gives) is not a certificate.
+(70b) [X1, Z_iᵀ; Z_i, ū_i²] ⪰ 0 puts ℰ(R) inside {|G0_i x| ≤ ū_i}; (70c) [M, γX1; γX1, γX2] ≻ 0
+is M ⪰ γ X1 X2⁻¹ X1; (70e) b_j X1 b_jᵀ ≤ 1 puts ℰ(R) inside the constraints. The box faces
+X1_ii ≤ x̄_i² keep ℰ(R) where the polytopic description holds.
+
+Maximising log det X1 fixes ℰ(R) but not X2 (its value is arbitrary inside (70c)–(70d)). The thesis's
+printed P equals 2R; the workbook fixes P = c·R with c = ``p_ratio`` > 1 (so X2 = X1/c ≺ X1, (70d)),
+which makes the switching set reproducible and turns (70c) into [M, γX1; γX1, (γ/c)X1] ≻ 0.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.core.intervals import require_metzler
+from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi.program import Lmi, LmiProgram, block, diag, diagonal, he
+from ccbook.lmi.record import Check, Design
+from ccbook.sim.plants import require_controllable
+from ccbook.validation import as_array, as_matrix, as_positive, as_square, as_vector
+
+__all__ = ["FORMS", "Lemma7Design"]
+
+FORMS = ("valid", "thesis")
+
+
+class Lemma7Design:
+    """Lemma 7 compiled once: max log det X1 subject to (70a)–(70e) and x0 ∈ ℰ(R).
+
+    Parameters
+    ----------
+    A0 : array_like, shape (n, n)
+        The Metzler part of Assumption 6; (A0, B) must be controllable (Assumption 7).
+    B : array_like, shape (n, p)
+    D : array_like, shape (n, q)
+    polytope : Polytope
+        The state constraints (65).
+    vertices : int
+        Number N of matrices the decrease LMI is imposed at: the vertices A0 + A_j (valid), or one,
+        A0 + A_max I (the thesis's shift).
+    form : {"valid", "thesis"}
+    margin : float
+        Margin of the strict LMIs (see :mod:`ccbook.lmi.program`).
+    """
+
+    name = "Lemma 7"
+
+    def __init__(self, A0, B, D, polytope: Polytope, vertices: int, form: str = "valid", margin=1e-6):
+        if form not in FORMS:
+            raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+        self.A0 = require_metzler("A0", as_square("A0", A0))
+        n = self.A0.shape[0]
+        self.B = as_matrix("B", B, (n, None))
+        self.D = as_matrix("D", D, (n, None))
+        require_controllable(self.A0, self.B, "(A0, B)")
+        if polytope.n != n:
+            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
+        self.polytope, self.form = polytope, form
+        self.count = int(vertices)
+        p, q = self.B.shape[1], self.D.shape[1]
+        var = {
+            "X1": cp.Variable((n, n), symmetric=True, name="X1"),
+            "Y": cp.Variable((p, n), name="Y"),
+            "Z": cp.Variable((p, n), name="Z"),
+            "M": cp.Variable((n, n), symmetric=True, name="M"),
+        }
+        par = {f"A{j}": cp.Parameter((n, n), name=f"A{j}") for j in range(self.count)}
+        par.update(
+            u2=cp.Parameter(p, pos=True, name="u_max^2"),
+            delta=cp.Parameter(p, pos=True, name="delta"),
+            gamma=cp.Parameter(pos=True, name="gamma"),
+            gq=cp.Parameter(pos=True, name="gamma/w_max^2"),
+            gc=cp.Parameter(pos=True, name="gamma/c"),
+            box2=cp.Parameter(n, pos=True, name="x_bar^2"),
+            x0=cp.Parameter((n, 1), name="x0"),
+        )
+        self.lmis = self._lmis(n, p, q)
+        self.program = LmiProgram(
+            self.name, var, par, self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
+        )
+
+    def _lmis(self, n: int, p: int, q: int) -> list[Lmi]:
+        B, D, b = self.B, self.D, self.polytope.b
+
+        def decrease(j):
+            def build(v):
+                X1, Y, Z = v["X1"], v["Y"], v["Z"]
+                d13 = X1 @ D if self.form == "thesis" else D
+                return block(
+                    [
+                        [he(v[f"A{j}"] @ X1 + B @ Y) + v["M"], B @ diag(v["delta"]) - Y.T + Z.T, d13],
+                        [None, -2 * diag(v["delta"]), np.zeros((p, q))],
+                        [None, None, -v["gq"] * np.eye(q)],
+                    ]
+                )
+
+            return build
+
+        tag = "" if self.count == 1 else "[{}]"
+        lmis = [Lmi("(70a)" + tag.format(j), decrease(j)) for j in range(self.count)]
+        lmis += sector_region(p, label="(70b)")
+        lmis += [
+            Lmi(
+                "(70c)",
+                lambda v: block([[v["M"], v["gamma"] * v["X1"]], [None, v["gc"] * v["X1"]]]),
+                positive=True,
+            ),
+            Lmi("X1 ≻ 0", lambda v: v["X1"], positive=True),
+            *inside_polytope(b, label="(70e)"),
+            Lmi("box", lambda v: diagonal(v["X1"]) - v["box2"], strict=False, elementwise=True),
+            contains_point("x0", label="x0"),
+        ]
+        return lmis
+
+    def solve(
+        self,
+        vertices,
+        u_max,
+        w_max: float,
+        gamma: float,
+        delta,
+        p_ratio: float,
+        x_bar,
+        x0,
+        solver: str = "CLARABEL",
+    ) -> Design:
+        """Solve for one setting and return the re-checked design.
+
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices the decrease LMI is imposed at: A0 + A_j (valid form) or [A0 + A_max I].
+        u_max : float or array_like (p,)
+        w_max : float
+            |w| ≤ w_max, so Q_w = I / w_max².
+        gamma, delta : float, float or (p,)
+            The fixed constants γ and δ (they multiply decision variables).
+        p_ratio : float
+            c > 1 in P = c R.
+        x_bar : array_like (n,)
+            Box on which the polytopic description holds; ℰ(R) is kept inside it.
+        x0 : array_like (n,)
+            Initial state, required in ℰ(R).
+
+        Raises
+        ------
+        InvalidInput
+            For non-positive or non-finite constants, wrong shapes.
+        InfeasibleDesign
+            Naming Lemma 7 when no ℰ(R) satisfies the LMIs.
+        """
+        n, p = self.B.shape
+        mats = np.asarray(vertices, dtype=float)
+        if mats.shape != (self.count, n, n) or not np.all(np.isfinite(mats)):
+            raise InvalidInput("vertices", vertices, f"must have shape ({self.count}, {n}, {n})")
+        lim = _positive_vector("u_max", u_max, p)
+        dlt = _positive_vector("delta", delta, p)
+        w_max = as_positive("w_max", w_max)
+        gamma = as_positive("gamma", gamma)
+        p_ratio = as_positive("p_ratio", p_ratio)
+        if p_ratio <= 1.0:
+            raise InvalidInput("p_ratio", p_ratio, "must exceed 1 (P = c R with X2 = X1/c ≺ X1, (70d))")
+        box = _positive_vector("x_bar", x_bar, n)
+        x0 = as_vector("x0", x0, n)
+        values = {f"A{j}": mats[j] for j in range(self.count)}
+        values.update(
+            u2=lim**2,
+            delta=dlt,
+            gamma=gamma,
+            gq=gamma / w_max**2,
+            gc=gamma / p_ratio,
+            box2=box**2,
+            x0=x0.reshape(n, 1),
+        )
+        params = {
+            "u_max": lim.tolist(),
+            "w_max": w_max,
+            "gamma": gamma,
+            "delta": dlt.tolist(),
+            "p_ratio": p_ratio,
+        }
+        sol = self.program.solve(
+            values,
+            solver,
+            params=params,
+            hint="lower w_max, shrink the scheduling box, or tune gamma and delta",
+        )
+        return self._design(sol, lim, box, x0, p_ratio, params, solver)
+
+    def _design(self, sol, lim, box, x0, p_ratio, params, solver) -> Design:
+        X1 = 0.5 * (sol.values["X1"] + sol.values["X1"].T)
+        R = np.linalg.inv(X1)
+        R = 0.5 * (R + R.T)
+        K = sol.values["Y"] @ R
+        G0 = sol.values["Z"] @ R
+        P = p_ratio * R
+        safe, switch = Ellipsoid(R), Ellipsoid(P)
+        sector = np.sqrt(np.einsum("ij,jk,ik->i", G0, X1, G0)) / lim
+        worst = float(np.max(self.polytope.ellipsoid_margins(safe)))
+        inbox = float(np.max(np.sqrt(np.diag(X1)) / box))
+        lev = float(safe.level(x0))
+        gap = float(np.linalg.eigvalsh(X1 - X1 / p_ratio)[0])
+        checks = {
+            "x0_in_safe_set": Check("x0_in_safe_set", lev <= 1.0 + 1e-9, lev, "x0ᵀ R x0 ≤ 1"),
+            "safe_set_in_constraints": Check(
+                "safe_set_in_constraints", worst <= 1.0 + 1e-9, worst, "max_i b_i x over ℰ(R) ≤ 1, (70e)"
+            ),
+            "safe_set_in_box": Check(
+                "safe_set_in_box", inbox <= 1.0 + 1e-9, inbox, "ℰ(R) inside the box of the LPV description"
+            ),
+            "sector_region": Check(
+                "sector_region",
+                bool(np.all(sector <= 1.0 + 1e-9)),
+                float(np.max(sector)),
+                "max_i |G0_i x| / u_max,i over ℰ(R) ≤ 1: Lemma 3 applies in ℰ(R), (70b)",
+            ),
+            "(70d)": Check("(70d)", gap > 0, gap, "λ_min(X1 − X2) > 0: ℰ(P) ⊂ ℰ(R)"),
+            "switching_set_in_safe_set": Check(
+                "switching_set_in_safe_set",
+                safe.contains_ellipsoid(switch, tol=1e-9),
+                safe.max_level_on(switch),
+                "max of xᵀRx over ℰ(P) ≤ 1",
+            ),
+        }
+        return sol.to_design(
+            self.name,
+            self.form,
+            {"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X1 / p_ratio, "Y": sol.values["Y"]},
+            {"log_det_X1": float(np.linalg.slogdet(X1)[1]), "volume": safe.volume()},
+            checks,
+            params,
+        )
+
+
+def _positive_vector(name: str, value, size: int) -> np.ndarray:
+    arr = as_array(name, value)
+    if arr.size == 1:
+        arr = np.full(size, float(arr.reshape(-1)[0]))
+    arr = as_vector(name, arr, size)
+    if np.any(arr <= 0):
+        raise InvalidInput(name, value, "must be positive")
+    return arr

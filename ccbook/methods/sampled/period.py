@@ -1,0 +1,302 @@
+"""Certified sampling bounds of chapter 5: Lemma 8 (the hold h_min) and Lemma 9 with Algorithm 5.2.
+
+Both problems are compiled once (see :mod:`ccbook.methods.sampled.krasovskii` for the LMIs and their derivation);
+the non-linear maps of the slider values (e^{−2κh}, h², εA_j, 2κR, 2κ2/(γ3 w_max²)) are computed in
+numpy and fed in as Parameters, so the bisection over h̄ only re-solves.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.record import Check, Design
+from ccbook.methods.sampled.krasovskii import MarginProgram, largest_feasible, lemma8_lmis, lemma9_lmis
+from ccbook.methods.sampled.lemma7 import FORMS
+from ccbook.validation import as_matrix, as_positive, as_spd
+
+__all__ = ["Lemma8Check", "Lemma9Design"]
+
+
+def _vertices(vertices, count: int, n: int) -> np.ndarray:
+    mats = np.asarray(vertices, dtype=float)
+    if mats.shape != (count, n, n) or not np.all(np.isfinite(mats)):
+        raise InvalidInput("vertices", vertices, f"must have shape ({count}, {n}, {n})")
+    return mats
+
+
+class Lemma8Check:
+    """Lemma 8's LMI (72) for K and R of Lemma 7: is the loop with u = K x(t_k) held ≤ h_min ISS?
+
+    Parameters
+    ----------
+    B : array_like, shape (n, p)
+    D : array_like, shape (n, q)
+    vertices : int
+        Number N of matrices the LMI is imposed at: the vertices A0 + A_j, or one, A0 + A_max I.
+    form : {"valid", "thesis"}
+    """
+
+    name = "Lemma 8"
+
+    def __init__(self, B, D, vertices: int, form: str = "valid"):
+        if form not in FORMS:
+            raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+        self.B = as_matrix("B", B)
+        n = self.B.shape[0]
+        self.D = as_matrix("D", D, (n, None))
+        self.form = form
+        self.count = int(vertices)
+        sym = form == "thesis"
+        var = {
+            "P2": cp.Variable((n, n), symmetric=sym, name="P2"),
+            "P3": cp.Variable((n, n), symmetric=sym, name="P3"),
+            "S1": cp.Variable((n, n), symmetric=True, name="S1"),
+            "R1": cp.Variable((n, n), symmetric=True, name="R1"),
+        }
+        if not sym:
+            var["S12"] = cp.Variable((n, n), name="S12")
+        par = {f"A{j}": cp.Parameter((n, n), name=f"A{j}") for j in range(self.count)}
+        par.update(
+            R=cp.Parameter((n, n), symmetric=True, name="R"),
+            kR=cp.Parameter((n, n), symmetric=True, name="2 kappa1 R"),
+            BK=cp.Parameter((n, n), name="BK"),
+            E=cp.Parameter(pos=True, name="exp(-2 kappa1 h_min)"),
+            h2=cp.Parameter(pos=True, name="h_min^2"),
+            gamma=cp.Parameter(pos=True, name="gamma2"),
+        )
+        self.program = MarginProgram(self.name, var, par, lemma8_lmis(self.B, self.D, self.count, form))
+
+    def solve(self, vertices, K, R, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
+        """Check (72) and (77) for a Lemma 7 design.
+
+        Returns
+        -------
+        Design
+            Checks ``(72)`` (value: the margin t, which must be positive) and ``(77)`` (value:
+            γ2 w_max²/(2κ1) ≤ 1); ``certified`` when both pass. A check, so it does not raise when
+            (72) fails: the record says so.
+        """
+        n = self.B.shape[0]
+        mats = _vertices(vertices, self.count, n)
+        K = as_matrix("K", K, (self.B.shape[1], n))
+        R = as_matrix("R", R, (n, n))
+        h_min, kappa1 = as_positive("h_min", h_min), as_positive("kappa1", kappa1)
+        gamma2, w_max = as_positive("gamma2", gamma2), as_positive("w_max", w_max)
+        values = {f"A{j}": mats[j] for j in range(self.count)}
+        R = 0.5 * (R + R.T)
+        values.update(
+            R=R, kR=2 * kappa1 * R, BK=self.B @ K, E=np.exp(-2 * kappa1 * h_min), h2=h_min**2, gamma=gamma2
+        )
+        params = {"h_min": h_min, "kappa1": kappa1, "gamma2": gamma2}
+        t, found = self.program.solve(values, solver=solver)
+        sol, margins = found if found is not None else (None, {})
+        ratio = gamma2 * w_max**2 / (2 * kappa1)
+        checks = {
+            "(72)": Check("(72)", found is not None, t, "(72) holds with a margin t > 0 (value: t)"),
+            "(77)": Check("(77)", ratio <= 1.0, ratio, "γ2 w_max² / (2κ1) ≤ 1: ℰ(R̃_c) ⊂ ℰ(R)"),
+        }
+        keys = [k for k in ("P2", "P3", "S1", "R1", "S12") if sol is not None and k in sol.values]
+        return Design(
+            name=self.name,
+            form=self.form,
+            matrices={k: sol.values[k] for k in keys},
+            scalars={"t": t},
+            solver=solver,
+            status=sol.status if sol is not None else "infeasible",
+            solve_time=self.program.program.problem.solver_stats.solve_time or 0.0,
+            margins=margins,
+            checks=checks,
+            params=params,
+        )
+
+
+class Lemma9Design:
+    """Lemma 9 and (80) compiled once, and Algorithm 5.2: the largest certified period h̄ and its K2.
+
+    Parameters
+    ----------
+    B : array_like, shape (n, p)
+    D : array_like, shape (n, q)
+    vertices : int
+        Number N of matrices the LMI is imposed at: the vertices A0 + A_j of the region where û is
+        used (e.g. the box around ℰ(P)), or one, A0 + A_max I (the thesis's shift).
+    form : {"valid", "thesis"}
+    input_bound : bool
+        Valid form: also require |K2 x| ≤ u_max on ℰ(P), where (78) is used without saturation.
+
+    Notes
+    -----
+    The returned ``P1`` and ``P2`` are the design variables P̄ and X of :mod:`ccbook.methods.sampled.krasovskii` (the
+    thesis's names in (79)); in the valid form P2 is a general (non-symmetric) invertible matrix.
+    """
+
+    name = "Lemma 9"
+
+    def __init__(self, B, D, vertices: int, form: str = "valid", input_bound: bool = True):
+        if form not in FORMS:
+            raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+        self.B = as_matrix("B", B)
+        n, p = self.B.shape
+        self.D = as_matrix("D", D, (n, None))
+        self.form = form
+        self.count = int(vertices)
+        self.input_bound = input_bound and form == "valid"
+        sym = form == "thesis"
+        var = {
+            "X": cp.Variable((n, n), symmetric=sym, name="P2"),
+            "Pb": cp.Variable((n, n), symmetric=True, name="P1"),
+            "S": cp.Variable((n, n), symmetric=True, name="S"),
+            "R1": cp.Variable((n, n), symmetric=True, name="R1"),
+            "Y": cp.Variable((p, n), name="Y"),
+        }
+        if not sym:
+            var["S12"] = cp.Variable((n, n), name="S12")
+        par = {}
+        for j in range(self.count):
+            par[f"A{j}"] = cp.Parameter((n, n), name=f"A{j}")
+            par[f"eA{j}"] = cp.Parameter((n, n), name=f"eps A{j}")
+        par.update(
+            E=cp.Parameter(pos=True, name="exp(-2 kappa2 h)"),
+            h2=cp.Parameter(pos=True, name="h^2"),
+            eps=cp.Parameter(pos=True, name="epsilon"),
+            k2=cp.Parameter(pos=True, name="2 kappa2"),
+            gamma=cp.Parameter(pos=True, name="gamma3"),
+            c80=cp.Parameter(pos=True, name="P_c scale"),
+            X2=cp.Parameter((n, n), symmetric=True, name="X2"),
+        )
+        if self.input_bound:
+            par["u2"] = cp.Parameter(p, pos=True, name="u_max^2")
+        self.lmis = lemma9_lmis(self.B, self.D, self.count, form, self.input_bound)
+        self.program = MarginProgram(self.name, var, par, self.lmis)
+
+    def pc_scale(self, kappa2: float, gamma3: float, w_max: float) -> float:
+        """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed)."""
+        if self.form == "thesis":
+            return 2 * kappa2 * gamma3**2 * w_max**2
+        return 2 * kappa2 / (gamma3 * w_max**2)
+
+    def values(self, vertices, X2, kappa2, gamma3, epsilon, w_max, u_max=None) -> dict:
+        """The Parameter values of every h-independent quantity (checked)."""
+        n, p = self.B.shape
+        mats = _vertices(vertices, self.count, n)
+        X2 = as_spd("X2", X2)
+        if X2.shape != (n, n):
+            raise InvalidInput("X2", X2, f"must have shape ({n}, {n})")
+        kappa2, gamma3 = as_positive("kappa2", kappa2), as_positive("gamma3", gamma3)
+        epsilon, w_max = as_positive("epsilon", epsilon), as_positive("w_max", w_max)
+        out = {}
+        for j in range(self.count):
+            out[f"A{j}"], out[f"eA{j}"] = mats[j], epsilon * mats[j]
+        out.update(
+            eps=epsilon,
+            k2=2 * kappa2,
+            kappa2=kappa2,
+            gamma=gamma3,
+            c80=self.pc_scale(kappa2, gamma3, w_max),
+            X2=0.5 * (X2 + X2.T),
+        )
+        if self.input_bound:
+            if u_max is None:
+                raise InvalidInput("u_max", u_max, "is required: the valid form bounds |K2 x| on ℰ(P)")
+            lim = np.broadcast_to(np.asarray(u_max, dtype=float), (p,))
+            out["u2"] = np.array([as_positive("u_max", v) for v in lim]) ** 2
+        return out
+
+    def test(self, h: float, base: dict, solver: str = "CLARABEL"):
+        """The margin solution at period h (``None`` if the LMIs fail there)."""
+        values = dict(base, E=float(np.exp(-2 * base["kappa2"] * h)), h2=h * h)
+        return self.program.solve(values, solver=solver)
+
+    def solve(
+        self,
+        vertices,
+        X2,
+        h_min: float,
+        h_max: float,
+        kappa2: float,
+        gamma3: float,
+        epsilon: float,
+        w_max: float,
+        u_max=None,
+        tol: float = 0.01,
+        split: str = "margin",
+        solver: str = "CLARABEL",
+    ) -> Design:
+        """Algorithm 5.2: bisect for the largest h̄ in [h_min, h_max] that passes, with its K2 and P_c.
+
+        Raises
+        ------
+        InvalidInput
+            h_max ≤ h_min, non-positive constants.
+        InfeasibleDesign
+            Naming Lemma 9 when the LMIs fail already at h_min.
+        """
+        h_min = as_positive("h_min", h_min)
+        h_max = as_positive("h_max", h_max)
+        if h_max <= h_min:
+            raise InvalidInput("h_max", h_max, f"must exceed h_min = {h_min:g}")
+        base = self.values(vertices, X2, kappa2, gamma3, epsilon, w_max, u_max)
+        params = {"h_min": h_min, "h_max": h_max, "kappa2": kappa2, "gamma3": gamma3, "epsilon": epsilon}
+        spent, margins_t = [], {}
+
+        def test(h):
+            t, found = self.test(h, base, solver)
+            spent.append(self.program.program.problem.solver_stats.solve_time or 0.0)
+            margins_t[h] = t
+            return t, found
+
+        try:
+            h_bar, (sol, margins), tests = largest_feasible(
+                test, h_min, h_max, as_positive("tol", tol), split
+            )
+        except InfeasibleDesign as exc:
+            raise InfeasibleDesign(
+                self.name,
+                exc.reason,
+                params,
+                hint="lower kappa2, raise gamma3, or enlarge ℰ(P) (smaller p_ratio)",
+                status="infeasible",
+            ) from None
+        search = np.array(sorted(margins_t.items()))
+        return self._design(
+            sol, margins, search, h_bar, tests, base, w_max, u_max, sum(spent), params, solver
+        )
+
+    def _design(
+        self, sol, margins, search, h_bar, tests, base, w_max, u_max, spent, params, solver
+    ) -> Design:
+        v = sol.values
+        X, Pb = v["X"], 0.5 * (v["Pb"] + v["Pb"].T)
+        Xi = np.linalg.inv(X)
+        K2 = v["Y"] @ Xi
+        Pc = base["c80"] * Xi.T @ Pb @ Xi
+        Pc = 0.5 * (Pc + Pc.T)
+        X2 = base["X2"]
+        gap = float(np.linalg.eigvalsh(Pc - np.linalg.inv(X2))[0])
+        reach = np.sqrt(np.einsum("ij,jk,ik->i", K2, X2, K2))
+        checks = {"(80)": Check("(80)", gap >= -1e-9, gap, "λ_min(P_c − X2⁻¹) ≥ 0: ℰ(P_c) ⊂ ℰ(P)")}
+        if u_max is not None:
+            lim = np.broadcast_to(np.asarray(u_max, dtype=float), reach.shape)
+            worst = float(np.max(reach / lim))
+            checks["input_bound"] = Check(
+                "input_bound",
+                worst <= 1.0 + 1e-9,
+                worst,
+                "max_i |K2_i x| / u_max,i over ℰ(P) ≤ 1: û is never saturated where it is used",
+            )
+        t = float(search[search[:, 0] == h_bar, 1][0])
+        matrices = {"K2": K2, "P1": Pb, "P2": X, "R1": v["R1"], "S": v["S"], "P_c": Pc, "search": search}
+        return Design(
+            name=self.name,
+            form=self.form,
+            matrices=matrices,
+            scalars={"h_bar": h_bar, "t": t, "tests": tests},
+            solver=solver,
+            status=sol.status,
+            solve_time=spent,
+            margins=margins,
+            checks=checks,
+            params=params,
+        )

@@ -1,0 +1,211 @@
+"""Chapter 5's sampled laws: the event-trigger rule (73), the threshold set ℰ(R_s), and the switch (68).
+
+Notes
+-----
+**Rule (73).** With W(t, u0) = S_e(t) xᵀRBσ(u0) and S_e = 1/(1 − xᵀRx), the held value σ(u0(t_k))
+is replaced by σ(Kx(t)) when W(t, u0(t_k)) > ρ W(t, u0(t)) and at least h_min has passed since the
+last update (Algorithm 5.1). The thesis calls (84) equivalent to V̇(x, u0(t_k)) ≤ ρ V̇(x, u0(t)), (83);
+that holds only for ρ = 1, since V̇ = 2S_e xᵀR(f(x) + Dw) + 2W and the drift is not scaled by ρ.
+
+**Threshold set, (74)–(76).** During a forced hold (the rule fires before h_min) the input stays at a
+value in 𝒰. The thesis bounds ‖x(t)‖ on [t_k, t_k + h_min] by (74) with e^{(A0 + A_max I)s} and
+λ_max(R)^{−1/2}, and sets R_s = ε⁻¹I. The workbook bounds the *displacement* e = x − x(t_k), which is
+what keeps x in ℰ(R): ė = A(x)e + A(x)x(t_k) + Bu + Dw with A(x) a convex mix of the vertices, so
+d‖e‖/dt ≤ μ̄‖e‖ + c with μ̄ = max_j μ₂(A0 + A_j) (the logarithmic norm is convex) and
+c = max_j ‖(A0 + A_j)X1^{1/2}‖ + ‖B‖‖u_max‖ + ‖D‖w_max. Grönwall's inequality (Lemma 2) gives
+‖e(t)‖ ≤ ε := c (e^{μ̄ h_min} − 1)/μ̄. ℰ(R_s) is the ball of radius ε (R_s = ε⁻²I) and ℰ(R) − ℰ(R_s)
+is read as the Pontryagin difference {x : x + ℰ(R_s) ⊂ ℰ(R)}: a hold that starts there stays in ℰ(R).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm, sqrtm
+
+from ccbook.core.affine import columns, compile_affine
+from ccbook.errors import InvalidInput
+from ccbook.validation import as_matrix, as_positive
+
+__all__ = [
+    "Rule73",
+    "SwitchedSampler",
+    "excursion_radius",
+    "thesis_epsilon",
+    "erosion_boundary",
+    "threshold_level",
+]
+
+
+class Rule73:
+    """The trigger of (73): True when W(t, u0(t_k)) > ρ W(t, u0(t)), in plain floats.
+
+    Parameters
+    ----------
+    R : array_like, shape (n, n)
+    B : array_like, shape (n, p)
+    K : array_like, shape (p, n)
+    u_max : array_like, shape (p,)
+    rho : float
+        ρ > 0.
+    """
+
+    def __init__(self, R, B, K, u_max, rho: float):
+        R = as_matrix("R", R)
+        n = R.shape[0]
+        B = as_matrix("B", B, (n, None))
+        K = as_matrix("K", K, (B.shape[1], n))
+        self.rho = as_positive("rho", rho)
+        self.u_max = tuple(float(v) for v in np.broadcast_to(np.asarray(u_max, float), (B.shape[1],)))
+        x = columns(("x", n))
+        self._Rx = compile_affine(R, x, "x")
+        self._BtRx = compile_affine(B.T @ R, x, "x")
+        self._u_now = compile_affine(K, x, "x", self.u_max)
+        self._sat = compile_affine(np.eye(B.shape[1]), columns(("u", B.shape[1])), "u", self.u_max)
+
+    def w(self, x: tuple, u: tuple) -> float:
+        """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
+        gap = 1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])
+        return sum([a * b for a, b in zip(self._BtRx(x), self._sat(u))]) / (gap or 1e-300)
+
+    def __call__(self, t: float, x: tuple, u_held: tuple) -> bool:
+        gap = (1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])) or 1e-300
+        s = self._BtRx(x)
+        held = sum([a * b for a, b in zip(s, self._sat(u_held))]) / gap
+        now = sum([a * b for a, b in zip(s, self._u_now(x))]) / gap
+        return held > self.rho * now
+
+
+class SwitchedSampler:
+    """The switched law (68) on one channel: (73) outside ℰ(P), û = K2 x(t_k) every h̄ inside.
+
+    Parameters
+    ----------
+    K : array_like, shape (p, n)
+        Lemma 7's gain; outside ℰ(P) the law sends σ(K x) when ``trigger`` fires.
+    u_max : array_like, shape (p,)
+    trigger : Rule73
+    K2 : array_like, shape (p, n)
+        Lemma 9's gain, sent unsaturated inside ℰ(P) every ``h_bar``.
+    P : array_like, shape (n, n)
+        The switching set ℰ(P).
+    h_min, h_bar : float
+        The minimum inter-update time (always enforced, whichever law sends) and the period.
+
+    Notes
+    -----
+    Both laws share the channel, so h_min counts from the last update of either. When the mode
+    changes, the held value belongs to the other law: the new law sends at the first instant h_min
+    allows. ``signals`` exposes ``mode`` (1 inside ℰ(P)).
+    """
+
+    def __init__(self, K, u_max, trigger, K2, P, h_min: float, h_bar: float):
+        K = as_matrix("K", K)
+        p, n = K.shape
+        K2 = as_matrix("K2", K2, (p, n))
+        P = as_matrix("P", P, (n, n))
+        self.h_min, self.h_bar = as_positive("h_min", h_min), as_positive("h_bar", h_bar)
+        if self.h_bar < self.h_min:
+            raise InvalidInput("h_bar", h_bar, f"must be at least h_min = {h_min:g}")
+        self.trigger = trigger
+        lim = tuple(float(v) for v in np.broadcast_to(np.asarray(u_max, float), (p,)))
+        x = columns(("x", n))
+        self._outside = compile_affine(K, x, "t, x", lim)
+        self._inside = compile_affine(K2, x, "t, x")
+        self._Px = compile_affine(P, x, "x")
+        self._h_min = self.h_min * (1.0 - 1e-9)
+        self._h_bar = self.h_bar * (1.0 - 1e-9)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the held value; the first call sends."""
+        self._last = -math.inf
+        self._held: tuple[float, ...] = ()
+        self._mode = -1.0
+        self.updated = False
+        self.signals = {"mode": 0.0}
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        since = t - self._last
+        send = False
+        if since >= self._h_min:
+            inside = sum([a * b for a, b in zip(x, self._Px(x))]) <= 1.0
+            mode = 1.0 if inside else 0.0
+            if mode != self._mode or not self._held:
+                send = True
+            elif inside:
+                send = since >= self._h_bar
+            else:
+                send = self.trigger(t, x, self._held)
+            if send:
+                self._held = self._inside(t, x) if inside else self._outside(t, x)
+                self._last, self._mode = t, mode
+                self.signals = {"mode": mode}
+        self.updated = send
+        return self._held
+
+
+def _log_norm(A: np.ndarray) -> float:
+    return float(np.linalg.eigvalsh(0.5 * (A + A.T))[-1])
+
+
+def excursion_radius(vertex_systems, X1, B, D, u_max, w_max: float, h_min: float) -> float:
+    """ε: the largest ‖x(t) − x(t_k)‖ over a hold of h_min from ℰ(R) (module notes), by Grönwall.
+
+    Parameters
+    ----------
+    vertex_systems : array_like, shape (N, n, n)
+        A0 + A_j, on a box that contains ℰ(R).
+    X1 : array_like, shape (n, n)
+        R⁻¹.
+    B, D : arrays (n, p), (n, q)
+    u_max : array_like (p,)
+    w_max, h_min : float
+    """
+    mats = np.asarray(vertex_systems, dtype=float)
+    root = np.real(sqrtm(as_matrix("X1", X1)))
+    mu = max(_log_norm(A) for A in mats)
+    lim = np.broadcast_to(np.asarray(u_max, dtype=float), (np.shape(B)[1],))
+    c = max(np.linalg.norm(A @ root, 2) for A in mats)
+    c += np.linalg.norm(B, 2) * np.linalg.norm(lim) + np.linalg.norm(D, 2) * as_positive("w_max", w_max)
+    h = as_positive("h_min", h_min)
+    growth = h if abs(mu) < 1e-12 else math.expm1(mu * h) / mu
+    return float(c * growth)
+
+
+def thesis_epsilon(A0, a_max: float, K, R, D, w_max: float, h_min: float, num: int = 201) -> dict:
+    """(74)–(76) as printed: ε = ‖e^{A_ψ h_min}‖ λ_max(R)^{−1/2} + h_min ε1 ε2, A_ψ = A0 + A_max I."""
+    A = np.asarray(A0, dtype=float) + a_max * np.eye(np.shape(A0)[0])
+    lam = float(np.linalg.eigvalsh(np.asarray(R, dtype=float))[-1])
+    eps1 = np.linalg.norm(K, 2) * lam**-0.5 + math.sqrt(2) * np.linalg.norm(D, 2) * w_max
+    eps2 = max(np.linalg.norm(expm(A * (h_min - s)), 2) for s in np.linspace(0.0, h_min, num))
+    eps = np.linalg.norm(expm(A * h_min), 2) * lam**-0.5 + h_min * eps1 * eps2
+    return {"epsilon": float(eps), "epsilon1": float(eps1), "epsilon2": float(eps2)}
+
+
+def erosion_boundary(R, radius: float, num: int = 400) -> np.ndarray:
+    """Boundary points of the Pontryagin difference ℰ(R) ⊖ {‖e‖ ≤ radius} in the plane, shape (m, 2).
+
+    The inner parallel curve x(θ) − radius·n(θ) of the ellipse, keeping the points that lie in the
+    difference (support-function test over ``num`` directions); empty when the difference is empty.
+    """
+    R = as_matrix("R", R, (2, 2))
+    X1 = np.linalg.inv(R)
+    ang = np.linspace(0.0, 2 * np.pi, num, endpoint=False)
+    dirs = np.column_stack([np.cos(ang), np.sin(ang)])
+    support = np.sqrt(np.einsum("ij,jk,ik->i", dirs, X1, dirs))
+    edge = (dirs @ X1) / support[:, None]
+    pts = edge - radius * dirs
+    slack = support[None, :] - radius - pts @ dirs.T
+    keep = np.all(slack >= -1e-9 * (1 + support.max()), axis=1)
+    return pts[keep]
+
+
+def threshold_level(R, radius: float, x) -> float:
+    """max of yᵀRy over the ball ‖y − x‖ ≤ radius (exact): ≤ 1 exactly when x ∈ ℰ(R) − ℰ(R_s)."""
+    from ccbook.core.sets import Ellipsoid
+
+    R = as_matrix("R", R)
+    ball = Ellipsoid(np.eye(R.shape[0]) / as_positive("radius", radius) ** 2, x)
+    return Ellipsoid(R).max_level_on(ball)

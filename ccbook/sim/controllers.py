@@ -1,0 +1,185 @@
+"""Control laws and the controller protocol of the simulation engine.
+
+The protocol
+------------
+A controller is any object with
+
+- ``reset()`` — forget held values and update times before a new run;
+- ``__call__(t, x) -> u`` — ``x`` and ``u`` are tuples of Python floats (the engine works on plain
+  floats for speed: a numpy call on a scalar costs more than the whole Euler step);
+- optionally ``updated`` — set by ``__call__`` to whether a new value was sent at this call
+  (sampled and event-triggered laws); the engine records those instants;
+- optionally ``signals`` — a dict of named floats set by ``__call__`` (for example ``s``, ``u_0``,
+  ``u_I``) that the engine records beside u.
+
+The saturation σ of (9) and the dead-zone φ(u) = σ(u) − u are also given in vectorized numpy form
+for analysis and plots.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ccbook.core.affine import columns, compile_affine
+from ccbook.errors import InvalidInput
+from ccbook.validation import as_matrix, as_positive, as_vector
+
+__all__ = [
+    "saturation",
+    "dead_zone",
+    "Linear",
+    "SaturatedLinear",
+    "SampleAndHold",
+    "EventTriggered",
+    "Switched",
+]
+
+
+def saturation(u, u_max):
+    """σ(u) of (9), elementwise: u clipped to [−u_max, u_max]; u shape (..., p), u_max (p,) or scalar."""
+    u_max = np.asarray(u_max, dtype=float)
+    if np.any(u_max <= 0) or np.any(~np.isfinite(u_max)):
+        raise InvalidInput("u_max", u_max, "must be positive and finite")
+    return np.clip(np.asarray(u, dtype=float), -u_max, u_max)
+
+
+def dead_zone(u, u_max):
+    """φ(u) = σ(u) − u (section 2.3): zero inside the linear region, opposes u outside it."""
+    return saturation(u, u_max) - np.asarray(u, dtype=float)
+
+
+def _limits(u_max, p: int) -> tuple[float, ...]:
+    lim = as_vector("u_max", np.broadcast_to(np.asarray(u_max, dtype=float), (p,)), p)
+    if np.any(lim <= 0):
+        raise InvalidInput("u_max", u_max, "must be positive")
+    return tuple(float(v) for v in lim)
+
+
+class Linear:
+    """u = K x, with K of shape (p, n)."""
+
+    def __init__(self, K):
+        self.K = as_matrix("K", K)
+        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x")
+
+    def reset(self) -> None:
+        """Nothing is held."""
+
+    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        return self._law(t, x)
+
+
+class SaturatedLinear(Linear):
+    """u = σ(K x): the saturated linear feedback of section 2.3.
+
+    Parameters
+    ----------
+    K : array_like, shape (p, n)
+    u_max : float or array_like, shape (p,)
+    """
+
+    def __init__(self, K, u_max):
+        super().__init__(K)
+        self.u_max = _limits(u_max, self.K.shape[0])
+        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", self.u_max)
+
+
+class SampleAndHold:
+    """Zero-order hold of another law with period h: u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h).
+
+    Sampling instants are t_k = k h, detected with a relative tolerance of 1e-9 so that a step
+    size dividing h samples exactly every h/dt steps.
+    """
+
+    def __init__(self, inner, h: float):
+        self.inner = inner
+        self.h = as_positive("h", h)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the held value; the next call samples."""
+        self.inner.reset()
+        self._next = 0.0
+        self._held: tuple[float, ...] = ()
+        self.updated = False
+
+    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        if t >= self._next - 1e-9 * self.h:
+            self._held = self.inner(t, x)
+            while self._next <= t + 1e-9 * self.h:
+                self._next += self.h
+            self.updated = True
+        else:
+            self.updated = False
+        return self._held
+
+
+class EventTriggered:
+    """Send a new value only when ``trigger(t, x, u_held)`` says so, never faster than h_min.
+
+    Parameters
+    ----------
+    inner : controller
+        The law evaluated at each update.
+    trigger : callable
+        ``trigger(t, x, u_held) -> bool``; True requests an update (an event hook, such as the
+        rule (73) of chapter 5).
+    h_min : float
+        Minimum inter-update time, always enforced (Algorithm 5.1).
+    """
+
+    def __init__(self, inner, trigger: Callable[[float, tuple, tuple], bool], h_min: float):
+        self.inner = inner
+        self.trigger = trigger
+        self.h_min = as_positive("h_min", h_min)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the held value; the first call always updates."""
+        self.inner.reset()
+        self._last = -np.inf
+        self._held: tuple[float, ...] = ()
+        self.updated = False
+
+    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        ready = t - self._last >= self.h_min * (1.0 - 1e-9)
+        if not self._held or (ready and self.trigger(t, x, self._held)):
+            self._held = self.inner(t, x)
+            self._last = t
+            self.updated = True
+        else:
+            self.updated = False
+        return self._held
+
+
+class Switched:
+    """Use ``inside`` while ``region(x)`` is true and ``outside`` otherwise.
+
+    Parameters
+    ----------
+    inside, outside : controller
+    region : callable
+        ``region(x) -> bool`` on a tuple of floats (for example an ellipsoid test written in floats).
+    """
+
+    def __init__(self, inside, outside, region: Callable[[Sequence[float]], bool]):
+        self.inside = inside
+        self.outside = outside
+        self.region = region
+        self.reset()
+
+    def reset(self) -> None:
+        """Reset both laws."""
+        self.inside.reset()
+        self.outside.reset()
+        self.updated = True
+        self.signals = {"mode": 0.0}
+
+    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        law = self.inside if self.region(x) else self.outside
+        u = law(t, x)
+        self.updated = getattr(law, "updated", True)
+        self.signals = {"mode": 1.0 if law is self.inside else 0.0}
+        return u

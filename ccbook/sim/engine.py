@@ -1,0 +1,194 @@
+"""The closed-loop engine: fixed-step explicit Euler (the thesis's method) or RK4.
+
+The engine knows only the protocols of :mod:`ccbook.sim.plants` (plant), :mod:`ccbook.sim.controllers`
+(controller) and :mod:`ccbook.sim.disturbances` (w). It steps in plain Python floats, which for the
+small plants of the thesis is several times faster than numpy on scalars, and returns a
+time-major :class:`Trajectory` of numpy arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from itertools import chain
+from types import MappingProxyType
+
+import numpy as np
+
+from ccbook.core.affine import columns, compile_affine
+from ccbook.errors import InvalidInput
+from ccbook.sim.disturbances import Zero
+from ccbook.validation import as_positive, as_vector
+
+__all__ = ["Trajectory", "simulate", "metrics"]
+
+_BLOW_UP = 1e8
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated run, time-major.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+    x : ndarray, shape (N, n)
+        x[k] is the state at t[k].
+    u : ndarray, shape (N, p)
+        u[k] is the controller output held on [t[k], t[k+1]); the last row repeats the one before.
+    w : ndarray, shape (N, q)
+        The disturbance at t[k].
+    updates : ndarray, shape (m,)
+        Instants at which the controller sent a new value.
+    signals : mapping of str → ndarray (N,)
+        Named extra signals the controller exposed (s, u_0, u_I, mode, ...).
+    diverged : bool
+        The run stopped early because the state left |x| ≤ 1e8 or became NaN.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    updates: np.ndarray
+    signals: Mapping[str, np.ndarray] = field(default_factory=dict)
+    diverged: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "signals", MappingProxyType(dict(self.signals)))
+
+    @property
+    def dt(self) -> float:
+        """The fixed step."""
+        return float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
+
+
+def simulate(
+    plant,
+    controller,
+    x0,
+    t_final: float,
+    dt: float = 1e-3,
+    disturbance=None,
+    method: str = "euler",
+) -> Trajectory:
+    """Simulate ẋ = f(t, x, u, w) in closed loop with a fixed step.
+
+    Parameters
+    ----------
+    plant : callable
+        ``plant(t, x, u, w) -> dx`` on tuples of floats, with attribute ``n``.
+    controller : controller
+        See :mod:`ccbook.sim.controllers`; it is ``reset()`` first. It is called once per step and its
+        output is held over the step (also inside the RK4 stages).
+    x0 : array_like, shape (n,)
+    t_final : float
+        End time; the run has ``round(t_final / dt) + 1`` samples.
+    dt : float
+        Step (the thesis uses 1e-3 with explicit Euler).
+    disturbance : callable, optional
+        ``w(t, x) -> tuple``; default zero with q = plant.q (or 0).
+    method : {"euler", "rk4"}
+
+    Returns
+    -------
+    Trajectory
+    """
+    x = tuple(float(v) for v in as_vector("x0", x0, getattr(plant, "n", None)))
+    dt = as_positive("dt", dt)
+    t_final = as_positive("t_final", t_final)
+    if method not in ("euler", "rk4"):
+        raise InvalidInput("method", method, "must be 'euler' or 'rk4'")
+    steps = int(round(t_final / dt))
+    wfun = disturbance if disturbance is not None else Zero(getattr(plant, "q", 0))
+    controller.reset()
+    track_updates = hasattr(controller, "updated")
+    has_signals = hasattr(controller, "signals")
+    euler = method == "euler"
+    n = len(x)
+    step = compile_affine(np.hstack([np.eye(n), dt * np.eye(n)]), columns(("x", n), ("d", n)), "x, d")
+    xs, us, ws, sig, ups = [x], [], [], [], []
+    diverged = False
+    for k in range(steps):
+        t = k * dt
+        u = controller(t, x)
+        w = wfun(t, x)
+        if track_updates and controller.updated:
+            ups.append(t)
+        if has_signals:
+            sig.append(controller.signals)
+        if euler:
+            x = step(x, plant(t, x, u, w))  # x + dt·f(t, x, u, w), compiled for this n and dt
+        else:
+            x = _rk4_step(plant, wfun, t, x, u, w, dt)
+        us.append(u)
+        ws.append(w)
+        xs.append(x)
+        if not k & 63 and not all(abs(v) < _BLOW_UP for v in x):
+            diverged = True
+            break
+    n_rec = len(xs)
+    t_arr = dt * np.arange(n_rec)
+    if us:
+        us.append(us[-1])
+        ws.append(ws[-1])
+        if sig:
+            sig.append(sig[-1])
+    u_arr = _stack(us, n_rec)
+    w_arr = _stack(ws, n_rec)
+    signals = {name: np.array([s[name] for s in sig]) for name in (sig[0] if sig else {})}
+    updates = np.array(ups) if track_updates else t_arr[:-1].copy()
+    return Trajectory(t_arr, _stack(xs, n_rec), u_arr, w_arr, updates, signals, diverged)
+
+
+def _stack(rows: list[tuple], count: int) -> np.ndarray:
+    """Rows of equal-length float tuples as a (count, width) array (fromiter: 3x faster than array)."""
+    width = len(rows[0]) if rows else 0
+    flat = np.fromiter(chain.from_iterable(rows), dtype=float, count=count * width)
+    return flat.reshape(count, width)
+
+
+def _rk4_step(plant, wfun, t, x, u, w, dt):
+    half = 0.5 * dt
+    k1 = plant(t, x, u, w)
+    x2 = tuple([a + half * b for a, b in zip(x, k1)])
+    w2 = wfun(t + half, x2)
+    k2 = plant(t + half, x2, u, w2)
+    k3 = plant(t + half, tuple([a + half * b for a, b in zip(x, k2)]), u, w2)
+    x4 = tuple([a + dt * b for a, b in zip(x, k3)])
+    k4 = plant(t + dt, x4, u, wfun(t + dt, x4))
+    sixth = dt / 6.0
+    return tuple([a + sixth * (b + 2.0 * c + 2.0 * e + f) for a, b, c, e, f in zip(x, k1, k2, k3, k4)])
+
+
+def metrics(traj: Trajectory, polytope=None, u_max=None, error=None) -> dict:
+    """The command line's simulation metrics (DESIGN.md section 5).
+
+    Parameters
+    ----------
+    traj : Trajectory
+    polytope : ccbook.core.sets.Polytope, optional
+        State constraints: ``max_constraint`` is max over time and faces of b_i x(t).
+    u_max : array_like (p,), optional
+    error : ndarray, shape (N, r), optional
+        Error signals for ``rms`` and ``final_error_norm`` (default: the state itself).
+
+    Returns
+    -------
+    dict
+        ``max_constraint``, ``max_abs_u``, ``u_max``, ``final_error_norm``, ``rms``, ``updates``,
+        ``min_inter_update``, ``diverged``.
+    """
+    err = traj.x if error is None else np.asarray(error, dtype=float).reshape(traj.t.size, -1)
+    gaps = np.diff(traj.updates)
+    out = {
+        "max_constraint": None if polytope is None else float(np.max(polytope.max_constraint(traj.x))),
+        "max_abs_u": np.max(np.abs(traj.u), axis=0).tolist(),
+        "u_max": None if u_max is None else np.atleast_1d(np.asarray(u_max, float)).tolist(),
+        "final_error_norm": float(np.linalg.norm(err[-1])),
+        "rms": np.sqrt(np.mean(err**2, axis=0)).tolist(),
+        "updates": int(traj.updates.size),
+        "min_inter_update": float(np.min(gaps)) if gaps.size else None,
+        "diverged": traj.diverged,
+    }
+    return out

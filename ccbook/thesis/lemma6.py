@@ -1,0 +1,71 @@
+"""The printed form of Lemma 6, (38a) and (38b), kept for reproduction (``form="thesis"``).
+
+Used by :class:`ccbook.methods.interval.feedback.IntervalFeedbackDesign`; the variables are diagonal
+(X1 = diag(x1), Q̃_i = diag(q_i), R̃_i = diag(r_i)) and the Parameters those of the workbook form plus
+γ. Why the printed pair is not a valid certificate is explained in :mod:`ccbook.methods.interval.feedback`.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.lmi.program import Lmi, block, diag
+
+__all__ = ["printed_lmis", "stack", "minimum"]
+
+
+def printed_lmis(m: int) -> list[Lmi]:
+    """(38a), (38b) as printed, Lemma 6's sign conditions and R̃0 ⪯ μI, for a predictor of size m = 2n."""
+    Z = np.zeros((m, m))
+    eye = np.eye(m)
+
+    def printed_38a(v):
+        X1, Bb = diag(v["x1"]), v["Bbar"]
+        col = [
+            X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
+            X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
+            X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
+            X1 + v["Y3"] @ Bb.T,
+            X1,
+            v["Y3"] @ Bb.T,
+        ]
+        g = v["gamma"] * eye
+        return block(
+            [
+                [-X1 + diag(v["q0"]), diag(v["r1"]), diag(v["r2"]), Z, Z, Z, col[0]],
+                [None, diag(v["q1"]), diag(v["r3"]), Z, Z, Z, col[1]],
+                [None, None, diag(v["q2"]), Z, Z, Z, col[2]],
+                [None, None, None, -diag(v["r0"]), Z, Z, col[3]],
+                [None, None, None, None, -g, Z, col[4]],
+                [None, None, None, None, None, -g, col[5]],
+                [None, None, None, None, None, None, -X1],
+            ]
+        )
+
+    def printed_38b(v):
+        lhs = v["q0"] + minimum(v["q1"], v["q2"]) + 2 * minimum(v["r1"], v["r2"])
+        return v["alpha"] * v["x1"] - lhs
+
+    return [
+        Lmi("(38a) printed", printed_38a, strict=False),
+        Lmi("(38b) printed", printed_38b, strict=False, elementwise=True),
+        Lmi(
+            "signs of Lemma 6",
+            lambda v: stack(-v["x1"], -v["q0"], v["q1"], v["q2"], -v["r0"], -v["r1"], -v["r2"]),
+            elementwise=True,
+        ),
+        Lmi("R0~ <= mu I", lambda v: v["r0"] - v["mu"], strict=False, elementwise=True),
+    ]
+
+
+def stack(*parts):
+    """Flatten and concatenate (numpy or cvxpy) arrays into one vector."""
+    if any(isinstance(x, cp.Expression) for x in parts):
+        return cp.hstack([cp.vec(x, order="F") for x in parts])
+    return np.concatenate([np.asarray(x, dtype=float).reshape(-1, order="F") for x in parts])
+
+
+def minimum(a, b):
+    """Entrywise min{a, b} (concave: a convex constraint when it is bounded below)."""
+    return cp.minimum(a, b) if isinstance(a, cp.Expression) else np.minimum(a, b)

@@ -1,0 +1,156 @@
+"""Drawings of case ``et-example``: the Explore view and the counterparts of Figures 20–22.
+
+Colours: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c) in purple, the threshold set ℰ(R) − ℰ(R_s)
+dashed; parts of a path outside the state box and of u outside ±u_max in WARNING (as everywhere).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ccbook.core.sets import Ellipsoid
+from ccbook.views import plotting
+
+__all__ = ["explore_figure", "explore_render", "figures", "PC_COLOUR"]
+
+PC_COLOUR = "#9467bd"
+
+
+def _sets(ax) -> dict:
+    return {
+        "R": ax.plot([], [], color=plotting.SAFE, label="ℰ(R)")[0],
+        "P": ax.plot([], [], color=plotting.ATTRACTIVE, label="ℰ(P)")[0],
+        "P_c": ax.plot([], [], color=PC_COLOUR, label="ℰ(P_c)")[0],
+        "edge": ax.plot([], [], color=plotting.SAFE, ls=":", label="ℰ(R) − ℰ(R_s)")[0],
+    }
+
+
+def _draw_sets(lines: dict, result) -> None:
+    d = result["design"]
+    for key in ("R", "P", "P_c"):
+        plotting.plot_ellipsoid(None, Ellipsoid(d.matrices[key]), artists=lines[key])
+    edge = result["edge"]
+    closed = np.vstack([edge, edge[:1]]) if len(edge) else np.empty((0, 2))
+    lines["edge"].set_data(closed[:, 0], closed[:, 1])
+
+
+def explore_figure(fig, box) -> dict:
+    """Phase portrait on the left, x(t) and u(t) with the update instants on the right.
+
+    The margins are fixed (no layout engine): a constrained layout would be recomputed at every
+    redraw of the panel, which doubles its drawing time.
+    """
+    grid = fig.add_gridspec(
+        2, 2, width_ratios=[1.1, 1.0], left=0.07, right=0.98, bottom=0.11, top=0.93, wspace=0.22, hspace=0.3
+    )
+    ax_phase = fig.add_subplot(grid[:, 0])
+    ax_x = fig.add_subplot(grid[0, 1])
+    ax_u = fig.add_subplot(grid[1, 1], sharex=ax_x)
+    plotting.plot_polytope(ax_phase, box, label="state box")
+    sets = _sets(ax_phase)
+    ax_phase.legend(loc="lower left", fontsize=7)
+    ax_phase.set_xlabel("$x_1$")
+    ax_phase.set_ylabel("$x_2$")
+    (rug,) = ax_u.plot([], [], "|", color="k", ms=8, label="updates")
+    ax_phase.set_title("sets and the switched run from x(0)")
+    for ax in (ax_phase, ax_x, ax_u):
+        ax.locator_params(nbins=5)  # text is most of a redraw: fewer tick labels, a faster panel
+    return {
+        "axes": (ax_phase, ax_x, ax_u),
+        "sets": sets,
+        "path": None,
+        "x": [None, None],
+        "u": None,
+        "rug": rug,
+    }
+
+
+def thinned(traj, points: int = 2000):
+    """The trajectory at about ``points`` samples (for drawing: 10⁴ points cost more than they show)."""
+    step = max(1, traj.t.size // points)
+    if step == 1:
+        return traj
+    return replace(traj, t=traj.t[::step], x=traj.x[::step], u=traj.u[::step], w=traj.w[::step], signals={})
+
+
+def explore_render(artists, result, box) -> None:
+    """Move every artist to the new result (first call creates the path and signal lines)."""
+    ax_phase, ax_x, ax_u = artists["axes"]
+    full, params = result["traj"], result["params"]
+    traj = thinned(full)
+    _draw_sets(artists["sets"], result)
+    artists["path"] = plotting.plot_phase(ax_phase, traj, polytope=box, artists=artists["path"], lw=1.0)
+    for i in range(2):
+        artists["x"][i] = plotting.plot_state(
+            ax_x, traj, i, polytope=box, artists=artists["x"][i], color=("#444444", "#8c564b")[i]
+        )
+    ax_x.set_ylabel("x")
+    u_max = params["u_max"]
+    artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max, artists=artists["u"])
+    artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1 * u_max))
+    for ax in (ax_phase, ax_x, ax_u):
+        ax.relim()
+        ax.autoscale_view()
+
+
+def _mode_spans(ax, traj) -> None:
+    mode = traj.signals.get("mode")
+    if mode is None or not np.any(mode > 0.5):
+        return
+    inside = np.append(mode > 0.5, False).astype(int)
+    starts = np.flatnonzero(np.diff(np.concatenate([[0], inside])) == 1)
+    ends = np.flatnonzero(np.diff(np.concatenate([[0], inside])) == -1)
+    for k, (a, b) in enumerate(zip(starts, ends)):
+        ax.axvspan(traj.t[a], traj.t[min(b, traj.t.size - 1)], color=plotting.ATTRACTIVE, alpha=0.08,
+                   label="periodic law (inside ℰ(P))" if k == 0 else None)  # fmt: skip
+
+
+def figures(case, result, params) -> dict:
+    """Figures 20 (states), 21 (control), 22 (phase portrait), the updates, and the Explore view."""
+    box = case.polytope(params)
+    traj, design = result["traj"], result["design"]
+    event = case.run(design, params, params["x0"], "event")
+    out = {}
+    fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    for i, ax in enumerate(axes):
+        plotting.plot_state(ax, traj, i, polytope=box, label="switched (68)")
+        ax.plot(event.t, event.x[:, i], "--", color=plotting.SAFE, lw=1, label="event-triggered (73) only")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("Figure 20: state trajectories")
+    out["fig20_states"] = fig
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label="u (switched)")
+    ax.plot(traj.updates, np.full(traj.updates.size, -1.1 * params["u_max"]), "|", color="k", label="updates")
+    _mode_spans(ax, traj)
+    ax.legend(fontsize=8, loc="upper right")
+    ax.set_title("Figure 21: control signal and update instants")
+    out["fig21_control"] = fig
+    fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
+    plotting.plot_polytope(ax, box, label="state box")
+    _draw_sets(_sets(ax), result)
+    plotting.plot_phase(ax, traj, polytope=box)
+    ax.relim()
+    ax.autoscale_view()
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title("Figure 22: phase portrait")
+    out["fig22_phase"] = fig
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    for run, name in ((traj, "switched (68)"), (event, "event-triggered (73)")):
+        ax.step(run.updates, np.arange(1, run.updates.size + 1), where="post", label=name)
+    t = traj.t
+    ax.plot(
+        t, np.floor(t / params["h_min"]) + 1, color=plotting.CONSTRAINT, ls="--", label="periodic at h_min"
+    )
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("updates sent")
+    ax.legend(fontsize=8)
+    ax.set_title("communication: updates sent")
+    out["et_updates"] = fig
+    fig = plotting.agg_figure(figsize=(10, 5))
+    arts = explore_figure(fig, box)
+    explore_render(arts, result, box)
+    out["et_explore"] = fig
+    return out
