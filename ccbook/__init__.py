@@ -1,6 +1,7 @@
-"""ccbook: an interactive workbook on robust control of systems with input saturation and state
-constraints, after the thesis *New Robust Control Strategies for Dynamical Systems with Input
-Saturation and State Constraints* (A. Gutiérrez Ortega).
+"""ccbook: an interactive workbook on robust control of systems with input and state constraints.
+
+It follows the thesis *New Robust Control Strategies for Dynamical Systems with Input Saturation and
+State Constraints* (A. Gutiérrez Ortega), chapter by chapter.
 
 Architecture
 ------------

@@ -1,4 +1,5 @@
-"""The descriptor-method LMIs (ccbook.methods.sampled.krasovskii): a known benchmark, the search, and Lemmas 8–9."""
+"""The descriptor-method LMIs (ccbook.methods.sampled.krasovskii): a known benchmark, the search, and Lemmas
+8–9."""
 
 import cvxpy as cp
 import numpy as np

@@ -1,4 +1,5 @@
-"""Lemma 7 (ccbook.methods.sampled.lemma7): the valid vertex form, the printed shift form, checks and bad input."""
+"""Lemma 7 (ccbook.methods.sampled.lemma7): the valid vertex form, the printed shift form, checks and bad
+input."""
 
 import numpy as np
 import pytest

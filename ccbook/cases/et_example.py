@@ -1,12 +1,11 @@
 """Case ``et-example`` (chapter 5, section 5.4): event-triggered and periodic sampled control.
 
-The plant ẋ1 = −x1 + (1 + x1)x2 + w, ẋ2 = (2x1 − 1)x2 + u + w with |u| ≤ u_max, the box |x1| < 2,
-|x2| < 1 and x(0) = (−1.2, 0.45). The chain of designs: Lemma 7 (K, ℰ(R), ℰ(P)) → Lemma 8 (the hold
-h_min, with (77)) → Lemma 9 by Algorithm 5.2 (h̄, K2, ℰ(P_c)), then the threshold ε of the forced
-hold and the independent check of h̄ (:mod:`ccbook.methods.sampled.zoh`). Lemmas 7 and 9 produce the gains: when
-one fails, ``InfeasibleDesign`` names it. Lemma 8 is a check of the Lemma 7 design: when (72) or
-(77) fails, the design is returned *not certified*, with the failed check "Lemma 8 (72)" or
-"Lemma 8 (77)" named.
+The plant ẋ1 = −x1 + (1 + x1)x2 + w, ẋ2 = (2x1 − 1)x2 + u + w with |u| ≤ u_max, the box |x1| < 2, |x2| < 1
+and x(0) = (−1.2, 0.45). The chain of designs: Lemma 7 (K, ℰ(R), ℰ(P)) → Lemma 8 (the hold h_min, with (77))
+→ Lemma 9 by Algorithm 5.2 (h̄, K2, ℰ(P_c)), then the threshold ε of the forced hold and the independent
+check of h̄ (:mod:`ccbook.methods.sampled.zoh`). Lemmas 7 and 9 produce the gains: when one fails,
+``InfeasibleDesign`` names it. Lemma 8 is a check of the Lemma 7 design: when (72) or (77) fails, the design
+is returned *not certified*, with the failed check "Lemma 8 (72)" or "Lemma 8 (77)" named.
 
 The defaults are the *nearest feasible setting* of the valid forms (see notebook 05): the thesis's
 w_max = 0.4 and h_min = 0.1 admit no design in the valid forms; here w_max = 0.3, h_min = 0.05,

@@ -1,11 +1,12 @@
 """Case ``ip-example`` (chapter 4): interval predictor + MPC switched control of the section-4.4 system.
 
-The plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w is described on the box
-|x_i| < x̄_i by the convex polytopic method (:mod:`ccbook.core.lpv`), predicted by (31)/(35)
-(:mod:`ccbook.methods.interval.predictor`), stabilised by Lemma 6 (:mod:`ccbook.methods.interval.feedback`) inside the safe
-set ℛ and by the MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The controller measures nothing:
-it runs the predictor from the initial interval (:mod:`ccbook.methods.interval.controller`). The true plant is
-integrated by explicit Euler with w(t) = a sin(ωt) + b.
+The plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w is described on the box |x_i| < x̄_i by
+the convex polytopic method (:mod:`ccbook.core.lpv`), predicted by (31)/(35)
+(:mod:`ccbook.methods.interval.predictor`), stabilised by Lemma 6 (:mod:`ccbook.methods.interval.feedback`)
+inside the safe set ℛ and by the MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The
+controller measures nothing: it runs the predictor from the initial interval
+(:mod:`ccbook.methods.interval.controller`). The true plant is integrated by explicit Euler with w(t) = a
+sin(ωt) + b.
 
 c21 defaults to 0.02, the value for which the thesis's printed vertices (±0.14 at (2, 1)) are the
 polytopic description; the printed model's 0.2 gives ±1.4 and an interval width that no input can

@@ -104,7 +104,7 @@ class PolytopicModel:
         return self.A0 + self.vertices
 
     def a_max(self) -> float:
-        """max over convex weights of Σ_j α_j ‖A_j‖ = max_j ‖A_j‖ (chapter 5's A_max, as defined)."""
+        """Max over convex weights of Σ_j α_j ‖A_j‖ = max_j ‖A_j‖ (chapter 5's A_max, as defined)."""
         return float(max(np.linalg.norm(Aj, 2) for Aj in self.vertices))
 
 

@@ -82,7 +82,7 @@ class Ellipsoid:
         return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
 
     def support(self, d) -> np.ndarray | float:
-        """max over ℰ of dᵀx = dᵀc + (dᵀ P⁻¹ d)^½ for a direction ``(n,)`` or rows ``(k, n)``."""
+        """Max over ℰ of dᵀx = dᵀc + (dᵀ P⁻¹ d)^½ for a direction ``(n,)`` or rows ``(k, n)``."""
         dirs, single = _points("d", d, self.n)
         val = dirs @ self.center + np.sqrt(np.einsum("ij,jk,ik->i", dirs, self._inv, dirs))
         return float(val[0]) if single else val
@@ -139,7 +139,7 @@ class Ellipsoid:
         return self.max_level_on(other) <= 1.0 + tol
 
     def max_level_on(self, other: Ellipsoid) -> float:
-        """max of (x − c)ᵀ P (x − c) over x in ``other``: a trust-region problem solved exactly.
+        """Max of (x − c)ᵀ P (x − c) over x in ``other``: a trust-region problem solved exactly.
 
         Notes
         -----
@@ -228,7 +228,7 @@ class Polytope:
         return self.b.shape[0]
 
     def values(self, x) -> np.ndarray:
-        """b x for a point ``(n,)`` (shape (k,)) or a batch ``(N, n)`` (shape (N, k))."""
+        """B x for a point ``(n,)`` (shape (k,)) or a batch ``(N, n)`` (shape (N, k))."""
         pts, single = _points("x", x, self.n)
         val = pts @ self.b.T
         return val[0] if single else val
@@ -244,7 +244,7 @@ class Polytope:
         return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
 
     def ellipsoid_margins(self, ellipsoid: Ellipsoid) -> np.ndarray:
-        """max over the ellipsoid of b_i x for each face: b_i c + (b_i P⁻¹ b_iᵀ)^½, shape (k,).
+        """Max over the ellipsoid of b_i x for each face: b_i c + (b_i P⁻¹ b_iᵀ)^½, shape (k,).
 
         With the centre at the origin, ``margins ** 2`` are the thesis's b_i R⁻¹ b_iᵀ.
         """

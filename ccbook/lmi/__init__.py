@@ -1,3 +1,4 @@
-"""LMI layer: the ``LmiProgram`` machinery (cvxpy), the shared set conditions, the inscribed ellipsoid
-and the frozen ``Design`` record with its numpy re-checks.
+"""LMI layer: the ``LmiProgram`` machinery (cvxpy), the shared set conditions and the ``Design`` record.
+
+Also the inscribed ellipsoid of a polytope; every returned point is re-checked with numpy.
 """

@@ -67,7 +67,7 @@ def diagonal(M):
 
 
 def logdet(X):
-    """log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
+    """Log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
     if _is_cvx(X):
         return cp.log_det(X)
     try:

@@ -68,6 +68,7 @@ class Linear:
         """Nothing is held."""
 
     def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        """The input u(t) for the state x (the controller protocol)."""
         return self._law(t, x)
 
 
@@ -106,6 +107,7 @@ class SampleAndHold:
         self.updated = False
 
     def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        """The input u(t) for the state x (the controller protocol)."""
         if t >= self._next - 1e-9 * self.h:
             self._held = self.inner(t, x)
             while self._next <= t + 1e-9 * self.h:
@@ -144,6 +146,7 @@ class EventTriggered:
         self.updated = False
 
     def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        """The input u(t) for the state x (the controller protocol)."""
         ready = t - self._last >= self.h_min * (1.0 - 1e-9)
         if not self._held or (ready and self.trigger(t, x, self._held)):
             self._held = self.inner(t, x)
@@ -178,6 +181,7 @@ class Switched:
         self.signals = {"mode": 0.0}
 
     def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
+        """The input u(t) for the state x (the controller protocol)."""
         law = self.inside if self.region(x) else self.outside
         u = law(t, x)
         self.updated = getattr(law, "updated", True)

@@ -25,6 +25,7 @@ class Zero:
         self._w = (0.0,) * self.q
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x."""
         return self._w
 
 
@@ -36,6 +37,7 @@ class Constant:
         self.q = len(self._w)
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x."""
         return self._w
 
 
@@ -59,6 +61,7 @@ class Sinusoid:
         self.bound = np.abs(parts[0]) + np.abs(parts[2])
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x."""
         if self.q == 1:
             a, om, b, ph = self._terms[0]
             return (a * math.sin(om * t + ph) + b,)
@@ -85,6 +88,7 @@ class WorstCase:
         self._bound = tuple(float(v) for v in lim)
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x."""
         out = []
         for row, m in zip(self._rows, self._bound):
             s = sum(a * b for a, b in zip(row, x))
@@ -121,4 +125,5 @@ class RandomPiecewise:
         self.q = hi.size
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x."""
         return self._values[int(t / self._hold) % len(self._values)]

@@ -76,6 +76,7 @@ class LinearPlant:
         self._rhs = compile_affine(np.hstack([self.A, self.B, self.D]), cols, "t, x, u, w")
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
+        """The right-hand side f(t, x, u, w) of the plant."""
         return self._rhs(t, x, u, w)
 
 
@@ -116,6 +117,7 @@ class Pendulum:
         return A, np.array([[0.0], [1.0 / self.J]]), np.array([[1.0, 0.0]])
 
     def __call__(self, t: float, z: tuple, u: tuple, w: tuple) -> tuple:
+        """The right-hand side f(t, x, u, w) of the plant."""
         x1, x2, _ = z
         m = self.u_max
         v = u[0]
@@ -153,6 +155,7 @@ class BilinearPlant:
             raise InvalidInput("c21", (c12, c21), "coefficients must be finite")
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
+        """The right-hand side f(t, x, u, w) of the plant."""
         x1, x2 = x
         return (-x1 + (1.0 + self.c12 * x1) * x2 + w[0], (self.c21 * x1 - 1.0) * x2 + u[0] + w[0])
 

@@ -1,1 +1,1 @@
-"""Chapter 4: interval predictor (31)/(35), Lemma 6 feedback, safe set (39)-(42), MPC (Problem 1), law (36)."""
+"""Chapter 4: interval predictor (31)/(35), Lemma 6, safe set (39)-(42), MPC (Problem 1), law (36)."""

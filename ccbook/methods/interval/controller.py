@@ -7,11 +7,11 @@ the engine's step, restarted from ẑ_k at every t_k; that is the interval [x̲(
 at every step (signals ``x_lo<i>``, ``x_hi<i>``), so the inclusion x̲ ≤ x ≤ x̄ can be checked at
 every step of a run.
 
-Why that interval contains x: on [t_k, t_{k+1}) the engine's Euler step of the plant and the Euler
-step of (31) are compared entrywise (I + dt A0 ≥ 0 and the bounds of Lemma 1), so x(t) stays in the
-interval while x(t_k) ∈ [ẑ_k] and x stays in the box of the polytopic description; at t_{k+1} the
-restarted interval lies inside [ẑ_{k+1}] by the bound φ̄_k (:mod:`ccbook.methods.interval.predictor`). The controller
-records the largest excess of the former over the latter (``sample_gap``, ≤ 0 when the bound holds).
+Why that interval contains x: on [t_k, t_{k+1}) the engine's Euler step of the plant and the Euler step of
+(31) are compared entrywise (I + dt A0 ≥ 0 and the bounds of Lemma 1), so x(t) stays in the interval while
+x(t_k) ∈ [ẑ_k] and x stays in the box of the polytopic description; at t_{k+1} the restarted interval lies
+inside [ẑ_{k+1}] by the bound φ̄_k (:mod:`ccbook.methods.interval.predictor`). The controller records the
+largest excess of the former over the latter (``sample_gap``, ≤ 0 when the bound holds).
 """
 
 from __future__ import annotations

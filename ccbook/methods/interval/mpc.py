@@ -7,21 +7,18 @@ Given ẑ_{k,0} = ẑ_k, choose s_0, …, s_{N−1} to minimise
 subject to i) every predicted interval inside 𝒳 (r_i ẑ_{k,m} ≤ 1, r_i = (−b_i⁻, b_i⁺), m = 1…N),
 ii) |s_m| ≤ u_max, iii) ẑ_{k,N} ∈ ℛ, with ẑ_{k,m+1} the predictor (35) itself.
 
-Notes
------
-**Exact treatment of the piecewise-linear predictor.** (35) is affine on each region where the signs
-of ẑ (for z⁺, z⁻) and of the velocity c (for the bound φ̄) are fixed:
-ẑ_{m+1} = F_m ẑ_m + H_m s_m + e_m (:meth:`ccbook.methods.interval.predictor.SampledPredictor.affine_piece`). The QP
-is compiled once in the inputs alone (the predictions ẑ = G s + c are Parameters) and each solve is
-restricted to one region sequence by linear sign constraints, so its prediction *is* the predictor
-(35): constraints and cost are exact. A call starts from the regions of the warm start (the previous
-plan shifted) and descends: where a sign constraint binds (zero slack, positive multiplier: the
-optimum presses against a region boundary), the neighbouring regions across it are tried and kept
-if the cost drops; with no binding sign constraint the point satisfies the KKT conditions of the
-piecewise problem and the search stops. The cost decreases strictly at every accepted move, so the
-search ends: at a point optimal in its region that no boundary move improves (a local optimum of
-Problem 1), or once a move gains less than ``rel_tol`` of the cost. The tests compare it with a
-brute-force grid search over the inputs for short horizons.
+Notes ----- **Exact treatment of the piecewise-linear predictor.** (35) is affine on each region where the
+signs of ẑ (for z⁺, z⁻) and of the velocity c (for the bound φ̄) are fixed: ẑ_{m+1} = F_m ẑ_m + H_m s_m +
+e_m (:meth:`ccbook.methods.interval.predictor.SampledPredictor.affine_piece`). The QP is compiled once in
+the inputs alone (the predictions ẑ = G s + c are Parameters) and each solve is restricted to one region
+sequence by linear sign constraints, so its prediction *is* the predictor (35): constraints and cost are
+exact. A call starts from the regions of the warm start (the previous plan shifted) and descends: where a
+sign constraint binds (zero slack, positive multiplier: the optimum presses against a region boundary), the
+neighbouring regions across it are tried and kept if the cost drops; with no binding sign constraint the
+point satisfies the KKT conditions of the piecewise problem and the search stops. The cost decreases
+strictly at every accepted move, so the search ends: at a point optimal in its region that no boundary move
+improves (a local optimum of Problem 1), or once a move gains less than ``rel_tol`` of the cost. The tests
+compare it with a brute-force grid search over the inputs for short horizons.
 
 The terminal constraint iii) is softened by a slack with an exact-penalty weight (from far away it
 cannot be met in N steps, and Problem 1 would be infeasible); i) is softened the same way so the

@@ -268,7 +268,7 @@ class SampledPredictor:
         return F, H, e, C
 
     def uniform_bound(self, z_lo, z_hi) -> np.ndarray:
-        """sup of Φ*|c| over the box z_lo ≤ z ≤ z_hi and |u| ≤ u_max, shape (2n,): a constant φ_max.
+        """Sup of Φ*|c| over the box z_lo ≤ z ≤ z_hi and |u| ≤ u_max, shape (2n,): a constant φ_max.
 
         Each velocity component is a sum of one-variable piecewise-linear terms (kink at 0), so its
         extremes over the box are found coordinate by coordinate at {z_lo, 0, z_hi}: exact.

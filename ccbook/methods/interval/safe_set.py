@@ -41,7 +41,7 @@ def orthant_gains(K0, K1, K2) -> np.ndarray:
 
 
 def _support(rows, x1, rho) -> np.ndarray:
-    """max over {ẑᵀX1⁻¹ẑ ≤ ρ} of each row·ẑ, for diagonal X1 = diag(x1)."""
+    """Max over {ẑᵀX1⁻¹ẑ ≤ ρ} of each row·ẑ, for diagonal X1 = diag(x1)."""
     return np.sqrt(rho * np.einsum("...j,j,...j->...", rows, x1, rows))
 
 

@@ -110,7 +110,7 @@ class IsmGain:
         return self.alpha + self.w_bar + self.c * np.linalg.norm(np.asarray(z, float), axis=-1)
 
     def peak(self, R, end: str = "min") -> float:
-        """max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``)."""
+        """Max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``)."""
         lam = np.linalg.eigvalsh(np.asarray(R, float))
         radius = lam[0] ** -0.5 if end == "min" else lam[-1] ** -0.5
         return float(self.alpha + self.w_bar + self.c * radius)
@@ -165,6 +165,7 @@ class IsmController:
         self.signals = {"s": 0.0, "u_0": 0.0, "u_I": 0.0}
 
     def __call__(self, t: float, z: tuple) -> tuple:
+        """The input u = σ(u0) + u_I for the extended state z (the controller protocol)."""
         v, gz, gaz = self._maps(z)
         if self._gz0 is None:
             self._gz0 = gz

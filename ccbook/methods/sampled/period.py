@@ -1,8 +1,8 @@
 """Certified sampling bounds of chapter 5: Lemma 8 (the hold h_min) and Lemma 9 with Algorithm 5.2.
 
-Both problems are compiled once (see :mod:`ccbook.methods.sampled.krasovskii` for the LMIs and their derivation);
-the non-linear maps of the slider values (e^{−2κh}, h², εA_j, 2κR, 2κ2/(γ3 w_max²)) are computed in
-numpy and fed in as Parameters, so the bisection over h̄ only re-solves.
+Both problems are compiled once (see :mod:`ccbook.methods.sampled.krasovskii` for the LMIs and their
+derivation); the non-linear maps of the slider values (e^{−2κh}, h², εA_j, 2κR, 2κ2/(γ3 w_max²)) are
+computed in numpy and fed in as Parameters, so the bisection over h̄ only re-solves.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ def _vertices(vertices, count: int, n: int) -> np.ndarray:
 
 
 class Lemma8Check:
-    """Lemma 8's LMI (72) for K and R of Lemma 7: is the loop with u = K x(t_k) held ≤ h_min ISS?
+    """Lemma 8's LMI (72) for K and R of Lemma 7: whether the loop with u = K x(t_k) held ≤ h_min is ISS.
 
     Parameters
     ----------
@@ -126,10 +126,9 @@ class Lemma9Design:
     input_bound : bool
         Valid form: also require |K2 x| ≤ u_max on ℰ(P), where (78) is used without saturation.
 
-    Notes
-    -----
-    The returned ``P1`` and ``P2`` are the design variables P̄ and X of :mod:`ccbook.methods.sampled.krasovskii` (the
-    thesis's names in (79)); in the valid form P2 is a general (non-symmetric) invertible matrix.
+    Notes ----- The returned ``P1`` and ``P2`` are the design variables P̄ and X of
+    :mod:`ccbook.methods.sampled.krasovskii` (the thesis's names in (79)); in the valid form P2 is a general
+    (non-symmetric) invertible matrix.
     """
 
     name = "Lemma 9"

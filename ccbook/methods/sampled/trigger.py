@@ -70,6 +70,7 @@ class Rule73:
         return sum([a * b for a, b in zip(self._BtRx(x), self._sat(u))]) / (gap or 1e-300)
 
     def __call__(self, t: float, x: tuple, u_held: tuple) -> bool:
+        """True when rule (73) asks for an update of the held input u_held."""
         gap = (1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])) or 1e-300
         s = self._BtRx(x)
         held = sum([a * b for a, b in zip(s, self._sat(u_held))]) / gap
@@ -127,6 +128,7 @@ class SwitchedSampler:
         self.signals = {"mode": 0.0}
 
     def __call__(self, t: float, x: tuple) -> tuple:
+        """The input for the state x: event-triggered outside ℰ(P), periodic inside."""
         since = t - self._last
         send = False
         if since >= self._h_min:
@@ -203,7 +205,7 @@ def erosion_boundary(R, radius: float, num: int = 400) -> np.ndarray:
 
 
 def threshold_level(R, radius: float, x) -> float:
-    """max of yᵀRy over the ball ‖y − x‖ ≤ radius (exact): ≤ 1 exactly when x ∈ ℰ(R) − ℰ(R_s)."""
+    """Max of yᵀRy over the ball ‖y − x‖ ≤ radius (exact): ≤ 1 exactly when x ∈ ℰ(R) − ℰ(R_s)."""
     from ccbook.core.sets import Ellipsoid
 
     R = as_matrix("R", R)

@@ -55,7 +55,7 @@ def spectral_radii(vertex_systems, B, K, periods) -> np.ndarray:
 
 
 def c2d_check(A, B, K, h: float) -> float:
-    """max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation."""
+    """Max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation."""
     from control import c2d, ss
 
     n = np.shape(A)[0]

@@ -1,0 +1,44 @@
+"""The architecture is a rule: layer contracts (import-linter), lint and format (ruff), small modules."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _run(*cmd):
+    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)
+
+
+def _tool(name):
+    exe = Path(sys.executable).with_name(name)
+    found = str(exe) if exe.exists() else shutil.which(name)
+    if found is None:
+        pytest.fail(f"{name} is not installed: pip install -r environment.txt")
+    return found
+
+
+def test_layer_contracts_hold():
+    out = _run(_tool("lint-imports"))
+    assert out.returncode == 0, out.stdout[-3000:]
+    assert out.stdout.count("KEPT") >= 4
+
+
+def test_ruff_lint_and_format_are_clean():
+    lint = _run(_tool("ruff"), "check", "ccbook", "tests")
+    assert lint.returncode == 0, lint.stdout[-3000:]
+    fmt = _run(_tool("ruff"), "format", "--check", "ccbook", "tests")
+    assert fmt.returncode == 0, fmt.stdout[-3000:]
+
+
+def test_modules_stay_small():
+    long = {
+        str(p.relative_to(ROOT)): n
+        for p in (ROOT / "ccbook").rglob("*.py")
+        if (n := len(p.read_text().splitlines())) > 300
+    }
+    assert not long, f"modules over 300 lines: {long}"
