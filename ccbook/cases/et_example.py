@@ -17,30 +17,20 @@ w(t) = (w_max/2) sin 3t + w_max/2 (the thesis: 0.2 sin 3t + 0.2).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
+from ccbook.cases import et_chain
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.lemma7 import Lemma7Design
-from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
-from ccbook.methods.sampled.trigger import (
-    Rule73,
-    SwitchedSampler,
-    erosion_boundary,
-    excursion_radius,
-    thesis_epsilon,
-    threshold_level,
-)
-from ccbook.methods.sampled.zoh import sampled_check
+from ccbook.lmi.record import Design
+from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics, simulate
-from ccbook.sim.plants import EtExamplePlant, et_example_lpv
+from ccbook.sim.plants import EtExamplePlant
 from ccbook.views import et_example as plots
 
 __all__ = ["EtExample"]
@@ -132,16 +122,10 @@ class EtExample(Case):
     def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
         key = (form, tuple(float(v) for v in x_bar))
-        if fresh or key not in self._objects:
-            count = 4 if form == "valid" else 1
-            built = {
-                "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form),
-                "lemma8": Lemma8Check(B, D, count, form),
-                "lemma9": Lemma9Design(B, D, count, form),
-            }
-            if fresh:
-                return built
-            self._objects[key] = built
+        if fresh:
+            return et_chain.compile_lemmas(form, x_bar)
+        if key not in self._objects:
+            self._objects[key] = et_chain.compile_lemmas(form, x_bar)
         return self._objects[key]
 
     def chain(
@@ -149,80 +133,7 @@ class EtExample(Case):
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self._form(params, form)
-        p = params
-        obj = self.lemma_objects(form, p["x_bar"], fresh)
-        x_bar = np.asarray(p["x_bar"], dtype=float)
-        box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
-        model = et_example_lpv(box)
-        verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
-        l7 = obj["lemma7"].solve(
-            verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver
-        )
-        K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
-        l8 = obj["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
-        model_p = et_example_lpv(np.sqrt(np.diag(X2)))
-        verts9 = model_p.vertex_systems() if form == "valid" else verts
-        l9 = obj["lemma9"].solve(
-            verts9, X2, p["h_min"], p["h_max"], p["kappa2"], p["gamma3"], p["epsilon"], p["w_max"],
-            p["u_max"], p["tol"], solver=solver,
-        )  # fmt: skip
-        check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], l9.scalars["h_bar"])
-        if form == "valid":
-            eps = excursion_radius(model.vertex_systems(), X1, B, D, p["u_max"], p["w_max"], p["h_min"])
-            radius, Rs = eps, np.eye(2) / eps**2
-        else:
-            eps = thesis_epsilon(A0, p["shift"], K, R, D, p["w_max"], p["h_min"])["epsilon"]
-            radius, Rs = np.sqrt(eps), np.eye(2) / eps
-        edge = erosion_boundary(R, radius)
-        x0_level = threshold_level(R, radius, p["x0"])
-        design = self._combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver)
-        out = {"design": design, "lemma7": l7, "lemma8": l8, "lemma9": l9, "check": check, "radius": radius}
-        out.update(edge=edge, x0_threshold_level=x0_level, model=model, model_P=model_p)
-        return out
-
-    def _combine(self, form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Design:
-        margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
-        checks = dict(l7.checks)
-        for lemma in (l8, l9):
-            checks.update(
-                {f"{lemma.name} {k}": replace(c, name=f"{lemma.name} {k}") for k, c in lemma.checks.items()}
-            )
-        checks["sampled_check"] = Check(
-            "sampled_check",
-            check["passed"],
-            check["worst"],
-            "ρ(Φ_j(h)) < 1 at every vertex of the box around ℰ(P) for h ≤ h̄ (exact discretisation)",
-        )
-        checks["threshold_set_nonempty"] = Check(
-            "threshold_set_nonempty", len(edge) > 0, float(len(edge)), "ℰ(R) − ℰ(R_s) is not empty"
-        )
-        mats = dict(l7.matrices)
-        mats.update({k: l9.matrices[k] for k in ("K2", "P1", "P2", "P_c")})
-        mats["R_s"] = Rs
-        scalars = {
-            "h_bar": l9.scalars["h_bar"],
-            "lemma9_tests": l9.scalars["tests"],
-            "lemma9_t": l9.scalars["t"],
-            "lemma8_t": l8.scalars["t"],
-            "varepsilon": eps,
-            "worst_rho": check["worst"],
-            "x0_threshold_level": x0_level,
-            "volume": l7.scalars["volume"],
-        }
-        return Design(
-            name=self.name,
-            form=form,
-            matrices=mats,
-            scalars=scalars,
-            solver=solver,
-            status=l9.status,
-            solve_time=l7.solve_time + l8.solve_time + l9.solve_time,
-            margins=margins,
-            checks=checks,
-            params={
-                k: p[k] for k in ("h_min", "u_max", "w_max", "rho", "kappa1", "gamma2", "kappa2", "gamma3")
-            },
-        )
+        return et_chain.chain(self.lemma_objects(form, params["x_bar"], fresh), params, form, solver)
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """The whole chain, re-solving the compiled problems."""

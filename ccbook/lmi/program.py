@@ -1,10 +1,10 @@
-"""Shared LMI machinery: symmetric block assembly, margins, solving, and the numpy re-check.
+"""Shared LMI machinery: named LMIs, margins, solving, and the numpy re-check.
 
 An LMI is written once, as a function ``build(v)`` of a mapping ``v`` from names to values. At
 compile time ``v`` holds cvxpy Variables and Parameters and ``build`` returns a cvxpy expression;
 after the solve the same function is called with plain numpy arrays, so the re-check evaluates
 exactly the matrix the solver saw, with numpy alone. :func:`block`, :func:`he` and :func:`diag`
-work on both kinds of value.
+(:mod:`ccbook.lmi.blocks`, re-exported here) work on both kinds of value.
 
 Margins
 -------
@@ -26,6 +26,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import CcbookError, InfeasibleDesign
+from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin
 
 __all__ = [
@@ -45,72 +46,6 @@ __all__ = [
 DEFAULT_MARGIN = 1e-6
 DEFAULT_TIGHTEN = 1e-7
 _SYMMETRY_RTOL = 1e-9
-
-
-def _is_cvx(x: Any) -> bool:
-    return isinstance(x, cp.Expression)
-
-
-def he(M):
-    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions."""
-    return M + M.T
-
-
-def diag(x):
-    """A diagonal matrix from a vector (numpy or cvxpy)."""
-    return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
-
-
-def diagonal(M):
-    """The diagonal of a square matrix as a vector (numpy or cvxpy)."""
-    return cp.diag(M) if _is_cvx(M) else np.diag(np.asarray(M, dtype=float))
-
-
-def logdet(X):
-    """Log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
-    if _is_cvx(X):
-        return cp.log_det(X)
-    try:
-        L = np.linalg.cholesky(np.asarray(X, dtype=float))
-    except np.linalg.LinAlgError:
-        return -np.inf
-    return float(2.0 * np.sum(np.log(np.diag(L))))
-
-
-def block(rows: Sequence[Sequence[Any]]):
-    """Assemble a symmetric block matrix from its upper triangle.
-
-    Parameters
-    ----------
-    rows : sequence of sequences
-        Square grid of blocks; entries below the diagonal may be ``None`` (the ⋆ of the thesis) and
-        are then filled with the transpose of the mirrored block. Scalars on the diagonal are
-        promoted to 1 × 1 blocks.
-
-    Returns
-    -------
-    numpy.ndarray or cvxpy.Expression
-        The assembled matrix (cvxpy if any block is a cvxpy expression).
-    """
-    m = len(rows)
-    grid = [[None] * m for _ in range(m)]
-    for i in range(m):
-        if len(rows[i]) != m:
-            raise CcbookError(f"block(): row {i} has {len(rows[i])} blocks, expected {m}")
-        for j in range(m):
-            entry = rows[i][j]
-            if entry is None:
-                if j >= i:
-                    raise CcbookError(f"block(): block ({i}, {j}) on or above the diagonal is None")
-                entry = grid[j][i].T
-            elif i == j and np.ndim(entry) == 0 and not _is_cvx(entry):
-                entry = np.array([[float(entry)]])
-            elif _is_cvx(entry) and entry.ndim < 2:
-                entry = cp.reshape(entry, (1, 1), order="C")
-            grid[i][j] = entry
-    if any(_is_cvx(e) for row in grid for e in row):
-        return cp.bmat(grid)
-    return np.block([[np.asarray(e, dtype=float) for e in row] for row in grid])
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,19 @@
+"""Points as rows: a single point has shape ``(n,)``, a batch ``(N, n)`` (the convention of the sets)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ccbook.errors import InvalidInput
+
+__all__ = ["as_points"]
+
+
+def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
+    """Return ``x`` as an ``(N, n)`` array and whether a single point was given."""
+    arr = np.asarray(x, dtype=float)
+    single = arr.ndim == 1
+    arr = np.atleast_2d(arr)
+    if arr.ndim != 2 or arr.shape[1] != n:
+        raise InvalidInput(name, x, f"must have shape ({n},) or (N, {n})")
+    return arr, single

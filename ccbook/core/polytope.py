@@ -1,0 +1,151 @@
+"""The polytope 𝒫 = {x : b x ≤ 1} of (3), one face per row b_i.
+
+numpy and scipy only. Points are rows: a single point has shape ``(n,)``, a batch ``(N, n)``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy import optimize, spatial
+
+from ccbook.core.points import as_points
+from ccbook.errors import InvalidInput
+from ccbook.validation import as_matrix
+
+if TYPE_CHECKING:
+    from ccbook.core.ellipsoid import Ellipsoid
+
+__all__ = ["Polytope"]
+
+
+class Polytope:
+    """The polytope 𝒫 = {x : b x ≤ 1} of (3), with rows b_i (faces).
+
+    Parameters
+    ----------
+    b : array_like, shape (k, n)
+        Face normals scaled so that the faces are b_i x = 1. The origin is always inside. A zero row
+        is allowed (the thesis uses it for an unconstrained integral state) and constrains nothing.
+    """
+
+    def __init__(self, b):
+        self.b = as_matrix("b", b)
+        if self.b.shape[0] == 0 or self.b.shape[1] == 0:
+            raise InvalidInput("b", b, "an empty polytope description: b needs at least one face")
+        self.b.setflags(write=False)
+        self._bounded: bool | None = None
+
+    @classmethod
+    def box(cls, upper, lower=None) -> Polytope:
+        """The box lower ≤ x ≤ upper (default lower = −upper); infinite bounds give no face."""
+        hi = np.asarray(upper, dtype=float).reshape(-1)
+        lo = -hi if lower is None else np.asarray(lower, dtype=float).reshape(-1)
+        if hi.shape != lo.shape or np.any(np.isnan(hi)) or np.any(np.isnan(lo)):
+            raise InvalidInput("upper", upper, "must be a vector matching lower, without NaN")
+        if np.any(hi <= 0) or np.any(lo >= 0):
+            raise InvalidInput("upper", upper, "the box must contain the origin strictly (lower < 0 < upper)")
+        eye = np.eye(hi.size)
+        rows = [eye[i] / hi[i] for i in range(hi.size) if np.isfinite(hi[i])]
+        rows += [eye[i] / lo[i] for i in range(hi.size) if np.isfinite(lo[i])]
+        if not rows:
+            raise InvalidInput("upper", upper, "every bound is infinite: no face left")
+        return cls(np.array(rows))
+
+    def __repr__(self) -> str:
+        return f"Polytope(k={self.k}, n={self.n})"
+
+    @property
+    def n(self) -> int:
+        """Dimension of the space."""
+        return self.b.shape[1]
+
+    @property
+    def k(self) -> int:
+        """Number of faces."""
+        return self.b.shape[0]
+
+    def values(self, x) -> np.ndarray:
+        """B x for a point ``(n,)`` (shape (k,)) or a batch ``(N, n)`` (shape (N, k))."""
+        pts, single = as_points("x", x, self.n)
+        val = pts @ self.b.T
+        return val[0] if single else val
+
+    def max_constraint(self, x) -> np.ndarray | float:
+        """max_i b_i x: at most 1 exactly when the point is inside."""
+        val = np.max(np.atleast_2d(self.values(x)), axis=1)
+        return float(val[0]) if np.ndim(x) == 1 else val
+
+    def contains(self, x, tol: float = 0.0) -> np.ndarray | bool:
+        """Whether the point(s) satisfy b x ≤ 1 + tol."""
+        val = self.max_constraint(x)
+        return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
+
+    def ellipsoid_margins(self, ellipsoid: Ellipsoid) -> np.ndarray:
+        """Max over the ellipsoid of b_i x for each face: b_i c + (b_i P⁻¹ b_iᵀ)^½, shape (k,).
+
+        With the centre at the origin, ``margins ** 2`` are the thesis's b_i R⁻¹ b_iᵀ.
+        """
+        if ellipsoid.n != self.n:
+            raise InvalidInput("ellipsoid", ellipsoid.n, f"must have dimension {self.n}")
+        return np.asarray(ellipsoid.support(self.b), dtype=float).reshape(-1)
+
+    def contains_ellipsoid(self, ellipsoid: Ellipsoid, tol: float = 0.0) -> bool:
+        """Exact test of ℰ ⊂ 𝒫: every face satisfies b_i c + (b_i P⁻¹ b_iᵀ)^½ ≤ 1 + tol."""
+        return bool(np.all(self.ellipsoid_margins(ellipsoid) <= 1.0 + tol))
+
+    def project(self, coords) -> Polytope:
+        """The projection onto ``coords`` when every face involves only kept or only dropped coordinates.
+
+        Faces on dropped coordinates alone vanish (the origin satisfies them, so they cut nothing
+        from the projection). Faces that couple kept and dropped coordinates would need
+        Fourier–Motzkin elimination, which is not implemented: they raise ``InvalidInput``.
+        """
+        idx = np.asarray(coords, dtype=int).reshape(-1)
+        if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
+            raise InvalidInput("coords", coords, f"must be distinct indices in 0..{self.n - 1}")
+        other = np.setdiff1d(np.arange(self.n), idx)
+        kept = np.any(self.b[:, idx] != 0, axis=1)
+        dropped = np.any(self.b[:, other] != 0, axis=1) if other.size else np.zeros(self.k, bool)
+        if np.any(kept & dropped):
+            raise InvalidInput("coords", coords, "faces couple kept and dropped coordinates")
+        if not np.any(kept):
+            raise InvalidInput("coords", coords, "no face involves these coordinates")
+        return Polytope(self.b[np.ix_(kept, idx)])
+
+    def is_bounded(self) -> bool:
+        """Whether 𝒫 is bounded (a linear programme per coordinate direction)."""
+        if self._bounded is None:
+            self._bounded = True
+            for j in range(self.n):
+                for sign in (1.0, -1.0):
+                    c = np.zeros(self.n)
+                    c[j] = -sign
+                    res = optimize.linprog(c, A_ub=self.b, b_ub=np.ones(self.k), bounds=(None, None))
+                    if res.status == 3:
+                        self._bounded = False
+                        return False
+        return self._bounded
+
+    def vertices(self) -> np.ndarray:
+        """The vertices, shape (m, n); counter-clockwise in 2-D. The polytope must be bounded."""
+        if not self.is_bounded():
+            raise InvalidInput("b", self.b, "the polytope is unbounded: it has no vertex list")
+        rows = self.b[np.any(self.b != 0, axis=1)]
+        if self.n == 1:
+            return np.array([[1.0 / rows[rows > 0].min()], [1.0 / rows[rows < 0].max()]])
+        halfspaces = np.hstack([rows, -np.ones((rows.shape[0], 1))])
+        pts = spatial.HalfspaceIntersection(halfspaces, np.zeros(self.n)).intersections
+        hull = spatial.ConvexHull(pts)
+        verts = pts[hull.vertices]
+        if self.n == 2:
+            return verts
+        return np.unique(np.round(verts, 12), axis=0)
+
+    def volume(self) -> float:
+        """Lebesgue volume of a bounded polytope."""
+        verts = self.vertices()
+        if self.n == 1:
+            return float(verts[0, 0] - verts[1, 0])
+        return float(spatial.ConvexHull(verts).volume)

@@ -1,0 +1,84 @@
+"""Symmetric block algebra that works on numpy arrays and cvxpy expressions alike.
+
+An LMI's builder is called twice: at compile time with cvxpy Variables and Parameters, and after the
+solve with plain numpy arrays (the re-check). :func:`block`, :func:`he`, :func:`diag`,
+:func:`diagonal` and :func:`logdet` return the same kind of value they are given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.errors import CcbookError
+
+__all__ = ["block", "he", "diag", "diagonal", "logdet"]
+
+
+def _is_cvx(x: Any) -> bool:
+    return isinstance(x, cp.Expression)
+
+
+def he(M):
+    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions."""
+    return M + M.T
+
+
+def diag(x):
+    """A diagonal matrix from a vector (numpy or cvxpy)."""
+    return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
+
+
+def diagonal(M):
+    """The diagonal of a square matrix as a vector (numpy or cvxpy)."""
+    return cp.diag(M) if _is_cvx(M) else np.diag(np.asarray(M, dtype=float))
+
+
+def logdet(X):
+    """Log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
+    if _is_cvx(X):
+        return cp.log_det(X)
+    try:
+        L = np.linalg.cholesky(np.asarray(X, dtype=float))
+    except np.linalg.LinAlgError:
+        return -np.inf
+    return float(2.0 * np.sum(np.log(np.diag(L))))
+
+
+def block(rows: Sequence[Sequence[Any]]):
+    """Assemble a symmetric block matrix from its upper triangle.
+
+    Parameters
+    ----------
+    rows : sequence of sequences
+        Square grid of blocks; entries below the diagonal may be ``None`` (the ⋆ of the thesis) and
+        are then filled with the transpose of the mirrored block. Scalars on the diagonal are
+        promoted to 1 × 1 blocks.
+
+    Returns
+    -------
+    numpy.ndarray or cvxpy.Expression
+        The assembled matrix (cvxpy if any block is a cvxpy expression).
+    """
+    m = len(rows)
+    grid = [[None] * m for _ in range(m)]
+    for i in range(m):
+        if len(rows[i]) != m:
+            raise CcbookError(f"block(): row {i} has {len(rows[i])} blocks, expected {m}")
+        for j in range(m):
+            entry = rows[i][j]
+            if entry is None:
+                if j >= i:
+                    raise CcbookError(f"block(): block ({i}, {j}) on or above the diagonal is None")
+                entry = grid[j][i].T
+            elif i == j and np.ndim(entry) == 0 and not _is_cvx(entry):
+                entry = np.array([[float(entry)]])
+            elif _is_cvx(entry) and entry.ndim < 2:
+                entry = cp.reshape(entry, (1, 1), order="C")
+            grid[i][j] = entry
+    if any(_is_cvx(e) for row in grid for e in row):
+        return cp.bmat(grid)
+    return np.block([[np.asarray(e, dtype=float) for e in row] for row in grid])
