@@ -9,7 +9,6 @@ from ccbook.sim.controllers import (
     Linear,
     SampleAndHold,
     SaturatedLinear,
-    Switched,
     dead_zone,
     saturation,
 )
@@ -86,10 +85,3 @@ def test_event_trigger_respects_h_min():
     for k in range(100):
         never(k * 1e-3, (0.0,))
     assert never.inner.calls == 1  # only the first value is ever sent
-
-
-def test_switched_law_uses_the_region():
-    law = Switched(Linear([[1.0]]), Linear([[-1.0]]), lambda x: abs(x[0]) < 1)
-    law.reset()
-    assert law(0.0, (0.5,)) == (0.5,) and law.signals["mode"] == 1.0
-    assert law(0.0, (2.0,)) == (-2.0,) and law.signals["mode"] == 0.0

@@ -157,11 +157,3 @@ def test_infeasible_and_bad_settings(valid):
         IsmDesign(A, np.zeros((2, 1)), C, BOX)
     with pytest.raises(InvalidInput, match="form"):
         AemDesign([np.eye(3)], np.ones((3, 1)), BOX, form="other")
-
-
-def test_one_shot_design_matches_the_compiled_one(valid):
-    from ccbook.methods.ism.theorem1 import design_ism
-
-    once = design_ism(A, B, C, BOX, 6.0, 2.19, 0.1734, R_REF, z0=Z0, uncertainty=(E, FU))
-    again = valid.solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)
-    np.testing.assert_allclose(once.matrices["R"], again.matrices["R"], rtol=1e-5, atol=1e-7)

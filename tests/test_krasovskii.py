@@ -8,8 +8,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.lmi.program import Lmi
-from ccbook.methods.sampled.krasovskii import MarginProgram, largest_feasible, lemma8_lmis
+from ccbook.lmi.program import Lmi, LmiProgram
+from ccbook.methods.sampled.krasovskii import largest_feasible, lemma8_lmis, margin_test
 from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
 from ccbook.methods.sampled.zoh import sampled_check, spectral_radii
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
@@ -40,9 +40,9 @@ def _analysis(h):
         "gamma": cp.Parameter(pos=True),
     }
     lmis = lemma8_lmis(B_B, np.zeros((n, 1)), 1, "valid") + [Lmi("R ≻ 0", lambda v: v["R"], positive=True)]
-    program = MarginProgram("benchmark", var, par, lmis)
+    program = LmiProgram("benchmark", var, par, lmis, maximize_margin=True)
     values = {"A0": A_B, "kR": np.zeros((n, n)), "BK": B_B @ K_B, "E": 1.0, "h2": h * h, "gamma": 1.0}
-    return program.solve(values)
+    return margin_test(program, values)
 
 
 def test_benchmark_certified_period_is_below_the_true_limit():

@@ -6,7 +6,7 @@ import pytest
 from ccbook.cases.saturation_demo import A, B
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.saturation import SaturationDesign, design_saturation
+from ccbook.methods.saturation import SaturationDesign
 from ccbook.sim.controllers import SaturatedLinear, dead_zone
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
@@ -82,11 +82,6 @@ def test_resolve_does_not_rebuild(designer):
     designer.solve(1.0, [0.5, 0.0])
     designer.solve(1.3, [0.2, 0.1])
     assert designer.program.problem is problem
-
-
-def test_one_shot_design_without_x0():
-    d = design_saturation(A, B, 1.0, polytope=BOX)
-    assert d.certified and "x0_in_safe_set" not in d.checks
 
 
 def test_bad_input():

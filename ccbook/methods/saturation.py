@@ -36,7 +36,7 @@ from ccbook.lmi.record import Check, Design
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_matrix, as_square, as_vector
 
-__all__ = ["SaturationDesign", "design_saturation"]
+__all__ = ["SaturationDesign"]
 
 
 class SaturationDesign:
@@ -173,8 +173,3 @@ class SaturationDesign:
             checks,
             params,
         )
-
-
-def design_saturation(A, B, u_max, polytope=None, x0=None, solver: str = "CLARABEL") -> Design:
-    """One-shot :class:`SaturationDesign` (builds and solves; use the class to re-solve)."""
-    return SaturationDesign(A, B, polytope, through_x0=x0 is not None).solve(u_max, x0, solver)

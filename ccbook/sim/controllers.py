@@ -18,7 +18,7 @@ for analysis and plots.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import numpy as np
 
@@ -33,7 +33,6 @@ __all__ = [
     "SaturatedLinear",
     "SampleAndHold",
     "EventTriggered",
-    "Switched",
 ]
 
 
@@ -155,35 +154,3 @@ class EventTriggered:
         else:
             self.updated = False
         return self._held
-
-
-class Switched:
-    """Use ``inside`` while ``region(x)`` is true and ``outside`` otherwise.
-
-    Parameters
-    ----------
-    inside, outside : controller
-    region : callable
-        ``region(x) -> bool`` on a tuple of floats (for example an ellipsoid test written in floats).
-    """
-
-    def __init__(self, inside, outside, region: Callable[[Sequence[float]], bool]):
-        self.inside = inside
-        self.outside = outside
-        self.region = region
-        self.reset()
-
-    def reset(self) -> None:
-        """Reset both laws."""
-        self.inside.reset()
-        self.outside.reset()
-        self.updated = True
-        self.signals = {"mode": 0.0}
-
-    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
-        """The input u(t) for the state x (the controller protocol)."""
-        law = self.inside if self.region(x) else self.outside
-        u = law(t, x)
-        self.updated = getattr(law, "updated", True)
-        self.signals = {"mode": 1.0 if law is self.inside else 0.0}
-        return u

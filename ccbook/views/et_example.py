@@ -6,8 +6,6 @@ dashed; parts of a path outside the state box and of u outside ±u_max in WARNIN
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid
@@ -67,19 +65,11 @@ def explore_figure(fig, box) -> dict:
     }
 
 
-def thinned(traj, points: int = 2000):
-    """The trajectory at about ``points`` samples (for drawing: 10⁴ points cost more than they show)."""
-    step = max(1, traj.t.size // points)
-    if step == 1:
-        return traj
-    return replace(traj, t=traj.t[::step], x=traj.x[::step], u=traj.u[::step], w=traj.w[::step], signals={})
-
-
 def explore_render(artists, result, box) -> None:
     """Move every artist to the new result (first call creates the path and signal lines)."""
     ax_phase, ax_x, ax_u = artists["axes"]
     full, params = result["traj"], result["params"]
-    traj = thinned(full)
+    traj = plotting.decimate(full)
     _draw_sets(artists["sets"], result)
     artists["path"] = plotting.plot_phase(ax_phase, traj, polytope=box, artists=artists["path"], lw=1.0)
     for i in range(2):

@@ -6,15 +6,13 @@ place (the tube is one polygon whose vertices are replaced).
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 from matplotlib.patches import Polygon
 
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 
-__all__ = ["plot_tube", "shade_mpc", "explore_axes", "render_explore", "chapter4_figures", "tube", "thin"]
+__all__ = ["plot_tube", "shade_mpc", "explore_axes", "render_explore", "chapter4_figures", "tube"]
 
 MPC_COLOUR = "#ff7f0e"
 
@@ -88,18 +86,11 @@ def explore_axes(fig, polytope):
     }
 
 
-def thin(traj, every: int):
-    """Every ``every``-th sample of a run (for drawing only: the checks use the full run)."""
-    cut = slice(None, None, every)
-    signals = {k: v[cut] for k, v in traj.signals.items()}
-    return replace(traj, t=traj.t[cut], x=traj.x[cut], u=traj.u[cut], w=traj.w[cut], signals=signals)
-
-
 def render_explore(artists, result, polytope) -> None:
     """Update the panel from ``result`` (design, traj, log, params); draws every 10th step."""
     ax1, ax2, axp, axu = artists["axes"]
     log, design, params = result["log"], result["design"], result["params"]
-    traj = thin(result["traj"], 10)
+    traj = plotting.decimate(result["traj"], 1000)
     for k, ax in enumerate((ax1, ax2)):
         lo, hi = tube(traj, k)
         artists["tube"][k] = plot_tube(ax, traj.t, lo, hi, artists=artists["tube"][k], label="[x̲, x̄]")

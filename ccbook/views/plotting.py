@@ -11,6 +11,7 @@ writes ``rcParams``; :func:`book_style` is a context manager.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from dataclasses import replace
 
 import matplotlib as mpl
 import numpy as np
@@ -101,10 +102,20 @@ def envelope(t, y, max_points: int = 1000):
     return t[:m].reshape(-1, k)[:, 0], yb.min(axis=1), yb.max(axis=1), yb.mean(axis=1)
 
 
-def decimate(x: np.ndarray, max_points: int = 2000) -> np.ndarray:
-    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` remain."""
-    k = max(1, int(np.ceil(len(x) / max_points)))
-    return x if k == 1 else np.concatenate([x[::k], x[-1:]])
+def decimate(x, max_points: int = 2000):
+    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` (+1) remain.
+
+    ``x`` is an array (rows are samples) or a ``Trajectory`` (every signal is cut alike). For drawing
+    only: the checks use the full run.
+    """
+    k = max(1, int(np.ceil(len(x.t if hasattr(x, "t") else x) / max_points)))
+    if k == 1:
+        return x
+    if not hasattr(x, "t"):
+        return np.concatenate([x[::k], x[-1:]])
+    cut = {name: decimate(getattr(x, name), max_points) for name in ("t", "x", "u", "w")}
+    signals = {name: decimate(v, max_points) for name, v in x.signals.items()}
+    return replace(x, signals=signals, **cut)
 
 
 def _breach_runs(bad: np.ndarray, *signals: np.ndarray) -> list[np.ndarray]:

@@ -43,7 +43,7 @@ import warnings
 import cvxpy as cp
 import numpy as np
 
-from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag
 from ccbook.lmi.record import Design
@@ -51,7 +51,7 @@ from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import design_record, interval_faces
 from ccbook.thesis.lemma6 import printed_lmis, stack
 
-__all__ = ["IntervalFeedbackDesign", "interval_faces", "safe_ellipsoid"]
+__all__ = ["IntervalFeedbackDesign", "interval_faces"]
 
 FORMS = ("valid", "thesis")
 
@@ -287,8 +287,3 @@ def _ys(v, s, j):
     """Column j of Y_s = Y0 + S Y1 − (I − S) Y2: K_s = Y_sᵀ X1⁻¹ is the gain on orthant s."""
     col = slice(j, j + 1)
     return v["Y0"][:, col] + np.diag(s) @ v["Y1"][:, col] - np.diag(1.0 - s) @ v["Y2"][:, col]
-
-
-def safe_ellipsoid(design: Design) -> Ellipsoid:
-    """ℛ of (42) as an :class:`Ellipsoid` in the predictor space: {ẑ : ẑᵀ (P/ρ) ẑ ≤ 1}."""
-    return Ellipsoid(design.matrices["R"])

@@ -32,7 +32,7 @@ from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
 
-__all__ = ["IsmDesign", "SPLITS", "design_ism"]
+__all__ = ["IsmDesign", "SPLITS"]
 
 SPLITS = ("corrected", "algorithm", "algorithm-corrected", "fixed")
 
@@ -227,25 +227,3 @@ class IsmDesign:
         """The ρ of (19) a design was made with."""
         s = design.scalars
         return IsmGain(s["alpha"], s["w_bar"], s["rho_c"])
-
-
-def design_ism(
-    A,
-    B,
-    C,
-    polytope,
-    u_max,
-    w_bar,
-    delta_bar,
-    r,
-    alpha=0.1,
-    gamma=50.0,
-    z0=None,
-    uncertainty=None,
-    form: str = "valid",
-    split: str = "corrected",
-    solver: str = "CLARABEL",
-) -> Design:
-    """One-shot :class:`IsmDesign` (builds and solves; use the class to re-solve for new values)."""
-    design = IsmDesign(A, B, C, polytope, uncertainty, form=form, through_z0=z0 is not None)
-    return design.solve(u_max, w_bar, delta_bar, r, alpha, gamma, z0, split, solver=solver)

@@ -43,75 +43,40 @@ i.e. the LMI [cP̄, Xᵀ; X, X2] ⪰ 0 once X2 is fixed by Lemma 7. The thesis's
 state blocks (x, ẋ, x(t_k)): it is the constant-delay result, with x(t − h) read as x(t_k), and it
 also drops 2κ2P1 + S in ψ11 for 2κ2S; ``form="thesis"`` keeps it as printed (with (72) likewise).
 
-Every LMI here is solved as a feasibility problem with a margin variable: maximise t ≤ 1 subject to
-each G + tI ⪯ 0, and accept only t ≥ ``T_MIN``, every G + tI re-checked with numpy.
+Every LMI here is strict and solved as a feasibility problem with a margin variable
+(``LmiProgram(..., maximize_margin=True)``): maximise t ≤ 1 subject to each G ⪯ −tI, and accept only
+t ≥ ``T_MIN`` with every G re-checked with numpy (:func:`margin_test`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
-import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.program import Lmi, LmiProgram, block, he
-from ccbook.lmi.record import Margin
 
-__all__ = ["T_MIN", "MarginProgram", "lemma8_lmis", "lemma9_lmis", "largest_feasible"]
+__all__ = ["T_MIN", "margin_test", "lemma8_lmis", "lemma9_lmis", "largest_feasible"]
 
 #: The smallest margin t accepted as "feasible".
 T_MIN = 1e-6
 
 
-class MarginProgram:
-    """Maximise t ≤ 1 subject to G_i + t I ⪯ 0 for every LMI G_i ⪯ 0 (compiled once).
+def margin_test(program: LmiProgram, values, solver: str = "CLARABEL"):
+    """Solve a margin program (``LmiProgram(..., maximize_margin=True)``): ``(t, solution)``.
 
-    Parameters
-    ----------
-    name : str
-    variables, parameters : mapping of name → cvxpy Variable / Parameter
-    lmis : sequence of Lmi
-        The inequalities themselves, without the margin (they are re-checked as they are).
+    ``solution`` is ``None`` unless t ≥ ``T_MIN`` and every LMI passes its numpy re-check; t is −inf
+    when the solver stopped without a point. This is the ``test`` of :func:`largest_feasible`.
     """
-
-    def __init__(self, name, variables, parameters, lmis):
-        self.name = name
-        self.lmis = tuple(lmis)
-        var = dict(variables, t=cp.Variable(name="t"))
-        shifted = [_shifted(lmi) for lmi in self.lmis]
-        shifted.append(Lmi("margin cap", lambda v: v["t"] - 1.0, strict=False, elementwise=True))
-        self.program = LmiProgram(name, var, parameters, shifted, objective=lambda v: v["t"])
-
-    def solve(self, values, solver: str = "CLARABEL"):
-        """``(t, found)``: the margin, and ``(solution, margins)`` when t ≥ T_MIN and the re-check passes.
-
-        ``found`` is ``None`` otherwise; t is −inf when the solver stopped without a point. The
-        re-check of G_i + tI ⪯ 0 (numpy, inside :class:`LmiProgram`) gives λ_max(G_i) = λ_max − t,
-        reported in ``margins`` with the bound −T_MIN.
-        """
-        try:
-            sol = self.program.solve(values, solver=solver)
-        except InfeasibleDesign:
-            return -np.inf, None
-        t = float(sol.values["t"])
-        if t < T_MIN:
-            return t, None
-        margins = {}
-        for lmi in self.lmis:
-            top = sol.margins[lmi.name].max_eig - t
-            margins[lmi.name] = Margin(lmi.name, top, -T_MIN, top <= -T_MIN * (1 - 1e-9), lmi.strict)
-        return t, (sol, margins)
-
-
-def _shifted(lmi: Lmi) -> Lmi:
-    def build(v):
-        G = lmi.normalized(v)
-        if lmi.elementwise:
-            return G + v["t"]
-        return G + v["t"] * np.eye(G.shape[0])
-
-    return Lmi(lmi.name, build, strict=False, elementwise=lmi.elementwise)
+    try:
+        sol = program.solve(values, solver=solver, require=False)
+    except InfeasibleDesign:
+        return -np.inf, None
+    t = float(sol.values["t"])
+    if t < T_MIN or not all(m.passed for m in sol.margins.values()):
+        return t, None
+    return t, sol
 
 
 def _zeros(r: int, c: int) -> np.ndarray:
@@ -158,10 +123,10 @@ def lemma8_lmis(B, D, count: int, form: str) -> list[Lmi]:
 
     tag = "" if count == 1 else "[{}]"
     if form == "thesis":
-        lmis = [Lmi("(72)" + tag.format(j), printed(j), strict=False) for j in range(count)]
+        lmis = [Lmi("(72)" + tag.format(j), printed(j), strict=True) for j in range(count)]
         lmis += [Lmi(f"{k} ≻ 0", lambda v, k=k: v[k], positive=True) for k in ("P2", "P3", "R1", "S1")]
         return lmis
-    lmis = [Lmi("(72)" + tag.format(j), valid(j), strict=False) for j in range(count)]
+    lmis = [Lmi("(72)" + tag.format(j), valid(j), strict=True) for j in range(count)]
     lmis += [
         Lmi("S1 ≻ 0", lambda v: v["S1"], positive=True),
         Lmi("[R1, S12; ⋆, R1] ⪰ 0", lambda v: block([[v["R1"], v["S12"]], [None, v["R1"]]]), positive=True),
@@ -211,10 +176,10 @@ def lemma9_lmis(B, D, count: int, form: str, input_bound: bool = True) -> list[L
     tag = "" if count == 1 else "[{}]"
     schur80 = Lmi("(80)", lambda v: block([[v["c80"] * v["Pb"], v["X"].T], [None, v["X2"]]]), positive=True)
     if form == "thesis":
-        lmis = [Lmi("(79)" + tag.format(j), printed(j), strict=False) for j in range(count)] + [schur80]
+        lmis = [Lmi("(79)" + tag.format(j), printed(j), strict=True) for j in range(count)] + [schur80]
         lmis += [Lmi(f"{k} ≻ 0", lambda v, k=k: v[k], positive=True) for k in ("X", "Pb", "R1", "S")]
         return lmis
-    lmis = [Lmi("(79)" + tag.format(j), valid(j), strict=False) for j in range(count)]
+    lmis = [Lmi("(79)" + tag.format(j), valid(j), strict=True) for j in range(count)]
     lmis += [
         schur80,
         Lmi("P1 ≻ 0", lambda v: v["Pb"], positive=True),

@@ -10,8 +10,9 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.lmi.program import LmiProgram
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.krasovskii import MarginProgram, lemma8_lmis
+from ccbook.methods.sampled.krasovskii import lemma8_lmis, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.validation import as_matrix, as_positive
 
@@ -66,7 +67,8 @@ class Lemma8Check:
             h2=cp.Parameter(pos=True, name="h_min^2"),
             gamma=cp.Parameter(pos=True, name="gamma2"),
         )
-        self.program = MarginProgram(self.name, var, par, lemma8_lmis(self.B, self.D, self.count, form))
+        lmis = lemma8_lmis(self.B, self.D, self.count, form)
+        self.program = LmiProgram(self.name, var, par, lmis, maximize_margin=True)
 
     def solve(self, vertices, K, R, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
         """Check (72) and (77) for a Lemma 7 design.
@@ -90,11 +92,12 @@ class Lemma8Check:
             R=R, kR=2 * kappa1 * R, BK=self.B @ K, E=np.exp(-2 * kappa1 * h_min), h2=h_min**2, gamma=gamma2
         )
         params = {"h_min": h_min, "kappa1": kappa1, "gamma2": gamma2}
-        t, found = self.program.solve(values, solver=solver)
-        sol, margins = found if found is not None else (None, {})
+        t, sol = margin_test(self.program, values, solver)
+        found = sol is not None
+        margins = dict(sol.margins) if found else {}
         ratio = gamma2 * w_max**2 / (2 * kappa1)
         checks = {
-            "(72)": Check("(72)", found is not None, t, "(72) holds with a margin t > 0 (value: t)"),
+            "(72)": Check("(72)", found, t, "(72) holds with a margin t > 0 (value: t)"),
             "(77)": Check("(77)", ratio <= 1.0, ratio, "γ2 w_max² / (2κ1) ≤ 1: ℰ(R̃_c) ⊂ ℰ(R)"),
         }
         keys = [k for k in ("P2", "P3", "S1", "R1", "S12") if sol is not None and k in sol.values]
@@ -105,7 +108,7 @@ class Lemma8Check:
             scalars={"t": t},
             solver=solver,
             status=sol.status if sol is not None else "infeasible",
-            solve_time=self.program.program.problem.solver_stats.solve_time or 0.0,
+            solve_time=self.program.problem.solver_stats.solve_time or 0.0,
             margins=margins,
             checks=checks,
             params=params,

@@ -12,8 +12,9 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.program import LmiProgram
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.krasovskii import MarginProgram, largest_feasible, lemma9_lmis
+from ccbook.methods.sampled.krasovskii import largest_feasible, lemma9_lmis, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.methods.sampled.lemma8 import Lemma8Check, as_vertices
 from ccbook.validation import as_matrix, as_positive, as_spd
@@ -77,7 +78,7 @@ class Lemma9Design:
         if self.input_bound:
             par["u2"] = cp.Parameter(p, pos=True, name="u_max^2")
         self.lmis = lemma9_lmis(self.B, self.D, self.count, form, self.input_bound)
-        self.program = MarginProgram(self.name, var, par, self.lmis)
+        self.program = LmiProgram(self.name, var, par, self.lmis, maximize_margin=True)
 
     def pc_scale(self, kappa2: float, gamma3: float, w_max: float) -> float:
         """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed)."""
@@ -115,7 +116,7 @@ class Lemma9Design:
     def test(self, h: float, base: dict, solver: str = "CLARABEL"):
         """The margin solution at period h (``None`` if the LMIs fail there)."""
         values = dict(base, E=float(np.exp(-2 * base["kappa2"] * h)), h2=h * h)
-        return self.program.solve(values, solver=solver)
+        return margin_test(self.program, values, solver)
 
     def solve(
         self,
@@ -151,14 +152,12 @@ class Lemma9Design:
 
         def test(h):
             t, found = self.test(h, base, solver)
-            spent.append(self.program.program.problem.solver_stats.solve_time or 0.0)
+            spent.append(self.program.problem.solver_stats.solve_time or 0.0)
             margins_t[h] = t
             return t, found
 
         try:
-            h_bar, (sol, margins), tests = largest_feasible(
-                test, h_min, h_max, as_positive("tol", tol), split
-            )
+            h_bar, sol, tests = largest_feasible(test, h_min, h_max, as_positive("tol", tol), split)
         except InfeasibleDesign as exc:
             raise InfeasibleDesign(
                 self.name,
@@ -168,13 +167,9 @@ class Lemma9Design:
                 status="infeasible",
             ) from None
         search = np.array(sorted(margins_t.items()))
-        return self._design(
-            sol, margins, search, h_bar, tests, base, w_max, u_max, sum(spent), params, solver
-        )
+        return self._design(sol, search, h_bar, tests, base, w_max, u_max, sum(spent), params, solver)
 
-    def _design(
-        self, sol, margins, search, h_bar, tests, base, w_max, u_max, spent, params, solver
-    ) -> Design:
+    def _design(self, sol, search, h_bar, tests, base, w_max, u_max, spent, params, solver) -> Design:
         v = sol.values
         X, Pb = v["X"], 0.5 * (v["Pb"] + v["Pb"].T)
         Xi = np.linalg.inv(X)
@@ -204,7 +199,7 @@ class Lemma9Design:
             solver=solver,
             status=sol.status,
             solve_time=spent,
-            margins=margins,
+            margins=sol.margins,
             checks=checks,
             params=params,
         )
