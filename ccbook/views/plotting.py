@@ -103,19 +103,15 @@ def envelope(t, y, max_points: int = 1000):
 
 
 def decimate(x, max_points: int = 2000):
-    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` (+1) remain.
+    """Every k-th row (and the last) of an array or of every signal of a run: at most ``max_points`` + 1.
 
-    ``x`` is an array (rows are samples) or a ``Trajectory`` (every signal is cut alike). For drawing
-    only: the checks use the full run.
+    For drawing only: the checks use the full run.
     """
     k = max(1, int(np.ceil(len(x.t if hasattr(x, "t") else x) / max_points)))
-    if k == 1:
-        return x
-    if not hasattr(x, "t"):
-        return np.concatenate([x[::k], x[-1:]])
+    if k == 1 or not hasattr(x, "t"):
+        return x if k == 1 else np.concatenate([x[::k], x[-1:]])
     cut = {name: decimate(getattr(x, name), max_points) for name in ("t", "x", "u", "w")}
-    signals = {name: decimate(v, max_points) for name, v in x.signals.items()}
-    return replace(x, signals=signals, **cut)
+    return replace(x, signals={s: decimate(v, max_points) for s, v in x.signals.items()}, **cut)
 
 
 def _breach_runs(bad: np.ndarray, *signals: np.ndarray) -> list[np.ndarray]:
