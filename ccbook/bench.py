@@ -47,7 +47,7 @@ def bench_engine(runs: int = 20) -> dict:
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
-    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], 10.0, 1e-3), runs)
+    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], t_final=10.0, dt=1e-3), runs)
     return {"simulate_ms": median(ms), "runs": runs, "target_ms": TARGETS["engine"]["simulate_ms"]}
 
 

@@ -49,7 +49,7 @@ class InvalidInput(CcbookError, ValueError):
         What to do instead.
     """
 
-    def __init__(self, argument: str, value: Any, problem: str, hint: str | None = None):
+    def __init__(self, argument: str, value: Any, problem: str, *, hint: str | None = None):
         self.argument = argument
         self.value = value
         self.problem = problem
@@ -85,6 +85,7 @@ class InfeasibleDesign(CcbookError):
         case: str,
         reason: str,
         params: Mapping[str, Any] | None = None,
+        *,
         hint: str | None = None,
         status: str | None = None,
     ):

@@ -32,7 +32,7 @@ CASES = [
     (lambda: Constant([np.nan]), "value"),
     (lambda: Sinusoid(np.nan, 1.0), "amplitude"),
     (lambda: WorstCase([[1.0, 0.0]], -1.0), "bound"),
-    (lambda: RandomPiecewise([1.0], -1.0, np.random.default_rng(0), 1.0), "hold"),
+    (lambda: RandomPiecewise([1.0], -1.0, np.random.default_rng(0), t_final=1.0), "hold"),
     (lambda: SaturationDesign(NAN2, B), "A"),
     (lambda: SaturationDesign(A, np.ones((2, 2, 1))), "B"),
 ]

@@ -26,7 +26,7 @@ K2 = np.array([[-1.36, -3.17]])
 
 
 def test_rule73_is_the_printed_comparison(rng):
-    rule = Rule73(R, B, K, 2.0, 0.7)
+    rule = Rule73(R, B, K, u_max=2.0, rho=0.7)
     for _ in range(200):
         x = rng.uniform([-1.0, -0.4], [1.0, 0.4])
         if x @ R @ x >= 1:
@@ -38,33 +38,39 @@ def test_rule73_is_the_printed_comparison(rng):
         assert rule.w(tuple(x), held) == pytest.approx(w_held, rel=1e-12, abs=1e-12)
         assert rule(0.0, tuple(x), held) == bool(w_held > 0.7 * w_now)
     with pytest.raises(InvalidInput, match="rho"):
-        Rule73(R, B, K, 2.0, 0.0)
+        Rule73(R, B, K, u_max=2.0, rho=0.0)
 
 
 @pytest.mark.parametrize("h_min", [0.05, 0.1])
 def test_event_and_switched_laws_never_update_faster_than_h_min(h_min):
-    rule = Rule73(R, B, K, 2.0, 1.0)
+    rule = Rule73(R, B, K, u_max=2.0, rho=1.0)
     laws = [
         EventTriggered(SaturatedLinear(K, 2.0), rule, h_min),
-        SwitchedSampler(K, 2.0, rule, K2, 1.5 * R, h_min, 0.16),
+        SwitchedSampler(K, 2.0, rule, K2=K2, P=1.5 * R, h_min=h_min, h_bar=0.16),
     ]
     for law in laws:
-        run = simulate(EtExamplePlant(), law, (-1.2, 0.45), 6.0, 1e-3, Sinusoid(0.15, 3.0, 0.15))
+        run = simulate(
+            EtExamplePlant(), law, (-1.2, 0.45), t_final=6.0, dt=1e-3, disturbance=Sinusoid(0.15, 3.0, 0.15)
+        )
         gaps = np.diff(run.updates)
         assert gaps.min() >= h_min - 1e-9 and run.updates[0] == 0.0
         assert 5 < run.updates.size < 6.0 / h_min
 
 
 def test_switched_sampler_is_periodic_inside_and_sends_at_a_mode_change():
-    law = SwitchedSampler(K, 2.0, Rule73(R, B, K, 2.0, 1.0), K2, 1.5 * R, 0.05, 0.16)
-    run = simulate(EtExamplePlant(), law, (-1.2, 0.45), 6.0, 1e-3, Sinusoid(0.15, 3.0, 0.15))
+    law = SwitchedSampler(
+        K, 2.0, Rule73(R, B, K, u_max=2.0, rho=1.0), K2=K2, P=1.5 * R, h_min=0.05, h_bar=0.16
+    )
+    run = simulate(
+        EtExamplePlant(), law, (-1.2, 0.45), t_final=6.0, dt=1e-3, disturbance=Sinusoid(0.15, 3.0, 0.15)
+    )
     mode = run.signals["mode"]
     inside = run.t[:-1][mode[:-1] > 0.5]
     sent_inside = np.intersect1d(np.round(run.updates, 9), np.round(inside, 9))
     assert sent_inside.size > 10
     assert np.allclose(np.diff(sent_inside)[np.diff(sent_inside) < 0.2], 0.16, atol=1.5e-3)
     with pytest.raises(InvalidInput, match="h_bar"):
-        SwitchedSampler(K, 2.0, Rule73(R, B, K, 2.0, 1.0), K2, R, 0.2, 0.1)
+        SwitchedSampler(K, 2.0, Rule73(R, B, K, u_max=2.0, rho=1.0), K2=K2, P=R, h_min=0.2, h_bar=0.1)
 
 
 def test_excursion_radius_bounds_every_hold(rng):
@@ -72,12 +78,12 @@ def test_excursion_radius_bounds_every_hold(rng):
     box = (1.3, 0.65)
     verts = et_example_lpv(box).vertex_systems()
     X1 = np.linalg.inv(R)
-    eps = excursion_radius(verts, X1, B, D, 2.0, 0.3, 0.1)
+    eps = excursion_radius(verts, X1, B, D=D, u_max=2.0, w_max=0.3, h_min=0.1)
     starts = Ellipsoid(R).sample_boundary(rng, 40) * rng.uniform(0.5, 1.0, (40, 1))
     for x0 in starts:
         u = (float(rng.choice([-2.0, 2.0])),)
-        w = RandomPiecewise(0.3, 0.01, rng, 0.1)
-        run = simulate(EtExamplePlant(), _Hold(u), x0, 0.1, 1e-4, w)
+        w = RandomPiecewise(0.3, 0.01, rng, t_final=0.1)
+        run = simulate(EtExamplePlant(), _Hold(u), x0, t_final=0.1, dt=1e-4, disturbance=w)
         assert np.linalg.norm(run.x - x0, axis=1).max() <= eps
 
 
@@ -104,7 +110,7 @@ def test_erosion_boundary_lies_at_distance_radius_from_the_edge():
 def test_printed_epsilon_does_not_follow_from_74():
     printed_R = np.array([[0.2502, 0.0152], [0.0152, 1.2304]])
     printed_K = np.array([[-0.1394, -1.2693]])
-    eps = thesis_epsilon(A0, 2.0, printed_K, printed_R, D, 0.4, 0.1)["epsilon"]
+    eps = thesis_epsilon(A0, 2.0, printed_K, R=printed_R, D=D, w_max=0.4, h_min=0.1)["epsilon"]
     assert eps == pytest.approx(1.274, abs=2e-3)
     assert abs(eps - 0.0592) > 1.0
 
@@ -115,25 +121,25 @@ def test_exact_discretisation_matches_python_control(rng):
         Bm = rng.normal(size=(3, 2))
         Km = rng.normal(size=(2, 3))
         h = float(rng.uniform(0.01, 0.5))
-        assert c2d_check(A, Bm, Km, h) < 1e-10
-        radii = spectral_radii([A], Bm, Km, [h])
-        assert radii[0, 0] == pytest.approx(max(abs(np.linalg.eigvals(transition(A, Bm, Km, h)))))
+        assert c2d_check(A, Bm, Km, h=h) < 1e-10
+        radii = spectral_radii([A], Bm, Km, periods=[h])
+        assert radii[0, 0] == pytest.approx(max(abs(np.linalg.eigvals(transition(A, Bm, Km, h=h)))))
 
 
 def test_sampled_check_flags_an_unstable_vertex():
     A_B = np.array([[0.0, 1.0], [0.0, -0.1]])
     B_B = np.array([[0.0], [0.1]])
     K_B = np.array([[-3.75, -11.5]])
-    assert sampled_check([A_B], B_B, K_B, 1.6)["passed"]
-    bad = sampled_check([A_B], B_B, K_B, 1.8)
+    assert sampled_check([A_B], B_B, K_B, h_bar=1.6)["passed"]
+    bad = sampled_check([A_B], B_B, K_B, h_bar=1.8)
     assert not bad["passed"] and bad["worst"] > 1 and bad["h"] > 1.7
     with pytest.raises(InvalidInput, match="vertex_systems"):
-        spectral_radii(np.eye(2), B_B, K_B, [0.1])
+        spectral_radii(np.eye(2), B_B, K_B, periods=[0.1])
 
 
 def test_rule73_on_the_boundary_of_the_safe_set_does_not_divide_by_zero():
     R1 = np.eye(2)
-    rule = Rule73(R1, B, K, 2.0, 1.0)
+    rule = Rule73(R1, B, K, u_max=2.0, rho=1.0)
     x = (0.6, 0.8)  # xᵀRx = 1 exactly; σ(Kx) = −2 pushes inwards, a held +1 outwards
     assert np.isfinite(rule.w(x, (1.0,))) and rule.w(x, (1.0,)) > 0 > rule.w(x, (-2.0,))
     assert rule(0.0, x, (1.0,)) is True and rule(0.0, x, (-2.0,)) is False

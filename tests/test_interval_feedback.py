@@ -129,7 +129,7 @@ def test_printed_numbers_fail_the_printed_38a_and_meet_38b_only_for_tiny_alpha(c
     for i, key in enumerate(("K0", "K1", "K2", "S1")):
         point[f"Y{i}"] = (x1 * np.array(PRINTED[key])).reshape(4, 1)
     for alpha, ok in ((1e4, False), (1e-4, True)):
-        values = {**designer.parameter_values(sampled, alpha, 5e3, 1e2), **point}
+        values = {**designer.parameter_values(sampled, alpha, 5e3, gamma=1e2), **point}
         margins = recheck(designer.lmis, values)
         assert not margins["(38a) printed"].passed
         assert margins["(38b) printed"].passed is ok

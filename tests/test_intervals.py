@@ -51,7 +51,7 @@ def test_bounds_6_hold_and_are_tight(A, lo, width):
 )
 def test_bounds_7_hold_by_sampling(A_lo, A_w, x_lo, x_w):
     A_hi, x_hi = A_lo + A_w, x_lo + x_w
-    low, up = interval_product_bounds(A_lo, A_hi, x_lo, x_hi)
+    low, up = interval_product_bounds(A_lo, A_hi, x_lo, x_hi=x_hi)
     rng = np.random.default_rng(1)
     for _ in range(100):
         A = rng.uniform(A_lo, A_hi)
@@ -64,7 +64,7 @@ def test_bounds_7_hold_by_sampling(A_lo, A_w, x_lo, x_w):
 
 
 def test_bounds_7_are_not_always_tight():
-    low, up = interval_product_bounds([[-1.0]], [[2.0]], [-3.0], [1.0])
+    low, up = interval_product_bounds([[-1.0]], [[2.0]], [-3.0], x_hi=[1.0])
     assert (low[0], up[0]) == (-7.0, 5.0)  # the true range of a·x is [-6, 3]
 
 
@@ -74,7 +74,7 @@ def test_interval_input_errors():
     with pytest.raises(InvalidInput, match="NaN"):
         product_bounds(np.eye(2), [np.nan, 0.0], [1.0, 1.0])
     with pytest.raises(InvalidInput, match="A_hi"):
-        interval_product_bounds(np.eye(2), np.eye(3), [0, 0], [1, 1])
+        interval_product_bounds(np.eye(2), np.eye(3), [0, 0], x_hi=[1, 1])
 
 
 def test_metzler():

@@ -41,7 +41,7 @@ def test_inclusion_under_random_admissible_disturbances_and_initial_states(case,
     z0 = np.array(params["z0"])
     for _ in range(3):
         x0 = rng.uniform(z0[:2], z0[2:])
-        w = RandomPiecewise(params["w_hi"], rng.uniform(0.01, 0.5), rng, 6.0, lower=params["w_lo"])
+        w = RandomPiecewise(params["w_hi"], rng.uniform(0.01, 0.5), rng, t_final=6.0, lower=params["w_lo"])
         traj, _ = case.run(params, "switched", designs[h], x0=x0, disturbance=w)
         assert inclusion_violations(traj) == 0
         assert np.all(case.polytope(params).contains(traj.x))

@@ -23,7 +23,7 @@ R_REF = np.pi / 18
 
 @pytest.fixture(scope="module")
 def valid():
-    return IsmDesign(A, B, C, BOX, (E, FU), form="valid")
+    return IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), form="valid")
 
 
 def test_extended_system_and_projector():
@@ -43,7 +43,7 @@ def test_extended_system_and_projector():
 
 def test_gain_peak_over_the_safe_set(rng):
     Abar, Bbar, _ = extended_system(A, B, C)
-    gain = IsmGain.from_bounds(0.1, 4.0, 0.1734, sliding_matrix(Bbar), Bbar)
+    gain = IsmGain.from_bounds(0.1, 4.0, 0.1734, G=sliding_matrix(Bbar), Bbar=Bbar)
     R = THESIS["R"]
     sampled = gain.rho(Ellipsoid(R).sample_boundary(rng, 20000)).max()
     assert gain.peak(R, "max") < sampled <= gain.peak(R, "min") + 1e-12  # λ_max is the wrong end
@@ -52,21 +52,21 @@ def test_gain_peak_over_the_safe_set(rng):
         kwargs = {"alpha": 0.1, "w_bar": 4.0, "delta_bar": 0.1734, name: bad}
         with pytest.raises(InvalidInput, match=name):
             IsmGain.from_bounds(
-                kwargs["alpha"], kwargs["w_bar"], kwargs["delta_bar"], sliding_matrix(Bbar), Bbar
+                kwargs["alpha"], kwargs["w_bar"], kwargs["delta_bar"], G=sliding_matrix(Bbar), Bbar=Bbar
             )
 
 
 def test_printed_u_Imax_is_rho_at_z0_not_algorithm_output():
     Abar, Bbar, _ = extended_system(A, B, C)
     G = sliding_matrix(Bbar)
-    rho_z0 = IsmGain.from_bounds(0.1, 4.0, 0.1734, G, Bbar).rho(Z0)
+    rho_z0 = IsmGain.from_bounds(0.1, 4.0, 0.1734, G=G, Bbar=Bbar).rho(Z0)
     assert rho_z0 == pytest.approx(THESIS["u_Imax"], abs=5e-5)
     sequence = 6.0 * (1 - 0.2) ** np.arange(30)
     assert np.min(np.abs(sequence - THESIS["u_Imax"])) > 0.3
 
 
 def test_valid_design_is_certified(valid):
-    d = valid.solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)
+    d = valid.solve(6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0)
     assert d.certified, d.failures()
     assert d.scalars["u_Imax"] + d.scalars["u0max"] <= 6.0 + 1e-12
     assert d.checks["(20)"].value <= d.scalars["u_Imax"]
@@ -79,9 +79,16 @@ def test_printed_numbers_satisfy_the_printed_form_only():
     Y = THESIS["K"] @ X1
     out = {}
     for form in ("thesis", "valid"):
-        aem = IsmDesign(A, B, C, BOX, (E, FU), form=form, through_z0=False).aem
+        aem = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), form=form, through_z0=False).aem
         margins, _ = aem.check_printed(
-            X1, X2, Y, THESIS["delta"], THESIS["u0max"], THESIS["gamma"], R_REF, 0.1734
+            X1,
+            X2,
+            Y,
+            delta=THESIS["delta"],
+            u0max=THESIS["u0max"],
+            gamma=THESIS["gamma"],
+            r=R_REF,
+            dbar=0.1734,
         )
         out[form] = margins["(23a)"]
     assert out["thesis"].passed and not out["valid"].passed and out["valid"].max_eig > 0.5
@@ -91,9 +98,9 @@ def test_printed_numbers_satisfy_the_printed_form_only():
 def test_young_bound_covers_every_unmatched_uncertainty(rng):
     """With Δ̄ = [I 0; 0 0] (not matched), the valid LMI holds for every ‖Δ‖ ≤ δ̄ at the solution."""
     Eu, Fu = np.vstack([np.eye(2), np.zeros((1, 2))]), np.hstack([np.eye(2), np.zeros((2, 1))])
-    des = IsmDesign(A, B, C, BOX, (Eu, Fu), form="valid", through_z0=False)
+    des = IsmDesign(A, B, C, polytope=BOX, uncertainty=(Eu, Fu), form="valid", through_z0=False)
     dbar = 0.3
-    d = des.solve(6.0, 1.0, dbar, R_REF, 0.1, 10.0)
+    d = des.solve(6.0, 1.0, dbar, r=R_REF, alpha=0.1, gamma=10.0)
     X1, X2, K, G0 = (d.matrices[k] for k in ("X1", "X2", "K", "G0"))
     Y, Z, S, gam = K @ X1, G0 @ X1, d.scalars["delta"], 10.0
     for _ in range(200):
@@ -113,8 +120,12 @@ def test_young_bound_covers_every_unmatched_uncertainty(rng):
 
 
 def test_two_stage_keeps_the_safe_set_and_shrinks_the_gains():
-    one = IsmDesign(A, B, C, BOX, (E, FU), two_stage=False).solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)
-    two = IsmDesign(A, B, C, BOX, (E, FU), two_stage=True).solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)
+    one = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=False).solve(
+        6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0
+    )
+    two = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=True).solve(
+        6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0
+    )
     assert two.certified
     assert two.scalars["log_det_X1"] >= one.scalars["log_det_X1"] - 1e-3 - 1e-6
 
@@ -128,7 +139,9 @@ def test_two_stage_keeps_the_safe_set_and_shrinks_the_gains():
 
 @pytest.mark.parametrize("split", ["corrected", "algorithm", "algorithm-corrected", "fixed"])
 def test_every_split_meets_the_budget(valid, split):
-    d = valid.solve(6.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0, split=split, u_Imax=THESIS["u_Imax"])
+    d = valid.solve(
+        6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0, split=split, u_Imax=THESIS["u_Imax"]
+    )
     assert d.checks["budget"].passed
     if split == "algorithm":
         k = np.log(d.scalars["u_Imax"] / 6.0) / np.log(0.8)
@@ -139,7 +152,7 @@ def test_every_split_meets_the_budget(valid, split):
 
 def test_infeasible_and_bad_settings(valid):
     with pytest.raises(InfeasibleDesign, match="exceeds u_max") as info:
-        valid.solve(2.0, 2.19, 0.1734, R_REF, 0.1, 50.0, Z0)
+        valid.solve(2.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0)
     assert "hint" in str(info.value)
     for kwargs, name in (
         ({"u_max": 0.0}, "u_max"),
@@ -154,6 +167,6 @@ def test_infeasible_and_bad_settings(valid):
         with pytest.raises(InvalidInput, match=name):
             valid.solve(**args, z0=Z0)
     with pytest.raises(InvalidInput, match="not controllable"):
-        IsmDesign(A, np.zeros((2, 1)), C, BOX)
+        IsmDesign(A, np.zeros((2, 1)), C, polytope=BOX)
     with pytest.raises(InvalidInput, match="form"):
         AemDesign([np.eye(3)], np.ones((3, 1)), BOX, form="other")

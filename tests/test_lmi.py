@@ -79,7 +79,9 @@ def _lyapunov_program(margin=1e-6):
         Lmi("decay", lambda v: he(v["X"] @ (A + v["a"] * np.eye(2)))),
         Lmi("X>0", lambda v: v["X"] - np.eye(2), strict=False, positive=True),
     ]
-    return LmiProgram("lyap", {"X": X}, {"a": a}, lmis, objective=lambda v: -cp.trace(v["X"]), margin=margin)
+    return LmiProgram(
+        "lyap", {"X": X}, {"a": a}, lmis=lmis, objective=lambda v: -cp.trace(v["X"]), margin=margin
+    )
 
 
 def test_program_solves_and_resolves_with_parameters():
@@ -140,7 +142,7 @@ def test_non_dpp_program_is_refused():
     X = cp.Variable((2, 2), symmetric=True)
     a = cp.Parameter()
     with pytest.raises(CcbookError, match="DPP"):
-        LmiProgram("bad", {"X": X}, {"a": a}, [Lmi("q", lambda v: v["a"] * v["a"] * v["X"])])
+        LmiProgram("bad", {"X": X}, {"a": a}, lmis=[Lmi("q", lambda v: v["a"] * v["a"] * v["X"])])
 
 
 def test_design_record_is_frozen_and_serialisable():
@@ -163,7 +165,7 @@ def test_margin_maximisation_certifies_feasibility_and_rejects_infeasibility():
         Lmi("X>I", lambda v: v["X"] - np.eye(2), strict=False, positive=True),
         Lmi("X<10I", lambda v: v["X"] - 10 * np.eye(2), strict=False),
     ]
-    prog = LmiProgram("feasibility", {"X": X}, {"a": a}, lmis, maximize_margin=True)
+    prog = LmiProgram("feasibility", {"X": X}, {"a": a}, lmis=lmis, maximize_margin=True)
     sol = prog.solve({"a": 0.2})
     assert sol.values["t"] > 1e-3 and sol.margins["decay"].max_eig <= -sol.values["t"] * 0.99
     with pytest.raises(InfeasibleDesign):

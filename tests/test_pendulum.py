@@ -31,7 +31,7 @@ def test_certificate_by_simulation_from_the_boundary(case, rng):
             (0.1734, Constant([w_bar])),
             (-0.1734, Constant([-w_bar])),
             (0.1734, WorstCase(e2R, w_bar)),
-            (-0.1734, RandomPiecewise(w_bar, 0.05, rng, 6.0)),
+            (-0.1734, RandomPiecewise(w_bar, 0.05, rng, t_final=6.0)),
         ):
             for controller in ("ism", "ism-continuous"):
                 traj = case.run(design, dict(params, delta_p=delta_p), controller, z0=z, disturbance=w)

@@ -60,10 +60,10 @@ def test_phase_and_control_update_in_place():
     np.testing.assert_allclose(art["line"].get_xdata(), x[:, 0])
     assert np.count_nonzero(~np.isnan(np.asarray(art["breach"].get_xdata(), float))) >= 1
     u = np.array([0.0, 0.5, 1.5, 0.5, 0.0])
-    cu = plotting.plot_control(ax, np.arange(5.0), u, 1.0)
+    cu = plotting.plot_control(ax, np.arange(5.0), u, u_max=1.0)
     over = np.asarray(cu["breach"].get_ydata(), float)
     assert over[2] == 1.5 and np.isnan(over[0])
-    plotting.plot_control(ax, np.arange(5.0), u * 0, 2.0, artists=cu)
+    plotting.plot_control(ax, np.arange(5.0), u * 0, u_max=2.0, artists=cu)
     assert cu["band"][0].get_ydata()[0] == 2.0
     assert np.all(np.isnan(np.asarray(cu["breach"].get_ydata(), float)))
 

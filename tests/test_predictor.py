@@ -17,7 +17,11 @@ PRINTED_AJ = [np.array(m, float) for m in ([[0, 0.07], [0.14, 0]], [[0, 0.07], [
 def predictor(c21=0.02, w=(-0.15, 0.25)):
     plant = IpExamplePlant(0.01, c21)
     model = polytopic_model(plant.A0, plant.scheduling([7.0, 7.0]))
-    return IntervalPredictor(plant.A0, model.vertices, plant.B, plant.D, [w[0]], [w[1]]), model, plant
+    return (
+        IntervalPredictor(plant.A0, model.vertices, plant.B, D=plant.D, w_lo=[w[0]], w_hi=[w[1]]),
+        model,
+        plant,
+    )
 
 
 def test_printed_vertices_need_c21_002_and_the_model_reading_gives_14():
@@ -98,13 +102,21 @@ B2, D2 = [[0.0], [1.0]], [[1.0], [1.0]]
 @pytest.mark.parametrize(
     "make, argument",
     [
-        (lambda: IntervalPredictor([[-1.0, -0.5], [0.0, -1.0]], np.zeros((1, 2, 2)), B2, D2, [0], [1]), "A0"),
+        (
+            lambda: IntervalPredictor(
+                [[-1.0, -0.5], [0.0, -1.0]], np.zeros((1, 2, 2)), B2, D=D2, w_lo=[0], w_hi=[1]
+            ),
+            "A0",
+        ),
         (lambda: predictor(w=(0.3, 0.1)), "w_lo"),
         (lambda: predictor()[0].sample(0.0, 3.5), "h"),
         (lambda: predictor()[0].sample(-0.2, 3.5), "h"),
         (lambda: predictor()[0].sample(0.2, 3.5, dt=0.003), "dt"),
         (lambda: predictor()[0].sample(0.2, -1.0), "u_max"),
-        (lambda: IntervalPredictor(-np.eye(2), np.zeros((2, 3, 3)), B2, D2, [0], [1]), "vertices"),
+        (
+            lambda: IntervalPredictor(-np.eye(2), np.zeros((2, 3, 3)), B2, D=D2, w_lo=[0], w_hi=[1]),
+            "vertices",
+        ),
     ],
 )
 def test_bad_input(make, argument):

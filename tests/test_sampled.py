@@ -20,9 +20,13 @@ SCHED = (1.3, 0.65)
 
 @pytest.fixture(scope="module")
 def valid():
-    designer = Lemma7Design(A0, B, D, BOX, 4)
+    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=4)
     verts = et_example_lpv(SCHED).vertex_systems()
-    return designer, verts, designer.solve(verts, 2.0, 0.3, 0.3, 0.4486, 1.5, SCHED, X0)
+    return (
+        designer,
+        verts,
+        designer.solve(verts, 2.0, 0.3, gamma=0.3, delta=0.4486, p_ratio=1.5, x_bar=SCHED, x0=X0),
+    )
 
 
 def test_valid_design_is_rechecked_and_meets_its_set_checks(valid):
@@ -41,7 +45,16 @@ def test_resolving_with_new_parameters_changes_the_design(valid):
     """ℰ(R) fills the box of the LPV description through x0: a larger box re-solves to a larger ℰ(R)."""
     designer, _, design = valid
     wider = (1.36, 0.68)
-    other = designer.solve(et_example_lpv(wider).vertex_systems(), 2.0, 0.25, 0.3, 0.4486, 1.5, wider, X0)
+    other = designer.solve(
+        et_example_lpv(wider).vertex_systems(),
+        2.0,
+        0.25,
+        gamma=0.3,
+        delta=0.4486,
+        p_ratio=1.5,
+        x_bar=wider,
+        x0=X0,
+    )
     assert other.certified
     assert other.scalars["volume"] > design.scalars["volume"]
 
@@ -52,39 +65,52 @@ def test_certificate_by_simulation_from_the_boundary_with_worst_case_w(valid):
     R, P, K = (design.matrices[k] for k in ("R", "P", "K"))
     safe = Ellipsoid(R)
     for x0 in safe.boundary(9)[:-1]:
-        run = simulate(EtExamplePlant(), SaturatedLinear(K, 2.0), x0, 8.0, 1e-3, WorstCase(D.T @ R, 0.3))
+        run = simulate(
+            EtExamplePlant(),
+            SaturatedLinear(K, 2.0),
+            x0,
+            t_final=8.0,
+            dt=1e-3,
+            disturbance=WorstCase(D.T @ R, 0.3),
+        )
         assert safe.level(run.x).max() <= 1.0 + 1e-6
         assert np.all(BOX.contains(run.x)) and np.abs(run.u).max() <= 2.0
         assert Ellipsoid(P).level(run.x[-1000:]).max() <= 1.0
 
 
 def test_thesis_data_are_infeasible_in_the_valid_form():
-    designer = Lemma7Design(A0, B, D, BOX, 4)
+    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=4)
     verts = et_example_lpv((2.0, 1.0)).vertex_systems()
     with pytest.raises(InfeasibleDesign, match="Lemma 7"):
-        designer.solve(verts, 2.0, 0.4, 0.2, 0.4486, 2.0, (2.0, 1.0), X0)
+        designer.solve(verts, 2.0, 0.4, gamma=0.2, delta=0.4486, p_ratio=2.0, x_bar=(2.0, 1.0), x0=X0)
 
 
 def test_printed_shift_form_with_the_defined_a_max_is_infeasible_through_x0():
-    designer = Lemma7Design(A0, B, D, BOX, 1, form="thesis")
+    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=1, form="thesis")
     a_max = et_example_lpv((2.0, 1.0)).a_max()
     assert a_max == pytest.approx(2.0)
     with pytest.raises(InfeasibleDesign, match="Lemma 7"):
-        designer.solve([A0 + a_max * np.eye(2)], 2.0, 0.4, 0.2, 0.4486, 2.0, (2.0, 1.0), X0)
+        designer.solve(
+            [A0 + a_max * np.eye(2)], 2.0, 0.4, gamma=0.2, delta=0.4486, p_ratio=2.0, x_bar=(2.0, 1.0), x0=X0
+        )
 
 
 @pytest.mark.parametrize(
     "make, argument",
     [
-        (lambda: Lemma7Design(np.array([[-1.0, -1.0], [0.0, -1.0]]), B, D, BOX, 4), "A0"),
+        (lambda: Lemma7Design(np.array([[-1.0, -1.0], [0.0, -1.0]]), B, D, polytope=BOX, vertices=4), "A0"),
         (
             lambda: Lemma7Design(
-                np.array([[-1.0, 0.0], [0.0, -1.0]]), np.array([[0.0], [1.0]]) * 0, D, BOX, 4
+                np.array([[-1.0, 0.0], [0.0, -1.0]]),
+                np.array([[0.0], [1.0]]) * 0,
+                D,
+                polytope=BOX,
+                vertices=4,
             ),
             "(A0, B)",
         ),
-        (lambda: Lemma7Design(A0, B, D, Polytope.box([1.0, 1.0, 1.0]), 4), "polytope"),
-        (lambda: Lemma7Design(A0, B, D, BOX, 4, form="printed"), "form"),
+        (lambda: Lemma7Design(A0, B, D, polytope=Polytope.box([1.0, 1.0, 1.0]), vertices=4), "polytope"),
+        (lambda: Lemma7Design(A0, B, D, polytope=BOX, vertices=4, form="printed"), "form"),
     ],
 )
 def test_bad_construction(make, argument):

@@ -48,7 +48,7 @@ def test_certificate_by_simulation_from_the_boundary(designer):
     law = SaturatedLinear(K, u_max)
     saturated_somewhere = False
     for x0 in safe.boundary(33)[:-1]:
-        traj = simulate(plant, law, x0, 15.0, 1e-3)
+        traj = simulate(plant, law, x0, t_final=15.0, dt=1e-3)
         lev = safe.level(traj.x)
         assert np.max(lev) <= 1.0 + 1e-6  # stays in the safe set (Euler, from its boundary)
         assert np.all(np.diff(lev) <= 1e-9)  # V = x'Rx never increases

@@ -26,7 +26,7 @@ def test_linear_plant_matches_matrix_product(rng):
 
 @pytest.mark.parametrize("method, dt, tol", [("euler", 1e-3, 5e-3), ("rk4", 1e-2, 1e-8)])
 def test_free_response_against_the_matrix_exponential(method, dt, tol):
-    traj = simulate(LinearPlant(A, B), Linear([[0.0, 0.0]]), [1.0, 0.0], 5.0, dt, method=method)
+    traj = simulate(LinearPlant(A, B), Linear([[0.0, 0.0]]), [1.0, 0.0], t_final=5.0, dt=dt, method=method)
     exact = np.array([expm(A * t) @ [1.0, 0.0] for t in traj.t])
     assert np.max(np.abs(traj.x - exact)) < tol
     assert traj.x.shape == (traj.t.size, 2) and traj.u.shape == (traj.t.size, 1)
@@ -37,7 +37,9 @@ def test_euler_order_and_rk4_order():
     for method in ("euler", "rk4"):
         e = []
         for dt in (0.02, 0.01):
-            traj = simulate(LinearPlant(A, B), Linear([[0.0, 0.0]]), [1.0, 0.0], 2.0, dt, method=method)
+            traj = simulate(
+                LinearPlant(A, B), Linear([[0.0, 0.0]]), [1.0, 0.0], t_final=2.0, dt=dt, method=method
+            )
             e.append(np.max(np.abs(traj.x[-1] - expm(2.0 * A) @ [1.0, 0.0])))
         errs[method] = e[0] / e[1]
     assert 1.8 < errs["euler"] < 2.2 and 14 < errs["rk4"] < 18
@@ -45,7 +47,15 @@ def test_euler_order_and_rk4_order():
 
 def test_constant_disturbance_steady_state():
     plant = LinearPlant(A, B, D=B)
-    traj = simulate(plant, Linear([[0.0, 0.0]]), [0.0, 0.0], 100.0, 1e-2, Constant([1.0]), "rk4")
+    traj = simulate(
+        plant,
+        Linear([[0.0, 0.0]]),
+        [0.0, 0.0],
+        t_final=100.0,
+        dt=1e-2,
+        disturbance=Constant([1.0]),
+        method="rk4",
+    )
     np.testing.assert_allclose(traj.x[-1], -np.linalg.solve(A, B @ [1.0]), atol=1e-6)
     np.testing.assert_array_equal(traj.w[:, 0], 1.0)
 
@@ -53,7 +63,7 @@ def test_constant_disturbance_steady_state():
 def test_sampled_updates_and_metrics():
     plant = LinearPlant(A, B, u_max=1.0)
     law = SampleAndHold(SaturatedLinear([[-1.0, -1.0]], 1.0), 0.1)
-    traj = simulate(plant, law, [1.5, 0.0], 2.0)
+    traj = simulate(plant, law, [1.5, 0.0], t_final=2.0)
     assert traj.updates.size == 20
     m = metrics(traj, Polytope.box([1.0, 5.0]), 1.0)
     assert m["updates"] == 20 and m["min_inter_update"] == pytest.approx(0.1)
@@ -64,7 +74,9 @@ def test_sampled_updates_and_metrics():
 
 
 def test_divergence_stops_the_run():
-    traj = simulate(LinearPlant(np.array([[5.0]]), np.zeros((1, 1))), Linear([[0.0]]), [1.0], 100.0, 1e-2)
+    traj = simulate(
+        LinearPlant(np.array([[5.0]]), np.zeros((1, 1))), Linear([[0.0]]), [1.0], t_final=100.0, dt=1e-2
+    )
     assert traj.diverged and traj.t[-1] < 100.0
 
 
@@ -73,12 +85,12 @@ def test_disturbance_signals(rng):
     assert s(np.pi / 4, ()) == pytest.approx((4.0,)) and s.bound[0] == 4.0
     wc = WorstCase([[1.0, -1.0]], 0.3)
     assert wc(0.0, (1.0, 0.0)) == (0.3,) and wc(0.0, (0.0, 1.0)) == (-0.3,)
-    rp = RandomPiecewise([0.5, 1.0], 0.1, rng, 1.0)
+    rp = RandomPiecewise([0.5, 1.0], 0.1, rng, t_final=1.0)
     vals = np.array([rp(t, ()) for t in np.linspace(0, 1, 101)])
     assert np.all(np.abs(vals) <= [0.5, 1.0])
     assert Zero(2)(0.0, ()) == (0.0, 0.0)
     with pytest.raises(InvalidInput):
-        RandomPiecewise([1.0], 0.1, rng, 1.0, lower=[2.0])
+        RandomPiecewise([1.0], 0.1, rng, t_final=1.0, lower=[2.0])
     with pytest.raises(InvalidInput):
         Sinusoid([1.0, 2.0], [1.0, 2.0, 3.0])
 
@@ -86,10 +98,10 @@ def test_disturbance_signals(rng):
 def test_bad_simulation_input():
     plant = LinearPlant(A, B)
     with pytest.raises(InvalidInput, match="x0"):
-        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0, 0.0], 1.0)
+        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0, 0.0], t_final=1.0)
     with pytest.raises(InvalidInput, match="dt"):
-        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0], 1.0, dt=0.0)
+        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0], t_final=1.0, dt=0.0)
     with pytest.raises(InvalidInput, match="method"):
-        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0], 1.0, method="midpoint")
+        simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0], t_final=1.0, method="midpoint")
     with pytest.raises(InvalidInput, match="B"):
         LinearPlant(A, np.ones((3, 1)))

@@ -31,9 +31,9 @@ def compile_lemmas(form: str, x_bar) -> dict:
     """The Lemma 7, 8 and 9 problems of a form and state box, compiled (keys ``lemma7/8/9``)."""
     count = 4 if form == "valid" else 1
     return {
-        "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form),
-        "lemma8": Lemma8Check(B, D, count, form),
-        "lemma9": Lemma9Design(B, D, count, form),
+        "lemma7": Lemma7Design(A0, B, D, polytope=Polytope.box(x_bar), vertices=count, form=form),
+        "lemma8": Lemma8Check(B, D, count, form=form),
+        "lemma9": Lemma9Design(B, D, count, form=form),
     }
 
 
@@ -44,22 +44,43 @@ def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: s
     model = et_example_lpv(box)
     verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
     l7 = objects["lemma7"].solve(
-        verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver
+        verts,
+        p["u_max"],
+        p["w_max"],
+        gamma=p["gamma"],
+        delta=p["delta"],
+        p_ratio=p["p_ratio"],
+        x_bar=box,
+        x0=p["x0"],
+        solver=solver,
     )
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
-    l8 = objects["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
+    l8 = objects["lemma8"].solve(
+        verts, K, R, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"], w_max=p["w_max"], solver=solver
+    )
     model_p = et_example_lpv(np.sqrt(np.diag(X2)))
     verts9 = model_p.vertex_systems() if form == "valid" else verts
     l9 = objects["lemma9"].solve(
-        verts9, X2, p["h_min"], p["h_max"], p["kappa2"], p["gamma3"], p["epsilon"], p["w_max"],
-        p["u_max"], p["tol"], solver=solver,
-    )  # fmt: skip
-    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], l9.scalars["h_bar"])
+        verts9,
+        X2,
+        p["h_min"],
+        h_max=p["h_max"],
+        kappa2=p["kappa2"],
+        gamma3=p["gamma3"],
+        epsilon=p["epsilon"],
+        w_max=p["w_max"],
+        u_max=p["u_max"],
+        tol=p["tol"],
+        solver=solver,
+    )
+    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], h_bar=l9.scalars["h_bar"])
     if form == "valid":
-        eps = excursion_radius(model.vertex_systems(), X1, B, D, p["u_max"], p["w_max"], p["h_min"])
+        eps = excursion_radius(
+            model.vertex_systems(), X1, B, D=D, u_max=p["u_max"], w_max=p["w_max"], h_min=p["h_min"]
+        )
         radius, Rs = eps, np.eye(2) / eps**2
     else:
-        eps = thesis_epsilon(A0, p["shift"], K, R, D, p["w_max"], p["h_min"])["epsilon"]
+        eps = thesis_epsilon(A0, p["shift"], K, R=R, D=D, w_max=p["w_max"], h_min=p["h_min"])["epsilon"]
         radius, Rs = np.sqrt(eps), np.eye(2) / eps
     edge = erosion_boundary(R, radius)
     x0_level = threshold_level(R, radius, p["x0"])

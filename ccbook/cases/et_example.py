@@ -146,14 +146,20 @@ class EtExample(Case):
     def controller(self, name: str, design: Design, params: Mapping[str, Any]):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
         K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
-        trigger = Rule73(R, B, K, u_max, params["rho"])
+        trigger = Rule73(R, B, K, u_max=u_max, rho=params["rho"])
         h_bar = design.scalars["h_bar"]
         if name == "event":
             return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
         if name == "periodic":
             return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
         return SwitchedSampler(
-            K, u_max, trigger, design.matrices["K2"], design.matrices["P"], params["h_min"], h_bar
+            K,
+            u_max,
+            trigger,
+            K2=design.matrices["K2"],
+            P=design.matrices["P"],
+            h_min=params["h_min"],
+            h_bar=h_bar,
         )
 
     def disturbance(self, design: Design, params: Mapping[str, Any]):
@@ -167,7 +173,7 @@ class EtExample(Case):
         """One closed-loop run of the nonlinear plant."""
         law = self.controller(controller, design, params)
         w = disturbance if disturbance is not None else self.disturbance(design, params)
-        return simulate(EtExamplePlant(), law, x0, params["t_final"], params["dt"], w)
+        return simulate(EtExamplePlant(), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w)
 
     def simulate(self, params, controller=None, design=None):
         """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
@@ -226,14 +232,29 @@ class EtExample(Case):
             verts = c["model"].vertex_systems()
             start = perf_counter()
             obj["lemma7"].solve(
-                verts, s["u_max"], s["w_max"], s["gamma"], s["delta"], s["p_ratio"], box, s["x0"]
+                verts,
+                s["u_max"],
+                s["w_max"],
+                gamma=s["gamma"],
+                delta=s["delta"],
+                p_ratio=s["p_ratio"],
+                x_bar=box,
+                x0=s["x0"],
             )
             l7_times.append(1e3 * (perf_counter() - start))
             start = perf_counter()
             X2 = c["lemma7"].matrices["X2"]
             obj["lemma9"].solve(
-                c["model_P"].vertex_systems(), X2, s["h_min"], s["h_max"], s["kappa2"], s["gamma3"],
-                s["epsilon"], s["w_max"], s["u_max"], s["tol"],
-            )  # fmt: skip
+                c["model_P"].vertex_systems(),
+                X2,
+                s["h_min"],
+                h_max=s["h_max"],
+                kappa2=s["kappa2"],
+                gamma3=s["gamma3"],
+                epsilon=s["epsilon"],
+                w_max=s["w_max"],
+                u_max=s["u_max"],
+                tol=s["tol"],
+            )
             l9_times.append(1e3 * (perf_counter() - start))
         return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}

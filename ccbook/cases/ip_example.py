@@ -129,7 +129,7 @@ class IpExample(Case):
         plant = self.plant(params)
         model = polytopic_model(plant.A0, plant.scheduling(params["x_bar"]))
         return IntervalPredictor(
-            plant.A0, model.vertices, plant.B, plant.D, [params["w_lo"]], [params["w_hi"]]
+            plant.A0, model.vertices, plant.B, D=plant.D, w_lo=[params["w_lo"]], w_hi=[params["w_hi"]]
         )
 
     def sampled(self, params):
@@ -150,7 +150,7 @@ class IpExample(Case):
         sampled = self.sampled(params)
         if params["tuning"] == "grid":
             return designer.tune(sampled, gamma=params["gamma"])
-        return designer.solve(sampled, params["alpha"], params["r0_bound"], params["gamma"])
+        return designer.solve(sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"])
 
     def design(self, params, form=None, solver="CLARABEL"):
         """Re-solve Lemma 6 (the compiled problem) for these parameters."""
@@ -170,17 +170,17 @@ class IpExample(Case):
                 2,
                 1,
                 self.polytope(params),
-                int(params["N"]),
-                params["W"],
-                params["H"],
-                params["M"] * np.eye(1),
+                N=int(params["N"]),
+                W=params["W"],
+                H=params["H"],
+                M=params["M"] * np.eye(1),
             )
         return self._mpcs[key]
 
     def controller(self, name: str, design, params) -> IntervalPredictorController:
         """The IP-based controller in mode ``name`` (switched, mpc or feedback)."""
         mpc = None if name == "feedback" else self.mpc(params)
-        return IntervalPredictorController(self.sampled(params), params["z0"], name, design, mpc)
+        return IntervalPredictorController(self.sampled(params), params["z0"], name, design=design, mpc=mpc)
 
     def disturbance(self, params) -> Sinusoid:
         """The true w(t)."""
@@ -192,7 +192,9 @@ class IpExample(Case):
         law = self.controller(controller, design, params)
         x0 = params["x0"] if x0 is None else x0
         w = self.disturbance(params) if disturbance is None else disturbance
-        traj = simulate(self.plant(params), law, x0, params["t_final"], params["dt"], w)
+        traj = simulate(
+            self.plant(params), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w
+        )
         return traj, law
 
     def simulate(self, params, controller=None, design=None):
@@ -233,7 +235,14 @@ class IpExample(Case):
         """The plant with u = 0 and coefficient c21, from x0 (Figure 15)."""
         plant = IpExamplePlant(params["c12"], c21)
         law = Linear(np.zeros((1, 2)))
-        return simulate(plant, law, params["x0"], params["t_final"], params["dt"], self.disturbance(params))
+        return simulate(
+            plant,
+            law,
+            params["x0"],
+            t_final=params["t_final"],
+            dt=params["dt"],
+            disturbance=self.disturbance(params),
+        )
 
     def thesis_runs(self, params, hs=(0.1, 0.2, 0.3, 0.5)) -> dict:
         """For each h: the grid-tuned design and the switched and MPC-always runs (Figures 16–18)."""
@@ -251,7 +260,9 @@ class IpExample(Case):
 
         params = self.parse(params)
         open_loop = {f"c21 = {c:g}": self.open_loop(params, c) for c in (0.2, params["c21"])}
-        return chapter4_figures(self.thesis_runs(params), open_loop, self.polytope(params), params["u_max"])
+        return chapter4_figures(
+            self.thesis_runs(params), open_loop, self.polytope(params), u_max=params["u_max"]
+        )
 
     def bench_extra(self, settings, runs):
         """One MPC step, and the 10 s switched loop against MPC-always, measured in the same run."""

@@ -140,12 +140,12 @@ class PendulumCase(PendulumViews, Case):
                 A,
                 B,
                 C,
-                self.polytope(params),
-                (E, Fu),
-                params["G"],
-                form,
-                params["through_z0"],
-                params["two_stage"],
+                polytope=self.polytope(params),
+                uncertainty=(E, Fu),
+                G=params["G"],
+                form=form,
+                through_z0=params["through_z0"],
+                two_stage=params["two_stage"],
                 name=self.name,
             )
             if fresh:
@@ -158,14 +158,14 @@ class PendulumCase(PendulumViews, Case):
             params["u_max"],
             self.matched_bound(params, form),
             abs(params["delta_p"]),
-            params["r"],
-            params["alpha"],
-            params["gamma"],
-            params["z0"],
-            params["split"],
-            params["u_Imax"],
-            params["nu"],
-            solver,
+            r=params["r"],
+            alpha=params["alpha"],
+            gamma=params["gamma"],
+            z0=params["z0"],
+            split=params["split"],
+            u_Imax=params["u_Imax"],
+            nu=params["nu"],
+            solver=solver,
         )
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
@@ -185,14 +185,14 @@ class PendulumCase(PendulumViews, Case):
             design.matrices["K"] if K is None else K,
             d.G,
             d.Abar,
-            d.Bbar,
-            d.F,
-            params["r"],
-            design.scalars["u0max"],
-            d.gain(design),
-            params["dt"],
-            name,
-            params["tau"],
+            Bbar=d.Bbar,
+            F=d.F,
+            r=params["r"],
+            u0max=design.scalars["u0max"],
+            gain=d.gain(design),
+            dt=params["dt"],
+            mode=name,
+            tau=params["tau"],
         )
 
     def disturbance(self, params: Mapping[str, Any]):
@@ -204,7 +204,12 @@ class PendulumCase(PendulumViews, Case):
         law = self.controller(design, params, controller, K)
         w = disturbance or self.disturbance(params)
         return simulate(
-            self.plant(params), law, params["z0"] if z0 is None else z0, params["t_final"], params["dt"], w
+            self.plant(params),
+            law,
+            params["z0"] if z0 is None else z0,
+            t_final=params["t_final"],
+            dt=params["dt"],
+            disturbance=w,
         )
 
     def simulate(self, params, controller=None, design=None):

@@ -106,7 +106,7 @@ class SaturationDemo(Case):
         """One closed-loop run of the saturating plant from ``x0``."""
         plant = LinearPlant(A, B, u_max=params["u_max"])
         law = self.controller(controller, design, params)
-        return simulate(plant, law, x0, params["t_final"], params["dt"])
+        return simulate(plant, law, x0, t_final=params["t_final"], dt=params["dt"])
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
@@ -162,7 +162,7 @@ class SaturationDemo(Case):
         x0_run = result["x0_run"]
         artists["x0"] = plotting.plot_phase(ax_phase, x0_run, polytope=box, artists=artists["x0"], color="k")
         u = x0_run.u[:, 0]
-        artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, params["u_max"], artists=artists["u"])
+        artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, u_max=params["u_max"], artists=artists["u"])
         ax_u.relim()
         ax_u.autoscale_view()
         ax_phase.relim()
@@ -188,7 +188,9 @@ class SaturationDemo(Case):
         fig, ax = plotting.new_figure()
         for name, style in (("saturated", {}), ("sample-hold", {"ls": "--"})):
             traj = self.run(design, params, params["x0"], name)
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label=f"u ({name})", **style)
+            plotting.plot_control(
+                ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label=f"u ({name})", **style
+            )
         ax.legend()
         out["saturation_demo_control"] = fig
         return out

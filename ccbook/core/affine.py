@@ -37,7 +37,7 @@ def _clip(expr: str, limit: float) -> str:
     return f"_min(_max({expr}, {-limit!r}), {limit!r})"
 
 
-def compile_affine(matrix, cols: Sequence[str], signature: str, limits=None):
+def compile_affine(matrix, cols: Sequence[str], signature: str, *, limits=None):
     """Compile y = M·v, optionally clipped row by row, into a fast callable.
 
     Parameters

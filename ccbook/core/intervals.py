@@ -62,7 +62,7 @@ def product_bounds(A, x_lo, x_hi) -> tuple[np.ndarray, np.ndarray]:
     return Ap @ lo - An @ hi, Ap @ hi - An @ lo
 
 
-def interval_product_bounds(A_lo, A_hi, x_lo, x_hi) -> tuple[np.ndarray, np.ndarray]:
+def interval_product_bounds(A_lo, A_hi, x_lo, *, x_hi) -> tuple[np.ndarray, np.ndarray]:
     """Bounds (7) of Lemma 1 on A x for A_lo ≤ A ≤ A_hi and x_lo ≤ x ≤ x_hi.
 
     Parameters

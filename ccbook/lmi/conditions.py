@@ -24,7 +24,7 @@ def inside_polytope(b, X: str = "X1", label: str = "(23c)") -> list[Lmi]:
     ]
 
 
-def sector_region(p: int, X: str = "X1", Z: str = "Z", u2: str = "u2", label: str = "(23b)") -> list[Lmi]:
+def sector_region(p: int, X: str = "X1", Z: str = "Z", *, u2: str = "u2", label: str = "(23b)") -> list[Lmi]:
     """[X, Z_jᵀ; Z_j, u2_j] ⪰ 0 for each input j (u2 holds the squared limits)."""
     return [
         Lmi(

@@ -125,7 +125,7 @@ class Solution:
     solve_time: float
     margins: Mapping[str, Margin] = field(default_factory=dict)
 
-    def to_design(self, name, form, matrices, scalars=None, checks=None, params=None) -> Design:
+    def to_design(self, name, form, matrices, *, scalars=None, checks=None, params=None) -> Design:
         """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
         return Design(
             name,
@@ -166,6 +166,7 @@ class LmiProgram:
         name: str,
         variables: Mapping[str, cp.Variable],
         parameters: Mapping[str, cp.Parameter],
+        *,
         lmis: Sequence[Lmi],
         objective: Callable[[Mapping[str, Any]], Any] | None = None,
         margin: float = DEFAULT_MARGIN,
@@ -206,6 +207,7 @@ class LmiProgram:
         values: Mapping[str, Any],
         solver: str = "CLARABEL",
         require: bool = True,
+        *,
         params: Mapping[str, Any] | None = None,
         hint: str | None = None,
         **options,
@@ -243,14 +245,14 @@ class LmiProgram:
                 f"the solver {solver} stopped without a solution ({_first_line(exc)}); "
                 "Clarabel reports most infeasible problems this way",
                 params,
-                hint,
+                hint=hint,
                 status="solver_error",
             ) from None
         elapsed = time.perf_counter() - start
         status = self.problem.status
         if status != cp.OPTIMAL:
             raise InfeasibleDesign(
-                self.name, f"solver {solver} returned status {status!r}", params, hint, status
+                self.name, f"solver {solver} returned status {status!r}", params, hint=hint, status=status
             )
         point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
@@ -263,7 +265,7 @@ class LmiProgram:
                 f"solver {solver} returned a point that fails the numpy re-check: LMI "
                 f"{worst.name!r} has largest eigenvalue {worst.max_eig:.3g} (needs ≤ {worst.bound:.3g})",
                 params,
-                hint or "try solver='CLARABEL' or a larger margin",
+                hint=hint or "try solver='CLARABEL' or a larger margin",
                 status="recheck_failed",
             )
         return Solution(point, float(self.problem.value), status, solver, elapsed, margins)

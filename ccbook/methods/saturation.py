@@ -61,7 +61,9 @@ class SaturationDesign:
 
     name = "saturation-demo"
 
-    def __init__(self, A, B, polytope: Polytope | None = None, through_x0: bool = True, margin: float = 1e-6):
+    def __init__(
+        self, A, B, polytope: Polytope | None = None, *, through_x0: bool = True, margin: float = 1e-6
+    ):
         self.A = as_square("A", A)
         n = self.A.shape[0]
         self.B = as_matrix("B", B, (n, None))
@@ -82,7 +84,7 @@ class SaturationDesign:
             par["x0"] = cp.Parameter((n, 1), name="x0")
         self.lmis = self._lmis(n, p)
         self.program = LmiProgram(
-            self.name, var, par, self.lmis, objective=lambda v: cp.log_det(v["W"]), margin=margin
+            self.name, var, par, lmis=self.lmis, objective=lambda v: cp.log_det(v["W"]), margin=margin
         )
 
     def _lmis(self, n: int, p: int) -> list[Lmi]:
@@ -141,9 +143,9 @@ class SaturationDesign:
             hint="u_max is too small to hold an invariant ellipsoid through x0: raise u_max "
             "or move x0 towards the origin",
         )
-        return self._design(sol, lim, x0, params, solver)
+        return self._design(sol, lim, x0, params=params, solver=solver)
 
-    def _design(self, sol, lim, x0, params, solver) -> Design:
+    def _design(self, sol, lim, x0, *, params, solver) -> Design:
         W = sol.values["W"]
         R = np.linalg.inv(0.5 * (W + W.T))
         K = sol.values["Y"] @ R
@@ -169,7 +171,7 @@ class SaturationDesign:
             self.name,
             "classical",
             {"R": R, "K": K, "G0": G0, "W": W, "Delta": np.diag(1.0 / sol.values["s"])},
-            {"log_det_W": float(np.linalg.slogdet(W)[1]), "volume": safe.volume()},
-            checks,
-            params,
+            scalars={"log_det_W": float(np.linalg.slogdet(W)[1]), "volume": safe.volume()},
+            checks=checks,
+            params=params,
         )

@@ -83,7 +83,7 @@ class SaturatedLinear(Linear):
     def __init__(self, K, u_max):
         super().__init__(K)
         self.u_max = _limits(u_max, self.K.shape[0])
-        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", self.u_max)
+        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", limits=self.u_max)
 
 
 class SampleAndHold:

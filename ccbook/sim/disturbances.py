@@ -47,7 +47,7 @@ class Sinusoid:
     The bound ``sup |w_j| = |amplitude_j| + |bias_j|`` is available as ``bound``.
     """
 
-    def __init__(self, amplitude, omega, bias=0.0, phase=0.0):
+    def __init__(self, amplitude, omega, bias=0.0, *, phase=0.0):
         given = {"amplitude": amplitude, "omega": omega, "bias": bias, "phase": phase}
         vectors = [as_vector(name, value) for name, value in given.items()]
         try:
@@ -111,7 +111,7 @@ class RandomPiecewise:
         Lower bound (default −bound).
     """
 
-    def __init__(self, bound, hold: float, rng: np.random.Generator, t_final: float, lower=None):
+    def __init__(self, bound, hold: float, rng: np.random.Generator, *, t_final: float, lower=None):
         hi = np.atleast_1d(np.asarray(bound, dtype=float))
         lo = -hi if lower is None else np.broadcast_to(np.asarray(lower, dtype=float), hi.shape)
         if np.any(~np.isfinite(hi)) or np.any(lo > hi):

@@ -67,6 +67,7 @@ def simulate(
     plant,
     controller,
     x0,
+    *,
     t_final: float,
     dt: float = 1e-3,
     disturbance=None,
@@ -161,7 +162,7 @@ def _rk4_step(plant, wfun, t, x, u, w, dt):
     return tuple([a + sixth * (b + 2.0 * c + 2.0 * e + f) for a, b, c, e, f in zip(x, k1, k2, k3, k4)])
 
 
-def metrics(traj: Trajectory, polytope=None, u_max=None, error=None) -> dict:
+def metrics(traj: Trajectory, polytope=None, u_max=None, *, error=None) -> dict:
     """The command line's simulation metrics (DESIGN.md section 5).
 
     Parameters

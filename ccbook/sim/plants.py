@@ -58,7 +58,7 @@ class LinearPlant:
         Actuator limit applied inside the plant; ``None`` for an ideal actuator.
     """
 
-    def __init__(self, A, B, D=None, u_max=None):
+    def __init__(self, A, B, D=None, *, u_max=None):
         self.A = as_square("A", A)
         n = self.A.shape[0]
         self.B = as_matrix("B", B, (n, None))
@@ -102,7 +102,7 @@ class Pendulum:
 
     n, p, q = 3, 1, 1
 
-    def __init__(self, m=1.0, l=0.707, J=0.5, g=9.815, delta_p=0.1734, r=0.0, u_max=6.0, D=(0.0, 1.0)):  # noqa: E741
+    def __init__(self, m=1.0, l=0.707, J=0.5, *, g=9.815, delta_p=0.1734, r=0.0, u_max=6.0, D=(0.0, 1.0)):  # noqa: E741
         self.m, self.l, self.J, self.g = (float(v) for v in (m, l, J, g))
         for name, value in (("m", m), ("l", l), ("J", J), ("g", g), ("u_max", u_max)):
             if not np.isfinite(value) or value <= 0:

@@ -78,7 +78,7 @@ def explore_render(artists, result, box) -> None:
         )
     ax_x.set_ylabel("x")
     u_max = params["u_max"]
-    artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max, artists=artists["u"])
+    artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max=u_max, artists=artists["u"])
     artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1 * u_max))
     for ax in (ax_phase, ax_x, ax_u):
         ax.relim()
@@ -112,7 +112,7 @@ def figures(case, result, params) -> dict:
     axes[0].set_title("Figure 20: state trajectories")
     out["fig20_states"] = fig
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-    plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label="u (switched)")
+    plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label="u (switched)")
     ax.plot(traj.updates, np.full(traj.updates.size, -1.1 * params["u_max"]), "|", color="k", label="updates")
     _mode_spans(ax, traj)
     ax.legend(fontsize=8, loc="upper right")

@@ -26,7 +26,7 @@ def _tube_xy(t, lo, hi) -> np.ndarray:
     return np.column_stack([np.concatenate([t, t[::-1]]), np.concatenate([lo, hi[::-1]])])
 
 
-def plot_tube(ax, t, lo, hi, artists=None, **style):
+def plot_tube(ax, t, lo, *, hi, artists=None, **style):
     """The band lo(t) ≤ · ≤ hi(t) as one polygon; returns it (``artists=`` replaces its vertices)."""
     xy = _tube_xy(np.asarray(t), np.asarray(lo), np.asarray(hi))
     if artists is not None:
@@ -42,7 +42,7 @@ def plot_tube(ax, t, lo, hi, artists=None, **style):
     return patch
 
 
-def shade_mpc(ax, log, h: float, artists=None):
+def shade_mpc(ax, log, h: float, *, artists=None):
     """Shade the sampling intervals on which the MPC chose the input; returns the collection."""
     if artists is not None:
         artists.remove()
@@ -93,12 +93,12 @@ def render_explore(artists, result, polytope) -> None:
     traj = plotting.decimate(result["traj"], 1000)
     for k, ax in enumerate((ax1, ax2)):
         lo, hi = tube(traj, k)
-        artists["tube"][k] = plot_tube(ax, traj.t, lo, hi, artists=artists["tube"][k], label="[x̲, x̄]")
+        artists["tube"][k] = plot_tube(ax, traj.t, lo, hi=hi, artists=artists["tube"][k], label="[x̲, x̄]")
         if artists["state"][k] is None:
             (artists["state"][k],) = ax.plot(traj.t, traj.x[:, k], color="k", lw=1, label="x (not measured)")
         else:
             artists["state"][k].set_data(traj.t, traj.x[:, k])
-        artists["shade"][k] = shade_mpc(ax, log, params["h"], artists["shade"][k])
+        artists["shade"][k] = shade_mpc(ax, log, params["h"], artists=artists["shade"][k])
         ax.relim()
         ax.autoscale_view()
     ell = Ellipsoid(design.matrices["R"])
@@ -106,13 +106,15 @@ def render_explore(artists, result, polytope) -> None:
     artists["phase"] = plotting.plot_phase(
         axp, traj, polytope=polytope, artists=artists["phase"], color="k", lw=1
     )
-    artists["u"] = plotting.plot_control(axu, traj.t, traj.u[:, 0], params["u_max"], artists=artists["u"])
+    artists["u"] = plotting.plot_control(
+        axu, traj.t, traj.u[:, 0], u_max=params["u_max"], artists=artists["u"]
+    )
     for ax in (axp, axu):
         ax.relim()
         ax.autoscale_view()
 
 
-def chapter4_figures(runs: dict, open_loop: dict, polytope, u_max: float) -> dict:
+def chapter4_figures(runs: dict, open_loop: dict, polytope, *, u_max: float) -> dict:
     """Figures 15–18 of the thesis, redrawn from runs computed by the case.
 
     Parameters
@@ -143,7 +145,7 @@ def chapter4_figures(runs: dict, open_loop: dict, polytope, u_max: float) -> dic
     fig, axes = plotting.new_figure(1, 2, figsize=(10, 3.6), layout="constrained")
     for i, ax in enumerate(axes):
         lo, hi = tube(traj, i)
-        plot_tube(ax, traj.t, lo, hi, label="predicted [x̲, x̄]")
+        plot_tube(ax, traj.t, lo, hi=hi, label="predicted [x̲, x̄]")
         ax.plot(traj.t, traj.x[:, i], color="k", lw=1, label="x")
         shade_mpc(ax, log, h_mid)
         for v in 1.0 / polytope.b[polytope.b[:, i] != 0, i]:
@@ -169,7 +171,9 @@ def chapter4_figures(runs: dict, open_loop: dict, polytope, u_max: float) -> dic
     for ax, (h, run) in zip(np.atleast_1d(axes), sorted(runs.items())):
         for mode, colour in (("switched", plotting.SAFE), ("mpc", MPC_COLOUR)):
             traj = run[mode][0]
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max, label=f"u ({mode})", color=colour, lw=1)
+            plotting.plot_control(
+                ax, traj.t, traj.u[:, 0], u_max=u_max, label=f"u ({mode})", color=colour, lw=1
+            )
         ax.set_ylabel(f"u, h = {h:g}")
     np.atleast_1d(axes)[0].legend(fontsize=7, loc="upper right", ncol=2)
     fig.suptitle("Fig. 18: control signals")

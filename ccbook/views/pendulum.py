@@ -90,14 +90,14 @@ class PendulumViews:
             ax_p, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
         )
         artists["path"] = plotting.plot_phase(
-            ax_p, traj, (0, 1), artists["box"], artists=artists["path"], lw=1
+            ax_p, traj, (0, 1), polytope=artists["box"], artists=artists["path"], lw=1
         )
         t, err = plotting.decimate(traj.t), plotting.decimate(params["r"] - traj.x[:, 0])
         if artists["err"] is None:
             (artists["err"],) = ax_e.plot(t, err, color=plotting.SAFE)
         artists["err"].set_data(t, err)
         artists["u"] = plotting.plot_control(
-            ax_u, traj.t, traj.u[:, 0], params["u_max"], artists=artists["u"]
+            ax_u, traj.t, traj.u[:, 0], u_max=params["u_max"], artists=artists["u"]
         )
         for key, signal, color in (("u0", "u_0", plotting.ATTRACTIVE), ("uI", "u_I", "#9467bd")):
             artists[key] = plotting.plot_control(
@@ -131,7 +131,7 @@ class PendulumViews:
         for number, i, label in ((5, 0, "x1"), (6, 1, "x2"), (7, 2, "xr")):
             fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
             for name, traj in runs.items():
-                plotting.plot_state(ax, traj, i, box, label=_LABELS[name], **_STYLES[name])
+                plotting.plot_state(ax, traj, i, polytope=box, label=_LABELS[name], **_STYLES[name])
             if i == 0:
                 ax.axhline(params["r"], color="k", lw=0.6, label="r")
             ax.legend(fontsize=8)
@@ -146,7 +146,7 @@ class PendulumViews:
         for number, name in ((9, "ism"), (10, "ism-continuous"), (11, "linear")):
             fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
             traj = runs[name]
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label="u")
+            plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label="u")
             if name != "linear":
                 plotting.plot_control(
                     ax, traj.t, traj.signals["u_0"], label="σ(u0)", color=plotting.ATTRACTIVE, lw=0.8
@@ -157,7 +157,7 @@ class PendulumViews:
             ax.legend(fontsize=8)
             out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = fig
         out["fig12_3d"] = self._fig12(design, params, runs)
-        out["fig13_projection"] = self._fig13(design, params, runs, box)
+        out["fig13_projection"] = self._fig13(design, params, runs, box=box)
         return out
 
     def _fig12(self, design, params, runs):
@@ -174,13 +174,13 @@ class PendulumViews:
         ax.legend(fontsize=8)
         return fig
 
-    def _fig13(self, design, params, runs, box):
+    def _fig13(self, design, params, runs, *, box):
         safe, attractive = _sets(design, params)
         fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
         plotting.plot_polytope(ax, box, coords=(0, 1))
         plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R_p)")
         plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r,p)")
         for name, traj in runs.items():
-            plotting.plot_phase(ax, traj, (0, 1), box, label=_LABELS[name], **_STYLES[name])
+            plotting.plot_phase(ax, traj, (0, 1), polytope=box, label=_LABELS[name], **_STYLES[name])
         ax.legend(fontsize=8)
         return fig

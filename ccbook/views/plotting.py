@@ -138,7 +138,7 @@ def _ellipse_xy(ellipsoid, coords) -> np.ndarray:
     return ell.boundary()
 
 
-def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), artists=None, **style):
+def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), *, artists=None, **style):
     """Draw the boundary of ℰ (projected onto ``coords`` when n > 2); returns the Line2D."""
     xy = _ellipse_xy(ellipsoid, coords)
     if artists is not None:
@@ -185,7 +185,7 @@ def _breaches(polytope, x: np.ndarray, coords) -> np.ndarray:
     return np.any(x @ polytope.b[involved].T > 1.0 + 1e-12, axis=1)
 
 
-def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
+def plot_state(ax, traj, i: int, *, polytope=None, artists=None, **style):
     """x_i(t) with the constraint lines of the faces on x_i; breaches in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``bounds``) that ``artists=`` accepts.
@@ -209,7 +209,7 @@ def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "bounds": bounds}
 
 
-def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
+def plot_phase(ax, traj, coords=(0, 1), *, polytope=None, artists=None, **style):
     """The path of (x_i, x_j); samples outside the polytope in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``start``) that ``artists=`` accepts.
@@ -232,7 +232,7 @@ def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "start": start}
 
 
-def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
+def plot_control(ax, t, u, *, u_max=None, artists=None, label: str = "u", **style):
     """A control signal u(t) with the saturation band ±u_max; excursions in :data:`WARNING`.
 
     The signal is drawn by :func:`envelope`: its binned mean as a line and its min–max band shaded
@@ -269,7 +269,7 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
     return {"line": line, "spread": spread, "breach": breach, "band": band}
 
 
-def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
+def plot_barrier(ax_map, ax_cut, ellipsoid, *, levels: int = 21):
     """The barrier Lyapunov function V(x) = ln(1/(1 − xᵀRx)) of section 2.3 over a 2-D ℰ(R).
 
     ``ax_map`` gets filled contours of V inside ℰ(R) with its boundary (where V → ∞) in

@@ -31,7 +31,7 @@ MODES = ("switched", "mpc", "feedback")
 LOG_KEYS = ("t", "z", "u", "mode", "level", "mpc_ms", "mpc_status", "mpc_state_slack", "sample_gap")
 
 
-def feedback_law(design: Design, sampled: SampledPredictor, z, iterations: int = 4) -> np.ndarray:
+def feedback_law(design: Design, sampled: SampledPredictor, z, *, iterations: int = 4) -> np.ndarray:
     """û of (37): K0 ẑ + K1 ẑ⁺ + K2 ẑ⁻ + S1 d_k, shape (p,).
 
     d_k = δ_k + φ̄_k depends on u_k through the velocity c_k, so (37) is an equation in u_k; the map
@@ -72,7 +72,7 @@ class IntervalPredictorController:
     """
 
     def __init__(
-        self, sampled: SampledPredictor, z0, mode: str, design: Design, mpc: IntervalMPC | None = None
+        self, sampled: SampledPredictor, z0, mode: str, *, design: Design, mpc: IntervalMPC | None = None
     ):
         if mode not in MODES:
             raise InvalidInput("mode", mode, "must be one of " + ", ".join(MODES))

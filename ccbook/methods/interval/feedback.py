@@ -70,7 +70,7 @@ class IntervalFeedbackDesign:
         Share of u_max granted to the state part of û in Assumption 5 (the rest to S1 d_k).
     """
 
-    def __init__(self, n: int, p: int, polytope: Polytope, form: str = "valid", theta: float = 0.9):
+    def __init__(self, n: int, p: int, polytope: Polytope, *, form: str = "valid", theta: float = 0.9):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         if polytope.n != n:
@@ -107,7 +107,7 @@ class IntervalFeedbackDesign:
             lmis = printed_lmis(m)
         self.lmis = lmis
         self.program = LmiProgram(
-            f"lemma 6 ({form})", var, par, lmis, objective=lambda v: cp.sum(cp.log(v["x1"]))
+            f"lemma 6 ({form})", var, par, lmis=lmis, objective=lambda v: cp.sum(cp.log(v["x1"]))
         )
 
     def _valid_lmis(self, m: int, p: int) -> list[Lmi]:
@@ -176,7 +176,7 @@ class IntervalFeedbackDesign:
             )
         return lmis
 
-    def parameter_values(self, sampled: SampledPredictor, alpha, r0_bound, gamma=1e2) -> dict:
+    def parameter_values(self, sampled: SampledPredictor, alpha, r0_bound, *, gamma=1e2) -> dict:
         """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks)."""
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
@@ -209,7 +209,7 @@ class IntervalFeedbackDesign:
         return values
 
     def solve(
-        self, sampled: SampledPredictor, alpha, r0_bound, gamma=1e2, solver: str = "CLARABEL"
+        self, sampled: SampledPredictor, alpha, r0_bound, *, gamma=1e2, solver: str = "CLARABEL"
     ) -> Design:
         """Solve Lemma 6 for one sampled predictor and tuning; returns the checked :class:`Design`.
 
@@ -231,7 +231,7 @@ class IntervalFeedbackDesign:
         InfeasibleDesign
             The LMIs have no solution (or the solver fails); the hint says which knob to turn.
         """
-        values = self.parameter_values(sampled, alpha, r0_bound, gamma)
+        values = self.parameter_values(sampled, alpha, r0_bound, gamma=gamma)
         params = {"h": sampled.h, "alpha": float(alpha), "r0_bound": float(r0_bound)}
         if self.form == "thesis":
             params["gamma"] = float(gamma)
@@ -246,9 +246,9 @@ class IntervalFeedbackDesign:
                 hint="the feasible (alpha, r0_bound) window is narrow and moves with h: try "
                 "IntervalFeedbackDesign.tune",
             ) from None
-        return design_record(self, sampled, sol, values, params, solver)
+        return design_record(self, sampled, sol, values=values, params=params, solver=solver)
 
-    def tune(self, sampled: SampledPredictor, alphas=None, r0_bounds=None, gamma=1e2, solver="CLARABEL"):
+    def tune(self, sampled: SampledPredictor, alphas=None, r0_bounds=None, *, gamma=1e2, solver="CLARABEL"):
         """Solve on a grid of (α, r0_bound) and return the best feasible design.
 
         "Best" is the certified design with the smallest discretisation-budget value (the most margin
@@ -264,7 +264,7 @@ class IntervalFeedbackDesign:
             for a in alphas:
                 for mu in r0_bounds:
                     try:
-                        found.append(self.solve(sampled, a, mu, gamma, solver))
+                        found.append(self.solve(sampled, a, mu, gamma=gamma, solver=solver))
                     except InfeasibleDesign:
                         continue
         if not found:

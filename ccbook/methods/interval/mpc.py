@@ -95,7 +95,7 @@ class IntervalMPC:
     """
 
     def __init__(
-        self, n, p, polytope, N=10, W=None, H=None, M=None, max_iter: int = 20, rel_tol: float = 1e-4
+        self, n, p, polytope, *, N=10, W=None, H=None, M=None, max_iter: int = 20, rel_tol: float = 1e-4
     ):
         if int(N) != N or N < 1:
             raise InvalidInput("N", N, "must be an integer ≥ 1")

@@ -84,7 +84,7 @@ class IntervalPredictor:
         ℒ = |𝒜1| + |𝒜2|, the entrywise Lipschitz matrix of g.
     """
 
-    def __init__(self, A0, vertices, B, D, w_lo, w_hi):
+    def __init__(self, A0, vertices, B, *, D, w_lo, w_hi):
         self.A0 = require_metzler("A0", as_square("A0", A0))
         n = self.A0.shape[0]
         V = np.asarray(vertices, dtype=float)
@@ -145,7 +145,7 @@ class IntervalPredictor:
 
     def sample(self, h: float, u_max, dt: float | None = None) -> SampledPredictor:
         """The sampled predictor (35) for period h, inputs |u| ≤ u_max (and the engine's step dt)."""
-        return SampledPredictor(self, h, u_max, dt)
+        return SampledPredictor(self, h, u_max, dt=dt)
 
 
 def _aug_expm(blocks: list[list[np.ndarray | None]], h: float) -> np.ndarray:
@@ -186,7 +186,7 @@ class SampledPredictor:
         Φ*: |φ_k| ≤ Φ* |c_k| entrywise.
     """
 
-    def __init__(self, predictor: IntervalPredictor, h: float, u_max, dt: float | None = None):
+    def __init__(self, predictor: IntervalPredictor, h: float, u_max, *, dt: float | None = None):
         self.ip = predictor
         self.h = as_positive("h", h)
         lim = np.broadcast_to(np.asarray(u_max, dtype=float), (predictor.p,))

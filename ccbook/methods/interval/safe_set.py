@@ -45,7 +45,7 @@ def _support(rows, x1, rho) -> np.ndarray:
     return np.sqrt(rho * np.einsum("...j,j,...j->...", rows, x1, rows))
 
 
-def _reach(sampled: SampledPredictor, x1, rho, Ks, S1d_max) -> np.ndarray:
+def _reach(sampled: SampledPredictor, x1, rho, *, Ks, S1d_max) -> np.ndarray:
     """Entrywise bound of |d_k| over ℛ = {ẑᵀX1⁻¹ẑ ≤ ρ} under û, shape (2n,).
 
     On orthant s the velocity is c = (𝒜0 + G_s + ℬK_s) ẑ + δ + ℬ S1 d_k; each |c_j| is bounded by the
@@ -60,7 +60,7 @@ def _reach(sampled: SampledPredictor, x1, rho, Ks, S1d_max) -> np.ndarray:
     return np.abs(sampled.delta_k) + sampled.Phi @ (reach + np.abs(ip.delta) + np.abs(ip.calB) @ S1d_max)
 
 
-def design_record(designer, sampled, sol, values, params, solver) -> Design:
+def design_record(designer, sampled, sol, *, values, params, solver) -> Design:
     """The :class:`Design` of a solved Lemma 6: gains, ℛ, scalars and the checks of the module notes."""
     x1 = sol.values["x1"]
     K = [sol.values[f"Y{i}"].T / x1 for i in range(4)]
@@ -73,7 +73,7 @@ def design_record(designer, sampled, sol, values, params, solver) -> Design:
         R0 = P @ np.diag(sol.values["r0"]) @ P
         rho = values["rho"]
         s1d_max = (1 - designer.theta) * sampled.u_max
-        d_top = _reach(sampled, x1, rho, orthant_gains(*K[:3]), s1d_max)
+        d_top = _reach(sampled, x1, rho, Ks=orthant_gains(*K[:3]), S1d_max=s1d_max)
         budget = float(np.sum(d_top**2 / x1))
         checks["discretisation_budget"] = Check(
             "discretisation_budget",
@@ -84,7 +84,9 @@ def design_record(designer, sampled, sol, values, params, solver) -> Design:
         scal.update(rho=rho, epsilon=mu, budget=budget)
     else:
         R0 = np.diag(x1) @ np.diag(sol.values["r0"]) @ np.diag(x1)
-        const = thesis_constants(sampled, designer.polytope, x1, K, sol.values["r0"], values["gamma"])
+        const = thesis_constants(
+            sampled, designer.polytope, x1, K=K, r0=sol.values["r0"], gamma=values["gamma"]
+        )
         rho = const["epsilon"] / alpha
         printed_39 = (alpha / const["epsilon"]) * (_block_b(designer.polytope.b) ** 2 @ x1)
         checks["(39) printed"] = Check(
@@ -109,7 +111,9 @@ def design_record(designer, sampled, sol, values, params, solver) -> Design:
         ratio,
         "max over ℛ of |û_j| / u_max,j ≤ 1 (Assumption 5)",
     )
-    return sol.to_design(f"lemma 6 ({designer.form})", designer.form, mats, scal, checks, params)
+    return sol.to_design(
+        f"lemma 6 ({designer.form})", designer.form, mats, scalars=scal, checks=checks, params=params
+    )
 
 
 def _block_b(b) -> np.ndarray:
@@ -118,12 +122,12 @@ def _block_b(b) -> np.ndarray:
     return np.block([[b, Z], [Z, b]])
 
 
-def _xi(A, nu, h, samples: int = 401) -> float:
+def _xi(A, nu, h, *, samples: int = 401) -> float:
     """Smallest ξ with ‖e^{A t}‖ ≤ ξ e^{−ν t} on a grid of [0, h] (the bound the proof uses)."""
     return max(np.linalg.norm(expm(A * t), 2) * np.exp(nu * t) for t in np.linspace(0.0, h, samples))
 
 
-def thesis_constants(sampled: SampledPredictor, polytope, x1, K, r0, gamma) -> dict:
+def thesis_constants(sampled: SampledPredictor, polytope, x1, *, K, r0, gamma) -> dict:
     """ε of Lemma 6 by (40)–(41) exactly as printed, with every intermediate constant.
 
     Parameters

@@ -73,6 +73,7 @@ class AemDesign:
         vertices,
         B,
         polytope: Polytope,
+        *,
         F=None,
         Gamma=None,
         uncertainty=None,
@@ -120,7 +121,9 @@ class AemDesign:
         if through_z0:
             par["z0"] = cp.Parameter((N, 1))
         self.lmis = self._lmis(N, p)
-        self.program = LmiProgram(name, var, par, self.lmis, lambda v: cp.log_det(v["X1"]), margin)
+        self.program = LmiProgram(
+            name, var, par, lmis=self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
+        )
         self.stage2 = None
         if two_stage:
             par2 = dict(par, L=cp.Parameter())
@@ -134,9 +137,9 @@ class AemDesign:
                 name,
                 var,
                 par2,
-                [*self.lmis, keep],
-                lambda v: -cp.norm(v["Y"], "fro") - cp.norm(v["Z"], "fro"),
-                margin,
+                lmis=[*self.lmis, keep],
+                objective=lambda v: -cp.norm(v["Y"], "fro") - cp.norm(v["Z"], "fro"),
+                margin=margin,
             )
 
     def _decrease(self, A):
@@ -184,7 +187,7 @@ class AemDesign:
             lmis.append(contains_point())
         return lmis
 
-    def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:
+    def values(self, u0max, gamma, r=0.0, *, dbar=0.0, z0=None) -> dict:
         """The Parameter values for a solve (u0max per input; r and z0 where the design has them)."""
         p = self.B.shape[1]
         out = {"u2": np.broadcast_to(np.asarray(u0max, float), (p,)) ** 2, "gamma": float(gamma)}
@@ -198,7 +201,7 @@ class AemDesign:
             out["z0"] = np.asarray(z0, float).reshape(-1, 1)
         return out
 
-    def solve(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver: str = "CLARABEL") -> Design:
+    def solve(self, u0max, gamma, r=0.0, *, dbar=0.0, z0=None, solver: str = "CLARABEL") -> Design:
         """Solve (24) (and the second stage) and return the checked design.
 
         ``z0`` is a constraint when the design was built ``through_z0``; otherwise it is only
@@ -209,16 +212,16 @@ class AemDesign:
         InfeasibleDesign
             No certificate for these values (or a point that fails the numpy re-check).
         """
-        vals = self.values(u0max, gamma, r, dbar, z0)
+        vals = self.values(u0max, gamma, r, dbar=dbar, z0=z0)
         sol = self.program.solve(vals, solver=solver)
         elapsed = sol.solve_time
         if self.stage2 is not None:
             vals["L"] = logdet(sol.values["X1"]) - self.tolerance
             sol = self.stage2.solve(vals, solver=solver)
             elapsed += sol.solve_time
-        return self._design(sol, vals, r, z0, solver, elapsed)
+        return self._design(sol, vals, r, z0=z0, solver=solver, elapsed=elapsed)
 
-    def _design(self, sol, vals, r, z0, solver, elapsed) -> Design:
+    def _design(self, sol, vals, r, *, z0, solver, elapsed) -> Design:
         X1, X2 = sol.values["X1"], sol.values["X2"]
         R, P = np.linalg.inv(X1), np.linalg.inv(X2)
         R, P = 0.5 * (R + R.T), 0.5 * (P + P.T)
@@ -228,7 +231,7 @@ class AemDesign:
             mats["P_r"] = P / r**2
         scalars = {"log_det_X1": logdet(X1), "gamma": vals["gamma"], "delta": float(sol.values["s"][0])}
         design = replace(
-            sol.to_design(self.name, self.form, mats, scalars, params={"form": self.form}),
+            sol.to_design(self.name, self.form, mats, scalars=scalars, params={"form": self.form}),
             solver=solver,
             solve_time=elapsed,
         )
@@ -267,7 +270,7 @@ class AemDesign:
             )
         return out
 
-    def check_printed(self, X1, X2, Y, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
+    def check_printed(self, X1, X2, Y, *, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
         """Re-check printed numbers (R, P, K, δ, γ): search only the unprinted Z (and λ) for the best margin.
 
         Returns ``(margins, point)``: the numpy re-check of every LMI at the Z that maximises the
@@ -281,12 +284,12 @@ class AemDesign:
             "Y": np.asarray(Y, float),
             "s": np.broadcast_to(np.asarray(delta, float), (p,)).copy(),
         }
-        fixed.update(self.values(u0max, gamma, r, dbar, z0))
+        fixed.update(self.values(u0max, gamma, r, dbar=dbar, z0=z0))
         free = {"Z": cp.Variable((p, N))}
         if self.young:
             free["lam"] = cp.Variable()
         lmis = [replace(lmi, build=lambda v, lmi=lmi: lmi.build({**fixed, **v})) for lmi in self.lmis]
-        sol = LmiProgram("printed numbers", free, {}, lmis, maximize_margin=True).solve(
+        sol = LmiProgram("printed numbers", free, {}, lmis=lmis, maximize_margin=True).solve(
             {}, solver, require=False
         )
         return sol.margins, {**fixed, **sol.values}

@@ -97,7 +97,7 @@ class IsmGain:
     c: float
 
     @classmethod
-    def from_bounds(cls, alpha, w_bar, delta_bar, G, Bbar) -> IsmGain:
+    def from_bounds(cls, alpha, w_bar, delta_bar, *, G, Bbar) -> IsmGain:
         """(19) from α, w̄, δ̄ and G; validates the bounds."""
         alpha = as_positive("alpha", alpha)
         w_bar = as_nonnegative("w_bar", w_bar)
@@ -143,7 +143,7 @@ class IsmController:
     applied σ(u0)) and ``u_I`` are recorded. Works in plain floats for speed.
     """
 
-    def __init__(self, K, G, Abar, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
+    def __init__(self, K, G, Abar, *, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
         if mode not in ("ism", "ism-continuous", "linear"):
             raise InvalidInput("mode", mode, "must be 'ism', 'ism-continuous' or 'linear'")
         K, G = as_matrix("K", K, (1, None)), as_matrix("G", G, (1, None))

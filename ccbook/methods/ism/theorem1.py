@@ -58,6 +58,7 @@ class IsmDesign:
         A,
         B,
         C,
+        *,
         polytope: Polytope,
         uncertainty=None,
         G: str = "transpose",
@@ -75,12 +76,12 @@ class IsmDesign:
             [self.Abar],
             self.Bbar,
             polytope,
-            self.F,
-            self.Gamma,
-            uncertainty,
-            form,
-            through_z0,
-            two_stage,
+            F=self.F,
+            Gamma=self.Gamma,
+            uncertainty=uncertainty,
+            form=form,
+            through_z0=through_z0,
+            two_stage=two_stage,
             name=name,
         )
         self.z_radius = float(np.max(np.linalg.norm(polytope.vertices(), axis=1)))
@@ -95,6 +96,7 @@ class IsmDesign:
         u_max,
         w_bar,
         delta_bar,
+        *,
         r,
         alpha,
         gamma,
@@ -114,7 +116,7 @@ class IsmDesign:
             z0 = as_vector("z0", z0, self.Abar.shape[0])
         if split not in SPLITS:
             raise InvalidInput("split", split, "must be one of " + ", ".join(SPLITS))
-        gain = IsmGain.from_bounds(alpha, w_bar, delta_bar, self.G, self.Bbar)
+        gain = IsmGain.from_bounds(alpha, w_bar, delta_bar, G=self.G, Bbar=self.Bbar)
         params = {
             "u_max": u_max,
             "w_bar": w_bar,
@@ -127,7 +129,7 @@ class IsmDesign:
         }
 
         def attempt(u_i):
-            return self.aem.solve(u_max - u_i, gamma, r, delta_bar, z0, solver)
+            return self.aem.solve(u_max - u_i, gamma, r, dbar=delta_bar, z0=z0, solver=solver)
 
         iterations = 1
         if split in ("corrected", "fixed"):
@@ -154,11 +156,11 @@ class IsmDesign:
                 ) from None
         else:
             design, u_i, iterations = self._algorithm(
-                attempt, gain, u_max, nu, delta_bar, printed=split == "algorithm", params=params
+                attempt, gain, u_max, nu=nu, delta_bar=delta_bar, printed=split == "algorithm", params=params
             )
-        return self._finish(design, gain, u_max, u_i, params, iterations)
+        return self._finish(design, gain, u_max, u_i=u_i, params=params, iterations=iterations)
 
-    def _algorithm(self, attempt, gain, u_max, nu, delta_bar, printed, params):
+    def _algorithm(self, attempt, gain, u_max, *, nu, delta_bar, printed, params):
         nu = as_positive("nu", nu)
         if nu >= 1:
             raise InvalidInput("nu", nu, "must lie in (0, 1)")
@@ -169,7 +171,7 @@ class IsmDesign:
                 design = attempt(u_i)
             except InfeasibleDesign:
                 design = None
-            if design is not None and self._stops(design, gain, u_i, delta_bar, printed):
+            if design is not None and self._stops(design, gain, u_i, delta_bar=delta_bar, printed=printed):
                 return design, u_i, k
             u_i -= nu * u_i
         raise InfeasibleDesign(
@@ -179,7 +181,7 @@ class IsmDesign:
             hint="raise u_max or lower w̄",
         )
 
-    def _stops(self, design, gain, u_i, delta_bar, printed) -> bool:
+    def _stops(self, design, gain, u_i, *, delta_bar, printed) -> bool:
         R = design.matrices["R"]
         if not printed:
             return gain.peak(R, "min") <= u_i
@@ -189,7 +191,7 @@ class IsmDesign:
         ratio = np.linalg.norm(self.G @ self.Bbar, 2) / (delta_bar * np.linalg.norm(self.G, 2))
         return not np.sqrt(np.linalg.eigvalsh(R)[-1]) > ratio * slack
 
-    def _finish(self, design, gain, u_max, u_i, params, iterations) -> Design:
+    def _finish(self, design, gain, u_max, *, u_i, params, iterations) -> Design:
         R = design.matrices["R"]
         peak, printed_peak = gain.peak(R, "min"), gain.peak(R, "max")
         checks = dict(design.checks)

@@ -83,7 +83,7 @@ def _zeros(r: int, c: int) -> np.ndarray:
     return np.zeros((r, c))
 
 
-def lemma8_lmis(B, D, count: int, form: str) -> list[Lmi]:
+def lemma8_lmis(B, D, count: int, *, form: str) -> list[Lmi]:
     """The LMIs of Lemma 8 ((72) as printed, or the derivation above) for K and R given.
 
     Names used: variables P2, P3, S1, R1, S12; parameters A{j} (j < count), R, kR = 2κ1 R, BK, E, h2, gamma.
@@ -134,7 +134,7 @@ def lemma8_lmis(B, D, count: int, form: str) -> list[Lmi]:
     return lmis
 
 
-def lemma9_lmis(B, D, count: int, form: str, input_bound: bool = True) -> list[Lmi]:
+def lemma9_lmis(B, D, count: int, *, form: str, input_bound: bool = True) -> list[Lmi]:
     """The LMIs of Lemma 9 and (80): the derivation above, or (79) as printed.
 
     Names used: variables X (P2 of the thesis), Pb (P1), S, R1, S12, Y; parameters A{j}, eA{j} = εA_j,
@@ -198,7 +198,9 @@ def lemma9_lmis(B, D, count: int, form: str, input_bound: bool = True) -> list[L
     return lmis
 
 
-def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: float, split: str = "margin"):
+def largest_feasible(
+    test: Callable[[float], tuple], lo: float, hi: float, *, tol: float, split: str = "margin"
+):
     """Algorithm 5.2 with its branches the right way round: the largest h in [lo, hi] that passes.
 
     Parameters

@@ -75,7 +75,7 @@ class Lemma7Design:
 
     name = "Lemma 7"
 
-    def __init__(self, A0, B, D, polytope: Polytope, vertices: int, form: str = "valid", margin=1e-6):
+    def __init__(self, A0, B, D, *, polytope: Polytope, vertices: int, form: str = "valid", margin=1e-6):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.A0 = require_metzler("A0", as_square("A0", A0))
@@ -106,7 +106,7 @@ class Lemma7Design:
         )
         self.lmis = self._lmis(n, p, q)
         self.program = LmiProgram(
-            self.name, var, par, self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
+            self.name, var, par, lmis=self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
         )
 
     def _lmis(self, n: int, p: int, q: int) -> list[Lmi]:
@@ -147,6 +147,7 @@ class Lemma7Design:
         vertices,
         u_max,
         w_max: float,
+        *,
         gamma: float,
         delta,
         p_ratio: float,
@@ -215,9 +216,9 @@ class Lemma7Design:
             params=params,
             hint="lower w_max, shrink the scheduling box, or tune gamma and delta",
         )
-        return self._design(sol, lim, box, x0, p_ratio, params, solver)
+        return self._design(sol, lim, box, x0=x0, p_ratio=p_ratio, params=params, solver=solver)
 
-    def _design(self, sol, lim, box, x0, p_ratio, params, solver) -> Design:
+    def _design(self, sol, lim, box, *, x0, p_ratio, params, solver) -> Design:
         X1 = 0.5 * (sol.values["X1"] + sol.values["X1"].T)
         R = np.linalg.inv(X1)
         R = 0.5 * (R + R.T)
@@ -256,9 +257,9 @@ class Lemma7Design:
             self.name,
             self.form,
             {"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X1 / p_ratio, "Y": sol.values["Y"]},
-            {"log_det_X1": float(np.linalg.slogdet(X1)[1]), "volume": safe.volume()},
-            checks,
-            params,
+            scalars={"log_det_X1": float(np.linalg.slogdet(X1)[1]), "volume": safe.volume()},
+            checks=checks,
+            params=params,
         )
 
 

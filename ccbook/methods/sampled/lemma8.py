@@ -41,7 +41,7 @@ class Lemma8Check:
 
     name = "Lemma 8"
 
-    def __init__(self, B, D, vertices: int, form: str = "valid"):
+    def __init__(self, B, D, vertices: int, *, form: str = "valid"):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.B = as_matrix("B", B)
@@ -67,10 +67,10 @@ class Lemma8Check:
             h2=cp.Parameter(pos=True, name="h_min^2"),
             gamma=cp.Parameter(pos=True, name="gamma2"),
         )
-        lmis = lemma8_lmis(self.B, self.D, self.count, form)
-        self.program = LmiProgram(self.name, var, par, lmis, maximize_margin=True)
+        lmis = lemma8_lmis(self.B, self.D, self.count, form=form)
+        self.program = LmiProgram(self.name, var, par, lmis=lmis, maximize_margin=True)
 
-    def solve(self, vertices, K, R, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
+    def solve(self, vertices, K, R, *, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
         """Check (72) and (77) for a Lemma 7 design.
 
         Returns

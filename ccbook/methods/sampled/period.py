@@ -43,7 +43,7 @@ class Lemma9Design:
 
     name = "Lemma 9"
 
-    def __init__(self, B, D, vertices: int, form: str = "valid", input_bound: bool = True):
+    def __init__(self, B, D, vertices: int, *, form: str = "valid", input_bound: bool = True):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.B = as_matrix("B", B)
@@ -77,8 +77,8 @@ class Lemma9Design:
         )
         if self.input_bound:
             par["u2"] = cp.Parameter(p, pos=True, name="u_max^2")
-        self.lmis = lemma9_lmis(self.B, self.D, self.count, form, self.input_bound)
-        self.program = LmiProgram(self.name, var, par, self.lmis, maximize_margin=True)
+        self.lmis = lemma9_lmis(self.B, self.D, self.count, form=form, input_bound=self.input_bound)
+        self.program = LmiProgram(self.name, var, par, lmis=self.lmis, maximize_margin=True)
 
     def pc_scale(self, kappa2: float, gamma3: float, w_max: float) -> float:
         """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed)."""
@@ -86,7 +86,7 @@ class Lemma9Design:
             return 2 * kappa2 * gamma3**2 * w_max**2
         return 2 * kappa2 / (gamma3 * w_max**2)
 
-    def values(self, vertices, X2, kappa2, gamma3, epsilon, w_max, u_max=None) -> dict:
+    def values(self, vertices, X2, kappa2, *, gamma3, epsilon, w_max, u_max=None) -> dict:
         """The Parameter values of every h-independent quantity (checked)."""
         n, p = self.B.shape
         mats = as_vertices(vertices, self.count, n)
@@ -123,6 +123,7 @@ class Lemma9Design:
         vertices,
         X2,
         h_min: float,
+        *,
         h_max: float,
         kappa2: float,
         gamma3: float,
@@ -146,7 +147,7 @@ class Lemma9Design:
         h_max = as_positive("h_max", h_max)
         if h_max <= h_min:
             raise InvalidInput("h_max", h_max, f"must exceed h_min = {h_min:g}")
-        base = self.values(vertices, X2, kappa2, gamma3, epsilon, w_max, u_max)
+        base = self.values(vertices, X2, kappa2, gamma3=gamma3, epsilon=epsilon, w_max=w_max, u_max=u_max)
         params = {"h_min": h_min, "h_max": h_max, "kappa2": kappa2, "gamma3": gamma3, "epsilon": epsilon}
         spent, margins_t = [], {}
 
@@ -157,7 +158,7 @@ class Lemma9Design:
             return t, found
 
         try:
-            h_bar, sol, tests = largest_feasible(test, h_min, h_max, as_positive("tol", tol), split)
+            h_bar, sol, tests = largest_feasible(test, h_min, h_max, tol=as_positive("tol", tol), split=split)
         except InfeasibleDesign as exc:
             raise InfeasibleDesign(
                 self.name,
@@ -167,9 +168,20 @@ class Lemma9Design:
                 status="infeasible",
             ) from None
         search = np.array(sorted(margins_t.items()))
-        return self._design(sol, search, h_bar, tests, base, w_max, u_max, sum(spent), params, solver)
+        return self._design(
+            sol,
+            search,
+            h_bar,
+            tests=tests,
+            base=base,
+            w_max=w_max,
+            u_max=u_max,
+            spent=sum(spent),
+            params=params,
+            solver=solver,
+        )
 
-    def _design(self, sol, search, h_bar, tests, base, w_max, u_max, spent, params, solver) -> Design:
+    def _design(self, sol, search, h_bar, *, tests, base, w_max, u_max, spent, params, solver) -> Design:
         v = sol.values
         X, Pb = v["X"], 0.5 * (v["Pb"] + v["Pb"].T)
         Xi = np.linalg.inv(X)

@@ -51,7 +51,7 @@ class Rule73:
         ρ > 0.
     """
 
-    def __init__(self, R, B, K, u_max, rho: float):
+    def __init__(self, R, B, K, *, u_max, rho: float):
         R = as_matrix("R", R)
         n = R.shape[0]
         B = as_matrix("B", B, (n, None))
@@ -61,8 +61,8 @@ class Rule73:
         x = columns(("x", n))
         self._Rx = compile_affine(R, x, "x")
         self._BtRx = compile_affine(B.T @ R, x, "x")
-        self._u_now = compile_affine(K, x, "x", self.u_max)
-        self._sat = compile_affine(np.eye(B.shape[1]), columns(("u", B.shape[1])), "u", self.u_max)
+        self._u_now = compile_affine(K, x, "x", limits=self.u_max)
+        self._sat = compile_affine(np.eye(B.shape[1]), columns(("u", B.shape[1])), "u", limits=self.u_max)
 
     def w(self, x: tuple, u: tuple) -> float:
         """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
@@ -101,7 +101,7 @@ class SwitchedSampler:
     allows. ``signals`` exposes ``mode`` (1 inside ℰ(P)).
     """
 
-    def __init__(self, K, u_max, trigger, K2, P, h_min: float, h_bar: float):
+    def __init__(self, K, u_max, trigger, *, K2, P, h_min: float, h_bar: float):
         K = as_matrix("K", K)
         p, n = K.shape
         K2 = as_matrix("K2", K2, (p, n))
@@ -112,7 +112,7 @@ class SwitchedSampler:
         self.trigger = trigger
         lim = tuple(float(v) for v in np.broadcast_to(np.asarray(u_max, float), (p,)))
         x = columns(("x", n))
-        self._outside = compile_affine(K, x, "t, x", lim)
+        self._outside = compile_affine(K, x, "t, x", limits=lim)
         self._inside = compile_affine(K2, x, "t, x")
         self._Px = compile_affine(P, x, "x")
         self._h_min = self.h_min * (1.0 - 1e-9)
@@ -152,7 +152,7 @@ def _log_norm(A: np.ndarray) -> float:
     return float(np.linalg.eigvalsh(0.5 * (A + A.T))[-1])
 
 
-def excursion_radius(vertex_systems, X1, B, D, u_max, w_max: float, h_min: float) -> float:
+def excursion_radius(vertex_systems, X1, B, *, D, u_max, w_max: float, h_min: float) -> float:
     """ε: the largest ‖x(t) − x(t_k)‖ over a hold of h_min from ℰ(R) (module notes), by Grönwall.
 
     Parameters
@@ -176,7 +176,7 @@ def excursion_radius(vertex_systems, X1, B, D, u_max, w_max: float, h_min: float
     return float(c * growth)
 
 
-def thesis_epsilon(A0, a_max: float, K, R, D, w_max: float, h_min: float, num: int = 201) -> dict:
+def thesis_epsilon(A0, a_max: float, K, *, R, D, w_max: float, h_min: float, num: int = 201) -> dict:
     """(74)–(76) as printed: ε = ‖e^{A_ψ h_min}‖ λ_max(R)^{−1/2} + h_min ε1 ε2, A_ψ = A0 + A_max I."""
     A = np.asarray(A0, dtype=float) + a_max * np.eye(np.shape(A0)[0])
     lam = float(np.linalg.eigvalsh(np.asarray(R, dtype=float))[-1])

@@ -22,7 +22,7 @@ from ccbook.validation import as_matrix, as_positive
 __all__ = ["transition", "spectral_radii", "c2d_check", "sampled_check"]
 
 
-def transition(A, B, K, h: float) -> np.ndarray:
+def transition(A, B, K, *, h: float) -> np.ndarray:
     """Φ(h) = e^{Ah} + Γ(h) B K, shape (n, n), from one expm of the augmented matrix."""
     A = as_matrix("A", A)
     n = A.shape[0]
@@ -35,7 +35,7 @@ def transition(A, B, K, h: float) -> np.ndarray:
     return E[:n, :n] + E[:n, n:] @ K
 
 
-def spectral_radii(vertex_systems, B, K, periods) -> np.ndarray:
+def spectral_radii(vertex_systems, B, K, *, periods) -> np.ndarray:
     """ρ(Φ_j(h)) for every vertex j and period h, shape (N, len(periods)) (one batched expm)."""
     mats = np.asarray(vertex_systems, dtype=float)
     if mats.ndim != 3 or mats.shape[1] != mats.shape[2]:
@@ -54,16 +54,16 @@ def spectral_radii(vertex_systems, B, K, periods) -> np.ndarray:
     return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
 
 
-def c2d_check(A, B, K, h: float) -> float:
+def c2d_check(A, B, K, *, h: float) -> float:
     """Max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation."""
     from control import c2d, ss
 
     n = np.shape(A)[0]
     sysd = c2d(ss(A, B, np.eye(n), np.zeros((n, np.shape(B)[1]))), h, method="zoh")
-    return float(np.max(np.abs(transition(A, B, K, h) - (sysd.A + sysd.B @ np.asarray(K, float)))))
+    return float(np.max(np.abs(transition(A, B, K, h=h) - (sysd.A + sysd.B @ np.asarray(K, float)))))
 
 
-def sampled_check(vertex_systems, B, K, h_bar: float, num: int = 40) -> dict:
+def sampled_check(vertex_systems, B, K, *, h_bar: float, num: int = 40) -> dict:
     """The independent validity check of a period: ρ(Φ_j(h)) < 1 for every vertex and h ∈ (0, h̄].
 
     Returns
@@ -73,7 +73,7 @@ def sampled_check(vertex_systems, B, K, h_bar: float, num: int = 40) -> dict:
         ``radii`` (N, num) and ``periods`` (num,).
     """
     hs = np.linspace(as_positive("h_bar", h_bar) / num, h_bar, num)
-    radii = spectral_radii(vertex_systems, B, K, hs)
+    radii = spectral_radii(vertex_systems, B, K, periods=hs)
     j, k = np.unravel_index(np.argmax(radii), radii.shape)
     worst = float(radii[j, k])
     return {
