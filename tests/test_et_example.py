@@ -40,7 +40,7 @@ def test_switched_loop_from_the_threshold_boundary_with_worst_case_w(example):
     box = case.polytope(params)
     worst = WorstCase(EtExamplePlant.D.T @ R, params["w_max"])
     for x0 in edge[:: max(1, len(edge) // 8)]:
-        run = case.run(design, dict(params, t_final=6.0), x0, "switched", worst)
+        run = case.run(design, dict(params, t_final=6.0), x0, controller="switched", disturbance=worst)
         assert Ellipsoid(R).level(run.x).max() <= 1.0
         assert np.all(box.contains(run.x)) and np.abs(run.u).max() <= params["u_max"]
         assert np.diff(run.updates).min() >= params["h_min"] - 1e-9
@@ -53,7 +53,7 @@ def test_event_law_from_the_safe_set_boundary_stays_safe(example):
     R = design.matrices["R"]
     worst = WorstCase(EtExamplePlant.D.T @ R, params["w_max"])
     for x0 in 0.999 * Ellipsoid(R).boundary(9)[:-1]:
-        run = case.run(design, dict(params, t_final=6.0), x0, "event", worst)
+        run = case.run(design, dict(params, t_final=6.0), x0, controller="event", disturbance=worst)
         assert Ellipsoid(R).level(run.x).max() <= 1.0
         assert np.abs(run.u).max() <= params["u_max"]
 
@@ -179,7 +179,7 @@ def test_a_wider_state_box_is_a_new_problem_and_keeps_the_design_inside_it():
     chain = case.chain(params)
     assert chain["design"].certified
     assert case.polytope(params).contains_ellipsoid(Ellipsoid(chain["design"].matrices["R"]))
-    assert len(case._objects) == 1
+    assert len(case._compiled) == 1
 
 
 def test_periodic_law_alone_from_the_switching_set_boundary_with_worst_case_w(example):
@@ -189,7 +189,7 @@ def test_periodic_law_alone_from_the_switching_set_boundary_with_worst_case_w(ex
     P, P_c = design.matrices["P"], design.matrices["P_c"]
     worst = WorstCase(EtExamplePlant.D.T @ P_c, params["w_max"])
     for x0 in Ellipsoid(P).boundary(7)[:-1]:
-        run = case.run(design, dict(params, t_final=10.0), x0, "periodic", worst)
+        run = case.run(design, dict(params, t_final=10.0), x0, controller="periodic", disturbance=worst)
         assert np.all(case.polytope(params).contains(run.x)) and np.abs(run.u).max() <= params["u_max"]
         assert Ellipsoid(P_c).level(run.x[-2000:]).max() <= 1.0
         assert np.allclose(np.diff(run.updates), design.scalars["h_bar"], atol=1.5e-3)

@@ -84,7 +84,7 @@ def test_safe_set_is_invariant_and_safe_by_simulation_from_its_boundary(case, se
 
 def test_resolve_for_a_new_h_uses_the_compiled_problem(case):
     params = case.parse({})
-    designer = case.designer(params, "valid")
+    designer = case.problem(params, "valid")
     problem = designer.program.problem
     d2 = case.design(params)
     d3 = case.design(case.parse({"h": 0.3}))
@@ -121,7 +121,7 @@ def test_printed_38b_does_not_give_the_decrease_it_claims():
 
 def test_printed_numbers_fail_the_printed_38a_and_meet_38b_only_for_tiny_alpha(case):
     params = case.parse({"form": "thesis"})
-    designer = case.designer(params, "thesis")
+    designer = case.problem(params, "thesis")
     sampled = case.sampled(params)
     x1 = 1.0 / np.array(PRINTED["P"])
     point = {k: np.array(PRINTED[k]) for k in ("q0", "q1", "q2", "r0", "r1", "r2")}

@@ -42,21 +42,21 @@ def test_inclusion_under_random_admissible_disturbances_and_initial_states(case,
     for _ in range(3):
         x0 = rng.uniform(z0[:2], z0[2:])
         w = RandomPiecewise(params["w_hi"], rng.uniform(0.01, 0.5), rng, t_final=6.0, lower=params["w_lo"])
-        traj, _ = case.run(params, "switched", designs[h], x0=x0, disturbance=w)
+        traj = case.run(designs[h], params, x0, controller="switched", disturbance=w)
         assert inclusion_violations(traj) == 0
         assert np.all(case.polytope(params).contains(traj.x))
 
 
 def test_a_disturbance_outside_the_assumed_bounds_breaks_the_inclusion(case, designs):
     params = case.parse({"w_bias": 2.0, "t_final": 4.0})  # w ≈ 2 ≫ w_hi = 0.25
-    traj, _ = case.run(params, "switched", designs[0.2])
+    traj = case.run(designs[0.2], params, controller="switched")
     assert inclusion_violations(traj) > 0  # the check can fail: Assumption 4 matters
 
 
 def test_the_controller_ignores_the_state_it_is_given(case, designs):
     params = case.parse({})
-    a = case.controller("switched", designs[0.2], params)
-    b = case.controller("switched", designs[0.2], params)
+    a = case.controller(designs[0.2], params, "switched")
+    b = case.controller(designs[0.2], params, "switched")
     a.reset()
     b.reset()
     rng = np.random.default_rng(0)

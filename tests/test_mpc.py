@@ -57,11 +57,11 @@ def test_the_result_is_the_true_predictor_and_respects_the_input_bound(setup, rn
 def test_mpc_always_keeps_its_constraints_at_every_step(setup, h):
     case, params, _, _ = setup
     p = case.parse({"h": h, "tuning": "grid", "t_final": 4.0})
-    traj, law = case.run(p, "mpc")
-    assert max(law.log["mpc_state_slack"]) == 0.0
+    traj, log = case.logged_run(case.design(p), p, "mpc")
+    assert max(log["mpc_state_slack"]) == 0.0
     assert np.max(np.abs(traj.u)) <= p["u_max"]
     box = case.polytope(p)
-    z = np.array(law.log["z"])
+    z = np.array(log["z"])
     assert np.all(box.contains(z[:, :2])) and np.all(box.contains(z[:, 2:]))
 
 

@@ -34,7 +34,9 @@ def test_certificate_by_simulation_from_the_boundary(case, rng):
             (-0.1734, RandomPiecewise(w_bar, 0.05, rng, t_final=6.0)),
         ):
             for controller in ("ism", "ism-continuous"):
-                traj = case.run(design, dict(params, delta_p=delta_p), controller, z0=z, disturbance=w)
+                traj = case.run(
+                    design, dict(params, delta_p=delta_p), z, controller=controller, disturbance=w
+                )
                 assert np.max(box.max_constraint(traj.x)) <= 1.0
                 assert np.max(np.abs(traj.u)) <= params["u_max"]
                 assert np.max(safe.level(traj.x)) <= 1.0 + 1e-6
@@ -55,8 +57,8 @@ def test_ism_removes_the_biased_disturbance_and_the_linear_part_does_not(case):
 def test_thesis_simulation_gain_breaks_the_x2_bound_without_ism(case):
     params = case.parse({})
     design = case.design(params)
-    linear = case.run(design, params, "linear", K=THESIS["K_sim"])
-    ism = case.run(design, params, "ism", K=THESIS["K_sim"])
+    linear = case.run(case.with_gain(design, THESIS["K_sim"]), params, controller="linear")
+    ism = case.run(case.with_gain(design, THESIS["K_sim"]), params, controller="ism")
     x2_bar = params["x_bar"][1]
     assert linear.x[:, 1].max() > x2_bar and ism.x[:, 1].max() < x2_bar
 
@@ -67,7 +69,7 @@ def test_thesis_form_safe_set_is_not_invariant(case, rng):
     safe = Ellipsoid(design.matrices["R"])
     worst = 0.0
     for z in safe.sample_boundary(rng, 6) * 0.999:
-        traj = case.run(design, params, "ism", z0=z, disturbance=Constant([-4.0]))
+        traj = case.run(design, params, z, controller="ism", disturbance=Constant([-4.0]))
         worst = max(worst, float(np.max(safe.level(traj.x))))
     assert worst > 1.0  # a run leaves the printed form's "safe" set
 

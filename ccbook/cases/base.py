@@ -1,4 +1,13 @@
-"""The parameter description and the common interface of every case."""
+"""The parameter description and the one protocol every case implements.
+
+The protocol (the same arguments, in the same order, in every case):
+
+- ``design(params, form=None, solver=...)`` → :class:`Design`, re-solving the compiled problem that
+  ``problem(params, form)`` keeps on the instance; ``rebuild`` builds it again first;
+- ``controller(design, params, name=None)`` → a control law (the controller protocol of ``ccbook.sim``);
+- ``run(design, params, x0=None, *, controller=None, disturbance=None)`` → one ``Trajectory``;
+- ``simulate(params, controller=None, design=None)`` → ``(Trajectory, metrics)`` for the command line.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +19,7 @@ import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.sim.engine import Trajectory, simulate
 
 __all__ = ["Param", "Case"]
 
@@ -162,19 +172,95 @@ class Case:
             )
         return controller
 
-    # The methods below are the case-specific part.
+    # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
+    def compiled(self, key: tuple, build, fresh: bool = False):
+        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing)."""
+        if fresh:
+            return build()
+        cache = self.__dict__.setdefault("_compiled", {})
+        if key not in cache:
+            cache[key] = build()
+        return cache[key]
+
+    def resolve_form(self, params: Mapping[str, Any], form: str | None = None) -> str:
+        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
+        return self.check_form(form if form is not None else params.get("form"))
+
+    def problem(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False):
+        """The compiled design problem of this form and structural setting (kept on the instance)."""
+        form = self.resolve_form(params, form)
+        key = ("problem", form, *self.problem_key(params))
+        return self.compiled(key, lambda: self.build_problem(params, form), fresh)
+
     def design(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance)."""
-        raise NotImplementedError
+        form = self.resolve_form(params, form)
+        return self.solve_problem(self.problem(params, form), params, form, solver)
 
     def rebuild(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
+        form = self.resolve_form(params, form)
+        return self.solve_problem(self.problem(params, form, fresh=True), params, form, solver)
+
+    def run(
+        self, design: Design, params: Mapping[str, Any], x0=None, *, controller=None, disturbance=None
+    ) -> Trajectory:
+        """One closed-loop run of the case's plant.
+
+        Parameters
+        ----------
+        design : Design
+        params : mapping
+            Parsed parameters (``t_final`` and ``dt`` set the run).
+        x0 : array_like, optional
+            Initial state (default: the parameter named by ``start``).
+        controller : str or control law, optional
+            A name of ``controllers`` (default: the case's default) or a law built by
+            :meth:`controller` (to read its log after the run).
+        disturbance : optional
+            A disturbance object (default: :meth:`disturbance`).
+        """
+        law = controller
+        if law is None or isinstance(law, str):
+            law = self.controller(design, params, law)
+        w = self.disturbance(params, design) if disturbance is None else disturbance
+        start = params[self.start] if x0 is None else x0
+        return simulate(
+            self.plant(params), law, start, t_final=params["t_final"], dt=params["dt"], disturbance=w
+        )
+
+    # The methods below are the case-specific part.
+    #: the parameter holding the initial state of :meth:`run`
+    start: str = "x0"
+
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The parameters (besides the form) that change the compiled problem's structure."""
+        return (tuple(params["x_bar"]),)
+
+    def build_problem(self, params: Mapping[str, Any], form: str):
+        """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
         raise NotImplementedError
+
+    def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
+        """Solve the compiled ``problem`` at ``params``."""
+        raise NotImplementedError
+
+    def plant(self, params: Mapping[str, Any]):
+        """The simulated plant (the plant protocol of ``ccbook.sim``)."""
+        raise NotImplementedError
+
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+        """The control law ``name`` (one of ``controllers``; default the first) built from a design."""
+        raise NotImplementedError
+
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
+        """The disturbance of a run (default: none)."""
+        return None
 
     def simulate(
         self, params: Mapping[str, Any], controller: str | None = None, design: Design | None = None
-    ):
-        """Return ``(trajectory, metrics)`` for one controller."""
+    ) -> tuple[Trajectory, dict]:
+        """Return ``(trajectory, metrics)`` for one controller (the command line's ``simulate``)."""
         raise NotImplementedError
 
     def figures(self, params: Mapping[str, Any] | None = None) -> dict:

@@ -29,7 +29,7 @@ from ccbook.lmi.record import Design
 from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Sinusoid, WorstCase
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.plants import EtExamplePlant
 from ccbook.views import et_example as plots
 
@@ -101,9 +101,6 @@ class EtExample(Case):
     bench_settings = ({}, {"u_max": 2.1, "w_max": 0.29})
     bench_targets = {"lemma7_resolve_ms": 5.0, "lemma9_bisection_ms": 60.0, "cycle_ms": 150.0}
 
-    def __init__(self):
-        self._objects: dict[tuple, dict] = {}
-
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 strictly inside the box; h_max above h_min."""
         if np.any(np.abs(params["x0"]) >= np.asarray(params["x_bar"])):
@@ -115,36 +112,28 @@ class EtExample(Case):
         """The state constraints (65) as a polytope."""
         return Polytope.box(params["x_bar"])
 
-    def _form(self, params, form):
-        """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
-        return self.check_form(form if form is not None else params.get("form"))
+    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
+        """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
+        return et_chain.compile_lemmas(form, params["x_bar"])
 
-    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False) -> dict:
-        """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
-        key = (form, tuple(float(v) for v in x_bar))
-        if fresh:
-            return et_chain.compile_lemmas(form, x_bar)
-        if key not in self._objects:
-            self._objects[key] = et_chain.compile_lemmas(form, x_bar)
-        return self._objects[key]
+    def solve_problem(self, problem, params, form, solver) -> Design:
+        """The whole chain, re-solving the compiled problems."""
+        return et_chain.chain(problem, params, form, solver)["design"]
 
     def chain(
         self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
-        form = self._form(params, form)
-        return et_chain.chain(self.lemma_objects(form, params["x_bar"], fresh), params, form, solver)
+        form = self.resolve_form(params, form)
+        return et_chain.chain(self.problem(params, form, fresh), params, form, solver)
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """The whole chain, re-solving the compiled problems."""
-        return self.chain(params, form, solver)["design"]
+    def plant(self, params: Mapping[str, Any]) -> EtExamplePlant:
+        """The nonlinear plant (64a) of section 5.4."""
+        return EtExamplePlant()
 
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """The whole chain with every cvxpy problem built again."""
-        return self.chain(params, form, solver, fresh=True)["design"]
-
-    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
+        name = self.check_controller(name)
         K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
         trigger = Rule73(R, B, K, u_max=u_max, rho=params["rho"])
         h_bar = design.scalars["h_bar"]
@@ -152,34 +141,23 @@ class EtExample(Case):
             return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
         if name == "periodic":
             return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
-        return SwitchedSampler(
-            K,
-            u_max,
-            trigger,
-            K2=design.matrices["K2"],
-            P=design.matrices["P"],
-            h_min=params["h_min"],
-            h_bar=h_bar,
-        )
+        K2, P = design.matrices["K2"], design.matrices["P"]
+        return SwitchedSampler(K, u_max, trigger, K2=K2, P=P, h_min=params["h_min"], h_bar=h_bar)
 
-    def disturbance(self, design: Design, params: Mapping[str, Any]):
-        """The thesis's w(t) scaled to w_max, or the worst case w_max·sign(DᵀRx)."""
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
+        """The thesis's w(t) scaled to w_max, or the worst case w_max·sign(DᵀRx) (needs the design's R)."""
         w = params["w_max"]
         if params["disturbance"] == "worst-case":
+            if design is None:
+                raise InvalidInput("design", design, "the worst-case disturbance needs the design's R")
             return WorstCase(D.T @ design.matrices["R"], w)
         return Sinusoid(0.5 * w, 3.0, 0.5 * w)
-
-    def run(self, design: Design, params, x0, controller: str = "switched", disturbance=None):
-        """One closed-loop run of the nonlinear plant."""
-        law = self.controller(controller, design, params)
-        w = disturbance if disturbance is not None else self.disturbance(design, params)
-        return simulate(EtExamplePlant(), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w)
 
     def simulate(self, params, controller=None, design=None):
         """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
         name = self.check_controller(controller)
         design = design or self.design(params)
-        traj = self.run(design, params, params["x0"], name)
+        traj = self.run(design, params, controller=name)
         out = metrics(traj, self.polytope(params), params["u_max"])
         level = np.einsum("ij,jk,ik->i", traj.x, design.matrices["R"], traj.x)
         out["max_safe_level"] = float(level.max())
@@ -189,7 +167,7 @@ class EtExample(Case):
     def explore_compute(self, params):
         """The chain and the switched run from x0."""
         result = self.chain(params)
-        result["traj"] = self.run(result["design"], params, params["x0"])
+        result["traj"] = self.run(result["design"], params)
         result["params"] = dict(params)
         return result
 
@@ -224,7 +202,7 @@ class EtExample(Case):
         from time import perf_counter
 
         chains = [self.chain(s) for s in settings]
-        obj = self.lemma_objects(self._form(settings[0], None), settings[0]["x_bar"])
+        obj = self.problem(settings[0])
         l7_times, l9_times = [], []
         for i in range(runs):
             s, c = settings[i % len(settings)], chains[i % len(chains)]

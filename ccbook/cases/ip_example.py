@@ -99,10 +99,6 @@ class IpExample(Case):
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
 
-    def __init__(self):
-        self._designers: dict[tuple, IntervalFeedbackDesign] = {}
-        self._mpcs: dict[tuple, IntervalMPC] = {}
-
     def validate(self, params: Mapping[str, Any]) -> None:
         """w̲ ≤ w̄, z0 an interval containing x0, h a multiple of dt."""
         if params["w_lo"] > params["w_hi"]:
@@ -136,80 +132,55 @@ class IpExample(Case):
         """(35) for the parameters' h, u_max and Euler step."""
         return self.predictor(params).sample(params["h"], params["u_max"], params["dt"])
 
-    def designer(self, params, form: str = "valid", fresh: bool = False) -> IntervalFeedbackDesign:
-        """The compiled Lemma 6 problem for this form and constraint box (kept on the instance)."""
-        key = (form, tuple(params["x_bar"]))
-        if fresh or key not in self._designers:
-            designer = IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
-            if fresh:
-                return designer
-            self._designers[key] = designer
-        return self._designers[key]
+    def build_problem(self, params, form: str) -> IntervalFeedbackDesign:
+        """The compiled Lemma 6 problem for this form and constraint box."""
+        return IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
 
-    def _solve(self, designer, params):
+    def solve_problem(self, problem, params, form, solver):
+        """Re-solve Lemma 6 (or tune it on the grid) for the sampled predictor of these parameters."""
         sampled = self.sampled(params)
         if params["tuning"] == "grid":
-            return designer.tune(sampled, gamma=params["gamma"])
-        return designer.solve(sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"])
-
-    def design(self, params, form=None, solver="CLARABEL"):
-        """Re-solve Lemma 6 (the compiled problem) for these parameters."""
-        form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form), params)
-
-    def rebuild(self, params, form=None, solver="CLARABEL"):
-        """Compile Lemma 6 again and solve it."""
-        form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form, fresh=True), params)
+            return problem.tune(sampled, gamma=params["gamma"])
+        return problem.solve(sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"])
 
     def mpc(self, params) -> IntervalMPC:
-        """Problem 1 for these weights and horizon (compiled once per (N, W, H, M))."""
-        key = (int(params["N"]), params["W"], params["H"], params["M"], tuple(params["x_bar"]))
-        if key not in self._mpcs:
-            self._mpcs[key] = IntervalMPC(
-                2,
-                1,
-                self.polytope(params),
-                N=int(params["N"]),
-                W=params["W"],
-                H=params["H"],
+        """Problem 1 for these weights and horizon (compiled once per (N, W, H, M, box))."""
+        key = ("mpc", int(params["N"]), params["W"], params["H"], params["M"], tuple(params["x_bar"]))
+        return self.compiled(
+            key,
+            lambda: IntervalMPC(
+                2, 1, self.polytope(params), N=int(params["N"]), W=params["W"], H=params["H"],
                 M=params["M"] * np.eye(1),
-            )
-        return self._mpcs[key]
+            ),
+        )  # fmt: skip
 
-    def controller(self, name: str, design, params) -> IntervalPredictorController:
-        """The IP-based controller in mode ``name`` (switched, mpc or feedback)."""
+    def controller(self, design, params, name: str | None = None) -> IntervalPredictorController:
+        """The IP-based controller in mode ``name`` (switched, mpc or feedback); it keeps the sample log."""
+        name = self.check_controller(name)
         mpc = None if name == "feedback" else self.mpc(params)
         return IntervalPredictorController(self.sampled(params), params["z0"], name, design=design, mpc=mpc)
 
-    def disturbance(self, params) -> Sinusoid:
+    def disturbance(self, params, design=None) -> Sinusoid:
         """The true w(t)."""
         return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
 
-    def run(self, params, controller: str = "switched", design=None, x0=None, disturbance=None):
-        """One closed-loop run; returns (trajectory, controller) (the controller holds the sample log)."""
-        design = design or self.design(params)
-        law = self.controller(controller, design, params)
-        x0 = params["x0"] if x0 is None else x0
-        w = self.disturbance(params) if disturbance is None else disturbance
-        traj = simulate(
-            self.plant(params), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w
-        )
-        return traj, law
+    def logged_run(self, design, params, name: str | None = None):
+        """``(trajectory, log)``: a run from x0 and the sample log of its controller."""
+        law = self.controller(design, params, name)
+        return self.run(design, params, controller=law), law.log
 
     def simulate(self, params, controller=None, design=None):
         """Run and report the command line's metrics, with the inclusion and MPC counts."""
-        name = self.check_controller(controller)
-        traj, law = self.run(params, name, design)
+        traj, log = self.logged_run(design or self.design(params), params, controller)
         out = metrics(traj, self.polytope(params), params["u_max"])
-        out.update(run_metrics(traj, law))
+        out.update(run_metrics(traj, log))
         return traj, out
 
     def explore_compute(self, params):
         """Design, the switched run and its sample log."""
         design = self.design(params)
-        traj, law = self.run(params, "switched", design)
-        return {"design": design, "traj": traj, "log": law.log, "params": dict(params)}
+        traj, log = self.logged_run(design, params, "switched")
+        return {"design": design, "traj": traj, "log": log, "params": dict(params)}
 
     def explore_figure(self, fig, params):
         """Four panels: x1 and x2 with the interval tube, the phase plane with ℛ, the control."""
@@ -250,8 +221,7 @@ class IpExample(Case):
         for h in hs:
             p = dict(params, h=h, tuning="grid")
             design = self.design(p)
-            runs = {mode: self.run(p, mode, design) for mode in ("switched", "mpc")}
-            out[h] = {"design": design, **{m: (traj, law.log) for m, (traj, law) in runs.items()}}
+            out[h] = {"design": design, **{m: self.logged_run(design, p, m) for m in ("switched", "mpc")}}
         return out
 
     def figures(self, params=None):
@@ -276,12 +246,12 @@ class IpExample(Case):
         for _ in range(repeats):
             for name in ("switched", "mpc"):
                 start = time.perf_counter()
-                _, law = self.run(params, name, design)
+                _, log = self.logged_run(design, params, name)
                 times[name].append(1e3 * (time.perf_counter() - start))
                 if name == "mpc":
-                    steps.extend(law.log["mpc_ms"])
+                    steps.extend(log["mpc_ms"])
                 else:
-                    share.append(1.0 - float(np.mean(law.log["mode"])))
+                    share.append(1.0 - float(np.mean(log["mode"])))
         switched, always = np.median(times["switched"]), np.median(times["mpc"])
         return {
             "switched_10s_ms": float(switched),
@@ -292,9 +262,8 @@ class IpExample(Case):
         }
 
 
-def run_metrics(traj, law) -> dict:
-    """The chapter-4 additions to the metrics: inclusion, MPC use and the safe-set record."""
-    log = law.log
+def run_metrics(traj, log) -> dict:
+    """The chapter-4 additions to the metrics of a run and its sample log: inclusion, MPC use, safe set."""
     mode = np.asarray(log["mode"])
     mpc_ms = [v for v, m in zip(log["mpc_ms"], mode) if m == 0]
     switches = [float(t) for t, a, b in zip(log["t"][1:], mode[:-1], mode[1:]) if a != b]

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -25,7 +26,7 @@ from ccbook.lmi.record import Design
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
 from ccbook.sim.disturbances import Sinusoid
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.plants import Pendulum as PendulumPlant
 from ccbook.views.pendulum import PendulumViews
 
@@ -101,8 +102,9 @@ class PendulumCase(PendulumViews, Case):
     bench_settings = ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5})
     bench_targets = {"resolve_ms": 10.0, "rebuild_over_resolve": 5.0, "cycle_ms": 80.0}
 
+    start = "z0"
+
     def __init__(self):
-        self._designers: dict[tuple, IsmDesign] = {}
         self._maps: dict[tuple, Any] = {}
 
     def validate(self, params: Mapping[str, Any]) -> None:
@@ -129,32 +131,30 @@ class PendulumCase(PendulumViews, Case):
         x1 = params["x_bar"][0]
         return p.J * params["w_bar"] + 0.5 * p.m * p.g * p.l * (x1 - math.sin(x1))
 
-    def designer(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False) -> IsmDesign:
-        """The compiled design for the structural choices (form, G, stages, z0 constraint, box)."""
-        form = self.check_form(form or params["form"])
-        key = (form, params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
-        if fresh or key not in self._designers:
-            A, B, C = self.plant(params).linearization()
-            E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
-            built = IsmDesign(
-                A,
-                B,
-                C,
-                polytope=self.polytope(params),
-                uncertainty=(E, Fu),
-                G=params["G"],
-                form=form,
-                through_z0=params["through_z0"],
-                two_stage=params["two_stage"],
-                name=self.name,
-            )
-            if fresh:
-                return built
-            self._designers[key] = built
-        return self._designers[key]
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The structural choices: G, stages, the z0 constraint and the box."""
+        return (params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
 
-    def _solve(self, designer: IsmDesign, params, form, solver) -> Design:
-        return designer.solve(
+    def build_problem(self, params: Mapping[str, Any], form: str) -> IsmDesign:
+        """The compiled Theorem 1 design for the structural choices."""
+        A, B, C = self.plant(params).linearization()
+        E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
+        return IsmDesign(
+            A,
+            B,
+            C,
+            polytope=self.polytope(params),
+            uncertainty=(E, Fu),
+            G=params["G"],
+            form=form,
+            through_z0=params["through_z0"],
+            two_stage=params["two_stage"],
+            name=self.name,
+        )
+
+    def solve_problem(self, problem: IsmDesign, params, form, solver) -> Design:
+        """Re-solve Theorem 1 (Algorithm 3.1) for the slider values."""
+        return problem.solve(
             params["u_max"],
             self.matched_bound(params, form),
             abs(params["delta_p"]),
@@ -168,21 +168,12 @@ class PendulumCase(PendulumViews, Case):
             solver=solver,
         )
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """Re-solve the compiled design."""
-        form = self.check_form(form or params["form"])
-        return self._solve(self.designer(params, form), params, form, solver)
-
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """Build the cvxpy problems again and solve."""
-        form = self.check_form(form or params["form"])
-        return self._solve(self.designer(params, form, fresh=True), params, form, solver)
-
-    def controller(self, design: Design, params: Mapping[str, Any], name: str, K=None):
-        """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``)."""
-        d = self.designer(params, design.form)
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+        """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``), K of the design."""
+        name = self.check_controller(name or params["controller"])
+        d = self.problem(params, design.form)
         return IsmController(
-            design.matrices["K"] if K is None else K,
+            design.matrices["K"],
             d.G,
             d.Abar,
             Bbar=d.Bbar,
@@ -195,28 +186,19 @@ class PendulumCase(PendulumViews, Case):
             tau=params["tau"],
         )
 
-    def disturbance(self, params: Mapping[str, Any]):
+    def with_gain(self, design: Design, K) -> Design:
+        """``design`` with the gain ``K`` (e.g. the printed K_sim): no margins or checks, no certificate."""
+        mats = dict(design.matrices, K=np.asarray(K, dtype=float))
+        return replace(design, name=f"{design.name} with K given", matrices=mats, margins={}, checks={})
+
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
         """The applied w(t) = w_amp sin(w_omega t) + w_bias (section 3.4: 2 sin 2t + 2)."""
         return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
 
-    def run(self, design: Design, params, controller: str, z0=None, disturbance=None, K=None):
-        """One run of the nonlinear pendulum from ``z0`` (default: params["z0"])."""
-        law = self.controller(design, params, controller, K)
-        w = disturbance or self.disturbance(params)
-        return simulate(
-            self.plant(params),
-            law,
-            params["z0"] if z0 is None else z0,
-            t_final=params["t_final"],
-            dt=params["dt"],
-            disturbance=w,
-        )
-
     def simulate(self, params, controller=None, design=None):
         """Run from z(0); metrics with the regulation error e_y = r − x1."""
-        name = self.check_controller(controller or params["controller"])
         design = design or self.design(params)
-        traj = self.run(design, params, name)
+        traj = self.run(design, params, controller=controller)
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:

@@ -22,7 +22,7 @@ from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.saturation import SaturationDesign
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant
 from ccbook.views import plotting
 
@@ -61,10 +61,6 @@ class SaturationDemo(Case):
     forms = ("classical",)
     bench_settings = ({"u_max": 1.0}, {"u_max": 1.2})
 
-    def __init__(self):
-        self._designer: SaturationDesign | None = None
-        self._box: tuple[float, ...] | None = None
-
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 must lie strictly inside the state box."""
         if np.any(np.abs(params["x0"]) >= np.asarray(params["x_bar"])):
@@ -74,39 +70,27 @@ class SaturationDemo(Case):
         """The state box as a polytope {x : b x ≤ 1}."""
         return Polytope.box(params["x_bar"])
 
-    def _design_object(self, params: Mapping[str, Any], fresh: bool = False) -> SaturationDesign:
-        box = tuple(params["x_bar"])
-        if fresh or self._designer is None or self._box != box:
-            designer = SaturationDesign(A, B, self.polytope(params), through_x0=True)
-            if fresh:
-                return designer
-            self._designer, self._box = designer, box
-        return self._designer
+    def build_problem(self, params: Mapping[str, Any], form: str) -> SaturationDesign:
+        """The compiled design of section 2.3 for this state box."""
+        return SaturationDesign(A, B, self.polytope(params), through_x0=True)
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """Re-solve the compiled design for these parameters."""
-        self.check_form(form)
-        return self._design_object(params).solve(params["u_max"], params["x0"], solver)
+    def solve_problem(self, problem, params, form, solver) -> Design:
+        """Re-solve for u_max and x0."""
+        return problem.solve(params["u_max"], params["x0"], solver)
 
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """Build the cvxpy problem again and solve it."""
-        self.check_form(form)
-        return self._design_object(params, fresh=True).solve(params["u_max"], params["x0"], solver)
+    def plant(self, params: Mapping[str, Any]) -> LinearPlant:
+        """The saturating linear plant."""
+        return LinearPlant(A, B, u_max=params["u_max"])
 
-    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """The named control law built from a design."""
+        name = self.check_controller(name)
         law = SaturatedLinear(design.matrices["K"], params["u_max"])
         if name == "sample-hold":
             return SampleAndHold(law, params["h"])
         if name == "open-loop":
             return _Zero()
         return law
-
-    def run(self, design: Design, params: Mapping[str, Any], x0, controller: str = "saturated"):
-        """One closed-loop run of the saturating plant from ``x0``."""
-        plant = LinearPlant(A, B, u_max=params["u_max"])
-        law = self.controller(controller, design, params)
-        return simulate(plant, law, x0, t_final=params["t_final"], dt=params["dt"])
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
@@ -117,7 +101,7 @@ class SaturationDemo(Case):
         """Run from x0 and report the command line's metrics."""
         name = self.check_controller(controller)
         design = design or self.design(params)
-        traj = self.run(design, params, params["x0"], name)
+        traj = self.run(design, params, controller=name)
         return traj, metrics(traj, self.polytope(params), params["u_max"])
 
     def explore_compute(self, params):
@@ -127,7 +111,7 @@ class SaturationDemo(Case):
         runs = [self.run(design, params, x) for x in starts]
         return {
             "design": design,
-            "x0_run": self.run(design, params, params["x0"]),
+            "x0_run": self.run(design, params),
             "runs": runs,
             "params": dict(params),
         }
@@ -187,7 +171,7 @@ class SaturationDemo(Case):
         out["saturation_demo_explore"] = fig
         fig, ax = plotting.new_figure()
         for name, style in (("saturated", {}), ("sample-hold", {"ls": "--"})):
-            traj = self.run(design, params, params["x0"], name)
+            traj = self.run(design, params, controller=name)
             plotting.plot_control(
                 ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label=f"u ({name})", **style
             )

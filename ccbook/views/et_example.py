@@ -101,7 +101,7 @@ def figures(case, result, params) -> dict:
     """Figures 20 (states), 21 (control), 22 (phase portrait), the updates, and the Explore view."""
     box = case.polytope(params)
     traj, design = result["traj"], result["design"]
-    event = case.run(design, params, params["x0"], "event")
+    event = case.run(design, params, controller="event")
     out = {}
     fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)

@@ -32,7 +32,7 @@ class PendulumViews:
     def explore_compute(self, params):
         """Design and the run of the selected controller."""
         design = self.design(params)
-        traj = self.run(design, params, params["controller"])
+        traj = self.run(design, params, controller=params["controller"])
         return {"design": design, "traj": traj, "params": dict(params)}
 
     def explore_summary(self, params) -> str:
@@ -125,7 +125,7 @@ class PendulumViews:
         """Counterparts of Figures 5–13 (valid form) for the three controllers."""
         params = self.parse(params)
         design = self.design(params)
-        runs = {name: self.run(design, params, name) for name in self.controllers}
+        runs = {name: self.run(design, params, controller=name) for name in self.controllers}
         box = self.polytope(params)
         out = {}
         for number, i, label in ((5, 0, "x1"), (6, 1, "x2"), (7, 2, "xr")):
