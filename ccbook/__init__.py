@@ -12,7 +12,7 @@ Subpackages are layers; each imports only the layers below it (``lint-imports`` 
 ``views``     plotting (matplotlib), per-example drawings and the Explore panel (ipywidgets)
 ``methods``   one folder per thesis chapter: ``saturation`` (ch. 2), ``ism`` (ch. 3), ``interval``
               (ch. 4), ``sampled`` (ch. 5); each holds its LMIs, its design objects and its own law
-``thesis``    what the thesis printed: numbers and printed forms of the LMIs, in one place
+``thesis``    what the thesis printed: numbers and printed forms of the LMIs, one module per chapter
 ``sim``       the simulation engine, the plants, generic controllers and disturbances
 ``lmi``       the LMI machinery (cvxpy), the shared set conditions and the ``Design`` record
 ``core``      sets, interval arithmetic, LPV descriptions, compiled affine maps (numpy and scipy only)
@@ -29,7 +29,9 @@ heavy; ``from ccbook import Ellipsoid`` loads only ``ccbook.core.sets``)::
 
     from ccbook import Ellipsoid, Polytope, get_case, explore_case, simulate
 
-``ccbook.__all__`` lists these names. Deeper module paths are the package's own business and may move.
+``ccbook.__all__`` lists these names (grouped in the README, "Public imports"); the printed numbers
+are also ``from ccbook.thesis import ch3`` (``ch4``, ``ch5``). Deeper module paths are the package's own
+business and may move. The README's "Architecture" section is the long form of this docstring.
 """
 
 from importlib import import_module
@@ -41,13 +43,16 @@ _PUBLIC = {
     "ccbook.core.sets": ("Ellipsoid", "Polytope"),
     "ccbook.core.intervals": ("pos", "neg", "product_bounds", "interval_product_bounds", "require_metzler"),
     "ccbook.core.lpv": ("polytopic_model",),
-    "ccbook.lmi.program": ("Lmi", "LmiProgram", "block", "diag", "he", "recheck"),
+    "ccbook.lmi.program": ("Lmi", "LmiProgram", "recheck"),
+    "ccbook.lmi.blocks": ("block", "diag", "he"),
     "ccbook.lmi.record": ("Design", "Check", "Margin"),
     "ccbook.lmi.inscribed": ("inscribed_ellipsoid",),
     "ccbook.sim.engine": ("simulate", "metrics", "Trajectory"),
     "ccbook.sim.controllers": ("Linear", "SaturatedLinear", "SampleAndHold", "saturation", "dead_zone"),
     "ccbook.sim.disturbances": ("Zero", "Constant", "Sinusoid", "RandomPiecewise", "WorstCase"),
     "ccbook.sim.plants": ("LinearPlant", "Pendulum", "IpExamplePlant", "EtExamplePlant", "et_example_lpv"),
+    "ccbook.thesis.lemma6": ("corrected_printed_lmis",),
+    "ccbook.thesis.ch5": ("lemma7_reading_eig", "printed_79_margin"),
     "ccbook.methods.saturation": ("SaturationDesign",),
     "ccbook.methods.ism.law": ("IsmGain", "IsmController", "extended_system", "projector", "sliding_matrix"),
     "ccbook.methods.ism.theorem1": ("IsmDesign",),
@@ -55,7 +60,8 @@ _PUBLIC = {
     "ccbook.methods.interval.mpc": ("IntervalMPC",),
     "ccbook.methods.interval.controller": ("feedback_law",),
     "ccbook.methods.sampled.lemma7": ("Lemma7Design",),
-    "ccbook.methods.sampled.period": ("Lemma8Check", "Lemma9Design"),
+    "ccbook.methods.sampled.lemma8": ("Lemma8Check",),
+    "ccbook.methods.sampled.period": ("Lemma9Design",),
     "ccbook.methods.sampled.krasovskii": ("largest_feasible",),
     "ccbook.methods.sampled.trigger": ("Rule73", "excursion_radius", "thesis_epsilon", "threshold_level"),
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),

@@ -1,4 +1,4 @@
-"""The speed figures of DESIGN.md section 6, measured by ``python -m ccbook bench``.
+"""The speed figures (README, Conventions: Speed), measured by ``python -m ccbook bench``.
 
 Speed is a lesson of the workbook (a slider must answer at once) but it is measured here, on
 demand, and never asserted in tests: absolute times on shared machines drift. Ratios measured in

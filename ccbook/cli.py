@@ -1,4 +1,4 @@
-"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
+"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (README, "The command line").
 
 Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
 design, one line naming the case, the parameters and a hint. Never a traceback for these.
@@ -180,7 +180,7 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
-    p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
+    p = sub.add_parser("bench", help="speed figures (README, Conventions: Speed)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20)

@@ -1,4 +1,4 @@
-"""The command line contract (DESIGN.md section 5): output, JSON and exit codes."""
+"""The command line contract (README, "The command line"): output, JSON and exit codes."""
 
 import json
 import subprocess

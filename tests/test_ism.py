@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from ccbook.cases.pendulum import THESIS
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.methods.ism.aem import AemDesign
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
 from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.thesis.ch3 import PENDULUM as THESIS
 
 C_P = 1.0 * 9.815 * 0.707 / (2 * 0.5)
 A = np.array([[0.0, 1.0], [-C_P, 0.0]])

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.cases.pendulum import THESIS
 from ccbook.cli import main
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.disturbances import Constant, RandomPiecewise, WorstCase
+from ccbook.thesis.ch3 import PENDULUM as THESIS
 
 
 @pytest.fixture(scope="module")

@@ -28,22 +28,10 @@ from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import Pendulum as PendulumPlant
+from ccbook.thesis.ch3 import PENDULUM
 from ccbook.views.pendulum import PendulumViews
 
-__all__ = ["PendulumCase", "THESIS"]
-
-#: Numbers printed in section 3.4 (for the side-by-side tables and the CLI's thesis checks).
-THESIS = {
-    "R": np.array([[41.4277, 5.1529, -45.8358], [5.1529, 1.9253, -4.9642], [-45.8358, -4.9642, 63.3021]]),
-    "P": np.array([[3.2452, 1.0895, -3.2507], [1.0895, 0.5252, -1.0206], [-3.2507, -1.0206, 3.6626]]),
-    "K": np.array([[-20.5211, -7.4427, 20.2369]]),
-    "K_sim": np.array([[-3.2637, -2.0919, 1.7694]]),
-    "R_p": np.array([[8.2389, 1.5585], [1.5585, 1.5360]]),
-    "u_Imax": 4.1761,
-    "u0max": 1.8239,
-    "gamma": 50.0,
-    "delta": 0.6809,
-}
+__all__ = ["PendulumCase"]
 
 
 class PendulumCase(PendulumViews, Case):
@@ -87,7 +75,7 @@ class PendulumCase(PendulumViews, Case):
         ),
         Param("G", "transpose", "sliding matrix G = B̄ᵀ or B̄†", choices=("transpose", "pinv")),
         Param("split", "corrected", "how u_max is split between u_I and u_0", choices=SPLITS),
-        Param("u_Imax", THESIS["u_Imax"], "u_Imax for split=fixed", low=0.0),
+        Param("u_Imax", PENDULUM["u_Imax"], "u_Imax for split=fixed", low=0.0),
         Param("nu", 0.2, "ν of Algorithm 3.1", low=0.0, high=1.0),
         Param("two_stage", False, "second stage: same safe set, smallest gains"),
         Param("through_z0", True, "require z(0) ∈ ℰ(R) (Theorem 1 assumes it)"),

@@ -154,7 +154,7 @@ class Design:
         return bad + [c.name for c in self.checks.values() if not c.passed]
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dictionary in the command line's format (DESIGN.md section 5)."""
+        """A JSON-ready dictionary in the command line's format (README, "The command line")."""
         checks: dict[str, Any] = {"lmi_margins": {k: m.max_eig for k, m in self.margins.items()}}
         checks["lmi_passed"] = {k: m.passed for k, m in self.margins.items()}
         checks.update({k: c.passed for k, c in self.checks.items()})

@@ -163,7 +163,7 @@ def _rk4_step(plant, wfun, t, x, u, w, dt):
 
 
 def metrics(traj: Trajectory, polytope=None, u_max=None, *, error=None) -> dict:
-    """The command line's simulation metrics (DESIGN.md section 5).
+    """The command line's simulation metrics (README, "The command line").
 
     Parameters
     ----------

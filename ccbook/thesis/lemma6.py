@@ -12,7 +12,7 @@ import numpy as np
 
 from ccbook.lmi.program import Lmi, block, diag
 
-__all__ = ["printed_lmis", "stack", "minimum"]
+__all__ = ["printed_lmis", "corrected_printed_lmis", "stack", "minimum"]
 
 
 def printed_lmis(m: int) -> list[Lmi]:
@@ -56,6 +56,45 @@ def printed_lmis(m: int) -> list[Lmi]:
             elementwise=True,
         ),
         Lmi("R0~ <= mu I", lambda v: v["r0"] - v["mu"], strict=False, elementwise=True),
+    ]
+
+
+def corrected_printed_lmis(m: int) -> list[Lmi]:
+    """The printed pair with its two slips mended: (38a) without the γ rows, (38b) split entrywise.
+
+    (38a) keeps the printed block structure (Q̃_i, R̃_i multipliers, X1 = diag(x1)) without the two γ
+    rows; (38b) becomes the two inequalities α x1 − q0 − q1 − 2 r1 ≥ 0 and α x1 − q0 − q2 + 2 r2 ≥ 0 the
+    sign regions need. The same Parameters as :func:`printed_lmis` (without γ).
+    """
+    Z = np.zeros((m, m))
+
+    def a38(v):
+        X1, Bb = diag(v["x1"]), v["Bbar"]
+        c = [
+            X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
+            X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
+            X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
+            X1 + v["Y3"] @ Bb.T,
+        ]
+        return block(
+            [
+                [-X1 + diag(v["q0"]), diag(v["r1"]), diag(v["r2"]), Z, c[0]],
+                [None, diag(v["q1"]), diag(v["r3"]), Z, c[1]],
+                [None, None, diag(v["q2"]), Z, c[2]],
+                [None, None, None, -diag(v["r0"]), c[3]],
+                [None, None, None, None, -X1],
+            ]
+        )
+
+    def b38(v):
+        return stack(
+            v["alpha"] * v["x1"] - v["q0"] - v["q1"] - 2 * v["r1"],
+            v["alpha"] * v["x1"] - v["q0"] - v["q2"] + 2 * v["r2"],
+        )
+
+    return [
+        Lmi("(38a) corrected", a38, strict=False),
+        Lmi("(38b) corrected", b38, strict=False, elementwise=True),
     ]
 
 

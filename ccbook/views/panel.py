@@ -1,6 +1,6 @@
 """The Explore panel: sliders → re-solve → redraw in place, with a status line.
 
-The panel pattern (DESIGN.md section 4), the same for every case:
+The panel pattern (README, "Architecture"), the same for every case:
 
 - one slider per case parameter that declares a slider range (toggle buttons for choices), all with
   ``continuous_update=False`` so a drag triggers one solve, not fifty;
