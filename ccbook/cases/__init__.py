@@ -33,6 +33,15 @@ def get_case(name: str) -> Case:
     ------
     InvalidInput
         For an unknown name (the message lists the known ones).
+
+    Examples
+    --------
+    >>> from ccbook import get_case
+    >>> case = get_case("saturation-demo")
+    >>> params = case.parse({"u_max": 1.0})
+    >>> design = case.design(params)
+    >>> design.certified, case.run(design, params).x.shape[1]
+    (True, 2)
     """
     from ccbook.errors import InvalidInput
 

@@ -32,6 +32,16 @@ class Ellipsoid:
     The projection onto a subset of coordinates (section 3.3) is the ellipsoid whose matrix is the
     Schur complement R_p = R11 − R12 R22⁻¹ R21, equal to ((R⁻¹)_11)⁻¹: project with the inverse's
     sub-block. The thesis's section 3.4 prints R11 − R21ᵀ R22 R21 (the inverse of R22 is missing).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ccbook import Ellipsoid
+    >>> E = Ellipsoid(np.diag([1.0, 4.0]))
+    >>> E.contains([0.9, 0.0]), E.contains([0.0, 0.6])
+    (True, False)
+    >>> round(E.volume(), 4), E.project([1]).P.tolist()
+    (1.5708, [[4.0]])
     """
 
     def __init__(self, P, center=None):

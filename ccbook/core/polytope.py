@@ -28,6 +28,16 @@ class Polytope:
     b : array_like, shape (k, n)
         Face normals scaled so that the faces are b_i x = 1. The origin is always inside. A zero row
         is allowed (the thesis uses it for an unconstrained integral state) and constrains nothing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ccbook import Ellipsoid, Polytope
+    >>> box = Polytope.box([2.0, 1.0])
+    >>> box.k, box.contains([1.5, -0.5]), box.contains([0.0, 1.5])
+    (4, True, False)
+    >>> box.contains_ellipsoid(Ellipsoid(np.diag([1.0, 4.0]))), round(box.volume(), 6)
+    (True, 8.0)
     """
 
     def __init__(self, b):

@@ -19,7 +19,7 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import cvxpy as cp
@@ -27,7 +27,7 @@ import numpy as np
 
 from ccbook.errors import CcbookError, InfeasibleDesign
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
-from ccbook.lmi.record import Design, Margin
+from ccbook.lmi.record import Design, Margin, Solution
 
 __all__ = [
     "Lmi",
@@ -114,33 +114,6 @@ def recheck(
     return out
 
 
-@dataclass(frozen=True)
-class Solution:
-    """What :meth:`LmiProgram.solve` returns: numpy values, status and re-check."""
-
-    values: Mapping[str, np.ndarray]
-    objective: float
-    status: str
-    solver: str
-    solve_time: float
-    margins: Mapping[str, Margin] = field(default_factory=dict)
-
-    def to_design(self, name, form, matrices, *, scalars=None, checks=None, params=None) -> Design:
-        """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
-        return Design(
-            name,
-            form,
-            matrices,
-            scalars or {},
-            self.solver,
-            self.status,
-            self.solve_time,
-            self.margins,
-            checks or {},
-            params or {},
-        )
-
-
 class LmiProgram:
     """A cvxpy problem compiled once from named LMIs and re-solved with new Parameter values.
 
@@ -159,6 +132,24 @@ class LmiProgram:
         t ≤ 1 and maximise t, so that the answer is the largest certified margin. A solver that
         calls an infeasible problem "optimal" then returns t ≤ 0, which the re-check rejects
         (strict LMIs pass only with λ_max ≤ −margin/2). The value is reported as ``values["t"]``.
+
+    Examples
+    --------
+    A Lyapunov certificate X ≻ I with He{XA} ≺ 0, re-checked with numpy after the solve:
+
+    >>> import cvxpy as cp
+    >>> import numpy as np
+    >>> from ccbook import Lmi, LmiProgram, he
+    >>> A = np.array([[-1.0, 2.0], [0.0, -3.0]])
+    >>> lmis = [
+    ...     Lmi("decrease", lambda v: he(v["X"] @ A)),
+    ...     Lmi("X ⪰ I", lambda v: v["X"] - np.eye(2), strict=False, positive=True),
+    ... ]
+    >>> X = cp.Variable((2, 2), symmetric=True)
+    >>> program = LmiProgram("lyapunov", {"X": X}, {}, lmis=lmis, objective=lambda v: -cp.trace(v["X"]))
+    >>> solution = program.solve({})
+    >>> solution.status, all(m.passed for m in solution.margins.values())
+    ('optimal', True)
     """
 
     def __init__(

@@ -1,6 +1,7 @@
-"""The record of a design: its matrices, scalars, solver facts and certificate checks.
+"""The records of a solve and of a design: solver facts, matrices, scalars and certificate checks.
 
-Every ``design_*`` function (and every design object's ``solve``) returns a frozen :class:`Design`.
+:meth:`LmiProgram.solve` returns a :class:`Solution`; every design object's ``solve`` returns a frozen
+:class:`Design`.
 Its ``margins`` are the numpy re-check of each named LMI at the returned point; its ``checks`` are
 the set-level facts the method's proof needs (x(0) in the safe set, safe set inside the
 constraints, ...). ``Design.certified`` is true only when every one of them passes.
@@ -15,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Margin", "Check", "Design"]
+__all__ = ["Margin", "Check", "Design", "Solution"]
 
 
 @dataclass(frozen=True)
@@ -172,3 +173,30 @@ class Design:
             "scalars": dict(self.scalars),
             "checks": checks,
         }
+
+
+@dataclass(frozen=True)
+class Solution:
+    """What :meth:`LmiProgram.solve` returns: numpy values, status and re-check."""
+
+    values: Mapping[str, np.ndarray]
+    objective: float
+    status: str
+    solver: str
+    solve_time: float
+    margins: Mapping[str, Margin] = field(default_factory=dict)
+
+    def to_design(self, name, form, matrices, *, scalars=None, checks=None, params=None) -> Design:
+        """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
+        return Design(
+            name,
+            form,
+            matrices,
+            scalars or {},
+            self.solver,
+            self.status,
+            self.solve_time,
+            self.margins,
+            checks or {},
+            params or {},
+        )

@@ -57,6 +57,17 @@ class SaturationDesign:
     Notes
     -----
     u_max² and x0 are cvxpy Parameters: :meth:`solve` with new values re-solves without rebuilding.
+
+    Examples
+    --------
+    The normalised inverted pendulum of case ``saturation-demo``, |u| ≤ 1, in the box |x_i| ≤ 2:
+
+    >>> import numpy as np
+    >>> from ccbook import Polytope, SaturationDesign
+    >>> A, B = np.array([[0.0, 1.0], [1.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> design = SaturationDesign(A, B, Polytope.box([2.0, 2.0])).solve(1.0, [0.5, 0.0])
+    >>> design.certified, design.matrices["K"].shape
+    (True, (1, 2))
     """
 
     name = "saturation-demo"

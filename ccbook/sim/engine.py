@@ -94,6 +94,15 @@ def simulate(
     Returns
     -------
     Trajectory
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ccbook import Linear, LinearPlant, simulate
+    >>> plant = LinearPlant(np.array([[0.0, 1.0], [-1.0, -1.0]]), np.array([[0.0], [1.0]]))
+    >>> traj = simulate(plant, Linear([[0.0, 0.0]]), [1.0, 0.0], t_final=10.0, dt=1e-2)
+    >>> traj.x.shape, bool(np.linalg.norm(traj.x[-1]) < 0.05)
+    ((1001, 2), True)
     """
     x = tuple(float(v) for v in as_vector("x0", x0, getattr(plant, "n", None)))
     dt = as_positive("dt", dt)

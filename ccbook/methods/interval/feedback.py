@@ -68,6 +68,16 @@ class IntervalFeedbackDesign:
     form : {"valid", "thesis"}
     theta : float
         Share of u_max granted to the state part of û in Assumption 5 (the rest to S1 d_k).
+
+    Examples
+    --------
+    >>> from ccbook import IntervalFeedbackDesign, get_case
+    >>> case = get_case("ip-example")
+    >>> params = case.parse({})
+    >>> lemma6 = IntervalFeedbackDesign(2, 1, case.polytope(params))
+    >>> design = lemma6.solve(case.sampled(params), params["alpha"], params["r0_bound"])
+    >>> design.feasible, design.matrices["X1"].shape
+    (True, (4, 4))
     """
 
     def __init__(self, n: int, p: int, polytope: Polytope, *, form: str = "valid", theta: float = 0.9):

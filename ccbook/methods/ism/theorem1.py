@@ -51,6 +51,20 @@ class IsmDesign:
     form : {"valid", "thesis"}
     through_z0, two_stage : bool
         See :class:`ccbook.methods.ism.aem.AemDesign`.
+
+    Examples
+    --------
+    The pendulum of section 3.4 linearised (u_max = 6, w̄ = 2.19, δ̄ = 0.1734, r = π/18):
+
+    >>> import numpy as np
+    >>> from ccbook import IsmDesign, Polytope
+    >>> A, B, C = np.array([[0.0, 1.0], [-6.94, 0.0]]), np.array([[0.0], [2.0]]), np.array([[1.0, 0.0]])
+    >>> box = Polytope.box([10 * np.pi / 45, 10 * np.pi / 35, 2.5])
+    >>> E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
+    >>> ism = IsmDesign(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
+    >>> design = ism.solve(6.0, 2.19, 0.1734, r=np.pi / 18, alpha=0.1, gamma=50.0)
+    >>> design.feasible, design.matrices["R"].shape
+    (True, (3, 3))
     """
 
     def __init__(

@@ -71,6 +71,20 @@ class Lemma7Design:
     form : {"valid", "thesis"}
     margin : float
         Margin of the strict LMIs (see :mod:`ccbook.lmi.program`).
+
+    Examples
+    --------
+    The example of section 5.4 on the box 0.65·(2, 1) (four vertices), w_max = 0.3:
+
+    >>> from ccbook import EtExamplePlant, Lemma7Design, Polytope, et_example_lpv
+    >>> A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D
+    >>> lemma7 = Lemma7Design(A0, B, D, polytope=Polytope.box([2.0, 1.0]), vertices=4)
+    >>> verts = et_example_lpv((1.3, 0.65)).vertex_systems()
+    >>> design = lemma7.solve(
+    ...     verts, 2.0, 0.3, gamma=0.3, delta=0.4486, p_ratio=1.5, x_bar=(1.3, 0.65), x0=(-1.2, 0.45)
+    ... )
+    >>> design.certified
+    True
     """
 
     name = "Lemma 7"
