@@ -16,7 +16,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-__all__ = ["VERTICES", "LEMMA6"]
+__all__ = ["VERTICES", "LEMMA6", "lemma6_point", "printed_alpha_limit"]
 
 
 def _frozen(rows) -> np.ndarray:
@@ -57,3 +57,25 @@ LEMMA6 = MappingProxyType(
         }.items()
     }
 )
+
+
+def lemma6_point() -> dict[str, np.ndarray]:
+    """The printed solution of Lemma 6 as a point of the printed LMIs (:mod:`ccbook.thesis.lemma6`).
+
+    x1 = 1/P (X1 = P⁻¹, shape (4,)), the multipliers q0, q1, q2, r0, r1, r2 as printed, r3 = 0 (not
+    printed), and Y0…Y3 = X1 K0, X1 K1, X1 K2, X1 S1 (shape (4, 1)).
+    """
+    x1 = 1.0 / LEMMA6["P"]
+    point = {k: np.array(LEMMA6[k]) for k in ("q0", "q1", "q2", "r0", "r1", "r2")}
+    point.update(x1=x1, r3=np.zeros(x1.size))
+    point.update({f"Y{i}": (x1 * LEMMA6[k]).reshape(-1, 1) for i, k in enumerate(("K0", "K1", "K2", "S1"))})
+    return point
+
+
+def printed_alpha_limit(x1) -> float:
+    """The largest α for which the printed (38b), q0 + min(q1, q2) + 2 min(r1, r2) ≥ α x1, holds.
+
+    At the printed multipliers, for the diagonal ``x1`` of X1 (1/P or P: the two readings of the text).
+    """
+    lhs = LEMMA6["q0"] + np.minimum(LEMMA6["q1"], LEMMA6["q2"]) + 2 * np.minimum(LEMMA6["r1"], LEMMA6["r2"])
+    return float(np.min(lhs / np.asarray(x1, dtype=float)))
