@@ -1,4 +1,7 @@
 """What the thesis printed: numbers (matrices, gains, bounds) and printed forms of its LMIs.
 
-The one home of printed material. Methods and cases import it; it imports neither.
+The one home of printed material, one module per chapter: ``ch3`` (section 3.4), ``ch4``
+(section 4.4) and ``lemma6`` (the printed (38a), (38b)), ``ch5`` (section 5.4, with the printed
+(70a) readings and (79)). Plain read-only data and printed-form builders; methods and cases import
+it, it imports neither (a layer contract).
 """

@@ -21,9 +21,18 @@ from types import MappingProxyType
 import cvxpy as cp
 import numpy as np
 
+from ccbook.errors import InvalidInput
 from ccbook.lmi.program import Lmi, LmiProgram, block, he
 
-__all__ = ["VERTICES", "LEMMA7", "LEMMA9", "THRESHOLD", "lemma7_reading_eig", "printed_79_margin"]
+__all__ = [
+    "VERTICES",
+    "LEMMA7",
+    "LEMMA9",
+    "THRESHOLD",
+    "lemma7_reading_eig",
+    "printed_79_margin",
+    "algorithm_5_2_as_printed",
+]
 
 
 def _frozen(rows) -> np.ndarray:
@@ -102,7 +111,7 @@ def lemma7_reading_eig(vertex_systems, B, D, *, x1_d: bool, he_x1a: bool, q_w: f
     return max(float(np.linalg.eigvalsh(matrix(A, Z))[-1]) for A in vertex_systems)
 
 
-def printed_79_margin(Y, A, B, D, *, kappa2: float, h: float = 0.2, eps_d: float = 0.5) -> float:
+def printed_79_margin(Y, A, *, B, D, kappa2: float, h: float = 0.2, eps_d: float = 0.5) -> float:
     """Best re-checked margin of the printed (79) at the printed P1, P2, over R1 ≻ 0, S ≻ 0 and γ3 ≤ 10³.
 
     ``Y`` is the reading of the gain (K2 P2 or K2 P2⁻¹), ``A`` the matrix (79) is imposed at. Positive
@@ -141,3 +150,23 @@ def printed_79_margin(Y, A, B, D, *, kappa2: float, h: float = 0.2, eps_d: float
     ]
     sol = LmiProgram("printed (79)", var, {}, lmis=lmis, maximize_margin=True).solve({}, require=False)
     return -max(m.max_eig for m in sol.margins.values() if m.strict)
+
+
+def algorithm_5_2_as_printed(test, h_lo: float, h_hi: float, *, tol: float) -> float:
+    """Algorithm 5.2 with its branches as printed: a feasible midpoint lowers the upper end.
+
+    ``test(h) -> (t, found)`` as for :func:`ccbook.methods.sampled.krasovskii.largest_feasible`. The
+    loop stops when the bracket is shorter than ``tol`` (the printed test never ends); it halves the
+    bracket each time, so it runs at most log2((h_hi − h_lo)/tol) + 1 times. Returns the last midpoint,
+    which walks to h_hi or to h_lo instead of to the boundary of feasibility.
+    """
+    if not (h_hi > h_lo and tol > 0):
+        raise InvalidInput("tol", tol, f"needs tol > 0 and h_hi > h_lo (got [{h_lo:g}, {h_hi:g}])")
+    h_b = 0.5 * (h_lo + h_hi)
+    while h_hi - h_lo > tol:
+        h_b = 0.5 * (h_lo + h_hi)
+        if test(h_b)[1] is not None:
+            h_hi = h_b
+        else:
+            h_lo = h_b
+    return h_b
