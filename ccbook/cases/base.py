@@ -111,10 +111,9 @@ class Param:
 class Case:
     """The interface every thesis example implements.
 
-    Subclasses set the class attributes and implement :meth:`build_problem` and :meth:`solve_problem`
-    (which :meth:`design` and :meth:`rebuild` use, with the one cache :meth:`compiled`), :meth:`plant`,
-    :meth:`controller`, :meth:`simulate`, :meth:`figures` and the Explore-panel trio
-    :meth:`explore_compute`, :meth:`explore_figure`, :meth:`explore_render`; :meth:`run` is shared.
+    Subclasses set the class attributes and implement :meth:`design`, :meth:`simulate`,
+    :meth:`figures` and the Explore-panel trio :meth:`explore_compute`, :meth:`explore_figure`,
+    :meth:`explore_render`.
     """
 
     name: str = ""
@@ -196,12 +195,12 @@ class Case:
     def design(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance)."""
         form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form), params, form=form, solver=solver)
+        return self.solve_problem(self.problem(params, form), params, form, solver)
 
     def rebuild(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
         form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form, fresh=True), params, form=form, solver=solver)
+        return self.solve_problem(self.problem(params, form, fresh=True), params, form, solver)
 
     def run(
         self, design: Design, params: Mapping[str, Any], x0=None, *, controller=None, disturbance=None
@@ -242,7 +241,7 @@ class Case:
         """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
         raise NotImplementedError
 
-    def solve_problem(self, problem, params: Mapping[str, Any], *, form: str, solver: str) -> Design:
+    def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
         """Solve the compiled ``problem`` at ``params``."""
         raise NotImplementedError
 

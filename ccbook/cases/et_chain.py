@@ -37,7 +37,7 @@ def compile_lemmas(form: str, x_bar) -> dict:
     }
 
 
-def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, *, solver: str = "CLARABEL") -> dict:
+def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: str = "CLARABEL") -> dict:
     """Solve the chain with the compiled ``objects`` at the case parameters ``p``; every piece, by name."""
     x_bar = np.asarray(p["x_bar"], dtype=float)
     box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
@@ -84,15 +84,13 @@ def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, *, solver
         radius, Rs = np.sqrt(eps), np.eye(2) / eps
     edge = erosion_boundary(R, radius)
     x0_level = threshold_level(R, radius, p["x0"])
-    design = _combine(
-        form, p, l7, l8=l8, l9=l9, check=check, eps=eps, Rs=Rs, edge=edge, x0_level=x0_level, solver=solver
-    )
+    design = _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver)
     out = {"design": design, "lemma7": l7, "lemma8": l8, "lemma9": l9, "check": check, "radius": radius}
     out.update(edge=edge, x0_threshold_level=x0_level, model=model, model_P=model_p)
     return out
 
 
-def _combine(form, p, l7, *, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Design:
+def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Design:
     margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
     checks = dict(l7.checks)
     for lemma in (l8, l9):

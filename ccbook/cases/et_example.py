@@ -116,16 +116,16 @@ class EtExample(Case):
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
         return et_chain.compile_lemmas(form, params["x_bar"])
 
-    def solve_problem(self, problem, params, *, form, solver) -> Design:
+    def solve_problem(self, problem, params, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
-        return et_chain.chain(problem, params, form, solver=solver)["design"]
+        return et_chain.chain(problem, params, form, solver)["design"]
 
     def chain(
-        self, params: Mapping[str, Any], form: str | None = None, *, solver="CLARABEL", fresh=False
+        self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self.resolve_form(params, form)
-        return et_chain.chain(self.problem(params, form, fresh), params, form, solver=solver)
+        return et_chain.chain(self.problem(params, form, fresh), params, form, solver)
 
     def plant(self, params: Mapping[str, Any]) -> EtExamplePlant:
         """The nonlinear plant (64a) of section 5.4."""

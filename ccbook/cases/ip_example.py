@@ -136,7 +136,7 @@ class IpExample(Case):
         """The compiled Lemma 6 problem for this form and constraint box."""
         return IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
 
-    def solve_problem(self, problem, params, *, form, solver):
+    def solve_problem(self, problem, params, form, solver):
         """Re-solve Lemma 6 (or tune it on the grid) for the sampled predictor of these parameters."""
         sampled = self.sampled(params)
         if params["tuning"] == "grid":

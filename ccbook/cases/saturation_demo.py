@@ -74,7 +74,7 @@ class SaturationDemo(Case):
         """The compiled design of section 2.3 for this state box."""
         return SaturationDesign(A, B, self.polytope(params), through_x0=True)
 
-    def solve_problem(self, problem, params, *, form, solver) -> Design:
+    def solve_problem(self, problem, params, form, solver) -> Design:
         """Re-solve for u_max and x0."""
         return problem.solve(params["u_max"], params["x0"], solver)
 
