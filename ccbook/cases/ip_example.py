@@ -2,11 +2,16 @@
 
 The plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w is described on the box |x_i| < x̄_i by
 the convex polytopic method (:mod:`ccbook.core.lpv`), predicted by (31)/(35)
-(:mod:`ccbook.methods.interval.predictor`), stabilised by Lemma 6 (:mod:`ccbook.methods.interval.feedback`)
-inside the safe set ℛ and by the MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The
-controller measures nothing: it runs the predictor from the initial interval
-(:mod:`ccbook.methods.interval.controller`). The true plant is integrated by explicit Euler with w(t) = a
-sin(ωt) + b.
+(:mod:`ccbook.methods.interval.predictor`), stabilised by the feedback (37) inside the safe set ℛ and by the
+MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The controller measures nothing: it runs
+the predictor from the initial interval (:mod:`ccbook.methods.interval.controller`). The true plant is
+integrated by explicit Euler with w(t) = a sin(ωt) + b.
+
+Forms: ``valid`` (default) is the certified design of :mod:`ccbook.methods.interval.certified` (invariance
+of ℛ on every affine piece of (35)); ``dissipation`` is the workbook's dissipation form of Lemma 6 and
+``thesis`` the printed (38a)–(38b) (:mod:`ccbook.methods.interval.feedback`), both judged by the same
+exact conditions. Every design also carries the hand-over checks of the switched law
+(:mod:`ccbook.methods.interval.handover`): the MPC phase from z0 is checked sample by sample.
 
 c21 defaults to 0.02, the value for which the thesis's printed vertices (±0.14 at (2, 1)) are the
 polytopic description; the printed model's 0.2 gives ±1.4 and an interval width that no input can
@@ -16,6 +21,7 @@ bound (chapter 4's notebook shows both).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -24,8 +30,10 @@ from ccbook.cases.base import Case, Param
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
+from ccbook.methods.interval.certified import CertifiedIntervalDesign
 from ccbook.methods.interval.controller import IntervalPredictorController
 from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.handover import handover_checks
 from ccbook.methods.interval.mpc import IntervalMPC
 from ccbook.methods.interval.predictor import IntervalPredictor
 from ccbook.sim.controllers import Linear
@@ -33,7 +41,10 @@ from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import IpExamplePlant
 
-__all__ = ["IpExample", "inclusion_violations"]
+__all__ = ["IpExample", "inclusion_violations", "HANDOVER_STEPS"]
+
+#: most samples the MPC phase may take from z0 before the hand-over check fails
+HANDOVER_STEPS = 400
 
 
 def inclusion_violations(traj, tol: float = 1e-9) -> int:
@@ -60,18 +71,30 @@ class IpExample(Case):
         Param(
             "alpha",
             0.03,
-            "decrease rate α of (38): in (0, 1) for the valid form",
+            "decrease rate α of (38): in (0, 1) for the dissipation form",
             low=0.0,
             slider=(0.005, 0.1, 0.005),
         ),
-        Param("r0_bound", 40.0, "μ of R̃0 ⪯ μX1 (a tuning constant)", low=0.0, slider=(5.0, 320.0, 5.0)),
+        Param(
+            "r0_bound",
+            40.0,
+            "μ of R̃0 ⪯ μX1 (a tuning constant, forms dissipation and thesis)",
+            low=0.0,
+            slider=(5.0, 320.0, 5.0),
+        ),
         Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0)),
         Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
-        Param("form", "valid", "Lemma 6 form", choices=("valid", "thesis"), toggle=True),
+        Param(
+            "form",
+            "valid",
+            "valid: certified per-piece invariance; dissipation: Lemma 6 (workbook); thesis: printed (38)",
+            choices=("valid", "dissipation", "thesis"),
+            toggle=True,
+        ),
         Param(
             "tuning",
             "fixed",
-            "fixed (alpha, r0_bound) or the best of a grid",
+            "fixed (alpha, r0_bound) or the best of a grid (forms dissipation and thesis)",
             choices=("fixed", "grid"),
             toggle=True,
         ),
@@ -94,7 +117,7 @@ class IpExample(Case):
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
     )
-    forms = ("valid", "thesis")
+    forms = ("valid", "dissipation", "thesis")
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
@@ -136,31 +159,55 @@ class IpExample(Case):
         """(35) for the parameters' h, u_max and Euler step."""
         return self.predictor(params).sample(params["h"], params["u_max"], params["dt"])
 
-    def designer(self, params, form: str = "valid", fresh: bool = False) -> IntervalFeedbackDesign:
-        """The compiled Lemma 6 problem for this form and constraint box (kept on the instance)."""
+    def designer(self, params, form: str = "valid", fresh: bool = False):
+        """The compiled design problem for this form and box (kept on the instance).
+
+        ``valid``: :class:`CertifiedIntervalDesign`; the other forms: :class:`IntervalFeedbackDesign`.
+        """
+        form = self.check_form(form)
         key = (form, tuple(params["x_bar"]))
         if fresh or key not in self._designers:
-            designer = IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
+            box = self.polytope(params)
+            designer = (
+                CertifiedIntervalDesign(2, 1, box)
+                if form == "valid"
+                else IntervalFeedbackDesign(2, 1, box, form)
+            )
             if fresh:
                 return designer
             self._designers[key] = designer
         return self._designers[key]
 
-    def _solve(self, designer, params):
+    def _solve(self, designer, params, solver):
         sampled = self.sampled(params)
-        if params["tuning"] == "grid":
-            return designer.tune(sampled, gamma=params["gamma"])
-        return designer.solve(sampled, params["alpha"], params["r0_bound"], params["gamma"])
+        if isinstance(designer, CertifiedIntervalDesign):
+            design = designer.solve(sampled, solver=solver)
+        elif params["tuning"] == "grid":
+            design = designer.tune(sampled, gamma=params["gamma"], solver=solver)
+        else:
+            design = designer.solve(sampled, params["alpha"], params["r0_bound"], params["gamma"], solver)
+        return self.with_handover(design, params)
+
+    def with_handover(self, design, params):
+        """The design with the hand-over checks of the switched law from z0 added (module docstring)."""
+        law = self.controller("switched", design, params)
+        checks, facts = handover_checks(law, self.designer(params, "valid").faces, HANDOVER_STEPS)
+        return replace(
+            design,
+            checks={**design.checks, **checks},
+            scalars={**design.scalars, **facts},
+            params={**design.params, "z0": tuple(params["z0"])},
+        )
 
     def design(self, params, form=None, solver="CLARABEL"):
-        """Re-solve Lemma 6 (the compiled problem) for these parameters."""
+        """Solve the design of this form on the compiled problem, with the hand-over checks."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form), params)
+        return self._solve(self.designer(params, form), params, solver)
 
     def rebuild(self, params, form=None, solver="CLARABEL"):
-        """Compile Lemma 6 again and solve it."""
+        """Compile the design problem again and solve it."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form, fresh=True), params)
+        return self._solve(self.designer(params, form, fresh=True), params, solver)
 
     def mpc(self, params) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M))."""
@@ -236,7 +283,7 @@ class IpExample(Case):
         return simulate(plant, law, params["x0"], params["t_final"], params["dt"], self.disturbance(params))
 
     def thesis_runs(self, params, hs=(0.1, 0.2, 0.3, 0.5)) -> dict:
-        """For each h: the grid-tuned design and the switched and MPC-always runs (Figures 16–18)."""
+        """For each h: the design (parameters' form), the switched and MPC-always runs (Figs. 16–18)."""
         out = {}
         for h in hs:
             p = dict(params, h=h, tuning="grid")

@@ -5,7 +5,8 @@ V(ẑ) = ẑᵀPẑ, P = X1⁻¹ diagonal, the gains are K_i = Y_iᵀ X1⁻¹ an
 
 Notes
 -----
-**Workbook form** (``form="valid"``, the default). For diagonal P, V(ẑ) = V(ẑ⁺) + V(ẑ⁻) and
+**Dissipation form** (``form="dissipation"``, the default here; the case's default is the certified
+design of :mod:`ccbook.methods.interval.certified`). For diagonal P, V(ẑ) = V(ẑ⁺) + V(ẑ⁻) and
 ẑ = ẑ⁺ − ẑ⁻, so the closed loop is ẑ_{k+1} = M1 ẑ⁺ + M2 ẑ⁻ + S̃1 d_k with
 M1 = Ā0 + 𝒢𝒜1 + B̄(K0 + K1), M2 = 𝒢𝒜2 − Ā0 + B̄(K2 − K0), S̃1 = I + B̄S1. The dissipation inequality
 
@@ -53,7 +54,7 @@ from ccbook.thesis.lemma6 import printed_lmis, stack
 
 __all__ = ["IntervalFeedbackDesign", "interval_faces", "safe_ellipsoid"]
 
-FORMS = ("valid", "thesis")
+FORMS = ("dissipation", "thesis")
 
 
 class IntervalFeedbackDesign:
@@ -65,14 +66,14 @@ class IntervalFeedbackDesign:
         Plant state and input dimensions (the predictor has 2n states).
     polytope : Polytope
         The state constraints 𝒳 = {x : b x ≤ 1} of (29).
-    form : {"valid", "thesis"}
+    form : {"dissipation", "thesis"}
     theta : float
         Share of u_max granted to the state part of û in Assumption 5 (the rest to S1 d_k).
     """
 
-    def __init__(self, n: int, p: int, polytope: Polytope, form: str = "valid", theta: float = 0.9):
+    def __init__(self, n: int, p: int, polytope: Polytope, form: str = "dissipation", theta: float = 0.9):
         if form not in FORMS:
-            raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+            raise InvalidInput("form", form, "must be 'dissipation' or 'thesis'")
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
         if not 0.0 < theta < 1.0:
@@ -91,7 +92,7 @@ class IntervalFeedbackDesign:
         }
         var = {"x1": cp.Variable(m, name="x1"), "r0": cp.Variable(m, name="r0")}
         var.update({f"Y{i}": cp.Variable((m, p), name=f"Y{i}") for i in range(4)})
-        if form == "valid":
+        if form == "dissipation":
             par.update(
                 dbar=cp.Parameter((m, 1), name="dbar"),
                 rho=cp.Parameter(nonneg=True, name="rho"),
@@ -100,7 +101,7 @@ class IntervalFeedbackDesign:
             )
             var.update(t=cp.Variable(m, name="t"), N=cp.Variable((m, m), name="N"))
             var.update(N1=cp.Variable((m, m), symmetric=True), N2=cp.Variable((m, m), symmetric=True))
-            lmis = self._valid_lmis(m, p)
+            lmis = self._dissipation_lmis(m, p)
         else:
             par["gamma"] = cp.Parameter(nonneg=True, name="gamma")
             var.update({k: cp.Variable(m, name=k) for k in ("q0", "q1", "q2", "r1", "r2", "r3")})
@@ -110,7 +111,7 @@ class IntervalFeedbackDesign:
             f"lemma 6 ({form})", var, par, lmis, objective=lambda v: cp.sum(cp.log(v["x1"]))
         )
 
-    def _valid_lmis(self, m: int, p: int) -> list[Lmi]:
+    def _dissipation_lmis(self, m: int, p: int) -> list[Lmi]:
         Z = np.zeros((m, m))
 
         def decrease(v):
@@ -181,7 +182,7 @@ class IntervalFeedbackDesign:
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
         alpha = float(alpha)
-        if self.form == "valid" and not 0.0 < alpha < 1.0:
+        if self.form == "dissipation" and not 0.0 < alpha < 1.0:
             raise InvalidInput("alpha", alpha, "must lie in (0, 1): V(ẑ⁺) ≤ (1 − α)V(ẑ) + … needs 1 − α ≥ 0")
         if not alpha > 0:
             raise InvalidInput("alpha", alpha, "must be positive")

@@ -5,7 +5,10 @@
 - ``safe_set_in_constraints``: every interval [x̲, x̄] with ẑ ∈ ℛ lies in 𝒳, i.e. max over ℛ of
   r_i ẑ = (ρ r_i X1 r_iᵀ)^½ ≤ 1 with r_i = (−b_i⁻, b_i⁺) (the corrected (39));
 - ``input_bound_on_safe_set``: Assumption 5, |û| ≤ u_max on ℛ, bounded orthant by orthant;
-- ``discretisation_budget`` (workbook form): an a-priori bound of d_kᵀX1⁻¹d_k over ℛ, which must be
+- ``per_piece_worst_level``, ``inter_sample_in_constraints``, ``predictor_metzler``,
+  ``comparison_bounds_nonnegative``: the exact conditions of :mod:`ccbook.methods.interval.pieces`, by
+  which every form is judged;
+- ``discretisation_budget`` (dissipation form): an a-priori bound of d_kᵀX1⁻¹d_k over ℛ, which must be
   ≤ 1 for ℛ to be invariant whatever the discretisation error does (see
   :mod:`ccbook.methods.interval.feedback`); the thesis form has its own ``(39) printed``.
 
@@ -24,6 +27,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ccbook.lmi.record import Check, Design
+from ccbook.methods.interval.certificate import invariance_checks
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 
 __all__ = ["interval_faces", "design_record", "thesis_constants", "orthant_gains"]
@@ -69,7 +73,7 @@ def design_record(designer, sampled, sol, values, params, solver) -> Design:
     mats = {"X1": np.diag(x1), "P": P, "K0": K[0], "K1": K[1], "K2": K[2], "S1": K[3]}
     scal = {"alpha": alpha, "r0_bound": mu, "log_det_X1": float(np.sum(np.log(x1)))}
     checks = {}
-    if designer.form == "valid":
+    if designer.form == "dissipation":
         R0 = P @ np.diag(sol.values["r0"]) @ P
         rho = values["rho"]
         s1d_max = (1 - designer.theta) * sampled.u_max
@@ -109,6 +113,15 @@ def design_record(designer, sampled, sol, values, params, solver) -> Design:
         ratio,
         "max over ℛ of |û_j| / u_max,j ≤ 1 (Assumption 5)",
     )
+    exact, facts = invariance_checks(sampled, mats, designer.faces, rho)
+    for key in (
+        "per_piece_worst_level",
+        "inter_sample_in_constraints",
+        "predictor_metzler",
+        "comparison_bounds_nonnegative",
+    ):
+        checks[key] = exact[key]
+    scal.update(facts)
     return sol.to_design(f"lemma 6 ({designer.form})", designer.form, mats, scal, checks, params)
 
 

@@ -1,0 +1,285 @@
+"""A certified design of the IP-based feedback (37): invariance of ℛ imposed on every piece of (35).
+
+ℛ = {ẑ : ẑᵀX⁻¹ẑ ≤ 1}, X diagonal, and the law û = K0 ẑ + K1 ẑ⁺ + K2 ẑ⁻ (S1 = 0), K_i = Y_iᵀX⁻¹.
+The discretisation error is not a budget checked after the solve: it is part of the map that is
+solved for. On the orthant s of ẑ, (35) under (37) is
+
+    ẑ₊ = (Ā0 + 𝒢G_s + B̄K_s) ẑ + δ_k + Φ̃ w,    w = diag(σ) c,    c = (C_s + ℬK_s) ẑ + δ,
+
+Φ̃ = diag(−1, …, 1) Φ*, σ the sign pattern of the velocity c (:mod:`ccbook.methods.interval.pieces`), so
+w_j² ≤ c_j² for every σ. Invariance — V(ẑ₊) ≤ 1 whenever V(ẑ) ≤ 1, for every w allowed — follows by the
+S-procedure with one multiplier λ for ℛ and a diagonal multiplier U⁻¹ ⪰ 0 for w_j² ≤ c_j²; a Schur
+complement and the congruence diag(X, 1, U, I, I) give one LMI per orthant, linear in (X, Y_i, U_s):
+
+    [ λX     0      0       XA_sᵀ + Y_sB̄ᵀ   XC_sᵀ + Y_sℬᵀ ]
+    [ ⋆    1 − λ    0          δ_kᵀ              δᵀ       ]
+    [ ⋆      ⋆      U_s        U_sΦ̃ᵀ             0        ]  ⪰ 0,     Y_s = Y0 + S Y1 − (I − S) Y2.
+    [ ⋆      ⋆      ⋆           X                0        ]
+    [ ⋆      ⋆      ⋆           ⋆               U_s       ]
+
+With it: every interval of ℛ inside a shrunk box, r_i X r_iᵀ ≤ κ_i² (κ leaves room for the motion
+between samples), |u| ≤ u_max on ℛ (Y_sᵀX⁻¹Y_s ≤ u_max², one LMI per orthant), trace X maximised.
+
+Notes
+-----
+λ enters as λX, so it is searched: a fixed list of values, stopped early when trace X reaches the cap the
+box allows. κ starts at 1 and is lowered by the measured inter-sample excursion, at most
+``KAPPA_STEPS`` times. ẑ is scaled by the box (ζ = Tẑ, T = diag(1/x̄, 1/x̄)) so that every block is of
+order one; Clarabel then solves it reliably (unscaled, it stops with numerical errors at small h).
+The h-dependent matrices enter as Parameters: the problem is compiled once, for every h.
+
+The certificate is not the solver's word: the Design's checks evaluate, with numpy, the exact worst case
+of V(ẑ₊) over ℛ on each of the 2^{2n} × 2^{2n} affine pieces, the inter-sample bound, ℛ in 𝒳 and
+|u| ≤ u_max on ℛ in closed form (:func:`ccbook.methods.interval.pieces.invariance_checks`).
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from ccbook.core.sets import Polytope
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.program import Lmi, LmiProgram, block, diag
+from ccbook.lmi.record import Design
+from ccbook.methods.interval.certificate import invariance_checks
+from ccbook.methods.interval.intersample import excursion_peak
+from ccbook.methods.interval.pieces import closed_loop_pieces
+from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
+from ccbook.methods.interval.safe_set import interval_faces
+
+__all__ = ["CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
+
+#: the values of the S-procedure multiplier λ the bounded 1-D search may try (at most all of them)
+LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
+#: most corrections of the box margin κ by the inter-sample excursion
+KAPPA_STEPS = 4
+
+
+class CertifiedIntervalDesign:
+    """The per-piece invariance design for one plant size and box, compiled once, re-solved per h.
+
+    Parameters
+    ----------
+    n, p : int
+        Plant dimensions (the predictor has 2n states).
+    polytope : Polytope
+        𝒳 of (29); ẑ is scaled by its half-widths (a box is expected, any polytope works).
+
+    Examples
+    --------
+    >>> from ccbook import get_case
+    >>> case = get_case("ip-example")
+    >>> params = case.parse({"h": 0.3})
+    >>> design = case.design(params)
+    >>> design.certified, design.checks["per_piece_worst_level"].value <= 1
+    (True, True)
+    """
+
+    def __init__(self, n: int, p: int, polytope: Polytope):
+        if polytope.n != n:
+            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
+        self.n, self.p, self.polytope = n, p, polytope
+        self.faces = interval_faces(polytope)
+        m, k = 2 * n, self.faces.shape[0]
+        reach = np.max(np.abs(polytope.b), axis=0)
+        self.T = np.diag(np.concatenate([reach, reach]))  # ζ = T ẑ: the box becomes |ζ| ≤ 1
+        self.Tinv = np.linalg.inv(self.T)
+        par = {f"A{i}": cp.Parameter((m, m), name=f"A{i}") for i in range(2**m)}
+        par.update({f"C{i}": cp.Parameter((m, m), name=f"C{i}") for i in range(2**m)})
+        par.update(
+            Phi=cp.Parameter((m, m), name="Phi"),
+            Bbar=cp.Parameter((m, p), name="Bbar"),
+            calB=cp.Parameter((m, p), name="calB"),
+            dk=cp.Parameter((m, 1), name="delta_k"),
+            delta=cp.Parameter((m, 1), name="delta"),
+            faces2=cp.Parameter((k, m), name="faces^2"),
+            kappa2=cp.Parameter(k, nonneg=True, name="kappa^2"),
+            u2=cp.Parameter(p, nonneg=True, name="u_max^2"),
+            lam=cp.Parameter(nonneg=True, name="lambda"),
+        )
+        var = {"x": cp.Variable(m, name="x")}
+        var.update({f"Y{i}": cp.Variable((m, p), name=f"Y{i}") for i in range(3)})
+        var.update({f"U{i}": cp.Variable(m, name=f"U{i}") for i in range(2**m)})
+        lmis = []
+        for i, s in enumerate(sign_patterns(m)):
+            lmis.append(
+                Lmi(f"invariance [{i}]", lambda v, i=i, s=s: _invariance(v, i, s), False, positive=True)
+            )
+            lmis.append(
+                Lmi(
+                    f"|u| <= u_max on R [{i}]",
+                    lambda v, s=s: block([[diag(v["u2"]), _ys(v, s).T], [None, diag(v["x"])]]),
+                    strict=False,
+                    positive=True,
+                )
+            )
+        lmis.append(
+            Lmi(
+                "R in shrunk box",
+                lambda v: v["faces2"] @ v["x"] - v["kappa2"],
+                strict=False,
+                elementwise=True,
+            )
+        )
+        self.lmis = lmis
+        self.program = LmiProgram("certified interval feedback", var, par, lmis, lambda v: cp.sum(v["x"]))
+
+    def parameter_values(self, sampled: SampledPredictor, lam: float, kappa) -> dict:
+        """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ."""
+        if sampled.n != self.n or sampled.ip.p != self.p:
+            raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
+        if not 0.0 < lam < 1.0:
+            raise InvalidInput("lam", lam, "must lie in (0, 1): the multiplier λ of the S-procedure")
+        ip, T, Ti = sampled.ip, self.T, self.Tinv
+        values = {}
+        for i, s in enumerate(sign_patterns(2 * self.n)):
+            Gs = ip.calA1 * s - ip.calA2 * (1.0 - s)
+            values[f"A{i}"] = T @ (sampled.Abar + sampled.G @ Gs) @ Ti
+            values[f"C{i}"] = T @ (ip.calA0 + Gs) @ Ti
+        sign = np.concatenate([-np.ones(self.n), np.ones(self.n)])
+        values.update(
+            Phi=T @ (sign[:, None] * sampled.Phi) @ Ti,
+            Bbar=T @ sampled.Bbar,
+            calB=T @ ip.calB,
+            dk=(T @ sampled.delta_k).reshape(-1, 1),
+            delta=(T @ ip.delta).reshape(-1, 1),
+            faces2=(self.faces @ Ti) ** 2,
+            kappa2=np.asarray(kappa, dtype=float) ** 2,
+            u2=sampled.u_max**2,
+            lam=float(lam),
+        )
+        return values
+
+    def _cap(self, kappa) -> float:
+        """The largest trace X the shrunk box allows (each x_j ≤ min over faces of κ_i²/r_ij²)."""
+        f2 = (self.faces @ self.Tinv) ** 2
+        with np.errstate(divide="ignore"):
+            top = np.where(f2 > 0, (np.asarray(kappa)[:, None] ** 2) / f2, np.inf).min(axis=0)
+        return float(np.sum(top))
+
+    def _search(self, sampled, kappa, solver, lams):
+        """The best λ of ``lams`` (sorted) by a bounded unimodal walk from the middle; (λ, Solution) or None.
+
+        Start at the middle value and its upper neighbour, walk in the direction in which trace X grows and
+        stop when it falls or the box's cap is reached; if neither start is feasible, try the rest in turn.
+        """
+        lams = sorted(lams)
+        cap = self._cap(kappa) * (1.0 - 1e-6)
+        tried: dict[int, object] = {}
+
+        def value(j):
+            if j not in tried:
+                try:
+                    tried[j] = self.program.solve(
+                        self.parameter_values(sampled, lams[j], kappa), solver=solver
+                    )
+                except InfeasibleDesign:
+                    tried[j] = None
+            return -np.inf if tried[j] is None else tried[j].objective
+
+        mid = max(0, (len(lams) - 1) // 2)
+        order = [mid, mid + 1] if mid + 1 < len(lams) else [mid]
+        best = max(order, key=value)
+        if value(best) == -np.inf:
+            order = [j for j in range(len(lams)) if j not in tried]
+            best = next((j for j in order if value(j) > -np.inf), None)
+            if best is None:
+                return None
+        step = 1 if best + 1 < len(lams) and value(best + 1) > value(best - 1 if best > 0 else best) else -1
+        j = best
+        while value(best) < cap and 0 <= j + step < len(lams) and value(j + step) > value(best):
+            j += step
+            best = j
+        return lams[best], tried[best]
+
+    def solve(self, sampled: SampledPredictor, solver: str = "CLARABEL", lam: float | None = None) -> Design:
+        """Search λ, solve, shrink κ by the inter-sample excursion; returns the checked :class:`Design`.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            Carries h, the disturbance bounds, u_max and the engine's step.
+        solver : str
+        lam : float, optional
+            Use this λ instead of the search over :data:`LAMBDAS`.
+
+        Raises
+        ------
+        InfeasibleDesign
+            No λ of the list gives a solution (the hint names the knobs).
+        """
+        lams = LAMBDAS if lam is None else (float(lam),)
+        kappa = np.ones(self.faces.shape[0])
+        params = {"h": sampled.h}
+        found, steps = None, 0
+        for steps in range(1, KAPPA_STEPS + 2):
+            best = self._search(sampled, kappa, solver, lams if found is None else (found[0],))
+            if best is None:
+                break
+            found = (best[0], best[1], kappa.copy())
+            peak = excursion_peak(self._pieces(sampled, best[1]), self._x(best[1]), self.faces, sampled)
+            if np.all(peak <= 1.0) or steps > KAPPA_STEPS:
+                break
+            kappa = np.clip(kappa - np.maximum(peak - 1.0, 0.0) - 1e-3, 0.05, 1.0)
+        if found is None:
+            raise InfeasibleDesign(
+                "certified interval feedback",
+                f"no multiplier λ in {lams} gives invariance of ℛ on every piece of (35)",
+                params,
+                hint="lower h, narrow the disturbance bounds (w_lo, w_hi) or raise u_max; "
+                "the notebook maps the certified region in (h, w_hi)",
+            )
+        lam, sol, kappa = found
+        return self._record(sampled, lam, sol, kappa, steps)
+
+    def _x(self, sol) -> np.ndarray:
+        """The diagonal of X in the predictor's own coordinates (X = T⁻¹ X_ζ T⁻¹)."""
+        return sol.values["x"] * np.diag(self.Tinv) ** 2
+
+    def _gains(self, sol) -> list[np.ndarray]:
+        """K_i = Y_iᵀ X_ζ⁻¹ T in the predictor's coordinates, shape (p, 2n)."""
+        return [(sol.values[f"Y{i}"].T / sol.values["x"]) @ self.T for i in range(3)]
+
+    def _pieces(self, sampled, sol):
+        return closed_loop_pieces(sampled, *self._gains(sol))
+
+    def _record(self, sampled, lam, sol, kappa, steps) -> Design:
+        x = self._x(sol)
+        K0, K1, K2 = self._gains(sol)
+        P = np.diag(1.0 / x)
+        mats = {"X1": np.diag(x), "P": P, "R": P, "K0": K0, "K1": K1, "K2": K2, "S1": np.zeros_like(K0)}
+        checks, facts = invariance_checks(sampled, mats, self.faces, 1.0)
+        scal = {
+            "lambda": lam,
+            "rho": 1.0,
+            "trace_X_scaled": float(np.sum(sol.values["x"])),
+            "kappa_steps": steps,
+        }
+        scal.update({f"kappa{i + 1}": float(v) for i, v in enumerate(kappa)})
+        scal.update(facts)
+        return sol.to_design("certified interval feedback", "valid", mats, scal, checks, {"h": sampled.h})
+
+
+def _ys(v, s):
+    """Y_s = Y0 + S Y1 − (I − S) Y2: K_s = Y_sᵀX⁻¹ is the gain on orthant s."""
+    return v["Y0"] + np.diag(s) @ v["Y1"] - np.diag(1.0 - s) @ v["Y2"]
+
+
+def _invariance(v, i, s):
+    """The LMI of the module docstring on orthant i (sign pattern s), in the scaled coordinates."""
+    m = len(s)
+    X, U, lam = diag(v["x"]), diag(v[f"U{i}"]), v["lam"]
+    Ys = _ys(v, s)
+    AX = v[f"A{i}"] @ X + v["Bbar"] @ Ys.T
+    CX = v[f"C{i}"] @ X + v["calB"] @ Ys.T
+    Z, z = np.zeros((m, m)), np.zeros((m, 1))
+    return block(
+        [
+            [lam * X, z, Z, AX.T, CX.T],
+            [None, 1.0 - lam, z.T, v["dk"].T, v["delta"].T],
+            [None, None, U, U @ v["Phi"].T, Z],
+            [None, None, None, X, Z],
+            [None, None, None, None, U],
+        ]
+    )
