@@ -1,10 +1,10 @@
-"""Shared LMI machinery: symmetric block assembly, margins, solving, and the numpy re-check.
+"""Shared LMI machinery: named LMIs, margins, solving, and the numpy re-check.
 
 An LMI is written once, as a function ``build(v)`` of a mapping ``v`` from names to values. At
 compile time ``v`` holds cvxpy Variables and Parameters and ``build`` returns a cvxpy expression;
 after the solve the same function is called with plain numpy arrays, so the re-check evaluates
 exactly the matrix the solver saw, with numpy alone. :func:`block`, :func:`he` and :func:`diag`
-work on both kinds of value.
+(:mod:`ccbook.lmi.blocks`, re-exported here) work on both kinds of value.
 
 Margins
 -------
@@ -26,6 +26,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import CcbookError, InfeasibleDesign
+from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin
 
 __all__ = [
@@ -45,72 +46,6 @@ __all__ = [
 DEFAULT_MARGIN = 1e-6
 DEFAULT_TIGHTEN = 1e-7
 _SYMMETRY_RTOL = 1e-9
-
-
-def _is_cvx(x: Any) -> bool:
-    return isinstance(x, cp.Expression)
-
-
-def he(M):
-    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions."""
-    return M + M.T
-
-
-def diag(x):
-    """A diagonal matrix from a vector (numpy or cvxpy)."""
-    return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
-
-
-def diagonal(M):
-    """The diagonal of a square matrix as a vector (numpy or cvxpy)."""
-    return cp.diag(M) if _is_cvx(M) else np.diag(np.asarray(M, dtype=float))
-
-
-def logdet(X):
-    """Log det X (numpy, via Cholesky; −inf if X is not positive definite) or cvxpy's log_det."""
-    if _is_cvx(X):
-        return cp.log_det(X)
-    try:
-        L = np.linalg.cholesky(np.asarray(X, dtype=float))
-    except np.linalg.LinAlgError:
-        return -np.inf
-    return float(2.0 * np.sum(np.log(np.diag(L))))
-
-
-def block(rows: Sequence[Sequence[Any]]):
-    """Assemble a symmetric block matrix from its upper triangle.
-
-    Parameters
-    ----------
-    rows : sequence of sequences
-        Square grid of blocks; entries below the diagonal may be ``None`` (the ⋆ of the thesis) and
-        are then filled with the transpose of the mirrored block. Scalars on the diagonal are
-        promoted to 1 × 1 blocks.
-
-    Returns
-    -------
-    numpy.ndarray or cvxpy.Expression
-        The assembled matrix (cvxpy if any block is a cvxpy expression).
-    """
-    m = len(rows)
-    grid = [[None] * m for _ in range(m)]
-    for i in range(m):
-        if len(rows[i]) != m:
-            raise CcbookError(f"block(): row {i} has {len(rows[i])} blocks, expected {m}")
-        for j in range(m):
-            entry = rows[i][j]
-            if entry is None:
-                if j >= i:
-                    raise CcbookError(f"block(): block ({i}, {j}) on or above the diagonal is None")
-                entry = grid[j][i].T
-            elif i == j and np.ndim(entry) == 0 and not _is_cvx(entry):
-                entry = np.array([[float(entry)]])
-            elif _is_cvx(entry) and entry.ndim < 2:
-                entry = cp.reshape(entry, (1, 1), order="C")
-            grid[i][j] = entry
-    if any(_is_cvx(e) for row in grid for e in row):
-        return cp.bmat(grid)
-    return np.block([[np.asarray(e, dtype=float) for e in row] for row in grid])
 
 
 @dataclass(frozen=True)
@@ -190,7 +125,7 @@ class Solution:
     solve_time: float
     margins: Mapping[str, Margin] = field(default_factory=dict)
 
-    def to_design(self, name, form, matrices, scalars=None, checks=None, params=None) -> Design:
+    def to_design(self, name, form, matrices, *, scalars=None, checks=None, params=None) -> Design:
         """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""
         return Design(
             name,
@@ -231,6 +166,7 @@ class LmiProgram:
         name: str,
         variables: Mapping[str, cp.Variable],
         parameters: Mapping[str, cp.Parameter],
+        *,
         lmis: Sequence[Lmi],
         objective: Callable[[Mapping[str, Any]], Any] | None = None,
         margin: float = DEFAULT_MARGIN,
@@ -271,6 +207,7 @@ class LmiProgram:
         values: Mapping[str, Any],
         solver: str = "CLARABEL",
         require: bool = True,
+        *,
         params: Mapping[str, Any] | None = None,
         hint: str | None = None,
         **options,
@@ -308,14 +245,14 @@ class LmiProgram:
                 f"the solver {solver} stopped without a solution ({_first_line(exc)}); "
                 "Clarabel reports most infeasible problems this way",
                 params,
-                hint,
+                hint=hint,
                 status="solver_error",
             ) from None
         elapsed = time.perf_counter() - start
         status = self.problem.status
         if status != cp.OPTIMAL:
             raise InfeasibleDesign(
-                self.name, f"solver {solver} returned status {status!r}", params, hint, status
+                self.name, f"solver {solver} returned status {status!r}", params, hint=hint, status=status
             )
         point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
@@ -328,7 +265,7 @@ class LmiProgram:
                 f"solver {solver} returned a point that fails the numpy re-check: LMI "
                 f"{worst.name!r} has largest eigenvalue {worst.max_eig:.3g} (needs ≤ {worst.bound:.3g})",
                 params,
-                hint or "try solver='CLARABEL' or a larger margin",
+                hint=hint or "try solver='CLARABEL' or a larger margin",
                 status="recheck_failed",
             )
         return Solution(point, float(self.problem.value), status, solver, elapsed, margins)

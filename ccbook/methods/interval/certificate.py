@@ -18,7 +18,7 @@ from ccbook.methods.interval.predictor import SampledPredictor
 __all__ = ["invariance_checks"]
 
 
-def invariance_checks(sampled: SampledPredictor, matrices, faces, level: float) -> tuple[dict, dict]:
+def invariance_checks(sampled: SampledPredictor, matrices, *, faces, level: float) -> tuple[dict, dict]:
     """The hypotheses of the certificate of ℛ = {ẑᵀX1⁻¹ẑ ≤ level} under (37), each a :class:`Check`.
 
     Parameters
@@ -41,11 +41,11 @@ def invariance_checks(sampled: SampledPredictor, matrices, faces, level: float) 
     """
     ip = sampled.ip
     x = np.diag(np.asarray(matrices["X1"], dtype=float)) * float(level)
-    pieces = closed_loop_pieces(sampled, *(matrices[k] for k in ("K0", "K1", "K2", "S1")))
+    pieces = closed_loop_pieces(sampled, matrices)
     upper, lower = worst_level(pieces.A, pieces.e, x)
     reach = float(np.max(support(np.asarray(faces, dtype=float), x)))
     u_ratio = float(np.max(input_peak(pieces, x) / sampled.u_max))
-    excursion = float(np.max(excursion_peak(pieces, x, faces, sampled)))
+    excursion = float(np.max(excursion_peak(sampled, pieces, x, faces=faces)))
     W = ip.calA0 + ip.lipschitz
     off = ~np.eye(W.shape[0], dtype=bool)
     metzler = float(min(np.min(ip.calA0[off]), np.min(W[off])))

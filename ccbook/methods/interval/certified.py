@@ -104,7 +104,9 @@ class CertifiedIntervalDesign:
         lmis = []
         for i, s in enumerate(sign_patterns(m)):
             lmis.append(
-                Lmi(f"invariance [{i}]", lambda v, i=i, s=s: _invariance(v, i, s), False, positive=True)
+                Lmi(
+                    f"invariance [{i}]", lambda v, i=i, s=s: _invariance(v, i, s), strict=False, positive=True
+                )
             )
             lmis.append(
                 Lmi(
@@ -123,7 +125,9 @@ class CertifiedIntervalDesign:
             )
         )
         self.lmis = lmis
-        self.program = LmiProgram("certified interval feedback", var, par, lmis, lambda v: cp.sum(v["x"]))
+        self.program = LmiProgram(
+            "certified interval feedback", var, par, lmis=lmis, objective=lambda v: cp.sum(v["x"])
+        )
 
     def parameter_values(self, sampled: SampledPredictor, lam: float, kappa) -> dict:
         """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ."""
@@ -193,7 +197,9 @@ class CertifiedIntervalDesign:
             best = j
         return lams[best], tried[best]
 
-    def solve(self, sampled: SampledPredictor, solver: str = "CLARABEL", lam: float | None = None) -> Design:
+    def solve(
+        self, sampled: SampledPredictor, *, solver: str = "CLARABEL", lam: float | None = None
+    ) -> Design:
         """Search λ, solve, shrink κ by the inter-sample excursion; returns the checked :class:`Design`.
 
         Parameters
@@ -218,7 +224,7 @@ class CertifiedIntervalDesign:
             if best is None:
                 break
             found = (best[0], best[1], kappa.copy())
-            peak = excursion_peak(self._pieces(sampled, best[1]), self._x(best[1]), self.faces, sampled)
+            peak = excursion_peak(sampled, self._pieces(sampled, best[1]), self._x(best[1]), faces=self.faces)
             if np.all(peak <= 1.0) or steps > KAPPA_STEPS:
                 break
             kappa = np.clip(kappa - np.maximum(peak - 1.0, 0.0) - 1e-3, 0.05, 1.0)
@@ -242,14 +248,14 @@ class CertifiedIntervalDesign:
         return [(sol.values[f"Y{i}"].T / sol.values["x"]) @ self.T for i in range(3)]
 
     def _pieces(self, sampled, sol):
-        return closed_loop_pieces(sampled, *self._gains(sol))
+        return closed_loop_pieces(sampled, dict(zip(("K0", "K1", "K2"), self._gains(sol))))
 
     def _record(self, sampled, lam, sol, kappa, steps) -> Design:
         x = self._x(sol)
         K0, K1, K2 = self._gains(sol)
         P = np.diag(1.0 / x)
         mats = {"X1": np.diag(x), "P": P, "R": P, "K0": K0, "K1": K1, "K2": K2, "S1": np.zeros_like(K0)}
-        checks, facts = invariance_checks(sampled, mats, self.faces, 1.0)
+        checks, facts = invariance_checks(sampled, mats, faces=self.faces, level=1.0)
         scal = {
             "lambda": lam,
             "rho": 1.0,
@@ -258,7 +264,9 @@ class CertifiedIntervalDesign:
         }
         scal.update({f"kappa{i + 1}": float(v) for i, v in enumerate(kappa)})
         scal.update(facts)
-        return sol.to_design("certified interval feedback", "valid", mats, scal, checks, {"h": sampled.h})
+        return sol.to_design(
+            "certified interval feedback", "valid", mats, scalars=scal, checks=checks, params={"h": sampled.h}
+        )
 
 
 def _ys(v, s):

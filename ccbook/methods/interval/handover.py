@@ -58,7 +58,9 @@ def handover_checks(law, faces, max_steps: int = 400) -> tuple[dict, dict]:
         if law.log["mode"][-1] == 1.0:
             entry = k
             break
-        peak = max(peak, float(np.max(excursion_at(sampled, law.log["z"][-1], law.log["u"][-1], faces))))
+        peak = max(
+            peak, float(np.max(excursion_at(sampled, law.log["z"][-1], law.log["u"][-1], faces=faces)))
+        )
     law.reset()
     samples = max_steps if entry is None else entry
     reached = entry is not None

@@ -47,7 +47,7 @@ def excursion_matrix(sampled: SampledPredictor) -> np.ndarray:
     return Gamma
 
 
-def excursion_peak(pieces: Pieces, x, faces, sampled: SampledPredictor) -> np.ndarray:
+def excursion_peak(sampled: SampledPredictor, pieces: Pieces, x, *, faces) -> np.ndarray:
     """Upper bound of r_i z(τ) over ẑ_k ∈ ℛ and τ ∈ [0, h], per face r_i (shape (k,)).
 
     Per velocity entry the bound is a_j c_j⁺ + b_j c_j⁻ + φ_j|c_j| = max((a_j + φ_j)c_j, −(b_j + φ_j)c_j)
@@ -69,7 +69,7 @@ def excursion_peak(pieces: Pieces, x, faces, sampled: SampledPredictor) -> np.nd
     return peak
 
 
-def excursion_at(sampled: SampledPredictor, z, u, faces) -> np.ndarray:
+def excursion_at(sampled: SampledPredictor, z, u, *, faces) -> np.ndarray:
     """Upper bound of r_i z(τ) over τ ∈ [0, h] from one sample (ẑ_k, u_k) = (z, u), shape (k,)."""
     z = np.asarray(z, dtype=float)
     c = sampled.ip.velocity(z, u)

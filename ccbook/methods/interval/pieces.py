@@ -71,12 +71,12 @@ class Pieces:
     sigma: np.ndarray
 
 
-def closed_loop_pieces(sampled: SampledPredictor, K0, K1, K2, S1=None) -> Pieces:
-    """Every affine piece of (35) under (37) (see the module notes); S1 = 0 when omitted."""
+def closed_loop_pieces(sampled: SampledPredictor, gains) -> Pieces:
+    """Every affine piece of (35) under (37) (module notes); ``gains`` maps K0, K1, K2 (and S1, else 0)."""
     ip = sampled.ip
     m, p = 2 * ip.n, ip.p
-    K0, K1, K2 = (np.asarray(K, dtype=float).reshape(p, m) for K in (K0, K1, K2))
-    S1 = np.zeros((p, m)) if S1 is None else np.asarray(S1, dtype=float).reshape(p, m)
+    K0, K1, K2 = (np.asarray(gains[k], dtype=float).reshape(p, m) for k in ("K0", "K1", "K2"))
+    S1 = np.asarray(gains["S1"], dtype=float).reshape(p, m) if "S1" in gains else np.zeros((p, m))
     out = {key: [] for key in ("A", "e", "K", "k", "C", "c0", "s", "sigma")}
     for s in sign_patterns(m):
         Ks = K0 + K1 * s - K2 * (1.0 - s)
