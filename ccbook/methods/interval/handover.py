@@ -5,7 +5,7 @@ the true state or on the disturbance: it is fixed by ẑ_0 = (x̲_0, x̄_0), the
 MPC phase can therefore be checked exactly, sample by sample, before any simulation: the controller
 itself is stepped at t_k = kh (with no state) until ẑ_k enters ℛ, and at every MPC sample the interval
 and its motion over (t_k, t_k + h] must stay in 𝒳 (the bound of
-:func:`ccbook.methods.interval.pieces.excursion_at`); the applied input is clipped to |u| ≤ u_max by the
+:class:`ccbook.methods.interval.intersample.InterSample`); the applied input is clipped to |u| ≤ u_max by the
 controller. From the entry sample on, the design's own checks (invariance of ℛ, ℛ in 𝒳 between samples,
 |û| ≤ u_max on ℛ) take over.
 
@@ -20,7 +20,7 @@ import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Check
-from ccbook.methods.interval.intersample import excursion_at
+from ccbook.methods.interval.intersample import InterSample
 
 __all__ = ["handover_checks"]
 
@@ -50,6 +50,7 @@ def handover_checks(law, faces, max_steps: int = 400) -> tuple[dict, dict]:
         raise InvalidInput("max_steps", max_steps, "must be an integer ≥ 1")
     sampled = law.sampled
     zero = tuple(0.0 for _ in range(sampled.n))
+    bound = InterSample(sampled, faces)
     law.reset()
     entry = None
     peak = -np.inf
@@ -58,9 +59,7 @@ def handover_checks(law, faces, max_steps: int = 400) -> tuple[dict, dict]:
         if law.log["mode"][-1] == 1.0:
             entry = k
             break
-        peak = max(
-            peak, float(np.max(excursion_at(sampled, law.log["z"][-1], law.log["u"][-1], faces=faces)))
-        )
+        peak = max(peak, float(np.max(bound.peak(law.log["z"][-1], law.log["u"][-1]))))
     law.reset()
     samples = max_steps if entry is None else entry
     reached = entry is not None

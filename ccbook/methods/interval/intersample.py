@@ -21,11 +21,13 @@ right side over ℛ piece by piece: it is a maximum of linear functions of ẑ t
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import expm
 
+from ccbook.errors import InvalidInput
 from ccbook.methods.interval.pieces import Pieces, support
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 
-__all__ = ["excursion_matrix", "excursion_peak", "excursion_at"]
+__all__ = ["excursion_matrix", "excursion_peak", "InterSample"]
 
 
 def excursion_matrix(sampled: SampledPredictor) -> np.ndarray:
@@ -69,13 +71,64 @@ def excursion_peak(sampled: SampledPredictor, pieces: Pieces, x, *, faces) -> np
     return peak
 
 
-def excursion_at(sampled: SampledPredictor, z, u, *, faces) -> np.ndarray:
-    """Upper bound of r_i z(τ) over τ ∈ [0, h] from one sample (ẑ_k, u_k) = (z, u), shape (k,)."""
-    z = np.asarray(z, dtype=float)
-    c = sampled.ip.velocity(z, u)
-    faces = np.asarray(faces, dtype=float)
-    Gamma = excursion_matrix(sampled)
-    drift = np.maximum(faces, 0.0) @ Gamma @ np.maximum(c, 0.0) + np.maximum(
-        -faces, 0.0
-    ) @ Gamma @ np.maximum(-c, 0.0)
-    return faces @ z + drift + np.abs(faces) @ sampled.Phi @ np.abs(c)
+class InterSample:
+    """A sharper bound of one sample's inter-sample motion: fine sub-steps, Γ(τ)c tabulated.
+
+    For one sample (ẑ_k, u_k) the period is split into J sub-steps of δ = h/J. The sampled predictor
+    (35) of period δ under the same held u_k is an outer bound of (31) at every sub-step (the inclusion
+    argument of (35), applied J times), so x(t_k + jδ) lies in its j-th interval ẑ^{(j)}. Within a
+    sub-step, from ẑ^{(j)}, the drift r_iΓ(τ)c is evaluated, not bounded by c⁺: on a grid of the exact
+    flow (between grid points it moves by at most (Δ/2)|r_i| E |c|, E = e^{(𝒜0 + dI)δ} ≥ e^{𝒜0 τ}
+    entrywise, d = max(−diag 𝒜0)) and at every step of the engine's Euler recursion. For τ ∈ [0, δ]
+
+        r_i z(τ) ≤ r_i ẑ^{(j)} + max_τ r_iΓ(τ)c^{(j)} + |r_i|Φ*_δ|c^{(j)}|,
+
+    and the largest over j bounds the whole period.
+
+    Parameters
+    ----------
+    sampled : SampledPredictor
+    faces : ndarray, shape (k, 2n)
+    splits : int
+        J (reduced to the largest divisor of h/dt not above it when the engine's step is set).
+    grid : int
+        Intervals of the exact-flow grid within one sub-step.
+    """
+
+    def __init__(self, sampled: SampledPredictor, faces, splits: int = 10, grid: int = 40):
+        for name, val in (("splits", splits), ("grid", grid)):
+            if int(val) != val or val < 1:
+                raise InvalidInput(name, val, "must be an integer ≥ 1")
+        J = int(splits)
+        if sampled.dt is not None:
+            count = int(round(sampled.h / sampled.dt))
+            J = max(j for j in range(1, J + 1) if count % j == 0)
+        self.splits, self.faces = J, np.atleast_2d(np.asarray(faces, dtype=float))
+        self.sub = sampled.ip.sample(sampled.h / J, sampled.u_max, sampled.dt)
+        A0, m, step = sampled.ip.calA0, 2 * sampled.n, self.sub.h / int(grid)
+        piece = expm(np.block([[A0, np.eye(m)], [np.zeros((m, m)), np.zeros((m, m))]]) * step)
+        flow, gamma1 = piece[:m, :m], piece[:m, m:]
+        tables, G, E = [np.zeros((m, m))], np.zeros((m, m)), np.eye(m)
+        for _ in range(int(grid)):  # Γ(τ + Δ) = Γ(τ) + e^{𝒜0 τ} Γ(Δ)
+            G, E = G + E @ gamma1, E @ flow
+            tables.append(G)
+        if self.sub.dt is not None:
+            dt, M, P, G = self.sub.dt, np.eye(m) + self.sub.dt * A0, np.eye(m), np.zeros((m, m))
+            for _ in range(int(round(self.sub.h / dt))):  # Γ_E(j) = Σ_{i<j} (I + dt𝒜0)^i dt
+                G, P = G + dt * P, P @ M
+                tables.append(G)
+        self.rows = np.einsum("ij,tjk->tik", self.faces, np.array(tables))  # r_i Γ(τ), shape (T, k, m)
+        d = max(0.0, float(np.max(-np.diag(A0))))
+        self.slope = np.abs(self.faces) @ expm((A0 + d * np.eye(m)) * self.sub.h) * (step / 2.0)
+        self.drift = np.abs(self.faces) @ self.sub.Phi
+
+    def peak(self, z, u) -> np.ndarray:
+        """Upper bound of r_i z(τ) over τ ∈ [0, h] from the sample (z, u), shape (k,)."""
+        zj = np.asarray(z, dtype=float)
+        top = np.full(self.faces.shape[0], -np.inf)
+        for _ in range(self.splits):
+            c = self.sub.ip.velocity(zj, u)
+            here = self.faces @ zj + np.max(self.rows @ c, axis=0) + (self.slope + self.drift) @ np.abs(c)
+            top = np.maximum(top, here)
+            zj = self.sub.step(zj, u)
+        return top

@@ -4,7 +4,8 @@ Given ẑ_{k,0} = ẑ_k, choose s_0, …, s_{N−1} to minimise
 
     V_N = ẑ_{k,N}ᵀ W ẑ_{k,N} + Σ_{m<N} (ẑ_{k,m}ᵀ H ẑ_{k,m} + s_mᵀ M s_m)                         (44)
 
-subject to i) every predicted interval inside 𝒳 (r_i ẑ_{k,m} ≤ 1, r_i = (−b_i⁻, b_i⁺), m = 1…N),
+subject to i) every predicted interval inside 𝒳 (r_i ẑ_{k,m} ≤ 1, r_i = (−b_i⁻, b_i⁺), m = 1…N) and, in the
+workbook, also between the samples (the bound of :mod:`ccbook.methods.interval.intersample`, m = 0…N−1),
 ii) |s_m| ≤ u_max, iii) ẑ_{k,N} ∈ ℛ, with ẑ_{k,m+1} the predictor (35) itself.
 
 Notes ----- **Exact treatment of the piecewise-linear predictor.** (35) is affine on each region where the
@@ -34,6 +35,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.methods.interval.intersample import InterSample, excursion_matrix
 from ccbook.methods.interval.predictor import SampledPredictor
 from ccbook.methods.interval.safe_set import interval_faces
 
@@ -110,15 +112,14 @@ class IntervalMPC:
         N_, k = self.N, self.faces.shape[0]
         self._Q = np.kron(np.eye(N_), Hh)
         self._Q[-m:, -m:] = Wh
-        self._Fk = np.kron(np.eye(N_), self.faces)
         n_sign = (2 * N_ - 1) * m
         self.par = {
             "SG": cp.Parameter((n_sign, N_ * p), name="signs G"),
             "Sc": cp.Parameter(n_sign, name="signs c"),
             "QG": cp.Parameter((N_ * m, N_ * p), name="Q G"),
             "Qc": cp.Parameter(N_ * m, name="Q c"),
-            "FG": cp.Parameter((N_ * k, N_ * p), name="faces G"),
-            "Fc": cp.Parameter(N_ * k, name="faces c"),
+            "FG": cp.Parameter(((N_ + 1) * k, N_ * p), name="faces G"),
+            "Fc": cp.Parameter((N_ + 1) * k, name="faces c"),
             "LG": cp.Parameter((m, N_ * p), name="X1^-1/2 G_N"),
             "Lc": cp.Parameter(m, name="X1^-1/2 c_N"),
             "u_max": cp.Parameter(N_ * p, nonneg=True, name="u_max"),
@@ -127,7 +128,7 @@ class IntervalMPC:
         par = self.par
         u = cp.Variable(N_ * p, name="u")
         sT = cp.Variable(nonneg=True, name="terminal slack")
-        sX = cp.Variable(N_ * k, nonneg=True, name="state slack")
+        sX = cp.Variable((N_ + 1) * k, nonneg=True, name="state slack")
         cost = cp.sum_squares(par["QG"] @ u + par["Qc"]) + cp.sum_squares(np.kron(np.eye(N_), Mh) @ u)
         cost += PENALTY * (sT + cp.sum(sX))
         self._signs = par["SG"] @ u + par["Sc"] >= 0
@@ -151,18 +152,28 @@ class IntervalMPC:
         self.x1, self.rho = x1, float(rho)
         self._l = 1.0 / np.sqrt(x1)
         self.par["u_max"].value = np.tile(sampled.u_max, self.N)
+        self._between = InterSample(sampled, self.faces)
+        Gamma, Phi, r = excursion_matrix(sampled), sampled.Phi, self.faces
+        drift = np.abs(r) @ Phi
+        self._w_up = np.maximum(r, 0.0) @ Gamma + drift  # weight of c_j when c_j ≥ 0
+        self._w_down = -(np.maximum(-r, 0.0) @ Gamma + drift)  # weight of c_j when c_j < 0
         self.par["r"].value = np.sqrt(self.rho)
 
-    def prediction(self, z0, sz, sc) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(G, c, SG, Sc) on one region sequence: (ẑ_1; …; ẑ_N) = G u + c and SG u + Sc ≥ 0 inside it.
+    def prediction(self, z0, sz, sc) -> tuple[np.ndarray, ...]:
+        """(G, c, SG, Sc, FG, Fc) on one region sequence.
 
-        ``sz``, ``sc`` have shape (N, 2n) (the signs of ẑ_m and c_m, m = 0 … N−1); ``u`` stacks
-        u_0, …, u_{N−1}. The sign rows are those of ẑ_1 … ẑ_{N−1} and of c_0 … c_{N−1}.
+        (ẑ_1; …; ẑ_N) = G u + c, SG u + Sc ≥ 0 inside it, and FG u + Fc ≤ 1 is constraint i): the
+        inter-sample bound r_i ẑ_m + w(σ_m)ᵀc_m of every face over [t_m, t_m + h] (m = 0 … N−1; it is
+        linear because the sign σ_m of c_m is fixed in the region), then r_i ẑ_N ≤ 1. ``sz``, ``sc``
+        have shape (N, 2n) (the signs of ẑ_m and c_m, m = 0 … N−1); ``u`` stacks u_0, …, u_{N−1}.
+        The sign rows are those of ẑ_1 … ẑ_{N−1} and of c_0 … c_{N−1}.
         """
         m, p, N = 2 * self.n, self.p, self.N
         ip = self.sampled.ip
         G, c = np.zeros((N * m, N * p)), np.zeros(N * m)
         SG, Sc = np.zeros(((2 * N - 1) * m, N * p)), np.zeros((2 * N - 1) * m)
+        k = self.faces.shape[0]
+        FG, Fc = np.zeros(((N + 1) * k, N * p)), np.zeros((N + 1) * k)
         prev_G, prev_c = np.zeros((m, N * p)), np.asarray(z0, dtype=float)
         for i in range(N):
             F, Hm, e, C = self.sampled.affine_piece(sz[i], sc[i])
@@ -172,22 +183,31 @@ class IntervalMPC:
                 rows = slice((i - 1) * m, i * m)
                 SG[rows], Sc[rows] = vz[:, None] * prev_G, vz * prev_c
             rows = slice((N - 1 + i) * m, (N + i) * m)
-            SG[rows] = vc[:, None] * (C @ prev_G)
-            SG[rows, cols] += vc[:, None] * ip.calB
-            Sc[rows] = vc * (C @ prev_c + ip.delta)
+            cG = C @ prev_G
+            cG[:, cols] += ip.calB
+            cc = C @ prev_c + ip.delta
+            SG[rows], Sc[rows] = vc[:, None] * cG, vc * cc
+            W = np.where(sc[i][None, :], self._w_up, self._w_down)
+            rows = slice(i * k, (i + 1) * k)
+            FG[rows], Fc[rows] = self.faces @ prev_G + W @ cG, self.faces @ prev_c + W @ cc
             rows = slice(i * m, (i + 1) * m)
             G[rows] = F @ prev_G
             G[rows, cols] += Hm
             c[rows] = F @ prev_c + e
             prev_G, prev_c = G[rows], c[rows]
-        return G, c, SG, Sc
+        FG[N * k :], Fc[N * k :] = self.faces @ prev_G, self.faces @ prev_c
+        return G, c, SG, Sc, FG, Fc
 
     def true_cost(self, trajectory, u) -> tuple[float, float, float]:
-        """(cost, terminal slack, state slack) of Problem 1 along a true trajectory, exactly."""
+        """(cost, terminal slack, state slack) of Problem 1 along a true trajectory, exactly.
+
+        The state slack sums the excess over 1 of the inter-sample bound at ẑ_0 … ẑ_{N−1} and of r_i ẑ_N.
+        """
         z, u = np.asarray(trajectory), np.atleast_2d(u)
         stage = np.einsum("ij,jk,ik->", z[:-1], self.H, z[:-1]) + np.einsum("ij,jk,ik->", u, self.M, u)
         sT = max(0.0, float(np.sqrt(np.sum(z[-1] ** 2 / self.x1))) - np.sqrt(self.rho))
-        sX = float(np.sum(np.maximum(z[1:] @ self.faces.T - 1.0, 0.0)))
+        tops = [self._between.peak(zi, ui) for zi, ui in zip(z[:-1], u)]
+        sX = float(np.sum(np.maximum(np.concatenate(tops + [self.faces @ z[-1]]) - 1.0, 0.0)))
         value = (stage + z[-1] @ self.W @ z[-1]) / self._scale + PENALTY * (sT + sX)
         return float(value), sT, sX
 
@@ -201,11 +221,11 @@ class IntervalMPC:
         sz, sc = np.array([a for a, _ in signs]), np.array([b for _, b in signs])
         best, spent, status = None, 0.0, "iteration limit"
         for it in range(1, self.max_iter + 1):
-            G, c, SG, Sc = self.prediction(z0, sz, sc)
+            G, c, SG, Sc, FG, Fc = self.prediction(z0, sz, sc)
             par = self.par
             par["SG"].value, par["Sc"].value = SG, Sc
             par["QG"].value, par["Qc"].value = self._Q @ G, self._Q @ c
-            par["FG"].value, par["Fc"].value = self._Fk @ G, self._Fk @ c
+            par["FG"].value, par["Fc"].value = FG, Fc
             par["LG"].value, par["Lc"].value = self._l[:, None] * G[-m:], self._l * c[-m:]
             start = time.perf_counter()
             self.problem.solve(solver=solver)
