@@ -7,11 +7,9 @@ MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The controller
 the predictor from the initial interval (:mod:`ccbook.methods.interval.controller`). The true plant is
 integrated by explicit Euler with w(t) = a sin(ωt) + b.
 
-Forms: ``valid`` (default) is the certified design of :mod:`ccbook.methods.interval.certified` (invariance
-of ℛ on every affine piece of (35)); ``dissipation`` is the workbook's dissipation form of Lemma 6 and
-``thesis`` the printed (38a)–(38b) (:mod:`ccbook.methods.interval.feedback`), both judged by the same
-exact conditions. Every design also carries the hand-over checks of the switched law
-(:mod:`ccbook.methods.interval.handover`): the MPC phase from z0 is checked sample by sample.
+Forms: ``valid`` (default, certified: :mod:`ccbook.methods.interval.certified`), ``dissipation`` (Lemma 6,
+workbook) and ``thesis`` (printed (38)), all judged by the same exact conditions; every design carries the
+hand-over checks of the switched law from z0 (:mod:`ccbook.methods.interval.handover`).
 
 c21 defaults to 0.02, the value for which the thesis's printed vertices (±0.14 at (2, 1)) are the
 polytopic description; the printed model's 0.2 gives ±1.4 and an interval width that no input can
@@ -21,19 +19,19 @@ bound (chapter 4's notebook shows both).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from ccbook.cases.base import Case, Param
+from ccbook.cases.base import Case
+from ccbook.cases.ip_params import PARAMS
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.methods.interval.certified import CertifiedIntervalDesign
 from ccbook.methods.interval.controller import IntervalPredictorController
 from ccbook.methods.interval.feedback import IntervalFeedbackDesign
-from ccbook.methods.interval.handover import handover_checks
+from ccbook.methods.interval.handover import with_handover
 from ccbook.methods.interval.mpc import IntervalMPC
 from ccbook.methods.interval.predictor import IntervalPredictor
 from ccbook.sim.controllers import Linear
@@ -63,60 +61,7 @@ class IpExample(Case):
     name = "ip-example"
     chapter = 4
     title = "Interval predictor + MPC switched control of an uncertain nonlinear system (Lemma 6, Problem 1)"
-    params = (
-        Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
-        Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
-        Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
-        Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
-        Param(
-            "alpha",
-            0.03,
-            "decrease rate α of (38): in (0, 1) for the dissipation form",
-            low=0.0,
-            slider=(0.005, 0.1, 0.005),
-        ),
-        Param(
-            "r0_bound",
-            40.0,
-            "μ of R̃0 ⪯ μX1 (a tuning constant, forms dissipation and thesis)",
-            low=0.0,
-            slider=(5.0, 320.0, 5.0),
-        ),
-        Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0)),
-        Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
-        Param(
-            "form",
-            "valid",
-            "valid: certified per-piece invariance; dissipation: Lemma 6 (workbook); thesis: printed (38)",
-            choices=("valid", "dissipation", "thesis"),
-            toggle=True,
-        ),
-        Param(
-            "tuning",
-            "fixed",
-            "fixed (alpha, r0_bound) or the best of a grid (forms dissipation and thesis)",
-            choices=("fixed", "grid"),
-            toggle=True,
-        ),
-        Param("W", 1.0, "terminal weight W = W·I", low=0.0),
-        Param("H", 1e3, "stage weight H = H·I", low=0.0),
-        Param("M", 1e-4, "input weight M", low=0.0),
-        Param("x0", (5.0, 5.0), "true initial state (not known to the controller)"),
-        Param("z0", (3.2, 3.2, 6.8, 6.9), "initial interval (x̲1, x̲2, x̄1, x̄2); must contain x0"),
-        Param(
-            "x_bar",
-            (7.0, 7.0),
-            "state constraints |x_i| < x̄_i (also the box of the LPV description)",
-            low=0.0,
-        ),
-        Param("c12", 0.01, "coefficient of x1·x2 in ẋ1"),
-        Param("c21", 0.02, "coefficient of x1·x2 in ẋ2 (the thesis prints 0.2; its A_j need 0.02)"),
-        Param("w_amp", 0.2, "true disturbance w = w_amp sin(w_omega t) + w_bias"),
-        Param("w_omega", 3.0, "angular frequency of w [rad/s]", low=0.0),
-        Param("w_bias", 0.05, "bias of w"),
-        Param("t_final", 10.0, "simulated time [s]", low=0.0),
-        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
-    )
+    params = PARAMS
     forms = ("valid", "dissipation", "thesis")
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
@@ -191,15 +136,9 @@ class IpExample(Case):
         return self.with_handover(design, params)
 
     def with_handover(self, design, params):
-        """The design with the hand-over checks of the switched law from z0 added (module docstring)."""
+        """The design with the hand-over checks of the switched law from z0 (:func:`with_handover`)."""
         law = self.controller("switched", design, params)
-        checks, facts = handover_checks(law, self.designer(params, "valid").faces, HANDOVER_STEPS)
-        return replace(
-            design,
-            checks={**design.checks, **checks},
-            scalars={**design.scalars, **facts},
-            params={**design.params, "z0": tuple(params["z0"])},
-        )
+        return with_handover(design, law, self.designer(params, "valid").faces, max_steps=HANDOVER_STEPS)
 
     def design(self, params, form=None, solver="CLARABEL"):
         """Solve the design of this form on the compiled problem, with the hand-over checks."""

@@ -16,13 +16,15 @@ not: optimality of the MPC, or any other ẑ_0 — each z0 is checked on its own
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Check
 from ccbook.methods.interval.intersample import InterSample
 
-__all__ = ["handover_checks"]
+__all__ = ["handover_checks", "with_handover"]
 
 
 def handover_checks(law, faces, max_steps: int = 400) -> tuple[dict, dict]:
@@ -84,3 +86,14 @@ def handover_checks(law, faces, max_steps: int = 400) -> tuple[dict, dict]:
     if reached and samples:
         facts["mpc_phase_peak"] = peak
     return checks, facts
+
+
+def with_handover(design, law, faces, *, max_steps: int = 400):
+    """``design`` with the checks and facts of :func:`handover_checks` added (and z0 in its params)."""
+    checks, facts = handover_checks(law, faces, max_steps)
+    return replace(
+        design,
+        checks={**design.checks, **checks},
+        scalars={**design.scalars, **facts},
+        params={**design.params, "z0": tuple(float(v) for v in law.z0)},
+    )
