@@ -1,4 +1,4 @@
-"""Lemma 6: the workbook form is a dissipation certificate, the printed form's flaws, the safe set."""
+"""Lemma 6: the dissipation form is a dissipation inequality, the printed form's flaws, the safe set."""
 
 import numpy as np
 import pytest
@@ -34,7 +34,7 @@ def case():
 
 @pytest.fixture(scope="module")
 def setup(case):
-    params = case.parse({})
+    params = case.parse({"form": "dissipation"})
     return params, case.sampled(params), case.design(params)
 
 
@@ -45,7 +45,7 @@ def closed_loop_step(design, sampled, z, d):
     return sampled.Abar @ z + sampled.Bbar @ u + d + sampled.G @ sampled.ip.g(z)
 
 
-def test_default_design_passes_its_lmis_and_set_checks(setup):
+def test_dissipation_design_passes_its_lmis_and_set_checks_but_is_not_certified(setup):
     _, _, design = setup
     assert all(m.passed for m in design.margins.values())
     assert design.checks["safe_set_in_constraints"].passed and design.checks["input_bound_on_safe_set"].passed
@@ -53,6 +53,8 @@ def test_default_design_passes_its_lmis_and_set_checks(setup):
     assert (
         not design.checks["discretisation_budget"].passed and design.checks["discretisation_budget"].value > 1
     )
+    # judged by the exact conditions too: the interval leaves 𝒳 between samples from the edge of its ℛ
+    assert design.checks["inter_sample_in_constraints"].value > 1 and not design.certified
 
 
 def test_dissipation_inequality_holds_for_every_state_and_input(setup, rng):
@@ -83,11 +85,11 @@ def test_safe_set_is_invariant_and_safe_by_simulation_from_its_boundary(case, se
 
 
 def test_resolve_for_a_new_h_uses_the_compiled_problem(case):
-    params = case.parse({})
-    designer = case.designer(params, "valid")
+    params = case.parse({"form": "dissipation"})
+    designer = case.designer(params, "dissipation")
     problem = designer.program.problem
     d2 = case.design(params)
-    d3 = case.design(case.parse({"h": 0.3}))
+    d3 = case.design(case.parse({"h": 0.3, "form": "dissipation"}))
     assert designer.program.problem is problem
     assert not np.allclose(d2.matrices["K0"], d3.matrices["K0"])
 
@@ -151,5 +153,5 @@ def test_orthant_gains_reproduce_the_law():
 )
 def test_bad_tuning_is_refused(case, overrides, argument):
     with pytest.raises(InvalidInput) as info:
-        case.design(case.parse(overrides))
+        case.design(case.parse({**overrides, "form": "dissipation"}))
     assert info.value.argument == argument

@@ -1,4 +1,4 @@
-"""Case ip-example: the closed loop for every thesis h, inclusion, the blind controller, the CLI."""
+"""Case ip-example: the certified closed loop for every thesis h, inclusion, the blind controller, the CLI."""
 
 import json
 
@@ -8,7 +8,7 @@ import pytest
 from ccbook.cases import explore_case, get_case
 from ccbook.cases.ip_example import inclusion_violations
 from ccbook.cli import main
-from ccbook.errors import InvalidInput
+from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.disturbances import RandomPiecewise
 
 HS = [0.1, 0.2, 0.3, 0.5]
@@ -21,12 +21,13 @@ def case():
 
 @pytest.fixture(scope="module")
 def designs(case):
-    return {h: case.design(case.parse({"h": h, "tuning": "grid"})) for h in HS}
+    return {h: case.design(case.parse({"h": h})) for h in HS}
 
 
 @pytest.mark.parametrize("h", HS)
 def test_switched_law_keeps_state_input_and_inclusion(case, designs, h):
-    params = case.parse({"h": h, "tuning": "grid"})
+    params = case.parse({"h": h})
+    assert designs[h].certified, designs[h].failures()
     traj, m = case.simulate(params, "switched", designs[h])
     assert m["max_constraint"] <= 1.0 and m["max_abs_u"][0] <= params["u_max"]
     assert m["inclusion_violations"] == 0 and m["max_sample_gap"] <= 0.0
@@ -37,7 +38,7 @@ def test_switched_law_keeps_state_input_and_inclusion(case, designs, h):
 
 @pytest.mark.parametrize("h", HS)
 def test_inclusion_under_random_admissible_disturbances_and_initial_states(case, designs, h, rng):
-    params = case.parse({"h": h, "tuning": "grid", "t_final": 6.0})
+    params = case.parse({"h": h, "t_final": 6.0})
     z0 = np.array(params["z0"])
     for _ in range(3):
         x0 = rng.uniform(z0[:2], z0[2:])
@@ -65,12 +66,12 @@ def test_the_controller_ignores_the_state_it_is_given(case, designs):
         assert a(t, (5.0, 5.0)) == b(t, tuple(rng.normal(scale=100.0, size=2)))
 
 
-def test_printed_model_reading_has_no_design(case):
-    params = case.parse({"c21": 0.2, "tuning": "grid"})
+@pytest.mark.parametrize("form", ["valid", "dissipation"])
+def test_printed_model_reading_has_no_design(case, form):
+    params = case.parse({"c21": 0.2, "tuning": "grid", "form": form})
     assert case.predictor(params).width_abscissa() > 0
-    with pytest.raises(Exception) as info:
+    with pytest.raises(InfeasibleDesign):
         case.design(params)
-    assert "no design" in str(info.value)
 
 
 @pytest.mark.parametrize(
@@ -110,7 +111,7 @@ def test_cli_simulate_reports_inclusion_and_mpc_steps(capsys):
         (("simulate", "ip-example", "--set", "N=0"), 2, "N"),
         (("design", "ip-example", "--set", "z0=0,0,1,1"), 2, "z0"),
         (("design", "ip-example", "--form", "thesis", "--set", "alpha=1e4"), 3, "lemma 6"),
-        (("design", "ip-example", "--set", "h=0.1"), 3, "hint"),
+        (("design", "ip-example", "--set", "w_lo=-0.5", "--set", "w_hi=0.5"), 3, "hint"),
     ],
 )
 def test_cli_errors(args, code, words, capsys):
@@ -123,7 +124,11 @@ def test_explore_panel_runs_and_reports(case):
     panel = explore_case("ip-example", t_final=3.0)
     assert panel.error is None and "inclusion violations 0" in panel.status.value
     good = panel.result
-    panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) has no design at h = 0.1
+    assert "valid form, certified" in panel.status.value
+    panel.controls["w_hi"].value = 0.5
+    good = panel.result
+    panel.controls["w_lo"].value = -0.5  # with w in [-0.5, 0.5] no λ gives invariance on every piece
     assert panel.error is not None and panel.result is good
-    panel.controls["tuning"].value = "grid"
-    assert panel.error is None and panel.result is not good
+    panel.controls["w_lo"].value = -0.15
+    panel.controls["h"].value = 0.1  # certified at h = 0.1 too (the old fixed tuning had no design there)
+    assert panel.error is None and panel.result is not good and "certified" in panel.status.value
