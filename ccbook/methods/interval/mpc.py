@@ -35,7 +35,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.methods.interval.intersample import InterSample, excursion_matrix
+from ccbook.methods.interval.intersample import excursion_matrix
 from ccbook.methods.interval.predictor import SampledPredictor
 from ccbook.methods.interval.safe_set import interval_faces
 
@@ -152,7 +152,6 @@ class IntervalMPC:
         self.x1, self.rho = x1, float(rho)
         self._l = 1.0 / np.sqrt(x1)
         self.par["u_max"].value = np.tile(sampled.u_max, self.N)
-        self._between = InterSample(sampled, self.faces)
         Gamma, Phi, r = excursion_matrix(sampled), sampled.Phi, self.faces
         drift = np.abs(r) @ Phi
         self._w_up = np.maximum(r, 0.0) @ Gamma + drift  # weight of c_j when c_j ≥ 0
@@ -199,16 +198,23 @@ class IntervalMPC:
         return G, c, SG, Sc, FG, Fc
 
     def true_cost(self, trajectory, u) -> tuple[float, float, float]:
-        """(cost, terminal slack, state slack) of Problem 1 along a true trajectory, exactly.
+        """(cost, terminal slack, state slack) of Problem 1 along a true trajectory, as the QP poses it.
 
-        The state slack sums the excess over 1 of the inter-sample bound at ẑ_0 … ẑ_{N−1} and of r_i ẑ_N.
+        The cost carries the penalty of every row of i) (the inter-sample rows at ẑ_0 … ẑ_{N−1} with the true
+        signs of c_m, and r_i ẑ_N); the state slack reported is the excess of the predicted intervals over 𝒳
+        at the samples ẑ_1 … ẑ_N. The applied periods are certified by the hand-over check
+        (:mod:`ccbook.methods.interval.handover`), with a sharper bound than these linear rows.
         """
         z, u = np.asarray(trajectory), np.atleast_2d(u)
         stage = np.einsum("ij,jk,ik->", z[:-1], self.H, z[:-1]) + np.einsum("ij,jk,ik->", u, self.M, u)
         sT = max(0.0, float(np.sqrt(np.sum(z[-1] ** 2 / self.x1))) - np.sqrt(self.rho))
-        tops = [self._between.peak(zi, ui) for zi, ui in zip(z[:-1], u)]
-        sX = float(np.sum(np.maximum(np.concatenate(tops + [self.faces @ z[-1]]) - 1.0, 0.0)))
-        value = (stage + z[-1] @ self.W @ z[-1]) / self._scale + PENALTY * (sT + sX)
+        c = self.sampled.ip.velocity(z[:-1], u)
+        rows = z[:-1] @ self.faces.T + np.einsum("mj,fj->mf", np.maximum(c, 0.0), self._w_up)
+        rows += np.einsum("mj,fj->mf", np.minimum(c, 0.0), self._w_down)
+        sX = float(np.sum(np.maximum(z[1:] @ self.faces.T - 1.0, 0.0)))
+        between = float(np.sum(np.maximum(rows - 1.0, 0.0)))
+        last = float(np.sum(np.maximum(self.faces @ z[-1] - 1.0, 0.0)))
+        value = (stage + z[-1] @ self.W @ z[-1]) / self._scale + PENALTY * (sT + between + last)
         return float(value), sT, sX
 
     def solve(self, z0, guess=None, solver: str = "CLARABEL") -> MpcStep:
