@@ -52,6 +52,7 @@ _PUBLIC = {
     "ccbook.methods.ism.law": ("IsmGain", "IsmController", "extended_system", "projector", "sliding_matrix"),
     "ccbook.methods.ism.theorem1": ("IsmDesign",),
     "ccbook.methods.interval.feedback": ("IntervalFeedbackDesign",),
+    "ccbook.methods.interval.certified": ("CertifiedIntervalDesign",),
     "ccbook.methods.interval.mpc": ("IntervalMPC",),
     "ccbook.methods.interval.controller": ("feedback_law",),
     "ccbook.methods.sampled.lemma7": ("Lemma7Design",),
