@@ -10,6 +10,7 @@ from ccbook.cases import get_case
 from ccbook.methods.interval.controller import IntervalPredictorController
 from ccbook.methods.interval.intersample import InterSample
 from ccbook.methods.interval.predictor import sign_patterns
+from ccbook.methods.interval.safe_set import interval_faces
 
 HS = [0.1, 0.2, 0.3, 0.5]
 HYPOTHESES = (
@@ -100,7 +101,7 @@ def test_every_lmi_passes_its_numpy_recheck(designs):
 def test_inter_sample_bounds_dominate_an_accurate_solution(case, designs, h, rng):
     params = case.parse({"h": h})
     sampled, d = case.sampled(params), designs[h]
-    faces = case.designer(params).faces
+    faces = interval_faces(case.polytope(params))
     bound = InterSample(sampled, faces)
     ip, m = sampled.ip, d.matrices
     for _ in range(30):
