@@ -233,8 +233,7 @@ class CertifiedIntervalDesign:
                 "certified interval feedback",
                 f"no multiplier λ in {lams} gives invariance of ℛ on every piece of (35)",
                 params,
-                hint="lower h, narrow the disturbance bounds (w_lo, w_hi) or raise u_max; "
-                "the notebook maps the certified region in (h, w_hi)",
+                hint="narrow the disturbance bounds (w_lo, w_hi), lower h or raise u_max",
             )
         lam, sol, kappa = found
         return self._record(sampled, lam, sol, kappa, steps)
