@@ -43,7 +43,7 @@ from ccbook.sim.plants import IpExamplePlant
 __all__ = ["IpExample", "inclusion_violations", "HANDOVER_STEPS"]
 
 #: most samples the MPC phase may take from z0 before the hand-over check fails
-HANDOVER_STEPS = 400
+HANDOVER_STEPS = 100
 
 
 def inclusion_violations(traj, tol: float = 1e-9) -> int:
