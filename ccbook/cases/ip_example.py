@@ -2,11 +2,14 @@
 
 The plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w is described on the box |x_i| < x̄_i by
 the convex polytopic method (:mod:`ccbook.core.lpv`), predicted by (31)/(35)
-(:mod:`ccbook.methods.interval.predictor`), stabilised by Lemma 6 (:mod:`ccbook.methods.interval.feedback`)
-inside the safe set ℛ and by the MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The
-controller measures nothing: it runs the predictor from the initial interval
-(:mod:`ccbook.methods.interval.controller`). The true plant is integrated by explicit Euler with w(t) = a
-sin(ωt) + b.
+(:mod:`ccbook.methods.interval.predictor`), stabilised by the feedback (37) inside the safe set ℛ and by the
+MPC of Problem 1 (:mod:`ccbook.methods.interval.mpc`) outside it. The controller measures nothing: it runs
+the predictor from the initial interval (:mod:`ccbook.methods.interval.controller`). The true plant is
+integrated by explicit Euler with w(t) = a sin(ωt) + b.
+
+Forms: ``valid`` (default, certified: :mod:`ccbook.methods.interval.certified`), ``dissipation`` (Lemma 6,
+workbook) and ``thesis`` (printed (38)), all judged by the same exact conditions; every design carries the
+hand-over checks of the switched law from z0 (:mod:`ccbook.methods.interval.handover`).
 
 c21 defaults to 0.02, the value for which the thesis's printed vertices (±0.14 at (2, 1)) are the
 polytopic description; the printed model's 0.2 gives ±1.4 and an interval width that no input can
@@ -20,20 +23,27 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases.base import Case, Param
+from ccbook.cases.base import Case
+from ccbook.cases.ip_params import PARAMS
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
+from ccbook.methods.interval.certified import CertifiedIntervalDesign
 from ccbook.methods.interval.controller import IntervalPredictorController
 from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.handover import with_handover
 from ccbook.methods.interval.mpc import IntervalMPC
 from ccbook.methods.interval.predictor import IntervalPredictor
+from ccbook.methods.interval.safe_set import interval_faces
 from ccbook.sim.controllers import Linear
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import IpExamplePlant
 
-__all__ = ["IpExample", "inclusion_violations"]
+__all__ = ["IpExample", "inclusion_violations", "HANDOVER_STEPS"]
+
+#: most samples the MPC phase may take from z0 before the hand-over check fails
+HANDOVER_STEPS = 100
 
 
 def inclusion_violations(traj, tol: float = 1e-9) -> int:
@@ -52,49 +62,8 @@ class IpExample(Case):
     name = "ip-example"
     chapter = 4
     title = "Interval predictor + MPC switched control of an uncertain nonlinear system (Lemma 6, Problem 1)"
-    params = (
-        Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
-        Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
-        Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
-        Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
-        Param(
-            "alpha",
-            0.03,
-            "decrease rate α of (38): in (0, 1) for the valid form",
-            low=0.0,
-            slider=(0.005, 0.1, 0.005),
-        ),
-        Param("r0_bound", 40.0, "μ of R̃0 ⪯ μX1 (a tuning constant)", low=0.0, slider=(5.0, 320.0, 5.0)),
-        Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0)),
-        Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
-        Param("form", "valid", "Lemma 6 form", choices=("valid", "thesis"), toggle=True),
-        Param(
-            "tuning",
-            "fixed",
-            "fixed (alpha, r0_bound) or the best of a grid",
-            choices=("fixed", "grid"),
-            toggle=True,
-        ),
-        Param("W", 1.0, "terminal weight W = W·I", low=0.0),
-        Param("H", 1e3, "stage weight H = H·I", low=0.0),
-        Param("M", 1e-4, "input weight M", low=0.0),
-        Param("x0", (5.0, 5.0), "true initial state (not known to the controller)"),
-        Param("z0", (3.2, 3.2, 6.8, 6.9), "initial interval (x̲1, x̲2, x̄1, x̄2); must contain x0"),
-        Param(
-            "x_bar",
-            (7.0, 7.0),
-            "state constraints |x_i| < x̄_i (also the box of the LPV description)",
-            low=0.0,
-        ),
-        Param("c12", 0.01, "coefficient of x1·x2 in ẋ1"),
-        Param("c21", 0.02, "coefficient of x1·x2 in ẋ2 (the thesis prints 0.2; its A_j need 0.02)"),
-        Param("w_amp", 0.2, "true disturbance w = w_amp sin(w_omega t) + w_bias"),
-        Param("w_omega", 3.0, "angular frequency of w [rad/s]", low=0.0),
-        Param("w_bias", 0.05, "bias of w"),
-        Param("t_final", 10.0, "simulated time [s]", low=0.0),
-        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
-    )
-    forms = ("valid", "thesis")
+    params = PARAMS
+    forms = ("valid", "dissipation", "thesis")
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
@@ -132,16 +101,28 @@ class IpExample(Case):
         """(35) for the parameters' h, u_max and Euler step."""
         return self.predictor(params).sample(params["h"], params["u_max"], params["dt"])
 
-    def build_problem(self, params, form: str) -> IntervalFeedbackDesign:
-        """The compiled Lemma 6 problem for this form and constraint box."""
-        return IntervalFeedbackDesign(2, 1, self.polytope(params), form=form)
+    def build_problem(self, params, form: str):
+        """The compiled problem: :class:`CertifiedIntervalDesign` (valid) or Lemma 6 (the other forms)."""
+        box = self.polytope(params)
+        return (
+            CertifiedIntervalDesign(2, 1, box)
+            if form == "valid"
+            else IntervalFeedbackDesign(2, 1, box, form=form)
+        )
 
     def solve_problem(self, problem, params, form, solver):
-        """Re-solve Lemma 6 (or tune it on the grid) for the sampled predictor of these parameters."""
+        """Re-solve for the sampled predictor of these parameters; the hand-over checks are added."""
         sampled = self.sampled(params)
-        if params["tuning"] == "grid":
-            return problem.tune(sampled, gamma=params["gamma"])
-        return problem.solve(sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"])
+        if form == "valid":
+            design = problem.solve(sampled, solver=solver)
+        elif params["tuning"] == "grid":
+            design = problem.tune(sampled, gamma=params["gamma"], solver=solver)
+        else:
+            design = problem.solve(
+                sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"], solver=solver
+            )
+        law = self.controller(design, params, "switched")
+        return with_handover(design, law, interval_faces(self.polytope(params)), max_steps=HANDOVER_STEPS)
 
     def mpc(self, params) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M, box))."""
@@ -216,7 +197,7 @@ class IpExample(Case):
         )
 
     def thesis_runs(self, params, hs=(0.1, 0.2, 0.3, 0.5)) -> dict:
-        """For each h: the grid-tuned design and the switched and MPC-always runs (Figures 16–18)."""
+        """For each h: the design (parameters' form), the switched and MPC-always runs (Figs. 16–18)."""
         out = {}
         for h in hs:
             p = dict(params, h=h, tuning="grid")
