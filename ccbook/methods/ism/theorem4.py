@@ -50,7 +50,7 @@ def reference_data(reference, x_bounds, y_bounds, v_max, omega_max, t_final) -> 
     for name, (lo, hi), (r_lo, r_hi) in (("x_bounds", x_bounds, b["x"]), ("y_bounds", y_bounds, b["y"])):
         if not lo < hi:
             raise InvalidInput(name, (lo, hi), "needs min < max")
-        if not (lo < r_lo and r_hi < hi):
+        if not (lo <= r_lo and r_hi <= hi):
             raise InvalidInput(
                 name, (lo, hi), f"the reference leaves the workspace: it spans [{r_lo:.3g}, {r_hi:.3g}]"
             )

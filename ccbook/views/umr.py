@@ -1,0 +1,213 @@
+"""Figures and the Explore panel of the ``umr-lemniscate`` and ``umr-sine`` cases (Figures 33-41).
+
+Every figure shows two runs side by side: the workbook's certified setting and the thesis's setting
+(printed numbers and start, not certified), labelled as such.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.views import plotting
+
+__all__ = ["UmrViews", "workspace_polytope"]
+
+_WIDTH = 8.4  # inches at 100 dpi: 840 px, the notebook's width
+
+
+def workspace_polytope(params) -> Polytope:
+    """|x| ≤ x_wall, |y| ≤ y_wall on the pose (x, y, θ)."""
+    xw, yw = params["x_wall"], params["y_wall"]
+    return Polytope(np.array([[1 / xw, 0, 0], [-1 / xw, 0, 0], [0, 1 / yw, 0], [0, -1 / yw, 0]]))
+
+
+def _status(design) -> str:
+    if design.certified:
+        return "certified"
+    if design.feasible:
+        return "feasible, NOT certified (" + ", ".join(design.failures()) + ")"
+    return "LMIs not re-checked"
+
+
+class UmrViews:
+    """Mixin of :class:`ccbook.cases.umr.UmrCase`: drawing only."""
+
+    figure_names: tuple[str, ...] = ()
+
+    def runs(self, params=None) -> dict:
+        """Design and run of the certified setting and of the thesis's setting, by label."""
+        base = self.parse(params or {})
+        out = {}
+        for label, over in (("workbook (certified setting)", {}), ("thesis setting", self.thesis_setting())):
+            p = self.parse(dict(base, **over))
+            design = self.design(p)
+            out[label] = (p, design, self.run(design, p))
+        return out
+
+    def figures(self, params=None) -> dict:
+        """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure."""
+        runs = self.runs(params)
+        draw = {
+            "states": self._fig_states,
+            "path": self._fig_path,
+            "controls": self._fig_controls,
+            "ellipsoids": self._fig_ellipsoids,
+            "norms": self._fig_norms,
+        }
+        kinds = ("states", "path", "controls", "ellipsoids", "norms")
+        if len(self.figure_names) == 4:  # the sine: one figure for the states and the path
+            kinds = ("path", "controls", "ellipsoids", "norms")
+        figs = {}
+        for name, kind in zip(self.figure_names, kinds):
+            fig = plotting.agg_figure(figsize=(_WIDTH, 3.6), dpi=100, layout="constrained")
+            draw[kind](fig, runs)
+            fig.suptitle(f"{name}: {self.title}", fontsize=9)
+            figs[name] = fig
+        return figs
+
+    def _columns(self, fig, runs, rows=1, **kw):
+        axes = fig.subplots(rows, len(runs), squeeze=False, **kw)
+        for k, (label, (_, design, _)) in enumerate(runs.items()):
+            axes[0, k].set_title(f"{label}: {_status(design)[:60]}", fontsize=8)
+        return axes
+
+    def _fig_states(self, fig, runs):
+        axes = self._columns(fig, runs, rows=3, sharex=True)
+        for k, (p, _, traj) in enumerate(runs.values()):
+            ref = self.reference(p).sample(traj.t)
+            for i, (key, name) in enumerate((("x", "x [m]"), ("y", "y [m]"), ("theta", "θ [rad]"))):
+                ax = axes[i, k]
+                ax.plot(traj.t, ref[key], color=plotting.CONSTRAINT, ls=":", label="reference")
+                ax.plot(traj.t, traj.x[:, i] if i < 2 else np.unwrap(traj.x[:, 2]), color=plotting.SAFE)
+                ax.set_ylabel(name)
+            for i, wall in ((0, p["x_wall"]), (1, p["y_wall"])):
+                if wall < 10:
+                    for s in (1, -1):
+                        axes[i, k].axhline(s * wall, color=plotting.WARNING, ls="--", lw=0.8)
+            axes[2, k].set_xlabel("t [s]")
+
+    def _fig_path(self, fig, runs):
+        axes = self._columns(fig, runs)
+        for k, (p, _, traj) in enumerate(runs.values()):
+            ax = axes[0, k]
+            ref = self.reference(p).sample(traj.t)
+            ax.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":", label="reference")
+            plotting.plot_phase(ax, traj, (0, 1), workspace_polytope(p), color=plotting.SAFE)
+            ax.axhline(p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
+            ax.axhline(-p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
+            if p["x_wall"] < 10:
+                ax.axvline(p["x_wall"], color=plotting.WARNING, ls="--", lw=0.8)
+                ax.axvline(-p["x_wall"], color=plotting.WARNING, ls="--", lw=0.8)
+            ax.set(xlabel="x [m]", ylabel="y [m]")
+
+    def _fig_controls(self, fig, runs):
+        axes = self._columns(fig, runs, rows=2, sharex=True)
+        for k, (p, _, traj) in enumerate(runs.values()):
+            plotting.plot_control(axes[0, k], traj.t, traj.u[:, 0], p["v_max"], label="v [m/s]")
+            plotting.plot_control(axes[1, k], traj.t, traj.u[:, 1], p["omega_max"], label="ω [rad/s]")
+            for ax, lim in ((axes[0, k], p["v_max"]), (axes[1, k], p["omega_max"])):
+                top = 1.15 * max(lim, float(np.max(np.abs(ax.lines[0].get_ydata()))))
+                ax.set_ylim(-top, top)
+
+    def _fig_ellipsoids(self, fig, runs):
+        axes = self._columns(fig, runs, rows=1)
+        for k, (_, design, traj) in enumerate(runs.values()):
+            ax = axes[0, k]
+            e = np.column_stack([traj.signals[f"e{i}"] for i in (1, 2, 3)])
+            ax.plot(plotting.decimate(e[:, 1]), plotting.decimate(e[:, 2]), color=plotting.TRAJECTORY, lw=1)
+            ax.plot([e[0, 1]], [e[0, 2]], "o", color=plotting.TRAJECTORY, ms=4)
+            plotting.plot_ellipsoid(ax, Ellipsoid(design.matrices["R"]), (1, 2), label="ℰ(R)")
+            plotting.plot_ellipsoid(
+                ax, Ellipsoid(design.matrices["P"]), (1, 2), color=plotting.ATTRACTIVE, label="ℰ(P)"
+            )
+            ax.set(xlabel="e2 [m]", ylabel="e3 [m]")
+            ax.legend(fontsize=7)
+
+    def _fig_norms(self, fig, runs):
+        axes = self._columns(fig, runs, rows=2, sharex=True)
+        for k, (_, _, traj) in enumerate(runs.values()):
+            exy = np.hypot(traj.signals["e2"], traj.signals["e3"])
+            axes[0, k].semilogy(traj.t, np.maximum(exy, 1e-9), color=plotting.SAFE)
+            axes[0, k].set_ylabel("‖(e_x, e_y)‖ [m]")
+            axes[1, k].semilogy(traj.t, np.maximum(np.degrees(np.abs(traj.signals["e1"])), 1e-9))
+            axes[1, k].set(ylabel="|e_θ| [deg]", xlabel="t [s]")
+
+    # The Explore panel
+    def explore_compute(self, params):
+        """Design (re-solved) and the run of the selected controller."""
+        design = self.design(params)
+        return {"design": design, "traj": self.run(design, params), "params": dict(params)}
+
+    def explore_figure(self, fig, params):
+        """Path in the workspace, tracking errors, wheel commands (840 px wide)."""
+        fig.set_size_inches(_WIDTH, 3.2)
+        axes = fig.subplots(1, 3)
+        axes[0].set(xlabel="x [m]", ylabel="y [m]", title="path, reference, walls")
+        axes[1].set(xlabel="t [s]", title="‖(e_x, e_y)‖ [m], |e_θ| [rad]")
+        axes[2].set(title="v, ω (limits dashed)")
+        for ax in axes:
+            ax.locator_params(nbins=4)
+        return {
+            "axes": axes,
+            "ref": None,
+            "path": None,
+            "walls": [],
+            "exy": None,
+            "eth": None,
+            "v": None,
+            "w": None,
+        }
+
+    def explore_render(self, artists, result) -> str:
+        """Redraw in place; the status names the certificate state and the failed hypotheses."""
+        ax_p, ax_e, ax_u = artists["axes"]
+        design, params = result["design"], result["params"]
+        traj = plotting.decimate(result["traj"], 800)
+        ref = self.reference(params).sample(traj.t)
+        if artists["ref"] is None:
+            (artists["ref"],) = ax_p.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":")
+        artists["ref"].set_data(ref["x"], ref["y"])
+        artists["path"] = plotting.plot_phase(
+            ax_p, traj, (0, 1), workspace_polytope(params), artists=artists["path"], color=plotting.SAFE
+        )
+        for line in artists["walls"]:
+            line.remove()
+        xw, yw = params["x_wall"], params["y_wall"]
+        artists["walls"] = [ax_p.axhline(s * yw, color=plotting.WARNING, ls="--", lw=0.8) for s in (1, -1)]
+        if xw < 10:
+            artists["walls"] += [
+                ax_p.axvline(s * xw, color=plotting.WARNING, ls="--", lw=0.8) for s in (1, -1)
+            ]
+        exy = np.hypot(traj.signals["e2"], traj.signals["e3"])
+        for key, y, color in (
+            ("exy", exy, plotting.SAFE),
+            ("eth", np.abs(traj.signals["e1"]), plotting.ATTRACTIVE),
+        ):
+            if artists[key] is None:
+                (artists[key],) = ax_e.plot(traj.t, y, color=color)
+            artists[key].set_data(traj.t, y)
+        artists["v"] = plotting.plot_control(
+            ax_u, traj.t, traj.u[:, 0], params["v_max"], artists=artists["v"], label="v"
+        )
+        artists["w"] = plotting.plot_control(
+            ax_u,
+            traj.t,
+            traj.u[:, 1] / params["omega_max"] * params["v_max"],
+            params["v_max"],
+            artists=artists["w"],
+            label="ω·v_max/ω_max",
+            color=plotting.ATTRACTIVE,
+            lw=0.8,
+        )
+        for ax in (ax_p, ax_e):
+            ax.relim()
+            ax.autoscale_view()
+        ax_u.set_xlim(traj.t[0], traj.t[-1])
+        ax_u.set_ylim(-1.3 * params["v_max"], 1.3 * params["v_max"])
+        ax_u.set_ylabel("")
+        s = design.scalars
+        return (
+            f"{design.form} form, {_status(design)}; ζ peak {s['zeta_peak']:.3g}, "
+            f"e(0)ᵀRe(0) = {design.checks['e0_in_safe_set'].value:.3g}; mean ‖e_xy‖ = {exy.mean():.4f} m"
+        )
