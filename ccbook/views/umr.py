@@ -69,7 +69,8 @@ class UmrViews:
     def _columns(self, fig, runs, rows=1, **kw):
         axes = fig.subplots(rows, len(runs), squeeze=False, **kw)
         for k, (label, (_, design, _)) in enumerate(runs.items()):
-            axes[0, k].set_title(f"{label}: {_status(design)[:60]}", fontsize=8)
+            state = "certified" if design.certified else f"NOT certified ({len(design.failures())} failed)"
+            axes[0, k].set_title(f"{label}: {state}", fontsize=8)
         return axes
 
     def _fig_states(self, fig, runs):

@@ -1,0 +1,172 @@
+"""Chapter 7: LPV (104), Lemma 11, unit-vector ISM, Theorem 4's hypotheses, cases umr-lemniscate, umr-sine."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ccbook import get_case
+from ccbook.cases.umr import check_share, check_start, run_table
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
+from ccbook.methods.ism.unit_vector import UnitVectorGain
+from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc
+from ccbook.thesis import ch7
+
+LEM = Lemniscate(0.15).bounds()
+THESIS_MEANS = {"umr-lemniscate": 0.0263, "umr-sine": 0.0245}  # Tables 2 and 3, mean e_xy [m]
+
+
+@pytest.fixture(scope="module", params=["umr-lemniscate", "umr-sine"])
+def certified(request):
+    case = get_case(request.param)
+    params = case.parse({})
+    return case, params, case.design(params)
+
+
+def test_lpv_104_reproduces_a_of_101_on_the_admissible_set():
+    model = umr_lpv((LEM["v_min"], LEM["v_max"]), 3.0, 0.8, e1_bar=math.pi / 2)
+    assert model.vertices.shape == (4, 3, 3)
+    assert np.all(model.A0 - np.diag(np.diag(model.A0)) >= 0)  # Metzler
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        e1 = rng.uniform(-math.pi / 2, math.pi / 2)
+        om, d1 = rng.uniform(-3, 3), rng.uniform(-0.99, 0.8)
+        v_d = rng.uniform(LEM["v_min"], LEM["v_max"])
+        rho = np.array([v_d * sinc(e1), (1 + d1) * om])
+        alpha = model.weights(rho)
+        assert np.all(alpha >= 0) and alpha.sum() == pytest.approx(1.0)
+        assert model.matrix(rho) == pytest.approx(error_matrix(e1, om, d1, v_d), abs=1e-12)
+    # the turn-rate vertices are ±(1 + d_max) ω_max = ±5.4, as printed in (117)
+    assert np.max(np.abs(model.vertices[:, 1, 2])) == pytest.approx(5.4)
+
+
+def test_printed_a_max_and_f_max_do_not_follow():
+    printed_norms = [np.linalg.norm(A, 2) for A in ch7.A_VERTICES]
+    assert min(printed_norms) > 7.0  # ‖A_j‖ ≈ 7.6, so Σ α*‖A_j‖ cannot be 0.216
+    model = umr_lpv((LEM["v_min"], LEM["v_max"]), 3.0, 0.8)
+    assert a_max(model) == pytest.approx(5.4)  # the matched part G A_j: the e3 coupling of row 2
+    assert abs(a_max(model) - ch7.BOUNDS["A2_max"]) > 5
+    assert f_max(0.8, 0.7, 3.0, "thesis") == pytest.approx(ch7.BOUNDS["F1_max"])
+    assert f_max(0.8, 0.7, 3.0) > ch7.BOUNDS["F1_max"]  # ‖(ω d1, v d2)‖ exceeds d_max max(v, ω)
+
+
+def test_printed_tau_max_follow_from_other_reference_speeds():
+    lem, sine = Lemniscate(0.2).bounds(), Sine(0.1).bounds()
+    assert lem["omega_max"] + 3.0 == pytest.approx(ch7.LEMNISCATE["tau_max"][0], abs=1e-4)
+    assert lem["v_max"] + 0.7 == pytest.approx(ch7.LEMNISCATE["tau_max"][1], abs=1e-4)
+    assert sine["omega_max"] + 3.0 == pytest.approx(ch7.SINE["tau_max"][0], abs=1e-4)
+    assert sine["v_max"] + 0.7 == pytest.approx(ch7.SINE["tau_max"][1], abs=1e-4)
+
+
+def test_vertex_form_needs_the_e1_bound():
+    v = (LEM["v_min"], LEM["v_max"])
+    free = umr_lpv(v, 3.0, 0.8)
+    assert free.vertices[:, 2, 0].min() + free.A0[2, 0] == pytest.approx(LEM["v_max"] * SINC_MIN)
+    with pytest.raises(InfeasibleDesign):
+        Lemma11Design(free, error_polytope(6.0), two_stage=False).solve([1.5263, 0.3162], 0.3)
+    bounded = Lemma11Design(
+        umr_lpv(v, 3.0, 0.8, math.pi / 2), error_polytope(6.0, math.pi / 2), two_stage=False
+    )
+    design = bounded.solve([1.5263, 0.3162], 0.3)
+    assert design.feasible and design.certified
+    half_e2 = math.sqrt(design.matrices["X1"][1, 1])
+    assert half_e2 < 0.2  # thin in e2
+    e0 = np.array([math.pi / 2, -0.4, 0.0])  # the thesis's lemniscate start
+    assert e0 @ design.matrices["R"] @ e0 > 1
+
+
+def test_printed_form_is_judged_by_the_vertex_form():
+    case = get_case("umr-lemniscate")
+    design = case.design(case.parse(case.thesis_setting()))
+    assert design.form == "thesis" and design.feasible
+    assert not design.certified
+    assert not design.checks["valid (114a) at this point"].passed
+    assert not design.checks["(115)[2]"].passed and not design.checks["wheel_limits"].passed
+
+
+def test_certified_design_lists_theorem4_hypotheses(certified):
+    case, params, design = certified
+    assert design.certified
+    names = {h["name"] for h in design.hypotheses()}
+    for key in ("(115)[1]", "(115)[2]", "e0_in_safe_set", "workspace", "wheel_limits", "assumption_9"):
+        assert key in names
+    gain = UnitVectorGain(design.scalars["kappa"], design.scalars["f_max"], design.scalars["a_max"])
+    assert gain.peak(design.matrices["R"]) <= np.min(design.matrices["u_Imax"])
+    tau = design.matrices["tau_max"]
+    assert np.all(design.matrices["u_Imax"] + design.matrices["u0max"] <= tau + 1e-12)
+
+
+@pytest.mark.parametrize("slip", ["thesis", "extreme"])
+def test_tracking_and_constraints_under_the_worst_admissible_slip(certified, slip):
+    case, params, design = certified
+    p = case.parse(dict(params, slip=slip))
+    traj, m = case.simulate(p, design=design)
+    assert m["max_constraint"] <= 1.0
+    assert m["max_abs_u"][0] <= p["v_max"] and m["max_abs_u"][1] <= p["omega_max"]
+    e = np.column_stack([traj.signals[f"e{i}"] for i in (1, 2, 3)])
+    R = design.matrices["R"]
+    assert np.max(np.einsum("ij,jk,ik->i", e, R, e)) <= 1.0 + 1e-6  # never leaves ℰ(R)
+    assert np.linalg.norm(e[-1]) < 2e-3
+    assert np.max(np.abs(traj.w)) == pytest.approx(0.03, abs=1e-3)  # both slips reach d_max = 0.03
+    assert m["rms"]["e_xy"] <= THESIS_MEANS[case.name]
+
+
+def test_thesis_setting_breaks_the_workspace_and_starts_outside():
+    case = get_case("umr-lemniscate")
+    p = case.parse(case.thesis_setting())
+    traj, m = case.simulate(p)
+    assert m["max_constraint"] > 1.0  # the robot leaves |x| ≤ 1.5 on the way to the reference
+    assert not m["certified"]
+    table = run_table(traj)
+    assert table["e_xy"][0] == pytest.approx(0.4, abs=0.35)
+
+
+def test_sine_table_max_heading_error_is_the_printed_start():
+    case = get_case("umr-sine")
+    traj, _ = case.simulate(case.parse(case.thesis_setting()))
+    assert run_table(traj)["e_theta"][0] == pytest.approx(ch7.TABLES["sine"]["e_theta"][0], abs=0.01)
+
+
+def test_budget_failure_is_explained():
+    case = get_case("umr-lemniscate")
+    with pytest.raises(InfeasibleDesign, match="budget"):
+        case.design(case.parse({"d_max": 0.3}))
+
+
+def test_exercise_checkers_test_the_answer():
+    case = get_case("umr-lemniscate")
+    assert check_share(case, 0.3)
+    assert not check_share(case, 0.95)
+    assert check_start(case, (1.0, -0.002, math.pi / 2 - 0.01))
+    assert not check_start(case, ch7.LEMNISCATE["pose0"])
+
+
+@pytest.mark.parametrize(
+    "over, key",
+    [
+        ({"v_max": 0.0}, "v_max"),
+        ({"v_max": 0.3}, "v_max"),
+        ({"d_max": 1.0}, "d_max"),
+        ({"x_wall": 0.9}, "x_bounds"),
+        ({"omega_max": 0.5}, "omega_max"),
+        ({"omega0": -0.1}, "omega0"),
+    ],
+)
+def test_bad_input(over, key):
+    with pytest.raises(InvalidInput, match=key):
+        get_case("umr-lemniscate").parse(over)
+
+
+def test_cli_simulate_reports_rms_keys():
+    out = subprocess.run(
+        [sys.executable, "-m", "ccbook", "simulate", "umr-sine", "--set", "t_final=5", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    metrics = json.loads(out.stdout)["metrics"]
+    assert set(metrics["rms"]) == {"e_theta", "e_xy"} and metrics["max_constraint"] < 1
