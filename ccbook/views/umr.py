@@ -45,9 +45,12 @@ class UmrViews:
             out[label] = (p, design, self.run(design, p))
         return out
 
-    def figures(self, params=None) -> dict:
-        """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure."""
-        runs = self.runs(params)
+    def figures(self, params=None, runs=None) -> dict:
+        """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure.
+
+        ``runs`` (what :meth:`runs` returned) avoids solving and simulating again.
+        """
+        runs = runs or self.runs(params)
         draw = {
             "states": self._fig_states,
             "path": self._fig_path,
