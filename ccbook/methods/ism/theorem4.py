@@ -29,7 +29,6 @@ from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.lemma11 import Lemma11Design, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
-from ccbook.sim.plants import require_controllable
 from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
@@ -178,10 +177,12 @@ class Theorem4Design:
         )
         lev = float(e0 @ R @ e0)
         out["e0_in_safe_set"] = Check("e0_in_safe_set", lev <= 1.0, lev, "e(0)ᵀ R e(0) ≤ 1")
-        try:
-            require_controllable(lemma.model.A0, B, "(A0, B)")
-            ok = True
-        except InvalidInput:
-            ok = False
-        out["assumption_9"] = Check("assumption_9", ok, None, "(A0, B) stabilizable (here: controllable)")
+        ctrb = np.hstack([B, lemma.model.A0 @ B, lemma.model.A0 @ lemma.model.A0 @ B])
+        rank = int(np.linalg.matrix_rank(ctrb, tol=1e-9 * max(1.0, float(np.abs(ctrb).max()))))
+        out["assumption_9"] = Check(
+            "assumption_9",
+            rank == 3,
+            rank,
+            "(A0, B) stabilizable: here controllable, rank [B, A0B, A0²B] = 3",
+        )
         return out
