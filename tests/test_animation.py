@@ -25,12 +25,12 @@ def test_animation_html_has_the_requested_frames(body):
 
 
 def test_body_outline_geometry():
-    parts = body_outline(1.0, 2.0, math.pi / 2, 0.1, "unicycle")
+    parts = body_outline(1.0, 2.0, math.pi / 2, size=0.1, body="unicycle")
     centres = [w.mean(axis=0) for w in parts["wheels"]]
     assert len(centres) == 2
     assert np.allclose(sorted(c[0] for c in centres), [0.9, 1.1])  # wheels on the axle, across the heading
     assert np.allclose(parts["heading"][1], [1.0, 2.14])
-    omni = body_outline(0.0, 0.0, 0.3, 0.1, "omni")["wheels"]
+    omni = body_outline(0.0, 0.0, 0.3, size=0.1, body="omni")["wheels"]
     angles = sorted(math.atan2(*w.mean(axis=0)[::-1]) % (2 * math.pi) for w in omni)
     assert np.allclose(np.diff(angles), 2 * math.pi / 3)
 

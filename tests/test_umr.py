@@ -39,7 +39,7 @@ def test_lpv_104_reproduces_a_of_101_on_the_admissible_set():
         rho = np.array([v_d * sinc(e1), (1 + d1) * om])
         alpha = model.weights(rho)
         assert np.all(alpha >= 0) and alpha.sum() == pytest.approx(1.0)
-        assert model.matrix(rho) == pytest.approx(error_matrix(e1, om, d1, v_d), abs=1e-12)
+        assert model.matrix(rho) == pytest.approx(error_matrix(e1, om, d1, v_d=v_d), abs=1e-12)
     # the turn-rate vertices are ±(1 + d_max) ω_max = ±5.4, as printed in (117)
     assert np.max(np.abs(model.vertices[:, 1, 2])) == pytest.approx(5.4)
 
@@ -50,7 +50,7 @@ def test_printed_a_max_and_f_max_do_not_follow():
     model = umr_lpv((LEM["v_min"], LEM["v_max"]), 3.0, 0.8)
     assert a_max(model) == pytest.approx(5.4)  # the matched part G A_j: the e3 coupling of row 2
     assert abs(a_max(model) - ch7.BOUNDS["A2_max"]) > 5
-    assert f_max(0.8, 0.7, 3.0, "thesis") == pytest.approx(ch7.BOUNDS["F1_max"])
+    assert f_max(0.8, 0.7, 3.0, form="thesis") == pytest.approx(ch7.BOUNDS["F1_max"])
     assert f_max(0.8, 0.7, 3.0) > ch7.BOUNDS["F1_max"]  # ‖(ω d1, v d2)‖ exceeds d_max max(v, ω)
 
 
@@ -69,7 +69,7 @@ def test_vertex_form_needs_the_e1_bound():
     with pytest.raises(InfeasibleDesign):
         Lemma11Design(free, error_polytope(6.0), two_stage=False).solve([1.5263, 0.3162], 0.3)
     bounded = Lemma11Design(
-        umr_lpv(v, 3.0, 0.8, math.pi / 2), error_polytope(6.0, math.pi / 2), two_stage=False
+        umr_lpv(v, 3.0, 0.8, e1_bar=math.pi / 2), error_polytope(6.0, math.pi / 2), two_stage=False
     )
     design = bounded.solve([1.5263, 0.3162], 0.3)
     assert design.feasible and design.certified

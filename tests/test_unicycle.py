@@ -111,7 +111,7 @@ def test_error_dynamics_99_agree_with_finite_differences(ref):
     ctrl = _Tracking(ref)
     slip = Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
     dt = 1e-3
-    traj = simulate(Unicycle(), ctrl, (0.3, -0.2, 0.4), 8.0, dt=dt, disturbance=slip, method="rk4")
+    traj = simulate(Unicycle(), ctrl, (0.3, -0.2, 0.4), t_final=8.0, dt=dt, disturbance=slip, method="rk4")
     t = traj.t
     e = tracking_errors(traj.x, ref.pose(t))
     e[:, 0] = np.unwrap(e[:, 0])
@@ -119,7 +119,7 @@ def test_error_dynamics_99_agree_with_finite_differences(ref):
     s = ref.sample(t)
     u = (traj.u[:-1, 0], traj.u[:-1, 1])
     rates = [
-        error_rates(e[k], u, (traj.w[k, 0], traj.w[k, 1]), s["v"][k], s["omega"][k])
+        error_rates(e[k], u, (traj.w[k, 0], traj.w[k, 1]), v_d=s["v"][k], omega_d=s["omega"][k])
         for k in (slice(None, -1), slice(1, None))
     ]
     rate = 0.5 * (rates[0] + rates[1])
@@ -132,10 +132,10 @@ def test_lpv_form_101_equals_99():
     for _ in range(30):
         e = rng.uniform(-3, 3, 3)
         v, om, d1, d2, v_d, om_d = rng.uniform(-1, 1, 6)
-        tau = np.array(virtual_inputs(e[0], (v, om), v_d, om_d))
-        lpv = error_matrix(e[0], om, d1, v_d) @ e + B @ (tau + slip_matrix((v, om)) @ [d1, d2])
-        assert lpv == pytest.approx(error_rates(e, (v, om), (d1, d2), v_d, om_d), abs=1e-12)
-        back = inputs_from_virtual(e[0], tuple(tau), v_d, om_d)
+        tau = np.array(virtual_inputs(e[0], (v, om), v_d=v_d, omega_d=om_d))
+        lpv = error_matrix(e[0], om, d1, v_d=v_d) @ e + B @ (tau + slip_matrix((v, om)) @ [d1, d2])
+        assert lpv == pytest.approx(error_rates(e, (v, om), (d1, d2), v_d=v_d, omega_d=om_d), abs=1e-12)
+        back = inputs_from_virtual(e[0], tuple(tau), v_d=v_d, omega_d=om_d)
         assert back == pytest.approx((v, om), abs=1e-12)
 
 

@@ -25,7 +25,7 @@ from ccbook.lmi.record import Design
 from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
 from ccbook.sim.disturbances import Sinusoid
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.unicycle import Lemniscate, Sine, Unicycle, tracking_errors
 from ccbook.thesis.ch7 import BOUNDS, LEMNISCATE, SINE
 from ccbook.views.umr import UmrViews
@@ -125,8 +125,7 @@ class UmrCase(UmrViews, Case):
     bench_settings = ({"t_final": 20.0, "dt": 0.01}, {"t_final": 20.0, "dt": 0.01, "kappa": 0.06})
     bench_targets = {"cycle_ms": 200.0}
 
-    def __init__(self):
-        self._designers: dict[str, Theorem4Design] = {}
+    start = "pose0"
 
     def reference(self, params: Mapping[str, Any]):
         """The reference curve (98) at the chosen speed ω0."""
@@ -140,7 +139,12 @@ class UmrCase(UmrViews, Case):
         """The reference must respect the wheel limits and stay inside the workspace."""
         xb, yb = self.walls(params)
         reference_data(
-            self.reference(params), xb, yb, params["v_max"], params["omega_max"], params["t_final"]
+            self.reference(params),
+            xb,
+            yb,
+            v_max=params["v_max"],
+            omega_max=params["omega_max"],
+            t_final=params["t_final"],
         )
 
     def thesis_setting(self) -> dict:
@@ -170,33 +174,25 @@ class UmrCase(UmrViews, Case):
             form=form,
         )
 
-    def designer(self, params, form=None, fresh=False) -> Theorem4Design:
-        """The Theorem 4 design object (its compiled LMIs are cached per bound set)."""
-        form = self.check_form(form or params["form"])
-        key = f"{form}-{params['omega0']}"
-        if fresh or key not in self._designers:
-            built = Theorem4Design(self.reference(params), form)
-            if fresh:
-                return built
-            self._designers[key] = built
-        return self._designers[key]
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The reference speed shapes the problem (the LMIs are cached inside per bound set)."""
+        return (params["omega0"],)
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """Re-solve (the LMIs are rebuilt only when a bound that shapes the vertices changes)."""
-        form = self.check_form(form or params["form"])
-        return self.designer(params, form).solve(
-            self._inputs(params, form), self.initial_error(params), solver
-        )
+    def build_problem(self, params: Mapping[str, Any], form: str) -> Theorem4Design:
+        """The Theorem 4 design object for this reference."""
+        return Theorem4Design(self.reference(params), form)
 
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """Build everything again and solve."""
-        form = self.check_form(form or params["form"])
-        return self.designer(params, form, fresh=True).solve(
-            self._inputs(params, form), self.initial_error(params), solver
-        )
+    def solve_problem(self, problem, params, form, solver) -> Design:
+        """Theorem 4 at these parameters (see :mod:`ccbook.methods.ism.theorem4`)."""
+        return problem.solve(self._inputs(params, form), self.initial_error(params), solver)
 
-    def controller(self, design: Design, params, name: str):
+    def plant(self, params: Mapping[str, Any]) -> Unicycle:
+        """The kinematics (96) with the wheel limits inside the plant."""
+        return Unicycle(u_max=(params["v_max"], params["omega_max"]))
+
+    def controller(self, design: Design, params, name: str | None = None):
         """The tracking law (106) with the design's (or the printed) K."""
+        name = self.check_controller(name or params["controller"])
         s = design.scalars
         K = self.printed["K"] if params["gains"] == "printed" else design.matrices["K"]
         gain = UnitVectorGain(s["kappa"], s["f_max"], s["a_max"])
@@ -204,32 +200,23 @@ class UmrCase(UmrViews, Case):
             self.reference(params),
             K,
             design.matrices["A0"],
-            design.matrices["u0max"],
-            gain,
-            params["dt"],
-            name,
-            params["eps"],
+            u0max=design.matrices["u0max"],
+            gain=gain,
+            dt=params["dt"],
+            mode=name,
+            eps=params["eps"],
         )
 
-    def disturbance(self, params):
+    def disturbance(self, params, design: Design | None = None):
         """The applied slips: the printed d1 = 0.01 cos t + 0.01, d2 = 0.02 sin t + 0.01, or the extremes."""
         if params["slip"] == "extreme":
             return ExtremeSlip(params["d_max"])
         return Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
 
-    def run(self, design: Design, params, controller: str | None = None):
-        """One closed-loop run of the kinematics (96) with the wheel limits inside the plant."""
-        name = self.check_controller(controller or params["controller"])
-        plant = Unicycle(u_max=(params["v_max"], params["omega_max"]))
-        law = self.controller(design, params, name)
-        return simulate(
-            plant, law, params["pose0"], params["t_final"], params["dt"], self.disturbance(params)
-        )
-
     def simulate(self, params, controller=None, design=None):
         """Run; metrics with ``rms`` = {e_theta [deg], e_xy [m]} (means over the run, as Tables 2-3)."""
         design = design or self.design(params)
-        traj = self.run(design, params, controller)
+        traj = self.run(design, params, controller=controller)
         out = metrics(traj, u_max=(params["v_max"], params["omega_max"]))
         xb, yb = self.walls(params)
         out["max_constraint"] = float(

@@ -201,24 +201,24 @@ def tracking_errors(pose, ref_pose) -> np.ndarray:
     return np.stack([wrap_angle(r[..., 2] - th), c * dx + s * dy, c * dy - s * dx], axis=-1)
 
 
-def virtual_inputs(e1, u, v_d, omega_d) -> tuple:
+def virtual_inputs(e1, u, *, v_d, omega_d) -> tuple:
     """τ = (ω_d − ω, v_d cos e1 − v) of (100) for u = (v, ω) (floats or arrays)."""
     v, om = u
     return (omega_d - om, v_d * np.cos(e1) - v)
 
 
-def inputs_from_virtual(e1: float, tau: tuple, v_d: float, omega_d: float) -> tuple:
+def inputs_from_virtual(e1: float, tau: tuple, *, v_d: float, omega_d: float) -> tuple:
     """The wheel command u = (v, ω) that realises τ: v = v_d cos e1 − τ2, ω = ω_d − τ1 (plain floats)."""
     return (v_d * math.cos(e1) - tau[1], omega_d - tau[0])
 
 
-def error_rates(e, u, d, v_d, omega_d) -> np.ndarray:
+def error_rates(e, u, d, *, v_d, omega_d) -> np.ndarray:
     """ė of (99) for errors e (..., 3), input u = (v, ω), slip d = (d1, d2), reference v_d, ω_d."""
     e = np.asarray(e, dtype=float)
     e1, e2, e3 = e[..., 0], e[..., 1], e[..., 2]
     v, om = u
     d1, d2 = d
-    tau1, tau2 = virtual_inputs(e1, u, v_d, omega_d)
+    tau1, tau2 = virtual_inputs(e1, u, v_d=v_d, omega_d=omega_d)
     rot = (1.0 + d1) * om
     return np.stack(
         np.broadcast_arrays(-om * d1 + tau1, rot * e3 - v * d2 + tau2, -rot * e2 + v_d * np.sin(e1)),
@@ -226,7 +226,7 @@ def error_rates(e, u, d, v_d, omega_d) -> np.ndarray:
     )
 
 
-def error_matrix(e1: float, omega: float, d1: float, v_d: float) -> np.ndarray:
+def error_matrix(e1: float, omega: float, d1: float, *, v_d: float) -> np.ndarray:
     """A(ρ1) of (101), shape (3, 3), with ρ1 = (v_d sinc e1, (1 + d1)ω)."""
     r11, r12 = v_d * sinc(float(e1)), (1.0 + d1) * omega
     return np.array([[0.0, 0.0, 0.0], [0.0, 0.0, r12], [r11, -r12, 0.0]])

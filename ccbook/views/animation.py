@@ -23,7 +23,7 @@ _BODIES = {"unicycle": (0.0, math.pi), "omni": (0.0, 2.0 * math.pi / 3.0, 4.0 * 
 _MAX_FRAMES = 500
 
 
-def body_outline(x: float, y: float, theta: float, size: float, body: str = "unicycle") -> dict:
+def body_outline(x: float, y: float, theta: float, *, size: float, body: str = "unicycle") -> dict:
     """The drawn parts of a robot at pose (x, y, θ): wheel rectangles and the heading segment.
 
     Parameters
@@ -182,7 +182,7 @@ def robot_animation(
 
     def draw(k):
         x, y, th = pose[k]
-        parts = body_outline(x, y, th, radius, body)
+        parts = body_outline(x, y, th, size=radius, body=body)
         disk.set_center((x, y))
         for patch, corners in zip(wheels, parts["wheels"]):
             patch.set_xy(corners)

@@ -49,7 +49,7 @@ _ROT = np.zeros((3, 3))
 _ROT[1, 2], _ROT[2, 1] = 1.0, -1.0
 
 
-def umr_lpv(v_range, omega_max: float, d_max: float, e1_bar: float | None = None) -> PolytopicModel:
+def umr_lpv(v_range, omega_max: float, d_max: float, *, e1_bar: float | None = None) -> PolytopicModel:
     """A0 and the four A_j of (104) derived from the reference and velocity bounds.
 
     Parameters
@@ -101,7 +101,7 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
     return float(max(np.linalg.norm(M, 2) for M in mats))
 
 
-def f_max(d_max: float, v_max: float, omega_max: float, form: str = "valid") -> float:
+def f_max(d_max: float, v_max: float, omega_max: float, *, form: str = "valid") -> float:
     """F_max ≥ ‖F(ρ2) d‖ = ‖(ω d1, v d2)‖ for |d_i| ≤ d_max, |v| ≤ v_max, |ω| ≤ ω_max.
 
     ``"valid"``: d_max·√(v_max² + ω_max²) (the 2-norm the unit-vector law needs); ``"thesis"``:
@@ -146,7 +146,15 @@ class Lemma11Design:
     """
 
     def __init__(
-        self, model, polytope, form="valid", a_max_printed=None, through_e0=False, two_stage=True, scale=1.0
+        self,
+        model,
+        polytope,
+        form="valid",
+        *,
+        a_max_printed=None,
+        through_e0=False,
+        two_stage=True,
+        scale=1.0,
     ):
         if form not in ("valid", "thesis"):
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
@@ -165,7 +173,7 @@ class Lemma11Design:
             self.aem if form == "valid" else AemDesign(self.vertices, B, scaled, form="valid", **common)
         )
 
-    def solve(self, u0max, gamma, e0=None, solver: str = "CLARABEL") -> Design:
+    def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:
         """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one."""
         k = self.scale
         u0 = np.asarray(u0max, float) / k
@@ -173,7 +181,7 @@ class Lemma11Design:
         design = self.aem.solve(u0, gamma, r=1.0, z0=e0, solver=solver)
         checks = dict(design.checks)
         if self.form == "thesis":
-            worst = self.valid_margin(design, u0, gamma, e0, solver)
+            worst = self.valid_margin(design, u0, gamma, e0=e0, solver=solver)
             checks["valid (114a) at this point"] = Check(
                 "valid (114a) at this point",
                 worst <= -5e-7,
@@ -186,7 +194,7 @@ class Lemma11Design:
         mats.pop("P_r", None)
         return replace(design, form=self.form, checks=checks, matrices=mats)
 
-    def valid_margin(self, design: Design, u0max, gamma, e0=None, solver: str = "CLARABEL") -> float:
+    def valid_margin(self, design: Design, u0max, gamma, *, e0=None, solver: str = "CLARABEL") -> float:
         """λ_max of the valid vertex LMIs at X1, X2, Y of ``design`` (δ and Z chosen for the best margin).
 
         ``design``, ``u0max`` and ``e0`` are in the solver's units (see ``scale``).
@@ -196,7 +204,7 @@ class Lemma11Design:
         fixed.update(self.judge.values(u0max, gamma, r=1.0, z0=e0))
         free = {"Z": cp.Variable((2, 3)), "s": cp.Variable(2)}
         lmis = [replace(m, build=lambda v, m=m: m.build({**fixed, **v})) for m in self.judge.lmis]
-        sol = LmiProgram("judge", free, {}, lmis, maximize_margin=True).solve({}, solver, require=False)
+        sol = LmiProgram("judge", free, {}, lmis=lmis, maximize_margin=True).solve({}, solver, require=False)
         point = {**fixed, **sol.values} if sol.values else None
         if point is None:
             return float("inf")

@@ -35,7 +35,7 @@ from ccbook.validation import as_positive
 __all__ = ["reference_data", "Theorem4Design"]
 
 
-def reference_data(reference, x_bounds, y_bounds, v_max, omega_max, t_final) -> dict:
+def reference_data(reference, x_bounds, y_bounds, *, v_max, omega_max, t_final) -> dict:
     """Reference bounds and workspace margin; ``InvalidInput`` if the reference breaks a constraint."""
     v_max, omega_max = as_positive("v_max", v_max), as_positive("omega_max", omega_max)
     b = reference.bounds(t_final)
@@ -73,21 +73,26 @@ class Theorem4Design:
         self._cache: dict[tuple, Lemma11Design] = {}
 
     def lemma11(
-        self, v_range, omega_max, d_max, e1_bar, polytope_key, a_shift=None, scale=1.0
+        self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
     ) -> Lemma11Design:
         """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
         key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
         if key not in self._cache:
-            model = umr_lpv(v_range, omega_max, d_max, e1_bar)
+            model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
             xy, e1, box = polytope_key
             polytope = error_polytope(xy, e1, box)
-            self._cache[key] = Lemma11Design(model, polytope, self.form, a_shift, scale=scale)
+            self._cache[key] = Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
         return self._cache[key]
 
     def solve(self, p: dict, e0, solver: str = "CLARABEL") -> Design:
         """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0."""
         data = reference_data(
-            self.reference, p["x_bounds"], p["y_bounds"], p["v_max"], p["omega_max"], p["t_final"]
+            self.reference,
+            p["x_bounds"],
+            p["y_bounds"],
+            v_max=p["v_max"],
+            omega_max=p["omega_max"],
+            t_final=p["t_final"],
         )
         d_max, kappa = p["d_max"], as_positive("kappa", p["kappa"])
         if not 0 <= d_max < 1:
@@ -100,7 +105,7 @@ class Theorem4Design:
             u0max = np.asarray(p["u0_share"], float) * tau
             u_i = tau - u0max
             fm = f_max(d_max, p["v_max"], p["omega_max"])
-            am = a_max(umr_lpv(v_range, p["omega_max"], d_max, None))
+            am = a_max(umr_lpv(v_range, p["omega_max"], d_max))
             radius = (float(np.min(u_i)) - kappa - fm) / am
             if radius <= 0:
                 raise InfeasibleDesign(
@@ -112,15 +117,19 @@ class Theorem4Design:
                 )
             e1_bar = min(radius / math.sqrt(3), p["e1_cap"])
             key = (data["margin"] / math.sqrt(2), e1_bar, radius / math.sqrt(3))
-            lemma = self.lemma11(v_range, p["omega_max"], d_max, e1_bar, key, scale=radius / math.sqrt(3))
+            lemma = self.lemma11(
+                v_range, p["omega_max"], d_max, e1_bar=e1_bar, polytope_key=key, scale=radius / math.sqrt(3)
+            )
         else:
             tau = np.array([p["omega_max"] + data["omega_max"], p["v_max"] + data["v_max"]])
             u0max, u_i = np.asarray(p["u0max_printed"], float), np.asarray(p["u_Imax_printed"], float)
-            fm, am, radius = f_max(d_max, p["v_max"], p["omega_max"], "thesis"), p["a_max_printed"], None
-            lemma = self.lemma11(v_range, p["omega_max"], d_max, None, (p["xy"], None, None), am)
+            fm, am, radius = f_max(d_max, p["v_max"], p["omega_max"], form="thesis"), p["a_max_printed"], None
+            lemma = self.lemma11(
+                v_range, p["omega_max"], d_max, e1_bar=None, polytope_key=(p["xy"], None, None), a_shift=am
+            )
         e0 = np.asarray(e0, float)
         try:
-            design = lemma.solve(u0max, p["gamma"], e0 if p["through_e0"] else None, solver)
+            design = lemma.solve(u0max, p["gamma"], e0 if p["through_e0"] else None, solver=solver)
         except InfeasibleDesign as exc:
             raise InfeasibleDesign(
                 "umr",
@@ -131,7 +140,11 @@ class Theorem4Design:
             ) from None
         gain = UnitVectorGain(kappa, fm, am)
         checks = dict(design.checks)
-        checks.update(self.checks(design, gain, lemma, data, tau, valid_tau, u0max, u_i, e0, d_max, p))
+        checks.update(
+            self.checks(
+                design, gain, lemma, data=data, tau=tau, valid_tau=valid_tau, u0max=u0max, u_i=u_i, e0=e0, p=p
+            )
+        )
         scalars = dict(
             design.scalars,
             kappa=kappa,
@@ -147,10 +160,10 @@ class Theorem4Design:
         mats = dict(design.matrices, tau_max=tau, u_Imax=u_i, u0max=u0max)
         return replace(design, name="umr", scalars=scalars, matrices=mats, checks=checks, params=params)
 
-    def checks(self, design, gain, lemma, data, tau, valid_tau, u0max, u_i, e0, d_max, p) -> dict:
+    def checks(self, design, gain, lemma, *, data, tau, valid_tau, u0max, u_i, e0, p) -> dict:
         """Lemma 10 and (115) per channel, e(0) ∈ ℰ(R), workspace, wheel limits, Assumption 9."""
         R, X1 = design.matrices["R"], design.matrices["X1"]
-        fm_valid = f_max(d_max, p["v_max"], p["omega_max"])
+        fm_valid = f_max(p["d_max"], p["v_max"], p["omega_max"])
         am_valid = a_max(lemma.model)
         peak = UnitVectorGain(gain.kappa, fm_valid, am_valid).peak(R)
         out = {}

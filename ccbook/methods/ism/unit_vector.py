@@ -89,7 +89,7 @@ class TrackingIsm:
     ``e2``, ``e3``, ``s1``, ``s2``, ``u0_1``, ``u0_2``, ``uI_1``, ``uI_2`` are recorded. Plain floats.
     """
 
-    def __init__(self, reference, K, A0, u0max, gain: UnitVectorGain, dt, mode="ism-continuous", eps=0.01):
+    def __init__(self, reference, K, A0, *, u0max, gain: UnitVectorGain, dt, mode="ism-continuous", eps=0.01):
         if mode not in MODES:
             raise InvalidInput("mode", mode, "must be one of " + ", ".join(MODES))
         self.reference = reference
