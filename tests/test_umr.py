@@ -170,3 +170,22 @@ def test_cli_simulate_reports_rms_keys():
     )
     metrics = json.loads(out.stdout)["metrics"]
     assert set(metrics["rms"]) == {"e_theta", "e_xy"} and metrics["max_constraint"] < 1
+
+
+def test_figures_and_explore_panel_draw():
+    from ccbook.views.plotting import agg_figure
+
+    case = get_case("umr-sine")
+    runs = case.runs({"t_final": 8.0})
+    figs = case.figures(runs=runs)
+    assert sorted(figs) == ["fig38", "fig39", "fig40", "fig41"]
+    assert all(f.get_size_inches()[0] <= 8.4 for f in figs.values())
+    params = case.parse({"t_final": 5.0, "dt": 0.01})
+    fig = agg_figure()
+    artists = case.explore_figure(fig, params)
+    text = case.explore_render(artists, case.explore_compute(params))
+    assert "certified" in text and fig.get_size_inches()[0] <= 8.4
+    bad = case.explore_render(
+        artists, case.explore_compute(case.parse(dict(params, **case.thesis_setting())))
+    )
+    assert "NOT certified" in bad

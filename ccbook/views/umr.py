@@ -97,7 +97,7 @@ class UmrViews:
             ax = axes[0, k]
             ref = self.reference(p).sample(traj.t)
             ax.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":", label="reference")
-            plotting.plot_phase(ax, traj, (0, 1), workspace_polytope(p), color=plotting.SAFE)
+            plotting.plot_phase(ax, traj, (0, 1), polytope=workspace_polytope(p), color=plotting.SAFE)
             ax.axhline(p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
             ax.axhline(-p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
             if p["x_wall"] < 10:
@@ -108,8 +108,8 @@ class UmrViews:
     def _fig_controls(self, fig, runs):
         axes = self._columns(fig, runs, rows=2, sharex=True)
         for k, (p, _, traj) in enumerate(runs.values()):
-            plotting.plot_control(axes[0, k], traj.t, traj.u[:, 0], p["v_max"], label="v [m/s]")
-            plotting.plot_control(axes[1, k], traj.t, traj.u[:, 1], p["omega_max"], label="ω [rad/s]")
+            plotting.plot_control(axes[0, k], traj.t, traj.u[:, 0], u_max=p["v_max"], label="v [m/s]")
+            plotting.plot_control(axes[1, k], traj.t, traj.u[:, 1], u_max=p["omega_max"], label="ω [rad/s]")
             for ax, lim in ((axes[0, k], p["v_max"]), (axes[1, k], p["omega_max"])):
                 top = 1.15 * max(lim, float(np.max(np.abs(ax.lines[0].get_ydata()))))
                 ax.set_ylim(-top, top)
@@ -173,7 +173,12 @@ class UmrViews:
             (artists["ref"],) = ax_p.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":")
         artists["ref"].set_data(ref["x"], ref["y"])
         artists["path"] = plotting.plot_phase(
-            ax_p, traj, (0, 1), workspace_polytope(params), artists=artists["path"], color=plotting.SAFE
+            ax_p,
+            traj,
+            (0, 1),
+            polytope=workspace_polytope(params),
+            artists=artists["path"],
+            color=plotting.SAFE,
         )
         for line in artists["walls"]:
             line.remove()
@@ -192,13 +197,13 @@ class UmrViews:
                 (artists[key],) = ax_e.plot(traj.t, y, color=color)
             artists[key].set_data(traj.t, y)
         artists["v"] = plotting.plot_control(
-            ax_u, traj.t, traj.u[:, 0], params["v_max"], artists=artists["v"], label="v"
+            ax_u, traj.t, traj.u[:, 0], u_max=params["v_max"], artists=artists["v"], label="v"
         )
         artists["w"] = plotting.plot_control(
             ax_u,
             traj.t,
             traj.u[:, 1] / params["omega_max"] * params["v_max"],
-            params["v_max"],
+            u_max=params["v_max"],
             artists=artists["w"],
             label="ω·v_max/ω_max",
             color=plotting.ATTRACTIVE,
