@@ -13,7 +13,7 @@ from ccbook.cases.umr import check_share, check_start, run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
-from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc
+from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc, tracking_errors
 from ccbook.thesis import ch7
 
 LEM = Lemniscate(0.15).bounds()
@@ -189,3 +189,27 @@ def test_figures_and_explore_panel_draw():
         artists, case.explore_compute(case.parse(dict(params, **case.thesis_setting())))
     )
     assert "NOT certified" in bad
+
+
+def test_falsify_hook_reproduces_the_engine_run():
+    case = get_case("umr-lemniscate")
+    p = case.parse({"t_final": 3.0})
+    design = case.design(p)
+    model = case.falsify_model(p, design)
+    assert model.level(model.x0[None])[0] == pytest.approx(design.checks["e0_in_safe_set"].value)
+    X = model.x0[None].copy()
+    law = model.controller(1)
+    law.reset(X)
+    slip = case.disturbance(p)
+    steps = int(round(p["t_final"] / p["dt"]))
+    for k in range(steps):
+        t = k * p["dt"]
+        U = law(t, X)
+        X = X + p["dt"] * model.rhs(X, U, np.array([slip(t, ())]), np.zeros((1, 0)))
+    traj = case.run(design, p)
+    # two Euler discretisations of one loop (errors by (99), pose by (96)): they agree to O(dt)
+    assert X[0, 3:6] == pytest.approx(traj.x[-1], abs=p["dt"])
+    from_pose = tracking_errors(X[0, 3:6], case.reference(p)(p["t_final"])[:3])
+    assert X[0, :3] == pytest.approx(from_pose, abs=p["dt"])
+    starts = model.starts(np.random.default_rng(0), 5)
+    assert np.allclose(model.level(starts), 1.0)

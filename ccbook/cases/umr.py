@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
+from ccbook.cases.umr_batch import umr_model
 from ccbook.errors import CcbookError
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
@@ -212,6 +213,10 @@ class UmrCase(UmrViews, Case):
         if params["slip"] == "extreme":
             return ExtremeSlip(params["d_max"])
         return Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
+
+    def falsify_model(self, params, design: Design):
+        """The hook of :mod:`ccbook.falsify` (see :mod:`ccbook.cases.umr_batch`)."""
+        return umr_model(self, params, design)
 
     def simulate(self, params, controller=None, design=None):
         """Run; metrics with ``rms`` = {e_theta [deg], e_xy [m]} (means over the run, as Tables 2-3)."""
