@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ccbook import get_case
-from ccbook.cases.umr import check_share, check_start, run_table
+from ccbook.cases.umr import check_dmax, check_share, check_start, run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
@@ -122,7 +122,7 @@ def test_thesis_setting_breaks_the_workspace_and_starts_outside():
     assert m["max_constraint"] > 1.0  # the robot leaves |x| ≤ 1.5 on the way to the reference
     assert not m["certified"]
     table = run_table(traj)
-    assert table["e_xy"][0] == pytest.approx(0.4, abs=0.35)
+    assert table["e_xy"][0] >= 0.4 and table["e_theta"][0] == pytest.approx(90.0)  # the printed start
 
 
 def test_sine_table_max_heading_error_is_the_printed_start():
@@ -143,6 +143,10 @@ def test_exercise_checkers_test_the_answer():
     assert not check_share(case, 0.95)
     assert check_start(case, (1.0, -0.002, math.pi / 2 - 0.01))
     assert not check_start(case, ch7.LEMNISCATE["pose0"])
+    # the largest d_max: where r_e = ((1 − 0.3)τ̄2 − κ − d_max √(v_max² + ω_max²)) / A_max reaches 0
+    tau2 = 0.7 - Lemniscate(0.15).bounds(45.0)["v_max"]
+    d_star = (0.7 * tau2 - 0.05) / math.hypot(0.7, 3.0)
+    assert check_dmax(case, d_star) and not check_dmax(case, d_star - 0.02)
 
 
 @pytest.mark.parametrize(

@@ -31,7 +31,16 @@ from ccbook.sim.unicycle import Lemniscate, Sine, Unicycle, tracking_errors
 from ccbook.thesis.ch7 import BOUNDS, LEMNISCATE, SINE
 from ccbook.views.umr import UmrViews
 
-__all__ = ["UmrCase", "UmrLemniscate", "UmrSine", "ExtremeSlip", "run_table", "check_share", "check_start"]
+__all__ = [
+    "UmrCase",
+    "UmrLemniscate",
+    "UmrSine",
+    "ExtremeSlip",
+    "run_table",
+    "check_share",
+    "check_start",
+    "check_dmax",
+]
 
 
 class ExtremeSlip:
@@ -269,3 +278,16 @@ def check_start(case: UmrCase, pose0) -> bool:
     """Exercise checker: the pose lies in the certified ℰ(R) of the default design (e(0)ᵀRe(0) ≤ 1)."""
     params = case.parse({"pose0": tuple(pose0)})
     return bool(case.design(params).checks["e0_in_safe_set"].passed)
+
+
+def check_dmax(case: UmrCase, d_max: float, tol: float = 0.005) -> bool:
+    """Exercise checker: a design exists at d_max − tol and none at d_max + tol (the largest d_max)."""
+
+    def exists(d):
+        try:
+            case.design(case.parse({"d_max": d}))
+            return True
+        except CcbookError:
+            return False
+
+    return exists(d_max - tol) and not exists(d_max + tol)
