@@ -156,7 +156,14 @@ class Reference:
 
 
 class Lemniscate(Reference):
-    """x_d = a cos(ω0 t), y_d = b sin(2ω0 t) (section 7.5.1: a = b = 1, ω0 = 0.15)."""
+    """x_d = a cos(ω0 t), y_d = b sin(2ω0 t) (section 7.5.1: a = b = 1, ω0 = 0.15).
+
+    Examples
+    --------
+    >>> x_d, y_d, theta_d, v_d, omega_d = Lemniscate()(0.0)
+    >>> round(theta_d, 4), round(v_d, 2)  # it starts along +y: θ_d(0) = π/2, not the printed 0
+    (1.5708, 0.3)
+    """
 
     name = "lemniscate"
 

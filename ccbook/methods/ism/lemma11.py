@@ -67,6 +67,12 @@ def umr_lpv(v_range, omega_max: float, d_max: float, *, e1_bar: float | None = N
     -------
     PolytopicModel
         ``weights`` and ``matrix`` take ρ1 = (ρ11, ρ12) of shape (..., 2).
+
+    Examples
+    --------
+    >>> model = umr_lpv((0.1044, 0.3354), omega_max=3.0, d_max=0.8)
+    >>> float(abs(model.vertices[:, 1, 2]).max()), round(a_max(model), 3)  # (1 + d_max)ω_max, as in (117)
+    (5.4, 5.4)
     """
     v_lo, v_hi = (float(v) for v in v_range)
     if not 0 < v_lo <= v_hi:

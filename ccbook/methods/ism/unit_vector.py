@@ -42,6 +42,12 @@ class UnitVectorGain:
         Bound of ‖F(ρ2)d‖.
     a_max : float
         Bound of ‖G Σ α_j A_j‖ (Lemma 10).
+
+    Examples
+    --------
+    >>> gain = UnitVectorGain(kappa=0.05, f_max=0.09, a_max=3.09)
+    >>> round(gain.peak([[1e4, 0, 0], [0, 1e4, 0], [0, 0, 1e4]]), 4)  # ‖e‖ ≤ 0.01 on ℰ(R)
+    0.1709
     """
 
     kappa: float
