@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.methods.ism.theorem4 import budget, reference_data
 from ccbook.views import plotting
 
 __all__ = ["UmrViews", "workspace_polytope"]
@@ -138,6 +139,31 @@ class UmrViews:
             axes[1, k].set(ylabel="|e_θ| [deg]", xlabel="t [s]")
 
     # The Explore panel
+    def explore_summary(self, params) -> str:
+        """Theorem 4's budget chain at this setting (no solve): where the certificate ends, and why."""
+        xb, yb = self.walls(params)
+        data = reference_data(
+            self.reference(params),
+            xb,
+            yb,
+            v_max=params["v_max"],
+            omega_max=params["omega_max"],
+            t_final=params["t_final"],
+        )
+        tau, u0max, u_i, fm, am, radius = budget(params, data)
+        e0 = float(np.linalg.norm(self.initial_error(params)))
+        verdict = (
+            f"‖e‖ ≤ r_e = {radius:.4f} on ℰ(R); ‖e(0)‖ = {e0:.4f}"
+            if radius > 0
+            else f"<b style='color:{plotting.WARNING}'>no certificate: min u_I max = {np.min(u_i):.3f} "
+            f"&lt; κ + F_max = {params['kappa'] + fm:.3f}</b>"
+        )
+        return (
+            "<div style='font-size:85%'>Budget (115): τ̄ = "
+            f"({tau[0]:.3f}, {tau[1]:.3f}), u0 max = ({u0max[0]:.3f}, {u0max[1]:.3f}), u_I max = "
+            f"({u_i[0]:.3f}, {u_i[1]:.3f}); F_max = {fm:.3f}, A_max = {am:.3f}; {verdict}</div>"
+        )
+
     def explore_compute(self, params):
         """Design (re-solved) and the run of the selected controller."""
         design = self.design(params)

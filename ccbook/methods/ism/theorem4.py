@@ -32,7 +32,7 @@ from ccbook.methods.ism.unit_vector import UnitVectorGain
 from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
-__all__ = ["reference_data", "Theorem4Design"]
+__all__ = ["reference_data", "budget", "Theorem4Design"]
 
 
 def reference_data(reference, x_bounds, y_bounds, *, v_max, omega_max, t_final) -> dict:
@@ -55,6 +55,24 @@ def reference_data(reference, x_bounds, y_bounds, *, v_max, omega_max, t_final) 
             )
         margins.append(min(r_lo - lo, hi - r_hi))
     return dict(b, margin=float(min(margins)))
+
+
+def budget(p, data) -> tuple:
+    """Steps 1-3 of the valid design: τ̄, u0_max, u_I max, F_max, A_max and the radius r_e of ‖e‖ on ℰ(R).
+
+    ``p`` holds v_max, omega_max, d_max, kappa, u0_share; ``data`` is :func:`reference_data`'s output.
+    A radius ≤ 0 means that no safe set can satisfy (115): the budget does not cover κ + F_max.
+    """
+    d_max = p["d_max"]
+    if not 0 <= d_max < 1:
+        raise InvalidInput("d_max", d_max, "must satisfy 0 ≤ d_max < 1")
+    tau = np.array([p["omega_max"] - data["omega_max"], p["v_max"] - data["v_max"]])
+    u0max = np.asarray(p["u0_share"], float) * tau
+    u_i = tau - u0max
+    fm = f_max(d_max, p["v_max"], p["omega_max"])
+    am = a_max(umr_lpv((data["v_min"], data["v_max"]), p["omega_max"], d_max))
+    radius = (float(np.min(u_i)) - p["kappa"] - fm) / am
+    return tau, u0max, u_i, fm, am, radius
 
 
 class Theorem4Design:
@@ -95,18 +113,11 @@ class Theorem4Design:
             t_final=p["t_final"],
         )
         d_max, kappa = p["d_max"], as_positive("kappa", p["kappa"])
-        if not 0 <= d_max < 1:
-            raise InvalidInput("d_max", d_max, "must satisfy 0 ≤ d_max < 1")
         v_range = (data["v_min"], data["v_max"])
         valid_tau = np.array([p["omega_max"] - data["omega_max"], p["v_max"] - data["v_max"]])
         params = dict(p, form=self.form)
         if self.form == "valid":
-            tau = valid_tau
-            u0max = np.asarray(p["u0_share"], float) * tau
-            u_i = tau - u0max
-            fm = f_max(d_max, p["v_max"], p["omega_max"])
-            am = a_max(umr_lpv(v_range, p["omega_max"], d_max))
-            radius = (float(np.min(u_i)) - kappa - fm) / am
+            tau, u0max, u_i, fm, am, radius = budget(p, data)
             if radius <= 0:
                 raise InfeasibleDesign(
                     "umr",
