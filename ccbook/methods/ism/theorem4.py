@@ -34,6 +34,8 @@ from ccbook.validation import as_positive
 
 __all__ = ["reference_data", "budget", "Theorem4Design"]
 
+_CACHE = 16  # compiled Lemma 11 problems kept per design object (one per bound set met on the sliders)
+
 
 def reference_data(reference, x_bounds, y_bounds, *, v_max, omega_max, t_final) -> dict:
     """Reference bounds and workspace margin; ``InvalidInput`` if the reference breaks a constraint."""
@@ -99,6 +101,8 @@ class Theorem4Design:
             model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
             xy, e1, box = polytope_key
             polytope = error_polytope(xy, e1, box)
+            if len(self._cache) >= _CACHE:  # bounded: the oldest compiled problem goes first
+                self._cache.pop(next(iter(self._cache)))
             self._cache[key] = Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
         return self._cache[key]
 
