@@ -101,6 +101,7 @@ class UmrViews:
             plotting.plot_phase(ax, traj, (0, 1), polytope=workspace_polytope(p), color=plotting.SAFE)
             ax.axhline(p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
             ax.axhline(-p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
+            ax.set_ylim(-1.08 * p["y_wall"], 1.08 * p["y_wall"])
             if p["x_wall"] < 10:
                 ax.axvline(p["x_wall"], color=plotting.WARNING, ls="--", lw=0.8)
                 ax.axvline(-p["x_wall"], color=plotting.WARNING, ls="--", lw=0.8)
