@@ -15,10 +15,13 @@ from ccbook.cases.et_example import EtExample
 from ccbook.cases.ip_example import IpExample
 from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
+from ccbook.cases.umr_et import UmrEt
 
 __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter", "explore_case"]
 
-CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample)}
+CASES: dict[str, type[Case]] = {
+    cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample, UmrEt)
+}
 
 
 def case_names() -> list[str]:

@@ -1,0 +1,225 @@
+"""Case ``umr-et`` (chapter 8, section 8.4): unicycle tracking under communication constraints.
+
+The chapter-5 chain (Lemma 7 → Lemma 8 → Lemma 9 by Algorithm 5.2, the threshold ε, the exact check of h̄)
+is applied to the error dynamics (119) (:mod:`ccbook.cases.umr_et_chain`); the switched law (68)/(120)
+sends τ on the channel, event-triggered by (73) outside ℰ(P) and every h̄ inside, never faster than h_min,
+and the robot turns τ into wheel commands on board (:class:`ccbook.sim.error_feedback.ErrorFeedback`).
+
+The defaults are the *nearest certified setting* (see notebook 08): with the thesis's d_max = 0.03 and its
+start (e(0) = (π/2, 0.5, 1.4), ‖(e2, e3)‖ = 1.49 m while the lemniscate leaves 0.5 m to the walls) no
+certificate exists; here d_max = 0.005, the start e(0) ≈ (0.47, 0.01, −0.03) and |e1| ≤ ē1 = 1 on ℰ(R).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ccbook.cases import umr_et_chain as ch
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Design
+from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
+from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.error_feedback import ErrorFeedback
+from ccbook.sim.unicycle import B, Unicycle, tracking_errors
+from ccbook.views import umr_et as plots
+
+__all__ = ["UmrEt", "Slips", "tracking_table"]
+
+
+class Slips:
+    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max)."""
+
+    q = 2
+
+    def __init__(self, d_max: float):
+        self.k = d_max / 0.03
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        """(d1, d2) at time t."""
+        import math
+
+        return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
+
+
+def tracking_table(traj, reference) -> dict:
+    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
+    ref = reference.pose(traj.t)
+    e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
+    e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
+    return {k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
+            for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))}  # fmt: skip
+
+
+class UmrEt(Case):
+    """Lemmas 7–9 and the switched sampled law (120) on the unicycle's tracking errors."""
+
+    name = "umr-et"
+    chapter = 8
+    title = "Unicycle tracking with event-triggered and periodic sampled control (section 8.4)"
+    params = (
+        Param("form", "valid", "LMI forms: the workbook's valid ones or the printed ones",
+              choices=("valid", "thesis"), toggle=True),
+        Param("h_min", 0.001, "minimum inter-update time [s] (thesis: 0.001)", low=0.0,
+              slider=(0.001, 0.02, 0.001)),
+        Param("omega0", 0.15, "reference speed ω0 of the lemniscate [rad/s]", low=0.0,
+              slider=(0.08, 0.2, 0.01)),
+        Param("v_max", 0.7, "wheel limit |v| ≤ v_max [m/s]", low=0.0, slider=(0.5, 1.2, 0.05)),
+        Param("omega_max", 3.0, "wheel limit |ω| ≤ ω_max [rad/s]", low=0.0, slider=(2.0, 4.0, 0.1)),
+        Param("d_max", 0.005, "slip bound |d_i| ≤ d_max (thesis: 0.03)", low=0.0, high=1.0,
+              slider=(0.001, 0.04, 0.001)),
+        Param("x_max", 1.5, "workspace |x| ≤ x_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
+        Param("y_max", 1.5, "workspace |y| ≤ y_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
+        Param("pose0", (0.97, 0.0, 1.1), "initial pose (x, y, θ) (thesis: 0.5, −1.4, 0)"),
+        Param("e1_bar", 1.0, "bound |e1| ≤ ē1 on ℰ(R) where the LPV vertices hold [rad]", low=0.0,
+              high=3.1415),
+        Param("gamma", 0.2, "γ of Lemma 7 (thesis: 0.2)", low=0.0),
+        Param("delta", (1.5039, 1.2501), "δ1, δ2 of Lemma 7 (thesis: 1.5039, 1.2501)", low=0.0),
+        Param("p_ratio", 3.0, "c in P = c R, the switching set (the printed P is about 1.8 R)", low=1.0),
+        Param("kappa1", 0.1, "decay rate κ1 of Lemma 8", low=0.0),
+        Param("gamma2", 10.0, "gain γ2 of Lemma 8 (thesis: 0.2)", low=0.0),
+        Param("kappa2", 0.05, "decay rate κ2 of Lemma 9", low=0.0),
+        Param("gamma3", 10.0, "gain γ3 of Lemma 9", low=0.0),
+        Param("epsilon", 0.1, "ε of the descriptor method, P3 = εP2 (thesis: 0.5)", low=0.0),
+        Param("input_bound", True, "Lemma 9 LMI |K2 e| ≤ τ_max on ℰ(P) (checked exactly either way)"),
+        Param("shift", 0.5261, "thesis form: A_max in A0 + A_max I (printed 0.5261)", low=0.0, closed=True),
+        Param("rho", 1.0, "ρ of the trigger rule (73)", low=0.0, slider=(0.2, 3.0, 0.1)),
+        Param("h_max", 0.3, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
+        Param("tol", 0.005, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
+        Param("t_final", 42.0, "simulated time [s] (one lap at ω0 = 0.15 takes 41.9 s)", low=0.0),
+        Param("dt", 1e-3, "Euler step [s] (at most h_min)", low=0.0, high=0.01),
+        Param("slips", "thesis", "the thesis's slips scaled to d_max, or random ones in [−d_max, d_max]",
+              choices=("thesis", "random")),
+        Param("seed", 0, "seed of the random slips", low=-1),
+    )  # fmt: skip
+    forms = ("valid", "thesis")
+    controllers = ("switched", "event", "periodic", "every-h_min")
+    bench_settings = ({}, {"d_max": 0.004})
+    bench_targets = {"cycle_ms": 200.0}
+
+    def __init__(self):
+        self._objects: dict[tuple, dict] = {}
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""
+        if params["h_max"] <= params["h_min"]:
+            raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
+        if params["dt"] > params["h_min"] * (1 + 1e-9):
+            raise InvalidInput("dt", params["dt"], f"must not exceed h_min = {params['h_min']:g}")
+        ch.setting(params, "valid")
+
+    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+        """The workspace as a polytope in the pose (x, y, θ) (θ free)."""
+        a, b = 1.0 / params["x_max"], 1.0 / params["y_max"]
+        return Polytope(np.array([[a, 0, 0], [-a, 0, 0], [0, b, 0], [0, -b, 0]]))
+
+    def compiled(self, form: str, D, polytope, input_bound: bool = True, fresh: bool = False) -> dict:
+        """The compiled Lemma 7–9 problems for (form, D, faces, input_bound), built once per key."""
+        key = (form, bool(input_bound), np.asarray(D).tobytes(), polytope.b.tobytes())
+        if fresh or key not in self._objects:
+            built = ch.compile_lemmas(form, D, polytope, input_bound)
+            if fresh:
+                return built
+            self._objects[key] = built
+        return self._objects[key]
+
+    def chain(self, params, form=None, solver="CLARABEL", fresh=False) -> dict:
+        """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name."""
+        form = self.check_form(form if form is not None else params.get("form"))
+        ib = params["input_bound"] and form == "valid"
+        return ch.chain(lambda f, D, poly: self.compiled(f, D, poly, ib, fresh), params, form, solver)
+
+    def design(self, params, form=None, solver="CLARABEL") -> Design:
+        """The whole chain, re-solving the compiled problems."""
+        return self.chain(params, form, solver)["design"]
+
+    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
+        """The whole chain with every cvxpy problem built again."""
+        return self.chain(params, form, solver, fresh=True)["design"]
+
+    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+        """The error-coordinate law: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``."""
+        from ccbook.sim.unicycle import Lemniscate
+
+        m = design.matrices
+        lim = (design.scalars["tau1_max"], design.scalars["tau2_max"])
+        h_bar, h_min = design.scalars["h_bar"], params["h_min"]
+        trigger = Rule73(m["R"], B, m["K"], lim, params["rho"])
+        if name == "event":
+            inner = EventTriggered(SaturatedLinear(m["K"], lim), trigger, h_min)
+        elif name == "periodic":
+            inner = SampleAndHold(Linear(m["K2"]), h_bar)
+        elif name == "every-h_min":
+            inner = SampleAndHold(SaturatedLinear(m["K"], lim), h_min)
+        else:
+            inner = SwitchedSampler(m["K"], lim, trigger, m["K2"], m["P"], h_min, h_bar)
+        return ErrorFeedback(inner, Lemniscate(params["omega0"]))
+
+    def disturbance(self, params: Mapping[str, Any]):
+        """The slips (d1, d2)."""
+        if params["slips"] == "random":
+            from ccbook.sim.disturbances import RandomPiecewise
+
+            rng = np.random.default_rng(int(params["seed"]))
+            d = params["d_max"]
+            return RandomPiecewise((d, d), 0.5, rng, params["t_final"], lower=(-d, -d))
+        return Slips(params["d_max"])
+
+    def run(self, design: Design, params, controller: str = "switched", pose0=None):
+        """One closed-loop run of the kinematics (96), wheels saturated at (v_max, ω_max)."""
+        law = self.controller(controller, design, params)
+        plant = Unicycle(u_max=(params["v_max"], params["omega_max"]))
+        x0 = params["pose0"] if pose0 is None else pose0
+        return simulate(plant, law, x0, params["t_final"], params["dt"], self.disturbance(params))
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from pose0; metrics with ``rms`` (e_theta [deg], e_xy [m], means as in Table 4) and updates."""
+        from ccbook.sim.unicycle import Lemniscate
+
+        name = self.check_controller(controller)
+        design = design or self.design(params)
+        traj = self.run(design, params, name)
+        out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]))
+        table = tracking_table(traj, Lemniscate(params["omega0"]))
+        out["rms"] = {"e_theta": table["e_theta_deg"]["mean"], "e_xy": table["e_xy_m"]["mean"]}
+        out["table4"] = table
+        periodic = int(round(params["t_final"] / params["h_min"]))
+        out["periodic_h_min_updates"] = periodic
+        out["bandwidth_saved"] = 1.0 - out["updates"] / periodic
+        out["certified"] = design.certified
+        return traj, out
+
+    def explore_compute(self, params):
+        """The chain and the switched run from pose0."""
+        result = self.chain(params)
+        result["traj"] = self.run(result["design"], params)
+        result["params"] = dict(params)
+        return result
+
+    def explore_figure(self, fig, params):
+        """Path in the workspace, the e2–e3 sets, the errors and the update instants."""
+        return plots.explore_figure(fig, params)
+
+    def explore_render(self, artists, result) -> str:
+        """Redraw in place; the status line gives h̄, the updates sent and the certificate."""
+        plots.explore_render(artists, result)
+        d, traj, p = result["design"], result["traj"], result["params"]
+        gaps = np.diff(traj.updates)
+        gap = gaps.min() if gaps.size else float("nan")
+        state = "certified" if d.certified else ("NOT certified: " + ", ".join(d.failures()))
+        every = round(p["t_final"] / p["h_min"])
+        return (
+            f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {traj.updates.size} updates in "
+            f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s; {state}"
+        )
+
+    def figures(self, params=None):
+        """Counterparts of Figures 42–46, the update instants, and the Explore view."""
+        params = self.parse(params)
+        result = self.explore_compute(params)
+        return plots.figures(self, result, params)

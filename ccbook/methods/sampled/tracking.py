@@ -1,0 +1,166 @@
+"""Chapter 8: the unicycle tracking-error model (119) as a chapter-5 plant, with its sets and limits.
+
+The chapter-5 machinery (Lemmas 7–9, rule (73)) needs, for the error dynamics (101)/(119),
+ė = A(ρ1)e + B(τ + F(ρ2)d), the vertex systems of A(ρ1), the disturbance matrix D, the input limits
+of τ and the state constraints as a polytope. They are derived here from the velocity, slip and
+reference bounds, never typed in.
+
+Notes
+-----
+**Vertices.** A(ρ1) = ρ11 E1 + ρ12 E2 with E1 = e3←e1 and E2 the rotation e2 ← e3, e3 ← −e2, where
+ρ11 = v_d sinc e1 and ρ12 = (1 + d1)ω. On the safe set |e1| ≤ ē1 < π (a face of ℰ(R), checked by
+Lemma 7's box), sinc e1 ∈ [sinc ē1, 1] > 0 and v_d ∈ [v̲_d, v̄_d], so ρ11 ∈ [v̲_d sinc ē1, v̄_d]; with
+|ω| ≤ ω_max and |d1| ≤ d_max, ρ12 ∈ [−(1 + d_max)ω_max, (1 + d_max)ω_max]. The four corners give the
+vertex systems; A0 = ρ11,min E1 is Metzler and makes (A0, B) controllable (Assumption 7). Without a
+bound on e1 the sign of ρ11 is free (sinc reaches −0.217) and the e1 → e3 coupling flips across the
+vertices: the bound ē1 is a hypothesis of the certificate, not a modelling convenience.
+
+**Slips.** B F(ρ2) d = B diag(ω_max, v_max) w with w = −(d1 ω/ω_max, d2 v/v_max): |w_i| ≤ d_max while
+|ω| ≤ ω_max and |v| ≤ v_max, so D = B diag(ω_max, v_max) and ‖w‖ ≤ w_max = √2 d_max.
+
+**Input limits.** The wheels see ω = ω_d − τ1 and v = v_d cos e1 − τ2, so |τ1| ≤ ω_max − ω̄_d and
+|τ2| ≤ v_max − v̄_d keep |ω| ≤ ω_max and |v| ≤ v_max. The thesis's τ̄1 = ω̄_d + ω_max and
+τ̄2 = v̄_d + v_max (103) are only necessary: a τ at those bounds asks the wheels for up to 2ω̄_d + ω_max.
+
+**Workspace.** The robot is at p = p_d − Rot(θ)(e2, e3), so x ∈ 𝒳 and y ∈ 𝒴 hold whenever
+‖(e2, e3)‖ ≤ r, with r the smallest distance from the reference to the workspace's sides. A regular
+m-gon with inradius r cos(π/m) lies inside that disc; ℰ(R) inside the m-gon (faces of (70e)) keeps the
+robot in the workspace. The thesis's |e2|, |e3| ≤ xy-bar (102) is only necessary.
+"""
+
+from __future__ import annotations
+
+import math
+from itertools import product
+
+import numpy as np
+
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.sim.unicycle import B
+from ccbook.validation import as_positive
+
+__all__ = [
+    "B",
+    "E1",
+    "E2",
+    "TrackingModel",
+    "tracking_model",
+    "virtual_limits",
+    "workspace_radius",
+    "disc_faces",
+]
+
+E1 = np.zeros((3, 3))
+E1[2, 0] = 1.0
+E2 = np.zeros((3, 3))
+E2[1, 2], E2[2, 1] = 1.0, -1.0
+
+
+class TrackingModel:
+    """The polytopic description of (119) on {|e1| ≤ ē1}: A0, A_j, the vertex systems, D and w_max.
+
+    Attributes
+    ----------
+    A0 : ndarray (3, 3)
+    vertices : ndarray (4, 3, 3)
+        The A_j (corners of (ρ11, ρ12)).
+    rho11, rho12 : (float, float)
+        The scheduling ranges.
+    D : ndarray (3, 2)
+    w_max : float
+    """
+
+    def __init__(self, rho11, rho12, D, w_max):
+        self.rho11, self.rho12 = rho11, rho12
+        self.A0 = rho11[0] * E1
+        self.vertices = np.array([(a - rho11[0]) * E1 + b * E2 for a, b in product(rho11, rho12)])
+        self.D, self.w_max = D, w_max
+
+    def vertex_systems(self) -> np.ndarray:
+        """A0 + A_j, shape (4, 3, 3): one LMI per vertex covers every convex mix."""
+        return self.A0 + self.vertices
+
+    def a_max(self) -> float:
+        """Chapter 5's A_max = max_j ‖A_j‖ (the thesis's shift A0 + A_max I)."""
+        return float(max(np.linalg.norm(Aj, 2) for Aj in self.vertices))
+
+
+def tracking_model(v_d_range, e1_bar: float, omega_max: float, v_max: float, d_max: float) -> TrackingModel:
+    """Build :class:`TrackingModel` from the reference speeds, ē1, the velocity limits and d_max.
+
+    Parameters
+    ----------
+    v_d_range : (float, float)
+        0 < v̲_d ≤ v̄_d.
+    e1_bar : float
+        Bound on |e1| on the safe set, 0 < ē1 < π.
+    omega_max, v_max : float
+        Wheel limits.
+    d_max : float
+        Slip bound, 0 < d_max < 1.
+
+    Examples
+    --------
+    >>> m = tracking_model((0.1, 0.3), 1.0, 3.0, 0.7, 0.03)
+    >>> m.vertex_systems().shape, round(m.w_max, 4)
+    ((4, 3, 3), 0.0424)
+    """
+    lo, hi = (float(v) for v in v_d_range)
+    if not 0.0 < lo <= hi:
+        raise InvalidInput("v_d_range", v_d_range, "must satisfy 0 < v_d_min ≤ v_d_max")
+    e1_bar = as_positive("e1_bar", e1_bar)
+    if e1_bar >= math.pi:
+        raise InvalidInput("e1_bar", e1_bar, "must be below π (sinc e1 > 0 on the safe set)")
+    omega_max, v_max = as_positive("omega_max", omega_max), as_positive("v_max", v_max)
+    d_max = as_positive("d_max", d_max)
+    if d_max >= 1.0:
+        raise InvalidInput("d_max", d_max, "must be below 1 (a slip may not reverse an input)")
+    rot = (1.0 + d_max) * omega_max
+    D = B @ np.diag([omega_max, v_max])
+    return TrackingModel((lo * math.sin(e1_bar) / e1_bar, hi), (-rot, rot), D, math.sqrt(2.0) * d_max)
+
+
+def virtual_limits(v_max: float, omega_max: float, v_d_max: float, omega_d_max: float) -> np.ndarray:
+    """|τ| limits (ω_max − ω̄_d, v_max − v̄_d) that keep the wheel commands within their limits.
+
+    Raises
+    ------
+    InvalidInput
+        When the reference alone needs more than the wheels give (v̄_d ≥ v_max or ω̄_d ≥ ω_max).
+    """
+    if v_d_max >= v_max:
+        raise InvalidInput("v_max", v_max, f"must exceed the reference's top speed v̄_d = {v_d_max:.4g}")
+    if omega_d_max >= omega_max:
+        raise InvalidInput("omega_max", omega_max, f"must exceed the reference's ω̄_d = {omega_d_max:.4g}")
+    return np.array([omega_max - omega_d_max, v_max - v_d_max])
+
+
+def workspace_radius(x_ref, y_ref, x_range, y_range) -> float:
+    """The smallest distance r from the reference's range to the sides of the workspace box.
+
+    Raises
+    ------
+    InvalidInput
+        When the reference leaves (or touches) the workspace.
+    """
+    r = min(x_ref[0] - x_range[0], x_range[1] - x_ref[1], y_ref[0] - y_range[0], y_range[1] - y_ref[1])
+    if not r > 0.0:
+        raise InvalidInput(
+            "workspace",
+            (tuple(x_range), tuple(y_range)),
+            "must contain the reference path with room to spare",
+        )
+    return float(r)
+
+
+def disc_faces(radius: float, sides: int = 8) -> Polytope:
+    """The m-gon {|(e2, e3)·n_k| ≤ r cos(π/m)} inside the disc ‖(e2, e3)‖ ≤ r, as a polytope in e."""
+    r = as_positive("radius", radius)
+    if not 3 <= int(sides) <= 64:
+        raise InvalidInput("sides", sides, "must be between 3 and 64")
+    m = int(sides)
+    ang = 2.0 * np.pi * np.arange(m) / m
+    inner = r * math.cos(math.pi / m)
+    b = np.column_stack([np.zeros(m), np.cos(ang), np.sin(ang)]) / inner
+    return Polytope(b)

@@ -1,0 +1,156 @@
+"""Drawings of case ``umr-et``: the Explore view and the counterparts of Figures 42–46.
+
+Colours as everywhere: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c) in purple; a path outside the
+workspace and wheel commands beyond their limits in WARNING.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ccbook.core.sets import Ellipsoid
+from ccbook.sim.unicycle import Lemniscate, tracking_errors
+from ccbook.views import plotting
+from ccbook.views.et_example import PC_COLOUR, thinned
+
+__all__ = ["explore_figure", "explore_render", "figures"]
+
+_SETS = (("R", plotting.SAFE, "ℰ(R)"), ("P", plotting.ATTRACTIVE, "ℰ(P)"), ("P_c", PC_COLOUR, "ℰ(P_c)"))
+
+
+def _errors(traj, params):
+    ref = Lemniscate(params["omega0"]).pose(traj.t)
+    return ref, tracking_errors(traj.x, ref)
+
+
+def _workspace(ax, params) -> None:
+    a, b = params["x_max"], params["y_max"]
+    ax.plot([-a, a, a, -a, -a], [-b, -b, b, b, -b], color=plotting.CONSTRAINT, lw=1, label="workspace")
+
+
+def _draw_sets(ax, design, lines=None) -> dict:
+    lines = lines or {}
+    for key, colour, label in _SETS:
+        pts = Ellipsoid(design.matrices[key]).project((1, 2)).boundary(200)
+        if key in lines:
+            lines[key].set_data(pts[:, 0], pts[:, 1])
+        else:
+            lines[key] = ax.plot(pts[:, 0], pts[:, 1], color=colour, label=label)[0]
+    return lines
+
+
+def explore_figure(fig, params) -> dict:
+    """Path (left), e2–e3 plane with the sets (middle), errors and wheel commands (right)."""
+    grid = fig.add_gridspec(2, 3, left=0.06, right=0.98, bottom=0.1, top=0.92, wspace=0.3, hspace=0.35)
+    ax_path, ax_set = fig.add_subplot(grid[:, 0]), fig.add_subplot(grid[:, 1])
+    ax_e, ax_u = fig.add_subplot(grid[0, 2]), fig.add_subplot(grid[1, 2])
+    _workspace(ax_path, params)
+    ref = Lemniscate(params["omega0"]).pose(np.linspace(0, params["t_final"], 400))
+    (ref_line,) = ax_path.plot(ref[:, 0], ref[:, 1], "--", color="#777777", lw=1, label="reference")
+    (path,) = ax_path.plot([], [], color=plotting.TRAJECTORY, lw=1.2, label="robot")
+    ax_path.set_aspect("equal")
+    ax_path.legend(fontsize=7, loc="lower left")
+    ax_path.set_title("path")
+    (err_path,) = ax_set.plot([], [], color=plotting.TRAJECTORY, lw=1)
+    ax_set.set_xlabel("$e_2$")
+    ax_set.set_ylabel("$e_3$")
+    ax_set.set_title("ℰ(R), ℰ(P), ℰ(P_c) in $e_2$–$e_3$")
+    (e1,) = ax_e.plot([], [], label="|e1| [rad]")
+    (exy,) = ax_e.plot([], [], label="‖e_xy‖ [m]")
+    ax_e.legend(fontsize=7)
+    (v,) = ax_u.plot([], [], label="v/v_max")
+    (om,) = ax_u.plot([], [], label="ω/ω_max")
+    (rug,) = ax_u.plot([], [], "|", color="k", ms=6)
+    ax_u.axhline(1, color=plotting.CONSTRAINT, lw=0.8)
+    ax_u.axhline(-1, color=plotting.CONSTRAINT, lw=0.8)
+    ax_u.legend(fontsize=7, loc="lower right")
+    ax_u.set_xlabel("t [s]")
+    for ax in (ax_path, ax_set, ax_e, ax_u):
+        ax.locator_params(nbins=5)
+    return {"axes": (ax_path, ax_set, ax_e, ax_u), "ref": ref_line, "path": path, "err": err_path,
+            "sets": None, "e": (e1, exy), "u": (v, om), "rug": rug}  # fmt: skip
+
+
+def explore_render(artists, result) -> None:
+    """Move every artist to the new result; breaches of the workspace or wheels turn WARNING."""
+    full, p, d = result["traj"], result["params"], result["design"]
+    traj = thinned(full)
+    ax_path, ax_set, ax_e, ax_u = artists["axes"]
+    ref, e = _errors(traj, p)
+    artists["ref"].set_data(ref[:, 0], ref[:, 1])
+    out = np.any((np.abs(traj.x[:, 0]) > p["x_max"]) | (np.abs(traj.x[:, 1]) > p["y_max"]))
+    artists["path"].set_data(traj.x[:, 0], traj.x[:, 1])
+    artists["path"].set_color(plotting.WARNING if out else plotting.TRAJECTORY)
+    artists["sets"] = _draw_sets(ax_set, d, artists["sets"])
+    artists["err"].set_data(e[:, 1], e[:, 2])
+    artists["e"][0].set_data(traj.t, np.abs(e[:, 0]))
+    artists["e"][1].set_data(traj.t, np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1]))
+    for k, lim in enumerate((p["v_max"], p["omega_max"])):
+        ratio = traj.u[:, k] / lim
+        artists["u"][k].set_data(traj.t, ratio)
+        if np.any(np.abs(ratio) > 1 + 1e-9):
+            artists["u"][k].set_color(plotting.WARNING)
+    artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1))
+    for ax in artists["axes"]:
+        ax.relim()
+        ax.autoscale_view()
+
+
+def figures(case, result, params) -> dict:
+    """Figures 42–46, the updates sent against 1 kHz periodic control, and the Explore view."""
+    traj, d = result["traj"], result["design"]
+    ref, e = _errors(traj, params)
+    out = {}
+    fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
+    _workspace(ax, params)
+    ax.plot(ref[:, 0], ref[:, 1], "--", color="#777777", label="reference")
+    ax.plot(traj.x[:, 0], traj.x[:, 1], color=plotting.TRAJECTORY, label="robot (switched (120))")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8)
+    ax.set_title("Figure 42: path in the workspace")
+    out["fig42"] = fig
+    fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    for i, (ax, name) in enumerate(zip(axes, ("x [m]", "y [m]", "θ [rad]"))):
+        ax.plot(traj.t, ref[:, i], "--", color="#777777", label="reference")
+        ax.plot(traj.t, traj.x[:, i], color=plotting.TRAJECTORY, label="robot")
+        ax.set_ylabel(name)
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("Figure 43: x, y, θ against the reference")
+    out["fig43"] = fig
+    fig = plotting.agg_figure(figsize=(7, 4.5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    for k, (ax, name, lim) in enumerate(zip(axes, ("v", "ω"), (params["v_max"], params["omega_max"]))):
+        plotting.plot_control(ax, traj.t, traj.u[:, k], lim, label=name)
+    axes[1].plot(traj.updates, np.full(traj.updates.size, -1.1 * params["omega_max"]), "|", color="k")
+    axes[0].set_title("Figure 44: wheel commands (updates marked below)")
+    out["fig44"] = fig
+    fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
+    _draw_sets(ax, d)
+    ax.plot(e[:, 1], e[:, 2], color=plotting.TRAJECTORY, lw=1, label="e(t)")
+    ax.plot(e[0, 1], e[0, 2], "o", color=plotting.TRAJECTORY)
+    ax.set_xlabel("$e_2$")
+    ax.set_ylabel("$e_3$")
+    ax.legend(fontsize=8)
+    ax.set_title("Figure 45: tracking error and ellipsoids ($e_2$–$e_3$)")
+    out["fig45"] = fig
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    ax.plot(traj.t, np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1]), label="‖(e_x, e_y)‖ [m]")
+    ax.plot(traj.t, np.abs(e[:, 0]), label="|e_θ| [rad]")
+    ax.set_xlabel("t [s]")
+    ax.legend(fontsize=8)
+    ax.set_title("Figure 46: tracking error norms")
+    out["fig46"] = fig
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    ax.step(traj.updates, np.arange(1, traj.updates.size + 1), where="post", label="switched (120)")
+    ax.plot(traj.t, np.floor(traj.t / params["h_min"]) + 1, "--", color=plotting.CONSTRAINT,
+            label=f"periodic every h_min = {params['h_min']:g} s")  # fmt: skip
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("updates sent")
+    ax.legend(fontsize=8)
+    ax.set_title("communication: updates sent")
+    out["umr_et_updates"] = fig
+    fig = plotting.agg_figure(figsize=(8.4, 4))
+    explore_render(explore_figure(fig, params), result)
+    out["umr_et_explore"] = fig
+    return out
