@@ -1,0 +1,134 @@
+"""Case umr-et (chapter 8): certificate, communication, tracking, constraints, Table 4, bad input."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.sim.unicycle import Lemniscate
+from ccbook.thesis import ch8
+
+
+@pytest.fixture(scope="module")
+def case():
+    return get_case("umr-et")
+
+
+@pytest.fixture(scope="module")
+def params(case):
+    return case.parse({})
+
+
+@pytest.fixture(scope="module")
+def chain(case, params):
+    return case.chain(params)
+
+
+@pytest.fixture(scope="module")
+def run(case, params, chain):
+    return case.simulate(params, "switched", chain["design"])
+
+
+def test_default_is_certified_with_every_hypothesis_named(chain):
+    d = chain["design"]
+    assert d.certified, d.failures()
+    names = set(d.checks)
+    for key in (
+        "x0_in_safe_set",
+        "workspace",
+        "e1_bound",
+        "wheel_limits",
+        "sampled_check",
+        "x0_in_threshold_set",
+        "Lemma 8 (72)",
+        "Lemma 8 (77)",
+        "Lemma 9 (80)",
+        "Lemma 9 input_bound",
+    ):
+        assert key in names  # fmt: skip
+    assert d.scalars["h_bar"] > 10 * d.params["h_min"]
+
+
+def test_vertices_follow_the_bounds(chain, params):
+    model = chain["setting"]["model"]
+    b = Lemniscate(params["omega0"]).bounds(params["t_final"])
+    rot = (1 + params["d_max"]) * params["omega_max"]
+    verts = model.vertex_systems()
+    assert np.allclose(sorted(set(np.round(verts[:, 1, 2], 9))), [-rot, rot])
+    lo = b["v_min"] * np.sin(params["e1_bar"]) / params["e1_bar"]
+    assert np.allclose(sorted(set(np.round(verts[:, 2, 0], 9))), np.round([lo, b["v_max"]], 9))
+
+
+def test_never_two_updates_closer_than_h_min(run, params):
+    traj, m = run
+    assert m["min_inter_update"] >= params["h_min"] * (1 - 1e-9)
+    assert np.all(np.diff(traj.updates) >= params["h_min"] * (1 - 1e-9))
+
+
+def test_far_fewer_updates_than_periodic_control(run, params):
+    _, m = run
+    assert m["updates"] < 0.05 * m["periodic_h_min_updates"]
+    assert m["bandwidth_saved"] > 0.95
+
+
+def test_tracks_keeps_constraints_and_beats_the_experimental_rms(run, params):
+    traj, m = run
+    assert m["max_constraint"] <= 1.0
+    assert m["max_abs_u"][0] <= params["v_max"] and m["max_abs_u"][1] <= params["omega_max"]
+    assert m["table4"]["e_xy_m"]["max"] <= chain_radius(params)
+    tail = traj.t > 10.0
+    ref = Lemniscate(params["omega0"]).pose(traj.t[tail])
+    assert np.max(np.hypot(*(ref[:, :2] - traj.x[tail, :2]).T)) < 0.02
+    assert m["rms"]["e_xy"] <= ch8.TABLE4["e_xy_m"]["mean"]
+
+
+def chain_radius(params):
+    return min(params["x_max"], params["y_max"]) - 1.0
+
+
+def test_random_slips_and_larger_h_min(case, params):
+    p = dict(params, h_min=0.005, dt=0.001, slips="random", seed=3, t_final=20.0)
+    d = case.design(p)
+    assert d.certified, d.failures()
+    traj, m = case.simulate(p, "switched", d)
+    assert m["min_inter_update"] >= 0.005 * (1 - 1e-9)
+    assert m["max_constraint"] <= 1.0 and m["rms"]["e_xy"] <= ch8.TABLE4["e_xy_m"]["mean"]
+
+
+def test_thesis_data_cannot_be_certified(case, params):
+    p = dict(params, d_max=0.03, pose0=ch8.DATA["pose0"], e1_bar=1.8)
+    with pytest.raises(InfeasibleDesign, match="Lemma 7"):
+        case.design(p)
+
+
+def test_printed_reference_bounds_are_those_of_omega0_0_2():
+    printed = (ch8.DATA["omega_d_bar"], ch8.DATA["v_d_min"], ch8.DATA["v_d_max"])
+    for w0, match in ((0.2, True), (0.15, False)):
+        b = Lemniscate(w0).bounds()
+        got = (b["omega_max"], b["v_min"], b["v_max"])
+        assert np.allclose(got, printed, atol=2e-4) is match
+
+
+@pytest.mark.parametrize(
+    "key, value",
+    [("v_max", 0.0), ("v_max", 0.3), ("d_max", 1.0), ("x_max", 1.0), ("omega_max", 0.5), ("dt", 0.005)],
+)
+def test_bad_input(case, key, value):
+    with pytest.raises(InvalidInput, match=key if key != "x_max" else "workspace"):
+        case.parse({key: value})
+
+
+def test_cli_metrics():
+    out = subprocess.run(
+        [sys.executable, "-m", "ccbook", "simulate", "umr-et", "--set", "t_final=10", "--json"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    m = json.loads(out.stdout)
+    m = m.get("metrics", m)
+    for key in ("updates", "min_inter_update", "max_constraint", "max_abs_u", "u_max"):
+        assert key in m
+    assert set(m["rms"]) >= {"e_theta", "e_xy"}
