@@ -59,6 +59,10 @@ _PUBLIC = {
     "ccbook.methods.sampled.krasovskii": ("largest_feasible",),
     "ccbook.methods.sampled.trigger": ("Rule73", "excursion_radius", "thesis_epsilon", "threshold_level"),
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
+    "ccbook.sim.unicycle": ("Lemniscate", "tracking_errors"),
+    "ccbook.thesis.ch8": ("CH8",),
+    "ccbook.views.animation": ("robot_animation",),
+    "ccbook.cases.umr_et": ("check_h_min", "check_tau_limits", "tracking_table"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
 }

@@ -29,7 +29,7 @@ from ccbook.sim.error_feedback import ErrorFeedback
 from ccbook.sim.unicycle import B, Unicycle, tracking_errors
 from ccbook.views import umr_et as plots
 
-__all__ = ["UmrEt", "Slips", "tracking_table"]
+__all__ = ["UmrEt", "Slips", "tracking_table", "check_h_min", "check_tau_limits"]
 
 
 class Slips:
@@ -223,3 +223,27 @@ class UmrEt(Case):
         params = self.parse(params)
         result = self.explore_compute(params)
         return plots.figures(self, result, params)
+
+
+def check_h_min(case: UmrEt, h_min: float) -> str:
+    """Exercise checker: at this h_min (≥ 0.005 s) the design is certified and no two updates are closer."""
+    if not h_min >= 0.005:
+        return f"h_min = {h_min} is below the 0.005 s the exercise asks for"
+    p = case.parse({"h_min": h_min, "t_final": 15.0})
+    d = case.design(p)
+    if not d.certified:
+        return "not certified: " + ", ".join(d.failures())
+    _, m = case.simulate(p, "switched", d)
+    ok = m["min_inter_update"] >= h_min * (1 - 1e-9)
+    return f"certified, {m['updates']} updates, min gap {m['min_inter_update']:.4f} s" + (
+        "" if ok else " < h_min!"
+    )
+
+
+def check_tau_limits(tau, omega0: float = 0.15, v_max: float = 0.7, omega_max: float = 3.0) -> bool:
+    """Exercise checker: |τ| ≤ tau keeps |ω_d − τ1| ≤ ω_max and |v_d cos e1 − τ2| ≤ v_max along the lap."""
+    from ccbook.sim.unicycle import Lemniscate
+
+    s = Lemniscate(omega0).sample(np.linspace(0.0, 2 * np.pi / omega0, 4001))
+    t1, t2 = (float(v) for v in tau)
+    return bool(np.max(np.abs(s["omega"])) + t1 <= omega_max and np.max(s["v"]) + t2 <= v_max)

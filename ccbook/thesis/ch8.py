@@ -6,7 +6,7 @@ Plain data with the thesis's equation and table numbers; nothing is computed her
 
 from __future__ import annotations
 
-__all__ = ["DATA", "LEMMA7", "LEMMA9", "THRESHOLD", "TABLE4", "A0", "A_J"]
+__all__ = ["CH8", "DATA", "LEMMA7", "LEMMA9", "THRESHOLD", "TABLE4", "A0", "A_J"]
 
 #: Section 8.4's data: reference (lemniscate), its printed bounds, start, constraints, slips.
 DATA = {
@@ -67,3 +67,7 @@ TABLE4 = {
     "e_theta_deg": {"max": 90.8425, "min": 0.0061, "mean": 11.7743},
     "e_xy_m": {"max": 1.5900, "min": 6.0274e-6, "mean": 0.1272},
 }
+
+#: Everything above in one mapping (the public name ``ccbook.CH8``).
+CH8 = {"data": DATA, "A0": A0, "A_j": A_J, "lemma7": LEMMA7, "lemma9": LEMMA9, "threshold": THRESHOLD,
+       "table4": TABLE4}  # fmt: skip
