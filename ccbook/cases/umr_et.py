@@ -98,7 +98,7 @@ class UmrEt(Case):
         Param("seed", 0, "seed of the random slips", low=-1),
     )  # fmt: skip
     forms = ("valid", "thesis")
-    controllers = ("switched", "event", "periodic", "every-h_min")
+    controllers = ("switched", "event", "periodic", "every-h_min", "switched-wheels")
     bench_settings = ({}, {"d_max": 0.004})
     bench_targets = {"cycle_ms": 200.0}
 
@@ -134,6 +134,13 @@ class UmrEt(Case):
         ib = params["input_bound"] and form == "valid"
         return ch.chain(lambda f, D, poly: self.compiled(f, D, poly, ib, fresh), params, form, solver)
 
+    def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
+        """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
+        result = self.chain(params)
+        ib = params["input_bound"] and result["design"].form == "valid"
+        compiled = lambda f, D, poly: self.compiled(f, D, poly, ib)  # noqa: E731
+        return ch.lemma8_bound(compiled, result, params, h_hi, tol)
+
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """The whole chain, re-solving the compiled problems."""
         return self.chain(params, form, solver)["design"]
@@ -143,7 +150,10 @@ class UmrEt(Case):
         return self.chain(params, form, solver, fresh=True)["design"]
 
     def controller(self, name: str, design: Design, params: Mapping[str, Any]):
-        """The error-coordinate law: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``."""
+        """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
+
+        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified).
+        """
         from ccbook.sim.unicycle import Lemniscate
 
         m = design.matrices
@@ -158,7 +168,7 @@ class UmrEt(Case):
             inner = SampleAndHold(SaturatedLinear(m["K"], lim), h_min)
         else:
             inner = SwitchedSampler(m["K"], lim, trigger, m["K2"], m["P"], h_min, h_bar)
-        return ErrorFeedback(inner, Lemniscate(params["omega0"]))
+        return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
 
     def disturbance(self, params: Mapping[str, Any]):
         """The slips (d1, d2)."""
@@ -184,8 +194,10 @@ class UmrEt(Case):
         name = self.check_controller(controller)
         design = design or self.design(params)
         traj = self.run(design, params, name)
-        out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]))
-        table = tracking_table(traj, Lemniscate(params["omega0"]))
+        ref = Lemniscate(params["omega0"])
+        err = tracking_errors(traj.x, ref.pose(traj.t))
+        out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]), error=err)
+        table = tracking_table(traj, ref)
         out["rms"] = {"e_theta": table["e_theta_deg"]["mean"], "e_xy": table["e_xy_m"]["mean"]}
         out["table4"] = table
         periodic = int(round(params["t_final"] / params["h_min"]))
@@ -218,10 +230,13 @@ class UmrEt(Case):
             f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s; {state}"
         )
 
-    def figures(self, params=None):
-        """Counterparts of Figures 42–46, the update instants, and the Explore view."""
+    def figures(self, params=None, result=None):
+        """Counterparts of Figures 42–46, the update instants, and the Explore view.
+
+        ``result`` (from :meth:`explore_compute` at the same ``params``) skips the re-solve and the run.
+        """
         params = self.parse(params)
-        result = self.explore_compute(params)
+        result = result if result is not None else self.explore_compute(params)
         return plots.figures(self, result, params)
 
 

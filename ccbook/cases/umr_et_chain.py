@@ -26,6 +26,7 @@ from ccbook.methods.sampled.tracking import (
     B,
     disc_faces,
     tracking_model,
+    vertex_decrease,
     virtual_limits,
     workspace_radius,
 )
@@ -140,6 +141,7 @@ def _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver) -> Design:
         )
     X1 = l7.matrices["X1"]
     reach = float(np.sqrt(np.linalg.eigvalsh(X1[1:, 1:])[-1]))
+    decay = vertex_decrease(l7.matrices["R"], l7.matrices["K"], s["model"].vertex_systems())
     wheels = np.sqrt(np.einsum("ij,jk,ik->i", l7.matrices["G0"], X1, l7.matrices["G0"])) / s["limits"]
     checks.update(
         {
@@ -159,6 +161,10 @@ def _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver) -> Design:
             "sector_in_wheel_limits": Check(
                 "sector_in_wheel_limits", bool(np.all(wheels <= 1 + 1e-9)), float(np.max(wheels)),
                 "max |G0_i e| over ℰ(R) within the wheel-safe τ limits (Lemma 3's region)",
+            ),
+            "vertex_decrease": Check(
+                "vertex_decrease", decay < 0, decay,
+                "max_j λ_max(He{R(A_j + BK)}) in the R-metric < 0 at every vertex (valid (70a), φ = w = 0)",
             ),
             "sampled_check": Check(
                 "sampled_check", check["passed"], check["worst"],
@@ -191,3 +197,25 @@ def _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver) -> Design:
         solve_time=l7.solve_time + l8.solve_time + l9.solve_time, margins=margins, checks=checks,
         params={k: p[k] for k in keys},
     )  # fmt: skip
+
+
+def lemma8_bound(compiled, result: Mapping[str, Any], p: Mapping[str, Any], h_hi: float, tol: float):
+    """The largest hold h ∈ [h_min, h_hi] for which Lemma 8's (72) holds with K, R of ``result``.
+
+    Algorithm 5.2's bracket search (:func:`ccbook.methods.sampled.krasovskii.largest_feasible`) on (72);
+    h_min is certified for the event-triggered part exactly when h_min ≤ this bound. Returns
+    ``(h, tests)``.
+    """
+    from ccbook.methods.sampled.krasovskii import largest_feasible
+
+    d, s = result["design"], result["setting"]
+    check = compiled(d.form, s["model"].D, s["polytope"])["lemma8"]
+    K, R, w_max = d.matrices["K"], d.matrices["R"], s["model"].w_max
+    scale = float(np.linalg.eigvalsh(R)[-1])
+
+    def test(h):
+        out = check.solve(s["vertices"], K, R / scale, h, p["kappa1"], p["gamma2"] / scale, w_max)
+        return out.scalars["t"], (out if out.checks["(72)"].passed else None)
+
+    h, _, tests = largest_feasible(test, p["h_min"], h_hi, tol)
+    return h, tests

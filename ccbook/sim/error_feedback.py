@@ -26,11 +26,16 @@ class ErrorFeedback:
         are passed through, with ``e1``, ``e2``, ``e3``, ``tau1``, ``tau2`` added to the signals.
     reference : ccbook.sim.unicycle.Reference
         ``reference(t) -> (x_d, y_d, θ_d, v_d, ω_d)``.
+    hold_wheels : bool
+        Hold the wheel command (v, ω) itself between updates, as (96) of chapter 8 writes
+        u(t) = u(t_k), instead of τ: then τ drifts by ω_d(t) − ω_d(t_k) and v_d cos e1 between updates,
+        which Lemmas 8 and 9 do not cover.
     """
 
-    def __init__(self, inner, reference):
+    def __init__(self, inner, reference, hold_wheels: bool = False):
         self.inner = inner
         self.reference = reference
+        self.hold_wheels = bool(hold_wheels)
         self.reset()
 
     def reset(self) -> None:
@@ -38,6 +43,7 @@ class ErrorFeedback:
         self.inner.reset()
         self.updated = False
         self.signals: dict[str, float] = {}
+        self._wheels: tuple = ()
 
     def __call__(self, t: float, x: tuple) -> tuple:
         """The wheel command (v, ω) at pose x = (x, y, θ)."""
@@ -51,4 +57,7 @@ class ErrorFeedback:
         sig = dict(getattr(self.inner, "signals", {}))
         sig.update(e1=e[0], e2=e[1], e3=e[2], tau1=tau[0], tau2=tau[1])
         self.signals = sig
-        return (vd * math.cos(e1) - tau[1], omd - tau[0])
+        if self.hold_wheels and self._wheels and not self.updated:
+            return self._wheels
+        self._wheels = (vd * math.cos(e1) - tau[1], omd - tau[0])
+        return self._wheels

@@ -41,6 +41,7 @@ from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
 __all__ = [
+    "vertex_decrease",
     "B",
     "E1",
     "E2",
@@ -164,3 +165,22 @@ def disc_faces(radius: float, sides: int = 8) -> Polytope:
     inner = r * math.cos(math.pi / m)
     b = np.column_stack([np.zeros(m), np.cos(ang), np.sin(ang)]) / inner
     return Polytope(b)
+
+
+def vertex_decrease(R, K, vertex_systems) -> float:
+    """max_j λ_max(R^{−1/2} He{R(A_j + BK)} R^{−1/2}): negative is necessary for the valid (70a).
+
+    Restricted to φ = 0 and w = 0, the vertex form of (70a) reads He{R(A_j + BK)} + γRPR ≺ 0, so a gain
+    from any form (the printed one included) that makes this positive has no valid certificate with that R.
+    """
+    R = np.asarray(R, dtype=float)
+    K = np.asarray(K, dtype=float)
+    w, U = np.linalg.eigh(0.5 * (R + R.T))
+    if np.any(w <= 0):
+        raise InvalidInput("R", R, "must be positive definite")
+    root_inv = U @ np.diag(w**-0.5) @ U.T
+    worst = -np.inf
+    for A in np.asarray(vertex_systems, dtype=float):
+        G = R @ (A + B @ K)
+        worst = max(worst, float(np.linalg.eigvalsh(root_inv @ (G + G.T) @ root_inv)[-1]))
+    return worst
