@@ -132,3 +132,16 @@ def test_cli_metrics():
     for key in ("updates", "min_inter_update", "max_constraint", "max_abs_u", "u_max"):
         assert key in m
     assert set(m["rms"]) >= {"e_theta", "e_xy"}
+
+
+def test_lemma8_bound_covers_h_min_and_fails_beyond(case, params):
+    h8, solves = case.lemma8_bound(params)
+    assert params["h_min"] <= h8 < 0.5 and solves >= 2
+    d = case.design(dict(params, h_min=min(0.45, 1.5 * h8), dt=0.001))
+    assert not d.checks["Lemma 8 (72)"].passed and not d.certified
+
+
+def test_wheel_held_variant_respects_h_min(case, params, chain):
+    traj, m = case.simulate(dict(params, t_final=10.0), "switched-wheels", chain["design"])
+    assert m["min_inter_update"] >= params["h_min"] * (1 - 1e-9)
+    assert m["max_constraint"] <= 1.0

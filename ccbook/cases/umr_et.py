@@ -12,6 +12,7 @@ certificate exists; here d_max = 0.005, the start e(0) ≈ (0.47, 0.01, −0.03)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -24,9 +25,9 @@ from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.error_feedback import ErrorFeedback
-from ccbook.sim.unicycle import B, Unicycle, tracking_errors
+from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
 from ccbook.views import umr_et as plots
 
 __all__ = ["UmrEt", "Slips", "tracking_table", "check_h_min", "check_tau_limits"]
@@ -42,8 +43,6 @@ class Slips:
 
     def __call__(self, t: float, x: tuple) -> tuple:
         """(d1, d2) at time t."""
-        import math
-
         return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
 
 
@@ -102,8 +101,7 @@ class UmrEt(Case):
     bench_settings = ({}, {"d_max": 0.004})
     bench_targets = {"cycle_ms": 200.0}
 
-    def __init__(self):
-        self._objects: dict[tuple, dict] = {}
+    start = "pose0"
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""
@@ -118,48 +116,46 @@ class UmrEt(Case):
         a, b = 1.0 / params["x_max"], 1.0 / params["y_max"]
         return Polytope(np.array([[a, 0, 0], [-a, 0, 0], [0, b, 0], [0, -b, 0]]))
 
-    def compiled(self, form: str, D, polytope, input_bound: bool = True, fresh: bool = False) -> dict:
-        """The compiled Lemma 7–9 problems for (form, D, faces, input_bound), built once per key."""
-        key = (form, bool(input_bound), np.asarray(D).tobytes(), polytope.b.tobytes())
-        if fresh or key not in self._objects:
-            built = ch.compile_lemmas(form, D, polytope, input_bound)
-            if fresh:
-                return built
-            self._objects[key] = built
-        return self._objects[key]
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """D (ω_max, v_max), the workspace faces (radius r) and the input-bound LMI are compiled in."""
+        s = ch.setting(params, "valid")
+        return (bool(params["input_bound"]), params["omega_max"], params["v_max"], round(s["radius"], 12))
+
+    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
+        """The compiled Lemma 7, 8 and 9 problems (:func:`ccbook.cases.umr_et_chain.compile_lemmas`)."""
+        s = ch.setting(params, form)
+        ib = bool(params["input_bound"]) and form == "valid"
+        return ch.compile_lemmas(form, s["model"].D, s["polytope"], ib)
+
+    def solve_problem(self, problem, params, form, solver) -> Design:
+        """The whole chain, re-solving the compiled problems."""
+        return ch.chain(problem, params, form, solver)["design"]
 
     def chain(self, params, form=None, solver="CLARABEL", fresh=False) -> dict:
         """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name."""
-        form = self.check_form(form if form is not None else params.get("form"))
-        ib = params["input_bound"] and form == "valid"
-        return ch.chain(lambda f, D, poly: self.compiled(f, D, poly, ib, fresh), params, form, solver)
+        form = self.resolve_form(params, form)
+        return ch.chain(self.problem(params, form, fresh), params, form, solver)
 
     def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
         """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
-        result = self.chain(params)
-        ib = params["input_bound"] and result["design"].form == "valid"
-        compiled = lambda f, D, poly: self.compiled(f, D, poly, ib)  # noqa: E731
-        return ch.lemma8_bound(compiled, result, params, h_hi, tol)
+        form = self.resolve_form(params)
+        result = self.chain(params, form)
+        return ch.lemma8_bound(self.problem(params, form), result, params, h_hi=h_hi, tol=tol)
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """The whole chain, re-solving the compiled problems."""
-        return self.chain(params, form, solver)["design"]
+    def plant(self, params: Mapping[str, Any]) -> Unicycle:
+        """The kinematics (96), wheels saturated at (v_max, ω_max)."""
+        return Unicycle(u_max=(params["v_max"], params["omega_max"]))
 
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """The whole chain with every cvxpy problem built again."""
-        return self.chain(params, form, solver, fresh=True)["design"]
-
-    def controller(self, name: str, design: Design, params: Mapping[str, Any]):
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
 
         ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified).
         """
-        from ccbook.sim.unicycle import Lemniscate
-
+        name = self.check_controller(name)
         m = design.matrices
         lim = (design.scalars["tau1_max"], design.scalars["tau2_max"])
         h_bar, h_min = design.scalars["h_bar"], params["h_min"]
-        trigger = Rule73(m["R"], B, m["K"], lim, params["rho"])
+        trigger = Rule73(m["R"], B, m["K"], u_max=lim, rho=params["rho"])
         if name == "event":
             inner = EventTriggered(SaturatedLinear(m["K"], lim), trigger, h_min)
         elif name == "periodic":
@@ -167,33 +163,24 @@ class UmrEt(Case):
         elif name == "every-h_min":
             inner = SampleAndHold(SaturatedLinear(m["K"], lim), h_min)
         else:
-            inner = SwitchedSampler(m["K"], lim, trigger, m["K2"], m["P"], h_min, h_bar)
+            inner = SwitchedSampler(m["K"], lim, trigger, K2=m["K2"], P=m["P"], h_min=h_min, h_bar=h_bar)
         return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
 
-    def disturbance(self, params: Mapping[str, Any]):
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
         """The slips (d1, d2)."""
         if params["slips"] == "random":
             from ccbook.sim.disturbances import RandomPiecewise
 
             rng = np.random.default_rng(int(params["seed"]))
             d = params["d_max"]
-            return RandomPiecewise((d, d), 0.5, rng, params["t_final"], lower=(-d, -d))
+            return RandomPiecewise((d, d), 0.5, rng, t_final=params["t_final"], lower=(-d, -d))
         return Slips(params["d_max"])
-
-    def run(self, design: Design, params, controller: str = "switched", pose0=None):
-        """One closed-loop run of the kinematics (96), wheels saturated at (v_max, ω_max)."""
-        law = self.controller(controller, design, params)
-        plant = Unicycle(u_max=(params["v_max"], params["omega_max"]))
-        x0 = params["pose0"] if pose0 is None else pose0
-        return simulate(plant, law, x0, params["t_final"], params["dt"], self.disturbance(params))
 
     def simulate(self, params, controller=None, design=None):
         """Run from pose0; metrics with ``rms`` (e_theta [deg], e_xy [m], means as in Table 4) and updates."""
-        from ccbook.sim.unicycle import Lemniscate
-
         name = self.check_controller(controller)
         design = design or self.design(params)
-        traj = self.run(design, params, name)
+        traj = self.run(design, params, controller=name)
         ref = Lemniscate(params["omega0"])
         err = tracking_errors(traj.x, ref.pose(traj.t))
         out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]), error=err)

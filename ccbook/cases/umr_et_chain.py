@@ -51,9 +51,9 @@ def compile_lemmas(form: str, D, polytope: Polytope, input_bound: bool = True) -
     count = 4 if form == "valid" else 1
     A0 = E1 if form == "valid" else np.array(ch8.A0)  # used for Assumption 7; vertices come at solve
     return {
-        "lemma7": Lemma7Design(A0, B, D, polytope, count, form),
-        "lemma8": Lemma8Check(B, D, count, form),
-        "lemma9": Lemma9Design(B, D, count, form, input_bound=input_bound),
+        "lemma7": Lemma7Design(A0, B, D, polytope=polytope, vertices=count, form=form),
+        "lemma8": Lemma8Check(B, D, count, form=form),
+        "lemma9": Lemma9Design(B, D, count, form=form, input_bound=input_bound),
     }
 
 
@@ -62,10 +62,10 @@ def setting(p: Mapping[str, Any], form: str) -> dict:
     ref = Lemniscate(p["omega0"])
     bounds = ref.bounds(p["t_final"])
     x_rng, y_rng = (-p["x_max"], p["x_max"]), (-p["y_max"], p["y_max"])
-    radius = workspace_radius(bounds["x"], bounds["y"], x_rng, y_rng)
-    lim = virtual_limits(p["v_max"], p["omega_max"], bounds["v_max"], bounds["omega_max"])
+    radius = workspace_radius(bounds["x"], bounds["y"], x_range=x_rng, y_range=y_rng)
+    lim = virtual_limits(p["v_max"], p["omega_max"], v_d_max=bounds["v_max"], omega_d_max=bounds["omega_max"])
     model = tracking_model(
-        (bounds["v_min"], bounds["v_max"]), p["e1_bar"], p["omega_max"], p["v_max"], p["d_max"]
+        (bounds["v_min"], bounds["v_max"]), p["e1_bar"], p["omega_max"], v_max=p["v_max"], d_max=p["d_max"]
     )
     e0 = tracking_errors(np.asarray(p["pose0"]), ref.pose(np.array([0.0]))[0])
     out = {"reference": ref, "bounds": bounds, "radius": radius, "limits": lim, "model": model, "e0": e0}
@@ -83,56 +83,62 @@ def setting(p: Mapping[str, Any], form: str) -> dict:
     return out
 
 
-def chain(compiled, p: Mapping[str, Any], form: str, solver: str = "CLARABEL") -> dict:
-    """Solve the chain at the case parameters ``p``; every piece, by name.
-
-    ``compiled(form, D, polytope)`` returns the compiled problems (see :func:`compile_lemmas`).
-    """
+def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: str = "CLARABEL") -> dict:
+    """Solve the chain with the compiled ``objects`` (see compile_lemmas) at ``p``; every piece by name."""
     s = setting(p, form)
     model, D, w_max = s["model"], s["model"].D, s["model"].w_max
-    objects = compiled(form, D, s["polytope"])
     l7 = objects["lemma7"].solve(
-        s["vertices"], s["u_max"], w_max, p["gamma"], p["delta"], p["p_ratio"], s["box"], s["e0"], solver
-    )
+        s["vertices"], s["u_max"], w_max, gamma=p["gamma"], delta=p["delta"], p_ratio=p["p_ratio"],
+        x_bar=s["box"], x0=s["e0"], solver=solver,
+    )  # fmt: skip
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
-    l8 = _lemma8(objects["lemma8"], s["vertices"], K, R, p, w_max, solver)
+    l8 = _lemma8(objects["lemma8"], s["vertices"], K, R=R, p=p, w_max=w_max, solver=solver)
     e1_p = min(p["e1_bar"], float(np.sqrt(X2[0, 0])) * (1 + 1e-6))
     b = s["bounds"]
-    model_p = tracking_model((b["v_min"], b["v_max"]), e1_p, p["omega_max"], p["v_max"], p["d_max"])
+    model_p = tracking_model(
+        (b["v_min"], b["v_max"]), e1_p, p["omega_max"], v_max=p["v_max"], d_max=p["d_max"]
+    )
     verts9 = model_p.vertex_systems() if form == "valid" else s["vertices"]
     l9 = objects["lemma9"].solve(
-        verts9, X2, p["h_min"], p["h_max"], p["kappa2"], p["gamma3"], p["epsilon"], w_max,
-        s["limits"], p["tol"], solver=solver,
+        verts9, X2, p["h_min"], h_max=p["h_max"], kappa2=p["kappa2"], gamma3=p["gamma3"],
+        epsilon=p["epsilon"], w_max=w_max, u_max=s["limits"], tol=p["tol"], solver=solver,
     )  # fmt: skip
-    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], l9.scalars["h_bar"])
+    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], h_bar=l9.scalars["h_bar"])
     if form == "valid":
-        eps = excursion_radius(model.vertex_systems(), X1, B, D, s["limits"], w_max, p["h_min"])
+        eps = excursion_radius(
+            model.vertex_systems(), X1, B, D=D, u_max=s["limits"], w_max=w_max, h_min=p["h_min"]
+        )
         radius, Rs = eps, np.eye(3) / eps**2
     else:
-        eps = thesis_epsilon(np.array(ch8.A0), p["shift"], K, R, D, w_max, p["h_min"])["epsilon"]
+        eps = thesis_epsilon(np.array(ch8.A0), p["shift"], K, R=R, D=D, w_max=w_max, h_min=p["h_min"])
+        eps = eps["epsilon"]
         radius, Rs = np.sqrt(eps), np.eye(3) / eps
     level = threshold_level(R, radius, s["e0"])
-    design = _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver)
+    design = _combine(form, p, s, (l7, l8, l9), check=check, eps=eps, Rs=Rs, level=level, solver=solver)
     out = {"design": design, "lemma7": l7, "lemma8": l8, "lemma9": l9, "check": check, "radius": radius}
     out.update(setting=s, model_P=model_p, x0_threshold_level=level)
     return out
 
 
-def _lemma8(check, vertices, K, R, p, w_max, solver) -> Design:
+def _lemma8(check, vertices, K, *, R, p, w_max, solver) -> Design:
     """Lemma 8 solved on R/λ_max(R), γ2/λ_max(R): (72) is homogeneous in (R, P2, P3, S1, R1, S12, γ2).
 
     The scaling only conditions the numbers (ℰ(R) of the robot is small, R large); (77) is judged
     with the true γ2.
     """
     scale = float(np.linalg.eigvalsh(R)[-1])
-    out = check.solve(vertices, K, R / scale, p["h_min"], p["kappa1"], p["gamma2"] / scale, w_max, solver)
+    out = check.solve(
+        vertices, K, R / scale, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"] / scale,
+        w_max=w_max, solver=solver,
+    )  # fmt: skip
     ratio = p["gamma2"] * w_max**2 / (2 * p["kappa1"])
     checks = dict(out.checks)
     checks["(77)"] = Check("(77)", ratio <= 1.0, ratio, "γ2 w_max² / (2κ1) ≤ 1: ℰ(R̃_c) ⊂ ℰ(R)")
     return replace(out, checks=checks, params=dict(out.params, gamma2=p["gamma2"], scale=scale))
 
 
-def _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver) -> Design:
+def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
+    l7, l8, l9 = lemmas
     margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
     checks = dict(l7.checks)
     for lemma in (l8, l9):
@@ -199,7 +205,7 @@ def _combine(form, p, s, l7, l8, l9, check, eps, Rs, level, solver) -> Design:
     )  # fmt: skip
 
 
-def lemma8_bound(compiled, result: Mapping[str, Any], p: Mapping[str, Any], h_hi: float, tol: float):
+def lemma8_bound(objects, result: Mapping[str, Any], p: Mapping[str, Any], *, h_hi: float, tol: float):
     """The largest hold h ∈ [h_min, h_hi] for which Lemma 8's (72) holds with K, R of ``result``.
 
     Algorithm 5.2's bracket search (:func:`ccbook.methods.sampled.krasovskii.largest_feasible`) on (72);
@@ -209,13 +215,15 @@ def lemma8_bound(compiled, result: Mapping[str, Any], p: Mapping[str, Any], h_hi
     from ccbook.methods.sampled.krasovskii import largest_feasible
 
     d, s = result["design"], result["setting"]
-    check = compiled(d.form, s["model"].D, s["polytope"])["lemma8"]
+    check = objects["lemma8"]
     K, R, w_max = d.matrices["K"], d.matrices["R"], s["model"].w_max
     scale = float(np.linalg.eigvalsh(R)[-1])
 
     def test(h):
-        out = check.solve(s["vertices"], K, R / scale, h, p["kappa1"], p["gamma2"] / scale, w_max)
+        out = check.solve(
+            s["vertices"], K, R / scale, h_min=h, kappa1=p["kappa1"], gamma2=p["gamma2"] / scale, w_max=w_max
+        )
         return out.scalars["t"], (out if out.checks["(72)"].passed else None)
 
-    h, _, tests = largest_feasible(test, p["h_min"], h_hi, tol)
+    h, _, tests = largest_feasible(test, p["h_min"], h_hi, tol=tol)
     return h, tests

@@ -11,7 +11,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
-from ccbook.views.et_example import PC_COLOUR, thinned
+from ccbook.views.et_example import PC_COLOUR
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -74,7 +74,7 @@ def explore_figure(fig, params) -> dict:
 def explore_render(artists, result) -> None:
     """Move every artist to the new result; breaches of the workspace or wheels turn WARNING."""
     full, p, d = result["traj"], result["params"], result["design"]
-    traj = thinned(full)
+    traj = plotting.decimate(full)
     ax_path, ax_set, ax_e, ax_u = artists["axes"]
     ref, e = _errors(traj, p)
     artists["ref"].set_data(ref[:, 0], ref[:, 1])
@@ -121,7 +121,7 @@ def figures(case, result, params) -> dict:
     fig = plotting.agg_figure(figsize=(7, 4.5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     for k, (ax, name, lim) in enumerate(zip(axes, ("v", "ω"), (params["v_max"], params["omega_max"]))):
-        plotting.plot_control(ax, traj.t, traj.u[:, k], lim, label=name)
+        plotting.plot_control(ax, traj.t, traj.u[:, k], u_max=lim, label=name)
     axes[1].plot(traj.updates, np.full(traj.updates.size, -1.1 * params["omega_max"]), "|", color="k")
     axes[0].set_title("Figure 44: wheel commands (updates marked below)")
     out["fig44"] = fig

@@ -72,7 +72,7 @@ class TrackingModel:
     w_max : float
     """
 
-    def __init__(self, rho11, rho12, D, w_max):
+    def __init__(self, rho11, rho12, D, *, w_max):
         self.rho11, self.rho12 = rho11, rho12
         self.A0 = rho11[0] * E1
         self.vertices = np.array([(a - rho11[0]) * E1 + b * E2 for a, b in product(rho11, rho12)])
@@ -87,7 +87,9 @@ class TrackingModel:
         return float(max(np.linalg.norm(Aj, 2) for Aj in self.vertices))
 
 
-def tracking_model(v_d_range, e1_bar: float, omega_max: float, v_max: float, d_max: float) -> TrackingModel:
+def tracking_model(
+    v_d_range, e1_bar: float, omega_max: float, *, v_max: float, d_max: float
+) -> TrackingModel:
     """Build :class:`TrackingModel` from the reference speeds, ē1, the velocity limits and d_max.
 
     Parameters
@@ -103,7 +105,7 @@ def tracking_model(v_d_range, e1_bar: float, omega_max: float, v_max: float, d_m
 
     Examples
     --------
-    >>> m = tracking_model((0.1, 0.3), 1.0, 3.0, 0.7, 0.03)
+    >>> m = tracking_model((0.1, 0.3), 1.0, 3.0, v_max=0.7, d_max=0.03)
     >>> m.vertex_systems().shape, round(m.w_max, 4)
     ((4, 3, 3), 0.0424)
     """
@@ -119,10 +121,10 @@ def tracking_model(v_d_range, e1_bar: float, omega_max: float, v_max: float, d_m
         raise InvalidInput("d_max", d_max, "must be below 1 (a slip may not reverse an input)")
     rot = (1.0 + d_max) * omega_max
     D = B @ np.diag([omega_max, v_max])
-    return TrackingModel((lo * math.sin(e1_bar) / e1_bar, hi), (-rot, rot), D, math.sqrt(2.0) * d_max)
+    return TrackingModel((lo * math.sin(e1_bar) / e1_bar, hi), (-rot, rot), D, w_max=math.sqrt(2.0) * d_max)
 
 
-def virtual_limits(v_max: float, omega_max: float, v_d_max: float, omega_d_max: float) -> np.ndarray:
+def virtual_limits(v_max: float, omega_max: float, *, v_d_max: float, omega_d_max: float) -> np.ndarray:
     """|τ| limits (ω_max − ω̄_d, v_max − v̄_d) that keep the wheel commands within their limits.
 
     Raises
@@ -137,7 +139,7 @@ def virtual_limits(v_max: float, omega_max: float, v_d_max: float, omega_d_max: 
     return np.array([omega_max - omega_d_max, v_max - v_d_max])
 
 
-def workspace_radius(x_ref, y_ref, x_range, y_range) -> float:
+def workspace_radius(x_ref, y_ref, *, x_range, y_range) -> float:
     """The smallest distance r from the reference's range to the sides of the workspace box.
 
     Raises
