@@ -145,3 +145,23 @@ def test_wheel_held_variant_respects_h_min(case, params, chain):
     traj, m = case.simulate(dict(params, t_final=10.0), "switched-wheels", chain["design"])
     assert m["min_inter_update"] >= params["h_min"] * (1 - 1e-9)
     assert m["max_constraint"] <= 1.0
+
+
+def test_falsify_hook_finds_no_violation(case, params, chain):
+    """Runs once the harness of branch ``cert`` is merged (skipped before)."""
+    falsify = pytest.importorskip("ccbook.falsify")
+    p = dict(params, t_final=5.0)
+    out = falsify.falsify(case, runs=24, seed=2, params=p, design=chain["design"])
+    assert set(out["violations"]) >= {"level", "state", "input", "h_min"}
+    assert sum(out["violations"].values()) == 0, out["violations"]
+
+
+def test_threshold_surface_lies_in_the_threshold_set(chain):
+    pytest.importorskip("ccbook.sim.batch")
+    from ccbook.cases.umr_et_batch import threshold_surface
+    from ccbook.methods.sampled.trigger import threshold_level
+
+    d = chain["design"]
+    pts = threshold_surface(d.matrices["R"], d.scalars["varepsilon"], np.random.default_rng(0), 50)
+    levels = [threshold_level(d.matrices["R"], d.scalars["varepsilon"], x) for x in pts]
+    assert max(levels) <= 1 + 1e-6 and min(levels) >= 1 - 1e-3

@@ -142,6 +142,20 @@ class UmrEt(Case):
         result = self.chain(params, form)
         return ch.lemma8_bound(self.problem(params, form), result, params, h_hi=h_hi, tol=tol)
 
+    def error_polytope(self, params: Mapping[str, Any], form: str = "valid") -> Polytope:
+        """The constraints of the certificate on e (workspace polygon, or the faces of (102) as printed)."""
+        return ch.setting(params, form)["polytope"]
+
+    def initial_error(self, params: Mapping[str, Any]) -> np.ndarray:
+        """e(0) of (97) from ``pose0`` and the reference at t = 0, shape (3,)."""
+        return ch.setting(params, "valid")["e0"]
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
+        from ccbook.cases.umr_et_batch import umr_et_model
+
+        return umr_et_model(self, params, design)
+
     def plant(self, params: Mapping[str, Any]) -> Unicycle:
         """The kinematics (96), wheels saturated at (v_max, ω_max)."""
         return Unicycle(u_max=(params["v_max"], params["omega_max"]))
