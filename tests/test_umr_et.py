@@ -43,6 +43,7 @@ def test_default_is_certified_with_every_hypothesis_named(chain):
         "e1_bound",
         "wheel_limits",
         "sampled_check",
+        "saturated_hold_covered",
         "x0_in_threshold_set",
         "Lemma 8 (72)",
         "Lemma 8 (77)",
@@ -91,12 +92,21 @@ def chain_radius(params):
 
 
 def test_random_slips_and_larger_h_min(case, params):
-    p = dict(params, h_min=0.005, dt=0.001, slips="random", seed=3, t_final=20.0)
+    p = dict(params, h_min=0.0012, slips="random", seed=3, t_final=20.0)
     d = case.design(p)
     assert d.certified, d.failures()
     traj, m = case.simulate(p, "switched", d)
-    assert m["min_inter_update"] >= 0.005 * (1 - 1e-9)
+    assert m["min_inter_update"] >= 0.0012 * (1 - 1e-9)
     assert m["max_constraint"] <= 1.0 and m["rms"]["e_xy"] <= ch8.TABLE4["e_xy_m"]["mean"]
+
+
+def test_a_slow_channel_is_where_the_saturated_hold_ends(case, params):
+    p = dict(params, h_min=0.005, t_final=10.0)
+    d = case.design(p)
+    assert d.failures() == ["saturated_hold_covered"]
+    assert d.checks["saturated_hold_covered"].value > 1
+    _, m = case.simulate(p, "switched", d)
+    assert m["min_inter_update"] >= 0.005 * (1 - 1e-9)
 
 
 def test_thesis_data_cannot_be_certified(case, params):
@@ -165,3 +175,8 @@ def test_threshold_surface_lies_in_the_threshold_set(chain):
     pts = threshold_surface(d.matrices["R"], d.scalars["varepsilon"], np.random.default_rng(0), 50)
     levels = [threshold_level(d.matrices["R"], d.scalars["varepsilon"], x) for x in pts]
     assert max(levels) <= 1 + 1e-6 and min(levels) >= 1 - 1e-3
+
+
+def test_saturated_hold_needs_the_channel(case, params):
+    d = case.design(dict(params, hold_scale=3.0))
+    assert d.feasible and not d.checks["saturated_hold_covered"].passed and not d.certified

@@ -85,6 +85,7 @@ class UmrEt(Case):
         Param("kappa2", 0.05, "decay rate κ2 of Lemma 9", low=0.0),
         Param("gamma3", 10.0, "gain γ3 of Lemma 9", low=0.0),
         Param("epsilon", 0.1, "ε of the descriptor method, P3 = εP2 (thesis: 0.5)", low=0.0),
+        Param("hold_scale", 8.0, "s of Lemma 7's channel s·B for the saturated hold (δ ≤ s·w_max)", low=0.0),
         Param("input_bound", True, "Lemma 9 LMI |K2 e| ≤ τ_max on ℰ(P) (checked exactly either way)"),
         Param("shift", 0.5261, "thesis form: A_max in A0 + A_max I (printed 0.5261)", low=0.0, closed=True),
         Param("rho", 1.0, "ρ of the trigger rule (73)", low=0.0, slider=(0.2, 3.0, 0.1)),
@@ -119,13 +120,16 @@ class UmrEt(Case):
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
         """D (ω_max, v_max), the workspace faces (radius r) and the input-bound LMI are compiled in."""
         s = ch.setting(params, "valid")
-        return (bool(params["input_bound"]), params["omega_max"], params["v_max"], round(s["radius"], 12))
+        ib = bool(params["input_bound"])
+        return (ib, params["hold_scale"], params["omega_max"], params["v_max"], round(s["radius"], 12))
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
         """The compiled Lemma 7, 8 and 9 problems (:func:`ccbook.cases.umr_et_chain.compile_lemmas`)."""
         s = ch.setting(params, form)
         ib = bool(params["input_bound"]) and form == "valid"
-        return ch.compile_lemmas(form, s["model"].D, s["polytope"], ib)
+        return ch.compile_lemmas(
+            form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=params["hold_scale"]
+        )
 
     def solve_problem(self, problem, params, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
@@ -242,17 +246,15 @@ class UmrEt(Case):
 
 
 def check_h_min(case: UmrEt, h_min: float) -> str:
-    """Exercise checker: at this h_min (≥ 0.005 s) the design is certified and no two updates are closer."""
-    if not h_min >= 0.005:
-        return f"h_min = {h_min} is below the 0.005 s the exercise asks for"
-    p = case.parse({"h_min": h_min, "t_final": 15.0})
-    d = case.design(p)
-    if not d.certified:
-        return "not certified: " + ", ".join(d.failures())
-    _, m = case.simulate(p, "switched", d)
-    ok = m["min_inter_update"] >= h_min * (1 - 1e-9)
-    return f"certified, {m['updates']} updates, min gap {m['min_inter_update']:.4f} s" + (
-        "" if ok else " < h_min!"
+    """Exercise checker: the design is certified at ``h_min`` and no longer at 1.25·h_min (the boundary)."""
+    here = case.design(case.parse({"h_min": h_min}))
+    if not here.certified:
+        return f"not certified at h_min = {h_min:g}: " + ", ".join(here.failures())
+    beyond = case.design(case.parse({"h_min": 1.25 * h_min}))
+    if beyond.certified:
+        return f"still certified at 1.25·h_min = {1.25 * h_min:g}: the boundary lies further out"
+    return (
+        f"right: certified at {h_min:g} s, not at {1.25 * h_min:g} s (" + ", ".join(beyond.failures()) + ")"
     )
 
 

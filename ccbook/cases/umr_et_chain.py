@@ -25,6 +25,7 @@ from ccbook.methods.sampled.tracking import (
     E1,
     B,
     disc_faces,
+    hold_drift,
     tracking_model,
     vertex_decrease,
     virtual_limits,
@@ -41,17 +42,27 @@ __all__ = ["compile_lemmas", "setting", "chain"]
 SIDES = 8
 
 
-def compile_lemmas(form: str, D, polytope: Polytope, input_bound: bool = True) -> dict:
+def compile_lemmas(
+    form: str, D, polytope: Polytope, *, input_bound: bool = True, hold_scale: float = 8.0
+) -> dict:
     """The Lemma 7, 8 and 9 problems of a form, D and workspace polytope, compiled (keys ``lemma7/8/9``).
 
     D and the faces are constants of the compiled LMIs, so a new (ω_max, v_max) or workspace compiles
     again (the case keeps one set per key). ``input_bound`` adds Lemma 9's LMI |K2 e| ≤ τ_max on ℰ(P)
-    (the exact check is made either way).
+    (the exact check is made either way). The valid Lemma 7 carries the extra channel ``hold_scale``·B of
+    the saturated hold (:mod:`ccbook.methods.sampled.tracking`).
     """
     count = 4 if form == "valid" else 1
     A0 = E1 if form == "valid" else np.array(ch8.A0)  # used for Assumption 7; vertices come at solve
     return {
-        "lemma7": Lemma7Design(A0, B, D, polytope=polytope, vertices=count, form=form),
+        "lemma7": Lemma7Design(
+            A0,
+            B,
+            np.hstack([D, hold_scale * B]) if form == "valid" else D,
+            polytope=polytope,
+            vertices=count,
+            form=form,
+        ),
         "lemma8": Lemma8Check(B, D, count, form=form),
         "lemma9": Lemma9Design(B, D, count, form=form, input_bound=input_bound),
     }
@@ -87,8 +98,9 @@ def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: s
     """Solve the chain with the compiled ``objects`` (see compile_lemmas) at ``p``; every piece by name."""
     s = setting(p, form)
     model, D, w_max = s["model"], s["model"].D, s["model"].w_max
+    w7 = np.sqrt(2.0) * w_max if form == "valid" else w_max  # ‖(w, δ/s)‖ ≤ √2 w_max
     l7 = objects["lemma7"].solve(
-        s["vertices"], s["u_max"], w_max, gamma=p["gamma"], delta=p["delta"], p_ratio=p["p_ratio"],
+        s["vertices"], s["u_max"], w7, gamma=p["gamma"], delta=p["delta"], p_ratio=p["p_ratio"],
         x_bar=s["box"], x0=s["e0"], solver=solver,
     )  # fmt: skip
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
@@ -141,6 +153,7 @@ def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
     l7, l8, l9 = lemmas
     margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
     checks = dict(l7.checks)
+    checks.pop("hold_unsaturated", None)  # one of the two ways "saturated_hold_covered" accepts
     for lemma in (l8, l9):
         checks.update(
             {f"{lemma.name} {k}": replace(c, name=f"{lemma.name} {k}") for k, c in lemma.checks.items()}
@@ -148,6 +161,12 @@ def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
     X1 = l7.matrices["X1"]
     reach = float(np.sqrt(np.linalg.eigvalsh(X1[1:, 1:])[-1]))
     decay = vertex_decrease(l7.matrices["R"], l7.matrices["K"], s["model"].vertex_systems())
+    K = l7.matrices["K"]
+    hold = float(np.max(np.sqrt(np.einsum("ij,jk,ik->i", K, X1, K)) / s["u_max"]))
+    rates = s["u_max"] + p["d_max"] * np.array([p["omega_max"], p["v_max"]])
+    drift = hold_drift(K, X1, s["model"].vertex_systems(), rates=rates, h_min=p["h_min"])
+    allowed = p["hold_scale"] * s["model"].w_max if form == "valid" else 0.0
+    covered = hold <= 1 + 1e-9 or float(np.linalg.norm(drift)) <= allowed
     wheels = np.sqrt(np.einsum("ij,jk,ik->i", l7.matrices["G0"], X1, l7.matrices["G0"])) / s["limits"]
     checks.update(
         {
@@ -167,6 +186,11 @@ def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
             "sector_in_wheel_limits": Check(
                 "sector_in_wheel_limits", bool(np.all(wheels <= 1 + 1e-9)), float(np.max(wheels)),
                 "max |G0_i e| over ℰ(R) within the wheel-safe τ limits (Lemma 3's region)",
+            ),
+            "saturated_hold_covered": Check(
+                "saturated_hold_covered", covered, float(np.linalg.norm(drift) / max(allowed, 1e-300)),
+                f"held σ(K e(t_k)) covered: ‖δ̄‖ ≤ s·w_max for Lemma 7's channel sB (value: the ratio), "
+                f"or max_i |K_i e|/τ_i,max ≤ 1 on ℰ(R) (it is {hold:.3g})",
             ),
             "vertex_decrease": Check(
                 "vertex_decrease", decay < 0, decay,

@@ -26,6 +26,13 @@ vertices: the bound ē1 is a hypothesis of the certificate, not a modelling conv
 ‖(e2, e3)‖ ≤ r, with r the smallest distance from the reference to the workspace's sides. A regular
 m-gon with inradius r cos(π/m) lies inside that disc; ℰ(R) inside the m-gon (faces of (70e)) keeps the
 robot in the workspace. The thesis's |e2|, |e3| ≤ xy-bar (102) is only necessary.
+
+**The saturated hold.** Lemma 8 analyses a held K e(t_k); a held σ(K e(t_k)) that saturates is not
+covered by it (the thesis omits that case). During a forced hold (at most h_min), σ(K e(t_k)) =
+σ(K e(t)) + δ with |δ_i| ≤ δ̄_i (:func:`hold_drift`), a matched bounded input: Lemma 7 solved with the
+extra disturbance channel s·B (D7 = [D, sB], ‖(w, δ/s)‖ ≤ √2 w_max whenever ‖δ̄‖ ≤ s w_max) keeps ℰ(R)
+invariant and ℰ(P) attractive under the held saturated law too; outside forced holds rule (73) with
+ρ = 1 gives V̇(held) ≤ V̇(now).
 """
 
 from __future__ import annotations
@@ -41,6 +48,7 @@ from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
 __all__ = [
+    "hold_drift",
     "vertex_decrease",
     "B",
     "E1",
@@ -186,3 +194,22 @@ def vertex_decrease(R, K, vertex_systems) -> float:
         G = R @ (A + B @ K)
         worst = max(worst, float(np.linalg.eigvalsh(root_inv @ (G + G.T) @ root_inv)[-1]))
     return worst
+
+
+def hold_drift(K, X1, vertex_systems, *, rates, h_min: float) -> np.ndarray:
+    """δ_i ≥ |K_i(e(t) − e(t_k))| over a hold of at most h_min inside ℰ(R), shape (p,).
+
+    Along ė = A(ρ)e + B(τ + F d) with the held |τ_k| plus the slip term |F d|_k at most ``rates``
+    (p,), |K_i ė| ≤ max_j ‖X1^{1/2} A_jᵀ K_iᵀ‖ + Σ_k |(K B)_ik| rates_k (the first term is convex in A,
+    so its maximum over the polytope is at a vertex, and max over ℰ(R) of |c e| is √(c X1 cᵀ)). Then
+    |σ(K_i e(t_k)) − σ(K_i e(t))| ≤ δ_i = h_min · that rate, σ being 1-Lipschitz.
+    """
+    K = np.asarray(K, dtype=float)
+    X1 = np.asarray(X1, dtype=float)
+    drift = np.array(
+        [
+            max(np.sqrt(K[i] @ A @ X1 @ A.T @ K[i]) for A in np.asarray(vertex_systems, float))
+            for i in range(K.shape[0])
+        ]
+    )
+    return as_positive("h_min", h_min) * (drift + np.abs(K @ B) @ np.asarray(rates, dtype=float))
