@@ -1,0 +1,267 @@
+"""Case ``umr-et`` (chapter 8, section 8.4): unicycle tracking under communication constraints.
+
+The chapter-5 chain (Lemma 7 → Lemma 8 → Lemma 9 by Algorithm 5.2, the threshold ε, the exact check of h̄)
+is applied to the error dynamics (119) (:mod:`ccbook.cases.umr_et_chain`); the switched law (68)/(120)
+sends τ on the channel, event-triggered by (73) outside ℰ(P) and every h̄ inside, never faster than h_min,
+and the robot turns τ into wheel commands on board (:class:`ccbook.sim.error_feedback.ErrorFeedback`).
+
+The defaults are the *nearest certified setting* (see notebook 08): with the thesis's d_max = 0.03 and its
+start (e(0) = (π/2, 0.5, 1.4), ‖(e2, e3)‖ = 1.49 m while the lemniscate leaves 0.5 m to the walls) no
+certificate exists; here d_max = 0.005, the start e(0) ≈ (0.47, 0.01, −0.03) and |e1| ≤ ē1 = 1 on ℰ(R).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ccbook.cases import umr_et_chain as ch
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Design
+from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
+from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.engine import metrics
+from ccbook.sim.error_feedback import ErrorFeedback
+from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
+from ccbook.views import umr_et as plots
+
+__all__ = ["UmrEt", "Slips", "tracking_table", "check_h_min", "check_tau_limits"]
+
+
+class Slips:
+    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max)."""
+
+    q = 2
+
+    def __init__(self, d_max: float):
+        self.k = d_max / 0.03
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        """(d1, d2) at time t."""
+        return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
+
+
+def tracking_table(traj, reference) -> dict:
+    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
+    ref = reference.pose(traj.t)
+    e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
+    e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
+    return {k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
+            for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))}  # fmt: skip
+
+
+class UmrEt(Case):
+    """Lemmas 7–9 and the switched sampled law (120) on the unicycle's tracking errors."""
+
+    name = "umr-et"
+    chapter = 8
+    title = "Unicycle tracking with event-triggered and periodic sampled control (section 8.4)"
+    params = (
+        Param("form", "valid", "LMI forms: the workbook's valid ones or the printed ones",
+              choices=("valid", "thesis"), toggle=True),
+        Param("h_min", 0.001, "minimum inter-update time [s] (thesis: 0.001)", low=0.0,
+              slider=(0.001, 0.02, 0.001)),
+        Param("omega0", 0.15, "reference speed ω0 of the lemniscate [rad/s]", low=0.0,
+              slider=(0.08, 0.2, 0.01)),
+        Param("v_max", 0.7, "wheel limit |v| ≤ v_max [m/s]", low=0.0, slider=(0.5, 1.2, 0.05)),
+        Param("omega_max", 3.0, "wheel limit |ω| ≤ ω_max [rad/s]", low=0.0, slider=(2.0, 4.0, 0.1)),
+        Param("d_max", 0.005, "slip bound |d_i| ≤ d_max (thesis: 0.03)", low=0.0, high=1.0,
+              slider=(0.001, 0.04, 0.001)),
+        Param("x_max", 1.5, "workspace |x| ≤ x_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
+        Param("y_max", 1.5, "workspace |y| ≤ y_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
+        Param("pose0", (0.97, 0.0, 1.1), "initial pose (x, y, θ) (thesis: 0.5, −1.4, 0)"),
+        Param("e1_bar", 1.0, "bound |e1| ≤ ē1 on ℰ(R) where the LPV vertices hold [rad]", low=0.0,
+              high=3.1415),
+        Param("gamma", 0.2, "γ of Lemma 7 (thesis: 0.2)", low=0.0),
+        Param("delta", (1.5039, 1.2501), "δ1, δ2 of Lemma 7 (thesis: 1.5039, 1.2501)", low=0.0),
+        Param("p_ratio", 3.0, "c in P = c R, the switching set (the printed P is about 1.8 R)", low=1.0),
+        Param("kappa1", 0.1, "decay rate κ1 of Lemma 8", low=0.0),
+        Param("gamma2", 10.0, "gain γ2 of Lemma 8 (thesis: 0.2)", low=0.0),
+        Param("kappa2", 0.05, "decay rate κ2 of Lemma 9", low=0.0),
+        Param("gamma3", 10.0, "gain γ3 of Lemma 9", low=0.0),
+        Param("epsilon", 0.1, "ε of the descriptor method, P3 = εP2 (thesis: 0.5)", low=0.0),
+        Param("hold_scale", 8.0, "s of Lemma 7's channel s·B for the saturated hold (δ ≤ s·w_max)", low=0.0),
+        Param("input_bound", True, "Lemma 9 LMI |K2 e| ≤ τ_max on ℰ(P) (checked exactly either way)"),
+        Param("shift", 0.5261, "thesis form: A_max in A0 + A_max I (printed 0.5261)", low=0.0, closed=True),
+        Param("rho", 1.0, "ρ of the trigger rule (73)", low=0.0, slider=(0.2, 3.0, 0.1)),
+        Param("h_max", 0.3, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
+        Param("tol", 0.005, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
+        Param("t_final", 42.0, "simulated time [s] (one lap at ω0 = 0.15 takes 41.9 s)", low=0.0),
+        Param("dt", 1e-3, "Euler step [s] (at most h_min)", low=0.0, high=0.01),
+        Param("slips", "thesis", "the thesis's slips scaled to d_max, or random ones in [−d_max, d_max]",
+              choices=("thesis", "random")),
+        Param("seed", 0, "seed of the random slips", low=-1),
+    )  # fmt: skip
+    forms = ("valid", "thesis")
+    controllers = ("switched", "event", "periodic", "every-h_min", "switched-wheels")
+    bench_settings = ({}, {"d_max": 0.004})
+    bench_targets = {"cycle_ms": 200.0}
+
+    start = "pose0"
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""
+        if params["h_max"] <= params["h_min"]:
+            raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
+        if params["dt"] > params["h_min"] * (1 + 1e-9):
+            raise InvalidInput("dt", params["dt"], f"must not exceed h_min = {params['h_min']:g}")
+        ch.setting(params, "valid")
+
+    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+        """The workspace as a polytope in the pose (x, y, θ) (θ free)."""
+        a, b = 1.0 / params["x_max"], 1.0 / params["y_max"]
+        return Polytope(np.array([[a, 0, 0], [-a, 0, 0], [0, b, 0], [0, -b, 0]]))
+
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """D (ω_max, v_max), the workspace faces (radius r) and the input-bound LMI are compiled in."""
+        s = ch.setting(params, "valid")
+        ib = bool(params["input_bound"])
+        return (ib, params["hold_scale"], params["omega_max"], params["v_max"], round(s["radius"], 12))
+
+    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
+        """The compiled Lemma 7, 8 and 9 problems (:func:`ccbook.cases.umr_et_chain.compile_lemmas`)."""
+        s = ch.setting(params, form)
+        ib = bool(params["input_bound"]) and form == "valid"
+        return ch.compile_lemmas(
+            form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=params["hold_scale"]
+        )
+
+    def solve_problem(self, problem, params, form, solver) -> Design:
+        """The whole chain, re-solving the compiled problems."""
+        return ch.chain(problem, params, form, solver)["design"]
+
+    def chain(self, params, form=None, solver="CLARABEL", fresh=False) -> dict:
+        """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name."""
+        form = self.resolve_form(params, form)
+        return ch.chain(self.problem(params, form, fresh), params, form, solver)
+
+    def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
+        """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
+        form = self.resolve_form(params)
+        result = self.chain(params, form)
+        return ch.lemma8_bound(self.problem(params, form), result, params, h_hi=h_hi, tol=tol)
+
+    def error_polytope(self, params: Mapping[str, Any], form: str = "valid") -> Polytope:
+        """The constraints of the certificate on e (workspace polygon, or the faces of (102) as printed)."""
+        return ch.setting(params, form)["polytope"]
+
+    def initial_error(self, params: Mapping[str, Any]) -> np.ndarray:
+        """e(0) of (97) from ``pose0`` and the reference at t = 0, shape (3,)."""
+        return ch.setting(params, "valid")["e0"]
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
+        from ccbook.cases.umr_et_batch import umr_et_model
+
+        return umr_et_model(self, params, design)
+
+    def plant(self, params: Mapping[str, Any]) -> Unicycle:
+        """The kinematics (96), wheels saturated at (v_max, ω_max)."""
+        return Unicycle(u_max=(params["v_max"], params["omega_max"]))
+
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+        """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
+
+        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified).
+        """
+        name = self.check_controller(name)
+        m = design.matrices
+        lim = (design.scalars["tau1_max"], design.scalars["tau2_max"])
+        h_bar, h_min = design.scalars["h_bar"], params["h_min"]
+        trigger = Rule73(m["R"], B, m["K"], u_max=lim, rho=params["rho"])
+        if name == "event":
+            inner = EventTriggered(SaturatedLinear(m["K"], lim), trigger, h_min)
+        elif name == "periodic":
+            inner = SampleAndHold(Linear(m["K2"]), h_bar)
+        elif name == "every-h_min":
+            inner = SampleAndHold(SaturatedLinear(m["K"], lim), h_min)
+        else:
+            inner = SwitchedSampler(m["K"], lim, trigger, K2=m["K2"], P=m["P"], h_min=h_min, h_bar=h_bar)
+        return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
+
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
+        """The slips (d1, d2)."""
+        if params["slips"] == "random":
+            from ccbook.sim.disturbances import RandomPiecewise
+
+            rng = np.random.default_rng(int(params["seed"]))
+            d = params["d_max"]
+            return RandomPiecewise((d, d), 0.5, rng, t_final=params["t_final"], lower=(-d, -d))
+        return Slips(params["d_max"])
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from pose0; metrics with ``rms`` (e_theta [deg], e_xy [m], means as in Table 4) and updates."""
+        name = self.check_controller(controller)
+        design = design or self.design(params)
+        traj = self.run(design, params, controller=name)
+        ref = Lemniscate(params["omega0"])
+        err = tracking_errors(traj.x, ref.pose(traj.t))
+        out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]), error=err)
+        table = tracking_table(traj, ref)
+        out["rms"] = {"e_theta": table["e_theta_deg"]["mean"], "e_xy": table["e_xy_m"]["mean"]}
+        out["table4"] = table
+        periodic = int(round(params["t_final"] / params["h_min"]))
+        out["periodic_h_min_updates"] = periodic
+        out["bandwidth_saved"] = 1.0 - out["updates"] / periodic
+        out["certified"] = design.certified
+        return traj, out
+
+    def explore_compute(self, params):
+        """The chain and the switched run from pose0."""
+        result = self.chain(params)
+        result["traj"] = self.run(result["design"], params)
+        result["params"] = dict(params)
+        return result
+
+    def explore_figure(self, fig, params):
+        """Path in the workspace, the e2–e3 sets, the errors and the update instants."""
+        return plots.explore_figure(fig, params)
+
+    def explore_render(self, artists, result) -> str:
+        """Redraw in place; the status line gives h̄, the updates sent and the certificate."""
+        plots.explore_render(artists, result)
+        d, traj, p = result["design"], result["traj"], result["params"]
+        gaps = np.diff(traj.updates)
+        gap = gaps.min() if gaps.size else float("nan")
+        state = "certified" if d.certified else ("NOT certified: " + ", ".join(d.failures()))
+        every = round(p["t_final"] / p["h_min"])
+        return (
+            f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {traj.updates.size} updates in "
+            f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s; {state}"
+        )
+
+    def figures(self, params=None, result=None):
+        """Counterparts of Figures 42–46, the update instants, and the Explore view.
+
+        ``result`` (from :meth:`explore_compute` at the same ``params``) skips the re-solve and the run.
+        """
+        params = self.parse(params)
+        result = result if result is not None else self.explore_compute(params)
+        return plots.figures(self, result, params)
+
+
+def check_h_min(case: UmrEt, h_min: float) -> str:
+    """Exercise checker: the design is certified at ``h_min`` and no longer at 1.25·h_min (the boundary)."""
+    here = case.design(case.parse({"h_min": h_min}))
+    if not here.certified:
+        return f"not certified at h_min = {h_min:g}: " + ", ".join(here.failures())
+    beyond = case.design(case.parse({"h_min": 1.25 * h_min}))
+    if beyond.certified:
+        return f"still certified at 1.25·h_min = {1.25 * h_min:g}: the boundary lies further out"
+    return (
+        f"right: certified at {h_min:g} s, not at {1.25 * h_min:g} s (" + ", ".join(beyond.failures()) + ")"
+    )
+
+
+def check_tau_limits(tau, omega0: float = 0.15, v_max: float = 0.7, omega_max: float = 3.0) -> bool:
+    """Exercise checker: |τ| ≤ tau keeps |ω_d − τ1| ≤ ω_max and |v_d cos e1 − τ2| ≤ v_max along the lap."""
+    from ccbook.sim.unicycle import Lemniscate
+
+    s = Lemniscate(omega0).sample(np.linspace(0.0, 2 * np.pi / omega0, 4001))
+    t1, t2 = (float(v) for v in tau)
+    return bool(np.max(np.abs(s["omega"])) + t1 <= omega_max and np.max(s["v"]) + t2 <= v_max)
