@@ -47,6 +47,8 @@ _PUBLIC = {
     "ccbook.sim.engine": ("simulate", "metrics", "Trajectory"),
     "ccbook.sim.controllers": ("Linear", "SaturatedLinear", "SampleAndHold", "saturation", "dead_zone"),
     "ccbook.sim.disturbances": ("Zero", "Constant", "Sinusoid", "RandomPiecewise", "WorstCase"),
+    "ccbook.sim.omr": ("OmrModel", "OmrPlant", "OmrPerturbation", "TanhSteps"),
+    "ccbook.sim.decoupled": ("Decoupled",),
     "ccbook.sim.plants": ("LinearPlant", "Pendulum", "IpExamplePlant", "EtExamplePlant", "et_example_lpv"),
     "ccbook.methods.saturation": ("SaturationDesign",),
     "ccbook.methods.ism.law": ("IsmGain", "IsmController", "extended_system", "projector", "sliding_matrix"),

@@ -13,12 +13,15 @@ from __future__ import annotations
 from ccbook.cases.base import Case, Param
 from ccbook.cases.et_example import EtExample
 from ccbook.cases.ip_example import IpExample
+from ccbook.cases.omr import OmrCase
 from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
 
 __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter", "explore_case"]
 
-CASES: dict[str, type[Case]] = {cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample)}
+CASES: dict[str, type[Case]] = {
+    cls.name: cls for cls in (SaturationDemo, PendulumCase, IpExample, EtExample, OmrCase)
+}
 
 
 def case_names() -> list[str]:

@@ -1,0 +1,293 @@
+"""Case ``omr`` (chapter 6, sections 6.2–6.4): the chapter-3 design per axis of the OMR (90)–(95).
+
+The full robot (91a) is simulated (Coriolis coupling included); the design sees the decoupled
+subsystems (93), ż_j = (Ā_j + Δ̄_j) z_j + B̄_j(σ(τ_j) + w̃_j) + F r_j, where w̃_1 = −a2 θ̇ ẏ + w1 and
+w̃_2 = a2 θ̇ ẋ + w2 carry the Coriolis terms. x and y are equal subsystems and share one design.
+
+The perturbation bound of the xy design is w̄ = w̄_ext + a2 v_c ω_c (:meth:`OmrModel.coriolis_bound`):
+it holds only while |ẋ|, |ẏ| ≤ v_c and |θ̇| ≤ ω_c. The design therefore states the hypothesis
+``coriolis_bound``: the largest |q̇| over ℰ(R_xy) times the largest |θ̇| over ℰ(R_θ) is at most
+v_c ω_c. Each trajectory starting in the safe sets stays in them as long as the bound holds
+(Theorem 1 for each axis), and the bound holds as long as they stay: by continuity, for all time.
+With v_c, ω_c below what the safe sets allow, the argument breaks and the design is not certified.
+
+The reference is time-varying; the LMIs (23) bound V̇ for any |r(t)| ≤ r̄, so ℰ(R) stays invariant
+with r̄ = sup |r_j| (exact convergence of e_j needs r constant between the steps).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ccbook.cases.base import Case, Param
+from ccbook.core.sets import Polytope
+from ccbook.errors import InvalidInput
+from ccbook.lmi.record import Check, Design
+from ccbook.methods.ism.decoupled import combine, coordinate_bound
+from ccbook.methods.ism.law import IsmController
+from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.sim.decoupled import Decoupled
+from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.omr import OmrModel, OmrPerturbation, OmrPlant, TanhSteps
+from ccbook.thesis import ch6
+from ccbook.views.omr import OmrViews
+
+__all__ = ["OmrCase"]
+
+_PI = float(np.pi)
+_AXIS_GROUP = {"x": "xy", "y": "xy", "theta": "theta"}
+_UNCERTAINTY = (np.array([[0.0], [1.0], [0.0]]), np.array([[0.0, 1.0, 0.0]]))  # Δ̄ = e2 Δ_c e2ᵀ
+
+
+class OmrCase(OmrViews, Case):
+    """The OMR of section 6.4 under three decoupled ISM controllers (14)."""
+
+    name = "omr"
+    chapter = 6
+    title = "ISM per axis: tracking with the constrained omnidirectional robot (sections 6.2–6.4)"
+    forms = ("valid", "thesis")
+    controllers = ("ism", "ism-continuous", "linear")
+    params = (
+        Param("x_max", 1.8, "workspace |x|, |y| ≤ x_max [m] (92)", low=0.0, slider=(0.8, 3.0, 0.05)),
+        Param("v_max", 3.0, "|ẋ|, |ẏ| ≤ v_max [m/s] (92)", low=0.0, slider=(0.5, 6.0, 0.1)),
+        Param("theta_max", _PI, "|θ| ≤ θ_max [rad] (92)", low=0.0),
+        Param("omega_max", 3 * _PI, "|θ̇| ≤ ω_max [rad/s] (92)", low=0.0, slider=(2.0, 20.0, 0.1)),
+        Param(
+            "xr_max", 5.0, "|x_r| ≤ xr_max: a face on the integral state (the thesis prints none)", low=0.0
+        ),
+        Param("v_c", 3.0, "|ẋ|, |ẏ| behind the Coriolis bound a2·v_c·ω_c [m/s]", low=0.0, closed=True),
+        Param("omega_c", 3 * _PI, "|θ̇| behind the Coriolis bound [rad/s]", low=0.0, closed=True),
+        Param(
+            "w_bar_xy", 2.0, "design bound of |w1|, |w2| [N] (plus the Coriolis bound)", low=0.0, closed=True
+        ),
+        Param("w_bar_theta", 3.0, "design bound of |w3| [N m]", low=0.0, closed=True),
+        Param("w_scale", 1.0, "applied w = w_scale × (w1, w2, w3) of section 6.4", low=0.0, closed=True),
+        Param(
+            "delta_I",
+            0.05,
+            "uncertainty δ_I of the damping in (93) (not printed; applied in the plant)",
+            low=0.0,
+            closed=True,
+            high=1.0,
+            slider=(0.0, 0.1, 0.005),
+        ),
+        Param("alpha_xy", ch6.DESIGN["xy"]["alpha"], "α of (19), x and y", low=0.0),
+        Param("alpha_theta", ch6.DESIGN["theta"]["alpha"], "α of (19), θ", low=0.0),
+        Param("tau_max_xy", ch6.DESIGN["xy"]["tau_max"], "|τ1|, |τ2| ≤ τ_max [N]", low=0.0),
+        Param("tau_max_theta", ch6.DESIGN["theta"]["tau_max"], "|τ3| ≤ τ_max [N m]", low=0.0),
+        Param("tau_Imax_xy", ch6.DESIGN["xy"]["tau_Imax"], "τ_Imax of the ISM part, x and y", low=0.0),
+        Param("tau_Imax_theta", ch6.DESIGN["theta"]["tau_Imax"], "τ_Imax of the ISM part, θ", low=0.0),
+        Param("split", "fixed", "τ_Imax as printed, or the a-priori split", choices=("fixed", "corrected")),
+        Param("gamma", 3.0, "γ of (23a) (the thesis prints 100)", low=0.0, slider=(0.3, 10.0, 0.1)),
+        Param("ref_amp", ch6.REFERENCE["amplitude"], "amplitude A of r1, r2, r3 [m, rad]"),
+        Param("ref_omega", ch6.REFERENCE["omega"], "ω of the tanh steps", low=0.0, slider=(1.0, 40.0, 1.0)),
+        Param("ref_phi", ch6.REFERENCE["phi"], "ϕ of the tanh steps (step k at kϕ/ω)", low=0.0, closed=True),
+        Param("z0", (1.0, 1.0, 2.2), "initial (x, y, θ); velocities and x_r start at 0"),
+        Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
+        Param("controller", "ism", "controller simulated", choices=("ism", "ism-continuous", "linear")),
+        Param("tau", 0.02, "τ of the continuous ISM (25)", low=0.0),
+        Param("t_final", 70.0, "simulated time [s] (the last step of r1 is at 6ϕ/ω = 60 s)", low=0.0),
+        Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
+    )
+    bench_settings = ({"gamma": 3.0, "delta_I": 0.05}, {"gamma": 2.5, "delta_I": 0.04})
+    bench_targets = {"cycle_ms": 200.0}
+
+    def __init__(self):
+        self.model = OmrModel(**ch6.table1())
+        self._designers: dict[tuple, IsmDesign] = {}
+
+    # parameters -------------------------------------------------------------------------------
+    def references(self, params: Mapping[str, Any]) -> tuple[TanhSteps, TanhSteps, TanhSteps]:
+        """r1, r2, r3 of section 6.4 for the amplitude and timing in ``params``."""
+        steps = ch6.REFERENCE["steps"]
+        return tuple(
+            TanhSteps(params["ref_amp"], params["ref_omega"], params["ref_phi"], steps[axis])
+            for axis in ("x", "y", "theta")
+        )
+
+    def validate(self, params: Mapping[str, Any]) -> None:
+        """References and initial pose inside the workspace (92)."""
+        refs = self.references(params)
+        for axis, ref, limit in zip(
+            ("x", "y", "θ"), refs, (params["x_max"], params["x_max"], params["theta_max"])
+        ):
+            if ref.bound() >= limit:
+                raise InvalidInput(
+                    "ref_amp",
+                    params["ref_amp"],
+                    f"r_{axis} reaches {ref.bound():.4g}, outside the workspace bound {limit:.4g} (92)",
+                )
+        limits = (params["x_max"], params["x_max"], params["theta_max"])
+        if any(abs(q) >= lim for q, lim in zip(params["z0"], limits)):
+            raise InvalidInput(
+                "z0", params["z0"], f"must lie inside |x|, |y| < {limits[0]:g}, |θ| < {limits[2]:.4g}"
+            )
+
+    def polytope(self, params: Mapping[str, Any], group: str) -> Polytope:
+        """𝒫 of (95) for one design group, in z = (q, q̇, x_r)."""
+        if group == "xy":
+            return Polytope.box((params["x_max"], params["v_max"], params["xr_max"]))
+        return Polytope.box((params["theta_max"], params["omega_max"], params["xr_max"]))
+
+    def constraints(self, params: Mapping[str, Any]) -> Polytope:
+        """All faces of (92) (and x_r) in the plant state of :class:`OmrPlant`."""
+        faces = [self.polytope(params, _AXIS_GROUP[axis]).b for axis in ("x", "y", "theta")]
+        b = np.zeros((sum(f.shape[0] for f in faces), 9))
+        row = 0
+        for j, f in enumerate(faces):
+            b[row : row + f.shape[0], 3 * j : 3 * j + 3] = f
+            row += f.shape[0]
+        return Polytope(b)
+
+    def group_data(self, params: Mapping[str, Any], group: str) -> dict[str, Any]:
+        """u_max, w̄, δ̄, r̄, α, τ_Imax and z(0) of one design group (the numbers Lemma 4 and 5 see)."""
+        refs = self.references(params)
+        x0, y0, th0 = params["z0"]
+        if group == "xy":
+            w_bar = params["w_bar_xy"] + self.model.coriolis_bound(params["v_c"], params["omega_c"])
+            c, r_bar, z0 = (
+                self.model.c_xy,
+                max(refs[0].bound(), refs[1].bound()),
+                (max(abs(x0), abs(y0)), 0, 0),
+            )
+        else:
+            w_bar, c, r_bar, z0 = params["w_bar_theta"], self.model.c_theta, refs[2].bound(), (abs(th0), 0, 0)
+        return {
+            "u_max": params[f"tau_max_{group}"],
+            "w_bar": w_bar,
+            "delta_bar": params["delta_I"] * c,
+            "r": r_bar,
+            "alpha": params[f"alpha_{group}"],
+            "u_Imax": params[f"tau_Imax_{group}"],
+            "z0": z0,
+        }
+
+    # design -----------------------------------------------------------------------------------
+    def designer(self, params, group: str, form: str, fresh: bool = False) -> IsmDesign:
+        """The compiled chapter-3 design of one group (rebuilt only when its polytope changes)."""
+        box = tuple(self.polytope(params, group).b.ravel())
+        key = (group, form, box)
+        if fresh or key not in self._designers:
+            A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
+            built = IsmDesign(
+                A, B, C, self.polytope(params, group), _UNCERTAINTY, form=form, name=f"omr-{group}"
+            )
+            if fresh:
+                return built
+            self._designers[key] = built
+        return self._designers[key]
+
+    def _solve(self, params, form, solver, fresh) -> Design:
+        designs = {}
+        for group in ("xy", "theta"):
+            d = self.group_data(params, group)
+            designs[group] = self.designer(params, group, form, fresh).solve(
+                d["u_max"], d["w_bar"], d["delta_bar"], d["r"], d["alpha"], params["gamma"], d["z0"],
+                params["split"], d["u_Imax"], solver=solver,
+            )  # fmt: skip
+        return combine(self.name, form, designs, self.coupling_checks(params, designs), params)
+
+    def coupling_checks(self, params, designs: Mapping[str, Design]) -> dict[str, Check]:
+        """The hypotheses across axes: the Coriolis bound on the safe sets, and |w_j| ≤ w̄_j."""
+        v_cert = coordinate_bound(designs["xy"], 1)
+        omega_cert = coordinate_bound(designs["theta"], 1)
+        needed = self.model.coriolis_bound(v_cert, omega_cert)
+        assumed = self.model.coriolis_bound(params["v_c"], params["omega_c"])
+        applied = OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"]).bounds()
+        bound = np.array([params["w_bar_xy"], params["w_bar_xy"], params["w_bar_theta"]])
+        return {
+            "coriolis_bound": Check(
+                "coriolis_bound",
+                needed <= assumed * (1 + 1e-9),
+                needed,
+                f"a2·max|q̇|·max|θ̇| over ℰ(R_xy), ℰ(R_θ) = a2·{v_cert:.4g}·{omega_cert:.4g} ≤ "
+                f"a2·v_c·ω_c = {assumed:.4g}, the Coriolis part of w̄_xy",
+            ),
+            "perturbation_bound": Check(
+                "perturbation_bound",
+                bool(np.all(applied <= bound * (1 + 1e-12))),
+                float(np.max(applied - bound)),
+                "sup|w_j(t)| − w̄_j ≤ 0 for the applied w1, w2, w3 (Assumption 8)",
+            ),
+        }
+
+    def design(self, params, form=None, solver="CLARABEL") -> Design:
+        """Re-solve the two compiled group designs and combine them with the coupling checks."""
+        params = self.parse(params)
+        return self._solve(params, self.check_form(form or params["form"]), solver, fresh=False)
+
+    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
+        """Build both cvxpy problems again and solve."""
+        params = self.parse(params)
+        return self._solve(params, self.check_form(form or params["form"]), solver, fresh=True)
+
+    # simulation -------------------------------------------------------------------------------
+    def controller(self, design: Design, params: Mapping[str, Any], name: str) -> Decoupled:
+        """Three laws (14) side by side, x and y with the xy gains, θ with its own."""
+        laws = []
+        for axis in ("x", "y", "theta"):
+            group = _AXIS_GROUP[axis]
+            d = self.designer(params, group, design.form)
+            gain = d.gain(_group(design, group))
+            laws.append(
+                IsmController(
+                    design.matrices[f"K_{group}"], d.G, d.Abar, d.Bbar, d.F, 0.0,
+                    design.scalars[f"u0max_{group}"], gain, params["dt"], name, params["tau"],
+                )
+            )  # fmt: skip
+        return Decoupled(laws, (3, 3, 3), ("x", "y", "theta"))
+
+    def plant(self, params: Mapping[str, Any]) -> OmrPlant:
+        """The full robot (91a) with the references and the actuator limits."""
+        tau = (params["tau_max_xy"], params["tau_max_xy"], params["tau_max_theta"])
+        return OmrPlant(self.model, self.references(params), tau, params["delta_I"])
+
+    def run(self, design, params, controller, z0=None, disturbance=None):
+        """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``z0``)."""
+        if z0 is None:
+            x0, y0, th0 = params["z0"]
+            z0 = (x0, 0.0, 0.0, y0, 0.0, 0.0, th0, 0.0, 0.0)
+        w = disturbance or OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"])
+        law = self.controller(design, params, controller)
+        return simulate(self.plant(params), law, z0, params["t_final"], params["dt"], w)
+
+    def errors(self, traj, params) -> np.ndarray:
+        """e_j = r_j − q_j, shape (N, 3)."""
+        refs = self.references(params)
+        return np.column_stack([ref.values(traj.t) - traj.x[:, 3 * j] for j, ref in enumerate(refs)])
+
+    def simulate(self, params, controller=None, design=None):
+        """Run from z(0); metrics with e_xy = ‖(e_x, e_y)‖ and e_θ averaged over the run (as Tables 2–4)."""
+        params = self.parse(params)
+        name = self.check_controller(controller or params["controller"])
+        design = design or self.design(params)
+        traj = self.run(design, params, name)
+        err = self.errors(traj, params)
+        tau = [params["tau_max_xy"], params["tau_max_xy"], params["tau_max_theta"]]
+        out = metrics(traj, self.constraints(params), tau, error=err)
+        out["rms"] = {
+            "e_xy": float(np.mean(np.hypot(err[:, 0], err[:, 1]))),
+            "e_theta": float(np.mean(np.abs(err[:, 2]))),
+        }
+        out["max_level"] = {
+            axis: float(
+                np.max(_levels(traj.x[:, 3 * j : 3 * j + 3], design.matrices[f"R_{_AXIS_GROUP[axis]}"]))
+            )
+            for j, axis in enumerate(("x", "y", "theta"))
+        }
+        out["certified"] = design.certified
+        return traj, out
+
+
+def _group(design: Design, group: str) -> Design:
+    """The scalars of one group as a Design (for :meth:`IsmDesign.gain`)."""
+    suffix = f"_{group}"
+    scalars = {k[: -len(suffix)]: v for k, v in design.scalars.items() if k.endswith(suffix)}
+    return Design(name=design.name, form=design.form, matrices={}, scalars=scalars)
+
+
+def _levels(z: np.ndarray, R: np.ndarray) -> np.ndarray:
+    return np.einsum("ij,jk,ik->i", z, R, z)
