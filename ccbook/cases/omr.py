@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
+from ccbook.cases.omr_thesis import valid_check
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Check, Design
@@ -188,7 +189,12 @@ class OmrCase(OmrViews, Case):
                 d["u_max"], d["w_bar"], d["delta_bar"], d["r"], d["alpha"], params["gamma"], d["z0"],
                 params["split"], d["u_Imax"], solver=solver,
             )  # fmt: skip
-        return combine(self.name, form, designs, self.coupling_checks(params, designs), params)
+        checks = self.coupling_checks(params, designs)
+        if form == "thesis":
+            checks.update(
+                {f"{g}: valid (23a)": valid_check(self, params, g, designs[g], solver) for g in designs}
+            )
+        return combine(self.name, form, designs, checks, params)
 
     def coupling_checks(self, params, designs: Mapping[str, Design]) -> dict[str, Check]:
         """The hypotheses across axes: the Coriolis bound on the safe sets, and |w_j| ≤ w̄_j."""
