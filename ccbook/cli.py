@@ -1,7 +1,9 @@
 """The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
 
-Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
-design, one line naming the case, the parameters and a hint. Never a traceback for these.
+Exit status: 0 success (for ``design``: certified); 2 bad input (unknown case, key or value), one line
+on stderr; 3 infeasible design, one line naming the case, the parameters and a hint; 4 solved but not
+certified (``design``: a named hypothesis fails; ``falsify``: a violation was found). Never a traceback
+for these.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from ccbook.errors import InfeasibleDesign, InvalidInput
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 2, 3
+EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE, EXIT_NOT_CERTIFIED = 0, 2, 3, 4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,23 +67,20 @@ def _cmd_design(args) -> int:
     form = case.check_form(args.form or params.get("form"))
     design = case.design(params, form=form, solver=args.solver)
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
+    status = EXIT_OK if design.certified else EXIT_NOT_CERTIFIED
     if args.json:
         print(json.dumps(record, indent=2))
-        return EXIT_OK
-    print(
-        f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
-        f"{'certified' if design.certified else 'NOT certified: ' + ', '.join(design.failures())}"
-    )
+        return status
+    failed = design.failures()
+    verdict = "CERTIFIED" if design.certified else "NOT CERTIFIED (fails: " + ", ".join(failed) + ")"
+    print(f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms: {verdict}")
     for key, mat in design.matrices.items():
         print(f"  {key} = {mat.round(6).tolist()}")
-    for key, m in design.margins.items():
-        print(
-            f"  LMI {key}: largest eigenvalue {m.max_eig:.3e} (needs ≤ {m.bound:.1e}) "
-            f"{'ok' if m.passed else 'FAILS'}"
-        )
-    for key, c in design.checks.items():
-        print(f"  {key}: {'ok' if c.passed else 'FAILS'} ({c.detail}; value {c.value:.6g})")
-    return EXIT_OK
+    print("  hypotheses:")
+    for row in design.hypotheses():
+        value = "—" if row["value"] is None else f"{row['value']:.6g}"
+        print(f"    {'ok   ' if row['passed'] else 'FAILS'} {row['name']}: {value} ({row['meaning']})")
+    return status
 
 
 def _cmd_simulate(args) -> int:

@@ -86,8 +86,11 @@ def test_cli_design_and_simulate(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["feasible"] and out["form"] == "valid" and out["checks"]["x0_in_safe_set"]
     assert {"R", "P", "K", "P_r"} <= set(out["matrices"]) and out["scalars"]["u_Imax"] > 0
-    assert main(["design", "pendulum", "--form", "thesis", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["form"] == "thesis"
+    assert main(["design", "pendulum", "--form", "thesis", "--json"]) == 4
+    thesis = json.loads(capsys.readouterr().out)
+    assert thesis["form"] == "thesis" and thesis["feasible"] and not thesis["certified"]
+    failed = {h["name"]: h["value"] for h in thesis["hypotheses"] if not h["passed"]}
+    assert list(failed) == ["valid (23a) at the printed-form point"] and failed[list(failed)[0]] > 1.0
     assert main(["design", "pendulum", "--set", "u_max=2", "--set", "w_bar=6"]) == 3
     assert "exceeds u_max" in capsys.readouterr().err
     assert main(["simulate", "pendulum", "--controller", "linear", "--json", "--set", "t_final=3"]) == 0
@@ -113,3 +116,21 @@ def test_cli_writes_the_counterparts_of_figures_5_to_13(tmp_path, capsys):
     assert main(["figures", "3", "--out", str(tmp_path)]) == 0
     names = sorted(p.stem for p in tmp_path.glob("*.png"))
     assert [n[:10] for n in names] == [f"ch03_fig{k:02d}" for k in range(5, 14)]
+
+
+def test_the_disturbance_input_d_is_part_of_the_certificate(case, capsys):
+    # D = (0, 2): the matched part doubles, and the gain rho must carry it
+    params = case.parse({"D": "0,2"})
+    design = case.design(params)
+    assert design.checks["matched_bound"].value >= 2 * case.plant(params).J * params["w_bar"]
+    assert design.scalars["w_bar"] >= design.checks["matched_bound"].value
+    # printed form: it ignores D; a non-matched D fails a named hypothesis
+    thesis = case.design(case.parse({"D": "0.3,1", "form": "thesis"}))
+    assert not thesis.certified and not thesis.checks["matching_condition"].passed
+    assert main(["design", "pendulum", "--set", "D=0,2", "--set", "form=thesis"]) == 4
+    assert "FAILS matched_bound" in capsys.readouterr().out
+    # valid form: the unmatched part enters the LMIs; D = (0.3, 1) at w_bar = 4 has no certificate
+    assert main(["design", "pendulum", "--set", "D=0.3,1", "--json"]) == 3
+    capsys.readouterr()
+    small = case.design(case.parse({"D": "0.02,1", "gamma": "20"}))
+    assert small.certified and small.checks["attractive_in_safe_set"].passed

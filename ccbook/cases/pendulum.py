@@ -6,8 +6,11 @@ simulations use the nonlinear pendulum.
 
 Matched perturbation bound. In (26b) w enters ẋ2 directly, i.e. through D = (0, 1)ᵀ = B·J, so in
 the input units of (10a) it is J·w; the linearization error (mgl/2)(x1 − sin x1) is matched too and
-bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = J w̄ + that bound; the
-thesis form uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4).
+bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1) (and J|δ_p|(x̄1 − sin x̄1) for the uncertain part). The
+valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + those bounds (J|d2| w̄ + ... for D = (d1, d2)); the thesis form
+uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The unmatched part
+ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input; the hypothesis ``matched_bound`` checks
+the bound of ρ against the D in use, in both forms.
 """
 
 from __future__ import annotations
@@ -95,6 +98,12 @@ class PendulumCase(PendulumViews, Case):
             "x_bar", (10 * math.pi / 45, 10 * math.pi / 35, 2.5), "constraints |x1|, |x2|, |x_r| ≤ x̄", low=0.0
         ),
         Param("D", (0.0, 1.0), "where w enters (ẋ1, ẋ2): (0, 1) is matched"),
+        Param(
+            "w_weight",
+            0.1,
+            "ε: share of an unmatched disturbance in the attractive level r² + ε² (valid form)",
+            low=0.0,
+        ),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
     )
@@ -121,18 +130,24 @@ class PendulumCase(PendulumViews, Case):
         """𝒫 of (13) in z coordinates."""
         return Polytope.box(params["x_bar"])
 
+    def remainder(self, params: Mapping[str, Any]) -> float:
+        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units."""
+        p = self.plant(params)
+        x1 = params["x_bar"][0]
+        return p.J * (p.c + abs(p.delta_p)) * (x1 - math.sin(x1))
+
     def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
             return params["w_bar"]
-        p = self.plant(params)
-        x1 = params["x_bar"][0]
-        return p.J * params["w_bar"] + 0.5 * p.m * p.g * p.l * (x1 - math.sin(x1))
+        M = self.designer(params, form).matched
+        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params)
 
     def designer(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False) -> IsmDesign:
         """The compiled design for the structural choices (form, G, stages, z0 constraint, box)."""
         form = self.check_form(form or params["form"])
         key = (form, params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
+        key += (tuple(params["D"]), params["w_weight"])
         if fresh or key not in self._designers:
             A, B, C = self.plant(params).linearization()
             E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
@@ -147,6 +162,8 @@ class PendulumCase(PendulumViews, Case):
                 params["through_z0"],
                 params["two_stage"],
                 name=self.name,
+                D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
+                disturbance_weight=params["w_weight"],
             )
             if fresh:
                 return built
@@ -166,6 +183,8 @@ class PendulumCase(PendulumViews, Case):
             params["u_Imax"],
             params["nu"],
             solver,
+            disturbance=params["w_bar"],
+            remainder=self.remainder(params),
         )
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:

@@ -20,6 +20,13 @@ Uncertainty Γ Δ̄ with Δ̄ = E Δ_c F_u, ‖Δ_c‖ ≤ δ̄ (Assumption 1) i
 inequality, He{ΓEΔ_cF_uX1} ⪯ λΓEEᵀΓᵀ + (δ̄²/λ) X1F_uᵀF_uX1, i.e. a term λΓEEᵀΓᵀ in ψ and a Schur
 column (δ̄X1F_uᵀ; −λI). When the uncertainty is matched, ΓE = 0 and the term vanishes exactly. The
 printed ψ1 has Γδ̄X1 + X1δ̄Γᵀ instead, which bounds nothing in general.
+
+A disturbance the sliding mode cannot remove (the unmatched part ΓD w of D w, |w| ≤ w̄) enters (21)
+as a bounded input. Written ω = ε w/w̄ (|ω| ≤ ε, ε the ``disturbance_weight``) it is one more
+S-procedure term γ(ε² − ωᵀω) ≥ 0 beside the reference's γ(r² − ...): a column (ΓD w̄/ε; −γI) in (23a)
+(valid form), and the attractive set becomes ℰ(P/(r² + ε²)), so (23d) reads (r² + ε²)X2 ⪰ X1. ε only
+shares the attractive level between r and w (every ε > 0 is a valid proof). The printed form has no
+such term.
 """
 
 from __future__ import annotations
@@ -29,11 +36,12 @@ from dataclasses import replace
 import cvxpy as cp
 import numpy as np
 
-from ccbook.core.sets import Ellipsoid, Polytope
+from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet
 from ccbook.lmi.record import Check, Design
+from ccbook.methods.ism.hypotheses import set_checks, valid_at_point
 from ccbook.validation import as_matrix
 
 __all__ = ["AemDesign", "FORMS"]
@@ -82,6 +90,8 @@ class AemDesign:
         tolerance: float = 1e-3,
         margin: float = 1e-6,
         name: str = "aem",
+        disturbance: int = 0,
+        disturbance_weight: float = 0.1,
     ):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
@@ -102,6 +112,9 @@ class AemDesign:
         self.young = (
             form == "valid" and self.E is not None and np.linalg.norm(self.Gamma @ self.E) > _MATCHED_TOL
         )
+        self.q = int(disturbance)
+        self.w_weight = float(disturbance_weight)
+        self.margin = margin
         p = self.B.shape[1]
         var = {
             "X1": cp.Variable((N, N), symmetric=True, name="X1"),
@@ -119,7 +132,10 @@ class AemDesign:
             par["dbar"] = cp.Parameter(nonneg=True)
         if through_z0:
             par["z0"] = cp.Parameter((N, 1))
-        self.lmis = self._lmis(N, p)
+        if self.q and form == "valid":
+            par["Dw"] = cp.Parameter((N, self.q), name="Gamma D w_bar")
+        self.lmis = self._lmis(N, p, form)
+        self.valid_lmis = self.lmis if form == "valid" else self._lmis(N, p, "valid")
         self.program = LmiProgram(name, var, par, self.lmis, lambda v: cp.log_det(v["X1"]), margin)
         self.stage2 = None
         if two_stage:
@@ -139,16 +155,17 @@ class AemDesign:
                 margin,
             )
 
-    def _decrease(self, A):
+    def _decrease(self, A, form):
         B, F, Gam = self.B, self.F, self.Gamma
-        thesis = self.form == "thesis"
+        thesis = form == "thesis"
+        young = not thesis and self.E is not None and np.linalg.norm(Gam @ self.E) > _MATCHED_TOL
 
         def build(v):
             X1, S = v["X1"], diag(v["s"])
             psi = he(A @ X1 + B @ v["Y"])
             if self.E is not None and thesis:
                 psi = psi + v["dbar"] * he(Gam @ X1)
-            if self.young:
+            if young:
                 GE = Gam @ self.E
                 psi = psi + v["lam"] * (GE @ GE.T)
             cols = [B @ S - v["Y"].T + v["Z"].T]
@@ -156,9 +173,12 @@ class AemDesign:
             if F is not None:
                 cols.append(F)
                 diagonal.append(-v["gamma"] * np.eye(1))
+            if self.q and not thesis:
+                cols.append(v["Dw"] / self.w_weight)
+                diagonal.append(-v["gamma"] * np.eye(self.q))
             cols.append(X1 if thesis else v["gamma"] * X1)
             diagonal.append(-v["X2"] if thesis else -v["gamma"] * v["X2"])
-            if self.young:
+            if young:
                 cols.append(v["dbar"] * X1 @ self.Fu.T)
                 diagonal.append(-v["lam"] * np.eye(self.Fu.shape[0]))
             m = len(cols)
@@ -171,9 +191,9 @@ class AemDesign:
 
         return build
 
-    def _lmis(self, N: int, p: int) -> list[Lmi]:
+    def _lmis(self, N: int, p: int, form: str) -> list[Lmi]:
         lmis = [
-            Lmi(f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)", self._decrease(A))
+            Lmi(f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)", self._decrease(A, form))
             for k, A in enumerate(self.vertices)
         ]
         lmis += sector_region(p)
@@ -184,12 +204,18 @@ class AemDesign:
             lmis.append(contains_point())
         return lmis
 
-    def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:
-        """The Parameter values for a solve (u0max per input; r and z0 where the design has them)."""
-        p = self.B.shape[1]
+    def level(self, r=0.0, form: str | None = None) -> float:
+        """r² (+ ε² with an unmatched disturbance in the valid form): ℰ(P_r) = ℰ(P / level)."""
+        return float(r) ** 2 + (self.w_weight**2 if self.q and (form or self.form) == "valid" else 0.0)
+
+    def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, Dw=None, form=None) -> dict:
+        """The Parameter values for a solve (u0max per input; r, z0 and ΓD w̄ where the design has them)."""
+        p, N = self.B.shape[1], self.B.shape[0]
         out = {"u2": np.broadcast_to(np.asarray(u0max, float), (p,)) ** 2, "gamma": float(gamma)}
         if self.F is not None:
-            out["r2"] = float(r) ** 2
+            out["r2"] = self.level(r, form)
+        if self.q:
+            out["Dw"] = np.zeros((N, self.q)) if Dw is None else np.asarray(Dw, float).reshape(N, self.q)
         if self.E is not None:
             out["dbar"] = float(dbar)
         if self.through_z0:
@@ -198,18 +224,19 @@ class AemDesign:
             out["z0"] = np.asarray(z0, float).reshape(-1, 1)
         return out
 
-    def solve(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver: str = "CLARABEL") -> Design:
+    def solve(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver: str = "CLARABEL", Dw=None) -> Design:
         """Solve (24) (and the second stage) and return the checked design.
 
-        ``z0`` is a constraint when the design was built ``through_z0``; otherwise it is only
-        checked (a design whose z(0) lies outside ℰ(R) is flagged by ``x0_in_safe_set``).
+        ``Dw`` (shape (N, q)) is ΓD w̄, the unmatched disturbance input of a design built with
+        ``disturbance=q``. ``z0`` is a constraint when the design was built ``through_z0``; otherwise
+        it is only checked (a design whose z(0) lies outside ℰ(R) is flagged by ``x0_in_safe_set``).
 
         Raises
         ------
         InfeasibleDesign
             No certificate for these values (or a point that fails the numpy re-check).
         """
-        vals = self.values(u0max, gamma, r, dbar, z0)
+        vals = self.values(u0max, gamma, r, dbar, z0, Dw)
         sol = self.program.solve(vals, solver=solver)
         elapsed = sol.solve_time
         if self.stage2 is not None:
@@ -224,48 +251,22 @@ class AemDesign:
         R, P = 0.5 * (R + R.T), 0.5 * (P + P.T)
         K, G0 = sol.values["Y"] @ R, sol.values["Z"] @ R
         mats = {"R": R, "P": P, "K": K, "G0": G0, "X1": X1, "X2": X2, "u0max": np.sqrt(vals["u2"])}
-        if self.F is not None and r != 0:
-            mats["P_r"] = P / r**2
+        if self.F is not None and self.level(r) > 0:
+            mats["P_r"] = P / self.level(r)
         scalars = {"log_det_X1": logdet(X1), "gamma": vals["gamma"], "delta": float(sol.values["s"][0])}
         design = replace(
             sol.to_design(self.name, self.form, mats, scalars, params={"form": self.form}),
             solver=solver,
             solve_time=elapsed,
         )
-        return replace(design, checks=self.checks(design, r, z0))
+        checks = self.checks(design, r, z0)
+        if self.form == "thesis":
+            checks.update(valid_at_point(self, sol.values, vals))
+        return replace(design, checks=checks)
 
     def checks(self, design: Design, r=0.0, z0=None) -> dict[str, Check]:
         """The set-level facts Theorem 1 needs, for any (R, P, K, G0), e.g. the thesis's printed ones."""
-        R, K = design.matrices["R"], design.matrices["K"]
-        safe = Ellipsoid(R)
-        out = {}
-        worst = float(np.max(self.polytope.ellipsoid_margins(safe)))
-        out["safe_set_in_constraints"] = Check(
-            "safe_set_in_constraints", worst <= 1.0, worst, "max_i b_i z over ℰ(R) ≤ 1"
-        )
-        if z0 is not None:
-            lev = safe.level(np.asarray(z0, float))
-            out["x0_in_safe_set"] = Check("x0_in_safe_set", lev <= 1.0, lev, "z(0)ᵀ R z(0) ≤ 1")
-        if "G0" in design.matrices:
-            G0 = design.matrices["G0"]
-            reach = float(
-                np.max(np.sqrt(np.einsum("ij,jk,ik->i", G0, safe.inverse, G0)) / design.matrices["u0max"])
-            )
-            out["sector_region"] = Check(
-                "sector_region", reach <= 1.0, reach, "max |G0 z| / u0max over ℰ(R) ≤ 1: Lemma 3 applies"
-            )
-        if self.F is not None and r != 0 and "P" in design.matrices:
-            attractive = Ellipsoid(design.matrices["P"] / r**2)
-            level = safe.max_level_on(attractive)
-            out["attractive_in_safe_set"] = Check(
-                "attractive_in_safe_set", level <= 1.0, level, "max of zᵀRz over ℰ(P_r) ≤ 1 (Remark 2)"
-            )
-            zc = [np.linalg.solve(A + self.B @ K, -self.F[:, 0] * r) for A in self.vertices]
-            lev = float(max(attractive.level(z) for z in zc))
-            out["equilibrium_in_attractive_set"] = Check(
-                "equilibrium_in_attractive_set", lev <= 1.0, lev, "z_cᵀ P_r z_c ≤ 1 for every vertex"
-            )
-        return out
+        return set_checks(self, design, r, z0)
 
     def check_printed(self, X1, X2, Y, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
         """Re-check printed numbers (R, P, K, δ, γ): search only the unprinted Z (and λ) for the best margin.

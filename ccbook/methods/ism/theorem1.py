@@ -51,6 +51,13 @@ class IsmDesign:
     form : {"valid", "thesis"}
     through_z0, two_stage : bool
         See :class:`ccbook.methods.ism.aem.AemDesign`.
+    D : array_like, shape (N, q), optional
+        Where the disturbance w enters ż (z coordinates). Its matched part B̄(GB̄)⁻¹GD w is removed by
+        the sliding mode (its bound is checked against ρ, ``matched_bound``); its unmatched part ΓD w
+        enters the valid LMIs as a bounded input (:mod:`ccbook.methods.ism.aem`). The printed form has
+        no such term: there a non-zero ΓD fails the hypothesis ``matching_condition``.
+    disturbance_weight : float
+        ε of :mod:`ccbook.methods.ism.aem` (the unmatched disturbance's share of the attractive level).
     """
 
     def __init__(
@@ -65,12 +72,19 @@ class IsmDesign:
         through_z0: bool = True,
         two_stage: bool = False,
         name: str = "ism",
+        D=None,
+        disturbance_weight: float = 0.1,
     ):
         self.Abar, self.Bbar, self.F = extended_system(A, B, C)
         require_controllable(self.Abar, self.Bbar, "(Ā, B̄)")
         self.G = sliding_matrix(self.Bbar, G)
         self.Gamma = projector(self.Bbar, self.G)
         self.polytope, self.form, self.name = polytope, form, name
+        N = self.Abar.shape[0]
+        self.D = np.zeros((N, 0)) if D is None else np.asarray(D, float).reshape(N, -1)
+        self.matched = np.linalg.solve(self.G @ self.Bbar, self.G @ self.D)  # (p, q)
+        self.unmatched = self.Gamma @ self.D  # (N, q)
+        self.has_unmatched = bool(np.linalg.norm(self.unmatched) > 1e-10)
         self.aem = AemDesign(
             [self.Abar],
             self.Bbar,
@@ -82,6 +96,8 @@ class IsmDesign:
             through_z0,
             two_stage,
             name=name,
+            disturbance=self.D.shape[1] if self.has_unmatched else 0,
+            disturbance_weight=disturbance_weight,
         )
         self.z_radius = float(np.max(np.linalg.norm(polytope.vertices(), axis=1)))
         c_out = np.append(np.asarray(C, float).reshape(-1), 0.0)
@@ -103,8 +119,16 @@ class IsmDesign:
         u_Imax=None,
         nu: float = 0.2,
         solver: str = "CLARABEL",
+        disturbance=None,
+        remainder: float = 0.0,
     ) -> Design:
-        """The design for one setting; raises ``InfeasibleDesign`` with a hint when there is none."""
+        """The design for one setting; raises ``InfeasibleDesign`` with a hint when there is none.
+
+        ``w_bar`` is the matched bound the gain ρ (19) uses, in input units. ``disturbance`` is the
+        bound |w| ≤ w̄ of the disturbance entering through ``D`` (with it, the unmatched part enters
+        the LMIs and ``matched_bound`` checks w_bar ≥ ‖(GB̄)⁻¹GD‖ w̄ + ``remainder``, the bound of any
+        other matched term, e.g. a linearisation error).
+        """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
         r = as_scalar("r", r)
@@ -126,8 +150,12 @@ class IsmDesign:
             "form": self.form,
         }
 
+        w_dist = 0.0 if disturbance is None else as_nonnegative("disturbance", disturbance)
+        params["disturbance"] = w_dist
+        Dw = self.unmatched * w_dist if self.has_unmatched else None
+
         def attempt(u_i):
-            return self.aem.solve(u_max - u_i, gamma, r, delta_bar, z0, solver)
+            return self.aem.solve(u_max - u_i, gamma, r, delta_bar, z0, solver, Dw=Dw)
 
         iterations = 1
         if split in ("corrected", "fixed"):
@@ -156,7 +184,30 @@ class IsmDesign:
             design, u_i, iterations = self._algorithm(
                 attempt, gain, u_max, nu, delta_bar, printed=split == "algorithm", params=params
             )
-        return self._finish(design, gain, u_max, u_i, params, iterations)
+        design = self._finish(design, gain, u_max, u_i, params, iterations)
+        if disturbance is None:
+            return design
+        return replace(design, checks={**design.checks, **self._disturbance_checks(gain, w_dist, remainder)})
+
+    def _disturbance_checks(self, gain, w_dist, remainder) -> dict[str, Check]:
+        need = float(np.abs(self.matched).sum(axis=1).max()) * w_dist + float(remainder)
+        out = {
+            "matched_bound": Check(
+                "matched_bound",
+                gain.w_bar >= need * (1 - 1e-12),
+                need,
+                f"the matched perturbation's bound ‖(GB̄)⁻¹GD‖w̄ + remainder ≤ the w̄ of ρ = {gain.w_bar:.4g}",
+            )
+        }
+        if self.form == "thesis":
+            gap = float(np.linalg.norm(self.unmatched, 2)) * w_dist
+            out["matching_condition"] = Check(
+                "matching_condition",
+                not self.has_unmatched or gap == 0.0,
+                gap,
+                "‖ΓD‖ w̄ = 0: the printed LMIs have no term for a disturbance the sliding mode cannot remove",
+            )
+        return out
 
     def _algorithm(self, attempt, gain, u_max, nu, delta_bar, printed, params):
         nu = as_positive("nu", nu)
@@ -194,12 +245,6 @@ class IsmDesign:
         peak, printed_peak = gain.peak(R, "min"), gain.peak(R, "max")
         checks = dict(design.checks)
         checks["(20)"] = Check("(20)", peak <= u_i, peak, "max of ρ over ℰ(R) (λ_min) ≤ u_Imax")
-        checks["(20) as printed"] = Check(
-            "(20) as printed",
-            printed_peak <= u_i,
-            printed_peak,
-            "the printed test with λ_max (not sufficient)",
-        )
         checks["budget"] = Check(
             "budget",
             u_i + design.matrices["u0max"][0] <= u_max * (1 + 1e-12),
