@@ -142,7 +142,7 @@ def test_printed_numbers_beside_the_two_forms(case):
 def test_thesis_form_is_judged_by_the_valid_lmis(case):
     d = case.design(case.parse({"form": "thesis", "gamma": 100.0, "delta_I": 0.0}))
     assert d.feasible and not d.certified
-    assert set(d.failures()) == {"xy: valid (23a)", "theta: valid (23a)"}
+    assert set(d.failures()) == {f"{g}: valid (23a) at the printed-form point" for g in ("xy", "theta")}
     with pytest.raises(InfeasibleDesign):
         case.design(case.parse({"gamma": 100.0}))  # the printed γ leaves the valid form no solution
 
@@ -190,6 +190,8 @@ def test_cli_design_and_simulate_json(capsys):
     assert main(["simulate", "omr", "--set", "t_final=2", "--json"]) == 0
     sim = json.loads(capsys.readouterr().out)
     assert {"max_constraint", "max_abs_u", "u_max", "rms"} <= set(sim["metrics"])
+    assert main(["design", "omr", "--set", "v_max=4"]) == 4  # solved, Coriolis hypothesis fails
+    assert "coriolis_bound" in capsys.readouterr().out
     assert main(["design", "omr", "--set", "v_max=0"]) == 2
     assert "v_max" in capsys.readouterr().err
 

@@ -23,7 +23,6 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
-from ccbook.cases.omr_thesis import valid_check
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Check, Design
@@ -190,10 +189,6 @@ class OmrCase(OmrViews, Case):
                 params["split"], d["u_Imax"], solver=solver,
             )  # fmt: skip
         checks = self.coupling_checks(params, designs)
-        if form == "thesis":
-            checks.update(
-                {f"{g}: valid (23a)": valid_check(self, params, g, designs[g], solver) for g in designs}
-            )
         return combine(self.name, form, designs, checks, params)
 
     def coupling_checks(self, params, designs: Mapping[str, Design]) -> dict[str, Check]:

@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.lmi.record import Check, Design
+from ccbook.lmi.record import Design
 from ccbook.thesis import ch6
 
-__all__ = ["printed_check", "printed_rows", "valid_check"]
+__all__ = ["printed_check", "printed_rows"]
 
 
 def printed_check(case, params: Mapping[str, Any], group: str, form: str) -> dict[str, Any]:
@@ -72,20 +72,3 @@ def printed_rows(case, params: Mapping[str, Any] | None = None) -> list[dict[str
                 }
             )
     return rows
-
-
-def valid_check(case, params, group: str, design: Design, solver="CLARABEL") -> Check:
-    """A printed-form solution judged by the valid (23a) (the (γX1, −γX2) column of the proof)."""
-    d = case.group_data(params, group)
-    m = design.matrices
-    margins, _ = case.designer(params, group, "valid").aem.check_printed(
-        m["X1"], m["X2"], m["K"] @ m["X1"], design.scalars["delta"], m["u0max"][0],
-        params["gamma"], d["r"], d["delta_bar"], d["z0"], solver,
-    )  # fmt: skip
-    worst = margins["(23a)"]
-    return Check(
-        f"{group}: valid (23a)",
-        all(mg.passed for mg in margins.values()),
-        worst.max_eig,
-        "the printed-form solution satisfies the valid (23) (largest eigenvalue of (23a) shown)",
-    )
