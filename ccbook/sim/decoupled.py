@@ -56,11 +56,12 @@ class Decoupled:
         out = []
         signals = {}
         for law, block, name, keys in zip(self.controllers, self.blocks, self.names, self._keys):
-            out.extend(law(t, x[block]))
-            for key, value in getattr(law, "signals", {}).items():
+            out += law(t, x[block])
+            own = law.signals if hasattr(law, "signals") else {}
+            for key in own:
                 suffixed = keys.get(key)
                 if suffixed is None:
                     suffixed = keys[key] = f"{key}[{name}]"
-                signals[suffixed] = value
+                signals[suffixed] = own[key]
         self.signals = signals
         return tuple(out)

@@ -129,11 +129,17 @@ class TanhSteps:
         self.amplitude, self.omega, self.phi = float(amplitude), float(omega), float(phi)
         self.steps = tuple((float(s), float(n)) for s, n in steps)
         self._shifts = tuple((s, n * self.phi) for s, n in self.steps)
+        # r = A(1 + Σ s_k) + Σ (A s_k) tanh(ωt − n_k ϕ), precomputed for the per-step call
+        self._base = self.amplitude * (1.0 + sum(s for s, _ in self.steps))
+        self._terms = tuple((self.amplitude * s, c) for s, c in self._shifts)
 
     def __call__(self, t: float) -> float:
         """r(t) in plain floats."""
         wt, tanh = self.omega * t, math.tanh
-        return self.amplitude * (1.0 + sum(s * (1.0 + tanh(wt - c)) for s, c in self._shifts))
+        value = self._base
+        for a, c in self._terms:
+            value += a * tanh(wt - c)
+        return value
 
     def values(self, t) -> np.ndarray:
         """R at the times ``t`` (vectorised)."""
@@ -178,8 +184,13 @@ class OmrPerturbation:
 
     def __call__(self, t: float, x: tuple) -> tuple:
         """(w1, w2, w3) at t (the disturbance protocol)."""
+        (b1, a1, f1, p1), (b2, a2, f2, p2), (b3, a3, f3, p3) = self.terms
         k, sin = self.scale, math.sin
-        return tuple([k * (b + a * sin(f * t + p)) for b, a, f, p in self.terms])
+        return (
+            k * (b1 + a1 * sin(f1 * t + p1)),
+            k * (b2 + a2 * sin(f2 * t + p2)),
+            k * (b3 + a3 * sin(f3 * t + p3)),
+        )
 
     def bounds(self) -> np.ndarray:
         """sup_t |w_j| = scale·(|bias_j| + |amp_j|), shape (3,)."""

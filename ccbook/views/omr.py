@@ -112,7 +112,7 @@ class OmrViews:
         ax_p.set_title("path in the x–y plane")
         ax_e.set_title("errors e = r − q")
         ax_e.set_xlabel("t [s]")
-        ax_s.set_title("x–ẋ: ℰ(R), ℰ(P_r), 𝒫")
+        ax_s.set_title("x–ẋ: ℰ(R), ℰ(P_r), box")
         for ax in (ax_p, ax_e, ax_s):
             ax.locator_params(nbins=4)
         return {
@@ -155,6 +155,9 @@ class OmrViews:
         artists["zx"] = plotting.plot_phase(
             ax_s, _block(traj, 0), (0, 1), self.polytope(params, "xy"), artists=artists["zx"], lw=0.8
         )
+        for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
+            ax.set_xlabel(xl)
+            ax.set_ylabel(yl)
         for ax in (ax_p, ax_e, ax_s):
             ax.relim()
             ax.autoscale_view()
