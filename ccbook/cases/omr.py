@@ -55,20 +55,18 @@ class OmrCase(OmrViews, Case):
         Param("v_max", 3.0, "|ẋ|, |ẏ| ≤ v_max [m/s] (92)", low=0.0, slider=(0.5, 6.0, 0.1)),
         Param("theta_max", _PI, "|θ| ≤ θ_max [rad] (92)", low=0.0),
         Param("omega_max", 3 * _PI, "|θ̇| ≤ ω_max [rad/s] (92)", low=0.0, slider=(2.0, 20.0, 0.1)),
-        Param(
-            "xr_max", 5.0, "|x_r| ≤ xr_max: a face on the integral state (the thesis prints none)", low=0.0
-        ),
-        Param("v_c", 3.0, "|ẋ|, |ẏ| behind the Coriolis bound a2·v_c·ω_c [m/s]", low=0.0, closed=True),
+        Param("xr_max", 5.0, "|x_r| ≤ xr_max (a face the thesis does not print)", low=0.0),
+        Param("v_c", 3.0, "|q̇| behind the Coriolis bound a2·v_c·ω_c [m/s]", low=0.0, slider=(0.5, 6.0, 0.1)),
         Param("omega_c", 3 * _PI, "|θ̇| behind the Coriolis bound [rad/s]", low=0.0, closed=True),
-        Param(
-            "w_bar_xy", 2.0, "design bound of |w1|, |w2| [N] (plus the Coriolis bound)", low=0.0, closed=True
-        ),
+        Param("w_bar_xy", 2.0, "bound of |w1|, |w2| [N]; the Coriolis bound is added", low=0.0, closed=True),
         Param("w_bar_theta", 3.0, "design bound of |w3| [N m]", low=0.0, closed=True),
-        Param("w_scale", 1.0, "applied w = w_scale × (w1, w2, w3) of section 6.4", low=0.0, closed=True),
+        Param(
+            "w_scale", 1.0, "applied w = w_scale·(w1, w2, w3)", low=0.0, closed=True, slider=(0.0, 2.0, 0.05)
+        ),
         Param(
             "delta_I",
             0.05,
-            "uncertainty δ_I of the damping in (93) (not printed; applied in the plant)",
+            "damping uncertainty δ_I (93)",
             low=0.0,
             closed=True,
             high=1.0,
@@ -261,7 +259,7 @@ class OmrCase(OmrViews, Case):
         return np.column_stack([ref.values(traj.t) - traj.x[:, 3 * j] for j, ref in enumerate(refs)])
 
     def simulate(self, params, controller=None, design=None):
-        """Run from z(0); metrics with e_xy = ‖(e_x, e_y)‖ and e_θ averaged over the run (as Tables 2–4)."""
+        """Run from z(0); ``rms``: run means of ‖(e_x, e_y)‖ [m] and |e_θ| [rad] (as Tables 2–4)."""
         params = self.parse(params)
         name = self.check_controller(controller or params["controller"])
         design = design or self.design(params)
