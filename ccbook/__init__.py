@@ -61,6 +61,8 @@ _PUBLIC = {
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
+    "ccbook.falsify": ("falsify",),
+    "ccbook.sim.batch": ("BatchModel",),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
 _WHERE["plotting"] = "ccbook.views.plotting"

@@ -1,4 +1,4 @@
-"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
+"""The command line: ``python -m ccbook cases|design|simulate|falsify|figures|bench`` (DESIGN.md section 5).
 
 Exit status: 0 success (for ``design``: certified); 2 bad input (unknown case, key or value), one line
 on stderr; 3 infeasible design, one line naming the case, the parameters and a hint; 4 solved but not
@@ -81,6 +81,53 @@ def _cmd_design(args) -> int:
         value = "—" if row["value"] is None else f"{row['value']:.6g}"
         print(f"    {'ok   ' if row['passed'] else 'FAILS'} {row['name']}: {value} ({row['meaning']})")
     return status
+
+
+def _cmd_falsify(args) -> int:
+    from ccbook.falsify import falsify
+
+    case = get_case(args.case)
+    report = falsify(case, args.runs, args.seed, _overrides(args.set), replay=args.replay)
+    found = sum(report["violations"].values())
+    if args.json:
+        print(json.dumps(report, indent=2, default=float))
+        return EXIT_NOT_CERTIFIED if found else EXIT_OK
+    verdict = (
+        "CERTIFIED"
+        if report["certified"]
+        else "NOT CERTIFIED (" + ", ".join(report["failed_hypotheses"]) + ")"
+    )
+    print(
+        f"{case.name}: design {verdict}; {report['runs']} runs, seed {report['seed']}, "
+        f"{report['t_final']:g} s at dt = {report['dt']:g}, {report['seconds']:.1f} s"
+    )
+    tol = report["tolerances"]
+    print("  tolerances: " + ", ".join(f"{k} {v:g}" for k, v in tol.items()))
+    for part in ("engine", "reference"):
+        if part not in report:
+            continue
+        row = report[part]
+        print(
+            f"  {part} ({row['runs']} runs): violations {row['violations']}; "
+            f"excesses that shrink with dt (integration error) {row['integration']}"
+        )
+        for kind, worst in row["worst"].items():
+            if row["violations"].get(kind):
+                print(
+                    f"    worst {kind}: excess {worst['excess']:.4g} in run {worst['id']} "
+                    f"(start {worst['start']}, w {worst['disturbance']}, theta {worst['theta']})"
+                )
+        for kind, examples in row["shrinking_examples"].items():
+            e = examples[0]["excess_dt_dt2_dt4"]
+            print(
+                f"    {kind} excess at dt, dt/2, dt/4: {e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g} "
+                f"(run {examples[0]['id']})"
+            )
+    print(
+        f"  {'NO VIOLATION' if not found else f'{found} VIOLATIONS'}"
+        + ("" if not found else "; replay one with --replay ID and the same --set")
+    )
+    return EXIT_NOT_CERTIFIED if found else EXIT_OK
 
 
 def _cmd_simulate(args) -> int:
@@ -176,6 +223,13 @@ def _parser() -> argparse.ArgumentParser:
             p.add_argument("--solver", default="CLARABEL")
         else:
             p.add_argument("--controller", default=None)
+    p = sub.add_parser("falsify", help="attack a case's design with vectorised worst-case simulations")
+    p.add_argument("case")
+    p.add_argument("--runs", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--replay", default=None, metavar="ID")
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
@@ -192,6 +246,7 @@ def main(argv: list[str] | None = None) -> int:
         "cases": _cmd_cases,
         "design": _cmd_design,
         "simulate": _cmd_simulate,
+        "falsify": _cmd_falsify,
         "figures": _cmd_figures,
         "bench": _cmd_bench,
     }

@@ -104,6 +104,14 @@ class Case:
     Subclasses set the class attributes and implement :meth:`design`, :meth:`simulate`,
     :meth:`figures` and the Explore-panel trio :meth:`explore_compute`, :meth:`explore_figure`,
     :meth:`explore_render`.
+
+    Falsification hook: a case takes part in :mod:`ccbook.falsify` by defining
+    ``falsify_model(params, design) -> ccbook.sim.batch.BatchModel``: the certified set ℰ(R) the runs
+    must stay in, ``starts(rng, count)`` on the boundary of the initial set the theorem covers, the
+    constraints ``b`` and ``u_max``, where w enters (``D``) and its bound ``w_max``, the vectorised
+    right-hand side ``rhs(X, U, W, theta)`` on arrays (runs, n), a fresh vectorised law
+    ``controller(runs)`` (``reset(X0)``, ``__call__(t, X) -> U``, ``updated`` for sampled laws), the
+    extremes ``thetas`` of the uncertain parameters, ``dt``, ``t_final`` and ``h_min``.
     """
 
     name: str = ""

@@ -4,6 +4,15 @@ Lemma 7 gives K, ℰ(R) and ℰ(P); Lemma 8 checks the hold h_min with (77); Lem
 gives h̄, K2 and ℰ(P_c); then the threshold ε of the forced hold and the independent exact check of h̄
 (:mod:`ccbook.methods.sampled.zoh`). :func:`chain` returns every piece by name and their union as one
 :class:`Design` whose checks name the lemma each came from.
+
+Theorem 3's own hypotheses are checks too: ``x0_in_threshold_set`` (x(0) ∈ ℰ(R) − ℰ(R_s), value
+the largest yᵀRy over the ball of radius ε around x(0), ≤ 1) and ``hold_unsaturated`` (Lemma 8
+analyses u = Kx(t_k); the applied σ(Kx(t_k)) equals it when |Kx| ≤ u_max on ℰ(R)). In the valid form
+the chain can impose both in Lemma 7: ``input_bound`` adds the LMI |Kx| ≤ u_max on ℰ(R), and up to
+``threshold_rounds`` re-solves require the ball of radius ε(X1) (1.05 times the last ε) around x(0)
+inside ℰ(R), stopping when ε of the new ℰ(R) fits; the last feasible solve is kept, and the check says
+whether it fits. A printed-form chain is judged by the valid conditions: the valid (70a) at its
+point (on the LPV box around its ℰ(R)), the valid Lemma 8 at its K and R, and the valid ε.
 """
 
 from __future__ import annotations
@@ -15,6 +24,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.core.sets import Polytope
+from ccbook.errors import InfeasibleDesign
+from ccbook.lmi.program import recheck
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.sampled.lemma7 import Lemma7Design
 from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
@@ -27,25 +38,58 @@ __all__ = ["compile_lemmas", "chain"]
 B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
 
 
-def compile_lemmas(form: str, x_bar) -> dict:
+def compile_lemmas(form: str, x_bar, input_bound: bool = False) -> dict:
     """The Lemma 7, 8 and 9 problems of a form and state box, compiled (keys ``lemma7/8/9``)."""
     count = 4 if form == "valid" else 1
+    bound = input_bound and form == "valid"
     return {
-        "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form),
+        "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form, input_bound=bound),
         "lemma8": Lemma8Check(B, D, count, form),
         "lemma9": Lemma9Design(B, D, count, form),
     }
 
 
-def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: str = "CLARABEL") -> dict:
-    """Solve the chain with the compiled ``objects`` at the case parameters ``p``; every piece, by name."""
+def _lemma7(obj, verts, model, p, box, form, solver):
+    """Lemma 7, then (valid form) up to ``threshold_rounds`` re-solves with the x(0) ball (module notes)."""
+
+    def solve(ball):
+        return obj.solve(
+            verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver, ball
+        )
+
+    l7 = solve(0.0)
+    if form != "valid":
+        return l7
+    for _ in range(int(p.get("threshold_rounds", 0))):
+        eps = excursion_radius(
+            model.vertex_systems(), l7.matrices["X1"], B, D, p["u_max"], p["w_max"], p["h_min"]
+        )
+        if eps <= l7.params["x0_ball"]:
+            break
+        try:
+            l7 = solve(1.05 * eps)
+        except InfeasibleDesign:
+            break
+    return l7
+
+
+def chain(
+    objects: Mapping[str, Any],
+    p: Mapping[str, Any],
+    form: str,
+    solver: str = "CLARABEL",
+    valid_objects: Mapping[str, Any] | None = None,
+) -> dict:
+    """Solve the chain with the compiled ``objects`` at the case parameters ``p``; every piece, by name.
+
+    ``valid_objects`` (the valid form's compiled lemmas) judge a printed-form chain by the valid
+    conditions; without them a printed-form chain cannot be certified.
+    """
     x_bar = np.asarray(p["x_bar"], dtype=float)
     box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
     model = et_example_lpv(box)
     verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
-    l7 = objects["lemma7"].solve(
-        verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver
-    )
+    l7 = _lemma7(objects["lemma7"], verts, model, p, box, form, solver)
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
     l8 = objects["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
     model_p = et_example_lpv(np.sqrt(np.diag(X2)))
@@ -64,6 +108,17 @@ def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: s
     edge = erosion_boundary(R, radius)
     x0_level = threshold_level(R, radius, p["x0"])
     design = _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver)
+    extra = {
+        "x0_in_threshold_set": Check(
+            "x0_in_threshold_set",
+            x0_level <= 1.0,
+            x0_level,
+            "max of yᵀRy over the ball of radius ε around x(0) ≤ 1: x(0) ∈ ℰ(R) − ℰ(R_s) (Theorem 3)",
+        )
+    }
+    if form != "valid":
+        extra.update(_valid_at_point(valid_objects, l7, p, solver))
+    design = replace(design, checks={**design.checks, **extra})
     out = {"design": design, "lemma7": l7, "lemma8": l8, "lemma9": l9, "check": check, "radius": radius}
     out.update(edge=edge, x0_threshold_level=x0_level, model=model, model_P=model_p)
     return out
@@ -110,3 +165,52 @@ def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Des
         checks=checks,
         params={k: p[k] for k in ("h_min", "u_max", "w_max", "rho", "kappa1", "gamma2", "kappa2", "gamma3")},
     )
+
+
+def _valid_at_point(valid, l7, p, solver) -> dict[str, Check]:
+    """A printed-form chain judged by the valid conditions (module notes)."""
+    X1, K, R = l7.matrices["X1"], l7.matrices["K"], l7.matrices["R"]
+    if valid is None:
+        return {"valid form": Check("valid form", False, None, "not re-checked against the valid conditions")}
+    reach = np.sqrt(np.diag(X1))
+    inside = bool(np.all(reach <= np.asarray(p["x_bar"], dtype=float)))
+    verts = et_example_lpv(np.minimum(reach, p["x_bar"])).vertex_systems()
+    lmi7 = valid["lemma7"]
+    point = {"X1": X1, "Y": l7.matrices["Y"], "Z": l7.matrices["G0"] @ X1, "M": None}
+    n = X1.shape[0]
+    gamma = p["gamma"]
+    point["M"] = gamma * X1 @ np.linalg.inv(l7.matrices["X2"]) @ X1 + 1e-9 * np.eye(n)
+    vals = {f"A{j}": A for j, A in enumerate(verts)}
+    vals.update(delta=np.atleast_1d(p["delta"]) * np.ones(1), gq=gamma / p["w_max"] ** 2)
+    decrease = [lmi for lmi in lmi7.lmis if lmi.name.startswith("(70a)")]
+    worst = max(m.max_eig - m.bound for m in recheck(decrease, {**point, **vals}, 1e-6).values())
+    out = {
+        "valid (70a) at the printed-form point": Check(
+            "valid (70a) at the printed-form point",
+            inside and worst <= 0.0,
+            worst,
+            "λ_max + margin/2 of the valid (70a) (D, one LMI per vertex of the LPV box around ℰ(R)) ≤ 0",
+        )
+    }
+    l8 = valid["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
+    out["valid Lemma 8 (72) at the printed-form point"] = Check(
+        "valid Lemma 8 (72) at the printed-form point",
+        l8.checks["(72)"].passed,
+        l8.checks["(72)"].value,
+        "the valid (72) (non-symmetric P2, P3, S12) holds at the printed K, R with a margin t > 0",
+    )
+    eps = excursion_radius(verts, X1, B, D, p["u_max"], p["w_max"], p["h_min"])
+    level = threshold_level(R, eps, p["x0"])
+    out["valid x0_in_threshold_set"] = Check(
+        "valid x0_in_threshold_set",
+        level <= 1.0,
+        level,
+        "x(0) ∈ ℰ(R) − ℰ(R_s) with the rigorous ε (Grönwall) instead of the printed (74)",
+    )
+    out["valid Lemma 9"] = Check(
+        "valid Lemma 9",
+        False,
+        None,
+        "the printed (79) is not re-checked in the valid form (it certifies unstable loops, notebook 05)",
+    )
+    return out

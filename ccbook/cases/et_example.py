@@ -26,7 +26,9 @@ from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
-from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
+from ccbook.methods.sampled.batch import BatchSwitched
+from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler, erosion_boundary
+from ccbook.sim.batch import BatchModel
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics, simulate
@@ -86,6 +88,19 @@ class EtExample(Case):
         Param("h_max", 0.5, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
         Param("tol", 0.01, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
         Param("x0", (-1.2, 0.45), "initial state"),
+        Param(
+            "input_bound",
+            False,
+            "valid form: impose |Kx| ≤ u_max on ℰ(R) in Lemma 7 (then Lemma 8 covers the saturated hold)",
+        ),
+        Param(
+            "threshold_rounds",
+            4,
+            "valid form: re-solves of Lemma 7 with the ball of radius ε around x(0) in ℰ(R)",
+            low=0.0,
+            closed=True,
+            high=21.0,
+        ),
         Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=0.0),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
@@ -119,13 +134,13 @@ class EtExample(Case):
         """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
         return self.check_form(form if form is not None else params.get("form"))
 
-    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False) -> dict:
+    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False, input_bound=False) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
-        key = (form, tuple(float(v) for v in x_bar))
+        key = (form, tuple(float(v) for v in x_bar), bool(input_bound))
         if fresh:
-            return et_chain.compile_lemmas(form, x_bar)
+            return et_chain.compile_lemmas(form, x_bar, input_bound)
         if key not in self._objects:
-            self._objects[key] = et_chain.compile_lemmas(form, x_bar)
+            self._objects[key] = et_chain.compile_lemmas(form, x_bar, input_bound)
         return self._objects[key]
 
     def chain(
@@ -133,7 +148,10 @@ class EtExample(Case):
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self._form(params, form)
-        return et_chain.chain(self.lemma_objects(form, params["x_bar"], fresh), params, form, solver)
+        bound = params["input_bound"]
+        objects = self.lemma_objects(form, params["x_bar"], fresh, bound)
+        valid = None if form == "valid" else self.lemma_objects("valid", params["x_bar"], fresh)
+        return et_chain.chain(objects, params, form, solver, valid)
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """The whole chain, re-solving the compiled problems."""
@@ -179,6 +197,33 @@ class EtExample(Case):
         out["max_safe_level"] = float(level.max())
         out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
         return traj, out
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design) -> BatchModel:
+        """The hook of :mod:`ccbook.falsify`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised."""
+        R, u_max = design.matrices["R"], params["u_max"]
+        radius = (
+            design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
+        )
+        edge = erosion_boundary(R, radius, 720)
+
+        def starts(rng, count):
+            pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
+            return pool[rng.integers(0, len(pool), count)]
+
+        def rhs(X, U, W, theta):
+            x1, x2, w = X[:, 0], X[:, 1], W[:, 0]
+            return np.column_stack([-x1 + (1.0 + x1) * x2 + w, (2.0 * x1 - 1.0) * x2 + U[:, 0] + w])
+
+        def law(runs):
+            K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
+            return BatchSwitched(
+                K, K2, u_max, R, B, params["rho"], P, params["h_min"], design.scalars["h_bar"]
+            )
+
+        return BatchModel(
+            self.name, np.asarray(params["x0"], float), R, starts, self.polytope(params).b, np.array([u_max]),
+            D, params["w_max"], rhs, law, (), params["dt"], params["t_final"], params["h_min"], dict(params),
+        )  # fmt: skip
 
     def explore_compute(self, params):
         """The chain and the switched run from x0."""

@@ -25,8 +25,10 @@ from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.methods.ism.batch import BatchIsm
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
+from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import Pendulum as PendulumPlant
@@ -232,6 +234,48 @@ class PendulumCase(PendulumViews, Case):
         design = design or self.design(params)
         traj = self.run(design, params, name)
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design) -> BatchModel:
+        """The hook of :mod:`ccbook.falsify`: ℰ(R), the vectorised pendulum (26) and the law (14).
+
+        The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
+        with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
+        """
+        d, plant = self.designer(params, design.form), self.plant(params)
+        mode = params["controller"] if params["controller"].startswith("ism") else "ism"
+        R, r, J, c, u_max = design.matrices["R"], params["r"], plant.J, plant.c, params["u_max"]
+        d1, d2 = plant.d1, plant.d2
+        gain, u0max, dt = d.gain(design), design.scalars["u0max"], params["dt"]
+
+        def law(runs):
+            K = design.matrices["K"]
+            return BatchIsm(K, d.G, d.Abar, d.Bbar, d.F, r, u0max, gain, dt, mode, params["tau"])
+
+        def rhs(Z, U, W, theta):
+            x1, w, out = Z[:, 0], W[:, 0], np.empty_like(Z)
+            out[:, 0] = Z[:, 1] + d1 * w if d1 else Z[:, 1]
+            out[:, 1] = clip(U[:, 0], u_max) / J - (c + theta[:, 0]) * np.sin(x1) + d2 * w
+            out[:, 2] = r - x1
+            return out
+
+        dbar = abs(params["delta_p"])
+        return BatchModel(
+            self.name,
+            np.asarray(params["z0"], float),
+            R,
+            lambda rng, count: ellipsoid_boundary(R, rng, count),
+            self.polytope(params).b,
+            np.array([u_max]),
+            np.array([[d1], [d2], [0.0]]),
+            params["w_bar"],
+            rhs,
+            law,
+            ((-dbar,), (dbar,)),
+            dt,
+            params["t_final"],
+            None,
+            dict(params),
+        )
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
         """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).

@@ -21,6 +21,7 @@ from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.saturation import SaturationDesign
+from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import LinearPlant
@@ -40,6 +41,21 @@ class _Zero:
 
     def __call__(self, t, x):
         return (0.0,)
+
+
+class _BatchSaturated:
+    """u = σ(Kx) for many runs (the falsification hook's law)."""
+
+    updated = None
+
+    def __init__(self, K, u_max):
+        self.Kt, self.u_max = np.asarray(K, float).T, u_max
+
+    def reset(self, X0) -> None:
+        """Nothing is held."""
+
+    def __call__(self, t, X):
+        return clip(X @ self.Kt, self.u_max)
 
 
 class SaturationDemo(Case):
@@ -107,6 +123,31 @@ class SaturationDemo(Case):
         plant = LinearPlant(A, B, u_max=params["u_max"])
         law = self.controller(controller, design, params)
         return simulate(plant, law, x0, params["t_final"], params["dt"])
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design) -> BatchModel:
+        """The hook of :mod:`ccbook.falsify`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised (no w)."""
+        R, u_max = design.matrices["R"], params["u_max"]
+
+        def rhs(X, U, W, theta):
+            return X @ A.T + clip(U, u_max) @ B.T
+
+        return BatchModel(
+            self.name,
+            np.asarray(params["x0"], float),
+            R,
+            lambda rng, count: ellipsoid_boundary(R, rng, count),
+            self.polytope(params).b,
+            np.array([u_max]),
+            np.zeros((2, 0)),
+            0.0,
+            rhs,
+            lambda runs: _BatchSaturated(design.matrices["K"], u_max),
+            (),
+            params["dt"],
+            params["t_final"],
+            None,
+            dict(params),
+        )
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""

@@ -33,6 +33,12 @@ X1_ii ≤ x̄_i² keep ℰ(R) where the polytopic description holds.
 Maximising log det X1 fixes ℰ(R) but not X2 (its value is arbitrary inside (70c)–(70d)). The thesis's
 printed P equals 2R; the workbook fixes P = c·R with c = ``p_ratio`` > 1 (so X2 = X1/c ≺ X1, (70d)),
 which makes the switching set reproducible and turns (70c) into [M, γX1; γX1, (γ/c)X1] ≻ 0.
+
+Two hypotheses of Theorem 3 beyond (70): x(0) ∈ ℰ(R) − ℰ(R_s), i.e. the ball of radius ε around x(0)
+inside ℰ(R), is the LMI [X1, x0, εI; ⋆, 1 − λ, 0; ⋆, ⋆, λI] ⪰ 0 with λ ≥ 0 (S-procedure; ε = 0 gives
+x0 ∈ ℰ(R)); and Lemma 8 analyses the hold u = Kx(t_k), so the law actually applied, σ(Kx(t_k)), is
+covered when |K_i x| ≤ u_max,i on ℰ(R): [X1, Y_iᵀ; Y_i, u_max,i²] ⪰ 0 (``input_bound``), which makes
+σ(Kx(t_k)) = Kx(t_k) for every x(t_k) in ℰ(R).
 """
 
 from __future__ import annotations
@@ -43,9 +49,10 @@ import numpy as np
 from ccbook.core.intervals import require_metzler
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi.conditions import inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, diagonal, he
-from ccbook.lmi.record import Check, Design
+from ccbook.lmi.record import Design
+from ccbook.methods.sampled.safe_set import lemma7_checks
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_array, as_matrix, as_positive, as_square, as_vector
 
@@ -71,11 +78,23 @@ class Lemma7Design:
     form : {"valid", "thesis"}
     margin : float
         Margin of the strict LMIs (see :mod:`ccbook.lmi.program`).
+    input_bound : bool
+        Impose |Kx| ≤ u_max on ℰ(R) (module notes), so that Lemma 8 covers the saturated hold.
     """
 
     name = "Lemma 7"
 
-    def __init__(self, A0, B, D, polytope: Polytope, vertices: int, form: str = "valid", margin=1e-6):
+    def __init__(
+        self,
+        A0,
+        B,
+        D,
+        polytope: Polytope,
+        vertices: int,
+        form: str = "valid",
+        margin=1e-6,
+        input_bound: bool = False,
+    ):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.A0 = require_metzler("A0", as_square("A0", A0))
@@ -85,7 +104,7 @@ class Lemma7Design:
         require_controllable(self.A0, self.B, "(A0, B)")
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
-        self.polytope, self.form = polytope, form
+        self.polytope, self.form, self.input_bound = polytope, form, bool(input_bound)
         self.count = int(vertices)
         p, q = self.B.shape[1], self.D.shape[1]
         var = {
@@ -93,6 +112,7 @@ class Lemma7Design:
             "Y": cp.Variable((p, n), name="Y"),
             "Z": cp.Variable((p, n), name="Z"),
             "M": cp.Variable((n, n), symmetric=True, name="M"),
+            "lx": cp.Variable(name="lambda_x0"),
         }
         par = {f"A{j}": cp.Parameter((n, n), name=f"A{j}") for j in range(self.count)}
         par.update(
@@ -103,6 +123,7 @@ class Lemma7Design:
             gc=cp.Parameter(pos=True, name="gamma/c"),
             box2=cp.Parameter(n, pos=True, name="x_bar^2"),
             x0=cp.Parameter((n, 1), name="x0"),
+            ball=cp.Parameter(nonneg=True, name="x0 ball radius"),
         )
         self.lmis = self._lmis(n, p, q)
         self.program = LmiProgram(
@@ -138,8 +159,21 @@ class Lemma7Design:
             Lmi("X1 ≻ 0", lambda v: v["X1"], positive=True),
             *inside_polytope(b, label="(70e)"),
             Lmi("box", lambda v: diagonal(v["X1"]) - v["box2"], strict=False, elementwise=True),
-            contains_point("x0", label="x0"),
+            Lmi(
+                "x0",
+                lambda v: block(
+                    [
+                        [v["X1"], v["x0"], v["ball"] * np.eye(n)],
+                        [None, 1.0 - v["lx"], np.zeros((1, n))],
+                        [None, None, v["lx"] * np.eye(n)],
+                    ]
+                ),
+                strict=False,
+                positive=True,
+            ),
         ]
+        if self.input_bound:
+            lmis += sector_region(p, Z="Y", label="|Kx| ≤ u_max")
         return lmis
 
     def solve(
@@ -153,6 +187,7 @@ class Lemma7Design:
         x_bar,
         x0,
         solver: str = "CLARABEL",
+        x0_ball: float = 0.0,
     ) -> Design:
         """Solve for one setting and return the re-checked design.
 
@@ -171,6 +206,8 @@ class Lemma7Design:
             Box on which the polytopic description holds; ℰ(R) is kept inside it.
         x0 : array_like (n,)
             Initial state, required in ℰ(R).
+        x0_ball : float
+            Radius ε ≥ 0 of the ball around x0 required inside ℰ(R) (x0 ∈ ℰ(R) − ℰ(R_s)).
 
         Raises
         ------
@@ -201,6 +238,7 @@ class Lemma7Design:
             gc=gamma / p_ratio,
             box2=box**2,
             x0=x0.reshape(n, 1),
+            ball=float(x0_ball),
         )
         params = {
             "u_max": lim.tolist(),
@@ -208,6 +246,7 @@ class Lemma7Design:
             "gamma": gamma,
             "delta": dlt.tolist(),
             "p_ratio": p_ratio,
+            "x0_ball": float(x0_ball),
         }
         sol = self.program.solve(
             values,
@@ -224,34 +263,8 @@ class Lemma7Design:
         K = sol.values["Y"] @ R
         G0 = sol.values["Z"] @ R
         P = p_ratio * R
-        safe, switch = Ellipsoid(R), Ellipsoid(P)
-        sector = np.sqrt(np.einsum("ij,jk,ik->i", G0, X1, G0)) / lim
-        worst = float(np.max(self.polytope.ellipsoid_margins(safe)))
-        inbox = float(np.max(np.sqrt(np.diag(X1)) / box))
-        lev = float(safe.level(x0))
-        gap = float(np.linalg.eigvalsh(X1 - X1 / p_ratio)[0])
-        checks = {
-            "x0_in_safe_set": Check("x0_in_safe_set", lev <= 1.0 + 1e-9, lev, "x0ᵀ R x0 ≤ 1"),
-            "safe_set_in_constraints": Check(
-                "safe_set_in_constraints", worst <= 1.0 + 1e-9, worst, "max_i b_i x over ℰ(R) ≤ 1, (70e)"
-            ),
-            "safe_set_in_box": Check(
-                "safe_set_in_box", inbox <= 1.0 + 1e-9, inbox, "ℰ(R) inside the box of the LPV description"
-            ),
-            "sector_region": Check(
-                "sector_region",
-                bool(np.all(sector <= 1.0 + 1e-9)),
-                float(np.max(sector)),
-                "max_i |G0_i x| / u_max,i over ℰ(R) ≤ 1: Lemma 3 applies in ℰ(R), (70b)",
-            ),
-            "(70d)": Check("(70d)", gap > 0, gap, "λ_min(X1 − X2) > 0: ℰ(P) ⊂ ℰ(R)"),
-            "switching_set_in_safe_set": Check(
-                "switching_set_in_safe_set",
-                safe.contains_ellipsoid(switch, tol=1e-9),
-                safe.max_level_on(switch),
-                "max of xᵀRx over ℰ(P) ≤ 1",
-            ),
-        }
+        safe = Ellipsoid(R)
+        checks = lemma7_checks(self.polytope, R, X1, K, G0, P, lim, box, x0)
         return sol.to_design(
             self.name,
             self.form,

@@ -1,0 +1,30 @@
+"""The falsification harness: adversarial, vectorised simulations of a case's certified design.
+
+``falsify(case, runs=..., seed=..., params=...)`` (also ``python -m ccbook falsify CASE``) starts runs
+on the boundary of the certified set, at x(0) and at extreme points of the set ∩ the constraints,
+drives them with disturbances at their bound (constant ±, bang-bang, greedy worst case, sinusoids)
+and uncertain parameters at their extremes, steps them all together as arrays (runs, n) with the
+case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10, and counts
+the violations by kind (:mod:`ccbook.falsify.harness` states each tolerance). A case takes part by
+implementing ``Case.falsify_model(params, design)``, which returns a
+:class:`ccbook.sim.batch.BatchModel` (see the :class:`ccbook.cases.base.Case` docstring).
+
+This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.
+The package itself is callable, ``ccbook.falsify(...)``, so the name means the same function whether
+it is reached as the subpackage or through the lazy public API.
+"""
+
+import sys
+import types
+
+from ccbook.falsify.harness import MAX_RUNS, SHRINK, TOLERANCES, falsify
+
+__all__ = ["falsify", "TOLERANCES", "SHRINK", "MAX_RUNS"]
+
+
+class _CallableModule(types.ModuleType):
+    def __call__(self, *args, **kwargs):
+        return falsify(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule
