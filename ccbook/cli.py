@@ -87,7 +87,7 @@ def _cmd_falsify(args) -> int:
     from ccbook.falsify import falsify
 
     case = get_case(args.case)
-    report = falsify(case, args.runs, args.seed, _overrides(args.set), replay=args.replay)
+    report = falsify(case, args.runs, args.seed, params=_overrides(args.set), replay=args.replay)
     found = sum(report["violations"].values())
     if args.json:
         print(json.dumps(report, indent=2, default=float))
@@ -183,10 +183,12 @@ def _cmd_figures(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from ccbook.bench import bench_case, bench_engine
+    from ccbook.bench import bench_case, bench_engine, bench_falsify
 
     names = [get_case(args.case).name] if args.case else case_names()
     report = {"engine": bench_engine(args.runs), "cases": {n: bench_case(n, args.runs) for n in names}}
+    if args.falsify_runs and "pendulum" in names:
+        report["falsify"] = bench_falsify(args.falsify_runs)
     if args.json:
         print(json.dumps(report, indent=2))
         return EXIT_OK
@@ -195,6 +197,13 @@ def _cmd_bench(args) -> int:
         f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
         f"(target {eng['target_ms']:.0f} ms)"
     )
+    if "falsify" in report:
+        f = report["falsify"]
+        print(
+            f"falsify: {f['runs']} pendulum runs of {f['t_final']:g} s ({f['reference_runs']} also by the "
+            f"RK4 reference): {f['seconds']:.1f} s (target {f['target_s']:.0f} s), "
+            f"violations {f['violations']}"
+        )
     for name, row in report["cases"].items():
         print(f"{name} (medians over {row['runs']} runs):")
         targets = row["targets"]
@@ -237,6 +246,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20)
+    p.add_argument("--falsify-runs", type=int, default=10_000, help="pendulum falsify runs (0: skip)")
     return parser
 
 

@@ -43,18 +43,29 @@ def compile_lemmas(form: str, x_bar, input_bound: bool = False) -> dict:
     count = 4 if form == "valid" else 1
     bound = input_bound and form == "valid"
     return {
-        "lemma7": Lemma7Design(A0, B, D, Polytope.box(x_bar), count, form, input_bound=bound),
-        "lemma8": Lemma8Check(B, D, count, form),
-        "lemma9": Lemma9Design(B, D, count, form),
+        "lemma7": Lemma7Design(
+            A0, B, D, polytope=Polytope.box(x_bar), vertices=count, form=form, input_bound=bound
+        ),
+        "lemma8": Lemma8Check(B, D, count, form=form),
+        "lemma9": Lemma9Design(B, D, count, form=form),
     }
 
 
-def _lemma7(obj, verts, model, p, box, form, solver):
+def _lemma7(obj, verts, model, *, p, box, form, solver):
     """Lemma 7, then (valid form) up to ``threshold_rounds`` re-solves with the x(0) ball (module notes)."""
 
     def solve(ball):
         return obj.solve(
-            verts, p["u_max"], p["w_max"], p["gamma"], p["delta"], p["p_ratio"], box, p["x0"], solver, ball
+            verts,
+            p["u_max"],
+            p["w_max"],
+            gamma=p["gamma"],
+            delta=p["delta"],
+            p_ratio=p["p_ratio"],
+            x_bar=box,
+            x0=p["x0"],
+            solver=solver,
+            x0_ball=ball,
         )
 
     l7 = solve(0.0)
@@ -62,7 +73,13 @@ def _lemma7(obj, verts, model, p, box, form, solver):
         return l7
     for _ in range(int(p.get("threshold_rounds", 0))):
         eps = excursion_radius(
-            model.vertex_systems(), l7.matrices["X1"], B, D, p["u_max"], p["w_max"], p["h_min"]
+            model.vertex_systems(),
+            l7.matrices["X1"],
+            B,
+            D=D,
+            u_max=p["u_max"],
+            w_max=p["w_max"],
+            h_min=p["h_min"],
         )
         if eps <= l7.params["x0_ball"]:
             break
@@ -77,6 +94,7 @@ def chain(
     objects: Mapping[str, Any],
     p: Mapping[str, Any],
     form: str,
+    *,
     solver: str = "CLARABEL",
     valid_objects: Mapping[str, Any] | None = None,
 ) -> dict:
@@ -89,21 +107,34 @@ def chain(
     box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
     model = et_example_lpv(box)
     verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
-    l7 = _lemma7(objects["lemma7"], verts, model, p, box, form, solver)
+    l7 = _lemma7(objects["lemma7"], verts, model, p=p, box=box, form=form, solver=solver)
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
-    l8 = objects["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
+    l8 = objects["lemma8"].solve(
+        verts, K, R, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"], w_max=p["w_max"], solver=solver
+    )
     model_p = et_example_lpv(np.sqrt(np.diag(X2)))
     verts9 = model_p.vertex_systems() if form == "valid" else verts
     l9 = objects["lemma9"].solve(
-        verts9, X2, p["h_min"], p["h_max"], p["kappa2"], p["gamma3"], p["epsilon"], p["w_max"],
-        p["u_max"], p["tol"], solver=solver,
-    )  # fmt: skip
-    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], l9.scalars["h_bar"])
+        verts9,
+        X2,
+        p["h_min"],
+        h_max=p["h_max"],
+        kappa2=p["kappa2"],
+        gamma3=p["gamma3"],
+        epsilon=p["epsilon"],
+        w_max=p["w_max"],
+        u_max=p["u_max"],
+        tol=p["tol"],
+        solver=solver,
+    )
+    check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], h_bar=l9.scalars["h_bar"])
     if form == "valid":
-        eps = excursion_radius(model.vertex_systems(), X1, B, D, p["u_max"], p["w_max"], p["h_min"])
+        eps = excursion_radius(
+            model.vertex_systems(), X1, B, D=D, u_max=p["u_max"], w_max=p["w_max"], h_min=p["h_min"]
+        )
         radius, Rs = eps, np.eye(2) / eps**2
     else:
-        eps = thesis_epsilon(A0, p["shift"], K, R, D, p["w_max"], p["h_min"])["epsilon"]
+        eps = thesis_epsilon(A0, p["shift"], K, R=R, D=D, w_max=p["w_max"], h_min=p["h_min"])["epsilon"]
         radius, Rs = np.sqrt(eps), np.eye(2) / eps
     edge = erosion_boundary(R, radius)
     x0_level = threshold_level(R, radius, p["x0"])
@@ -192,14 +223,16 @@ def _valid_at_point(valid, l7, p, solver) -> dict[str, Check]:
             "λ_max + margin/2 of the valid (70a) (D, one LMI per vertex of the LPV box around ℰ(R)) ≤ 0",
         )
     }
-    l8 = valid["lemma8"].solve(verts, K, R, p["h_min"], p["kappa1"], p["gamma2"], p["w_max"], solver)
+    l8 = valid["lemma8"].solve(
+        verts, K, R, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"], w_max=p["w_max"], solver=solver
+    )
     out["valid Lemma 8 (72) at the printed-form point"] = Check(
         "valid Lemma 8 (72) at the printed-form point",
         l8.checks["(72)"].passed,
         l8.checks["(72)"].value,
         "the valid (72) (non-symmetric P2, P3, S12) holds at the printed K, R with a margin t > 0",
     )
-    eps = excursion_radius(verts, X1, B, D, p["u_max"], p["w_max"], p["h_min"])
+    eps = excursion_radius(verts, X1, B, D=D, u_max=p["u_max"], w_max=p["w_max"], h_min=p["h_min"])
     level = threshold_level(R, eps, p["x0"])
     out["valid x0_in_threshold_set"] = Check(
         "valid x0_in_threshold_set",

@@ -21,14 +21,12 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import et_chain
+from ccbook.cases import batch_models, et_chain
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
-from ccbook.methods.sampled.batch import BatchSwitched
-from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler, erosion_boundary
-from ccbook.sim.batch import BatchModel
+from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics, simulate
@@ -134,7 +132,7 @@ class EtExample(Case):
         """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
         return self.check_form(form if form is not None else params.get("form"))
 
-    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False, input_bound=False) -> dict:
+    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False, *, input_bound=False) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
         key = (form, tuple(float(v) for v in x_bar), bool(input_bound))
         if fresh:
@@ -149,9 +147,9 @@ class EtExample(Case):
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self._form(params, form)
         bound = params["input_bound"]
-        objects = self.lemma_objects(form, params["x_bar"], fresh, bound)
+        objects = self.lemma_objects(form, params["x_bar"], fresh, input_bound=bound)
         valid = None if form == "valid" else self.lemma_objects("valid", params["x_bar"], fresh)
-        return et_chain.chain(objects, params, form, solver, valid)
+        return et_chain.chain(objects, params, form, solver=solver, valid_objects=valid)
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """The whole chain, re-solving the compiled problems."""
@@ -164,14 +162,20 @@ class EtExample(Case):
     def controller(self, name: str, design: Design, params: Mapping[str, Any]):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
         K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
-        trigger = Rule73(R, B, K, u_max, params["rho"])
+        trigger = Rule73(R, B, K, u_max=u_max, rho=params["rho"])
         h_bar = design.scalars["h_bar"]
         if name == "event":
             return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
         if name == "periodic":
             return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
         return SwitchedSampler(
-            K, u_max, trigger, design.matrices["K2"], design.matrices["P"], params["h_min"], h_bar
+            K,
+            u_max,
+            trigger,
+            K2=design.matrices["K2"],
+            P=design.matrices["P"],
+            h_min=params["h_min"],
+            h_bar=h_bar,
         )
 
     def disturbance(self, design: Design, params: Mapping[str, Any]):
@@ -185,7 +189,7 @@ class EtExample(Case):
         """One closed-loop run of the nonlinear plant."""
         law = self.controller(controller, design, params)
         w = disturbance if disturbance is not None else self.disturbance(design, params)
-        return simulate(EtExamplePlant(), law, x0, params["t_final"], params["dt"], w)
+        return simulate(EtExamplePlant(), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w)
 
     def simulate(self, params, controller=None, design=None):
         """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
@@ -198,32 +202,9 @@ class EtExample(Case):
         out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
         return traj, out
 
-    def falsify_model(self, params: Mapping[str, Any], design: Design) -> BatchModel:
-        """The hook of :mod:`ccbook.falsify`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised."""
-        R, u_max = design.matrices["R"], params["u_max"]
-        radius = (
-            design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
-        )
-        edge = erosion_boundary(R, radius, 720)
-
-        def starts(rng, count):
-            pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
-            return pool[rng.integers(0, len(pool), count)]
-
-        def rhs(X, U, W, theta):
-            x1, x2, w = X[:, 0], X[:, 1], W[:, 0]
-            return np.column_stack([-x1 + (1.0 + x1) * x2 + w, (2.0 * x1 - 1.0) * x2 + U[:, 0] + w])
-
-        def law(runs):
-            K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
-            return BatchSwitched(
-                K, K2, u_max, R, B, params["rho"], P, params["h_min"], design.scalars["h_bar"]
-            )
-
-        return BatchModel(
-            self.name, np.asarray(params["x0"], float), R, starts, self.polytope(params).b, np.array([u_max]),
-            D, params["w_max"], rhs, law, (), params["dt"], params["t_final"], params["h_min"], dict(params),
-        )  # fmt: skip
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.et_model`)."""
+        return batch_models.et_model(self, params, design)
 
     def explore_compute(self, params):
         """The chain and the switched run from x0."""
@@ -271,14 +252,29 @@ class EtExample(Case):
             verts = c["model"].vertex_systems()
             start = perf_counter()
             obj["lemma7"].solve(
-                verts, s["u_max"], s["w_max"], s["gamma"], s["delta"], s["p_ratio"], box, s["x0"]
+                verts,
+                s["u_max"],
+                s["w_max"],
+                gamma=s["gamma"],
+                delta=s["delta"],
+                p_ratio=s["p_ratio"],
+                x_bar=box,
+                x0=s["x0"],
             )
             l7_times.append(1e3 * (perf_counter() - start))
             start = perf_counter()
             X2 = c["lemma7"].matrices["X2"]
             obj["lemma9"].solve(
-                c["model_P"].vertex_systems(), X2, s["h_min"], s["h_max"], s["kappa2"], s["gamma3"],
-                s["epsilon"], s["w_max"], s["u_max"], s["tol"],
-            )  # fmt: skip
+                c["model_P"].vertex_systems(),
+                X2,
+                s["h_min"],
+                h_max=s["h_max"],
+                kappa2=s["kappa2"],
+                gamma3=s["gamma3"],
+                epsilon=s["epsilon"],
+                w_max=s["w_max"],
+                u_max=s["u_max"],
+                tol=s["tol"],
+            )
             l9_times.append(1e3 * (perf_counter() - start))
         return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}

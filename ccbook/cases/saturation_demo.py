@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.saturation import SaturationDesign
-from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import LinearPlant
@@ -41,21 +41,6 @@ class _Zero:
 
     def __call__(self, t, x):
         return (0.0,)
-
-
-class _BatchSaturated:
-    """u = σ(Kx) for many runs (the falsification hook's law)."""
-
-    updated = None
-
-    def __init__(self, K, u_max):
-        self.Kt, self.u_max = np.asarray(K, float).T, u_max
-
-    def reset(self, X0) -> None:
-        """Nothing is held."""
-
-    def __call__(self, t, X):
-        return clip(X @ self.Kt, self.u_max)
 
 
 class SaturationDemo(Case):
@@ -122,32 +107,11 @@ class SaturationDemo(Case):
         """One closed-loop run of the saturating plant from ``x0``."""
         plant = LinearPlant(A, B, u_max=params["u_max"])
         law = self.controller(controller, design, params)
-        return simulate(plant, law, x0, params["t_final"], params["dt"])
+        return simulate(plant, law, x0, t_final=params["t_final"], dt=params["dt"])
 
-    def falsify_model(self, params: Mapping[str, Any], design: Design) -> BatchModel:
-        """The hook of :mod:`ccbook.falsify`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised (no w)."""
-        R, u_max = design.matrices["R"], params["u_max"]
-
-        def rhs(X, U, W, theta):
-            return X @ A.T + clip(U, u_max) @ B.T
-
-        return BatchModel(
-            self.name,
-            np.asarray(params["x0"], float),
-            R,
-            lambda rng, count: ellipsoid_boundary(R, rng, count),
-            self.polytope(params).b,
-            np.array([u_max]),
-            np.zeros((2, 0)),
-            0.0,
-            rhs,
-            lambda runs: _BatchSaturated(design.matrices["K"], u_max),
-            (),
-            params["dt"],
-            params["t_final"],
-            None,
-            dict(params),
-        )
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.saturation_model`)."""
+        return batch_models.saturation_model(self, params, design, A=A, B=B)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
@@ -203,7 +167,7 @@ class SaturationDemo(Case):
         x0_run = result["x0_run"]
         artists["x0"] = plotting.plot_phase(ax_phase, x0_run, polytope=box, artists=artists["x0"], color="k")
         u = x0_run.u[:, 0]
-        artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, params["u_max"], artists=artists["u"])
+        artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, u_max=params["u_max"], artists=artists["u"])
         ax_u.relim()
         ax_u.autoscale_view()
         ax_phase.relim()
@@ -229,7 +193,9 @@ class SaturationDemo(Case):
         fig, ax = plotting.new_figure()
         for name, style in (("saturated", {}), ("sample-hold", {"ls": "--"})):
             traj = self.run(design, params, params["x0"], name)
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label=f"u ({name})", **style)
+            plotting.plot_control(
+                ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label=f"u ({name})", **style
+            )
         ax.legend()
         out["saturation_demo_control"] = fig
         return out

@@ -12,7 +12,9 @@ A fixed-step simulation of a certificate can overshoot a level set by O(dt) per 
 the discontinuous ISM sign law. Before an excess is called integration error, the run is repeated at
 dt/2 and dt/4 (the law's step too): an excess that does not grow from dt to dt/2 and at dt/4 is at most
 ``SHRINK`` (one half) of its value at dt is reported under ``integration`` (with the three values);
-anything else is a violation. The h_min kind is a property of the law, not of the step: never refined.
+anything else is a violation. When only the level is exceeded, the three runs stop 0.5 s after the
+latest peak of xᵀRx at dt (all three measured on that same horizon, so the largest excess is in it).
+The h_min kind is a property of the law, not of the step: never refined.
 """
 
 from __future__ import annotations
@@ -52,14 +54,19 @@ def _violations(ex: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: v > TOLERANCES.get(k, 0.0) for k, v in ex.items()}
 
 
-def _refine(model, sc, rows, method, base_dt, excess_dt):
-    """Repeat ``rows`` at dt/2 and dt/4: which excesses shrink with dt (module notes)."""
+def _refine(model, sc, rows, method, viol, out):
+    """Repeat ``rows`` at dt, dt/2 and dt/4: which excesses shrink with dt (module notes)."""
     rows = rows[:_MAX_REFINED]
     sub = sc.take(rows)
-    halves = [_excess(model, integrate(model, sub, base_dt / f, method)) for f in (2, 4)]
+    horizon = None
+    if not (viol["state"][rows].any() or viol["input"][rows].any()):
+        horizon = min(model.t_final, float(out.peak[rows].max()) + 0.5)
+    runs = [
+        _excess(model, integrate(model, sub, model.dt / f, method=method, t_final=horizon)) for f in (1, 2, 4)
+    ]
     shrinks = {}
     for kind in ("level", "state", "input"):
-        e1, e2, e4 = excess_dt[kind][rows], halves[0][kind], halves[1][kind]
+        e1, e2, e4 = (r[kind] for r in runs)
         ok = (e2 <= np.maximum(e1, 0.0) + 1e-12) & (e4 <= SHRINK * e1)
         shrinks[kind] = (rows, ok, np.column_stack([e1, e2, e4]))
     return shrinks
@@ -116,6 +123,7 @@ def falsify(
     case,
     runs: int = 200,
     seed: int = 0,
+    *,
     params: Mapping[str, Any] | None = None,
     design=None,
     reference_share: float = 0.1,
@@ -190,11 +198,11 @@ def falsify(
         if rows.size == 0:
             continue
         sub = sc.take(rows)
-        ex = _excess(model, integrate(model, sub, None, method))
+        out = integrate(model, sub, method=method)
+        ex = _excess(model, out)
         viol = _violations(ex)
-        steps = {k: v for k, v in viol.items() if k in ("level", "state", "input")}
-        flagged = np.flatnonzero(np.any(np.array(list(steps.values())), axis=0))
-        shrink = _refine(model, sub, flagged, method, model.dt, ex) if flagged.size else {}
+        flagged = np.flatnonzero(viol["level"] | viol["state"] | viol["input"])
+        shrink = _refine(model, sub, flagged, method, viol, out) if flagged.size else {}
         parts[label] = _summary(model, sub, ex, viol, shrink, label)
     total = {
         k: sum(part["violations"].get(k, 0) for part in parts.values()) for k in parts["engine"]["violations"]

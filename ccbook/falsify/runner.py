@@ -30,7 +30,7 @@ class Outcome:
 
     The largest xᵀRx, max_i b_i x and max_j |u_j|/u_max,j over the horizon, the smallest interval
     between two updates (inf without updates), and whether the state blew up (|x| > 1e8 or not
-    finite; the run is frozen there).
+    finite; the run is frozen there), and the time ``peak`` at which xᵀRx was largest.
     """
 
     level: np.ndarray
@@ -38,14 +38,17 @@ class Outcome:
     input: np.ndarray
     gap: np.ndarray
     diverged: np.ndarray
+    peak: np.ndarray
 
 
-def integrate(model: BatchModel, sc: Scenarios, dt: float | None = None, method: str = "euler") -> Outcome:
-    """Run every row of ``sc`` on ``model`` (module notes); ``dt`` defaults to the case's step."""
+def integrate(
+    model: BatchModel, sc: Scenarios, dt: float | None = None, *, method: str = "euler", t_final=None
+) -> Outcome:
+    """Run every row of ``sc`` on ``model`` (module notes); ``dt`` and ``t_final`` default to the case's."""
     if method not in ("euler", "rk4"):
         raise InvalidInput("method", method, "must be 'euler' or 'rk4'")
     dt = float(model.dt if dt is None else dt)
-    steps = int(round(model.t_final / dt))
+    steps = int(round((model.t_final if t_final is None else t_final) / dt))
     sub = 10 if method == "rk4" else 1
     runs = sc.index.size
     if runs * steps * sub > MAX_WORK:
@@ -57,6 +60,7 @@ def integrate(model: BatchModel, sc: Scenarios, dt: float | None = None, method:
     theta, rhs, u_max = sc.theta, model.rhs, np.asarray(model.u_max, dtype=float)
     b = np.asarray(model.b, dtype=float).T
     level = model.level(X)
+    peak = np.zeros(runs)
     cons = X @ b  # running maxima per face and per input: reduced over faces once, at the end
     inp = np.zeros((runs, u_max.size))
     gap, last = np.full(runs, np.inf), np.full(runs, -np.inf)
@@ -85,7 +89,9 @@ def integrate(model: BatchModel, sc: Scenarios, dt: float | None = None, method:
                 diverged |= bad
                 X_new[bad] = X[bad]
             X = X_new
-            np.maximum(level, model.level(X), out=level)
+            now = model.level(X)
+            peak[now > level] = t + (j + 1) * h
+            np.maximum(level, now, out=level)
             np.maximum(cons, X @ b, out=cons)
     top = cons.max(axis=1) if cons.shape[1] else np.full(runs, -np.inf)
-    return Outcome(level, top, inp.max(axis=1), gap, diverged)
+    return Outcome(level, top, inp.max(axis=1), gap, diverged, peak)

@@ -26,7 +26,7 @@ def clip(U: np.ndarray, u_max) -> np.ndarray:
     return np.minimum(np.maximum(U, -lim), lim)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BatchModel:
     """What the harness needs to attack one certified design.
 

@@ -32,7 +32,7 @@ class BatchIsm:
     tau : float
     """
 
-    def __init__(self, K, G, Abar, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
+    def __init__(self, K, G, Abar, *, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
         if mode not in ("ism", "ism-continuous"):
             raise InvalidInput("mode", mode, "must be 'ism' or 'ism-continuous'")
         K = as_matrix("K", K, (1, None))

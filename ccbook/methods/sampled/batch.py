@@ -33,7 +33,7 @@ class BatchSwitched:
     h_min, h_bar : float
     """
 
-    def __init__(self, K, K2, u_max, R, B, rho, P, h_min, h_bar):
+    def __init__(self, K, K2, u_max, *, R, B, rho, P, h_min, h_bar):
         self.K = as_matrix("K", K)
         p, n = self.K.shape
         self.K2 = as_matrix("K2", K2, (p, n))

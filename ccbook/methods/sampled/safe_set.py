@@ -10,7 +10,7 @@ from ccbook.lmi.record import Check
 __all__ = ["lemma7_checks"]
 
 
-def lemma7_checks(polytope, R, X1, K, G0, P, lim, box, x0) -> dict[str, Check]:
+def lemma7_checks(polytope, R, X1, *, K, G0, P, lim, box, x0) -> dict[str, Check]:
     """x0 ∈ ℰ(R), ℰ(R) in the constraints and the LPV box, Lemma 3, the unsaturated hold, ℰ(P) ⊂ ℰ(R).
 
     Parameters
