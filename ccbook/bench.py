@@ -47,7 +47,7 @@ def bench_engine(runs: int = 20) -> dict:
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
-    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], 10.0, 1e-3), runs)
+    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], t_final=10.0, dt=1e-3), runs)
     return {"simulate_ms": median(ms), "runs": runs, "target_ms": TARGETS["engine"]["simulate_ms"]}
 
 
@@ -91,3 +91,24 @@ def bench_case(name: str, runs: int = 20) -> dict:
     row["runs"] = runs
     row["targets"] = dict(case.bench_targets)
     return row
+
+
+def bench_falsify(runs: int = 10_000, case: str = "pendulum") -> dict:
+    """One :func:`ccbook.falsify.falsify` call: ``runs`` runs of the case's default horizon (10 s).
+
+    Reports the wall time (target: 2 minutes for 10,000 pendulum runs), the runs per second and the
+    violations found (none, for the certified default design).
+    """
+    from ccbook.falsify import falsify
+
+    report = falsify(case, runs=runs, seed=0)
+    return {
+        "case": case,
+        "runs": runs,
+        "reference_runs": report["reference"]["runs"] if "reference" in report else 0,
+        "t_final": report["t_final"],
+        "seconds": report["seconds"],
+        "runs_per_second": runs / report["seconds"],
+        "violations": report["violations"],
+        "target_s": 120.0,
+    }

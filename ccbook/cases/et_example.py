@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import et_chain
+from ccbook.cases import batch_models, et_chain
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -86,6 +86,19 @@ class EtExample(Case):
         Param("h_max", 0.5, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
         Param("tol", 0.01, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
         Param("x0", (-1.2, 0.45), "initial state"),
+        Param(
+            "input_bound",
+            False,
+            "valid form: impose |Kx| ≤ u_max on ℰ(R) in Lemma 7 (then Lemma 8 covers the saturated hold)",
+        ),
+        Param(
+            "threshold_rounds",
+            4,
+            "valid form: re-solves of Lemma 7 with the ball of radius ε around x(0) in ℰ(R)",
+            low=0.0,
+            closed=True,
+            high=21.0,
+        ),
         Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=0.0),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
@@ -119,13 +132,13 @@ class EtExample(Case):
         """An explicit ``form`` wins; otherwise the ``form`` parameter (the Explore toggle)."""
         return self.check_form(form if form is not None else params.get("form"))
 
-    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False) -> dict:
+    def lemma_objects(self, form: str, x_bar=(2.0, 1.0), fresh: bool = False, *, input_bound=False) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (built once per case instance)."""
-        key = (form, tuple(float(v) for v in x_bar))
+        key = (form, tuple(float(v) for v in x_bar), bool(input_bound))
         if fresh:
-            return et_chain.compile_lemmas(form, x_bar)
+            return et_chain.compile_lemmas(form, x_bar, input_bound)
         if key not in self._objects:
-            self._objects[key] = et_chain.compile_lemmas(form, x_bar)
+            self._objects[key] = et_chain.compile_lemmas(form, x_bar, input_bound)
         return self._objects[key]
 
     def chain(
@@ -133,7 +146,10 @@ class EtExample(Case):
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self._form(params, form)
-        return et_chain.chain(self.lemma_objects(form, params["x_bar"], fresh), params, form, solver)
+        bound = params["input_bound"]
+        objects = self.lemma_objects(form, params["x_bar"], fresh, input_bound=bound)
+        valid = None if form == "valid" else self.lemma_objects("valid", params["x_bar"], fresh)
+        return et_chain.chain(objects, params, form, solver=solver, valid_objects=valid)
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """The whole chain, re-solving the compiled problems."""
@@ -146,14 +162,20 @@ class EtExample(Case):
     def controller(self, name: str, design: Design, params: Mapping[str, Any]):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
         K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
-        trigger = Rule73(R, B, K, u_max, params["rho"])
+        trigger = Rule73(R, B, K, u_max=u_max, rho=params["rho"])
         h_bar = design.scalars["h_bar"]
         if name == "event":
             return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
         if name == "periodic":
             return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
         return SwitchedSampler(
-            K, u_max, trigger, design.matrices["K2"], design.matrices["P"], params["h_min"], h_bar
+            K,
+            u_max,
+            trigger,
+            K2=design.matrices["K2"],
+            P=design.matrices["P"],
+            h_min=params["h_min"],
+            h_bar=h_bar,
         )
 
     def disturbance(self, design: Design, params: Mapping[str, Any]):
@@ -167,7 +189,7 @@ class EtExample(Case):
         """One closed-loop run of the nonlinear plant."""
         law = self.controller(controller, design, params)
         w = disturbance if disturbance is not None else self.disturbance(design, params)
-        return simulate(EtExamplePlant(), law, x0, params["t_final"], params["dt"], w)
+        return simulate(EtExamplePlant(), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w)
 
     def simulate(self, params, controller=None, design=None):
         """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
@@ -179,6 +201,10 @@ class EtExample(Case):
         out["max_safe_level"] = float(level.max())
         out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
         return traj, out
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.et_model`)."""
+        return batch_models.et_model(self, params, design)
 
     def explore_compute(self, params):
         """The chain and the switched run from x0."""
@@ -226,14 +252,29 @@ class EtExample(Case):
             verts = c["model"].vertex_systems()
             start = perf_counter()
             obj["lemma7"].solve(
-                verts, s["u_max"], s["w_max"], s["gamma"], s["delta"], s["p_ratio"], box, s["x0"]
+                verts,
+                s["u_max"],
+                s["w_max"],
+                gamma=s["gamma"],
+                delta=s["delta"],
+                p_ratio=s["p_ratio"],
+                x_bar=box,
+                x0=s["x0"],
             )
             l7_times.append(1e3 * (perf_counter() - start))
             start = perf_counter()
             X2 = c["lemma7"].matrices["X2"]
             obj["lemma9"].solve(
-                c["model_P"].vertex_systems(), X2, s["h_min"], s["h_max"], s["kappa2"], s["gamma3"],
-                s["epsilon"], s["w_max"], s["u_max"], s["tol"],
-            )  # fmt: skip
+                c["model_P"].vertex_systems(),
+                X2,
+                s["h_min"],
+                h_max=s["h_max"],
+                kappa2=s["kappa2"],
+                gamma3=s["gamma3"],
+                epsilon=s["epsilon"],
+                w_max=s["w_max"],
+                u_max=s["u_max"],
+                tol=s["tol"],
+            )
             l9_times.append(1e3 * (perf_counter() - start))
         return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
@@ -155,12 +156,12 @@ class PendulumCase(PendulumViews, Case):
                 A,
                 B,
                 C,
-                self.polytope(params),
-                (E, Fu),
-                params["G"],
-                form,
-                params["through_z0"],
-                params["two_stage"],
+                polytope=self.polytope(params),
+                uncertainty=(E, Fu),
+                G=params["G"],
+                form=form,
+                through_z0=params["through_z0"],
+                two_stage=params["two_stage"],
                 name=self.name,
                 D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
                 disturbance_weight=params["w_weight"],
@@ -175,14 +176,14 @@ class PendulumCase(PendulumViews, Case):
             params["u_max"],
             self.matched_bound(params, form),
             abs(params["delta_p"]),
-            params["r"],
-            params["alpha"],
-            params["gamma"],
-            params["z0"],
-            params["split"],
-            params["u_Imax"],
-            params["nu"],
-            solver,
+            r=params["r"],
+            alpha=params["alpha"],
+            gamma=params["gamma"],
+            z0=params["z0"],
+            split=params["split"],
+            u_Imax=params["u_Imax"],
+            nu=params["nu"],
+            solver=solver,
             disturbance=params["w_bar"],
             remainder=self.remainder(params),
         )
@@ -204,14 +205,14 @@ class PendulumCase(PendulumViews, Case):
             design.matrices["K"] if K is None else K,
             d.G,
             d.Abar,
-            d.Bbar,
-            d.F,
-            params["r"],
-            design.scalars["u0max"],
-            d.gain(design),
-            params["dt"],
-            name,
-            params["tau"],
+            Bbar=d.Bbar,
+            F=d.F,
+            r=params["r"],
+            u0max=design.scalars["u0max"],
+            gain=d.gain(design),
+            dt=params["dt"],
+            mode=name,
+            tau=params["tau"],
         )
 
     def disturbance(self, params: Mapping[str, Any]):
@@ -223,7 +224,12 @@ class PendulumCase(PendulumViews, Case):
         law = self.controller(design, params, controller, K)
         w = disturbance or self.disturbance(params)
         return simulate(
-            self.plant(params), law, params["z0"] if z0 is None else z0, params["t_final"], params["dt"], w
+            self.plant(params),
+            law,
+            params["z0"] if z0 is None else z0,
+            t_final=params["t_final"],
+            dt=params["dt"],
+            disturbance=w,
         )
 
     def simulate(self, params, controller=None, design=None):
@@ -232,6 +238,10 @@ class PendulumCase(PendulumViews, Case):
         design = design or self.design(params)
         traj = self.run(design, params, name)
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.pendulum_model`)."""
+        return batch_models.pendulum_model(self, params, design)
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
         """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).

@@ -81,6 +81,7 @@ class AemDesign:
         vertices,
         B,
         polytope: Polytope,
+        *,
         F=None,
         Gamma=None,
         uncertainty=None,
@@ -136,7 +137,9 @@ class AemDesign:
             par["Dw"] = cp.Parameter((N, self.q), name="Gamma D w_bar")
         self.lmis = self._lmis(N, p, form)
         self.valid_lmis = self.lmis if form == "valid" else self._lmis(N, p, "valid")
-        self.program = LmiProgram(name, var, par, self.lmis, lambda v: cp.log_det(v["X1"]), margin)
+        self.program = LmiProgram(
+            name, var, par, lmis=self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
+        )
         self.stage2 = None
         if two_stage:
             par2 = dict(par, L=cp.Parameter())
@@ -150,9 +153,9 @@ class AemDesign:
                 name,
                 var,
                 par2,
-                [*self.lmis, keep],
-                lambda v: -cp.norm(v["Y"], "fro") - cp.norm(v["Z"], "fro"),
-                margin,
+                lmis=[*self.lmis, keep],
+                objective=lambda v: -cp.norm(v["Y"], "fro") - cp.norm(v["Z"], "fro"),
+                margin=margin,
             )
 
     def _decrease(self, A, form):
@@ -208,7 +211,7 @@ class AemDesign:
         """r² (+ ε² with an unmatched disturbance in the valid form): ℰ(P_r) = ℰ(P / level)."""
         return float(r) ** 2 + (self.w_weight**2 if self.q and (form or self.form) == "valid" else 0.0)
 
-    def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, Dw=None, form=None) -> dict:
+    def values(self, u0max, gamma, r=0.0, *, dbar=0.0, z0=None, Dw=None, form=None) -> dict:
         """The Parameter values for a solve (u0max per input; r, z0 and ΓD w̄ where the design has them)."""
         p, N = self.B.shape[1], self.B.shape[0]
         out = {"u2": np.broadcast_to(np.asarray(u0max, float), (p,)) ** 2, "gamma": float(gamma)}
@@ -224,7 +227,7 @@ class AemDesign:
             out["z0"] = np.asarray(z0, float).reshape(-1, 1)
         return out
 
-    def solve(self, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver: str = "CLARABEL", Dw=None) -> Design:
+    def solve(self, u0max, gamma, r=0.0, *, dbar=0.0, z0=None, solver: str = "CLARABEL", Dw=None) -> Design:
         """Solve (24) (and the second stage) and return the checked design.
 
         ``Dw`` (shape (N, q)) is ΓD w̄, the unmatched disturbance input of a design built with
@@ -236,16 +239,16 @@ class AemDesign:
         InfeasibleDesign
             No certificate for these values (or a point that fails the numpy re-check).
         """
-        vals = self.values(u0max, gamma, r, dbar, z0, Dw)
+        vals = self.values(u0max, gamma, r, dbar=dbar, z0=z0, Dw=Dw)
         sol = self.program.solve(vals, solver=solver)
         elapsed = sol.solve_time
         if self.stage2 is not None:
             vals["L"] = logdet(sol.values["X1"]) - self.tolerance
             sol = self.stage2.solve(vals, solver=solver)
             elapsed += sol.solve_time
-        return self._design(sol, vals, r, z0, solver, elapsed)
+        return self._design(sol, vals, r, z0=z0, solver=solver, elapsed=elapsed)
 
-    def _design(self, sol, vals, r, z0, solver, elapsed) -> Design:
+    def _design(self, sol, vals, r, *, z0, solver, elapsed) -> Design:
         X1, X2 = sol.values["X1"], sol.values["X2"]
         R, P = np.linalg.inv(X1), np.linalg.inv(X2)
         R, P = 0.5 * (R + R.T), 0.5 * (P + P.T)
@@ -255,7 +258,7 @@ class AemDesign:
             mats["P_r"] = P / self.level(r)
         scalars = {"log_det_X1": logdet(X1), "gamma": vals["gamma"], "delta": float(sol.values["s"][0])}
         design = replace(
-            sol.to_design(self.name, self.form, mats, scalars, params={"form": self.form}),
+            sol.to_design(self.name, self.form, mats, scalars=scalars, params={"form": self.form}),
             solver=solver,
             solve_time=elapsed,
         )
@@ -266,9 +269,9 @@ class AemDesign:
 
     def checks(self, design: Design, r=0.0, z0=None) -> dict[str, Check]:
         """The set-level facts Theorem 1 needs, for any (R, P, K, G0), e.g. the thesis's printed ones."""
-        return set_checks(self, design, r, z0)
+        return set_checks(self, design, r, z0=z0)
 
-    def check_printed(self, X1, X2, Y, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
+    def check_printed(self, X1, X2, Y, *, delta, u0max, gamma, r=0.0, dbar=0.0, z0=None, solver="CLARABEL"):
         """Re-check printed numbers (R, P, K, δ, γ): search only the unprinted Z (and λ) for the best margin.
 
         Returns ``(margins, point)``: the numpy re-check of every LMI at the Z that maximises the
@@ -282,12 +285,12 @@ class AemDesign:
             "Y": np.asarray(Y, float),
             "s": np.broadcast_to(np.asarray(delta, float), (p,)).copy(),
         }
-        fixed.update(self.values(u0max, gamma, r, dbar, z0))
+        fixed.update(self.values(u0max, gamma, r, dbar=dbar, z0=z0))
         free = {"Z": cp.Variable((p, N))}
         if self.young:
             free["lam"] = cp.Variable()
         lmis = [replace(lmi, build=lambda v, lmi=lmi: lmi.build({**fixed, **v})) for lmi in self.lmis]
-        sol = LmiProgram("printed numbers", free, {}, lmis, maximize_margin=True).solve(
+        sol = LmiProgram("printed numbers", free, {}, lmis=lmis, maximize_margin=True).solve(
             {}, solver, require=False
         )
         return sol.margins, {**fixed, **sol.values}

@@ -17,7 +17,7 @@ from ccbook.lmi.record import Check, Design
 __all__ = ["set_checks", "valid_at_point"]
 
 
-def set_checks(aem, design: Design, r=0.0, z0=None) -> dict[str, Check]:
+def set_checks(aem, design: Design, r=0.0, *, z0=None) -> dict[str, Check]:
     """Set-level facts for an :class:`~ccbook.methods.ism.aem.AemDesign` and one of its designs."""
     R, K = design.matrices["R"], design.matrices["K"]
     safe = Ellipsoid(R)
@@ -55,7 +55,7 @@ def set_checks(aem, design: Design, r=0.0, z0=None) -> dict[str, Check]:
 _LAMBDAS = np.logspace(-6, 6, 121)
 
 
-def valid_at_point(aem, point, values, lambdas=_LAMBDAS) -> dict[str, Check]:
+def valid_at_point(aem, point, values, *, lambdas=_LAMBDAS) -> dict[str, Check]:
     """The valid (23a) at a printed-form point: one check per vertex, value λ_max (must be ≤ −margin/2).
 
     ``point`` holds X1, X2, Y, Z, s; ``values`` the Parameters of the printed-form solve. With an
