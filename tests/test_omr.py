@@ -43,7 +43,7 @@ def test_mass_matrix_is_diagonal_and_matches_the_printed_formulas(model):
 
 
 def test_float_plant_equals_the_matrix_form_of_90_with_coriolis(model):
-    refs = [TanhSteps(0.3, 20, 200, ch6.REFERENCE["steps"][a]) for a in ("x", "y", "theta")]
+    refs = [TanhSteps(0.3, 20, 200, steps=ch6.REFERENCE["steps"][a]) for a in ("x", "y", "theta")]
     plant = OmrPlant(model, refs, (314.0, 314.0, 48.0), delta_I=0.07)
     rng = np.random.default_rng(3)
     for _ in range(20):
@@ -58,8 +58,8 @@ def test_float_plant_equals_the_matrix_form_of_90_with_coriolis(model):
 
 
 def test_tanh_references_step_at_k_phi_over_omega():
-    r1 = TanhSteps(0.3, 20.0, 200.0, ch6.REFERENCE["steps"]["x"])
-    r2 = TanhSteps(0.3, 20.0, 200.0, ch6.REFERENCE["steps"]["y"])
+    r1 = TanhSteps(0.3, 20.0, 200.0, steps=ch6.REFERENCE["steps"]["x"])
+    r2 = TanhSteps(0.3, 20.0, 200.0, steps=ch6.REFERENCE["steps"]["y"])
     np.testing.assert_allclose(r1.switch_times(), [10, 30, 60])
     np.testing.assert_allclose(r2.switch_times(), [20, 40])
     np.testing.assert_allclose(r1.values([0, 20, 45, 70]), [0.3, -0.3, 0.3, -0.3], atol=1e-12)
@@ -102,7 +102,7 @@ def test_closed_loop_keeps_constraints_and_safe_sets_under_the_worst_admissible_
         return tuple(b if z[3 * j + 1] >= 0 else -b for j, b in enumerate(bound))
 
     for w in (None, push_out):
-        traj = case.run(design, params, "ism", disturbance=w)
+        traj = case.run(design, params, controller="ism", disturbance=w)
         assert not traj.diverged
         assert np.max(case.constraints(params).max_constraint(traj.x)) <= 1.0
         for j, group in enumerate(("xy", "xy", "theta")):
@@ -115,7 +115,7 @@ def test_closed_loop_keeps_constraints_and_safe_sets_under_the_worst_admissible_
 
 def test_tracks_a_constant_reference_to_a_small_neighbourhood(case, design):
     params = case.parse({"ref_phi": 0.0, "t_final": 60.0})
-    traj = case.run(design, params, "ism")
+    traj = case.run(design, params, controller="ism")
     err = case.errors(traj, params)
     assert np.max(np.abs(err[-1000:])) < 0.01
     assert np.max(np.abs(err[: traj.t.size // 10, 0])) > 0.5  # it did have to travel
@@ -210,3 +210,16 @@ def test_figures_23_to_30(case):
             "fig30_theta",
         ]
     )
+
+
+def test_explore_panel_shows_the_certificate_state(case):
+    from ccbook.views.plotting import agg_figure
+
+    params = case.parse({"t_final": 2.0})
+    fig = agg_figure(figsize=(8.4, 3.0))
+    artists = case.explore_figure(fig, params)
+    assert "CERTIFIED" in case.explore_render(artists, case.explore_compute(params))
+    text = case.explore_render(artists, case.explore_compute(case.parse({"t_final": 2.0, "v_max": 4.0})))
+    assert "NOT certified: coriolis_bound" in text
+    with pytest.raises(InfeasibleDesign):
+        case.explore_compute(case.parse({"t_final": 2.0, "gamma": 100.0}))

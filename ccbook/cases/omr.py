@@ -23,10 +23,11 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
+from ccbook.cases.omr_hypotheses import coupling_checks
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.decoupled import combine, coordinate_bound
+from ccbook.lmi.record import Design
+from ccbook.methods.ism.decoupled import combine
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.decoupled import Decoupled
@@ -102,7 +103,7 @@ class OmrCase(OmrViews, Case):
         """r1, r2, r3 of section 6.4 for the amplitude and timing in ``params``."""
         steps = ch6.REFERENCE["steps"]
         return tuple(
-            TanhSteps(params["ref_amp"], params["ref_omega"], params["ref_phi"], steps[axis])
+            TanhSteps(params["ref_amp"], params["ref_omega"], params["ref_phi"], steps=steps[axis])
             for axis in ("x", "y", "theta")
         )
 
@@ -171,61 +172,57 @@ class OmrCase(OmrViews, Case):
         if fresh or key not in self._designers:
             A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
             built = IsmDesign(
-                A, B, C, self.polytope(params, group), _UNCERTAINTY, form=form, name=f"omr-{group}"
+                A,
+                B,
+                C,
+                polytope=self.polytope(params, group),
+                uncertainty=_UNCERTAINTY,
+                form=form,
+                name=f"omr-{group}",
             )
             if fresh:
                 return built
             self._designers[key] = built
         return self._designers[key]
 
-    def _solve(self, params, form, solver, fresh) -> Design:
-        designs = {}
-        for group in ("xy", "theta"):
-            d = self.group_data(params, group)
-            designs[group] = self.designer(params, group, form, fresh).solve(
-                d["u_max"], d["w_bar"], d["delta_bar"], d["r"], d["alpha"], params["gamma"], d["z0"],
-                params["split"], d["u_Imax"], solver=solver,
-            )  # fmt: skip
-        checks = self.coupling_checks(params, designs)
-        return combine(self.name, form, designs, checks, params)
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The two polytopes (95): they are constants of the compiled LMIs."""
+        return tuple(tuple(self.polytope(params, g).b.ravel()) for g in ("xy", "theta"))
 
-    def coupling_checks(self, params, designs: Mapping[str, Design]) -> dict[str, Check]:
-        """The hypotheses across axes: the Coriolis bound on the safe sets, and |w_j| ≤ w̄_j."""
-        v_cert = coordinate_bound(designs["xy"], 1)
-        omega_cert = coordinate_bound(designs["theta"], 1)
-        needed = self.model.coriolis_bound(v_cert, omega_cert)
-        assumed = self.model.coriolis_bound(params["v_c"], params["omega_c"])
-        applied = OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"]).bounds()
-        bound = np.array([params["w_bar_xy"], params["w_bar_xy"], params["w_bar_theta"]])
-        return {
-            "coriolis_bound": Check(
-                "coriolis_bound",
-                needed <= assumed * (1 + 1e-9),
-                needed,
-                f"a2·max|q̇|·max|θ̇| over ℰ(R_xy), ℰ(R_θ) = a2·{v_cert:.4g}·{omega_cert:.4g} ≤ "
-                f"a2·v_c·ω_c = {assumed:.4g}, the Coriolis part of w̄_xy",
-            ),
-            "perturbation_bound": Check(
-                "perturbation_bound",
-                bool(np.all(applied <= bound * (1 + 1e-12))),
-                float(np.max(applied - bound)),
-                "sup|w_j(t)| − w̄_j ≤ 0 for the applied w1, w2, w3 (Assumption 8)",
-            ),
-        }
+    def build_problem(
+        self, params: Mapping[str, Any], form: str, fresh: bool = False
+    ) -> dict[str, IsmDesign]:
+        """The compiled design of each group (``fresh``: build both again, keep nothing)."""
+        return {g: self.designer(params, g, form, fresh) for g in ("xy", "theta")}
+
+    def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
+        """Solve both groups (Theorem 1 each) and add the hypotheses across axes."""
+        designs = {}
+        for group, designer in problem.items():
+            d = self.group_data(params, group)
+            designs[group] = designer.solve(
+                d["u_max"], d["w_bar"], d["delta_bar"], r=d["r"], alpha=d["alpha"], gamma=params["gamma"],
+                z0=d["z0"], split=params["split"], u_Imax=d["u_Imax"], solver=solver,
+            )  # fmt: skip
+        checks = coupling_checks(self.model, params, designs)
+        return combine(self.name, form, designs, checks=checks, params=params)
 
     def design(self, params, form=None, solver="CLARABEL") -> Design:
         """Re-solve the two compiled group designs and combine them with the coupling checks."""
         params = self.parse(params)
-        return self._solve(params, self.check_form(form or params["form"]), solver, fresh=False)
+        form = self.check_form(form or params["form"])
+        return self.solve_problem(self.build_problem(params, form), params, form, solver)
 
     def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
         """Build both cvxpy problems again and solve."""
         params = self.parse(params)
-        return self._solve(params, self.check_form(form or params["form"]), solver, fresh=True)
+        form = self.check_form(form or params["form"])
+        return self.solve_problem(self.build_problem(params, form, fresh=True), params, form, solver)
 
     # simulation -------------------------------------------------------------------------------
-    def controller(self, design: Design, params: Mapping[str, Any], name: str) -> Decoupled:
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None) -> Decoupled:
         """Three laws (14) side by side, x and y with the xy gains, θ with its own."""
+        name = self.check_controller(name)
         laws = []
         for axis in ("x", "y", "theta"):
             group = _AXIS_GROUP[axis]
@@ -233,8 +230,8 @@ class OmrCase(OmrViews, Case):
             gain = d.gain(_group(design, group))
             laws.append(
                 IsmController(
-                    design.matrices[f"K_{group}"], d.G, d.Abar, d.Bbar, d.F, 0.0,
-                    design.scalars[f"u0max_{group}"], gain, params["dt"], name, params["tau"],
+                    design.matrices[f"K_{group}"], d.G, d.Abar, Bbar=d.Bbar, F=d.F, r=0.0, gain=gain,
+                    u0max=design.scalars[f"u0max_{group}"], dt=params["dt"], mode=name, tau=params["tau"],
                 )
             )  # fmt: skip
         return Decoupled(laws, (3, 3, 3), ("x", "y", "theta"))
@@ -242,16 +239,23 @@ class OmrCase(OmrViews, Case):
     def plant(self, params: Mapping[str, Any]) -> OmrPlant:
         """The full robot (91a) with the references and the actuator limits."""
         tau = (params["tau_max_xy"], params["tau_max_xy"], params["tau_max_theta"])
-        return OmrPlant(self.model, self.references(params), tau, params["delta_I"])
+        return OmrPlant(self.model, self.references(params), tau, delta_I=params["delta_I"])
 
-    def run(self, design, params, controller, z0=None, disturbance=None):
-        """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``z0``)."""
-        if z0 is None:
-            x0, y0, th0 = params["z0"]
-            z0 = (x0, 0.0, 0.0, y0, 0.0, 0.0, th0, 0.0, 0.0)
-        w = disturbance or OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"])
-        law = self.controller(design, params, controller)
-        return simulate(self.plant(params), law, z0, params["t_final"], params["dt"], w)
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None) -> OmrPerturbation:
+        """w1, w2, w3 of section 6.4, scaled by ``w_scale``."""
+        return OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"])
+
+    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
+        """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``x0``)."""
+        if x0 is None:
+            px, py, pt = params["z0"]
+            x0 = (px, 0.0, 0.0, py, 0.0, 0.0, pt, 0.0, 0.0)
+        law = controller if controller is not None and not isinstance(controller, str) else None
+        law = law or self.controller(design, params, controller)
+        w = self.disturbance(params, design) if disturbance is None else disturbance
+        return simulate(
+            self.plant(params), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w
+        )
 
     def errors(self, traj, params) -> np.ndarray:
         """e_j = r_j − q_j, shape (N, 3)."""
@@ -263,7 +267,7 @@ class OmrCase(OmrViews, Case):
         params = self.parse(params)
         name = self.check_controller(controller or params["controller"])
         design = design or self.design(params)
-        traj = self.run(design, params, name)
+        traj = self.run(design, params, controller=name)
         err = self.errors(traj, params)
         tau = [params["tau_max_xy"], params["tau_max_xy"], params["tau_max_theta"]]
         out = metrics(traj, self.constraints(params), tau, error=err)

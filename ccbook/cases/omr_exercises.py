@@ -21,7 +21,7 @@ def certified(case, params: Mapping[str, Any], **changes) -> bool:
         return False
 
 
-def _threshold(case, params, key: str, value, what: str) -> str:
+def _threshold(case, params, key: str, *, value, what: str) -> str:
     if value is None:
         return f"{what}: not attempted yet"
     value = float(value)
@@ -38,15 +38,15 @@ def _threshold(case, params, key: str, value, what: str) -> str:
 
 def check_largest_delta(case, params, value) -> str:
     """Exercise 1: the largest damping uncertainty δ_I (to 1 %) with a certified design."""
-    return _threshold(case, params, "delta_I", value, "exercise 1")
+    return _threshold(case, params, "delta_I", value=value, what="exercise 1")
 
 
 def check_largest_amplitude(case, params, value) -> str:
     """Exercise 2: the largest reference amplitude A (to 1 %) with a certified design."""
-    return _threshold(case, params, "ref_amp", value, "exercise 2")
+    return _threshold(case, params, "ref_amp", value=value, what="exercise 2")
 
 
-def check_fast_robot(case, params, v_c, alpha_xy) -> str:
+def check_fast_robot(case, params, v_c, *, alpha_xy) -> str:
     """Exercise 3: (v_c, α_xy) that certify the design when the velocity bound is v_max = 4 m/s."""
     if v_c is None or alpha_xy is None:
         return "exercise 3: not attempted yet"

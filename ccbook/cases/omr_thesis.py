@@ -20,7 +20,7 @@ from ccbook.thesis import ch6
 __all__ = ["printed_check", "printed_rows"]
 
 
-def printed_check(case, params: Mapping[str, Any], group: str, form: str) -> dict[str, Any]:
+def printed_check(case, params: Mapping[str, Any], group: str, *, form: str) -> dict[str, Any]:
     """Margins of (23) and set checks for the printed numbers of one group, in one form.
 
     Returns
@@ -35,8 +35,9 @@ def printed_check(case, params: Mapping[str, Any], group: str, form: str) -> dic
     X1, X2 = np.linalg.inv(printed["R"]), np.linalg.inv(printed["P"])
     d = case.group_data(params, group)
     margins, _ = aem.check_printed(
-        X1, X2, printed["K"] @ X1, printed["delta"], data["tau_Lmax"], printed["gamma"], d["r"], 0.0, d["z0"]
-    )
+        X1, X2, printed["K"] @ X1, delta=printed["delta"], u0max=data["tau_Lmax"], gamma=printed["gamma"],
+        r=d["r"], dbar=0.0, z0=d["z0"],
+    )  # fmt: skip
     record = Design(
         "printed",
         form,
@@ -58,7 +59,7 @@ def printed_rows(case, params: Mapping[str, Any] | None = None) -> list[dict[str
     rows = []
     for group in ("xy", "theta"):
         for form in ("thesis", "valid"):
-            out = printed_check(case, params or {}, group, form)
+            out = printed_check(case, params or {}, group, form=form)
             failed = [m.name for m in out["margins"].values() if not m.passed]
             failed += [c.name for c in out["checks"].values() if not c.passed]
             rows.append(

@@ -119,7 +119,7 @@ class TanhSteps:
         s_k = ±1 and the multiple n_k of ϕ; c = 1 as printed.
     """
 
-    def __init__(self, amplitude: float, omega: float, phi: float, steps):
+    def __init__(self, amplitude: float, omega: float, phi: float, *, steps):
         if not math.isfinite(amplitude):
             raise InvalidInput("amplitude", amplitude, "must be finite")
         if not math.isfinite(omega) or omega <= 0:
@@ -215,7 +215,7 @@ class OmrPlant:
 
     n, p, q = 9, 3, 3
 
-    def __init__(self, model: OmrModel, references, tau_max, delta_I: float = 0.0):
+    def __init__(self, model: OmrModel, references, tau_max, *, delta_I: float = 0.0):
         self.model = model
         self.references = tuple(references)
         if len(self.references) != 3 or not all(callable(ref) for ref in self.references):

@@ -41,7 +41,7 @@ class OmrViews:
         plotting.plot_polytope(ax, box, coords=(0, 1))
         plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R) (shadow)")
         plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r) (shadow)")
-        plotting.plot_phase(ax, _block(traj, j), (0, 1), box, lw=0.8)
+        plotting.plot_phase(ax, _block(traj, j), (0, 1), polytope=box, lw=0.8)
         ax.set_xlabel(qlabel)
         ax.set_ylabel(vlabel)
         ax.legend(fontsize=8, loc="upper right")
@@ -51,7 +51,7 @@ class OmrViews:
         j, group, _, _ = _AXES[axis]
         fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
         tau_max = params[f"tau_max_{group}"]
-        plotting.plot_control(ax, traj.t, traj.u[:, j], tau_max, label=f"τ_{j + 1}")
+        plotting.plot_control(ax, traj.t, traj.u[:, j], u_max=tau_max, label=f"τ_{j + 1}")
         for key, name, color in (("u_0", "L", plotting.ATTRACTIVE), ("u_I", "I", "#9467bd")):
             signal = traj.signals.get(f"{key}[{axis}]")
             if signal is not None:
@@ -64,7 +64,7 @@ class OmrViews:
         j, group, qlabel, _ = _AXES[axis]
         fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
         ref = self.references(params)[j]
-        plotting.plot_state(ax, traj, 3 * j, self.constraints(params), label=qlabel.split()[0])
+        plotting.plot_state(ax, traj, 3 * j, polytope=self.constraints(params), label=qlabel.split()[0])
         ax.plot(plotting.decimate(traj.t), plotting.decimate(ref.values(traj.t)), label="reference", **_REF)
         ax.set_ylabel(qlabel)
         ax.legend(fontsize=8)
@@ -76,7 +76,7 @@ class OmrViews:
         plotting.plot_polytope(ax, box, coords=(0, 3))
         refs = self.references(params)
         ax.plot(refs[0].values(traj.t), refs[1].values(traj.t), label="reference", **_REF)
-        plotting.plot_phase(ax, traj, (0, 3), box, lw=1.0)
+        plotting.plot_phase(ax, traj, (0, 3), polytope=box, lw=1.0)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_aspect("equal")
@@ -87,7 +87,7 @@ class OmrViews:
         """Counterparts of Figures 23–30 for the default (valid, certified) design and the ISM law."""
         params = self.parse(params)
         design = self.design(params)
-        traj = self.run(design, params, params["controller"])
+        traj = self.run(design, params, controller=params["controller"])
         return {
             "fig23_sets_x": self._fig_sets(design, params, traj, "x"),
             "fig24_sets_theta": self._fig_sets(design, params, traj, "theta"),
@@ -103,7 +103,7 @@ class OmrViews:
     def explore_compute(self, params):
         """Design and the run of the selected controller."""
         design = self.design(params)
-        traj = self.run(design, params, params["controller"])
+        traj = self.run(design, params, controller=params["controller"])
         return {"design": design, "traj": traj, "params": dict(params), "errors": self.errors(traj, params)}
 
     def explore_figure(self, fig, params):
@@ -137,7 +137,7 @@ class OmrViews:
             plotting.plot_polytope(ax_p, box, coords=(0, 3)),
             plotting.plot_polytope(ax_s, self.polytope(params, "xy"), coords=(0, 1)),
         ]
-        artists["path"] = plotting.plot_phase(ax_p, traj, (0, 3), box, artists=artists["path"], lw=1)
+        artists["path"] = plotting.plot_phase(ax_p, traj, (0, 3), polytope=box, artists=artists["path"], lw=1)
         t = plotting.decimate(traj.t)
         if artists["err"] is None:
             artists["err"] = [
@@ -153,7 +153,7 @@ class OmrViews:
             ax_s, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
         )
         artists["zx"] = plotting.plot_phase(
-            ax_s, _block(traj, 0), (0, 1), self.polytope(params, "xy"), artists=artists["zx"], lw=0.8
+            ax_s, _block(traj, 0), (0, 1), polytope=self.polytope(params, "xy"), artists=artists["zx"], lw=0.8
         )
         for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
             ax.set_xlabel(xl)

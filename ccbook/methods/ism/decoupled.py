@@ -33,6 +33,7 @@ def combine(
     name: str,
     form: str,
     designs: Mapping[str, Design],
+    *,
     checks: Mapping[str, Check] | None = None,
     params: Mapping | None = None,
 ) -> Design:
