@@ -223,3 +223,22 @@ def test_explore_panel_shows_the_certificate_state(case):
     assert "NOT certified: coriolis_bound" in text
     with pytest.raises(InfeasibleDesign):
         case.explore_compute(case.parse({"t_final": 2.0, "gamma": 100.0}))
+
+
+def test_falsify_finds_no_violation_of_the_certified_design(case, design):
+    from ccbook.falsify import falsify
+
+    report = falsify(case, runs=9, params={"t_final": 1.0}, design=design)
+    assert report["certified"] and report["runs"] == 9
+    assert sum(report["violations"].values()) == 0
+    model = case.falsify_model(case.parse({"t_final": 1.0}), design)
+    starts = model.starts(np.random.default_rng(0), 50)
+    assert np.allclose(model.level(starts), 1.0) and np.all(starts[:, 9] == 0)  # product-set boundary
+    X = np.vstack([model.x0, starts])
+    assert np.allclose(model.rhs(X, np.zeros((51, 3)), np.zeros((51, 3)), np.zeros((51, 1)))[:, 9], 1.0)
+
+
+def test_cli_falsify(capsys):
+    assert main(["falsify", "omr", "--runs", "3", "--set", "t_final=0.5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["case"] == "omr" and out["certified"] is True

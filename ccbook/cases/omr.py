@@ -23,11 +23,12 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
+from ccbook.cases.omr_batch import omr_model
 from ccbook.cases.omr_hypotheses import coupling_checks
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.decoupled import combine
+from ccbook.methods.ism.decoupled import combine, part
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.decoupled import Decoupled
@@ -227,7 +228,7 @@ class OmrCase(OmrViews, Case):
         for axis in ("x", "y", "theta"):
             group = _AXIS_GROUP[axis]
             d = self.designer(params, group, design.form)
-            gain = d.gain(_group(design, group))
+            gain = d.gain(part(design, group))
             laws.append(
                 IsmController(
                     design.matrices[f"K_{group}"], d.G, d.Abar, Bbar=d.Bbar, F=d.F, r=0.0, gain=gain,
@@ -257,6 +258,10 @@ class OmrCase(OmrViews, Case):
             self.plant(params), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w
         )
 
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.omr_batch.omr_model`)."""
+        return omr_model(self, params, design)
+
     def errors(self, traj, params) -> np.ndarray:
         """e_j = r_j − q_j, shape (N, 3)."""
         refs = self.references(params)
@@ -283,13 +288,6 @@ class OmrCase(OmrViews, Case):
         }
         out["certified"] = design.certified
         return traj, out
-
-
-def _group(design: Design, group: str) -> Design:
-    """The scalars of one group as a Design (for :meth:`IsmDesign.gain`)."""
-    suffix = f"_{group}"
-    scalars = {k[: -len(suffix)]: v for k, v in design.scalars.items() if k.endswith(suffix)}
-    return Design(name=design.name, form=design.form, matrices={}, scalars=scalars)
 
 
 def _levels(z: np.ndarray, R: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Check, Design
 
-__all__ = ["combine", "coordinate_bound"]
+__all__ = ["combine", "part", "coordinate_bound"]
 
 
 def coordinate_bound(design: Design, index: int) -> float:
@@ -79,4 +79,16 @@ def combine(
         margins=margins,
         checks=out_checks,
         params=dict(params or {}),
+    )
+
+
+def part(design: Design, group: str) -> Design:
+    """The matrices and scalars of one group of a :func:`combine`-d design (``K_xy`` → ``K``)."""
+    suffix = f"_{group}"
+
+    def strip(mapping):
+        return {k[: -len(suffix)]: v for k, v in mapping.items() if k.endswith(suffix)}
+
+    return Design(
+        name=design.name, form=design.form, matrices=strip(design.matrices), scalars=strip(design.scalars)
     )
