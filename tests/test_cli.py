@@ -104,3 +104,31 @@ def test_bench_reports_every_figure(capsys):
     ):
         assert row[key] > 0
     assert report["engine"]["simulate_ms"] > 0
+
+
+def test_design_text_names_the_verdict_and_every_hypothesis(capsys):
+    assert main(["design", "saturation-demo"]) == 0
+    out = capsys.readouterr().out
+    assert "CERTIFIED" in out.splitlines()[0] and "NOT CERTIFIED" not in out
+    for name in ("LMI decrease", "sector_region", "x0_in_safe_set", "safe_set_in_constraints"):
+        assert f"ok    {name}:" in out
+
+
+def test_solved_but_not_certified_exits_4_with_the_failed_hypothesis(capsys):
+    # the printed (23a) is solved, but the valid (23a) fails at its point
+    assert main(["design", "pendulum", "--set", "form=thesis", "--json"]) == 4
+    out = json.loads(capsys.readouterr().out)
+    assert out["feasible"] is True and out["certified"] is False
+    rows = {h["name"]: h for h in out["hypotheses"]}
+    assert set(rows["x0_in_safe_set"]) == {"name", "passed", "value", "meaning"}
+    assert not rows["valid (23a) at the printed-form point"]["passed"]
+    assert main(["design", "pendulum", "--set", "form=thesis"]) == 4
+    first = capsys.readouterr().out.splitlines()[0]
+    assert "NOT CERTIFIED" in first and "valid (23a) at the printed-form point" in first
+    # every case: 0 exactly when certified, 4 when solved but not certified
+    from ccbook import get_case
+
+    case = get_case("ip-example")
+    certified = case.design(case.parse({})).certified
+    assert main(["design", "ip-example"]) == (0 if certified else 4)
+    assert ("NOT CERTIFIED" in capsys.readouterr().out) is not certified

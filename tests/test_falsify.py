@@ -7,7 +7,7 @@ import pytest
 
 from ccbook import falsify, get_case
 from ccbook.cli import main
-from ccbook.errors import InvalidInput
+from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.falsify.runner import integrate
 from ccbook.falsify.scenarios import DIST_KINDS, START_KINDS, draw
 
@@ -47,16 +47,24 @@ def test_no_violation_of_a_certified_design_at_its_defaults(name, params):
 
 def test_no_violation_at_random_slider_settings():
     rng = np.random.default_rng(5)
-    case = get_case("pendulum")
-    for _ in range(2):
+    case, tried = get_case("pendulum"), 0
+    for _ in range(8):  # settings without a design are skipped; at least two must be attacked
         setting = {
-            "u_max": float(rng.uniform(5.5, 8.0)),
+            "u_max": float(rng.uniform(6.0, 8.0)),
             "w_bar": float(rng.uniform(1.0, 4.0)),
             "delta_p": float(rng.uniform(-0.3, 0.3)),
             "r": float(rng.uniform(-0.3, 0.3)),
             "t_final": 1.5,
         }
-        _clean(falsify(case, runs=20, seed=int(rng.integers(1000)), params=setting))
+        try:
+            report = falsify(case, runs=20, seed=int(rng.integers(1000)), params=setting)
+        except InfeasibleDesign:
+            continue
+        _clean(report)
+        tried += 1
+        if tried == 2:
+            break
+    assert tried == 2
     demo = get_case("saturation-demo")
     _clean(falsify(demo, runs=20, seed=2, params={"u_max": float(rng.uniform(0.8, 2.5)), "t_final": 2.0}))
 

@@ -31,7 +31,8 @@ def valid():
 
 def test_valid_design_is_rechecked_and_meets_its_set_checks(valid):
     _, _, design = valid
-    assert design.certified and design.form == "valid"
+    # every set check passes except the unsaturated hold Lemma 8 needs (|Kx| ≤ u_max is not imposed here)
+    assert design.feasible and design.form == "valid" and design.failures() == ["hold_unsaturated"]
     assert {f"(70a)[{j}]" for j in range(4)} <= set(design.margins)
     assert all(m.max_eig <= m.bound for m in design.margins.values())
     R, P = design.matrices["R"], design.matrices["P"]
@@ -55,7 +56,7 @@ def test_resolving_with_new_parameters_changes_the_design(valid):
         x_bar=wider,
         x0=X0,
     )
-    assert other.certified
+    assert other.feasible and set(other.failures()) <= {"hold_unsaturated"}
     assert other.scalars["volume"] > design.scalars["volume"]
 
 
@@ -140,3 +141,13 @@ def test_bad_solve_arguments(valid, change, argument):
     with pytest.raises(InvalidInput) as info:
         designer.solve(**args)
     assert info.value.argument == argument
+
+
+def test_the_input_bound_lmi_keeps_the_hold_unsaturated():
+    designer = Lemma7Design(A0, B, D, polytope=Polytope.box((2.0, 1.0)), vertices=4, input_bound=True)
+    box = (1.4, 0.7)
+    design = designer.solve(
+        et_example_lpv(box).vertex_systems(), 4.0, 0.1, gamma=0.1, delta=0.4486, p_ratio=1.5, x_bar=box, x0=X0
+    )
+    assert design.certified and design.checks["hold_unsaturated"].value <= 1.0
+    assert "|Kx| ≤ u_max" in design.margins

@@ -51,11 +51,16 @@ def compile_lemmas(form: str, x_bar, input_bound: bool = False) -> dict:
     }
 
 
-def _lemma7(obj, verts, model, *, p, box, form, solver):
-    """Lemma 7, then (valid form) up to ``threshold_rounds`` re-solves with the x(0) ball (module notes)."""
+def _lemma7(objects, verts, model, *, p, box, form, solver):
+    """Lemma 7, then (valid form) up to ``threshold_rounds`` re-solves with the x(0) ball (module notes).
+
+    The ball variant is compiled on first use and kept in ``objects`` (key ``"lemma7 ball"``).
+    """
+    obj = objects["lemma7"]
 
     def solve(ball):
-        return obj.solve(
+        design = obj if ball == 0.0 else ball_design
+        return design.solve(
             verts,
             p["u_max"],
             p["w_max"],
@@ -65,12 +70,24 @@ def _lemma7(obj, verts, model, *, p, box, form, solver):
             x_bar=box,
             x0=p["x0"],
             solver=solver,
-            x0_ball=ball,
+            **({"x0_ball": ball} if ball else {}),
         )
 
     l7 = solve(0.0)
-    if form != "valid":
+    if form != "valid" or not p.get("threshold_rounds"):
         return l7
+    if "lemma7 ball" not in objects:
+        objects["lemma7 ball"] = Lemma7Design(
+            obj.A0,
+            obj.B,
+            obj.D,
+            polytope=obj.polytope,
+            vertices=obj.count,
+            form=obj.form,
+            input_bound=obj.input_bound,
+            x0_ball=True,
+        )
+    ball_design = objects["lemma7 ball"]
     for _ in range(int(p.get("threshold_rounds", 0))):
         eps = excursion_radius(
             model.vertex_systems(),
@@ -91,7 +108,7 @@ def _lemma7(obj, verts, model, *, p, box, form, solver):
 
 
 def chain(
-    objects: Mapping[str, Any],
+    objects: dict,
     p: Mapping[str, Any],
     form: str,
     *,
@@ -107,7 +124,7 @@ def chain(
     box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
     model = et_example_lpv(box)
     verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
-    l7 = _lemma7(objects["lemma7"], verts, model, p=p, box=box, form=form, solver=solver)
+    l7 = _lemma7(objects, verts, model, p=p, box=box, form=form, solver=solver)
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
     l8 = objects["lemma8"].solve(
         verts, K, R, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"], w_max=p["w_max"], solver=solver

@@ -49,7 +49,7 @@ import numpy as np
 from ccbook.core.intervals import require_metzler
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.conditions import inside_polytope, sector_region
+from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, diagonal, he
 from ccbook.lmi.record import Design
 from ccbook.methods.sampled.safe_set import lemma7_checks
@@ -80,6 +80,8 @@ class Lemma7Design:
         Margin of the strict LMIs (see :mod:`ccbook.lmi.program`).
     input_bound : bool
         Impose |Kx| ≤ u_max on ℰ(R) (module notes), so that Lemma 8 covers the saturated hold.
+    x0_ball : bool
+        Replace x0 ∈ ℰ(R) by the ball of radius ``solve(x0_ball=ε)`` around x0 inside ℰ(R).
     """
 
     name = "Lemma 7"
@@ -95,6 +97,7 @@ class Lemma7Design:
         form: str = "valid",
         margin=1e-6,
         input_bound: bool = False,
+        x0_ball: bool = False,
     ):
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
@@ -106,6 +109,7 @@ class Lemma7Design:
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
         self.polytope, self.form, self.input_bound = polytope, form, bool(input_bound)
+        self.x0_ball = bool(x0_ball)
         self.count = int(vertices)
         p, q = self.B.shape[1], self.D.shape[1]
         var = {
@@ -113,8 +117,9 @@ class Lemma7Design:
             "Y": cp.Variable((p, n), name="Y"),
             "Z": cp.Variable((p, n), name="Z"),
             "M": cp.Variable((n, n), symmetric=True, name="M"),
-            "lx": cp.Variable(name="lambda_x0"),
         }
+        if self.x0_ball:
+            var["lx"] = cp.Variable(name="lambda_x0")
         par = {f"A{j}": cp.Parameter((n, n), name=f"A{j}") for j in range(self.count)}
         par.update(
             u2=cp.Parameter(p, pos=True, name="u_max^2"),
@@ -124,8 +129,9 @@ class Lemma7Design:
             gc=cp.Parameter(pos=True, name="gamma/c"),
             box2=cp.Parameter(n, pos=True, name="x_bar^2"),
             x0=cp.Parameter((n, 1), name="x0"),
-            ball=cp.Parameter(nonneg=True, name="x0 ball radius"),
         )
+        if self.x0_ball:
+            par["ball"] = cp.Parameter(nonneg=True, name="x0 ball radius")
         self.lmis = self._lmis(n, p, q)
         self.program = LmiProgram(
             self.name, var, par, lmis=self.lmis, objective=lambda v: cp.log_det(v["X1"]), margin=margin
@@ -160,19 +166,24 @@ class Lemma7Design:
             Lmi("X1 ≻ 0", lambda v: v["X1"], positive=True),
             *inside_polytope(b, label="(70e)"),
             Lmi("box", lambda v: diagonal(v["X1"]) - v["box2"], strict=False, elementwise=True),
-            Lmi(
-                "x0",
-                lambda v: block(
-                    [
-                        [v["X1"], v["x0"], v["ball"] * np.eye(n)],
-                        [None, 1.0 - v["lx"], np.zeros((1, n))],
-                        [None, None, v["lx"] * np.eye(n)],
-                    ]
-                ),
-                strict=False,
-                positive=True,
-            ),
         ]
+        if not self.x0_ball:
+            lmis.append(contains_point("x0", label="x0"))
+        else:
+            lmis.append(
+                Lmi(
+                    "x0 ball",
+                    lambda v: block(
+                        [
+                            [v["X1"], v["x0"], v["ball"] * np.eye(n)],
+                            [None, 1.0 - v["lx"], np.zeros((1, n))],
+                            [None, None, v["lx"] * np.eye(n)],
+                        ]
+                    ),
+                    strict=False,
+                    positive=True,
+                )
+            )
         if self.input_bound:
             lmis += sector_region(p, Z="Y", label="|Kx| ≤ u_max")
         return lmis
@@ -209,7 +220,8 @@ class Lemma7Design:
         x0 : array_like (n,)
             Initial state, required in ℰ(R).
         x0_ball : float
-            Radius ε ≥ 0 of the ball around x0 required inside ℰ(R) (x0 ∈ ℰ(R) − ℰ(R_s)).
+            Radius ε ≥ 0 of the ball around x0 required inside ℰ(R) (x0 ∈ ℰ(R) − ℰ(R_s)); only for a
+            design built with ``x0_ball=True`` (otherwise the LMI is x0 ∈ ℰ(R)).
 
         Raises
         ------
@@ -240,8 +252,11 @@ class Lemma7Design:
             gc=gamma / p_ratio,
             box2=box**2,
             x0=x0.reshape(n, 1),
-            ball=float(x0_ball),
         )
+        if self.x0_ball:
+            values["ball"] = float(x0_ball)
+        elif x0_ball:
+            raise InvalidInput("x0_ball", x0_ball, "needs a design built with x0_ball=True")
         params = {
             "u_max": lim.tolist(),
             "w_max": w_max,
