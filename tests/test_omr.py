@@ -253,3 +253,13 @@ def test_exercise_checkers_test_a_property_of_the_answer(case):
     assert check_largest_delta(case, params, 0.03).startswith("too small")
     assert check_fast_robot(case, params, 4.0, alpha_xy=30.0) == "correct"
     assert check_fast_robot(case, params, 3.0, alpha_xy=60.0) == "not certified: coriolis_bound"
+
+
+def test_decoupled_without_signals_gives_the_same_run(case, design):
+    params = case.parse({"t_final": 1.0})
+    quiet = case.controller(design, params, "ism", record=False)
+    assert not hasattr(quiet, "signals")
+    a = case.run(design, params, controller="ism")
+    b = case.run(design, params, controller=quiet)
+    np.testing.assert_array_equal(a.x, b.x)
+    assert "u_I[theta]" in a.signals and not b.signals

@@ -221,8 +221,10 @@ class OmrCase(OmrViews, Case):
         return self.solve_problem(self.build_problem(params, form, fresh=True), params, form, solver)
 
     # simulation -------------------------------------------------------------------------------
-    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None) -> Decoupled:
-        """Three laws (14) side by side, x and y with the xy gains, θ with its own."""
+    def controller(
+        self, design: Design, params, name: str | None = None, *, record: bool = True
+    ) -> Decoupled:
+        """Three laws (14) side by side, x and y with the xy gains, θ with its own (``record``: signals)."""
         name = self.check_controller(name)
         laws = []
         for axis in ("x", "y", "theta"):
@@ -235,7 +237,7 @@ class OmrCase(OmrViews, Case):
                     u0max=design.scalars[f"u0max_{group}"], dt=params["dt"], mode=name, tau=params["tau"],
                 )
             )  # fmt: skip
-        return Decoupled(laws, (3, 3, 3), ("x", "y", "theta"))
+        return Decoupled(laws, (3, 3, 3), ("x", "y", "theta"), record=record)
 
     def plant(self, params: Mapping[str, Any]) -> OmrPlant:
         """The full robot (91a) with the references and the actuator limits."""

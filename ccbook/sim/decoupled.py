@@ -25,6 +25,9 @@ class Decoupled:
     names : sequence of str
         Suffix of each controller's signals: ``"u_0"`` of the controller named ``"x"`` is
         recorded as ``"u_0[x]"``.
+    record : bool
+        Expose the controllers' signals (default). ``False`` exposes none, so the engine records
+        nothing per step (about a third faster for the OMR's three laws).
 
     Examples
     --------
@@ -34,7 +37,9 @@ class Decoupled:
     (1.0, 8.0)
     """
 
-    def __init__(self, controllers: Sequence, sizes: Sequence[int], names: Sequence[str]):
+    def __init__(
+        self, controllers: Sequence, sizes: Sequence[int], names: Sequence[str], *, record: bool = True
+    ):
         self.controllers, self.names = tuple(controllers), tuple(names)
         sizes = tuple(int(s) for s in sizes)
         if not (len(self.controllers) == len(sizes) == len(self.names)) or any(s <= 0 for s in sizes):
@@ -43,16 +48,26 @@ class Decoupled:
         self.blocks = tuple(slice(a, a + s) for a, s in zip(starts, sizes))
         self.n = sum(sizes)
         self._keys = tuple({} for _ in self.controllers)  # signal name → suffixed name, built once
+        self.record = bool(record)  # without it there is no ``signals`` attribute: nothing is recorded
         self.reset()
 
     def reset(self) -> None:
         """Reset every controller."""
         for law in self.controllers:
             law.reset()
-        self.signals = {}
+        if self.record:
+            self.signals = {}
+
+    def _inputs(self, t: float, x: tuple) -> tuple:
+        out = []
+        for law, block in zip(self.controllers, self.blocks):
+            out += law(t, x[block])
+        return tuple(out)
 
     def __call__(self, t: float, x: tuple) -> tuple:
         """Concatenate the blocks' inputs (the controller protocol)."""
+        if not self.record:
+            return self._inputs(t, x)
         out = []
         signals = {}
         for law, block, name, keys in zip(self.controllers, self.blocks, self.names, self._keys):

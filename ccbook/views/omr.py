@@ -101,9 +101,10 @@ class OmrViews:
 
     # Explore panel ------------------------------------------------------------------------------
     def explore_compute(self, params):
-        """Design and the run of the selected controller."""
+        """Design and the run of the selected controller (no per-step signals: the panel draws none)."""
         design = self.design(params)
-        traj = self.run(design, params, controller=params["controller"])
+        law = self.controller(design, params, params["controller"], record=False)
+        traj = self.run(design, params, controller=law)
         return {"design": design, "traj": traj, "params": dict(params), "errors": self.errors(traj, params)}
 
     def explore_figure(self, fig, params):
