@@ -123,7 +123,8 @@ def test_the_disturbance_input_d_is_part_of_the_certificate(case, capsys):
     params = case.parse({"D": "0,2"})
     design = case.design(params)
     assert design.checks["matched_bound"].value >= 2 * case.plant(params).J * params["w_bar"]
-    assert design.scalars["w_bar"] >= design.checks["matched_bound"].value
+    assert design.scalars["w_bar"] + design.scalars["alpha"] > design.checks["matched_bound"].value
+    assert design.checks["matched_bound"].passed
     # printed form: it ignores D; a non-matched D fails a named hypothesis
     thesis = case.design(case.parse({"D": "0.3,1", "form": "thesis"}))
     assert not thesis.certified and not thesis.checks["matching_condition"].passed

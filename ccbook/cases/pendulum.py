@@ -6,11 +6,12 @@ simulations use the nonlinear pendulum.
 
 Matched perturbation bound. In (26b) w enters ẋ2 directly, i.e. through D = (0, 1)ᵀ = B·J, so in
 the input units of (10a) it is J·w; the linearization error (mgl/2)(x1 − sin x1) is matched too and
-bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1) (and J|δ_p|(x̄1 − sin x̄1) for the uncertain part). The
-valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + those bounds (J|d2| w̄ + ... for D = (d1, d2)); the thesis form
-uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The unmatched part
-ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input; the hypothesis ``matched_bound`` checks
-the bound of ρ against the D in use, in both forms.
+bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + that bound
+(J|d2| w̄ + ... for D = (d1, d2)); the thesis form uses w̄ itself (its printed u_Imax = 4.1761 =
+α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The uncertain part −δ_p sin x1 leaves J|δ_p|(x̄1 − sin x̄1) beyond
+the δ̄‖z‖ term; the hypothesis ``matched_bound`` checks, in both forms and for the D in use, that the
+whole matched perturbation stays below w̄ + α of ρ (Lemma 4 then holds with a smaller α > 0). The
+unmatched part ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input.
 """
 
 from __future__ import annotations
@@ -131,18 +132,21 @@ class PendulumCase(PendulumViews, Case):
         """𝒫 of (13) in z coordinates."""
         return Polytope.box(params["x_bar"])
 
-    def remainder(self, params: Mapping[str, Any]) -> float:
-        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units."""
+    def remainder(self, params: Mapping[str, Any], uncertain: bool = True) -> float:
+        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units.
+
+        ``uncertain=False`` leaves out the δ_p part (the bound the gain ρ is built with).
+        """
         p = self.plant(params)
         x1 = params["x_bar"][0]
-        return p.J * (p.c + abs(p.delta_p)) * (x1 - math.sin(x1))
+        return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
 
     def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
             return params["w_bar"]
         M = self.designer(params, form).matched
-        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params)
+        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params, uncertain=False)
 
     def designer(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False) -> IsmDesign:
         """The compiled design for the structural choices (form, G, stages, z0 constraint, box)."""

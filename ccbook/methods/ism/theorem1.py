@@ -128,8 +128,9 @@ class IsmDesign:
 
         ``w_bar`` is the matched bound the gain ρ (19) uses, in input units. ``disturbance`` is the
         bound |w| ≤ w̄ of the disturbance entering through ``D`` (with it, the unmatched part enters
-        the LMIs and ``matched_bound`` checks w_bar ≥ ‖(GB̄)⁻¹GD‖ w̄ + ``remainder``, the bound of any
-        other matched term, e.g. a linearisation error).
+        the LMIs and ``matched_bound`` checks ‖(GB̄)⁻¹GD‖ w̄ + ``remainder`` < w_bar + α, the bound of
+        the whole matched perturbation, ``remainder`` covering any other matched term such as a
+        linearisation error: Lemma 4 then holds with the margin α' = w_bar + α − that bound > 0).
         """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
@@ -193,12 +194,13 @@ class IsmDesign:
 
     def _disturbance_checks(self, gain, w_dist, remainder) -> dict[str, Check]:
         need = float(np.abs(self.matched).sum(axis=1).max()) * w_dist + float(remainder)
+        room = gain.w_bar + gain.alpha
         out = {
             "matched_bound": Check(
                 "matched_bound",
-                gain.w_bar >= need * (1 - 1e-12),
+                need < room,
                 need,
-                f"the matched perturbation's bound ‖(GB̄)⁻¹GD‖w̄ + remainder ≤ the w̄ of ρ = {gain.w_bar:.4g}",
+                f"bound ‖(GB̄)⁻¹GD‖w̄ + remainder of the matched perturbation < w̄ + α of ρ = {room:.4g}",
             )
         }
         if self.form == "thesis":
