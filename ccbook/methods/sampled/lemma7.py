@@ -49,7 +49,7 @@ import numpy as np
 from ccbook.core.intervals import require_metzler
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi.conditions import contains_ball, contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, diagonal, he
 from ccbook.lmi.record import Design
 from ccbook.methods.sampled.safe_set import lemma7_checks
@@ -82,6 +82,20 @@ class Lemma7Design:
         Impose |Kx| ≤ u_max on ℰ(R) (module notes), so that Lemma 8 covers the saturated hold.
     x0_ball : bool
         Replace x0 ∈ ℰ(R) by the ball of radius ``solve(x0_ball=ε)`` around x0 inside ℰ(R).
+
+    Examples
+    --------
+    The example of section 5.4 on the box 0.65·(2, 1) (four vertices), w_max = 0.3:
+
+    >>> from ccbook import EtExamplePlant, Lemma7Design, Polytope, et_example_lpv
+    >>> A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D
+    >>> lemma7 = Lemma7Design(A0, B, D, polytope=Polytope.box([2.0, 1.0]), vertices=4)
+    >>> verts = et_example_lpv((1.3, 0.65)).vertex_systems()
+    >>> design = lemma7.solve(
+    ...     verts, 2.0, 0.3, gamma=0.3, delta=0.4486, p_ratio=1.5, x_bar=(1.3, 0.65), x0=(-1.2, 0.45)
+    ... )
+    >>> design.certified
+    True
     """
 
     name = "Lemma 7"
@@ -167,23 +181,7 @@ class Lemma7Design:
             *inside_polytope(b, label="(70e)"),
             Lmi("box", lambda v: diagonal(v["X1"]) - v["box2"], strict=False, elementwise=True),
         ]
-        if not self.x0_ball:
-            lmis.append(contains_point("x0", label="x0"))
-        else:
-            lmis.append(
-                Lmi(
-                    "x0 ball",
-                    lambda v: block(
-                        [
-                            [v["X1"], v["x0"], v["ball"] * np.eye(n)],
-                            [None, 1.0 - v["lx"], np.zeros((1, n))],
-                            [None, None, v["lx"] * np.eye(n)],
-                        ]
-                    ),
-                    strict=False,
-                    positive=True,
-                )
-            )
+        lmis.append(contains_ball() if self.x0_ball else contains_point("x0", label="x0"))
         if self.input_bound:
             lmis += sector_region(p, Z="Y", label="|Kx| ≤ u_max")
         return lmis
