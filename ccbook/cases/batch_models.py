@@ -46,7 +46,7 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
     with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
     """
-    d, plant = case.designer(params, design.form), case.plant(params)
+    d, plant = case.problem(params, design.form), case.plant(params)
     mode = params["controller"] if params["controller"].startswith("ism") else "ism"
     R, r, J, c, u_max = design.matrices["R"], params["r"], plant.J, plant.c, params["u_max"]
     d1, d2 = plant.d1, plant.d2

@@ -6,17 +6,19 @@ simulations use the nonlinear pendulum.
 
 Matched perturbation bound. In (26b) w enters ẋ2 directly, i.e. through D = (0, 1)ᵀ = B·J, so in
 the input units of (10a) it is J·w; the linearization error (mgl/2)(x1 − sin x1) is matched too and
-bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1) (and J|δ_p|(x̄1 − sin x̄1) for the uncertain part). The
-valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + those bounds (J|d2| w̄ + ... for D = (d1, d2)); the thesis form
-uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The unmatched part
-ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input; the hypothesis ``matched_bound`` checks
-the bound of ρ against the D in use, in both forms.
+bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + that bound
+(J|d2| w̄ + ... for D = (d1, d2)); the thesis form uses w̄ itself (its printed u_Imax = 4.1761 =
+α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The uncertain part −δ_p sin x1 leaves J|δ_p|(x̄1 − sin x̄1) beyond
+the δ̄‖z‖ term; the hypothesis ``matched_bound`` checks, in both forms and for the D in use, that the
+whole matched perturbation stays below w̄ + α of ρ (Lemma 4 then holds with a smaller α > 0). The
+unmatched part ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -29,24 +31,12 @@ from ccbook.lmi.record import Design
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
 from ccbook.sim.disturbances import Sinusoid
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim.engine import metrics
 from ccbook.sim.plants import Pendulum as PendulumPlant
+from ccbook.thesis.ch3 import PENDULUM
 from ccbook.views.pendulum import PendulumViews
 
-__all__ = ["PendulumCase", "THESIS"]
-
-#: Numbers printed in section 3.4 (for the side-by-side tables and the CLI's thesis checks).
-THESIS = {
-    "R": np.array([[41.4277, 5.1529, -45.8358], [5.1529, 1.9253, -4.9642], [-45.8358, -4.9642, 63.3021]]),
-    "P": np.array([[3.2452, 1.0895, -3.2507], [1.0895, 0.5252, -1.0206], [-3.2507, -1.0206, 3.6626]]),
-    "K": np.array([[-20.5211, -7.4427, 20.2369]]),
-    "K_sim": np.array([[-3.2637, -2.0919, 1.7694]]),
-    "R_p": np.array([[8.2389, 1.5585], [1.5585, 1.5360]]),
-    "u_Imax": 4.1761,
-    "u0max": 1.8239,
-    "gamma": 50.0,
-    "delta": 0.6809,
-}
+__all__ = ["PendulumCase"]
 
 
 class PendulumCase(PendulumViews, Case):
@@ -90,7 +80,7 @@ class PendulumCase(PendulumViews, Case):
         ),
         Param("G", "transpose", "sliding matrix G = B̄ᵀ or B̄†", choices=("transpose", "pinv")),
         Param("split", "corrected", "how u_max is split between u_I and u_0", choices=SPLITS),
-        Param("u_Imax", THESIS["u_Imax"], "u_Imax for split=fixed", low=0.0),
+        Param("u_Imax", PENDULUM["u_Imax"], "u_Imax for split=fixed", low=0.0),
         Param("nu", 0.2, "ν of Algorithm 3.1", low=0.0, high=1.0),
         Param("two_stage", False, "second stage: same safe set, smallest gains"),
         Param("through_z0", True, "require z(0) ∈ ℰ(R) (Theorem 1 assumes it)"),
@@ -111,8 +101,9 @@ class PendulumCase(PendulumViews, Case):
     bench_settings = ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5})
     bench_targets = {"resolve_ms": 10.0, "rebuild_over_resolve": 5.0, "cycle_ms": 80.0}
 
+    start = "z0"
+
     def __init__(self):
-        self._designers: dict[tuple, IsmDesign] = {}
         self._maps: dict[tuple, Any] = {}
 
     def validate(self, params: Mapping[str, Any]) -> None:
@@ -131,48 +122,55 @@ class PendulumCase(PendulumViews, Case):
         """𝒫 of (13) in z coordinates."""
         return Polytope.box(params["x_bar"])
 
-    def remainder(self, params: Mapping[str, Any]) -> float:
-        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units."""
+    def remainder(self, params: Mapping[str, Any], uncertain: bool = True) -> float:
+        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units.
+
+        ``uncertain=False`` leaves out the δ_p part (the bound the gain ρ is built with).
+        """
         p = self.plant(params)
         x1 = params["x_bar"][0]
-        return p.J * (p.c + abs(p.delta_p)) * (x1 - math.sin(x1))
+        return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
 
     def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
             return params["w_bar"]
-        M = self.designer(params, form).matched
-        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params)
+        M = self.problem(params, form).matched
+        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params, uncertain=False)
 
-    def designer(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False) -> IsmDesign:
-        """The compiled design for the structural choices (form, G, stages, z0 constraint, box)."""
-        form = self.check_form(form or params["form"])
-        key = (form, params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
-        key += (tuple(params["D"]), params["w_weight"])
-        if fresh or key not in self._designers:
-            A, B, C = self.plant(params).linearization()
-            E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
-            built = IsmDesign(
-                A,
-                B,
-                C,
-                polytope=self.polytope(params),
-                uncertainty=(E, Fu),
-                G=params["G"],
-                form=form,
-                through_z0=params["through_z0"],
-                two_stage=params["two_stage"],
-                name=self.name,
-                D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
-                disturbance_weight=params["w_weight"],
-            )
-            if fresh:
-                return built
-            self._designers[key] = built
-        return self._designers[key]
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The structural choices: G, stages, the z0 constraint, the box, where w enters and ε."""
+        return (
+            params["G"],
+            params["two_stage"],
+            params["through_z0"],
+            tuple(params["x_bar"]),
+            tuple(params["D"]),
+            params["w_weight"],
+        )
 
-    def _solve(self, designer: IsmDesign, params, form, solver) -> Design:
-        return designer.solve(
+    def build_problem(self, params: Mapping[str, Any], form: str) -> IsmDesign:
+        """The compiled Theorem 1 design for the structural choices."""
+        A, B, C = self.plant(params).linearization()
+        E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
+        return IsmDesign(
+            A,
+            B,
+            C,
+            polytope=self.polytope(params),
+            uncertainty=(E, Fu),
+            G=params["G"],
+            form=form,
+            through_z0=params["through_z0"],
+            two_stage=params["two_stage"],
+            name=self.name,
+            D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
+            disturbance_weight=params["w_weight"],
+        )
+
+    def solve_problem(self, problem: IsmDesign, params, form, solver) -> Design:
+        """Re-solve Theorem 1 (Algorithm 3.1) for the slider values."""
+        return problem.solve(
             params["u_max"],
             self.matched_bound(params, form),
             abs(params["delta_p"]),
@@ -188,21 +186,12 @@ class PendulumCase(PendulumViews, Case):
             remainder=self.remainder(params),
         )
 
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """Re-solve the compiled design."""
-        form = self.check_form(form or params["form"])
-        return self._solve(self.designer(params, form), params, form, solver)
-
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """Build the cvxpy problems again and solve."""
-        form = self.check_form(form or params["form"])
-        return self._solve(self.designer(params, form, fresh=True), params, form, solver)
-
-    def controller(self, design: Design, params: Mapping[str, Any], name: str, K=None):
-        """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``)."""
-        d = self.designer(params, design.form)
+    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+        """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``), K of the design."""
+        name = self.check_controller(name or params["controller"])
+        d = self.problem(params, design.form)
         return IsmController(
-            design.matrices["K"] if K is None else K,
+            design.matrices["K"],
             d.G,
             d.Abar,
             Bbar=d.Bbar,
@@ -215,28 +204,19 @@ class PendulumCase(PendulumViews, Case):
             tau=params["tau"],
         )
 
-    def disturbance(self, params: Mapping[str, Any]):
+    def with_gain(self, design: Design, K) -> Design:
+        """``design`` with the gain ``K`` (e.g. the printed K_sim): no margins or checks, no certificate."""
+        mats = dict(design.matrices, K=np.asarray(K, dtype=float))
+        return replace(design, name=f"{design.name} with K given", matrices=mats, margins={}, checks={})
+
+    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
         """The applied w(t) = w_amp sin(w_omega t) + w_bias (section 3.4: 2 sin 2t + 2)."""
         return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
 
-    def run(self, design: Design, params, controller: str, z0=None, disturbance=None, K=None):
-        """One run of the nonlinear pendulum from ``z0`` (default: params["z0"])."""
-        law = self.controller(design, params, controller, K)
-        w = disturbance or self.disturbance(params)
-        return simulate(
-            self.plant(params),
-            law,
-            params["z0"] if z0 is None else z0,
-            t_final=params["t_final"],
-            dt=params["dt"],
-            disturbance=w,
-        )
-
     def simulate(self, params, controller=None, design=None):
         """Run from z(0); metrics with the regulation error e_y = r − x1."""
-        name = self.check_controller(controller or params["controller"])
         design = design or self.design(params)
-        traj = self.run(design, params, name)
+        traj = self.run(design, params, controller=controller)
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):

@@ -58,6 +58,20 @@ class IsmDesign:
         no such term: there a non-zero ΓD fails the hypothesis ``matching_condition``.
     disturbance_weight : float
         ε of :mod:`ccbook.methods.ism.aem` (the unmatched disturbance's share of the attractive level).
+
+    Examples
+    --------
+    The pendulum of section 3.4 linearised (u_max = 6, w̄ = 2.19, δ̄ = 0.1734, r = π/18):
+
+    >>> import numpy as np
+    >>> from ccbook import IsmDesign, Polytope
+    >>> A, B, C = np.array([[0.0, 1.0], [-6.94, 0.0]]), np.array([[0.0], [2.0]]), np.array([[1.0, 0.0]])
+    >>> box = Polytope.box([10 * np.pi / 45, 10 * np.pi / 35, 2.5])
+    >>> E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
+    >>> ism = IsmDesign(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
+    >>> design = ism.solve(6.0, 2.19, 0.1734, r=np.pi / 18, alpha=0.1, gamma=50.0)
+    >>> design.feasible, design.matrices["R"].shape
+    (True, (3, 3))
     """
 
     def __init__(
@@ -128,8 +142,9 @@ class IsmDesign:
 
         ``w_bar`` is the matched bound the gain ρ (19) uses, in input units. ``disturbance`` is the
         bound |w| ≤ w̄ of the disturbance entering through ``D`` (with it, the unmatched part enters
-        the LMIs and ``matched_bound`` checks w_bar ≥ ‖(GB̄)⁻¹GD‖ w̄ + ``remainder``, the bound of any
-        other matched term, e.g. a linearisation error).
+        the LMIs and ``matched_bound`` checks ‖(GB̄)⁻¹GD‖ w̄ + ``remainder`` < w_bar + α, the bound of
+        the whole matched perturbation, ``remainder`` covering any other matched term such as a
+        linearisation error: Lemma 4 then holds with the margin α' = w_bar + α − that bound > 0).
         """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
@@ -193,12 +208,13 @@ class IsmDesign:
 
     def _disturbance_checks(self, gain, w_dist, remainder) -> dict[str, Check]:
         need = float(np.abs(self.matched).sum(axis=1).max()) * w_dist + float(remainder)
+        room = gain.w_bar + gain.alpha
         out = {
             "matched_bound": Check(
                 "matched_bound",
-                gain.w_bar >= need * (1 - 1e-12),
+                need < room,
                 need,
-                f"the matched perturbation's bound ‖(GB̄)⁻¹GD‖w̄ + remainder ≤ the w̄ of ρ = {gain.w_bar:.4g}",
+                f"bound ‖(GB̄)⁻¹GD‖w̄ + remainder of the matched perturbation < w̄ + α of ρ = {room:.4g}",
             )
         }
         if self.form == "thesis":
