@@ -97,7 +97,6 @@ class OmrCase(OmrViews, Case):
 
     def __init__(self):
         self.model = OmrModel(**ch6.table1())
-        self._designers: dict[tuple, IsmDesign] = {}
 
     # parameters -------------------------------------------------------------------------------
     def references(self, params: Mapping[str, Any]) -> tuple[TanhSteps, TanhSteps, TanhSteps]:
@@ -166,35 +165,24 @@ class OmrCase(OmrViews, Case):
         }
 
     # design -----------------------------------------------------------------------------------
-    def designer(self, params, group: str, form: str, fresh: bool = False) -> IsmDesign:
-        """The compiled chapter-3 design of one group (rebuilt only when its polytope changes)."""
-        box = tuple(self.polytope(params, group).b.ravel())
-        key = (group, form, box)
-        if fresh or key not in self._designers:
-            A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
-            built = IsmDesign(
-                A,
-                B,
-                C,
-                polytope=self.polytope(params, group),
-                uncertainty=_UNCERTAINTY,
-                form=form,
-                name=f"omr-{group}",
-            )
-            if fresh:
-                return built
-            self._designers[key] = built
-        return self._designers[key]
-
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
         """The two polytopes (95): they are constants of the compiled LMIs."""
         return tuple(tuple(self.polytope(params, g).b.ravel()) for g in ("xy", "theta"))
 
-    def build_problem(
-        self, params: Mapping[str, Any], form: str, fresh: bool = False
-    ) -> dict[str, IsmDesign]:
-        """The compiled design of each group (``fresh``: build both again, keep nothing)."""
-        return {g: self.designer(params, g, form, fresh) for g in ("xy", "theta")}
+    def build_problem(self, params: Mapping[str, Any], form: str) -> dict[str, IsmDesign]:
+        """One compiled chapter-3 design per group (kept by :meth:`Case.problem`)."""
+        out = {}
+        for group in ("xy", "theta"):
+            A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
+            out[group] = IsmDesign(
+                A, B, C, polytope=self.polytope(params, group), uncertainty=_UNCERTAINTY, form=form,
+                name=f"omr-{group}",
+            )  # fmt: skip
+        return out
+
+    def designer(self, params: Mapping[str, Any], group: str, form: str | None = None) -> IsmDesign:
+        """The compiled design of one group, ``"xy"`` or ``"theta"``."""
+        return self.problem(params, form)[group]
 
     def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
         """Solve both groups (Theorem 1 each) and add the hypotheses across axes."""
@@ -207,18 +195,6 @@ class OmrCase(OmrViews, Case):
             )  # fmt: skip
         checks = coupling_checks(self.model, params, designs)
         return combine(self.name, form, designs, checks=checks, params=params)
-
-    def design(self, params, form=None, solver="CLARABEL") -> Design:
-        """Re-solve the two compiled group designs and combine them with the coupling checks."""
-        params = self.parse(params)
-        form = self.check_form(form or params["form"])
-        return self.solve_problem(self.build_problem(params, form), params, form, solver)
-
-    def rebuild(self, params, form=None, solver="CLARABEL") -> Design:
-        """Build both cvxpy problems again and solve."""
-        params = self.parse(params)
-        form = self.check_form(form or params["form"])
-        return self.solve_problem(self.build_problem(params, form, fresh=True), params, form, solver)
 
     # simulation -------------------------------------------------------------------------------
     def controller(
