@@ -51,6 +51,8 @@ _PUBLIC = {
     "ccbook.sim.controllers": ("Linear", "SaturatedLinear", "SampleAndHold", "saturation", "dead_zone"),
     "ccbook.sim.disturbances": ("Zero", "Constant", "Sinusoid", "RandomPiecewise", "WorstCase"),
     "ccbook.sim.unicycle": ("Unicycle", "Lemniscate", "Sine", "tracking_errors", "error_rates"),
+    "ccbook.sim.omr": ("OmrModel", "OmrPlant", "OmrPerturbation", "TanhSteps"),
+    "ccbook.sim.decoupled": ("Decoupled",),
     "ccbook.sim.plants": ("LinearPlant", "Pendulum", "IpExamplePlant", "EtExamplePlant", "et_example_lpv"),
     "ccbook.thesis.lemma6": ("corrected_printed_lmis",),
     "ccbook.thesis.ch5": ("lemma7_reading_eig", "printed_79_margin"),
@@ -75,6 +77,8 @@ _PUBLIC = {
     "ccbook.cases.umr_et": ("check_h_min", "check_tau_limits", "tracking_table"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
+    "ccbook.falsify": ("falsify",),
+    "ccbook.sim.batch": ("BatchModel",),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
 _WHERE["plotting"] = "ccbook.views.plotting"

@@ -1,7 +1,9 @@
-"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (README, "The command line").
+"""The command line: ``python -m ccbook cases|design|simulate|falsify|figures|bench`` (see the README).
 
-Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
-design, one line naming the case, the parameters and a hint. Never a traceback for these.
+Exit status: 0 success (for ``design``: certified); 2 bad input (unknown case, key or value), one line
+on stderr; 3 infeasible design, one line naming the case, the parameters and a hint; 4 solved but not
+certified (``design``: a named hypothesis fails; ``falsify``: a violation was found). Never a traceback
+for these.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from ccbook.errors import InfeasibleDesign, InvalidInput
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 2, 3
+EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE, EXIT_NOT_CERTIFIED = 0, 2, 3, 4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,23 +67,67 @@ def _cmd_design(args) -> int:
     form = case.check_form(args.form or params.get("form"))
     design = case.design(params, form=form, solver=args.solver)
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
+    status = EXIT_OK if design.certified else EXIT_NOT_CERTIFIED
     if args.json:
         print(json.dumps(record, indent=2))
-        return EXIT_OK
-    print(
-        f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
-        f"{'certified' if design.certified else 'NOT certified: ' + ', '.join(design.failures())}"
-    )
+        return status
+    failed = design.failures()
+    verdict = "CERTIFIED" if design.certified else "NOT CERTIFIED (fails: " + ", ".join(failed) + ")"
+    print(f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms: {verdict}")
     for key, mat in design.matrices.items():
         print(f"  {key} = {mat.round(6).tolist()}")
-    for key, m in design.margins.items():
+    print("  hypotheses:")
+    for row in design.hypotheses():
+        value = "—" if row["value"] is None else f"{row['value']:.6g}"
+        print(f"    {'ok   ' if row['passed'] else 'FAILS'} {row['name']}: {value} ({row['meaning']})")
+    return status
+
+
+def _cmd_falsify(args) -> int:
+    from ccbook.falsify import falsify
+
+    case = get_case(args.case)
+    report = falsify(case, args.runs, args.seed, params=_overrides(args.set), replay=args.replay)
+    found = sum(report["violations"].values())
+    if args.json:
+        print(json.dumps(report, indent=2, default=float))
+        return EXIT_NOT_CERTIFIED if found else EXIT_OK
+    verdict = (
+        "CERTIFIED"
+        if report["certified"]
+        else "NOT CERTIFIED (" + ", ".join(report["failed_hypotheses"]) + ")"
+    )
+    print(
+        f"{case.name}: design {verdict}; {report['runs']} runs, seed {report['seed']}, "
+        f"{report['t_final']:g} s at dt = {report['dt']:g}, {report['seconds']:.1f} s"
+    )
+    tol = report["tolerances"]
+    print("  tolerances: " + ", ".join(f"{k} {v:g}" for k, v in tol.items()))
+    for part in ("engine", "reference"):
+        if part not in report:
+            continue
+        row = report[part]
         print(
-            f"  LMI {key}: largest eigenvalue {m.max_eig:.3e} (needs ≤ {m.bound:.1e}) "
-            f"{'ok' if m.passed else 'FAILS'}"
+            f"  {part} ({row['runs']} runs): violations {row['violations']}; "
+            f"excesses that shrink with dt (integration error) {row['integration']}"
         )
-    for key, c in design.checks.items():
-        print(f"  {key}: {'ok' if c.passed else 'FAILS'} ({c.detail}; value {c.value:.6g})")
-    return EXIT_OK
+        for kind, worst in row["worst"].items():
+            if row["violations"].get(kind):
+                print(
+                    f"    worst {kind}: excess {worst['excess']:.4g} in run {worst['id']} "
+                    f"(start {worst['start']}, w {worst['disturbance']}, theta {worst['theta']})"
+                )
+        for kind, examples in row["shrinking_examples"].items():
+            e = examples[0]["excess_dt_dt2_dt4"]
+            print(
+                f"    {kind} excess at dt, dt/2, dt/4: {e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g} "
+                f"(run {examples[0]['id']})"
+            )
+    print(
+        f"  {'NO VIOLATION' if not found else f'{found} VIOLATIONS'}"
+        + ("" if not found else "; replay one with --replay ID and the same --set")
+    )
+    return EXIT_NOT_CERTIFIED if found else EXIT_OK
 
 
 def _cmd_simulate(args) -> int:
@@ -137,10 +183,12 @@ def _cmd_figures(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from ccbook.bench import bench_case, bench_engine
+    from ccbook.bench import bench_case, bench_engine, bench_falsify
 
     names = [get_case(args.case).name] if args.case else case_names()
     report = {"engine": bench_engine(args.runs), "cases": {n: bench_case(n, args.runs) for n in names}}
+    if args.falsify_runs and "pendulum" in names:
+        report["falsify"] = bench_falsify(args.falsify_runs)
     if args.json:
         print(json.dumps(report, indent=2))
         return EXIT_OK
@@ -149,6 +197,13 @@ def _cmd_bench(args) -> int:
         f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
         f"(target {eng['target_ms']:.0f} ms)"
     )
+    if "falsify" in report:
+        f = report["falsify"]
+        print(
+            f"falsify: {f['runs']} pendulum runs of {f['t_final']:g} s ({f['reference_runs']} also by the "
+            f"RK4 reference): {f['seconds']:.1f} s (target {f['target_s']:.0f} s), "
+            f"violations {f['violations']}"
+        )
     for name, row in report["cases"].items():
         print(f"{name} (medians over {row['runs']} runs):")
         targets = row["targets"]
@@ -177,6 +232,13 @@ def _parser() -> argparse.ArgumentParser:
             p.add_argument("--solver", default="CLARABEL")
         else:
             p.add_argument("--controller", default=None)
+    p = sub.add_parser("falsify", help="attack a case's design with vectorised worst-case simulations")
+    p.add_argument("case")
+    p.add_argument("--runs", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--replay", default=None, metavar="ID")
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
@@ -184,6 +246,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20)
+    p.add_argument("--falsify-runs", type=int, default=10_000, help="pendulum falsify runs (0: skip)")
     return parser
 
 
@@ -193,6 +256,7 @@ def main(argv: list[str] | None = None) -> int:
         "cases": _cmd_cases,
         "design": _cmd_design,
         "simulate": _cmd_simulate,
+        "falsify": _cmd_falsify,
         "figures": _cmd_figures,
         "bench": _cmd_bench,
     }

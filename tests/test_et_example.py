@@ -22,10 +22,15 @@ def example():
     return case, params, case.chain(params)
 
 
-def test_default_chain_is_certified(example):
+def test_default_chain_is_solved_but_two_hypotheses_of_theorem_3_fail(example):
     _, _, chain = example
     design = chain["design"]
-    assert design.certified, design.failures()
+    assert design.feasible and not design.certified
+    # Lemma 8 analyses u = Kx(t_k), the law sends σ(Kx(t_k)): max |Kx|/u_max over ℰ(R) is 1.36;
+    # x(0) lies on ∂ℰ(R), so it is not in ℰ(R) − ℰ(R_s)
+    assert set(design.failures()) == {"hold_unsaturated", "x0_in_threshold_set"}
+    assert 1.3 < design.checks["hold_unsaturated"].value < 1.4
+    assert design.checks["x0_in_threshold_set"].value == pytest.approx(chain["x0_threshold_level"])
     assert design.scalars["h_bar"] > 0.05 and chain["check"]["passed"]
     for key in ("R", "P", "K", "K2", "P1", "P2", "P_c", "R_s"):
         assert key in design.matrices
@@ -97,6 +102,31 @@ def test_an_infeasible_setting_names_its_lemma(overrides, form, lemma):
     assert info.value.case == lemma and lemma in str(info.value)
 
 
+def test_a_certified_setting_imposes_the_input_bound_and_the_x0_ball():
+    case = get_case("et-example")
+    overrides = {"input_bound": "true", "u_max": "4", "lpv_scale": "0.7", "h_min": "0.01"}
+    overrides.update(kappa1="0.2", gamma2="10", w_max="0.1", gamma="0.1")
+    chain = case.chain(case.parse(overrides))
+    design = chain["design"]
+    assert design.certified, design.failures()
+    assert "Lemma 7 |Kx| ≤ u_max" in design.margins and design.checks["hold_unsaturated"].value <= 1.0
+    R, eps = design.matrices["R"], design.scalars["varepsilon"]
+    ball = Ellipsoid(np.eye(2) / eps**2, np.array(case.parse(overrides)["x0"]))
+    assert Ellipsoid(R).max_level_on(ball) <= 1.0 and chain["lemma7"].params["x0_ball"] >= eps
+    assert (
+        main(["design", "et-example", *sum((["--set", f"{k}={v}"] for k, v in overrides.items()), [])]) == 0
+    )
+
+
+def test_the_printed_form_is_judged_by_the_valid_conditions():
+    case = get_case("et-example")
+    design = case.design(case.parse({"form": "thesis", "shift": "0.5"}))
+    assert design.feasible and not design.certified
+    failed = set(design.failures())
+    assert {"valid (70a) at the printed-form point", "valid Lemma 9"} <= failed
+    assert design.checks["valid (70a) at the printed-form point"].value > 0
+
+
 @pytest.mark.parametrize(
     "overrides, failed",
     [
@@ -118,9 +148,11 @@ def test_cli_design_simulate_and_infeasible_exit():
         text=True,
         timeout=300,
     )
-    assert proc.returncode == 0, proc.stderr
+    assert proc.returncode == 4, proc.stderr  # solved, not certified (the defaults: see above)
     out = json.loads(proc.stdout)
-    assert out["feasible"] is True and out["form"] == "valid"
+    assert out["feasible"] is True and out["certified"] is False and out["form"] == "valid"
+    failed = [h["name"] for h in out["hypotheses"] if not h["passed"]]
+    assert failed == ["hold_unsaturated", "x0_in_threshold_set"]
     assert {"R", "P", "K", "K2"} <= set(out["matrices"]) and out["scalars"]["h_bar"] > 0.05
     assert all(v < 0 for v in out["checks"]["lmi_margins"].values())
     proc = subprocess.run(
@@ -142,11 +174,11 @@ def test_cli_simulate_metrics(controller, capsys):
 
 def test_cli_form_key_selects_the_printed_form(capsys):
     """The printed (72) needs A_ψ Hurwitz in its (1, 1) block: with A_max = 0.5 it is not certified."""
-    assert main(["design", "et-example", "--set", "form=thesis", "--set", "shift=0.5"]) == 0
+    assert main(["design", "et-example", "--set", "form=thesis", "--set", "shift=0.5"]) == 4
     out = capsys.readouterr().out
-    assert "form thesis" in out and "NOT certified" in out and "Lemma 8 (72)" in out
-    assert main(["design", "et-example", "--set", "h_min=0.1"]) == 0
-    assert "NOT certified: Lemma 8 (72)" in capsys.readouterr().out
+    assert "form thesis" in out and "NOT CERTIFIED" in out and "FAILS Lemma 8 (72)" in out
+    assert main(["design", "et-example", "--set", "h_min=0.1"]) == 4
+    assert "FAILS Lemma 8 (72)" in capsys.readouterr().out
 
 
 def test_explore_panel_runs_and_keeps_the_last_drawing(example):
@@ -177,7 +209,7 @@ def test_a_wider_state_box_is_a_new_problem_and_keeps_the_design_inside_it():
     case = get_case("et-example")
     params = case.parse({"x_bar": "1.8,0.9", "lpv_scale": "0.72"})
     chain = case.chain(params)
-    assert chain["design"].certified
+    assert chain["design"].feasible and chain["design"].checks["safe_set_in_constraints"].passed
     assert case.polytope(params).contains_ellipsoid(Ellipsoid(chain["design"].matrices["R"]))
     assert len(case._compiled) == 1
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 from ccbook.cases.base import Case, Param
 from ccbook.cases.et_example import EtExample
 from ccbook.cases.ip_example import IpExample
+from ccbook.cases.omr import OmrCase
 from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
 from ccbook.cases.umr import UmrLemniscate, UmrSine
@@ -22,7 +23,7 @@ __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter
 
 CASES: dict[str, type[Case]] = {
     cls.name: cls
-    for cls in (SaturationDemo, PendulumCase, IpExample, EtExample, UmrLemniscate, UmrSine, UmrEt)
+    for cls in (SaturationDemo, PendulumCase, IpExample, EtExample, OmrCase, UmrLemniscate, UmrSine, UmrEt)
 }
 
 

@@ -114,6 +114,10 @@ class Case:
     Subclasses set the class attributes and implement :meth:`design`, :meth:`simulate`,
     :meth:`figures` and the Explore-panel trio :meth:`explore_compute`, :meth:`explore_figure`,
     :meth:`explore_render`.
+
+    Falsification hook: ``falsify_model(params, design)`` → :class:`ccbook.sim.batch.BatchModel` (ℰ(R),
+    boundary ``starts``, constraints, u_max, D, w_max, vectorised ``rhs`` and ``controller(runs)``, the
+    parameter extremes, dt, h_min); :mod:`ccbook.falsify` attacks any case that defines it.
     """
 
     name: str = ""

@@ -6,8 +6,12 @@ simulations use the nonlinear pendulum.
 
 Matched perturbation bound. In (26b) w enters ẋ2 directly, i.e. through D = (0, 1)ᵀ = B·J, so in
 the input units of (10a) it is J·w; the linearization error (mgl/2)(x1 − sin x1) is matched too and
-bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = J w̄ + that bound; the
-thesis form uses w̄ itself (its printed u_Imax = 4.1761 = α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4).
+bounded on |x1| ≤ x̄1 by (mgl/2)(x̄1 − sin x̄1). The valid form uses w̄_u = ‖(GB̄)⁻¹GD‖ w̄ + that bound
+(J|d2| w̄ + ... for D = (d1, d2)); the thesis form uses w̄ itself (its printed u_Imax = 4.1761 =
+α + w̄ + δ̄‖G‖‖z(0)‖/‖GB̄‖ with w̄ = 4). The uncertain part −δ_p sin x1 leaves J|δ_p|(x̄1 − sin x̄1) beyond
+the δ̄‖z‖ term; the hypothesis ``matched_bound`` checks, in both forms and for the D in use, that the
+whole matched perturbation stays below w̄ + α of ρ (Lemma 4 then holds with a smaller α > 0). The
+unmatched part ΓD w = (d1 w, 0, 0) enters the valid LMIs as a bounded input.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
@@ -84,6 +89,12 @@ class PendulumCase(PendulumViews, Case):
             "x_bar", (10 * math.pi / 45, 10 * math.pi / 35, 2.5), "constraints |x1|, |x2|, |x_r| ≤ x̄", low=0.0
         ),
         Param("D", (0.0, 1.0), "where w enters (ẋ1, ẋ2): (0, 1) is matched"),
+        Param(
+            "w_weight",
+            0.1,
+            "ε: share of an unmatched disturbance in the attractive level r² + ε² (valid form)",
+            low=0.0,
+        ),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
     )
@@ -111,17 +122,32 @@ class PendulumCase(PendulumViews, Case):
         """𝒫 of (13) in z coordinates."""
         return Polytope.box(params["x_bar"])
 
+    def remainder(self, params: Mapping[str, Any], uncertain: bool = True) -> float:
+        """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units.
+
+        ``uncertain=False`` leaves out the δ_p part (the bound the gain ρ is built with).
+        """
+        p = self.plant(params)
+        x1 = params["x_bar"][0]
+        return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
+
     def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
             return params["w_bar"]
-        p = self.plant(params)
-        x1 = params["x_bar"][0]
-        return p.J * params["w_bar"] + 0.5 * p.m * p.g * p.l * (x1 - math.sin(x1))
+        M = self.problem(params, form).matched
+        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params, uncertain=False)
 
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
-        """The structural choices: G, stages, the z0 constraint and the box."""
-        return (params["G"], params["two_stage"], params["through_z0"], tuple(params["x_bar"]))
+        """The structural choices: G, stages, the z0 constraint, the box, where w enters and ε."""
+        return (
+            params["G"],
+            params["two_stage"],
+            params["through_z0"],
+            tuple(params["x_bar"]),
+            tuple(params["D"]),
+            params["w_weight"],
+        )
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> IsmDesign:
         """The compiled Theorem 1 design for the structural choices."""
@@ -138,6 +164,8 @@ class PendulumCase(PendulumViews, Case):
             through_z0=params["through_z0"],
             two_stage=params["two_stage"],
             name=self.name,
+            D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
+            disturbance_weight=params["w_weight"],
         )
 
     def solve_problem(self, problem: IsmDesign, params, form, solver) -> Design:
@@ -154,6 +182,8 @@ class PendulumCase(PendulumViews, Case):
             u_Imax=params["u_Imax"],
             nu=params["nu"],
             solver=solver,
+            disturbance=params["w_bar"],
+            remainder=self.remainder(params),
         )
 
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
@@ -188,6 +218,10 @@ class PendulumCase(PendulumViews, Case):
         design = design or self.design(params)
         traj = self.run(design, params, controller=controller)
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.pendulum_model`)."""
+        return batch_models.pendulum_model(self, params, design)
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
         """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
@@ -91,6 +92,10 @@ class SaturationDemo(Case):
         if name == "open-loop":
             return _Zero()
         return law
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.saturation_model`)."""
+        return batch_models.saturation_model(self, params, design, A=A, B=B)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
