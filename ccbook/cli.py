@@ -159,6 +159,50 @@ def _cmd_bench(args) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args) -> int:
+    from ccbook.sweep import parse_axis, sweep
+    from ccbook.views.plotting import book_style, new_figure
+    from ccbook.views.sweep import plot_feasibility_map
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise InvalidInput("--out", args.out, "must name a .csv file (the map's PNG is written beside it)")
+    if not out.parent.is_dir():
+        raise InvalidInput("--out", args.out, "its folder does not exist")
+    x, y = parse_axis(args.x), parse_axis(args.y)
+    executor, client = None, None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler, timeout="10s")
+        executor = client.get_executor()
+    try:
+        result = sweep(
+            args.case,
+            x,
+            y,
+            params=_overrides(args.set),
+            executor=executor,
+            workers=args.workers,
+            progress=True,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    result.to_csv(out)
+    with book_style():
+        fig, ax = new_figure(figsize=(6.0, 4.0), layout="constrained")
+        plot_feasibility_map(ax, result)
+        fig.savefig(out.with_suffix(".png"), dpi=120)
+    n = result.feasible.size
+    print(
+        f"{result.case}: {int(result.certified.sum())} of {n} cells certified, "
+        f"{int(result.feasible.sum())} feasible, {len(result.errors)} errors; "
+        f"wrote {out} and {out.with_suffix('.png')}"
+    )
+    return EXIT_OK
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -180,6 +224,15 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("sweep", help="feasibility map of a case over two parameters (CSV and PNG)")
+    p.add_argument("case")
+    p.add_argument("--x", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--y", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=int, default=2)
+    group.add_argument("--scheduler", default=None, metavar="ADDRESS")
+    p.add_argument("--out", required=True, metavar="FILE.csv")
     p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
@@ -195,6 +248,7 @@ def main(argv: list[str] | None = None) -> int:
         "simulate": _cmd_simulate,
         "figures": _cmd_figures,
         "bench": _cmd_bench,
+        "sweep": _cmd_sweep,
     }
     try:
         args = _parser().parse_args(argv)
