@@ -82,6 +82,9 @@ class ExplorePanel:
         self.params = self.case.parse(overrides)
         self.controls = {p.name: _control(p, self.params[p.name]) for p in self.case.slider_params()}
         self.status = widgets.HTML()
+        self.status.add_class("ccbook-status")
+        for name, control in self.controls.items():
+            control.add_class(f"ccbook-control-{name}")
         self.summary = widgets.HTML()
         self.interactive = _interactive_backend()
         self.fig = self._figure(figsize)
@@ -108,6 +111,7 @@ class ExplorePanel:
             with plt.ioff():
                 fig = plt.figure(figsize=figsize)
             fig.canvas.header_visible = False
+            fig.canvas.add_class("ccbook-canvas")
             return fig
         return agg_figure(figsize=figsize)
 
