@@ -203,6 +203,42 @@ def _cmd_sweep(args) -> int:
     return EXIT_OK
 
 
+def _cmd_html(args) -> int:
+    from ccbook.export import export_html
+
+    folder = Path(args.notebooks) if args.notebooks else Path(__file__).resolve().parents[1] / "notebooks"
+    if not folder.is_dir():
+        raise InvalidInput("--notebooks", str(folder), "is not a folder", hint="pass --notebooks DIR")
+    names = args.only or sorted(p.name for p in folder.glob("*.ipynb"))
+    paths = [folder / name for name in names]
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        raise InvalidInput("notebook", missing[0], "does not exist")
+    out = _out_dir(args.out)
+    report = export_html(paths, out)
+    failed = [name for name, row in report.items() if row["error"]]
+    for row in report.values():
+        print(
+            f"{out / row['html']}  ({row['seconds']} s{', FAILED: ' + row['error'] if row['error'] else ''})"
+        )
+    print(out / "index.html")
+    return EXIT_INFEASIBLE if failed else EXIT_OK
+
+
+def _out_dir(text: str) -> Path:
+    """The output folder of ``figures`` and ``html``: created if missing, never a file."""
+    if not str(text).strip():
+        raise InvalidInput("--out", text, "must name a folder")
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise InvalidInput("--out", text, "exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InvalidInput("--out", text, f"cannot be created ({exc.strerror})") from None
+    return out
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -224,6 +260,10 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("html", help="every notebook executed and exported to HTML, with an index page")
+    p.add_argument("--out", required=True)
+    p.add_argument("--notebooks", default=None, metavar="DIR")
+    p.add_argument("only", nargs="*", metavar="NOTEBOOK", help="file names in that folder (default: all)")
     p = sub.add_parser("sweep", help="feasibility map of a case over two parameters (CSV and PNG)")
     p.add_argument("case")
     p.add_argument("--x", required=True, metavar="KEY=LO:HI:N")
@@ -249,6 +289,7 @@ def main(argv: list[str] | None = None) -> int:
         "figures": _cmd_figures,
         "bench": _cmd_bench,
         "sweep": _cmd_sweep,
+        "html": _cmd_html,
     }
     try:
         args = _parser().parse_args(argv)

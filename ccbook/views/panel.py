@@ -16,6 +16,7 @@ backend the panel falls back to re-displaying a PNG of the same figure in an Out
 
 from __future__ import annotations
 
+import base64
 import html
 import io
 import time
@@ -159,8 +160,24 @@ class ExplorePanel:
             self.output.clear_output(wait=True)
             display(Image(data=buf.getvalue()))
 
+    def snapshot_html(self) -> str:
+        """The panel as static HTML: its status line and a PNG of the current drawing.
+
+        Front ends without a widget manager (nbconvert's HTML, ``python -m ccbook html``) show this
+        instead of the live panel.
+        """
+        buf = io.BytesIO()
+        self.fig.savefig(buf, format="png", dpi=80)
+        picture = base64.b64encode(buf.getvalue()).decode("ascii")
+        return (
+            f"<div class='ccbook-snapshot'><p>{self.status.value}</p>"
+            f"<img alt='Explore panel at its default setting' src='data:image/png;base64,{picture}'/></div>"
+        )
+
     def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
+        bundle = dict(self.widget._repr_mimebundle_(**kwargs))
+        bundle["text/html"] = self.snapshot_html()
+        return bundle
 
 
 def explore(case, **overrides) -> ExplorePanel:
