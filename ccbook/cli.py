@@ -225,6 +225,28 @@ def _cmd_html(args) -> int:
     return EXIT_INFEASIBLE if failed else EXIT_OK
 
 
+def _cmd_course(args) -> int:
+    from ccbook.course import build_course, grade
+
+    if args.action == "build":
+        folder = Path(args.notebooks) if args.notebooks else Path(__file__).resolve().parents[1] / "notebooks"
+        names = args.only or sorted(p.name for p in folder.glob("[0-9][0-9]_*.ipynb"))
+        paths = [folder / name for name in names]
+        missing = [str(p) for p in paths if not p.is_file()]
+        if missing:
+            raise InvalidInput("notebook", missing[0], "does not exist")
+        for name, path in build_course(paths, _out_dir(args.course)).items():
+            print(f"{name}: student version {path}")
+        return EXIT_OK
+    if not args.submissions:
+        raise InvalidInput("--submissions", None, "is required for `course grade`")
+    rows = grade(Path(args.course), Path(args.submissions))
+    for row in rows:
+        print(f"{row['assignment']}  {row['student']}  {row['score']:g} / {row['max_score']:g}")
+    print(Path(args.course) / "scores.md")
+    return EXIT_OK
+
+
 def _out_dir(text: str) -> Path:
     """The output folder of ``figures`` and ``html``: created if missing, never a file."""
     if not str(text).strip():
@@ -260,6 +282,12 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("course", help="nbgrader: build the course folder, or autograde submissions")
+    p.add_argument("action", choices=("build", "grade"))
+    p.add_argument("--course", required=True, metavar="DIR")
+    p.add_argument("--notebooks", default=None, metavar="DIR", help="source notebooks (build)")
+    p.add_argument("--submissions", default=None, metavar="DIR", help="<student>/<notebook>.ipynb (grade)")
+    p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK", help="build only this file")
     p = sub.add_parser("html", help="every notebook executed and exported to HTML, with an index page")
     p.add_argument("--out", required=True)
     p.add_argument("--notebooks", default=None, metavar="DIR")
@@ -290,6 +318,7 @@ def main(argv: list[str] | None = None) -> int:
         "bench": _cmd_bench,
         "sweep": _cmd_sweep,
         "html": _cmd_html,
+        "course": _cmd_course,
     }
     try:
         args = _parser().parse_args(argv)

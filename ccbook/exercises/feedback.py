@@ -1,0 +1,95 @@
+"""The verdict of an exercise checker and the shared checks of an answer's form."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of", "exists"]
+
+NOT_ATTEMPTED = "not attempted yet: replace the None in the answer cell"
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """What a checker says about one answer.
+
+    Attributes
+    ----------
+    exercise : str
+        E.g. ``"2.1"`` (chapter 2, exercise 1).
+    passed : bool
+    message : str
+        Specific: what was tested and what the answer gave.
+    """
+
+    exercise: str
+    passed: bool
+    message: str
+
+    def __bool__(self) -> bool:
+        return self.passed
+
+    def __str__(self) -> str:
+        return f"Exercise {self.exercise}: {'correct' if self.passed else 'not yet'} — {self.message}"
+
+    def _repr_html_(self) -> str:
+        colour = "#2ca02c" if self.passed else "#d62728"
+        verdict = "correct" if self.passed else "not yet"
+        return f"<b style='color:{colour}'>Exercise {self.exercise}: {verdict}</b> — {self.message}"
+
+    def require(self) -> Feedback:
+        """Print the feedback; raise ``AssertionError`` with it unless the answer passed (autograding)."""
+        print(self)
+        if not self.passed:
+            raise AssertionError(str(self))
+        return self
+
+
+def number_in(exercise: str, value: Any, low: float, high: float, what: str) -> Feedback | float:
+    """``value`` as a float if it is a finite number in [low, high]; else the Feedback that says why."""
+    if value is None:
+        return Feedback(exercise, False, NOT_ATTEMPTED)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return Feedback(exercise, False, f"{what} must be a number, got {value!r}")
+    if not math.isfinite(number) or not low <= number <= high:
+        return Feedback(exercise, False, f"{what} must lie in [{low:g}, {high:g}], got {number:g}")
+    return number
+
+
+def vector_of(exercise: str, value: Any, size: int, what: str) -> Feedback | np.ndarray:
+    """``value`` as a finite float vector of length ``size``; else the Feedback that says why."""
+    if value is None:
+        return Feedback(exercise, False, NOT_ATTEMPTED)
+    try:
+        arr = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        return Feedback(exercise, False, f"{what} must be {size} numbers, got {value!r}")
+    if arr.size != size or not np.all(np.isfinite(arr)):
+        return Feedback(exercise, False, f"{what} must be {size} finite numbers, got {value!r}")
+    return arr
+
+
+def exists(case, params, *, retries: int = 2) -> bool:
+    """Whether ``case`` has a design (LMIs solved and re-checked) at ``params``.
+
+    A solve that stops at an inaccurate status is not taken as "no design" at once: the value is
+    nudged by a relative 1e-9 and solved again (at most ``retries`` times), so a valid answer that
+    happens to sit on a numerically awkward grid point is judged by the re-check, not by one status.
+    """
+    from ccbook.errors import InfeasibleDesign
+
+    values = dict(params)
+    for attempt in range(retries + 1):
+        try:
+            return bool(case.design(values).feasible)
+        except InfeasibleDesign as exc:
+            if "inaccurate" not in str(getattr(exc, "status", "")) or attempt == retries:
+                return False
+            values = {k: (v * (1 + 1e-9) if isinstance(v, float) else v) for k, v in values.items()}
+    return False
