@@ -11,6 +11,7 @@ writes ``rcParams``; :func:`book_style` is a context manager.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from dataclasses import replace
 
 import matplotlib as mpl
 import numpy as np
@@ -101,10 +102,16 @@ def envelope(t, y, max_points: int = 1000):
     return t[:m].reshape(-1, k)[:, 0], yb.min(axis=1), yb.max(axis=1), yb.mean(axis=1)
 
 
-def decimate(x: np.ndarray, max_points: int = 2000) -> np.ndarray:
-    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` remain."""
-    k = max(1, int(np.ceil(len(x) / max_points)))
-    return x if k == 1 else np.concatenate([x[::k], x[-1:]])
+def decimate(x, max_points: int = 2000):
+    """Every k-th row (and the last) of an array or of every signal of a run: at most ``max_points`` + 1.
+
+    For drawing only: the checks use the full run.
+    """
+    k = max(1, int(np.ceil(len(x.t if hasattr(x, "t") else x) / max_points)))
+    if k == 1 or not hasattr(x, "t"):
+        return x if k == 1 else np.concatenate([x[::k], x[-1:]])
+    cut = {name: decimate(getattr(x, name), max_points) for name in ("t", "x", "u", "w")}
+    return replace(x, signals={s: decimate(v, max_points) for s, v in x.signals.items()}, **cut)
 
 
 def _breach_runs(bad: np.ndarray, *signals: np.ndarray) -> list[np.ndarray]:
@@ -131,7 +138,7 @@ def _ellipse_xy(ellipsoid, coords) -> np.ndarray:
     return ell.boundary()
 
 
-def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), artists=None, **style):
+def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), *, artists=None, **style):
     """Draw the boundary of ℰ (projected onto ``coords`` when n > 2); returns the Line2D."""
     xy = _ellipse_xy(ellipsoid, coords)
     if artists is not None:
@@ -178,7 +185,7 @@ def _breaches(polytope, x: np.ndarray, coords) -> np.ndarray:
     return np.any(x @ polytope.b[involved].T > 1.0 + 1e-12, axis=1)
 
 
-def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
+def plot_state(ax, traj, i: int, *, polytope=None, artists=None, **style):
     """x_i(t) with the constraint lines of the faces on x_i; breaches in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``bounds``) that ``artists=`` accepts.
@@ -202,7 +209,7 @@ def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "bounds": bounds}
 
 
-def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
+def plot_phase(ax, traj, coords=(0, 1), *, polytope=None, artists=None, **style):
     """The path of (x_i, x_j); samples outside the polytope in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``start``) that ``artists=`` accepts.
@@ -225,7 +232,7 @@ def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "start": start}
 
 
-def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
+def plot_control(ax, t, u, *, u_max=None, artists=None, label: str = "u", **style):
     """A control signal u(t) with the saturation band ±u_max; excursions in :data:`WARNING`.
 
     The signal is drawn by :func:`envelope`: its binned mean as a line and its min–max band shaded
@@ -262,7 +269,7 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
     return {"line": line, "spread": spread, "breach": breach, "band": band}
 
 
-def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
+def plot_barrier(ax_map, ax_cut, ellipsoid, *, levels: int = 21):
     """The barrier Lyapunov function V(x) = ln(1/(1 − xᵀRx)) of section 2.3 over a 2-D ℰ(R).
 
     ``ax_map`` gets filled contours of V inside ℰ(R) with its boundary (where V → ∞) in
