@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from ccbook.cases import CASES, case_names, cases_of_chapter, get_case
+from ccbook.cases import CASES, case_names, get_case
 from ccbook.errors import InfeasibleDesign, InvalidInput
 
 __all__ = ["main"]
@@ -121,18 +121,12 @@ def _cmd_figures(args) -> int:
                 hint="chapters with figures: " + ", ".join(map(str, chapters)),
             )
         chapters = [chapter]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    from ccbook.views.plotting import book_style
+    from ccbook.figures import write_figures
 
-    for chapter in chapters:
-        for name in cases_of_chapter(chapter):
-            with book_style():
-                figures = get_case(name).figures()
-                for fig_name, fig in figures.items():
-                    path = out / f"ch{chapter:02d}_{fig_name}.png"
-                    fig.savefig(path, dpi=120, bbox_inches="tight")
-                    print(path)
+    out = _out_dir(args.out)
+    rows = write_figures(chapters, out)
+    counterparts = sum(r["figure"] is not None for r in rows)
+    print(f"{len(rows)} figures ({counterparts} thesis counterparts) in {out}; index: {out / 'index.md'}")
     return EXIT_OK
 
 

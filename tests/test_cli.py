@@ -104,3 +104,18 @@ def test_bench_reports_every_figure(capsys):
     ):
         assert row[key] > 0
     assert report["engine"]["simulate_ms"] > 0
+
+
+def test_figures_index_names_thesis_numbers_and_captions(tmp_path):
+    from ccbook.figures import thesis_number
+    from ccbook.thesis.figures import CAPTIONS, chapter_of
+
+    out = tmp_path / "new" / "folder"
+    assert main(["figures", "3", "--out", str(out)]) == 0
+    index = (out / "index.md").read_text()
+    for number in range(5, 14):
+        assert f"| Figure {number} | {CAPTIONS[number]}" in index
+    assert thesis_number("fig08_error") == 8 and thesis_number("et_updates") is None
+    assert chapter_of(13) == 3 and chapter_of(42) == 8
+    rows = [line for line in index.splitlines() if line.startswith("| [")]
+    assert len(rows) == len(list(out.glob("*.png")))
