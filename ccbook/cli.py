@@ -1,4 +1,4 @@
-"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
+"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (README, "The command line").
 
 Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
 design, one line naming the case, the parameters and a hint. Never a traceback for these.
@@ -295,7 +295,7 @@ def _parser() -> argparse.ArgumentParser:
     group.add_argument("--workers", type=int, default=2)
     group.add_argument("--scheduler", default=None, metavar="ADDRESS")
     p.add_argument("--out", required=True, metavar="FILE.csv")
-    p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
+    p = sub.add_parser("bench", help="speed figures (README, Conventions: Speed)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20)

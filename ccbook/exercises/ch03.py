@@ -52,9 +52,9 @@ def tau_for_pinv(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
         return number
     case, base = _case(params)
     design = case.design(base)
-    ref = case.run(design, base, "ism-continuous")
+    ref = case.run(design, base, controller="ism-continuous")
     other_params = case.parse({**base, "G": "pinv", "tau": number})
-    other = case.run(case.design(other_params), other_params, "ism-continuous")
+    other = case.run(case.design(other_params), other_params, controller="ism-continuous")
     gap = float(np.max(np.abs(ref.x - other.x)))
     if gap < 1e-6:
         return Feedback("3.2", True, f"the runs agree to {gap:.1e}")
@@ -72,7 +72,7 @@ def unmatched_d1(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
         return number
     case, base = _case(params)
     design = case.design(base)
-    run = case.run(design, case.parse({**base, "D": (number, 1.0)}), "ism")
+    run = case.run(design, case.parse({**base, "D": (number, 1.0)}), controller="ism")
     tail = int(round(2.0 / base["dt"]))
     late = float(np.max(np.abs(base["r"] - run.x[-tail:, 0])))
     if late > 1e-2:
