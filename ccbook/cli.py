@@ -13,7 +13,7 @@ import json
 import sys
 from pathlib import Path
 
-from ccbook.cases import CASES, case_names, cases_of_chapter, get_case
+from ccbook.cases import CASES, case_names, get_case
 from ccbook.errors import InfeasibleDesign, InvalidInput
 
 __all__ = ["main"]
@@ -167,18 +167,12 @@ def _cmd_figures(args) -> int:
                 hint="chapters with figures: " + ", ".join(map(str, chapters)),
             )
         chapters = [chapter]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    from ccbook.views.plotting import book_style
+    from ccbook.figures import write_figures
 
-    for chapter in chapters:
-        for name in cases_of_chapter(chapter):
-            with book_style():
-                figures = get_case(name).figures()
-                for fig_name, fig in figures.items():
-                    path = out / f"ch{chapter:02d}_{fig_name}.png"
-                    fig.savefig(path, dpi=120, bbox_inches="tight")
-                    print(path)
+    out = _out_dir(args.out)
+    rows = write_figures(chapters, out)
+    counterparts = sum(r["figure"] is not None for r in rows)
+    print(f"{len(rows)} figures ({counterparts} thesis counterparts) in {out}; index: {out / 'index.md'}")
     return EXIT_OK
 
 
@@ -214,6 +208,108 @@ def _cmd_bench(args) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args) -> int:
+    from ccbook.sweep import parse_axis, sweep
+    from ccbook.views.plotting import book_style, new_figure
+    from ccbook.views.sweep import plot_feasibility_map
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise InvalidInput("--out", args.out, "must name a .csv file (the map's PNG is written beside it)")
+    if not out.parent.is_dir():
+        raise InvalidInput("--out", args.out, "its folder does not exist")
+    x, y = parse_axis(args.x), parse_axis(args.y)
+    executor, client = None, None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler, timeout="10s")
+        executor = client.get_executor()
+    try:
+        result = sweep(
+            args.case,
+            x,
+            y,
+            params=_overrides(args.set),
+            executor=executor,
+            workers=args.workers,
+            progress=True,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    result.to_csv(out)
+    with book_style():
+        fig, ax = new_figure(figsize=(6.0, 4.0), layout="constrained")
+        plot_feasibility_map(ax, result)
+        fig.savefig(out.with_suffix(".png"), dpi=120)
+    n = result.feasible.size
+    print(
+        f"{result.case}: {int(result.certified.sum())} of {n} cells certified, "
+        f"{int(result.feasible.sum())} feasible, {len(result.errors)} errors; "
+        f"wrote {out} and {out.with_suffix('.png')}"
+    )
+    return EXIT_OK
+
+
+def _cmd_html(args) -> int:
+    from ccbook.export import export_html
+
+    folder = Path(args.notebooks) if args.notebooks else Path(__file__).resolve().parents[1] / "notebooks"
+    if not folder.is_dir():
+        raise InvalidInput("--notebooks", str(folder), "is not a folder", hint="pass --notebooks DIR")
+    names = args.only or sorted(p.name for p in folder.glob("*.ipynb"))
+    paths = [folder / name for name in names]
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        raise InvalidInput("notebook", missing[0], "does not exist")
+    out = _out_dir(args.out)
+    report = export_html(paths, out)
+    failed = [name for name, row in report.items() if row["error"]]
+    for row in report.values():
+        print(
+            f"{out / row['html']}  ({row['seconds']} s{', FAILED: ' + row['error'] if row['error'] else ''})"
+        )
+    print(out / "index.html")
+    return EXIT_INFEASIBLE if failed else EXIT_OK
+
+
+def _cmd_course(args) -> int:
+    from ccbook.course import build_course, grade
+
+    if args.action == "build":
+        folder = Path(args.notebooks) if args.notebooks else Path(__file__).resolve().parents[1] / "notebooks"
+        names = args.only or sorted(p.name for p in folder.glob("[0-9][0-9]_*.ipynb"))
+        paths = [folder / name for name in names]
+        missing = [str(p) for p in paths if not p.is_file()]
+        if missing:
+            raise InvalidInput("notebook", missing[0], "does not exist")
+        for name, path in build_course(paths, _out_dir(args.course)).items():
+            print(f"{name}: student version {path}")
+        return EXIT_OK
+    if not args.submissions:
+        raise InvalidInput("--submissions", None, "is required for `course grade`")
+    rows = grade(Path(args.course), Path(args.submissions))
+    for row in rows:
+        print(f"{row['assignment']}  {row['student']}  {row['score']:g} / {row['max_score']:g}")
+    print(Path(args.course) / "scores.md")
+    return EXIT_OK
+
+
+def _out_dir(text: str) -> Path:
+    """The output folder of ``figures`` and ``html``: created if missing, never a file."""
+    if not str(text).strip():
+        raise InvalidInput("--out", text, "must name a folder")
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise InvalidInput("--out", text, "exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InvalidInput("--out", text, f"cannot be created ({exc.strerror})") from None
+    return out
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -242,6 +338,25 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
     p.add_argument("--out", required=True)
+    p = sub.add_parser("course", help="nbgrader: build the course folder, or autograde submissions")
+    p.add_argument("action", choices=("build", "grade"))
+    p.add_argument("--course", required=True, metavar="DIR")
+    p.add_argument("--notebooks", default=None, metavar="DIR", help="source notebooks (build)")
+    p.add_argument("--submissions", default=None, metavar="DIR", help="<student>/<notebook>.ipynb (grade)")
+    p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK", help="build only this file")
+    p = sub.add_parser("html", help="every notebook executed and exported to HTML, with an index page")
+    p.add_argument("--out", required=True)
+    p.add_argument("--notebooks", default=None, metavar="DIR")
+    p.add_argument("only", nargs="*", metavar="NOTEBOOK", help="file names in that folder (default: all)")
+    p = sub.add_parser("sweep", help="feasibility map of a case over two parameters (CSV and PNG)")
+    p.add_argument("case")
+    p.add_argument("--x", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--y", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=int, default=2)
+    group.add_argument("--scheduler", default=None, metavar="ADDRESS")
+    p.add_argument("--out", required=True, metavar="FILE.csv")
     p = sub.add_parser("bench", help="speed figures (README, Conventions: Speed)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
@@ -259,6 +374,9 @@ def main(argv: list[str] | None = None) -> int:
         "falsify": _cmd_falsify,
         "figures": _cmd_figures,
         "bench": _cmd_bench,
+        "sweep": _cmd_sweep,
+        "html": _cmd_html,
+        "course": _cmd_course,
     }
     try:
         args = _parser().parse_args(argv)

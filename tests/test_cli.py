@@ -132,3 +132,18 @@ def test_solved_but_not_certified_exits_4_with_the_failed_hypothesis(capsys):
     certified = case.design(case.parse({})).certified
     assert main(["design", "ip-example"]) == (0 if certified else 4)
     assert ("NOT CERTIFIED" in capsys.readouterr().out) is not certified
+
+
+def test_figures_index_names_thesis_numbers_and_captions(tmp_path):
+    from ccbook.figures import thesis_number
+    from ccbook.thesis.figures import CAPTIONS, chapter_of
+
+    out = tmp_path / "new" / "folder"
+    assert main(["figures", "3", "--out", str(out)]) == 0
+    index = (out / "index.md").read_text()
+    for number in range(5, 14):
+        assert f"| Figure {number} | {CAPTIONS[number]}" in index
+    assert thesis_number("fig08_error") == 8 and thesis_number("et_updates") is None
+    assert chapter_of(13) == 3 and chapter_of(42) == 8
+    rows = [line for line in index.splitlines() if line.startswith("| [")]
+    assert len(rows) == len(list(out.glob("*.png")))
