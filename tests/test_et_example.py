@@ -163,7 +163,8 @@ def test_explore_panel_runs_and_keeps_the_last_drawing(example):
     panel.controls["w_max"].value = 0.28
     assert panel.error is None and panel.result is not good
     panel.controls["h_min"].value = 0.1  # Lemma 8 fails: drawn, but not certified
-    assert panel.error is None and "NOT certified" in panel.status.value and "Lemma 8" in panel.status.value
+    assert panel.state == "not certified" and "not certified" in panel.status.value
+    assert "Lemma 8" in panel.status.value
 
 
 def test_cli_figures_of_chapter_5(tmp_path, capsys):

@@ -99,7 +99,9 @@ def test_panel_keeps_the_last_good_design_and_shows_the_map():
     from ccbook.cases import explore_case
 
     panel = explore_case("pendulum", t_final=3.0)
-    assert panel.error is None and "★" in panel.summary.value
+    assert panel.error is None and "★" not in panel.map_view.value  # the map waits for its button
+    panel.map_button.click()
+    assert "★" in panel.map_view.value and panel.map_progress.value == panel.map_progress.max
     good = panel.result
     panel.controls["u_max"].value = 2.0
     panel.controls["w_bar"].value = 8.0

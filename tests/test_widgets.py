@@ -8,9 +8,9 @@ from ccbook.cases import explore_case
 def test_panel_runs_once_with_defaults_and_reports_feasible():
     panel = explore_case("saturation-demo")
     assert panel.error is None and panel.result is not None
-    assert "Feasible" in panel.status.value and "ms" in panel.status.value
+    assert panel.state == "certified" and "Certified" in panel.status.value and "ms" in panel.status.value
     assert set(panel.controls) == {"u_max"}
-    assert panel.controls["u_max"].continuous_update is False
+    assert panel.controls["u_max"].widget.continuous_update is False
 
 
 def test_infeasible_setting_keeps_the_last_good_drawing():

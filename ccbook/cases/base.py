@@ -33,6 +33,10 @@ class Param:
         Range of the Explore-panel slider; the parameter gets no slider when omitted.
     toggle : bool
         A choice parameter shown as toggle buttons in the Explore panel.
+    active_when : (str, tuple of str), optional
+        ``(key, values)``: the parameter matters only when parameter ``key`` takes one of ``values``
+        (e.g. τ only for the continuous ISM); the Explore panel disables its slider otherwise and says
+        when it matters in the tooltip.
     """
 
     name: str
@@ -44,6 +48,21 @@ class Param:
     choices: tuple[str, ...] | None = None
     slider: tuple[float, float, float] | None = None
     toggle: bool = False
+    active_when: tuple[str, tuple[str, ...]] | None = None
+
+    def is_active(self, values: Mapping[str, Any]) -> bool:
+        """Whether this parameter changes anything at the setting ``values`` (see ``active_when``)."""
+        if self.active_when is None:
+            return True
+        key, allowed = self.active_when
+        return values.get(key) in allowed
+
+    def when_active(self) -> str:
+        """When the parameter matters, in words (empty when it always does)."""
+        if self.active_when is None:
+            return ""
+        key, allowed = self.active_when
+        return f"matters only when {key} = " + " or ".join(allowed)
 
     @property
     def kind(self) -> str:
@@ -116,6 +135,13 @@ class Case:
     bench_settings: tuple[Mapping[str, Any], ...] = ({},)
     #: speed targets set by the issues, key of the bench row → milliseconds (or a ratio)
     bench_targets: Mapping[str, float] = {}
+    #: the Explore panel's feasibility map, or None: ``x``, ``y`` (parameter names), ``x_values``,
+    #: ``y_values`` and ``ignore`` (parameters that change no design, so the map is kept when they move)
+    explore_map: Mapping[str, Any] | None = None
+    #: size of the Explore panel's figure in inches (at most 8.4 wide: 840 px at 100 dpi)
+    explore_figsize: tuple[float, float] = (8.4, 3.6)
+    #: toggles (besides the sliders) whose other choices the panel tries when it looks for a hint
+    hint_toggles: tuple[str, ...] = ()
 
     def param(self, key: str) -> Param:
         """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""

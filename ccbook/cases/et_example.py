@@ -42,6 +42,7 @@ from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 from ccbook.views import et_example as plots
+from ccbook.views.status import number
 
 __all__ = ["EtExample"]
 
@@ -81,6 +82,7 @@ class EtExample(Case):
             low=0.0,
             closed=True,
             slider=(0.0, 2.5, 0.05),
+            active_when=("form", ("thesis",)),
         ),
         Param("gamma", 0.3, "γ of Lemma 7 (thesis: 0.2)", low=0.0),
         Param("delta", 0.4486, "δ of Lemma 7 (thesis: 0.4486)", low=0.0),
@@ -109,7 +111,12 @@ class EtExample(Case):
     forms = ("valid", "thesis")
     controllers = ("switched", "event", "periodic")
     bench_settings = ({}, {"u_max": 2.1, "w_max": 0.29})
-    bench_targets = {"lemma7_resolve_ms": 5.0, "lemma9_bisection_ms": 60.0, "cycle_ms": 150.0}
+    bench_targets = {
+        "lemma7_resolve_ms": 3.0,
+        "lemma9_bisection_ms": 60.0,
+        "cycle_ms": 100.0,
+        "resolve_over_solver": 1.5,
+    }
 
     def __init__(self):
         self._objects: dict[tuple, dict] = {}
@@ -287,12 +294,14 @@ class EtExample(Case):
         gaps = np.diff(traj.updates)
         gap = gaps.min() if gaps.size else float("nan")
         K, K2 = d.matrices["K"][0], d.matrices["K2"][0]
+        l8 = result["lemma8"].checks
         return (
             f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
             f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
             f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
-            f"K = ({K[0]:.2f}, {K[1]:.2f}), K2 = ({K2[0]:.2f}, {K2[1]:.2f}), "
-            f"{'certified' if d.certified else 'NOT certified: ' + ', '.join(d.failures())}"
+            f"K = ({K[0]:.2f}, {K[1]:.2f}), K2 = ({K2[0]:.2f}, {K2[1]:.2f}); "
+            f"Lemma 8 (κ1, γ2): (72) margin t = {number(l8['(72)'].value, 3)} (> 0 needed), "
+            f"(77) γ2 w_max²/(2κ1) = {number(l8['(77)'].value, 3)} (≤ 1 needed)"
         )
 
     def figures(self, params=None):

@@ -63,9 +63,24 @@ class IpExample(Case):
             "decrease rate α of (38): in (0, 1) for the valid form",
             low=0.0,
             slider=(0.005, 0.1, 0.005),
+            active_when=("tuning", ("fixed",)),
         ),
-        Param("r0_bound", 40.0, "μ of R̃0 ⪯ μX1 (a tuning constant)", low=0.0, slider=(5.0, 320.0, 5.0)),
-        Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0)),
+        Param(
+            "r0_bound",
+            40.0,
+            "μ of R̃0 ⪯ μX1 (a tuning constant)",
+            low=0.0,
+            slider=(5.0, 320.0, 5.0),
+            active_when=("tuning", ("fixed",)),
+        ),
+        Param(
+            "gamma",
+            100.0,
+            "γ of the printed (38a) (form thesis only)",
+            low=0.0,
+            slider=(1.0, 200.0, 1.0),
+            active_when=("form", ("thesis",)),
+        ),
         Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
         Param("form", "valid", "Lemma 6 form", choices=("valid", "thesis"), toggle=True),
         Param(
@@ -97,7 +112,16 @@ class IpExample(Case):
     forms = ("valid", "thesis")
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
-    bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
+    hint_toggles = ("tuning",)
+    explore_figsize = (8.4, 4.6)
+    bench_targets = {
+        "resolve_ms": 10.0,
+        "mpc_step_ms": 10.0,
+        "simulate_ms": 1000.0,
+        "mpc_over_switched": 2.8,
+        "cycle_ms": 150.0,
+        "resolve_over_solver": 1.5,
+    }
 
     def __init__(self):
         self._designers: dict[tuple, IntervalFeedbackDesign] = {}
@@ -223,9 +247,8 @@ class IpExample(Case):
         d, log = result["design"], result["log"]
         share = 1.0 - float(np.mean(log["mode"]))
         viol = inclusion_violations(result["traj"])
-        cert = "certified" if d.certified else "not certified: " + ", ".join(d.failures())
         return (
-            f"{d.form} form, {cert}; MPC on {share:.0%} of the samples; inclusion violations {viol}; "
+            f"{d.form} form; MPC on {share:.0%} of the samples; inclusion violations {viol}; "
             f"max |u| = {np.max(np.abs(result['traj'].u)):.2f}"
         )
 

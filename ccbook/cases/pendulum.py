@@ -75,7 +75,14 @@ class PendulumCase(PendulumViews, Case):
         Param("r", math.pi / 18, "reference for x1 [rad]", slider=(-0.6, 0.6, 0.01)),
         Param("alpha", 0.1, "ISM convergence margin α of (19)", low=0.0, slider=(0.01, 1.0, 0.01)),
         Param("gamma", 50.0, "γ of (23a) (fixed: it multiplies X1)", low=0.0, slider=(1.0, 100.0, 1.0)),
-        Param("tau", 0.02, "τ of the continuous ISM (25)", low=0.0, slider=(0.002, 0.2, 0.002)),
+        Param(
+            "tau",
+            0.02,
+            "τ of the continuous ISM (25)",
+            low=0.0,
+            slider=(0.002, 0.2, 0.002),
+            active_when=("controller", ("ism-continuous",)),
+        ),
         Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
         Param(
             "controller",
@@ -99,7 +106,19 @@ class PendulumCase(PendulumViews, Case):
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
     )
     bench_settings = ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5})
-    bench_targets = {"resolve_ms": 10.0, "rebuild_over_resolve": 5.0, "cycle_ms": 80.0}
+    bench_targets = {
+        "resolve_ms": 10.0,
+        "rebuild_over_resolve": 5.0,
+        "cycle_ms": 50.0,
+        "resolve_over_solver": 1.5,
+    }
+    explore_map = {
+        "x": "u_max",
+        "x_values": tuple(float(v) for v in np.linspace(2.0, 10.0, 7)),
+        "y": "w_bar",
+        "y_values": tuple(float(v) for v in np.linspace(0.0, 8.0, 7)),
+        "ignore": ("controller", "w_amp", "w_bias", "w_omega", "tau", "t_final"),
+    }
 
     def __init__(self):
         self._designers: dict[tuple, IsmDesign] = {}

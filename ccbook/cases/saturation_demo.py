@@ -60,6 +60,7 @@ class SaturationDemo(Case):
     controllers = ("saturated", "sample-hold", "open-loop")
     forms = ("classical",)
     bench_settings = ({"u_max": 1.0}, {"u_max": 1.2})
+    bench_targets = {"cycle_ms": 100.0, "resolve_over_solver": 1.5}
 
     def __init__(self):
         self._designer: SaturationDesign | None = None

@@ -37,14 +37,8 @@ def _draw_sets(lines: dict, result) -> None:
 
 
 def explore_figure(fig, box) -> dict:
-    """Phase portrait on the left, x(t) and u(t) with the update instants on the right.
-
-    The margins are fixed (no layout engine): a constrained layout would be recomputed at every
-    redraw of the panel, which doubles its drawing time.
-    """
-    grid = fig.add_gridspec(
-        2, 2, width_ratios=[1.1, 1.0], left=0.07, right=0.98, bottom=0.11, top=0.93, wspace=0.22, hspace=0.3
-    )
+    """Phase portrait on the left, x(t) and u(t) with the update instants on the right."""
+    grid = fig.add_gridspec(2, 2, width_ratios=[1.0, 1.3])
     ax_phase = fig.add_subplot(grid[:, 0])
     ax_x = fig.add_subplot(grid[0, 1])
     ax_u = fig.add_subplot(grid[1, 1], sharex=ax_x)
@@ -53,8 +47,12 @@ def explore_figure(fig, box) -> dict:
     ax_phase.legend(loc="lower left", fontsize=7)
     ax_phase.set_xlabel("$x_1$")
     ax_phase.set_ylabel("$x_2$")
+    ax_x.set_ylabel("$x_1$, $x_2$")
+    ax_u.set_xlabel("t [s]")
+    ax_u.set_ylabel("u")
+    ax_x.tick_params(labelbottom=False)
     (rug,) = ax_u.plot([], [], "|", color="k", ms=8, label="updates")
-    ax_phase.set_title("sets and the switched run from x(0)")
+    ax_phase.set_title("sets and the switched run from x(0)", fontsize=9)
     for ax in (ax_phase, ax_x, ax_u):
         ax.locator_params(nbins=5)  # text is most of a redraw: fewer tick labels, a faster panel
     return {
@@ -86,7 +84,8 @@ def explore_render(artists, result, box) -> None:
         artists["x"][i] = plotting.plot_state(
             ax_x, traj, i, polytope=box, artists=artists["x"][i], color=("#444444", "#8c564b")[i]
         )
-    ax_x.set_ylabel("x")
+    ax_x.set_xlabel("")
+    ax_x.set_ylabel("$x_1$, $x_2$")
     u_max = params["u_max"]
     artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max, artists=artists["u"])
     artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1 * u_max))

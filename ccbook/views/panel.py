@@ -3,20 +3,25 @@
 The panel pattern (DESIGN.md section 4), the same for every case:
 
 - one slider per case parameter that declares a slider range (toggle buttons for choices), all with
-  ``continuous_update=False`` so a drag triggers one solve, not fifty;
+  ``continuous_update=False`` so a drag triggers one solve, not fifty; a slider whose parameter changes
+  nothing in the current mode (``Param.active_when``) is disabled, its tooltip says when it matters;
 - a pure compute step, ``case.explore_compute(params)``, that tests call without any widget;
 - an in-place render, ``case.explore_render(artists, result)``, that moves existing artists
   (``set_data``) and lets the canvas ``draw_idle``;
-- a status line: feasible with the solve time in ms, or the ccbook error that says why not, in
-  which case the drawing keeps the last good design.
+- a status line of fixed height (:func:`ccbook.views.status.status_html`) in one of four states:
+  certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
+  last good design; a hint names a neighbouring setting that has a design, when one is found) and
+  invalid input;
+- optionally (``case.explore_map``) a feasibility map over two parameters, computed on a button with a
+  progress bar, never as part of a slider move, and kept per setting.
 
-With ``%matplotlib widget`` (ipympl) the figure is a live canvas updated in place; with any other
-backend the panel falls back to re-displaying a PNG of the same figure in an Output widget.
+The figure is 8.4 in wide at 100 dpi (840 px, JupyterLab's output area with the file browser open) with a
+constrained layout. With ``%matplotlib widget`` (ipympl) the figure is a live canvas updated in place;
+with any other backend the panel falls back to re-displaying a PNG of the same figure in an Output widget.
 """
 
 from __future__ import annotations
 
-import html
 import io
 import time
 from typing import Any
@@ -24,29 +29,23 @@ from typing import Any
 import ipywidgets as widgets
 import matplotlib as mpl
 
-from ccbook.errors import CcbookError
+from ccbook.errors import CcbookError, InvalidInput
+from ccbook.views.controls import Control, find_hint
+from ccbook.views.feasibility import feasibility_grid, map_html
 from ccbook.views.plotting import agg_figure
+from ccbook.views.status import setting_text, state_of, status_html
 
-__all__ = ["ExplorePanel", "explore"]
+__all__ = ["ExplorePanel", "explore", "panel_figure", "PANEL_WIDTH_IN", "PANEL_DPI", "PANEL_SIZE"]
 
-_OK = "#2ca02c"
-_BAD = "#d62728"
+PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
+PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
 
 
-def _control(param, value: Any):
-    common = {
-        "description": param.name,
-        "continuous_update": False,
-        "tooltip": param.doc,
-        "style": {"description_width": "initial"},
-    }
-    if param.choices is not None:
-        common.pop("continuous_update")
-        return widgets.ToggleButtons(options=list(param.choices), value=value, **common)
-    lo, hi, step = param.slider
-    if param.kind == "int":
-        return widgets.IntSlider(min=int(lo), max=int(hi), step=int(step), value=int(value), **common)
-    return widgets.FloatSlider(min=lo, max=hi, step=step, value=float(value), readout_format=".3g", **common)
+def panel_figure(figsize=PANEL_SIZE):
+    """An Agg figure as the panel draws on: 840 px wide at most, constrained layout (bench, tests)."""
+    if figsize[0] > PANEL_WIDTH_IN:
+        raise InvalidInput("figsize", figsize, f"must be at most {PANEL_WIDTH_IN} in wide (840 px)")
+    return agg_figure(figsize=figsize, dpi=PANEL_DPI, layout="constrained")
 
 
 def _interactive_backend() -> bool:
@@ -61,55 +60,69 @@ class ExplorePanel:
     ----------
     case : ccbook.cases.Case
         The case whose parameters become sliders (the panel reads it, it never imports ``cases``).
-    figsize : (float, float)
+    figsize : (float, float), optional
+        At most 8.4 in wide (840 px at 100 dpi); default ``case.explore_figsize``.
     **overrides
         Starting values of any case parameter (sliders included).
 
     Attributes
     ----------
-    controls : dict of str → widget
+    controls : dict of str → Control
+        ``controls[name].value`` reads or sets a parameter's widget.
     status : ipywidgets.HTML
     fig : matplotlib Figure
     result : object
         What ``explore_compute`` returned for the last feasible setting (the one drawn).
     error : CcbookError or None
         Why the current setting has no design, if it has none.
+    state : str
+        ``"certified"``, ``"not certified"``, ``"infeasible"`` or ``"invalid"``.
+    map_button, map_progress, map_view : ipywidgets or None
+        The feasibility map's button, progress bar and table (cases with ``explore_map``).
     widget : ipywidgets.VBox
     """
 
-    def __init__(self, case, figsize=(10.0, 4.0), **overrides):
+    def __init__(self, case, figsize=None, **overrides):
         self.case = case
         self.params = self.case.parse(overrides)
-        self.controls = {p.name: _control(p, self.params[p.name]) for p in self.case.slider_params()}
-        self.status = widgets.HTML()
-        self.summary = widgets.HTML()
+        self.controls = {p.name: Control(p, self.params[p.name]) for p in self.case.slider_params()}
+        self.status = widgets.HTML(layout=widgets.Layout(height="3.4em", overflow="auto", width="100%"))
         self.interactive = _interactive_backend()
         self.fig = self._figure(figsize)
         self.artists = self.case.explore_figure(self.fig, self.params)
         self.output = None if self.interactive else widgets.Output()
         self.result = None
         self.error: CcbookError | None = None
+        self.state = "infeasible"
+        self._maps: dict[tuple, Any] = {}
+        self._map_widgets()
         for control in self.controls.values():
-            control.observe(self._changed, names="value")
+            control.observe(self._changed)
         self.update()
         view = self.fig.canvas if self.interactive else self.output
-        self.widget = widgets.VBox(
-            [
-                widgets.HBox(list(self.controls.values()), layout=widgets.Layout(flex_flow="row wrap")),
-                self.status,
-                view,
-            ]
-        )
+        rows = [
+            widgets.HBox(
+                [c.box for c in self.controls.values()], layout=widgets.Layout(flex_flow="row wrap")
+            ),
+            self.status,
+            view,
+        ]
+        if self.map_button is not None:
+            rows.append(widgets.VBox([widgets.HBox([self.map_button, self.map_progress]), self.map_view]))
+        self.widget = widgets.VBox(rows, layout=widgets.Layout(max_width="840px"))
 
     def _figure(self, figsize):
+        figsize = figsize or getattr(self.case, "explore_figsize", PANEL_SIZE)
         if self.interactive:
             import matplotlib.pyplot as plt
 
+            panel_figure(figsize)  # checks the width
             with plt.ioff():
-                fig = plt.figure(figsize=figsize)
+                fig = plt.figure(figsize=figsize, dpi=PANEL_DPI, layout="constrained")
             fig.canvas.header_visible = False
+            fig.canvas.toolbar_visible = False
             return fig
-        return agg_figure(figsize=figsize)
+        return panel_figure(figsize)
 
     def values(self) -> dict[str, Any]:
         """The current parameter values: fixed ones and the sliders'."""
@@ -117,30 +130,49 @@ class ExplorePanel:
         current.update({name: control.value for name, control in self.controls.items()})
         return current
 
+    def setting(self, values=None) -> str:
+        """The active sliders' names and values, as the sliders show them."""
+        values = self.values() if values is None else values
+        names = [
+            n for n, c in self.controls.items() if c.param.slider is not None and c.param.is_active(values)
+        ]
+        return setting_text(values, names)
+
     def _changed(self, change) -> None:
         self.update()
 
     def update(self) -> bool:
         """Re-solve and redraw for the current values; returns whether the setting was feasible."""
         start = time.perf_counter()
+        values = self.values()
+        for control in self.controls.values():
+            control.sync(values)
         try:
-            params = self.case.parse(self.values())
-            self.summary.value = self.case.explore_summary(params)
+            params = self.case.parse(values)
             result = self.case.explore_compute(params)
+        except InvalidInput as exc:
+            self.error, self.state = exc, "invalid"
+            self.status.value = status_html("invalid", self.setting(values), str(exc))
+            return False
         except CcbookError as exc:
-            self.error = exc
-            kept = " The drawing shows the last feasible setting." if self.result is not None else ""
-            self.status.value = f"<b style='color:{_BAD}'>Infeasible:</b> {html.escape(str(exc))}.{kept}"
+            self.error, self.state = exc, "infeasible"
+            detail = f"{exc.case}: {exc.reason}" if hasattr(exc, "reason") else str(exc)
+            self.status.value = status_html("infeasible", self.setting(values), detail)
+            hint = find_hint(self.case, values, list(self.controls.values()))
+            if hint:
+                self.status.value = status_html("infeasible", self.setting(values), detail, hint=hint)
+            self._show_map(values)
             return False
         text = self.case.explore_render(self.artists, result)
         self.result, self.error = result, None
         self._redraw()
-        solve_ms = 1e3 * result["design"].solve_time
-        total_ms = 1e3 * (time.perf_counter() - start)
-        self.status.value = (
-            f"<b style='color:{_OK}'>Feasible</b> — solve {solve_ms:.1f} ms, "
-            f"whole update {total_ms:.0f} ms. {html.escape(text)}"
+        design = result["design"]
+        self.state = state_of(design)
+        timing = (
+            f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
         )
+        self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
+        self._show_map(values)
         return True
 
     def _redraw(self) -> None:
@@ -154,6 +186,58 @@ class ExplorePanel:
         with self.output:
             self.output.clear_output(wait=True)
             display(Image(data=buf.getvalue()))
+
+    # The feasibility map: on a button, with a progress bar, kept per setting.
+    def _map_widgets(self) -> None:
+        spec = getattr(self.case, "explore_map", None)
+        self.map_spec = spec
+        self.map_button = self.map_progress = self.map_view = None
+        if spec is None:
+            return
+        self.map_button = widgets.Button(
+            description=f"Map designs over ({spec['x']}, {spec['y']})",
+            tooltip="solve the design on the whole grid (not part of a slider move)",
+            layout=widgets.Layout(width="auto"),
+        )
+        self.map_progress = widgets.IntProgress(min=0, max=len(spec["x_values"]) * len(spec["y_values"]))
+        self.map_view = widgets.HTML()
+        self.map_button.on_click(lambda _: self.compute_map())
+
+    def _map_key(self, values) -> tuple:
+        skip = {self.map_spec["x"], self.map_spec["y"], *self.map_spec.get("ignore", ())}
+        return tuple((k, str(v)) for k, v in sorted(values.items()) if k not in skip)
+
+    def compute_map(self):
+        """Solve the map for the current setting (kept, so moving the map's own axes costs nothing)."""
+        if self.map_spec is None:
+            return None
+        values, spec = self.values(), self.map_spec
+        key = self._map_key(values)
+        if key not in self._maps:
+            self.map_progress.value = 0
+
+            def progress(done, total):
+                self.map_progress.value = done
+
+            params = self.case.parse(values)
+            self._maps[key] = feasibility_grid(
+                self.case, params, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
+            )
+        self._show_map(values)
+        return self._maps[key]
+
+    def _show_map(self, values) -> None:
+        if self.map_spec is None:
+            return
+        spec, grid = self.map_spec, self._maps.get(self._map_key(values))
+        if grid is None:
+            self.map_view.value = (
+                "<i style='font-size:85%'>The map is out of date for this setting: press the button.</i>"
+            )
+            self.map_progress.value = 0
+            return
+        self.map_progress.value = self.map_progress.max
+        self.map_view.value = map_html(grid, spec["x"], spec["x_values"], spec["y"], spec["y_values"], values)
 
     def _repr_mimebundle_(self, **kwargs):
         return self.widget._repr_mimebundle_(**kwargs)

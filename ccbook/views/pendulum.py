@@ -5,13 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid
+from ccbook.errors import InfeasibleDesign
 from ccbook.views import plotting
 
 __all__ = ["PendulumViews"]
 
-_U_GRID = np.linspace(2.0, 10.0, 7)
-_W_GRID = np.linspace(0.0, 8.0, 7)
-_GREEN, _RED = "#b7e1a1", "#f4a6a6"
 _LABELS = {"ism": "ISM", "ism-continuous": "ISM_c", "linear": "u = Kz"}
 _STYLES = {
     "ism": {"color": plotting.SAFE},
@@ -30,30 +28,24 @@ class PendulumViews:
     """Mixin of :class:`ccbook.cases.pendulum.PendulumCase`: drawing only."""
 
     def explore_compute(self, params):
-        """Design and the run of the selected controller."""
-        design = self.design(params)
+        """Design and the run of the selected controller.
+
+        An infeasible design's reason names w̄ in the input units of (10a); the panel's reader set the
+        slider ``w_bar``, so the reason says how the one follows from the other.
+        """
+        try:
+            design = self.design(params)
+        except InfeasibleDesign as exc:
+            form = params["form"]
+            wu = self.matched_bound(params, form)
+            how = "w_bar itself (thesis form)" if form == "thesis" else "J·w_bar + (mgl/2)(x̄₁ − sin x̄₁)"
+            reason = (
+                f"{exc.reason} (w̄ there is the matched bound {how} = {wu:.4g} "
+                f"for w_bar = {params['w_bar']:g})"
+            )
+            raise InfeasibleDesign(exc.case, reason, status=exc.status) from None
         traj = self.run(design, params, params["controller"])
         return {"design": design, "traj": traj, "params": dict(params)}
-
-    def explore_summary(self, params) -> str:
-        """The feasibility map over (u_max, w̄) as a small HTML grid, the current setting starred."""
-        grid = self.feasibility_map(params, _U_GRID, _W_GRID)
-        j = int(np.argmin(np.abs(_U_GRID - params["u_max"])))
-        i = int(np.argmin(np.abs(_W_GRID - params["w_bar"])))
-        head = "".join(f"<th>{u:g}</th>" for u in _U_GRID)
-        rows = []
-        for k in range(_W_GRID.size - 1, -1, -1):
-            cells = "".join(
-                f"<td style='background:{_GREEN if grid[k, m] else _RED};width:2.2em;text-align:center'>"
-                f"{'★' if (k, m) == (i, j) else ''}</td>"
-                for m in range(_U_GRID.size)
-            )
-            rows.append(f"<tr><th>{_W_GRID[k]:g}</th>{cells}</tr>")
-        return (
-            "<div style='font-size:85%'>Designs exist (green) over w̄ (rows) × u_max (columns); "
-            f"★ nearest to the current setting.<table><tr><th>w̄ \\ u_max</th>{head}</tr>{''.join(rows)}"
-            "</table></div>"
-        )
 
     def explore_figure(self, fig, params):
         """The x1–x2 shadow with the sets, the regulation error, and the controls."""
@@ -61,11 +53,11 @@ class PendulumViews:
         ax_p, ax_e, ax_u = axes
         box = self.polytope(params)
         plotting.plot_polytope(ax_p, box, coords=(0, 1))
-        ax_p.set_title("ℰ(R_p), ℰ(P_r,p), box")
+        ax_p.set_title("ℰ(R_p), ℰ(P_r,p), box", fontsize=9)
         ax_e.axhline(0.0, color="k", lw=0.6)
         ax_e.set_xlabel("t [s]")
-        ax_e.set_title("e_y = r − x1")
-        ax_u.set_title("u (blue), σ(u0), u_I")
+        ax_e.set_ylabel("e_y = r − x₁ [rad]")
+        ax_u.set_title("u (blue), σ(u0), u_I", fontsize=9)
         for ax in axes:
             ax.locator_params(nbins=4)  # fewer tick labels: text is most of a redraw
         return {
@@ -111,14 +103,15 @@ class PendulumViews:
         )
         ax_u.set_xlim(traj.t[0], traj.t[-1])
         ax_u.set_ylim(-top, top)
-        ax_u.set_ylabel("")
+        ax_u.set_ylabel("u [N m]")
+        ax_p.set_xlabel("x₁ [rad]")
+        ax_p.set_ylabel("x₂ [rad/s]")
         s = design.scalars
         z0_level = design.checks["x0_in_safe_set"].value
         K = design.matrices["K"][0]
         return (
             f"{design.form} form: K = ({K[0]:.2f}, {K[1]:.2f}, {K[2]:.2f}), u_Imax = {s['u_Imax']:.3f}, "
             f"u0max = {s['u0max']:.3f}, z(0)ᵀRz(0) = {z0_level:.3f}"
-            + ("" if design.certified else "; NOT certified: " + ", ".join(design.failures()))
         )
 
     def figures(self, params=None):
