@@ -228,3 +228,14 @@ def test_map_is_on_a_button_and_kept_per_setting():
     assert panel.compute_map() is grid and "★" in panel.map_view.value
     panel.controls["alpha"].value = 0.2  # another setting: out of date until the button
     assert "out of date" in panel.map_view.value
+
+
+# The knife edge of chapter 4's defaults.
+@pytest.mark.parametrize("key", ["w_lo", "alpha"])
+def test_ip_example_defaults_have_room_one_step_each_way(key):
+    case = get_case("ip-example")
+    params = case.parse({"t_final": 1.0})
+    lo, hi, step = case.param(key).slider
+    for value in (params[key] - step, params[key] + step):
+        assert lo <= value <= hi
+        assert case.design(dict(params, **{key: value})).feasible, (key, value)

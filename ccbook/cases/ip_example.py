@@ -35,6 +35,10 @@ from ccbook.sim.plants import IpExamplePlant
 
 __all__ = ["IpExample", "inclusion_violations"]
 
+# Explore sliders: α only matters for the fixed tuning (the grid tunes it) and γ only in the printed form;
+# α's step is fine because Lemma 6's feasible window in α is narrow at the thesis's h.
+_FIXED, _THESIS, _ALPHA = ("tuning", ("fixed",)), ("form", ("thesis",)), (0.005, 0.1, 0.0025)
+
 
 def inclusion_violations(traj, tol: float = 1e-9) -> int:
     """Steps at which x(t) leaves the reported interval [x̲(t), x̄(t)] (the last sample excluded)."""
@@ -55,32 +59,11 @@ class IpExample(Case):
     params = (
         Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
         Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
-        Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
+        Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.01)),
         Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
-        Param(
-            "alpha",
-            0.03,
-            "decrease rate α of (38): in (0, 1) for the valid form",
-            low=0.0,
-            slider=(0.005, 0.1, 0.005),
-            active_when=("tuning", ("fixed",)),
-        ),
-        Param(
-            "r0_bound",
-            40.0,
-            "μ of R̃0 ⪯ μX1 (a tuning constant)",
-            low=0.0,
-            slider=(5.0, 320.0, 5.0),
-            active_when=("tuning", ("fixed",)),
-        ),
-        Param(
-            "gamma",
-            100.0,
-            "γ of the printed (38a) (form thesis only)",
-            low=0.0,
-            slider=(1.0, 200.0, 1.0),
-            active_when=("form", ("thesis",)),
-        ),
+        Param("alpha", 0.0275, "decrease rate α of (38)", low=0.0, slider=_ALPHA, active_when=_FIXED),
+        Param("r0_bound", 40.0, "μ of R̃0 ⪯ μX1", low=0.0, slider=(5.0, 320.0, 5.0), active_when=_FIXED),
+        Param("gamma", 100.0, "γ of the printed (38a)", low=0.0, slider=(1.0, 200.0, 1), active_when=_THESIS),
         Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
         Param("form", "valid", "Lemma 6 form", choices=("valid", "thesis"), toggle=True),
         Param(
@@ -114,14 +97,8 @@ class IpExample(Case):
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     hint_toggles = ("tuning",)
     explore_figsize = (8.4, 4.6)
-    bench_targets = {
-        "resolve_ms": 10.0,
-        "mpc_step_ms": 10.0,
-        "simulate_ms": 1000.0,
-        "mpc_over_switched": 2.8,
-        "cycle_ms": 150.0,
-        "resolve_over_solver": 1.5,
-    }
+    bench_targets = {"resolve_ms": 10.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
+    bench_targets |= {"cycle_ms": 150.0, "resolve_over_solver": 1.5}
 
     def __init__(self):
         self._designers: dict[tuple, IntervalFeedbackDesign] = {}
