@@ -2,13 +2,18 @@
 
 Speed is a lesson of the workbook (a slider must answer at once) but it is measured here, on
 demand, and never asserted in tests: absolute times on shared machines drift. Ratios measured in
-the same run (rebuild ÷ re-solve) are the robust figures.
+the same run (rebuild ÷ re-solve, re-solve ÷ the solver's own time) are the robust figures.
+
+The solver's own time of a re-solve is the sum of ``problem.solver_stats.solve_time`` over every cvxpy
+solve the re-solve makes (a case's design may solve several problems); :func:`solver_clock` collects it
+while a measurement runs and leaves cvxpy as it was afterwards.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from contextlib import contextmanager
 from statistics import median
 
 import numpy as np
@@ -17,12 +22,49 @@ from ccbook.cases import get_case
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
-from ccbook.views.plotting import agg_figure
+from ccbook.views.panel import panel_figure, prepare_draw
 
-__all__ = ["bench_case", "bench_engine", "TARGETS"]
+__all__ = ["bench_case", "bench_engine", "solver_clock", "TARGETS"]
 
 #: Targets the issues set (milliseconds), reported beside the measurements.
-TARGETS = {"engine": {"simulate_ms": 20.0}}
+TARGETS = {"engine": {"simulate_ms": 10.0}}
+
+
+@contextmanager
+def solver_clock():
+    """Collect the solver's own time (seconds) of every cvxpy solve inside the ``with`` block.
+
+    Yields a list to which each solve appends ``problem.solver_stats.solve_time``.
+    """
+    import cvxpy as cp
+
+    times: list[float] = []
+    original = cp.Problem.solve
+
+    def timed(problem, *args, **kwargs):
+        try:
+            return original(problem, *args, **kwargs)
+        finally:
+            stats = problem.solver_stats
+            times.append(float(stats.solve_time or 0.0) if stats is not None else 0.0)
+
+    cp.Problem.solve = timed
+    try:
+        yield times
+    finally:
+        cp.Problem.solve = original
+
+
+def _resolve_times(case, settings, runs: int) -> tuple[list[float], list[float]]:
+    """Wall time of each re-solve and, beside it, the solver's own time within it (ms)."""
+    wall, own = [], []
+    for i in range(runs):
+        with solver_clock() as clock:
+            start = time.perf_counter()
+            case.design(settings[i % len(settings)])
+            wall.append(1e3 * (time.perf_counter() - start))
+        own.append(1e3 * sum(clock))
+    return wall, own
 
 
 def _times(fn: Callable[[int], object], runs: int) -> list[float]:
@@ -57,31 +99,39 @@ def bench_case(name: str, runs: int = 20) -> dict:
     Returns
     -------
     dict
-        ``first_design_ms`` (one cold build and solve, including compilation), ``resolve_ms``,
-        ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms`` (re-solve, simulate
-        and redraw on an Agg canvas), ``rebuild_over_resolve``, the case's ``bench_extra`` figures,
-        ``runs`` and ``targets`` (the issue's targets for some of these keys).
+        ``first_design_ms`` (one cold build and solve, including compilation), ``resolve_ms`` and
+        beside it ``solver_ms`` (the solver's own time in the same re-solves) and their ratio
+        ``resolve_over_solver``, ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms``
+        (re-solve, simulate and redraw on the panel's Agg figure, 840 px wide),
+        ``rebuild_over_resolve``, the case's ``bench_extra`` figures, ``runs`` and ``targets`` (the
+        issues' targets for some of these keys).
     """
     case = get_case(name)
     settings = [case.parse(s) for s in case.bench_settings]
     start = time.perf_counter()
     design = case.design(settings[0])
     first = 1e3 * (time.perf_counter() - start)
-    resolve = _times(lambda i: case.design(settings[i % len(settings)]), runs)
+    resolve, own = _resolve_times(case, settings, runs)
     rebuild = _times(lambda i: case.rebuild(settings[i % len(settings)]), runs)
     ten = dict(settings[0], t_final=10.0)
     sim = _times(lambda i: case.simulate(ten, design=design), runs)
-    fig = agg_figure(figsize=(10, 4))
+    fig = panel_figure(case.explore_figsize)
     artists = case.explore_figure(fig, settings[0])
+    memo: dict = {}
 
     def cycle(i):
         case.explore_render(artists, case.explore_compute(settings[i % len(settings)]))
+        prepare_draw(fig, memo)  # as the panel does: lay out again only when the text needs it
         fig.canvas.draw()
 
     cyc = _times(cycle, runs)
     row = {
         "first_design_ms": first,
         "resolve_ms": median(resolve),
+        "solver_ms": median(own),
+        "resolve_over_solver": median(r / o for r, o in zip(resolve, own) if o > 0)
+        if any(own)
+        else float("nan"),
         "rebuild_ms": median(rebuild),
         "simulate_ms": median(sim),
         "cycle_ms": median(cyc),

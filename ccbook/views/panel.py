@@ -35,7 +35,15 @@ from ccbook.views.feasibility import feasibility_grid, map_html
 from ccbook.views.plotting import agg_figure
 from ccbook.views.status import setting_text, state_of, status_html
 
-__all__ = ["ExplorePanel", "explore", "panel_figure", "PANEL_WIDTH_IN", "PANEL_DPI", "PANEL_SIZE"]
+__all__ = [
+    "ExplorePanel",
+    "explore",
+    "panel_figure",
+    "prepare_draw",
+    "PANEL_WIDTH_IN",
+    "PANEL_DPI",
+    "PANEL_SIZE",
+]
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
@@ -46,6 +54,32 @@ def panel_figure(figsize=PANEL_SIZE):
     if figsize[0] > PANEL_WIDTH_IN:
         raise InvalidInput("figsize", figsize, f"must be at most {PANEL_WIDTH_IN} in wide (840 px)")
     return agg_figure(figsize=figsize, dpi=PANEL_DPI, layout="constrained")
+
+
+def _text_signature(fig) -> tuple:
+    """What decides the room the text of the axes needs: label and title texts, and for each view
+    limit the length of its short form and its sign (tick labels grow with them)."""
+    sig = []
+    for ax in fig.axes:
+        sig.append((ax.get_title(), ax.get_xlabel(), ax.get_ylabel()))
+        for lo, hi in (ax.get_xlim(), ax.get_ylim()):
+            sig.append(tuple((len(f"{abs(v):.2g}"), v < 0) for v in (lo, hi)))
+    return tuple(sig)
+
+
+def prepare_draw(fig, memo: dict) -> bool:
+    """Lay the figure out again only when its text may need other room; returns whether it will.
+
+    A constrained layout costs about as much as the rest of a redraw. The panel lays its figure out at
+    the first draw and again whenever a title, an axis label or the size or sign of a view limit (so
+    the width of the tick labels) changes; otherwise the axes keep their places (``memo`` holds the
+    last signature).
+    """
+    sig = _text_signature(fig)
+    again = sig != memo.get("signature")
+    memo["signature"] = sig
+    fig.set_layout_engine("constrained" if again else "none")
+    return again
 
 
 def _interactive_backend() -> bool:
@@ -95,6 +129,7 @@ class ExplorePanel:
         self.error: CcbookError | None = None
         self.state = "infeasible"
         self._maps: dict[tuple, Any] = {}
+        self._layout: dict = {}
         self._map_widgets()
         for control in self.controls.values():
             control.observe(self._changed)
@@ -176,6 +211,7 @@ class ExplorePanel:
         return True
 
     def _redraw(self) -> None:
+        prepare_draw(self.fig, self._layout)
         if self.interactive:
             self.fig.canvas.draw_idle()
             return
