@@ -58,7 +58,8 @@ def panel_figure(figsize=PANEL_SIZE):
 
 def _text_signature(fig) -> tuple:
     """What decides the room the text of the axes needs: label and title texts, and for each view
-    limit the length of its short form and its sign (tick labels grow with them)."""
+    limit the length of its short form and its sign (tick labels grow with them).
+    """
     sig = []
     for ax in fig.axes:
         sig.append((ax.get_title(), ax.get_xlabel(), ax.get_ylabel()))
