@@ -57,8 +57,10 @@ def panel_figure(figsize=PANEL_SIZE):
 
 
 def _text_signature(fig) -> tuple:
-    """What decides the room the text of the axes needs: label and title texts, and for each view
-    limit the length of its short form and its sign (tick labels grow with them).
+    """What decides the room the axes' text needs.
+
+    The title and label texts, and for each view limit the length of its short form and its sign (the
+    tick labels grow with them).
     """
     sig = []
     for ax in fig.axes:
