@@ -11,11 +11,14 @@ from ccbook.views import plotting
 __all__ = ["PendulumViews"]
 
 _LABELS = {"ism": "ISM", "ism-continuous": "ISM_c", "linear": "u = Kz"}
+# The runs' colours differ from the sets' (ℰ(R) in SAFE blue, ℰ(P_r) in ATTRACTIVE green) and from WARNING.
 _STYLES = {
-    "ism": {"color": plotting.SAFE},
-    "ism-continuous": {"color": plotting.ATTRACTIVE, "ls": "--"},
-    "linear": {"color": "#9467bd", "ls": ":"},
+    "ism": {"color": "#000000"},
+    "ism-continuous": {"color": "#ff7f0e", "ls": "--"},
+    "linear": {"color": "#8c564b", "ls": ":"},
 }
+_UNITS = ("x₁ [rad]", "x₂ [rad/s]", "x_r [rad·s]")
+_ZOOM = 0.05  # length [s] of the zoomed window on the chattering control
 
 
 def _sets(design, params):
@@ -127,28 +130,22 @@ class PendulumViews:
                 plotting.plot_state(ax, traj, i, box, label=_LABELS[name], **_STYLES[name])
             if i == 0:
                 ax.axhline(params["r"], color="k", lw=0.6, label="r")
+            ax.set_ylabel(_UNITS[i])
+            ax.set_title(f"Figure {number}: {_UNITS[i].split()[0]}(t)")
             ax.legend(fontsize=8)
             out[f"fig{number:02d}_{label}"] = fig
         fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
         for name, traj in runs.items():
             ax.plot(traj.t, params["r"] - traj.x[:, 0], label=_LABELS[name], **_STYLES[name])
         ax.set_xlabel("t [s]")
-        ax.set_ylabel("e_y")
+        ax.set_ylabel("e_y = r − x₁ [rad]")
+        ax.set_title("Figure 8: regulation error")
         ax.legend(fontsize=8)
         out["fig08_error"] = fig
         for number, name in ((9, "ism"), (10, "ism-continuous"), (11, "linear")):
-            fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-            traj = runs[name]
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], params["u_max"], label="u")
-            if name != "linear":
-                plotting.plot_control(
-                    ax, traj.t, traj.signals["u_0"], label="σ(u0)", color=plotting.ATTRACTIVE, lw=0.8
-                )
-                plotting.plot_control(ax, traj.t, traj.signals["u_I"], label="u_I", color="#9467bd", lw=0.8)
-                ax.set_ylabel("u, σ(u0), u_I")
-            ax.set_title(f"controls, {_LABELS[name]}")
-            ax.legend(fontsize=8)
-            out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = fig
+            out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = self._controls(
+                runs[name], params, name
+            )
         out["fig12_3d"] = self._fig12(design, params, runs)
         out["fig13_projection"] = self._fig13(design, params, runs, box)
         return out
@@ -161,9 +158,10 @@ class PendulumViews:
         plotting.plot_ellipsoid3d(ax, attractive, color=plotting.ATTRACTIVE, alpha=0.3)
         for name, traj in runs.items():
             ax.plot(traj.x[:, 0], traj.x[:, 1], traj.x[:, 2], label=_LABELS[name], **_STYLES[name])
-        ax.set_xlabel("x1")
-        ax.set_ylabel("x2")
-        ax.set_zlabel("x_r")
+        ax.set_xlabel(_UNITS[0])
+        ax.set_ylabel(_UNITS[1])
+        ax.set_zlabel(_UNITS[2])
+        ax.set_title("Figure 12: ℰ(R), ℰ(P_r) and the runs")
         ax.legend(fontsize=8)
         return fig
 
@@ -175,5 +173,60 @@ class PendulumViews:
         plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r,p)")
         for name, traj in runs.items():
             plotting.plot_phase(ax, traj, (0, 1), box, label=_LABELS[name], **_STYLES[name])
+        ax.set_xlabel(_UNITS[0])
+        ax.set_ylabel(_UNITS[1])
+        ax.set_title("Figure 13: projection on (x₁, x₂)")
+        ax.legend(fontsize=8)
+        return fig
+
+    def _controls(self, traj, params, name):
+        """Figures 9–11: u, σ(u₀) and u_I.
+
+        A chattering signal is drawn as its envelope (thin lines at the minimum and maximum per bin) and
+        its mean per bin, with the raw signal over a short window in a zoomed inset.
+        """
+        fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+        series = [("u", traj.u[:, 0], "#000000")]
+        if name != "linear":
+            series += [
+                ("σ(u₀)", traj.signals["u_0"], plotting.ATTRACTIVE),
+                ("u_I", traj.signals["u_I"], "#9467bd"),
+            ]
+        for label, y, color in series:
+            tb, lo, hi, mean = plotting.envelope(traj.t, y, 200)
+            ax.plot(tb, mean, color=color, lw=1.3, label=f"{label} (mean per bin)")
+            chatter = np.max(hi - lo) > 1e-3 * max(1.0, np.max(np.abs(y)))
+            if chatter:
+                ax.plot(tb, lo, color=color, lw=0.5, alpha=0.6, label=f"{label} min / max")
+                ax.plot(tb, hi, color=color, lw=0.5, alpha=0.6)
+        for sign in (1, -1):
+            ax.axhline(sign * params["u_max"], color=plotting.CONSTRAINT, ls="--", lw=1)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("u [N m]")
+        ax.set_title(f"Figure {9 + self.controllers.index(name)}: controls, {_LABELS[name]}")
+        ax.legend(fontsize=7, loc="lower right", ncol=2)
+        if name == "ism":
+            t0 = 0.5 * traj.t[-1]
+            cut = (traj.t >= t0) & (traj.t <= t0 + _ZOOM)
+            inset = ax.inset_axes([0.58, 0.62, 0.4, 0.34])
+            inset.step(traj.t[cut], traj.u[cut, 0], where="post", color="#000000", lw=0.7)
+            inset.set_title(f"u, raw, t ∈ [{t0:g}, {t0 + _ZOOM:g}] s", fontsize=7)
+            inset.tick_params(labelsize=6)
+            ax.indicate_inset_zoom(inset, edgecolor="#777777")
+        return fig
+
+    def sliding_figure(self, runs):
+        """The sliding variable s(t) of (15) along the ISM runs (``runs``: controller name → Trajectory).
+
+        The discontinuous ISM (14) keeps s near zero from t = 0, in a thin chattering band (it switches at
+        the Euler step); the continuous ISM (25) lets it move in a boundary layer that grows with τ.
+        """
+        fig, ax = plotting.new_figure(figsize=(7, 3.2), layout="constrained")
+        for name in ("ism", "ism-continuous"):
+            traj = runs[name]
+            ax.plot(plotting.decimate(traj.t), plotting.decimate(traj.signals["s"]), label=_LABELS[name],
+                    lw=0.8, **_STYLES[name])  # fmt: skip
+        ax.axhline(0.0, color=plotting.CONSTRAINT, lw=0.6)
+        ax.set(xlabel="t [s]", ylabel="s [rad/(s·kg·m²)]", title="sliding variable s(t) of (15), G = B̄ᵀ")
         ax.legend(fontsize=8)
         return fig

@@ -44,17 +44,9 @@ ATTRACTIVE = "#2ca02c"
 CONSTRAINT = "#555555"
 TRAJECTORY = "#444444"
 
-_STYLE = {
-    "figure.figsize": (6.4, 4.0),
-    "figure.dpi": 100,
-    "axes.grid": True,
-    "grid.alpha": 0.3,
-    "axes.spines.top": False,
-    "axes.spines.right": False,
-    "lines.linewidth": 1.5,
-    "legend.frameon": False,
-    "font.size": 10,
-}
+_STYLE = {"figure.figsize": (6.4, 4.0), "figure.dpi": 100, "axes.grid": True, "grid.alpha": 0.3}
+_STYLE |= {"axes.spines.top": False, "axes.spines.right": False, "lines.linewidth": 1.5}
+_STYLE |= {"legend.frameon": False, "font.size": 10}
 
 
 @contextmanager
@@ -276,9 +268,9 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
 def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
     """The barrier Lyapunov function V(x) = ln(1/(1 − xᵀRx)) of section 2.3 over a 2-D ℰ(R).
 
-    ``ax_map`` gets filled contours of V inside ℰ(R) with its boundary (where V → ∞) in
-    :data:`WARNING`; ``ax_cut`` gets V along the line through the centre and the boundary point of
-    the first axis direction, x = s·x_b with −1 < s < 1, where V = ln(1/(1 − s²)).
+    ``ax_map`` gets filled contours of V inside ℰ(R) (with a colourbar and axis labels) and its boundary
+    (where V → ∞) in :data:`WARNING`; ``ax_cut`` gets V along the line through the centre and the
+    boundary point of the first axis direction, x = s·x_b with −1 < s < 1, where V = ln(1/(1 − s²)).
     Returns the contour set.
     """
     edge = ellipsoid.boundary(400)
@@ -288,15 +280,15 @@ def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
     level = ellipsoid.level(np.column_stack([X.ravel(), Y.ravel()])).reshape(X.shape)
     V = np.where(level < 1.0, -np.log(np.clip(1.0 - level, 1e-12, None)), np.nan)
     cs = ax_map.contourf(X, Y, V, levels=np.linspace(0, 5, levels), extend="max")
+    ax_map.figure.colorbar(cs, ax=ax_map, label="V(x)", shrink=0.9)
     ax_map.plot(edge[:, 0], edge[:, 1], color=WARNING, label="boundary: V → ∞")
-    ax_map.set_title("V(x) = ln(1/(1 − xᵀRx)) on ℰ(R)")
+    ax_map.set(title="V(x) = ln(1/(1 − xᵀRx)) on ℰ(R)", xlabel="$x_1$", ylabel="$x_2$")
     ax_map.legend(loc="upper right")
     point = edge[0] - ellipsoid.center
     s = np.linspace(-0.999, 0.999, 400)
     ax_cut.plot(s, -np.log(1.0 - s**2), color=SAFE)
     for side in (-1, 1):
         ax_cut.axvline(side, color=WARNING, ls="--")
-    ax_cut.set_xlabel(f"s, along x = s·({point[0]:.2f}, {point[1]:.2f})")
-    ax_cut.set_ylabel("V")
+    ax_cut.set(xlabel=f"s, along x = s·({point[0]:.2f}, {point[1]:.2f})", ylabel="V")
     ax_cut.set_title("a barrier: V grows without bound at the boundary")
     return cs
