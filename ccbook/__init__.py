@@ -60,6 +60,7 @@ _PUBLIC = {
     "ccbook.methods.sampled.trigger": ("Rule73", "excursion_radius", "thesis_epsilon", "threshold_level"),
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
+    "ccbook.views.tables": ("markdown_table",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}

@@ -6,44 +6,14 @@ the Markdown, so a ``|`` inside maths is safe (and must not be escaped: ``\\|`` 
 """
 
 import json
-import re
 from pathlib import Path
 
 import pytest
 
+from ccbook.views.tables import markdown_table, markdown_tables, table_cells
+
 NOTEBOOKS = sorted((Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
-_DELIMITER = re.compile(r"^\|?\s*:?-{3,}:?\s*(\|\s*:?-{3,}:?\s*)*\|?\s*$")
-_MATH = re.compile(r"\$\$.+?\$\$|\$[^$]+\$")
-
-
-def cells(row: str) -> list[str]:
-    """The cells of one table row, as a GFM renderer splits it."""
-    text = _MATH.sub("M", row.strip()).replace("\\|", "")
-    if text.startswith("|"):
-        text = text[1:]
-    if text.endswith("|"):
-        text = text[:-1]
-    return text.split("|")
-
-
-def tables(source: str):
-    """(header, rows) of every table in a Markdown text, outside fenced code blocks."""
-    lines, fenced, out = source.splitlines(), False, []
-    i = 0
-    while i < len(lines):
-        line = lines[i].strip()
-        if line.startswith("```"):
-            fenced = not fenced
-        elif not fenced and "|" in line and i + 1 < len(lines) and _DELIMITER.match(lines[i + 1].strip()):
-            rows, j = [], i + 2
-            while j < len(lines) and lines[j].strip() and "|" in lines[j]:
-                rows.append(lines[j])
-                j += 1
-            out.append((line, rows))
-            i = j
-            continue
-        i += 1
-    return out
+cells, tables = table_cells, markdown_tables
 
 
 def test_the_splitter_follows_gfm():
@@ -53,6 +23,14 @@ def test_the_splitter_follows_gfm():
     assert len(cells("| |x| ≤ 1 | b |")) == 4
     assert len(tables("| a | b |\n| --- | --- |\n| 1 | 2 |\n\ntext")[0][1]) == 1
     assert tables("```\n| a |\n| --- |\n```") == []
+
+
+def test_markdown_table_escapes_pipes_outside_maths():
+    text = markdown_table(["a", "b"], [("|S1 δ_k|", "$|x| \\le 1$"), (1, 2)])
+    ((header, rows),) = tables(text)
+    assert [len(cells(r)) for r in rows] == [2, 2] and "\\|S1 δ_k\\|" in text and "$|x| \\le 1$" in text
+    with pytest.raises(ValueError, match="cells"):
+        markdown_table(["a", "b"], [(1, 2, 3)])
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
