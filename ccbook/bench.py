@@ -1,4 +1,4 @@
-"""The speed figures of DESIGN.md section 6, measured by ``python -m ccbook bench``.
+"""The speed figures (README, Conventions: Speed), measured by ``python -m ccbook bench``.
 
 Speed is a lesson of the workbook (a slider must answer at once) but it is measured here, on
 demand, and never asserted in tests: absolute times on shared machines drift. Ratios measured in
@@ -89,7 +89,7 @@ def bench_engine(runs: int = 20) -> dict:
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
-    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], 10.0, 1e-3), runs)
+    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], t_final=10.0, dt=1e-3), runs)
     return {"simulate_ms": median(ms), "runs": runs, "target_ms": TARGETS["engine"]["simulate_ms"]}
 
 

@@ -47,7 +47,7 @@ class PendulumViews:
                 f"for w_bar = {params['w_bar']:g})"
             )
             raise InfeasibleDesign(exc.case, reason, status=exc.status) from None
-        traj = self.run(design, params, params["controller"])
+        traj = self.run(design, params, controller=params["controller"])
         return {"design": design, "traj": traj, "params": dict(params)}
 
     def explore_figure(self, fig, params):
@@ -85,14 +85,14 @@ class PendulumViews:
             ax_p, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
         )
         artists["path"] = plotting.plot_phase(
-            ax_p, traj, (0, 1), artists["box"], artists=artists["path"], lw=1
+            ax_p, traj, (0, 1), polytope=artists["box"], artists=artists["path"], lw=1
         )
         t, err = plotting.decimate(traj.t), plotting.decimate(params["r"] - traj.x[:, 0])
         if artists["err"] is None:
             (artists["err"],) = ax_e.plot(t, err, color=plotting.SAFE)
         artists["err"].set_data(t, err)
         artists["u"] = plotting.plot_control(
-            ax_u, traj.t, traj.u[:, 0], params["u_max"], artists=artists["u"]
+            ax_u, traj.t, traj.u[:, 0], u_max=params["u_max"], artists=artists["u"]
         )
         for key, signal, color in (("u0", "u_0", plotting.ATTRACTIVE), ("uI", "u_I", "#9467bd")):
             artists[key] = plotting.plot_control(
@@ -121,13 +121,13 @@ class PendulumViews:
         """Counterparts of Figures 5–13 (valid form) for the three controllers."""
         params = self.parse(params)
         design = self.design(params)
-        runs = {name: self.run(design, params, name) for name in self.controllers}
+        runs = {name: self.run(design, params, controller=name) for name in self.controllers}
         box = self.polytope(params)
         out = {}
         for number, i, label in ((5, 0, "x1"), (6, 1, "x2"), (7, 2, "xr")):
             fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
             for name, traj in runs.items():
-                plotting.plot_state(ax, traj, i, box, label=_LABELS[name], **_STYLES[name])
+                plotting.plot_state(ax, traj, i, polytope=box, label=_LABELS[name], **_STYLES[name])
             if i == 0:
                 ax.axhline(params["r"], color="k", lw=0.6, label="r")
             ax.set_ylabel(_UNITS[i])
@@ -147,7 +147,7 @@ class PendulumViews:
                 runs[name], params, name
             )
         out["fig12_3d"] = self._fig12(design, params, runs)
-        out["fig13_projection"] = self._fig13(design, params, runs, box)
+        out["fig13_projection"] = self._fig13(design, params, runs, box=box)
         return out
 
     def _fig12(self, design, params, runs):
@@ -165,14 +165,14 @@ class PendulumViews:
         ax.legend(fontsize=8)
         return fig
 
-    def _fig13(self, design, params, runs, box):
+    def _fig13(self, design, params, runs, *, box):
         safe, attractive = _sets(design, params)
         fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
         plotting.plot_polytope(ax, box, coords=(0, 1))
         plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R_p)")
         plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r,p)")
         for name, traj in runs.items():
-            plotting.plot_phase(ax, traj, (0, 1), box, label=_LABELS[name], **_STYLES[name])
+            plotting.plot_phase(ax, traj, (0, 1), polytope=box, label=_LABELS[name], **_STYLES[name])
         ax.set_xlabel(_UNITS[0])
         ax.set_ylabel(_UNITS[1])
         ax.set_title("Figure 13: projection on (x₁, x₂)")

@@ -95,19 +95,15 @@ def envelope(t, y, max_points: int = 1000):
 
 
 def decimate(x, max_points: int = 2000):
-    """Every k-th row of a smooth signal (and the last), so that at most ``max_points`` (+1) remain.
+    """Every k-th row (and the last) of an array or of every signal of a run: at most ``max_points`` + 1.
 
-    ``x`` is an array (rows are samples) or a ``Trajectory`` (every signal is cut alike). For drawing
-    only: the checks use the full run.
+    For drawing only: the checks use the full run.
     """
     k = max(1, int(np.ceil(len(x.t if hasattr(x, "t") else x) / max_points)))
-    if k == 1:
-        return x
-    if not hasattr(x, "t"):
-        return np.concatenate([x[::k], x[-1:]])
+    if k == 1 or not hasattr(x, "t"):
+        return x if k == 1 else np.concatenate([x[::k], x[-1:]])
     cut = {name: decimate(getattr(x, name), max_points) for name in ("t", "x", "u", "w")}
-    signals = {name: decimate(v, max_points) for name, v in x.signals.items()}
-    return replace(x, signals=signals, **cut)
+    return replace(x, signals={s: decimate(v, max_points) for s, v in x.signals.items()}, **cut)
 
 
 def _breach_runs(bad: np.ndarray, *signals: np.ndarray) -> list[np.ndarray]:
@@ -134,7 +130,7 @@ def _ellipse_xy(ellipsoid, coords) -> np.ndarray:
     return ell.boundary()
 
 
-def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), artists=None, **style):
+def plot_ellipsoid(ax, ellipsoid, coords=(0, 1), *, artists=None, **style):
     """Draw the boundary of ℰ (projected onto ``coords`` when n > 2); returns the Line2D."""
     xy = _ellipse_xy(ellipsoid, coords)
     if artists is not None:
@@ -181,7 +177,7 @@ def _breaches(polytope, x: np.ndarray, coords) -> np.ndarray:
     return np.any(x @ polytope.b[involved].T > 1.0 + 1e-12, axis=1)
 
 
-def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
+def plot_state(ax, traj, i: int, *, polytope=None, artists=None, **style):
     """x_i(t) with the constraint lines of the faces on x_i; breaches in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``bounds``) that ``artists=`` accepts.
@@ -205,7 +201,7 @@ def plot_state(ax, traj, i: int, polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "bounds": bounds}
 
 
-def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
+def plot_phase(ax, traj, coords=(0, 1), *, polytope=None, artists=None, **style):
     """The path of (x_i, x_j); samples outside the polytope in :data:`WARNING`.
 
     Returns a dict of artists (``line``, ``breach``, ``start``) that ``artists=`` accepts.
@@ -228,7 +224,7 @@ def plot_phase(ax, traj, coords=(0, 1), polytope=None, artists=None, **style):
     return {"line": line, "breach": breach, "start": start}
 
 
-def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
+def plot_control(ax, t, u, *, u_max=None, artists=None, label: str = "u", **style):
     """A control signal u(t) with the saturation band ±u_max; excursions in :data:`WARNING`.
 
     The signal is drawn by :func:`envelope`: its binned mean as a line and its min–max band shaded
@@ -265,7 +261,7 @@ def plot_control(ax, t, u, u_max=None, artists=None, label: str = "u", **style):
     return {"line": line, "spread": spread, "breach": breach, "band": band}
 
 
-def plot_barrier(ax_map, ax_cut, ellipsoid, levels: int = 21):
+def plot_barrier(ax_map, ax_cut, ellipsoid, *, levels: int = 21):
     """The barrier Lyapunov function V(x) = ln(1/(1 − xᵀRx)) of section 2.3 over a 2-D ℰ(R).
 
     ``ax_map`` gets filled contours of V inside ℰ(R) (with a colourbar and axis labels) and its boundary
