@@ -1,8 +1,8 @@
-"""Every Markdown table of every notebook renders: each row has as many cells as its header.
+r"""Every Markdown table of every notebook renders: each row has as many cells as its header.
 
 A ``|`` inside a cell's text splits the cell (GitHub-flavoured Markdown, as JupyterLab renders it)
-unless it is escaped as ``\\|``. JupyterLab takes ``$…$`` and ``$$…$$`` maths out before it renders
-the Markdown, so a ``|`` inside maths is safe (and must not be escaped: ``\\|`` is ‖ in LaTeX).
+unless it is escaped as ``\|``. JupyterLab takes ``$…$`` and ``$$…$$`` maths out before it renders
+the Markdown, so a ``|`` inside maths is safe (and must not be escaped: ``\|`` is ‖ in LaTeX).
 """
 
 import json

@@ -1,8 +1,8 @@
-"""Markdown tables that render: cells split as JupyterLab splits them, and ``|`` in cell text escaped.
+r"""Markdown tables that render: cells split as JupyterLab splits them, and ``|`` in cell text escaped.
 
 JupyterLab renders GitHub-flavoured Markdown: a ``|`` in a cell's text starts a new cell unless it is
-written ``\\|``. It takes ``$…$`` and ``$$…$$`` maths out before it renders, so a ``|`` inside maths is
-safe (and must stay unescaped: ``\\|`` is ‖ in LaTeX).
+written ``\|``. It takes ``$…$`` and ``$$…$$`` maths out before it renders, so a ``|`` inside maths is
+safe (and must stay unescaped: ``\|`` is ‖ in LaTeX).
 """
 
 from __future__ import annotations
@@ -18,11 +18,11 @@ _BARE_PIPE = re.compile(r"(?<!\\)\|")
 
 
 def table_cells(row: str) -> list[str]:
-    """The cells of one table row, split as a GFM renderer splits it (maths kept whole).
+    r"""The cells of one table row, split as a GFM renderer splits it (maths kept whole).
 
     Examples
     --------
-    >>> len(table_cells("| |x| ≤ 1 | b |")), len(table_cells(r"| \\|x\\| ≤ 1 | $|y|$ |"))
+    >>> len(table_cells("| |x| ≤ 1 | b |")), len(table_cells(r"| \|x\| ≤ 1 | $|y|$ |"))
     (4, 2)
     """
     text = _MATH.sub("M", row.strip()).replace("\\|", "")
@@ -50,7 +50,7 @@ def markdown_tables(source: str) -> list[tuple[str, list[str]]]:
 
 
 def _escape(cell) -> str:
-    """``|`` outside maths written ``\\|``; newlines as spaces."""
+    r"""``|`` outside maths written ``\|``; newlines as spaces."""
     text = str(cell).replace("\n", " ")
     parts, last = [], 0
     for m in _MATH.finditer(text):
@@ -60,7 +60,7 @@ def _escape(cell) -> str:
 
 
 def markdown_table(header: Sequence, rows: Iterable[Sequence]) -> str:
-    """A GFM table (text for ``IPython.display.Markdown``), its cells escaped, its rows checked.
+    r"""A GFM table (text for ``IPython.display.Markdown``), its cells escaped, its rows checked.
 
     Raises
     ------
@@ -72,7 +72,7 @@ def markdown_table(header: Sequence, rows: Iterable[Sequence]) -> str:
     >>> print(markdown_table(["check", "value"], [("|û| ≤ u_max", 1)]))
     | check | value |
     |---|---|
-    | \\|û\\| ≤ u_max | 1 |
+    | \|û\| ≤ u_max | 1 |
     """
     rows = [list(r) for r in rows]
     for r in rows:
