@@ -239,3 +239,20 @@ def test_ip_example_defaults_have_room_one_step_each_way(key):
     for value in (params[key] - step, params[key] + step):
         assert lo <= value <= hi
         assert case.design(dict(params, **{key: value})).feasible, (key, value)
+
+
+def test_the_layout_is_recomputed_only_when_the_text_needs_other_room():
+    from ccbook.views.panel import prepare_draw
+
+    fig = panel_figure()
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1])
+    memo = {}
+    assert prepare_draw(fig, memo) and fig.get_layout_engine() is not None
+    fig.canvas.draw()
+    box = ax.get_position().bounds
+    assert not prepare_draw(fig, memo)  # nothing changed: the axes keep their place
+    fig.canvas.draw()
+    assert ax.get_position().bounds == box
+    ax.set_ylim(-100.0, 100.0)  # wider tick labels
+    assert prepare_draw(fig, memo)

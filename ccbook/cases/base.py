@@ -201,12 +201,12 @@ class Case:
         raise NotImplementedError
 
     def explore_render(self, artists, result) -> str:
-        """Update ``artists`` in place from ``result``; returns the status text."""
-        raise NotImplementedError
+        """Update ``artists`` in place from ``result``; returns the status detail.
 
-    def explore_summary(self, params: Mapping[str, Any]) -> str:
-        """HTML shown under the status line of the Explore panel (for any setting, feasible or not)."""
-        return ""
+        The panel writes the state (certified, not certified with the failed hypotheses, infeasible) and
+        the timing itself (:func:`ccbook.views.status.status_html`); the detail is the design's figures.
+        """
+        raise NotImplementedError
 
     def bench_extra(self, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[str, float]:
         """Case-specific speed figures for ``python -m ccbook bench`` (e.g. one MPC step)."""
