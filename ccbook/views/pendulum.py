@@ -132,7 +132,7 @@ class PendulumViews:
                 ax.axhline(params["r"], color="k", lw=0.6, label="r")
             ax.set_ylabel(_UNITS[i])
             ax.set_title(f"Figure {number}: {_UNITS[i].split()[0]}(t)")
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc="upper right")
             out[f"fig{number:02d}_{label}"] = fig
         fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
         for name, traj in runs.items():
@@ -140,7 +140,7 @@ class PendulumViews:
         ax.set_xlabel("t [s]")
         ax.set_ylabel("e_y = r − x₁ [rad]")
         ax.set_title("Figure 8: regulation error")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
         out["fig08_error"] = fig
         for number, name in ((9, "ism"), (10, "ism-continuous"), (11, "linear")):
             out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = self._controls(
@@ -162,7 +162,7 @@ class PendulumViews:
         ax.set_ylabel(_UNITS[1])
         ax.set_zlabel(_UNITS[2])
         ax.set_title("Figure 12: ℰ(R), ℰ(P_r) and the runs")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
         return fig
 
     def _fig13(self, design, params, runs, *, box):
@@ -176,7 +176,7 @@ class PendulumViews:
         ax.set_xlabel(_UNITS[0])
         ax.set_ylabel(_UNITS[1])
         ax.set_title("Figure 13: projection on (x₁, x₂)")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
         return fig
 
     def _controls(self, traj, params, name):
@@ -228,5 +228,5 @@ class PendulumViews:
                     lw=0.8, **_STYLES[name])  # fmt: skip
         ax.axhline(0.0, color=plotting.CONSTRAINT, lw=0.6)
         ax.set(xlabel="t [s]", ylabel="s [rad/(s·kg·m²)]", title="sliding variable s(t) of (15), G = B̄ᵀ")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
         return fig
