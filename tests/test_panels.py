@@ -183,6 +183,9 @@ def test_neighbours_stay_inside_the_slider_range():
     c = Control(p, 0.05)
     assert neighbours([c], {"k": 0.05}) == [("k", 0.1)]
     assert neighbours([c], {"k": 1.0}) == [("k", 0.95)]
+    assert neighbours([c], {"k": 0.5}, skip=["k"]) == []
+    t = Control(Param("mode", "a", "a mode", choices=("a", "b"), toggle=True), "a")
+    assert neighbours([c, t], {"k": 0.5, "mode": "a"}, toggles=["mode"])[0] == ("mode", "b")
 
 
 def test_hints_are_computed_never_beyond_a_slider_end():
@@ -203,8 +206,7 @@ def test_ip_example_hint_names_the_panels_own_toggle():
     panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) has no design at h = 0.1
     assert panel.state == "infeasible"
     assert "IntervalFeedbackDesign" not in panel.status.value
-    if "Hint" in panel.status.value:
-        assert "tuning = grid" in panel.status.value or " = " in panel.status.value
+    assert "Hint: tuning = grid has a" in panel.status.value  # the panel's toggle, tried first
 
 
 # The feasibility map.

@@ -41,12 +41,15 @@ class Case:
     #: speed targets set by the issues, key of the bench row → milliseconds (or a ratio)
     bench_targets: Mapping[str, float] = {}
     #: the Explore panel's feasibility map, or None: ``x``, ``y`` (parameter names), ``x_values``,
-    #: ``y_values`` and ``ignore`` (parameters that change no design, so the map is kept when they move)
+    #: ``y_values``
     explore_map: Mapping[str, Any] | None = None
     #: size of the Explore panel's figure in inches (at most 8.4 wide: 840 px at 100 dpi)
     explore_figsize: tuple[float, float] = (8.4, 3.6)
     #: toggles (besides the sliders) whose other choices the panel tries when it looks for a hint
     hint_toggles: tuple[str, ...] = ()
+    #: parameters that change the simulation but no design: the panel's hints do not try them and its
+    #: feasibility map is kept when they move
+    design_free: tuple[str, ...] = ()
 
     def param(self, key: str) -> Param:
         """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""

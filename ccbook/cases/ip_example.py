@@ -96,6 +96,7 @@ class IpExample(Case):
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     hint_toggles = ("tuning",)
+    design_free = ("N", "W", "H", "M", "x0", "w_amp", "w_omega", "w_bias", "t_final")
     explore_figsize = (8.4, 4.6)
     bench_targets = {"resolve_ms": 10.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
     bench_targets |= {"cycle_ms": 150.0, "resolve_over_solver": 1.5}

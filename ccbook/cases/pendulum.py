@@ -101,12 +101,12 @@ class PendulumCase(PendulumViews, Case):
         "cycle_ms": 50.0,
         "resolve_over_solver": 1.5,
     }
+    design_free = ("controller", "w_amp", "w_bias", "w_omega", "tau", "t_final", "dt")
     explore_map = {
         "x": "u_max",
         "x_values": tuple(float(v) for v in np.linspace(2.0, 10.0, 7)),
         "y": "w_bar",
         "y_values": tuple(float(v) for v in np.linspace(0.0, 8.0, 7)),
-        "ignore": ("controller", "w_amp", "w_bias", "w_omega", "tau", "t_final"),
     }
 
     start = "z0"

@@ -7,6 +7,7 @@ ASCII minus and takes typed values.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -90,19 +91,27 @@ def make_control(param, value: Any) -> Control:
     return Control(param, value)
 
 
-def neighbours(controls: Sequence[Control], values: Mapping[str, Any], toggles: Sequence[str] = ()):
+def neighbours(
+    controls: Sequence[Control],
+    values: Mapping[str, Any],
+    toggles: Sequence[str] = (),
+    skip: Sequence[str] = (),
+):
     """Settings one slider step (or one other choice of a listed toggle) away, as (key, value) pairs.
 
-    Only active controls are varied; a slider at its minimum (maximum) has no lower (upper) neighbour.
+    The toggles' other choices come first; then each active slider not in ``skip`` one step down and up (a
+    slider at its minimum (maximum) has no lower (upper) neighbour).
     """
-    out = []
+    out = [
+        (c.param.name, v)
+        for c in controls
+        if c.param.name in toggles and c.param.is_active(values)
+        for v in c.param.choices
+        if v != values[c.param.name]
+    ]
     for c in controls:
         p = c.param
-        if not p.is_active(values):
-            continue
-        if p.choices is not None:
-            if p.name in toggles:
-                out.extend((p.name, v) for v in p.choices if v != values[p.name])
+        if p.choices is not None or p.name in skip or not p.is_active(values):
             continue
         lo, hi, step = p.slider
         v = values[p.name]
@@ -112,15 +121,21 @@ def neighbours(controls: Sequence[Control], values: Mapping[str, Any], toggles: 
     return out
 
 
-def find_hint(case, values: Mapping[str, Any], controls: Sequence[Control], limit: int = 24) -> str:
+def find_hint(
+    case, values: Mapping[str, Any], controls: Sequence[Control], limit: int = 24, budget_s: float = 2.0
+) -> str:
     """A neighbouring setting that has a design (certified ones first), in words; "" if none is found.
 
-    At most ``limit`` designs are tried (bounded before work starts).
+    At most ``limit`` designs are tried (bounded before work starts), and none is started after
+    ``budget_s`` seconds. Parameters in ``case.design_free`` change no design and are not tried.
     """
-    if limit < 0:
-        raise ValueError(f"limit must be ≥ 0, got {limit}")
-    found = None
-    for key, new in neighbours(controls, values, getattr(case, "hint_toggles", ()))[:limit]:
+    if limit < 0 or budget_s < 0:
+        raise ValueError(f"limit and budget_s must be ≥ 0, got {limit}, {budget_s}")
+    found, start = None, time.perf_counter()
+    toggles, skip = getattr(case, "hint_toggles", ()), getattr(case, "design_free", ())
+    for key, new in neighbours(controls, values, toggles, skip)[:limit]:
+        if time.perf_counter() - start > budget_s:
+            break
         try:
             design = case.design(case.parse(dict(values, **{key: new})))
         except CcbookError:

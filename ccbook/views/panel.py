@@ -243,7 +243,7 @@ class ExplorePanel:
         self.map_button.on_click(lambda _: self.compute_map())
 
     def _map_key(self, values) -> tuple:
-        skip = {self.map_spec["x"], self.map_spec["y"], *self.map_spec.get("ignore", ())}
+        skip = {self.map_spec["x"], self.map_spec["y"], *getattr(self.case, "design_free", ())}
         return tuple((k, str(v)) for k, v in sorted(values.items()) if k not in skip)
 
     def compute_map(self):
