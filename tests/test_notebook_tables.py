@@ -6,6 +6,7 @@ the Markdown, so a ``|`` inside maths is safe (and must not be escaped: ``\|`` i
 """
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -44,4 +45,20 @@ def test_every_table_row_has_the_headers_cells(path):
         for header, rows in tables(source):
             width = len(cells(header))
             bad += [(cell.get("id", k), row) for row in rows if len(cells(row)) != width]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_tables_written_out_in_code_cells_render(path):
+    """Tables typed as triple-quoted text in code cells (``Markdown(f'''…''')``); tables built from rows
+    at run time go through ``ccbook.markdown_table``, which checks them when the notebook runs."""
+    nb = json.loads(path.read_text())
+    bad = []
+    for k, cell in enumerate(nb["cells"]):
+        if cell["cell_type"] != "code":
+            continue
+        for literal in re.findall(r"(?s)'''(.*?)'''|\"\"\"(.*?)\"\"\"", "".join(cell["source"])):
+            for header, rows in tables("".join(literal)):
+                width = len(cells(header))
+                bad += [(cell.get("id", k), row) for row in rows if len(cells(row)) != width]
     assert not bad, bad
