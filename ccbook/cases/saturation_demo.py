@@ -163,10 +163,10 @@ class SaturationDemo(Case):
         params = self.parse(params)
         result = self.explore_compute(params)
         design = result["design"]
-        fig, axes = plotting.new_figure(1, 2, figsize=(10, 4))
+        fig, axes = plotting.new_figure(1, 2, figsize=(8.4, 3.6), layout="constrained")
         plotting.plot_barrier(axes[0], axes[1], Ellipsoid(design.matrices["R"]))
         out = {"fig03_blf": fig}
-        fig = plotting.agg_figure(figsize=(10, 4))
+        fig = plotting.agg_figure(figsize=self.explore_figsize, layout="constrained")
         arts = self.explore_figure(fig, params)
         self.explore_render(arts, result)
         out["saturation_demo_explore"] = fig

@@ -138,7 +138,7 @@ def figures(case, result, params) -> dict:
     ax.legend(fontsize=8)
     ax.set_title("communication: updates sent")
     out["et_updates"] = fig
-    fig = plotting.agg_figure(figsize=(10, 5))
+    fig = plotting.agg_figure(figsize=(8.4, 3.6), layout="constrained")
     arts = explore_figure(fig, box)
     explore_render(arts, result, box)
     out["et_explore"] = fig

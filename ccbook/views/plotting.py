@@ -286,5 +286,5 @@ def plot_barrier(ax_map, ax_cut, ellipsoid, *, levels: int = 21):
     for side in (-1, 1):
         ax_cut.axvline(side, color=WARNING, ls="--")
     ax_cut.set(xlabel=f"s, along x = s·({point[0]:.2f}, {point[1]:.2f})", ylabel="V")
-    ax_cut.set_title("a barrier: V grows without bound at the boundary")
+    ax_cut.set_title("a barrier: V → ∞ at the boundary")
     return cs
