@@ -29,6 +29,7 @@ from ccbook.views import plotting
 __all__ = ["SaturationDemo", "A", "B"]
 
 A = np.array([[0.0, 1.0], [1.0, 0.0]])
+_BOUNDARY_T = 5.0  # [s] length of the Explore panel's runs from the boundary of ℰ(R)
 B = np.array([[0.0], [1.0]])
 
 
@@ -106,10 +107,16 @@ class SaturationDemo(Case):
         return traj, metrics(traj, self.polytope(params), params["u_max"])
 
     def explore_compute(self, params):
-        """The design, the run from x0 and the runs from the boundary of ℰ(R)."""
+        """The design, the run from x0 and the runs from the boundary of ℰ(R).
+
+        The runs from the boundary are drawn only in the phase plane, where by ``_BOUNDARY_T`` they are
+        within a few per cent of the box's size from the origin (at the defaults): they stop there, which
+        halves their simulation time. The run from x0 is the full ``t_final``.
+        """
         design = self.design(params)
         starts = self.boundary_starts(design, int(params["n_boundary"]))
-        runs = [self.run(design, params, x) for x in starts]
+        short = dict(params, t_final=min(params["t_final"], _BOUNDARY_T))
+        runs = [self.run(design, short, x) for x in starts]
         return {
             "design": design,
             "x0_run": self.run(design, params),
