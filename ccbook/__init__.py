@@ -77,6 +77,7 @@ _PUBLIC = {
     "ccbook.cases.umr_et": ("check_h_min", "check_tau_limits", "tracking_table"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
+    "ccbook.views.tables": ("markdown_table",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
     "ccbook.falsify": ("falsify",),
     "ccbook.sim.batch": ("BatchModel",),

@@ -133,12 +133,11 @@ WATCH = """sel => {
 
 
 def _set_readout(page, name, value):
-    readout = page.locator(f".ccbook-control-{name} .widget-readout").first
-    readout.scroll_into_view_if_needed()
-    readout.click()
-    page.keyboard.press("Control+A")
-    page.keyboard.type(str(value))
-    page.keyboard.press("Enter")
+    """Type a value into the number box beside the slider (what a student does for an exact value)."""
+    box = page.locator(f".ccbook-control-{name} input").first
+    box.scroll_into_view_if_needed()
+    box.fill(str(value))
+    box.press("Enter")
 
 
 NOTEBOOKS = [("03_ism_linear.ipynb", "u_max", 5.5, 2.0)]
@@ -158,8 +157,7 @@ def test_slider_redraws_and_infeasible_setting_is_explained(
     canvas = page.locator(".ccbook-canvas canvas").first
     canvas.scroll_into_view_if_needed()
     text, picture = status.inner_text(), canvas.screenshot()
-    readout = page.locator(f".ccbook-control-{slider} .widget-readout").first
-    current = float(readout.inner_text().replace("−", "-"))
+    current = float(page.locator(f".ccbook-control-{slider} input").first.input_value().replace("−", "-"))
     target = good if good is not None else round(current * 0.8, 3)
     page.evaluate(WATCH, ".ccbook-canvas canvas")
     _set_readout(page, slider, target)

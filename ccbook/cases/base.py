@@ -12,100 +12,14 @@ The protocol (the same arguments, in the same order, in every case):
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
+from ccbook.cases.param import Param
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.sim.engine import Trajectory, simulate
 
 __all__ = ["Param", "Case"]
-
-
-@dataclass(frozen=True)
-class Param:
-    """One documented parameter of a case.
-
-    Attributes
-    ----------
-    name : str
-        Key used by ``--set KEY=VALUE``, sliders and ``Case.parse``.
-    default : float, int, str or tuple of float
-    doc : str
-        Meaning and unit.
-    low, high : float, optional
-        Admissible open interval (low < value < high); ``closed=True`` admits ``value == low``.
-    choices : tuple of str, optional
-        For text parameters.
-    slider : (min, max, step), optional
-        Range of the Explore-panel slider; the parameter gets no slider when omitted.
-    toggle : bool
-        A choice parameter shown as toggle buttons in the Explore panel.
-    """
-
-    name: str
-    default: Any
-    doc: str
-    low: float | None = None
-    high: float | None = None
-    closed: bool = False
-    choices: tuple[str, ...] | None = None
-    slider: tuple[float, float, float] | None = None
-    toggle: bool = False
-
-    @property
-    def kind(self) -> str:
-        """``"choice"``, ``"int"``, ``"vector"`` or ``"float"``."""
-        if self.choices is not None:
-            return "choice"
-        if isinstance(self.default, bool):
-            return "bool"
-        if isinstance(self.default, int):
-            return "int"
-        if isinstance(self.default, tuple):
-            return "vector"
-        return "float"
-
-    def convert(self, raw: Any) -> Any:
-        """Parse (from text) and validate one value; raises ``InvalidInput`` naming the key."""
-        kind = self.kind
-        if kind == "choice":
-            if str(raw) not in self.choices:
-                raise InvalidInput(self.name, raw, "must be one of " + ", ".join(self.choices))
-            return str(raw)
-        if kind == "bool":
-            if isinstance(raw, bool):
-                return raw
-            text = str(raw).strip().lower()
-            if text not in ("true", "false", "1", "0"):
-                raise InvalidInput(self.name, raw, "must be true or false")
-            return text in ("true", "1")
-        try:
-            if kind == "vector":
-                parts = raw.split(",") if isinstance(raw, str) else list(raw)
-                value = tuple(float(v) for v in parts)
-                if len(value) != len(self.default):
-                    raise InvalidInput(self.name, raw, f"needs {len(self.default)} comma-separated numbers")
-            elif kind == "int":
-                value = int(raw) if not isinstance(raw, float) or float(raw).is_integer() else None
-                if value is None:
-                    raise ValueError
-            else:
-                value = float(raw)
-        except (TypeError, ValueError):
-            raise InvalidInput(
-                self.name, raw, f"must be {'an integer' if kind == 'int' else 'a number'}"
-            ) from None
-        for v in np.atleast_1d(value):
-            if not np.isfinite(v):
-                raise InvalidInput(self.name, raw, "must be finite")
-            if self.low is not None and (v < self.low or (v == self.low and not self.closed)):
-                raise InvalidInput(self.name, raw, f"must be {'≥' if self.closed else '>'} {self.low:g}")
-            if self.high is not None and v >= self.high:
-                raise InvalidInput(self.name, raw, f"must be < {self.high:g}")
-        return value
 
 
 class Case:
@@ -130,6 +44,16 @@ class Case:
     bench_settings: tuple[Mapping[str, Any], ...] = ({},)
     #: speed targets set by the issues, key of the bench row → milliseconds (or a ratio)
     bench_targets: Mapping[str, float] = {}
+    #: the Explore panel's feasibility map, or None: ``x``, ``y`` (parameter names), ``x_values``,
+    #: ``y_values``
+    explore_map: Mapping[str, Any] | None = None
+    #: size of the Explore panel's figure in inches (at most 8.4 wide: 840 px at 100 dpi)
+    explore_figsize: tuple[float, float] = (8.4, 3.6)
+    #: toggles (besides the sliders) whose other choices the panel tries when it looks for a hint
+    hint_toggles: tuple[str, ...] = ()
+    #: parameters that change the simulation but no design: the panel's hints do not try them and its
+    #: feasibility map is kept when they move
+    design_free: tuple[str, ...] = ()
 
     def param(self, key: str) -> Param:
         """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""
@@ -284,12 +208,12 @@ class Case:
         raise NotImplementedError
 
     def explore_render(self, artists, result) -> str:
-        """Update ``artists`` in place from ``result``; returns the status text."""
-        raise NotImplementedError
+        """Update ``artists`` in place from ``result``; returns the status detail.
 
-    def explore_summary(self, params: Mapping[str, Any]) -> str:
-        """HTML shown under the status line of the Explore panel (for any setting, feasible or not)."""
-        return ""
+        The panel writes the state (certified, not certified with the failed hypotheses, infeasible) and
+        the timing itself (:func:`ccbook.views.status.status_html`); the detail is the design's figures.
+        """
+        raise NotImplementedError
 
     def bench_extra(self, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[str, float]:
         """Case-specific speed figures for ``python -m ccbook bench`` (e.g. one MPC step)."""

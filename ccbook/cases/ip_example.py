@@ -66,7 +66,11 @@ class IpExample(Case):
     forms = ("valid", "dissipation", "thesis")
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
-    bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
+    hint_toggles = ("tuning",)
+    design_free = ("N", "W", "H", "M", "x0", "w_amp", "w_omega", "w_bias", "t_final")
+    explore_figsize = (8.4, 4.6)
+    bench_targets = {"resolve_ms": 10.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
+    bench_targets |= {"cycle_ms": 150.0, "resolve_over_solver": 1.5}
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """w̲ ≤ w̄, z0 an interval containing x0, h a multiple of dt."""
@@ -177,9 +181,8 @@ class IpExample(Case):
         d, log = result["design"], result["log"]
         share = 1.0 - float(np.mean(log["mode"]))
         viol = inclusion_violations(result["traj"])
-        cert = "certified" if d.certified else "not certified: " + ", ".join(d.failures())
         return (
-            f"{d.form} form, {cert}; MPC on {share:.0%} of the samples; inclusion violations {viol}; "
+            f"{d.form} form; MPC on {share:.0%} of the samples; inclusion violations {viol}; "
             f"max |u| = {np.max(np.abs(result['traj'].u)):.2f}"
         )
 

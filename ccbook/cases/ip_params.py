@@ -6,17 +6,22 @@ from ccbook.cases.base import Param
 
 __all__ = ["PARAMS"]
 
+# Explore sliders: α and μ only matter in Lemma 6's forms (the certified form has neither), γ only in the
+# printed form; α's step is fine because Lemma 6's feasible window in α is narrow at the thesis's h.
+_LEMMA6, _THESIS = ("form", ("dissipation", "thesis")), ("form", ("thesis",))
+
 PARAMS = (
     Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
     Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
-    Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
+    Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.01)),
     Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
     Param(
         "alpha",
-        0.03,
+        0.0275,
         "decrease rate α of (38): in (0, 1) for the dissipation form",
         low=0.0,
-        slider=(0.005, 0.1, 0.005),
+        slider=(0.005, 0.1, 0.0025),
+        active_when=_LEMMA6,
     ),
     Param(
         "r0_bound",
@@ -24,8 +29,9 @@ PARAMS = (
         "μ of R̃0 ⪯ μX1 (a tuning constant, forms dissipation and thesis)",
         low=0.0,
         slider=(5.0, 320.0, 5.0),
+        active_when=_LEMMA6,
     ),
-    Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0)),
+    Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0), active_when=_THESIS),
     Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
     Param(
         "form",
@@ -40,6 +46,7 @@ PARAMS = (
         "fixed (alpha, r0_bound) or the best of a grid (forms dissipation and thesis)",
         choices=("fixed", "grid"),
         toggle=True,
+        active_when=_LEMMA6,
     ),
     Param("W", 1.0, "terminal weight W = W·I", low=0.0),
     Param("H", 1e3, "stage weight H = H·I", low=0.0),

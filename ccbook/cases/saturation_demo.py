@@ -30,6 +30,7 @@ from ccbook.views import plotting
 __all__ = ["SaturationDemo", "A", "B"]
 
 A = np.array([[0.0, 1.0], [1.0, 0.0]])
+_BOUNDARY_T = 5.0  # [s] length of the Explore panel's runs from the boundary of ℰ(R)
 B = np.array([[0.0], [1.0]])
 
 
@@ -61,6 +62,7 @@ class SaturationDemo(Case):
     controllers = ("saturated", "sample-hold", "open-loop")
     forms = ("classical",)
     bench_settings = ({"u_max": 1.0}, {"u_max": 1.2})
+    bench_targets = {"cycle_ms": 100.0, "resolve_over_solver": 1.5}
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 must lie strictly inside the state box."""
@@ -110,10 +112,16 @@ class SaturationDemo(Case):
         return traj, metrics(traj, self.polytope(params), params["u_max"])
 
     def explore_compute(self, params):
-        """The design, the run from x0 and the runs from the boundary of ℰ(R)."""
+        """The design, the run from x0 and the runs from the boundary of ℰ(R).
+
+        The runs from the boundary are drawn only in the phase plane, where by ``_BOUNDARY_T`` they are
+        within a few per cent of the box's size from the origin (at the defaults): they stop there, which
+        halves their simulation time. The run from x0 is the full ``t_final``.
+        """
         design = self.design(params)
         starts = self.boundary_starts(design, int(params["n_boundary"]))
-        runs = [self.run(design, params, x) for x in starts]
+        short = dict(params, t_final=min(params["t_final"], _BOUNDARY_T))
+        runs = [self.run(design, short, x) for x in starts]
         return {
             "design": design,
             "x0_run": self.run(design, params),
@@ -167,10 +175,10 @@ class SaturationDemo(Case):
         params = self.parse(params)
         result = self.explore_compute(params)
         design = result["design"]
-        fig, axes = plotting.new_figure(1, 2, figsize=(10, 4))
+        fig, axes = plotting.new_figure(1, 2, figsize=(8.4, 3.6), layout="constrained")
         plotting.plot_barrier(axes[0], axes[1], Ellipsoid(design.matrices["R"]))
         out = {"fig03_blf": fig}
-        fig = plotting.agg_figure(figsize=(10, 4))
+        fig = plotting.agg_figure(figsize=self.explore_figsize, layout="constrained")
         arts = self.explore_figure(fig, params)
         self.explore_render(arts, result)
         out["saturation_demo_explore"] = fig

@@ -5,19 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid
+from ccbook.errors import InfeasibleDesign
 from ccbook.views import plotting
 
 __all__ = ["PendulumViews"]
 
-_U_GRID = np.linspace(2.0, 10.0, 7)
-_W_GRID = np.linspace(0.0, 8.0, 7)
-_GREEN, _RED = "#b7e1a1", "#f4a6a6"
 _LABELS = {"ism": "ISM", "ism-continuous": "ISM_c", "linear": "u = Kz"}
+# The runs' colours differ from the sets' (ℰ(R) in SAFE blue, ℰ(P_r) in ATTRACTIVE green) and from WARNING.
 _STYLES = {
-    "ism": {"color": plotting.SAFE},
-    "ism-continuous": {"color": plotting.ATTRACTIVE, "ls": "--"},
-    "linear": {"color": "#9467bd", "ls": ":"},
+    "ism": {"color": "#000000"},
+    "ism-continuous": {"color": "#ff7f0e", "ls": "--"},
+    "linear": {"color": "#8c564b", "ls": ":"},
 }
+_UNITS = ("x₁ [rad]", "x₂ [rad/s]", "x_r [rad·s]")
+_ZOOM = 0.05  # length [s] of the zoomed window on the chattering control
 
 
 def _sets(design, params):
@@ -30,30 +31,24 @@ class PendulumViews:
     """Mixin of :class:`ccbook.cases.pendulum.PendulumCase`: drawing only."""
 
     def explore_compute(self, params):
-        """Design and the run of the selected controller."""
-        design = self.design(params)
+        """Design and the run of the selected controller.
+
+        An infeasible design's reason names w̄ in the input units of (10a); the panel's reader set the
+        slider ``w_bar``, so the reason says how the one follows from the other.
+        """
+        try:
+            design = self.design(params)
+        except InfeasibleDesign as exc:
+            form = params["form"]
+            wu = self.matched_bound(params, form)
+            how = "w_bar itself (thesis form)" if form == "thesis" else "J·w_bar + (mgl/2)(x̄₁ − sin x̄₁)"
+            reason = (
+                f"{exc.reason} (w̄ there is the matched bound {how} = {wu:.4g} "
+                f"for w_bar = {params['w_bar']:g})"
+            )
+            raise InfeasibleDesign(exc.case, reason, status=exc.status) from None
         traj = self.run(design, params, controller=params["controller"])
         return {"design": design, "traj": traj, "params": dict(params)}
-
-    def explore_summary(self, params) -> str:
-        """The feasibility map over (u_max, w̄) as a small HTML grid, the current setting starred."""
-        grid = self.feasibility_map(params, _U_GRID, _W_GRID)
-        j = int(np.argmin(np.abs(_U_GRID - params["u_max"])))
-        i = int(np.argmin(np.abs(_W_GRID - params["w_bar"])))
-        head = "".join(f"<th>{u:g}</th>" for u in _U_GRID)
-        rows = []
-        for k in range(_W_GRID.size - 1, -1, -1):
-            cells = "".join(
-                f"<td style='background:{_GREEN if grid[k, m] else _RED};width:2.2em;text-align:center'>"
-                f"{'★' if (k, m) == (i, j) else ''}</td>"
-                for m in range(_U_GRID.size)
-            )
-            rows.append(f"<tr><th>{_W_GRID[k]:g}</th>{cells}</tr>")
-        return (
-            "<div style='font-size:85%'>Designs exist (green) over w̄ (rows) × u_max (columns); "
-            f"★ nearest to the current setting.<table><tr><th>w̄ \\ u_max</th>{head}</tr>{''.join(rows)}"
-            "</table></div>"
-        )
 
     def explore_figure(self, fig, params):
         """The x1–x2 shadow with the sets, the regulation error, and the controls."""
@@ -61,11 +56,11 @@ class PendulumViews:
         ax_p, ax_e, ax_u = axes
         box = self.polytope(params)
         plotting.plot_polytope(ax_p, box, coords=(0, 1))
-        ax_p.set_title("ℰ(R_p), ℰ(P_r,p), box")
+        ax_p.set_title("ℰ(R_p), ℰ(P_r,p), box", fontsize=9)
         ax_e.axhline(0.0, color="k", lw=0.6)
         ax_e.set_xlabel("t [s]")
-        ax_e.set_title("e_y = r − x1")
-        ax_u.set_title("u (blue), σ(u0), u_I")
+        ax_e.set_ylabel("e_y = r − x₁ [rad]")
+        ax_u.set_title("u (blue), σ(u0), u_I", fontsize=9)
         for ax in axes:
             ax.locator_params(nbins=4)  # fewer tick labels: text is most of a redraw
         return {
@@ -111,14 +106,15 @@ class PendulumViews:
         )
         ax_u.set_xlim(traj.t[0], traj.t[-1])
         ax_u.set_ylim(-top, top)
-        ax_u.set_ylabel("")
+        ax_u.set_ylabel("u [N m]")
+        ax_p.set_xlabel("x₁ [rad]")
+        ax_p.set_ylabel("x₂ [rad/s]")
         s = design.scalars
         z0_level = design.checks["x0_in_safe_set"].value
         K = design.matrices["K"][0]
         return (
             f"{design.form} form: K = ({K[0]:.2f}, {K[1]:.2f}, {K[2]:.2f}), u_Imax = {s['u_Imax']:.3f}, "
             f"u0max = {s['u0max']:.3f}, z(0)ᵀRz(0) = {z0_level:.3f}"
-            + ("" if design.certified else "; NOT certified: " + ", ".join(design.failures()))
         )
 
     def figures(self, params=None):
@@ -134,28 +130,22 @@ class PendulumViews:
                 plotting.plot_state(ax, traj, i, polytope=box, label=_LABELS[name], **_STYLES[name])
             if i == 0:
                 ax.axhline(params["r"], color="k", lw=0.6, label="r")
-            ax.legend(fontsize=8)
+            ax.set_ylabel(_UNITS[i])
+            ax.set_title(f"Figure {number}: {_UNITS[i].split()[0]}(t)")
+            ax.legend(fontsize=8, loc="upper right")
             out[f"fig{number:02d}_{label}"] = fig
         fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
         for name, traj in runs.items():
             ax.plot(traj.t, params["r"] - traj.x[:, 0], label=_LABELS[name], **_STYLES[name])
         ax.set_xlabel("t [s]")
-        ax.set_ylabel("e_y")
-        ax.legend(fontsize=8)
+        ax.set_ylabel("e_y = r − x₁ [rad]")
+        ax.set_title("Figure 8: regulation error")
+        ax.legend(fontsize=8, loc="upper right")
         out["fig08_error"] = fig
         for number, name in ((9, "ism"), (10, "ism-continuous"), (11, "linear")):
-            fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-            traj = runs[name]
-            plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label="u")
-            if name != "linear":
-                plotting.plot_control(
-                    ax, traj.t, traj.signals["u_0"], label="σ(u0)", color=plotting.ATTRACTIVE, lw=0.8
-                )
-                plotting.plot_control(ax, traj.t, traj.signals["u_I"], label="u_I", color="#9467bd", lw=0.8)
-                ax.set_ylabel("u, σ(u0), u_I")
-            ax.set_title(f"controls, {_LABELS[name]}")
-            ax.legend(fontsize=8)
-            out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = fig
+            out[f"fig{number:02d}_controls_{name.replace('-', '_')}"] = self._controls(
+                runs[name], params, name
+            )
         out["fig12_3d"] = self._fig12(design, params, runs)
         out["fig13_projection"] = self._fig13(design, params, runs, box=box)
         return out
@@ -168,10 +158,11 @@ class PendulumViews:
         plotting.plot_ellipsoid3d(ax, attractive, color=plotting.ATTRACTIVE, alpha=0.3)
         for name, traj in runs.items():
             ax.plot(traj.x[:, 0], traj.x[:, 1], traj.x[:, 2], label=_LABELS[name], **_STYLES[name])
-        ax.set_xlabel("x1")
-        ax.set_ylabel("x2")
-        ax.set_zlabel("x_r")
-        ax.legend(fontsize=8)
+        ax.set_xlabel(_UNITS[0])
+        ax.set_ylabel(_UNITS[1])
+        ax.set_zlabel(_UNITS[2])
+        ax.set_title("Figure 12: ℰ(R), ℰ(P_r) and the runs")
+        ax.legend(fontsize=8, loc="upper right")
         return fig
 
     def _fig13(self, design, params, runs, *, box):
@@ -182,5 +173,60 @@ class PendulumViews:
         plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r,p)")
         for name, traj in runs.items():
             plotting.plot_phase(ax, traj, (0, 1), polytope=box, label=_LABELS[name], **_STYLES[name])
-        ax.legend(fontsize=8)
+        ax.set_xlabel(_UNITS[0])
+        ax.set_ylabel(_UNITS[1])
+        ax.set_title("Figure 13: projection on (x₁, x₂)")
+        ax.legend(fontsize=8, loc="upper right")
+        return fig
+
+    def _controls(self, traj, params, name):
+        """Figures 9–11: u, σ(u₀) and u_I.
+
+        A chattering signal is drawn as its envelope (thin lines at the minimum and maximum per bin) and
+        its mean per bin, with the raw signal over a short window in a zoomed inset.
+        """
+        fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+        series = [("u", traj.u[:, 0], "#000000")]
+        if name != "linear":
+            series += [
+                ("σ(u₀)", traj.signals["u_0"], plotting.ATTRACTIVE),
+                ("u_I", traj.signals["u_I"], "#9467bd"),
+            ]
+        for label, y, color in series:
+            tb, lo, hi, mean = plotting.envelope(traj.t, y, 200)
+            ax.plot(tb, mean, color=color, lw=1.3, label=f"{label} (mean per bin)")
+            chatter = np.max(hi - lo) > 1e-3 * max(1.0, np.max(np.abs(y)))
+            if chatter:
+                ax.plot(tb, lo, color=color, lw=0.5, alpha=0.6, label=f"{label} min / max")
+                ax.plot(tb, hi, color=color, lw=0.5, alpha=0.6)
+        for sign in (1, -1):
+            ax.axhline(sign * params["u_max"], color=plotting.CONSTRAINT, ls="--", lw=1)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("u [N m]")
+        ax.set_title(f"Figure {9 + self.controllers.index(name)}: controls, {_LABELS[name]}")
+        ax.legend(fontsize=7, loc="lower right", ncol=2)
+        if name == "ism":
+            t0 = 0.5 * traj.t[-1]
+            cut = (traj.t >= t0) & (traj.t <= t0 + _ZOOM)
+            inset = ax.inset_axes([0.58, 0.62, 0.4, 0.34])
+            inset.step(traj.t[cut], traj.u[cut, 0], where="post", color="#000000", lw=0.7)
+            inset.set_title(f"u, raw, t ∈ [{t0:g}, {t0 + _ZOOM:g}] s", fontsize=7)
+            inset.tick_params(labelsize=6)
+            ax.indicate_inset_zoom(inset, edgecolor="#777777")
+        return fig
+
+    def sliding_figure(self, runs):
+        """The sliding variable s(t) of (15) along the ISM runs (``runs``: controller name → Trajectory).
+
+        The discontinuous ISM (14) keeps s near zero from t = 0, in a thin chattering band (it switches at
+        the Euler step); the continuous ISM (25) lets it move in a boundary layer that grows with τ.
+        """
+        fig, ax = plotting.new_figure(figsize=(7, 3.2), layout="constrained")
+        for name in ("ism", "ism-continuous"):
+            traj = runs[name]
+            ax.plot(plotting.decimate(traj.t), plotting.decimate(traj.signals["s"]), label=_LABELS[name],
+                    lw=0.8, **_STYLES[name])  # fmt: skip
+        ax.axhline(0.0, color=plotting.CONSTRAINT, lw=0.6)
+        ax.set(xlabel="t [s]", ylabel="s [rad/(s·kg·m²)]", title="sliding variable s(t) of (15), G = B̄ᵀ")
+        ax.legend(fontsize=8, loc="upper right")
         return fig
