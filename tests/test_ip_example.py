@@ -124,11 +124,11 @@ def test_explore_panel_runs_and_reports(case):
     panel = explore_case("ip-example", t_final=3.0)
     assert panel.error is None and "inclusion violations 0" in panel.status.value
     good = panel.result
-    assert "valid form, certified" in panel.status.value
+    assert "Certified" in panel.status.value and "valid form" in panel.status.value
     panel.controls["w_hi"].value = 0.5
     good = panel.result
     panel.controls["w_lo"].value = -0.5  # with w in [-0.5, 0.5] no λ gives invariance on every piece
     assert panel.error is not None and panel.result is good
     panel.controls["w_lo"].value = -0.15
     panel.controls["h"].value = 0.1  # certified at h = 0.1 too (the old fixed tuning had no design there)
-    assert panel.error is None and panel.result is not good and "certified" in panel.status.value
+    assert panel.error is None and panel.result is not good and "Certified" in panel.status.value

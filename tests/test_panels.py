@@ -142,7 +142,7 @@ def test_ascii_readouts_linked_to_the_slider():
     [
         ("pendulum", "tau", "controller", "ism", "ism-continuous"),
         ("ip-example", "gamma", "form", "valid", "thesis"),
-        ("ip-example", "alpha", "tuning", "grid", "fixed"),
+        ("ip-example", "alpha", "form", "valid", "dissipation"),
         ("et-example", "shift", "form", "valid", "thesis"),
     ],
 )
@@ -202,8 +202,8 @@ def test_hints_are_computed_never_beyond_a_slider_end():
 
 
 def test_ip_example_hint_names_the_panels_own_toggle():
-    panel = explore_case("ip-example", t_final=1.0)
-    panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) has no design at h = 0.1
+    panel = explore_case("ip-example", t_final=1.0, form="dissipation")
+    panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) of Lemma 6 has no design at h = 0.1
     assert panel.state == "infeasible"
     assert "IntervalFeedbackDesign" not in panel.status.value
     assert "Hint: tuning = grid has a" in panel.status.value  # the panel's toggle, tried first

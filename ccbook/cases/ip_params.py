@@ -31,7 +31,14 @@ PARAMS = (
         slider=(5.0, 320.0, 5.0),
         active_when=_LEMMA6,
     ),
-    Param("gamma", 100.0, "γ of the printed (38a) (form thesis only)", low=0.0, slider=(1.0, 200.0, 1.0), active_when=_THESIS),
+    Param(
+        "gamma",
+        100.0,
+        "γ of the printed (38a) (form thesis only)",
+        low=0.0,
+        slider=(1.0, 200.0, 1.0),
+        active_when=_THESIS,
+    ),
     Param("N", 10, "MPC horizon", low=1.0, closed=True, high=41.0, slider=(1, 20, 1)),
     Param(
         "form",

@@ -113,6 +113,7 @@ class OmrViews:
         ax_p.set_title("path in the x–y plane")
         ax_e.set_title("errors e = r − q")
         ax_e.set_xlabel("t [s]")
+        ax_e.set_ylabel("e [m], [rad]")
         ax_s.set_title("x–ẋ: ℰ(R), ℰ(P_r), box")
         for ax in (ax_p, ax_e, ax_s):
             ax.locator_params(nbins=4)

@@ -175,8 +175,8 @@ class UmrViews:
         fig.set_size_inches(_WIDTH, 3.2)
         axes = fig.subplots(1, 3)
         axes[0].set(xlabel="x [m]", ylabel="y [m]", title="path, reference, walls")
-        axes[1].set(xlabel="t [s]", title="‖(e_x, e_y)‖ [m], |e_θ| [rad]")
-        axes[2].set(title="v, ω (limits dashed)")
+        axes[1].set(xlabel="t [s]", ylabel="error", title="‖(e_x, e_y)‖ [m], |e_θ| [rad]")
+        axes[2].set(xlabel="t [s]", ylabel="v [m/s], ω [rad/s]", title="v, ω (limits dashed)")
         for ax in axes:
             ax.locator_params(nbins=4)
         return {
@@ -241,7 +241,6 @@ class UmrViews:
             ax.autoscale_view()
         ax_u.set_xlim(traj.t[0], traj.t[-1])
         ax_u.set_ylim(-1.3 * params["v_max"], 1.3 * params["v_max"])
-        ax_u.set_ylabel("")
         s = design.scalars
         return (
             f"{design.form} form, {_status(design)}; ζ peak {s['zeta_peak']:.3g}, "

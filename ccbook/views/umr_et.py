@@ -51,6 +51,7 @@ def explore_figure(fig, params) -> dict:
     ax_path.set_aspect("equal")
     ax_path.legend(fontsize=7, loc="lower left")
     ax_path.set_title("path")
+    ax_path.set(xlabel="x [m]", ylabel="y [m]")
     (err_path,) = ax_set.plot([], [], color=plotting.TRAJECTORY, lw=1)
     ax_set.set_xlabel("$e_2$")
     ax_set.set_ylabel("$e_3$")
@@ -65,6 +66,8 @@ def explore_figure(fig, params) -> dict:
     ax_u.axhline(-1, color=plotting.CONSTRAINT, lw=0.8)
     ax_u.legend(fontsize=7, loc="lower right")
     ax_u.set_xlabel("t [s]")
+    ax_u.set_ylabel("command / limit")
+    ax_e.set(xlabel="t [s]", ylabel="error")
     for ax in (ax_path, ax_set, ax_e, ax_u):
         ax.locator_params(nbins=5)
     return {"axes": (ax_path, ax_set, ax_e, ax_u), "ref": ref_line, "path": path, "err": err_path,
