@@ -90,7 +90,7 @@ def _cmd_falsify(args) -> int:
     report = falsify(case, args.runs, args.seed, params=_overrides(args.set), replay=args.replay)
     found = sum(report["violations"].values())
     if args.json:
-        print(json.dumps(report, indent=2, default=float))
+        print(json.dumps(report, indent=2, allow_nan=False))
         return EXIT_NOT_CERTIFIED if found else EXIT_OK
     verdict = (
         "CERTIFIED"

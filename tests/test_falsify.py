@@ -94,9 +94,8 @@ def test_vectorised_engine_matches_the_case_engine():
         from ccbook.sim.disturbances import Constant
 
         w = Constant([float(sc.sign0[row, 0]) * params["w_bar"]])
-        traj = case.run(
-            design, dict(params, delta_p=float(sc.theta[row, 0])), "ism", z0=sc.X0[row], disturbance=w
-        )
+        setting = dict(params, delta_p=float(sc.theta[row, 0]))
+        traj = case.run(design, setting, sc.X0[row], controller="ism", disturbance=w)
         level = np.einsum("ij,jk,ik->i", traj.x, design.matrices["R"], traj.x).max()
         assert out.level[row] == pytest.approx(level, rel=1e-9, abs=1e-12)
 
@@ -122,7 +121,7 @@ def test_bad_arguments_and_the_command_line(capsys):
         with pytest.raises(InvalidInput):
             falsify("saturation-demo", **kwargs)
     assert main(["falsify", "saturation-demo", "--runs", "6", "--set", "t_final=1", "--json"]) == 0
-    out = json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"not strict JSON: {c}"))
     assert out["case"] == "saturation-demo" and out["certified"] and out["runs"] == 6
     assert main(["falsify", "saturation-demo", "--runs", "6", "--set", "t_final=1"]) == 0
     text = capsys.readouterr().out

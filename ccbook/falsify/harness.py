@@ -72,6 +72,12 @@ def _refine(model, sc, rows, method, viol, out):
     return shrinks
 
 
+def _finite(value) -> float | None:
+    """A float for the report, None where there is no finite value (strict JSON has no ±inf)."""
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
 def _parse_replay(replay: str) -> tuple[int, int]:
     try:
         seed, index = (int(v) for v in str(replay).split(":"))
@@ -95,14 +101,14 @@ def _summary(model, sc, ex, viol, shrink, label) -> dict[str, Any]:
         counts[kind] = int(bad.sum())
         if bad.any():
             row = int(np.flatnonzero(bad)[np.argmax(ex[kind][bad])])
-            worst[kind] = {"excess": float(ex[kind][row]), **sc.describe(row)}
+            worst[kind] = {"excess": _finite(ex[kind][row]), **sc.describe(row)}
             for r in np.flatnonzero(bad)[:50]:
                 violating.setdefault(sc.describe(int(r))["id"], []).append(kind)
         else:
-            worst[kind] = {"excess": float(np.max(ex[kind])) if ex[kind].size else None}
+            worst[kind] = {"excess": _finite(np.max(ex[kind])) if ex[kind].size else None}
     shrunk = {
         kind: [
-            {"id": sc.describe(int(r))["id"], "excess_dt_dt2_dt4": v.tolist()}
+            {"id": sc.describe(int(r))["id"], "excess_dt_dt2_dt4": [_finite(e) for e in v]}
             for r, o, v in zip(rows, ok, values)
             if o and viol[kind][r]
         ][:5]

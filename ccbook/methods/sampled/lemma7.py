@@ -94,8 +94,8 @@ class Lemma7Design:
     >>> design = lemma7.solve(
     ...     verts, 2.0, 0.3, gamma=0.3, delta=0.4486, p_ratio=1.5, x_bar=(1.3, 0.65), x0=(-1.2, 0.45)
     ... )
-    >>> design.certified
-    True
+    >>> design.feasible, design.failures()  # |Kx| ≤ u_max on ℰ(R) is not imposed here
+    (True, ['hold_unsaturated'])
     """
 
     name = "Lemma 7"
