@@ -17,9 +17,9 @@ it is reached as the subpackage or through the lazy public API.
 import sys
 import types
 
-from ccbook.falsify.harness import MAX_RUNS, SHRINK, TOLERANCES, falsify
+from ccbook.falsify.harness import LIMIT, MAX_RUNS, SHRINK, TOLERANCES, falsify
 
-__all__ = ["falsify", "TOLERANCES", "SHRINK", "MAX_RUNS"]
+__all__ = ["falsify", "TOLERANCES", "SHRINK", "LIMIT", "MAX_RUNS"]
 
 
 class _CallableModule(types.ModuleType):

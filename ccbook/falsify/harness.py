@@ -10,10 +10,12 @@ Tolerances (``TOLERANCES``): a run violates
 
 A fixed-step simulation of a certificate can overshoot a level set by O(dt) per step, above all under
 the discontinuous ISM sign law. Before an excess is called integration error, the run is repeated at
-dt/2 and dt/4 (the law's step too): an excess that does not grow from dt to dt/2 and at dt/4 is at most
-``SHRINK`` (one half) of its value at dt is reported under ``integration`` (with the three values);
-anything else is a violation. When only the level is exceeded, the three runs stop 0.5 s after the
-latest peak of xᵀRx at dt (all three measured on that same horizon, so the largest excess is in it).
+dt/2 and dt/4 (the law's step too). An excess e(dt) that does not grow from dt to dt/2, is at most
+``SHRINK`` (one half) of e(dt) at dt/4, and whose first-order Richardson limit 2e(dt/4) − e(dt/2)
+(the excess as dt → 0 if it is O(dt)) is at most ``LIMIT`` (5 %) of e(dt) is reported under
+``integration`` (with the three values); anything else is a violation. When only the level is
+exceeded, the three runs stop 0.5 s after the latest peak of xᵀRx at dt (all three measured on that
+same horizon, so the largest excess is in it).
 The h_min kind is a property of the law, not of the step: never refined.
 """
 
@@ -29,10 +31,11 @@ from ccbook.errors import InvalidInput
 from ccbook.falsify.runner import Outcome, integrate
 from ccbook.falsify.scenarios import draw
 
-__all__ = ["falsify", "TOLERANCES", "SHRINK", "MAX_RUNS"]
+__all__ = ["falsify", "TOLERANCES", "SHRINK", "LIMIT", "MAX_RUNS"]
 
 TOLERANCES = {"level": 1e-9, "state": 1e-9, "input": 1e-9, "h_min": 1e-9}
 SHRINK = 0.5
+LIMIT = 0.05
 MAX_RUNS = 100_000
 _MAX_REFINED = 2000
 _KINDS = ("level", "state", "input", "h_min", "diverged")
@@ -67,7 +70,7 @@ def _refine(model, sc, rows, method, viol, out):
     shrinks = {}
     for kind in ("level", "state", "input"):
         e1, e2, e4 = (r[kind] for r in runs)
-        ok = (e2 <= np.maximum(e1, 0.0) + 1e-12) & (e4 <= SHRINK * e1)
+        ok = (e2 <= np.maximum(e1, 0.0) + 1e-12) & (e4 <= SHRINK * e1) & (2.0 * e4 - e2 <= LIMIT * e1)
         shrinks[kind] = (rows, ok, np.column_stack([e1, e2, e4]))
     return shrinks
 
@@ -224,7 +227,7 @@ def falsify(
         "replay": replay,
         "dt": model.dt,
         "t_final": model.t_final,
-        "tolerances": {**TOLERANCES, "shrink": SHRINK},
+        "tolerances": {**TOLERANCES, "shrink": SHRINK, "richardson_limit": LIMIT},
         "violations": total,
         **parts,
         "seconds": time.perf_counter() - start_time,
