@@ -132,3 +132,11 @@ def test_solved_but_not_certified_exits_4_with_the_failed_hypothesis(capsys):
     certified = case.design(case.parse({})).certified
     assert main(["design", "ip-example"]) == (0 if certified else 4)
     assert ("NOT CERTIFIED" in capsys.readouterr().out) is not certified
+
+
+def test_bench_has_the_falsify_figure():
+    from ccbook.bench import bench_falsify
+
+    row = bench_falsify(12, case="saturation-demo")
+    assert row["runs"] == 12 and row["t_final"] == 10.0 and row["seconds"] > 0 and row["target_s"] == 120.0
+    assert sum(row["violations"].values()) == 0
