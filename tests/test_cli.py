@@ -140,3 +140,26 @@ def test_bench_has_the_falsify_figure():
     row = bench_falsify(12, case="saturation-demo")
     assert row["runs"] == 12 and row["t_final"] == 10.0 and row["seconds"] > 0 and row["target_s"] == 120.0
     assert sum(row["violations"].values()) == 0
+
+
+def test_design_records_are_strict_json_and_never_round_a_failure_up():
+    import numpy as np
+
+    from ccbook.lmi.record import Check, Design, Margin
+
+    design = Design(
+        "demo",
+        "valid",
+        {"R": np.eye(2)},
+        margins={"a": Margin("a", -1.0, -5e-7, True, True)},
+        checks={"t": Check("t", False, -np.inf, "a margin program with no solution")},
+    )
+    out = design.to_dict()
+    assert out["feasible"] and not out["certified"]
+    assert out["hypotheses"][-1] == {
+        "name": "t",
+        "passed": False,
+        "value": None,
+        "meaning": out["hypotheses"][-1]["meaning"],
+    }
+    json.dumps(out, allow_nan=False)

@@ -155,24 +155,34 @@ class Design:
         return bad + [c.name for c in self.checks.values() if not c.passed]
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dictionary in the command line's format (README, "The command line")."""
-        checks: dict[str, Any] = {"lmi_margins": {k: m.max_eig for k, m in self.margins.items()}}
+        """A JSON-ready dictionary in the command line's format (README, "The command line").
+
+        Strict JSON: a value that is not finite (e.g. the margin −inf of an LMI with no solution) is
+        ``None``; its ``passed`` says what it means.
+        """
+        checks: dict[str, Any] = {"lmi_margins": {k: _number(m.max_eig) for k, m in self.margins.items()}}
         checks["lmi_passed"] = {k: m.passed for k, m in self.margins.items()}
         checks.update({k: c.passed for k, c in self.checks.items()})
-        checks["values"] = {k: c.value for k, c in self.checks.items() if c.value is not None}
+        checks["values"] = {k: _number(c.value) for k, c in self.checks.items() if c.value is not None}
+        rows = [dict(row, value=_number(row["value"])) for row in self.hypotheses()]
         return {
             "name": self.name,
             "form": self.form,
             "feasible": self.feasible,
             "certified": self.certified,
-            "hypotheses": self.hypotheses(),
+            "hypotheses": rows,
             "solver": self.solver,
             "status": self.status,
             "solve_ms": 1e3 * self.solve_time,
             "matrices": {k: v.tolist() for k, v in self.matrices.items()},
-            "scalars": dict(self.scalars),
+            "scalars": {k: _number(v) for k, v in self.scalars.items()},
             "checks": checks,
         }
+
+
+def _number(value):
+    """``value`` as a float, or None when it is missing or not finite (strict JSON)."""
+    return None if value is None or not np.isfinite(value) else float(value)
 
 
 @dataclass(frozen=True)
