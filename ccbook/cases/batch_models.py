@@ -52,7 +52,7 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
     d1, d2 = plant.d1, plant.d2
     gain, u0max, dt = d.gain(design), design.scalars["u0max"], params["dt"]
 
-    def law(runs):
+    def law(runs, step):
         K = design.matrices["K"]
         return BatchIsm(
             K,
@@ -63,7 +63,7 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
             r=r,
             u0max=u0max,
             gain=gain,
-            dt=dt,
+            dt=step,
             mode=mode,
             tau=params["tau"],
         )
@@ -111,7 +111,7 @@ def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -
         D=np.zeros((2, 0)),
         w_max=0.0,
         rhs=rhs,
-        controller=lambda runs: BatchSaturated(design.matrices["K"], u_max),
+        controller=lambda runs, step: BatchSaturated(design.matrices["K"], u_max),
         dt=params["dt"],
         t_final=params["t_final"],
         setting=dict(params),
@@ -132,7 +132,7 @@ def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         x1, x2, w = X[:, 0], X[:, 1], W[:, 0]
         return np.column_stack([-x1 + (1.0 + x1) * x2 + w, (2.0 * x1 - 1.0) * x2 + U[:, 0] + w])
 
-    def law(runs):
+    def law(runs, step):
         K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
         h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
         return BatchSwitched(K, K2, u_max, R=R, B=B_ET, rho=params["rho"], P=P, **h)

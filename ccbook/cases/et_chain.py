@@ -111,8 +111,8 @@ def chain(
     objects: dict,
     p: Mapping[str, Any],
     form: str,
-    *,
     solver: str = "CLARABEL",
+    *,
     valid_objects: Mapping[str, Any] | None = None,
 ) -> dict:
     """Solve the chain with the compiled ``objects`` at the case parameters ``p``; every piece, by name.

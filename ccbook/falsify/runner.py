@@ -54,7 +54,7 @@ def integrate(
     if runs * steps * sub > MAX_WORK:
         raise InvalidInput("runs", runs, f"runs × steps × sub-steps exceeds {MAX_WORK:.0e}: use fewer runs")
     X = sc.X0.astype(float).copy()
-    law = model.controller(runs)
+    law = model.controller(runs, dt)
     law.reset(X)
     w = Disturbance(model, sc)
     theta, rhs, u_max = sc.theta, model.rhs, np.asarray(model.u_max, dtype=float)

@@ -4,7 +4,8 @@ A case describes its certified closed loop once, as a :class:`BatchModel`, and t
 many runs together: states are arrays of shape (runs, n), one row per run. Everything here is numpy
 on whole arrays; a law or a plant is a function of those arrays.
 
-The controller protocol (vectorised): ``law = model.controller(runs)`` returns an object with
+The controller protocol (vectorised): ``law = model.controller(runs, dt)`` (dt: the step the law is
+called with, which a law with an internal integral, such as the ISM (16), must use) returns an object with
 ``reset(X0)`` (X0 of shape (runs, n)) and ``__call__(t, X) -> U`` of shape (runs, p), called once per
 step, its output held over the step (as in :func:`ccbook.sim.engine.simulate`). A sampled law also
 exposes ``updated``, a boolean array (runs,) of the runs that received a new value at that call.
@@ -51,7 +52,7 @@ class BatchModel:
     rhs : callable
         ``rhs(X, U, W, theta) -> dX``, arrays (runs, n), (runs, p), (runs, q), (runs, m).
     controller : callable
-        ``controller(runs)``: a fresh vectorised law (module notes).
+        ``controller(runs, dt)``: a fresh vectorised law called every dt (module notes).
     thetas : sequence of tuple
         Extreme values of the m uncertain parameters (each run takes one of them); () if m = 0.
     dt, t_final : float
