@@ -22,21 +22,45 @@ __all__ = [
     "as_scalar",
     "as_positive",
     "as_nonnegative",
+    "as_count",
+    "as_name",
 ]
 
 _SYMMETRY_RTOL = 1e-9
+#: entries larger than this would overflow when two of them are multiplied (a square, b x, xᵀPx)
+MAX_ENTRY = 1e150
+#: smallest eigenvalue ÷ largest below which a positive-definite matrix is numerically singular
+_CONDITION_RTOL = 1e-13
 
 
 def as_array(name: str, value: Any, ndim: int | None = None) -> np.ndarray:
-    """Convert ``value`` to a finite float array with ``ndim`` dimensions (a fresh copy)."""
+    """Convert ``value`` to a finite real float array with ``ndim`` dimensions (a fresh copy).
+
+    Complex values are refused (never cast silently), and so are entries above ``MAX_ENTRY`` in
+    absolute value, whose products would overflow.
+    """
+    if isinstance(value, str | bytes):
+        raise InvalidInput(name, value, "must be numeric, not text")
     try:
-        arr = np.array(value, dtype=float)
+        raw = np.asarray(value)
     except (TypeError, ValueError):
-        raise InvalidInput(name, value, "must be numeric") from None
+        raise InvalidInput(name, value, "must be numeric (an array of equal-length rows)") from None
+    if np.iscomplexobj(raw):
+        raise InvalidInput(name, value, "must be real, not complex")
+    if raw.dtype.kind not in "biuf":
+        try:
+            raw = raw.astype(float)
+        except (TypeError, ValueError):
+            raise InvalidInput(name, value, "must be numeric") from None
+        if np.iscomplexobj(raw):
+            raise InvalidInput(name, value, "must be real, not complex")
+    arr = np.array(raw, dtype=float)
     if ndim is not None and arr.ndim != ndim:
         raise InvalidInput(name, value, f"must have {ndim} dimension(s), has {arr.ndim}")
     if not np.all(np.isfinite(arr)):
         raise InvalidInput(name, value, "contains NaN or infinity")
+    if arr.size and np.max(np.abs(arr)) > MAX_ENTRY:
+        raise InvalidInput(name, value, f"entries must be at most {MAX_ENTRY:g} in absolute value")
     return arr
 
 
@@ -66,6 +90,8 @@ def as_square(name: str, value: Any, n: int | None = None) -> np.ndarray:
     arr = as_matrix(name, value, (n, n))
     if arr.shape[0] != arr.shape[1]:
         raise InvalidInput(name, value, f"must be square, has shape {arr.shape}")
+    if arr.shape[0] == 0:
+        raise InvalidInput(name, value, "must be at least 1 x 1, is empty")
     return arr
 
 
@@ -75,17 +101,26 @@ def as_spd(name: str, value: Any, n: int | None = None) -> np.ndarray:
     Raises
     ------
     InvalidInput
-        If the matrix is not square, not symmetric to a relative tolerance of 1e-9, or has an
-        eigenvalue that is not positive.
+        If the matrix is not square, not symmetric to a relative tolerance of 1e-9, has an
+        eigenvalue that is not positive, or is numerically singular (smallest eigenvalue below
+        1e-13 times the largest, or an inverse that overflows).
     """
     arr = as_square(name, value, n)
     scale = max(np.max(np.abs(arr)), 1e-300)
     if np.max(np.abs(arr - arr.T)) > _SYMMETRY_RTOL * scale:
         raise InvalidInput(name, value, "must be symmetric")
     arr = 0.5 * (arr + arr.T)
-    lam_min = float(np.linalg.eigvalsh(arr)[0])
+    lam = np.linalg.eigvalsh(arr)
+    lam_min, lam_max = float(lam[0]), float(lam[-1])
     if not lam_min > 0.0:
         raise InvalidInput(name, value, f"must be positive definite (smallest eigenvalue {lam_min:.3g})")
+    if not (lam_min > _CONDITION_RTOL * lam_max and np.isfinite(1.0 / lam_min)):
+        raise InvalidInput(
+            name,
+            value,
+            f"must be well conditioned: eigenvalues {lam_min:.3g} … {lam_max:.3g} "
+            f"(the smallest must exceed {_CONDITION_RTOL:g} × the largest, and its inverse be finite)",
+        )
     return arr
 
 
@@ -111,6 +146,32 @@ def as_nonnegative(name: str, value: Any) -> float:
     if not x >= 0.0:
         raise InvalidInput(name, value, "must be non-negative")
     return x
+
+
+def as_count(name: str, value: Any, low: int = 1, high: int | None = None) -> int:
+    """An integer ``low ≤ value ≤ high`` (an integral float is accepted; bool and text are not).
+
+    Examples
+    --------
+    >>> as_count("vertices", 4.0)
+    4
+    """
+    if isinstance(value, bool | np.bool_ | str | bytes) or not isinstance(value, int | float | np.number):
+        raise InvalidInput(name, value, f"must be an integer ≥ {low}")
+    if isinstance(value, float | np.floating) and not (np.isfinite(value) and float(value).is_integer()):
+        raise InvalidInput(name, value, f"must be an integer ≥ {low}")
+    count = int(value)
+    if count < low or (high is not None and count > high):
+        allowed = f"≥ {low}" if high is None else f"in {low} … {high}"
+        raise InvalidInput(name, value, f"must be an integer {allowed}")
+    return count
+
+
+def as_name(name: str, value: Any, choices) -> str:
+    """One of ``choices`` (text); ``InvalidInput`` listing them otherwise."""
+    if not isinstance(value, str) or value not in choices:
+        raise InvalidInput(name, value, "must be one of " + ", ".join(map(str, choices)))
+    return value
 
 
 def _shape_text(shape: tuple[int | None, int | None]) -> str:
