@@ -14,15 +14,22 @@ from statistics import median
 import numpy as np
 
 from ccbook.cases import get_case
+from ccbook.limits import MAX_BENCH_RUNS
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
+from ccbook.validation import as_count
 from ccbook.views.plotting import agg_figure
 
-__all__ = ["bench_case", "bench_engine", "TARGETS"]
+__all__ = ["bench_case", "bench_engine", "check_runs", "TARGETS"]
 
 #: Targets the issues set (milliseconds), reported beside the measurements.
 TARGETS = {"engine": {"simulate_ms": 20.0}}
+
+
+def check_runs(runs) -> int:
+    """``runs`` as an integer in 1 … ``MAX_BENCH_RUNS``, checked before anything is timed."""
+    return as_count("runs", runs, 1, MAX_BENCH_RUNS)
 
 
 def _times(fn: Callable[[int], object], runs: int) -> list[float]:
@@ -44,6 +51,7 @@ def bench_engine(runs: int = 20) -> dict:
 
     A = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     B = np.array([[0.0], [1.0], [0.0]])
+    runs = check_runs(runs)
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
@@ -62,6 +70,7 @@ def bench_case(name: str, runs: int = 20) -> dict:
         and redraw on an Agg canvas), ``rebuild_over_resolve``, the case's ``bench_extra`` figures,
         ``runs`` and ``targets`` (the issue's targets for some of these keys).
     """
+    runs = check_runs(runs)
     case = get_case(name)
     settings = [case.parse(s) for s in case.bench_settings]
     start = time.perf_counter()

@@ -1,7 +1,10 @@
 """The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
 
-Exit status: 0 success; 2 bad input (unknown case, key or value), one line on stderr; 3 infeasible
-design, one line naming the case, the parameters and a hint. Never a traceback for these.
+Exit status: 0 success; 2 bad input (unknown case, key or value, an unusable solver, a request
+above a limit of :mod:`ccbook.limits`), one line on stderr; 3 infeasible design, one line naming the
+case, the parameters and a hint. Never a traceback for these. With ``--json`` the error is also a
+JSON object on stdout (:meth:`ccbook.errors.CcbookError.to_dict`), and every JSON output is strict
+(NaN and infinities are written as null).
 """
 
 from __future__ import annotations
@@ -12,27 +15,48 @@ import sys
 from pathlib import Path
 
 from ccbook.cases import CASES, case_names, cases_of_chapter, get_case
-from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.errors import CcbookError, InvalidInput, plain
 
-__all__ = ["main"]
+__all__ = ["main", "emit", "fail", "EXIT_CODES"]
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 2, 3
+#: exit status of each error kind (``CcbookError.kind``)
+EXIT_CODES = {"bad_input": EXIT_BAD_INPUT, "infeasible": EXIT_INFEASIBLE, "not_certified": 4}
+EXIT_INTERNAL = 1
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit status 2."""
 
     def error(self, message):
-        raise InvalidInput("command line", " ".join(sys.argv[1:]), message)
+        raise InvalidInput("command line", self.prog, message, hint="see python -m ccbook --help")
+
+
+def emit(record) -> None:
+    """Print ``record`` as strict JSON (NaN and ±inf become null; numpy becomes plain numbers)."""
+    print(json.dumps(plain(record), indent=2, allow_nan=False))
+
+
+def fail(exc: CcbookError, as_json: bool) -> int:
+    """The one error path: one line on stderr, the JSON object on stdout with ``--json``; the status."""
+    record = exc.to_dict()
+    print(f"ccbook: {record['kind'].replace('_', ' ')}: {' '.join(str(exc).split())}", file=sys.stderr)
+    if as_json:
+        emit(record)
+    return EXIT_CODES.get(record["kind"], EXIT_INTERNAL)
 
 
 def _overrides(pairs: list[str]) -> dict[str, str]:
+    """``--set KEY=VALUE`` pairs as a dict; a key given twice is an error (never "the last one wins")."""
     out = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
+        key = key.strip()
         if not sep or not key:
             raise InvalidInput("--set", pair, "must be KEY=VALUE")
-        out[key.strip()] = value.strip()
+        if key in out:
+            raise InvalidInput("--set", key, "is given twice", hint="give each key once")
+        out[key] = value.strip()
     return out
 
 
@@ -44,11 +68,11 @@ def _cmd_cases(args) -> int:
                 "title": CASES[name].title,
                 "forms": list(CASES[name].forms),
                 "controllers": list(CASES[name].controllers),
-                "params": {p.name: {"default": p.default, "doc": p.doc} for p in CASES[name].params},
+                "params": {p.name: p.to_dict() for p in CASES[name].params},
             }
             for name in case_names()
         }
-        print(json.dumps(listing, indent=2))
+        emit(listing)
         return EXIT_OK
     for name in case_names():
         cls = CASES[name]
@@ -60,13 +84,15 @@ def _cmd_cases(args) -> int:
 
 
 def _cmd_design(args) -> int:
+    from ccbook.lmi.solvers import check_solver
+
     case = get_case(args.case)
     params = case.parse(_overrides(args.set))
     form = case.check_form(args.form or params.get("form"))
-    design = case.design(params, form=form, solver=args.solver)
+    design = case.design(params, form=form, solver=check_solver(args.solver))
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
     if args.json:
-        print(json.dumps(record, indent=2))
+        emit(record)
         return EXIT_OK
     print(
         f"{case.name}: form {form}, solver {design.solver}, {record['solve_ms']:.1f} ms, "
@@ -86,8 +112,21 @@ def _cmd_design(args) -> int:
 
 def _cmd_simulate(args) -> int:
     case = get_case(args.case)
-    params = case.parse(_overrides(args.set))
-    controller = case.check_controller(args.controller)
+    overrides = _overrides(args.set)
+    params = case.parse(overrides)
+    chosen = args.controller
+    if "controller" in overrides:  # a case whose panel toggles the controller has it as a parameter
+        if chosen is not None and chosen != params["controller"]:
+            raise InvalidInput(
+                "--controller",
+                chosen,
+                f"contradicts --set controller={params['controller']}",
+                hint="give one",
+            )
+        chosen = params["controller"]
+    controller = case.check_controller(chosen)
+    if "controller" in params:
+        params["controller"] = controller
     traj, metrics = case.simulate(params, controller)
     record = {
         "case": case.name,
@@ -98,7 +137,7 @@ def _cmd_simulate(args) -> int:
         "metrics": metrics,
     }
     if args.json:
-        print(json.dumps(record, indent=2))
+        emit(record)
     else:
         print(f"{case.name} with {controller}: {traj.t[-1]:.3g} s at dt = {traj.dt:g}")
         for key, value in metrics.items():
@@ -121,8 +160,7 @@ def _cmd_figures(args) -> int:
                 hint="chapters with figures: " + ", ".join(map(str, chapters)),
             )
         chapters = [chapter]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _out_dir(args.out)
     from ccbook.views.plotting import book_style
 
     for chapter in chapters:
@@ -130,19 +168,44 @@ def _cmd_figures(args) -> int:
             with book_style():
                 figures = get_case(name).figures()
                 for fig_name, fig in figures.items():
-                    path = out / f"ch{chapter:02d}_{fig_name}.png"
-                    fig.savefig(path, dpi=120, bbox_inches="tight")
+                    path = out / f"ch{chapter:02d}_{Path(fig_name).name}.png"
+                    try:
+                        fig.savefig(path, dpi=120, bbox_inches="tight")
+                    except OSError as exc:
+                        raise InvalidInput(
+                            "--out", str(out), f"cannot be written ({exc.strerror or exc})"
+                        ) from None
                     print(path)
     return EXIT_OK
 
 
-def _cmd_bench(args) -> int:
-    from ccbook.bench import bench_case, bench_engine
+def _out_dir(text: str) -> Path:
+    """The folder ``--out``: created if missing (its parent must exist); a file or an empty name is an error."""
+    if not text.strip():
+        raise InvalidInput("--out", text, "must name a folder", hint="e.g. --out figures")
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise InvalidInput("--out", text, "exists and is not a folder", hint="name a new or existing folder")
+    if not out.parent.is_dir():
+        raise InvalidInput("--out", text, f"needs an existing parent folder ({out.parent} does not exist)")
+    try:
+        out.mkdir(exist_ok=True)
+        probe = out / ".ccbook-write-test"
+        probe.touch()
+        probe.unlink()
+    except OSError as exc:
+        raise InvalidInput("--out", text, f"is not a writable folder ({exc.strerror or exc})") from None
+    return out
 
+
+def _cmd_bench(args) -> int:
+    from ccbook.bench import bench_case, bench_engine, check_runs
+
+    runs = check_runs(args.runs)
     names = [get_case(args.case).name] if args.case else case_names()
-    report = {"engine": bench_engine(args.runs), "cases": {n: bench_case(n, args.runs) for n in names}}
+    report = {"engine": bench_engine(runs), "cases": {n: bench_case(n, runs) for n in names}}
     if args.json:
-        print(json.dumps(report, indent=2))
+        emit(report)
         return EXIT_OK
     eng = report["engine"]
     print(
@@ -179,11 +242,14 @@ def _parser() -> argparse.ArgumentParser:
             p.add_argument("--controller", default=None)
     p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
     p.add_argument("chapter")
-    p.add_argument("--out", required=True)
+    p.add_argument(
+        "--out", required=True, help="folder for the PNGs (created if missing; its parent must exist)"
+    )
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
-    p.add_argument("--runs", type=int, default=20)
+    p.add_argument("--runs", type=int, default=20, help="repetitions per figure, 1 to 1000")
     return parser
 
 
@@ -196,12 +262,10 @@ def main(argv: list[str] | None = None) -> int:
         "figures": _cmd_figures,
         "bench": _cmd_bench,
     }
+    argv = list(sys.argv[1:] if argv is None else argv)
+    as_json = "--json" in argv
     try:
         args = _parser().parse_args(argv)
         return commands[args.command](args)
-    except InvalidInput as exc:
-        print(f"ccbook: bad input: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except InfeasibleDesign as exc:
-        print(f"ccbook: infeasible: {exc}", file=sys.stderr)
-        return EXIT_INFEASIBLE
+    except CcbookError as exc:
+        return fail(exc, as_json)

@@ -90,7 +90,14 @@ class CcbookError(Exception):
 
     def to_dict(self) -> dict:
         """The error as JSON-ready data: ``kind``, ``message``, ``key``, ``value``, ``allowed``, ``hint``."""
-        return {"kind": self.kind, "message": str(self), "key": None, "value": None, "allowed": None, "hint": None}
+        return {
+            "kind": self.kind,
+            "message": str(self),
+            "key": None,
+            "value": None,
+            "allowed": None,
+            "hint": None,
+        }
 
 
 class InvalidInput(CcbookError, ValueError):

@@ -55,9 +55,14 @@ class EtExample(Case):
         Param(
             "h_min", 0.05, "minimum inter-sample time [s] (thesis: 0.1)", low=0.0, slider=(0.02, 0.15, 0.005)
         ),
-        Param("u_max", 2.0, "actuator limit |u| ≤ u_max", low=0.0, slider=(1.0, 4.0, 0.1)),
+        Param("u_max", 2.0, "actuator limit |u| ≤ u_max", low=0.0, high=1e4, slider=(1.0, 4.0, 0.1)),
         Param(
-            "w_max", 0.3, "disturbance bound |w| ≤ w_max (thesis: 0.4)", low=0.0, slider=(0.05, 0.45, 0.01)
+            "w_max",
+            0.3,
+            "disturbance bound |w| ≤ w_max (thesis: 0.4); below 1e-4 the LMIs are ill-scaled",
+            low=1e-4,
+            closed=True,
+            slider=(0.05, 0.45, 0.01),
         ),
         Param("rho", 1.0, "ρ of the trigger rule (73)", low=0.0, slider=(0.2, 3.0, 0.1)),
         Param("kappa1", 0.2, "decay rate κ1 of Lemma 8", low=0.0, slider=(0.02, 1.0, 0.02)),
@@ -86,7 +91,7 @@ class EtExample(Case):
         Param("h_max", 0.5, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
         Param("tol", 0.01, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
         Param("x0", (-1.2, 0.45), "initial state"),
-        Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=0.0),
+        Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=1e-3, closed=True, high=1e3),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
         Param(

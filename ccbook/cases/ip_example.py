@@ -54,7 +54,14 @@ class IpExample(Case):
     title = "Interval predictor + MPC switched control of an uncertain nonlinear system (Lemma 6, Problem 1)"
     params = (
         Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
-        Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
+        Param(
+            "u_max",
+            3.5,
+            "input bound |u| ≤ u_max (it enters the discretisation budget: no design beyond about 100)",
+            low=0.0,
+            high=1e3,
+            slider=(1.0, 6.0, 0.25),
+        ),
         Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
         Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
         Param(
@@ -84,7 +91,9 @@ class IpExample(Case):
             "x_bar",
             (7.0, 7.0),
             "state constraints |x_i| < x̄_i (also the box of the LPV description)",
-            low=0.0,
+            low=1e-3,
+            closed=True,
+            high=1e3,
         ),
         Param("c12", 0.01, "coefficient of x1·x2 in ẋ1"),
         Param("c21", 0.02, "coefficient of x1·x2 in ẋ2 (the thesis prints 0.2; its A_j need 0.02)"),
@@ -98,6 +107,7 @@ class IpExample(Case):
     controllers = ("switched", "mpc", "feedback")
     bench_settings = ({"h": 0.2}, {"h": 0.3})
     bench_targets = {"resolve_ms": 20.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
+    design_names = ("lemma 6 (valid)", "lemma 6 (thesis)")
 
     def __init__(self):
         self._designers: dict[tuple, IntervalFeedbackDesign] = {}
@@ -146,21 +156,21 @@ class IpExample(Case):
             self._designers[key] = designer
         return self._designers[key]
 
-    def _solve(self, designer, params):
+    def _solve(self, designer, params, solver="CLARABEL"):
         sampled = self.sampled(params)
         if params["tuning"] == "grid":
-            return designer.tune(sampled, gamma=params["gamma"])
-        return designer.solve(sampled, params["alpha"], params["r0_bound"], params["gamma"])
+            return designer.tune(sampled, gamma=params["gamma"], solver=solver)
+        return designer.solve(sampled, params["alpha"], params["r0_bound"], params["gamma"], solver)
 
     def design(self, params, form=None, solver="CLARABEL"):
         """Re-solve Lemma 6 (the compiled problem) for these parameters."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form), params)
+        return self._solve(self.designer(params, form), params, solver)
 
     def rebuild(self, params, form=None, solver="CLARABEL"):
         """Compile Lemma 6 again and solve it."""
         form = self.check_form(form or params.get("form"))
-        return self._solve(self.designer(params, form, fresh=True), params)
+        return self._solve(self.designer(params, form, fresh=True), params, solver)
 
     def mpc(self, params) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M))."""

@@ -54,7 +54,7 @@ class PendulumCase(PendulumViews, Case):
     forms = ("valid", "thesis")
     controllers = ("ism", "ism-continuous", "linear")
     params = (
-        Param("u_max", 6.0, "actuator limit |u| ≤ u_max [N m]", low=0.0, slider=(2.0, 10.0, 0.1)),
+        Param("u_max", 6.0, "actuator limit |u| ≤ u_max [N m]", low=0.0, high=1e4, slider=(2.0, 10.0, 0.1)),
         Param(
             "w_bar",
             4.0,

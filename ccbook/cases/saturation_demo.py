@@ -49,9 +49,9 @@ class SaturationDemo(Case):
     chapter = 2
     title = "Largest invariant ellipsoid of a saturated linear system (Lemma 3 with G0)"
     params = (
-        Param("u_max", 1.0, "actuator limit |u| ≤ u_max", low=0.0, slider=(0.3, 3.0, 0.05)),
+        Param("u_max", 1.0, "actuator limit |u| ≤ u_max", low=0.0, high=1e4, slider=(0.3, 3.0, 0.05)),
         Param("x0", (0.5, 0.0), "initial state; the safe set must contain it"),
-        Param("x_bar", (2.0, 2.0), "state box |x_i| ≤ x̄_i", low=0.0),
+        Param("x_bar", (2.0, 2.0), "state box |x_i| ≤ x̄_i", low=1e-3, closed=True, high=50.0),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
         Param("h", 0.1, "sampling period of the sample-hold controller [s]", low=0.0),

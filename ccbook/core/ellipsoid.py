@@ -16,6 +16,9 @@ from ccbook.validation import as_spd, as_vector
 
 __all__ = ["Ellipsoid"]
 
+#: halvings of lo − top before it is below the float spacing of any double
+_MAX_HALVINGS = 1100
+
 
 class Ellipsoid:
     """The ellipsoid ℰ(P, c) = {x : (x − c)ᵀ P (x − c) ≤ 1}.
@@ -158,7 +161,9 @@ class Ellipsoid:
         norm_g = float(np.sqrt(np.sum(g2)))
         hi = top + 2.0 * norm_g
         lo = top + norm_g
-        while slope(lo) > 0:
+        for _ in range(_MAX_HALVINGS):  # lo − top halves each time: it reaches float spacing first
+            if not slope(lo) > 0:
+                break
             lo = top + 0.5 * (lo - top)
         mu = optimize.brentq(slope, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
         return float(mu + d @ d + np.sum(g2 / (mu - lam)))

@@ -25,9 +25,10 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
-from ccbook.errors import CcbookError, InfeasibleDesign
+from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin
+from ccbook.lmi.solvers import check_solver
 
 __all__ = [
     "Lmi",
@@ -201,6 +202,21 @@ class LmiProgram:
         if self.parameters and not self.problem.is_dpp():
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
 
+    def _set(self, key: str, par: cp.Parameter, value: Any, params: Mapping[str, Any] | None) -> None:
+        """Set one Parameter, refusing data that are not finite (they would reach the solver as NaN)."""
+        arr = np.asarray(value, dtype=float)
+        if not np.all(np.isfinite(arr)) or (arr.size and np.max(np.abs(arr)) > _DATA_LIMIT):
+            raise InvalidInput(
+                f"{self.name} data {key}",
+                dict(params or {}) or value,
+                f"must be finite and at most {_DATA_LIMIT:g} in absolute value",
+                hint=_SCALE_HINT,
+            )
+        try:
+            par.value = value
+        except ValueError as exc:
+            raise InvalidInput(f"{self.name} data {key}", value, _first_line(exc), hint=_SCALE_HINT) from None
+
     def solve(
         self,
         values: Mapping[str, Any],
@@ -229,14 +245,23 @@ class LmiProgram:
             On a SolverError, any status but ``optimal``, or (with ``require``) a point that fails
             the re-check.
         """
+        solver = check_solver(solver)
         for key, par in self.parameters.items():
-            par.value = values[key]
+            self._set(key, par, values[key], params)
         start = time.perf_counter()
         try:
             with warnings.catch_warnings():
                 # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
                 self.problem.solve(solver=solver, **options)
+        except ValueError as exc:
+            # cvxpy's own data check ("Problem data contains NaN or Inf"): the setting is ill-scaled
+            raise InvalidInput(
+                self.name,
+                dict(params or {}),
+                f"the LMI data are not finite ({_first_line(exc)})",
+                hint=_SCALE_HINT,
+            ) from None
         except cp.error.SolverError as exc:
             raise InfeasibleDesign(
                 self.name,
@@ -267,6 +292,10 @@ class LmiProgram:
                 status="recheck_failed",
             )
         return Solution(point, float(self.problem.value), status, solver, elapsed, margins)
+
+
+_DATA_LIMIT = 1e12
+_SCALE_HINT = "the parameters are too large or too small for double precision (see 'Limits and errors')"
 
 
 def _as_numpy(value: Any) -> np.ndarray:

@@ -18,6 +18,7 @@ for analysis and plots.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -87,6 +88,19 @@ class SaturatedLinear(Linear):
         self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", self.u_max)
 
 
+def next_instant(t: float, h: float) -> float:
+    """The first sampling instant k·h after t (a sample within 1e-9·h of t counts as t itself).
+
+    Computed in one step, so a period far below the simulation step costs nothing.
+
+    Examples
+    --------
+    >>> next_instant(0.0, 0.2), next_instant(0.2 - 1e-12, 0.2)
+    (0.2, 0.4)
+    """
+    return (math.floor(t / h + 1e-9) + 1) * h
+
+
 class SampleAndHold:
     """Zero-order hold of another law with period h: u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h).
 
@@ -110,8 +124,7 @@ class SampleAndHold:
         """The input u(t) for the state x (the controller protocol)."""
         if t >= self._next - 1e-9 * self.h:
             self._held = self.inner(t, x)
-            while self._next <= t + 1e-9 * self.h:
-                self._next += self.h
+            self._next = next_instant(t, self.h)
             self.updated = True
         else:
             self.updated = False

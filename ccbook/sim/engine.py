@@ -17,6 +17,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
+from ccbook.limits import MAX_SAMPLES, check_steps
 from ccbook.sim.disturbances import Zero
 from ccbook.validation import as_positive, as_vector
 
@@ -93,15 +94,27 @@ def simulate(
     Returns
     -------
     Trajectory
+
+    Raises
+    ------
+    InvalidInput
+        Before any step: a bad x0, dt or t_final; more than ``ccbook.limits.MAX_STEPS`` steps, or
+        more than ``MAX_SAMPLES`` samples of a controller with a period ``h``; a controller or
+        disturbance whose output has the wrong size for the plant.
     """
     x = tuple(float(v) for v in as_vector("x0", x0, getattr(plant, "n", None)))
     dt = as_positive("dt", dt)
     t_final = as_positive("t_final", t_final)
     if method not in ("euler", "rk4"):
         raise InvalidInput("method", method, "must be 'euler' or 'rk4'")
+    check_steps(t_final, dt)
     steps = int(round(t_final / dt))
+    period = getattr(controller, "h", None)
+    if isinstance(period, float | int) and period > 0:
+        check_steps(t_final, float(period), "h", MAX_SAMPLES)
     wfun = disturbance if disturbance is not None else Zero(getattr(plant, "q", 0))
     controller.reset()
+    _check_sizes(plant, controller, wfun, x)
     track_updates = hasattr(controller, "updated")
     has_signals = hasattr(controller, "signals")
     euler = method == "euler"
@@ -139,6 +152,28 @@ def simulate(
     signals = {name: np.array([s[name] for s in sig]) for name in (sig[0] if sig else {})}
     updates = np.array(ups) if track_updates else t_arr[:-1].copy()
     return Trajectory(t_arr, _stack(xs, n_rec), u_arr, w_arr, updates, signals, diverged)
+
+
+def _check_sizes(plant, controller, wfun, x) -> None:
+    """One trial evaluation at t = 0: the outputs fit the plant (the controller is reset after it)."""
+    try:
+        u, w = tuple(controller(0.0, x)), tuple(wfun(0.0, x))
+        for name, out, want in (("controller", u, "p"), ("disturbance", w, "q")):
+            size = getattr(plant, want, None)
+            if size is not None and len(out) != size:
+                raise InvalidInput(
+                    name,
+                    out,
+                    f"must return {size} value(s) for this plant ({want} = {size}), returned {len(out)}",
+                )
+        plant(0.0, x, u, w)
+    except (TypeError, ValueError, IndexError) as exc:
+        if isinstance(exc, InvalidInput):
+            raise
+        raise InvalidInput(
+            "controller/disturbance", type(controller).__name__, f"does not fit the plant ({exc})"
+        ) from None
+    controller.reset()
 
 
 def _stack(rows: list[tuple], count: int) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_square
+from ccbook.validation import as_matrix, as_positive, as_scalar, as_square, as_vector
 
 __all__ = [
     "LinearPlant",
@@ -103,12 +103,12 @@ class Pendulum:
     n, p, q = 3, 1, 1
 
     def __init__(self, m=1.0, l=0.707, J=0.5, g=9.815, delta_p=0.1734, r=0.0, u_max=6.0, D=(0.0, 1.0)):  # noqa: E741
-        self.m, self.l, self.J, self.g = (float(v) for v in (m, l, J, g))
-        for name, value in (("m", m), ("l", l), ("J", J), ("g", g), ("u_max", u_max)):
-            if not np.isfinite(value) or value <= 0:
-                raise InvalidInput(name, value, "must be positive and finite")
-        self.delta_p, self.r, self.u_max = float(delta_p), float(r), float(u_max)
-        self.d1, self.d2 = (float(v) for v in D)
+        self.m, self.l, self.J, self.g, self.u_max = (
+            as_positive(name, value)
+            for name, value in (("m", m), ("l", l), ("J", J), ("g", g), ("u_max", u_max))
+        )
+        self.delta_p, self.r = as_scalar("delta_p", delta_p), as_scalar("r", r)
+        self.d1, self.d2 = (float(v) for v in as_vector("D", D, 2))
         self.c = self.m * self.g * self.l / (2.0 * self.J)
 
     def linearization(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -149,10 +149,8 @@ class BilinearPlant:
     D = np.array([[1.0], [1.0]])
 
     def __init__(self, c12: float, c21: float):
-        self.c12 = float(np.asarray(c12, dtype=float))
-        self.c21 = float(np.asarray(c21, dtype=float))
-        if not (np.isfinite(self.c12) and np.isfinite(self.c21)):
-            raise InvalidInput("c21", (c12, c21), "coefficients must be finite")
+        self.c12 = as_scalar("c12", c12)
+        self.c21 = as_scalar("c21", c21)
 
     def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
         """The right-hand side f(t, x, u, w) of the plant."""

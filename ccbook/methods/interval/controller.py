@@ -24,6 +24,7 @@ from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.interval.mpc import IntervalMPC
 from ccbook.methods.interval.predictor import SampledPredictor
+from ccbook.sim.controllers import next_instant
 
 __all__ = ["IntervalPredictorController", "feedback_law", "MODES"]
 
@@ -93,6 +94,11 @@ class IntervalPredictorController:
         self._names = [f"x_lo{i + 1}" for i in range(sampled.n)] + [f"x_hi{i + 1}" for i in range(sampled.n)]
         self.reset()
 
+    @property
+    def h(self) -> float:
+        """The sampling period (the engine bounds t_final / h before it starts)."""
+        return self.sampled.h
+
     def reset(self) -> None:
         """Restart from ẑ_0 at t = 0."""
         self._next_t = 0.0
@@ -120,8 +126,7 @@ class IntervalPredictorController:
         h = self.sampled.h
         if t >= self._next_t - 1e-9 * h:
             self._sample(t)
-            while self._next_t <= t + 1e-9 * h:
-                self._next_t += h
+            self._next_t = next_instant(t, h)
             self.updated = True
         else:
             self.updated = False

@@ -50,6 +50,7 @@ from ccbook.lmi.record import Design
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import design_record, interval_faces
 from ccbook.thesis.lemma6 import printed_lmis, stack
+from ccbook.validation import as_count, as_scalar
 
 __all__ = ["IntervalFeedbackDesign", "interval_faces", "safe_ellipsoid"]
 
@@ -71,10 +72,14 @@ class IntervalFeedbackDesign:
     """
 
     def __init__(self, n: int, p: int, polytope: Polytope, form: str = "valid", theta: float = 0.9):
+        n, p = as_count("n", n), as_count("p", p)
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
+        if not isinstance(polytope, Polytope):
+            raise InvalidInput("polytope", polytope, "must be a ccbook Polytope")
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
+        theta = as_scalar("theta", theta)
         if not 0.0 < theta < 1.0:
             raise InvalidInput("theta", theta, "must lie in (0, 1)")
         self.n, self.p, self.form, self.theta = n, p, form, theta

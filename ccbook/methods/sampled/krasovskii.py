@@ -55,6 +55,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.limits import bisection_budget
 from ccbook.lmi.program import Lmi, LmiProgram, block, he
 from ccbook.lmi.record import Margin
 
@@ -259,9 +260,13 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
     ------
     InfeasibleDesign
         When the LMIs fail already at ``lo``.
+    InvalidInput
+        Before any solve, when the bracket needs more than ``ccbook.limits.MAX_BISECTION`` halvings
+        (``tol`` too small for ``hi − lo``) or ``tol`` is below the float spacing.
     """
     if split not in ("margin", "midpoint"):
         raise InvalidInput("split", split, "must be 'margin' or 'midpoint'")
+    halvings = bisection_budget(lo, hi, tol)
     t_lo, best = test(lo)
     tests = 1
     if best is None:
@@ -274,11 +279,17 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
         tests += 1
         if found is not None:
             return hi, found, tests
-    while hi - lo > tol:
+    # after `halvings` free cuts, a false-position cut that does not halve the bracket is followed by
+    # a midpoint cut, so the bracket halves at least every second test: at most 3·halvings tests
+    halve_next = False
+    for k in range(3 * halvings):
+        if hi - lo <= tol:
+            break
         h = 0.5 * (lo + hi)
-        if split == "margin" and np.isfinite(t_hi) and t_lo > t_hi:
+        if split == "margin" and not halve_next and np.isfinite(t_hi) and t_lo > t_hi:
             h = lo + (hi - lo) * t_lo / (t_lo - t_hi)
             h = min(max(h, lo + 0.5 * tol), hi - 0.5 * tol)
+        width = hi - lo
         t, found = test(h)
         tests += 1
         if found is None:
@@ -289,4 +300,5 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
             lo, t_lo, best = h, t, found
             t_hi = 0.5 * t_hi if side > 0 else t_hi
             side = 1
+        halve_next = k >= halvings and not halve_next and hi - lo > 0.5 * width
     return lo, best, tests

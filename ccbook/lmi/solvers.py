@@ -1,0 +1,53 @@
+"""Which cvxpy solvers can solve ccbook's LMIs, and the check of a ``solver=`` argument.
+
+An LMI program needs a conic solver with a positive-semidefinite cone (and the exponential cone for
+the log-det objectives); of those installed, cvxpy's registry says which. A name that is unknown, not
+installed or unable to solve an SDP is bad input (``InvalidInput``, exit status 2 on the command
+line), never an "infeasible" design.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+from ccbook.errors import InvalidInput
+
+__all__ = ["usable_solvers", "check_solver"]
+
+
+@cache
+def usable_solvers() -> tuple[str, ...]:
+    """The installed solvers that can solve an LMI program (a PSD and an exponential cone).
+
+    Examples
+    --------
+    >>> "CLARABEL" in usable_solvers()
+    True
+    """
+    from cvxpy.constraints import PSD, ExpCone
+    from cvxpy.reductions.solvers.defines import INSTALLED_CONIC_SOLVERS, SOLVER_MAP_CONIC
+
+    out = []
+    for name in INSTALLED_CONIC_SOLVERS:
+        cones = SOLVER_MAP_CONIC[name].SUPPORTED_CONSTRAINTS
+        psd = PSD in cones or any(getattr(c, "__name__", "") == "SvecPSD" for c in cones)
+        if psd and ExpCone in cones:
+            out.append(name)
+    return tuple(out)
+
+
+def check_solver(solver) -> str:
+    """``solver`` upper-cased if it is a usable LMI solver; ``InvalidInput`` listing them otherwise."""
+    usable = usable_solvers()
+    name = solver.upper() if isinstance(solver, str) else solver
+    if name not in usable:
+        import cvxpy as cp
+
+        why = "is not installed" if name not in cp.installed_solvers() else "cannot solve LMIs (no PSD cone)"
+        raise InvalidInput(
+            "solver",
+            solver,
+            f"{why}: must be one of the installed LMI solvers {', '.join(usable)}",
+            hint="the default is CLARABEL",
+        )
+    return name
