@@ -180,7 +180,7 @@ def _cmd_figures(args) -> int:
 
 
 def _out_dir(text: str) -> Path:
-    """The folder ``--out``: created if missing (its parent must exist); a file or an empty name is an error."""
+    """The folder ``--out``: made if missing (its parent must exist); a file or empty name is an error."""
     if not text.strip():
         raise InvalidInput("--out", text, "must name a folder", hint="e.g. --out figures")
     out = Path(text)

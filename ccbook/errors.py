@@ -30,7 +30,7 @@ def describe(value: Any) -> str:
     """
     if isinstance(value, bool | np.bool_):
         return str(bool(value))
-    if isinstance(value, np.ndarray | list | tuple) and len(value) > 0:
+    if isinstance(value, np.ndarray | list | tuple) and np.size(value) > 0:
         try:
             arr = np.asarray(value)
             if not np.issubdtype(arr.dtype, np.number) or arr.dtype == object:

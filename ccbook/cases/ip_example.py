@@ -54,14 +54,7 @@ class IpExample(Case):
     title = "Interval predictor + MPC switched control of an uncertain nonlinear system (Lemma 6, Problem 1)"
     params = (
         Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
-        Param(
-            "u_max",
-            3.5,
-            "input bound |u| ≤ u_max (it enters the discretisation budget: no design beyond about 100)",
-            low=0.0,
-            high=1e3,
-            slider=(1.0, 6.0, 0.25),
-        ),
+        Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, high=1e3, slider=(1.0, 6.0, 0.25)),
         Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.05)),
         Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
         Param(
@@ -87,14 +80,7 @@ class IpExample(Case):
         Param("M", 1e-4, "input weight M", low=0.0),
         Param("x0", (5.0, 5.0), "true initial state (not known to the controller)"),
         Param("z0", (3.2, 3.2, 6.8, 6.9), "initial interval (x̲1, x̲2, x̄1, x̄2); must contain x0"),
-        Param(
-            "x_bar",
-            (7.0, 7.0),
-            "state constraints |x_i| < x̄_i (also the box of the LPV description)",
-            low=1e-3,
-            closed=True,
-            high=1e3,
-        ),
+        Param("x_bar", (7.0, 7.0), "state box |x_i| < x̄_i (the LPV box)", low=1e-3, closed=True, high=1e3),
         Param("c12", 0.01, "coefficient of x1·x2 in ẋ1"),
         Param("c21", 0.02, "coefficient of x1·x2 in ẋ2 (the thesis prints 0.2; its A_j need 0.02)"),
         Param("w_amp", 0.2, "true disturbance w = w_amp sin(w_omega t) + w_bias"),

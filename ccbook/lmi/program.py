@@ -28,7 +28,7 @@ import numpy as np
 from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin
-from ccbook.lmi.solvers import check_solver
+from ccbook.lmi.solvers import SCALE_HINT, check_solver, set_parameter
 
 __all__ = [
     "Lmi",
@@ -202,21 +202,6 @@ class LmiProgram:
         if self.parameters and not self.problem.is_dpp():
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
 
-    def _set(self, key: str, par: cp.Parameter, value: Any, params: Mapping[str, Any] | None) -> None:
-        """Set one Parameter, refusing data that are not finite (they would reach the solver as NaN)."""
-        arr = np.asarray(value, dtype=float)
-        if not np.all(np.isfinite(arr)) or (arr.size and np.max(np.abs(arr)) > _DATA_LIMIT):
-            raise InvalidInput(
-                f"{self.name} data {key}",
-                dict(params or {}) or value,
-                f"must be finite and at most {_DATA_LIMIT:g} in absolute value",
-                hint=_SCALE_HINT,
-            )
-        try:
-            par.value = value
-        except ValueError as exc:
-            raise InvalidInput(f"{self.name} data {key}", value, _first_line(exc), hint=_SCALE_HINT) from None
-
     def solve(
         self,
         values: Mapping[str, Any],
@@ -247,7 +232,7 @@ class LmiProgram:
         """
         solver = check_solver(solver)
         for key, par in self.parameters.items():
-            self._set(key, par, values[key], params)
+            set_parameter(self.name, key, par, values[key], params)
         start = time.perf_counter()
         try:
             with warnings.catch_warnings():
@@ -260,7 +245,7 @@ class LmiProgram:
                 self.name,
                 dict(params or {}),
                 f"the LMI data are not finite ({_first_line(exc)})",
-                hint=_SCALE_HINT,
+                hint=SCALE_HINT,
             ) from None
         except cp.error.SolverError as exc:
             raise InfeasibleDesign(
@@ -292,10 +277,6 @@ class LmiProgram:
                 status="recheck_failed",
             )
         return Solution(point, float(self.problem.value), status, solver, elapsed, margins)
-
-
-_DATA_LIMIT = 1e12
-_SCALE_HINT = "the parameters are too large or too small for double precision (see 'Limits and errors')"
 
 
 def _as_numpy(value: Any) -> np.ndarray:

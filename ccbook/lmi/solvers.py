@@ -8,11 +8,19 @@ line), never an "infeasible" design.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import cache
+from typing import Any
+
+import numpy as np
 
 from ccbook.errors import InvalidInput
 
-__all__ = ["usable_solvers", "check_solver"]
+__all__ = ["usable_solvers", "check_solver", "set_parameter", "SCALE_HINT", "DATA_LIMIT"]
+
+#: largest absolute value of the data fed to a solver (beyond it the LMIs are ill-scaled)
+DATA_LIMIT = 1e12
+SCALE_HINT = "the parameters are too large or too small for double precision (see 'Limits and errors')"
 
 
 @cache
@@ -51,3 +59,24 @@ def check_solver(solver) -> str:
             hint="the default is CLARABEL",
         )
     return name
+
+
+def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, Any] | None = None) -> None:
+    """Set the cvxpy Parameter ``par`` of ``program``, refusing data that are not finite or too large.
+
+    ``params`` (the reader's setting) is what the error shows; the Parameter's own name is internal.
+    """
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)) or (arr.size and np.max(np.abs(arr)) > DATA_LIMIT):
+        raise InvalidInput(
+            f"{program} data {key}",
+            dict(params or {}) or value,
+            f"must be finite and at most {DATA_LIMIT:g} in absolute value",
+            hint=SCALE_HINT,
+        )
+    try:
+        par.value = value
+    except ValueError as exc:
+        raise InvalidInput(
+            f"{program} data {key}", value, str(exc).splitlines()[0], hint=SCALE_HINT
+        ) from None

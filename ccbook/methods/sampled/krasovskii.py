@@ -247,9 +247,9 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
         Stop when the bracket [passed, failed] is shorter than ``tol``. (The printed loop test
         ``h_b > 2εh_min`` never ends, since h_b ≥ h_min.)
     split : {"margin", "midpoint"}
-        Where to cut the bracket: at the midpoint (plain bisection), or where the straight line
-        through the margins at its ends crosses zero (false position, with the Illinois halving
-        and kept tol/2 inside the bracket). Both keep a bracket; "margin" needs fewer solves.
+        The midpoint (bisection) or where the line through the margins at the ends crosses zero
+        (false position with Illinois halving, tol/2 inside the bracket, and, after the midpoint's
+        count of cuts, a midpoint cut after any that does not halve it); "margin" needs fewer solves.
 
     Returns
     -------
@@ -261,8 +261,7 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
     InfeasibleDesign
         When the LMIs fail already at ``lo``.
     InvalidInput
-        Before any solve, when the bracket needs more than ``ccbook.limits.MAX_BISECTION`` halvings
-        (``tol`` too small for ``hi − lo``) or ``tol`` is below the float spacing.
+        Before any solve, if ``tol`` needs more than ``MAX_BISECTION`` halvings (at most 3× as many tests).
     """
     if split not in ("margin", "midpoint"):
         raise InvalidInput("split", split, "must be 'margin' or 'midpoint'")
@@ -279,17 +278,14 @@ def largest_feasible(test: Callable[[float], tuple], lo: float, hi: float, tol: 
         tests += 1
         if found is not None:
             return hi, found, tests
-    # after `halvings` free cuts, a false-position cut that does not halve the bracket is followed by
-    # a midpoint cut, so the bracket halves at least every second test: at most 3·halvings tests
     halve_next = False
     for k in range(3 * halvings):
         if hi - lo <= tol:
             break
-        h = 0.5 * (lo + hi)
+        h, width = 0.5 * (lo + hi), hi - lo
         if split == "margin" and not halve_next and np.isfinite(t_hi) and t_lo > t_hi:
             h = lo + (hi - lo) * t_lo / (t_lo - t_hi)
             h = min(max(h, lo + 0.5 * tol), hi - 0.5 * tol)
-        width = hi - lo
         t, found = test(h)
         tests += 1
         if found is None:
