@@ -16,6 +16,7 @@ limit                     value       bounds
 ``MAX_ALGORITHM_STEPS``   200         iterations of Algorithm 3.1 (the u_I search)
 ``MAX_BENCH_RUNS``        1 000       repetitions of each benchmark figure (``bench --runs``)
 ``MAX_MAGNITUDE``         1e6         absolute value of any number given as a case parameter
+``MAX_POINTS``            1 000 000   points drawn on the boundary of a set (``Ellipsoid.boundary``)
 ========================  ==========  ===================================================================
 """
 
@@ -33,6 +34,7 @@ __all__ = [
     "MAX_ALGORITHM_STEPS",
     "MAX_BENCH_RUNS",
     "MAX_MAGNITUDE",
+    "MAX_POINTS",
     "check_count",
     "check_steps",
     "bisection_budget",
@@ -44,6 +46,7 @@ MAX_BISECTION = 40
 MAX_ALGORITHM_STEPS = 200
 MAX_BENCH_RUNS = 1_000
 MAX_MAGNITUDE = 1e6
+MAX_POINTS = 1_000_000
 
 #: name → (value, what it bounds), for the README and ``cases --json``.
 LIMITS = {
@@ -53,6 +56,7 @@ LIMITS = {
     "MAX_ALGORITHM_STEPS": (MAX_ALGORITHM_STEPS, "iterations of Algorithm 3.1"),
     "MAX_BENCH_RUNS": (MAX_BENCH_RUNS, "repetitions of each benchmark figure"),
     "MAX_MAGNITUDE": (MAX_MAGNITUDE, "absolute value of a number given as a case parameter"),
+    "MAX_POINTS": (MAX_POINTS, "points drawn on the boundary of a set"),
 }
 
 

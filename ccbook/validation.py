@@ -22,6 +22,7 @@ __all__ = [
     "as_scalar",
     "as_positive",
     "as_nonnegative",
+    "as_bound",
     "as_count",
     "as_name",
 ]
@@ -33,7 +34,7 @@ MAX_ENTRY = 1e150
 _CONDITION_RTOL = 1e-13
 
 
-def as_array(name: str, value: Any, ndim: int | None = None) -> np.ndarray:
+def as_array(name: str, value: Any, ndim: int | None = None, allow_inf: bool = False) -> np.ndarray:
     """Convert ``value`` to a finite real float array with ``ndim`` dimensions (a fresh copy).
 
     Complex values are refused (never cast silently), and so are entries above ``MAX_ENTRY`` in
@@ -57,16 +58,20 @@ def as_array(name: str, value: Any, ndim: int | None = None) -> np.ndarray:
     arr = np.array(raw, dtype=float)
     if ndim is not None and arr.ndim != ndim:
         raise InvalidInput(name, value, f"must have {ndim} dimension(s), has {arr.ndim}")
-    if not np.all(np.isfinite(arr)):
+    if np.any(np.isnan(arr)) or (not allow_inf and not np.all(np.isfinite(arr))):
         raise InvalidInput(name, value, "contains NaN or infinity")
-    if arr.size and np.max(np.abs(arr)) > MAX_ENTRY:
+    finite = arr[np.isfinite(arr)]
+    if finite.size and np.max(np.abs(finite)) > MAX_ENTRY:
         raise InvalidInput(name, value, f"entries must be at most {MAX_ENTRY:g} in absolute value")
     return arr
 
 
-def as_vector(name: str, value: Any, size: int | None = None) -> np.ndarray:
-    """A finite 1-D float array of length ``size`` (a scalar is accepted when ``size == 1``)."""
-    arr = as_array(name, value)
+def as_vector(name: str, value: Any, size: int | None = None, allow_inf: bool = False) -> np.ndarray:
+    """A finite 1-D float array of length ``size`` (a scalar is accepted when ``size == 1``).
+
+    ``allow_inf`` admits ±inf (never NaN), e.g. for the unbounded sides of a box.
+    """
+    arr = as_array(name, value, allow_inf=allow_inf)
     if arr.ndim == 0:
         arr = arr.reshape(1)
     if arr.ndim != 1:
@@ -148,18 +153,38 @@ def as_nonnegative(name: str, value: Any) -> float:
     return x
 
 
-def as_count(name: str, value: Any, low: int = 1, high: int | None = None) -> int:
-    """An integer ``low ≤ value ≤ high`` (an integral float is accepted; bool and text are not).
+def as_bound(name: str, value: Any, size: int, positive: bool = True) -> np.ndarray:
+    """A bound per channel, shape (size,): a scalar is repeated; every entry finite (and > 0).
 
     Examples
     --------
-    >>> as_count("vertices", 4.0)
+    >>> as_bound("u_max", 2.0, 2)
+    array([2., 2.])
+    """
+    arr = as_array(name, value)
+    if arr.ndim == 0:
+        arr = np.full(size, float(arr))
+    if arr.shape != (size,):
+        raise InvalidInput(
+            name, value, f"must be a number or a vector of length {size}, has shape {arr.shape}"
+        )
+    if size == 0:
+        raise InvalidInput(name, value, "must have at least one entry")
+    if positive and not np.all(arr > 0):
+        raise InvalidInput(name, value, "must be positive")
+    return arr
+
+
+def as_count(name: str, value: Any, low: int = 1, high: int | None = None) -> int:
+    """An integer ``low ≤ value ≤ high`` (an int or numpy integer; not a float, bool or text).
+
+    Examples
+    --------
+    >>> as_count("vertices", 4)
     4
     """
-    if isinstance(value, bool | np.bool_ | str | bytes) or not isinstance(value, int | float | np.number):
-        raise InvalidInput(name, value, f"must be an integer ≥ {low}")
-    if isinstance(value, float | np.floating) and not (np.isfinite(value) and float(value).is_integer()):
-        raise InvalidInput(name, value, f"must be an integer ≥ {low}")
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        raise InvalidInput(name, value, f"must be an integer ≥ {low} (an int, not {type(value).__name__})")
     count = int(value)
     if count < low or (high is not None and count > high):
         allowed = f"≥ {low}" if high is None else f"in {low} … {high}"

@@ -12,7 +12,8 @@ from scipy import optimize
 
 from ccbook.core.points import as_points
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_spd, as_vector
+from ccbook.limits import MAX_POINTS
+from ccbook.validation import as_count, as_spd, as_vector
 
 __all__ = ["Ellipsoid"]
 
@@ -105,7 +106,7 @@ class Ellipsoid:
         """``num`` points on the boundary of a 2-D ellipsoid, shape (num, 2), closed curve."""
         if self.n != 2:
             raise InvalidInput("ellipsoid", self.n, "boundary() needs a 2-D ellipsoid; project first")
-        theta = np.linspace(0.0, 2.0 * pi, num)
+        theta = np.linspace(0.0, 2.0 * pi, as_count("num", num, 1, MAX_POINTS))
         circle = np.column_stack([np.cos(theta), np.sin(theta)])
         return self.center + self._map_unit(circle)
 
@@ -113,6 +114,7 @@ class Ellipsoid:
         """Grid ``(X, Y, Z)``, each of shape (num, num), on the surface of a 3-D ellipsoid."""
         if self.n != 3:
             raise InvalidInput("ellipsoid", self.n, "surface() needs a 3-D ellipsoid")
+        num = as_count("num", num, 2, 2000)
         u, v = np.meshgrid(np.linspace(0, 2 * pi, num), np.linspace(0, pi, num))
         sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
         pts = self.center + self._map_unit(sphere.reshape(-1, 3))
@@ -121,7 +123,7 @@ class Ellipsoid:
 
     def sample_boundary(self, rng: np.random.Generator, num: int) -> np.ndarray:
         """``num`` random points on the boundary, shape (num, n), uniform in direction."""
-        u = rng.standard_normal((num, self.n))
+        u = rng.standard_normal((as_count("num", num, 1, MAX_POINTS), self.n))
         u /= np.linalg.norm(u, axis=1, keepdims=True)
         return self.center + self._map_unit(u)
 

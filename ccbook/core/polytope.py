@@ -12,7 +12,7 @@ from scipy import optimize, spatial
 
 from ccbook.core.points import as_points
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix
+from ccbook.validation import as_matrix, as_vector
 
 if TYPE_CHECKING:
     from ccbook.core.ellipsoid import Ellipsoid
@@ -40,10 +40,8 @@ class Polytope:
     @classmethod
     def box(cls, upper, lower=None) -> Polytope:
         """The box lower ≤ x ≤ upper (default lower = −upper); infinite bounds give no face."""
-        hi = np.asarray(upper, dtype=float).reshape(-1)
-        lo = -hi if lower is None else np.asarray(lower, dtype=float).reshape(-1)
-        if hi.shape != lo.shape or np.any(np.isnan(hi)) or np.any(np.isnan(lo)):
-            raise InvalidInput("upper", upper, "must be a vector matching lower, without NaN")
+        hi = as_vector("upper", upper, allow_inf=True)
+        lo = -hi if lower is None else as_vector("lower", lower, hi.size, allow_inf=True)
         if np.any(hi <= 0) or np.any(lo >= 0):
             raise InvalidInput("upper", upper, "the box must contain the origin strictly (lower < 0 < upper)")
         eye = np.eye(hi.size)

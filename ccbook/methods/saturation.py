@@ -34,7 +34,7 @@ from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he
 from ccbook.lmi.record import Check, Design
 from ccbook.sim.plants import require_controllable
-from ccbook.validation import as_matrix, as_square, as_vector
+from ccbook.validation import as_bound, as_matrix, as_square, as_vector
 
 __all__ = ["SaturationDesign", "design_saturation"]
 
@@ -65,10 +65,12 @@ class SaturationDesign:
         self.A = as_square("A", A)
         n = self.A.shape[0]
         self.B = as_matrix("B", B, (n, None))
+        if self.B.shape[1] == 0:
+            raise InvalidInput("B", B, f"must have at least one column (shape ({n}, p) with p ≥ 1)")
         require_controllable(self.A, self.B)
         p = self.B.shape[1]
-        if polytope is not None and polytope.n != n:
-            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
+        if polytope is not None and (not isinstance(polytope, Polytope) or polytope.n != n):
+            raise InvalidInput("polytope", polytope, f"must be a Polytope in dimension {n}")
         self.polytope = polytope
         self.through_x0 = through_x0
         var = {
@@ -123,9 +125,7 @@ class SaturationDesign:
             No invariant ellipsoid (through x0) exists for this u_max, or the solver failed.
         """
         n, p = self.B.shape
-        lim = as_vector("u_max", np.broadcast_to(np.asarray(u_max, dtype=float), (p,)), p)
-        if np.any(lim <= 0):
-            raise InvalidInput("u_max", u_max, "must be positive")
+        lim = as_bound("u_max", u_max, p)
         values = {"u2": lim**2}
         params = {"u_max": lim.tolist()}
         if self.through_x0:

@@ -25,7 +25,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_positive, as_vector
+from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
     "saturation",
@@ -52,10 +52,7 @@ def dead_zone(u, u_max):
 
 
 def _limits(u_max, p: int) -> tuple[float, ...]:
-    lim = as_vector("u_max", np.broadcast_to(np.asarray(u_max, dtype=float), (p,)), p)
-    if np.any(lim <= 0):
-        raise InvalidInput("u_max", u_max, "must be positive")
-    return tuple(float(v) for v in lim)
+    return tuple(float(v) for v in as_bound("u_max", u_max, p))
 
 
 class Linear:

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_nonnegative, as_vector
+from ccbook.validation import as_bound, as_matrix, as_nonnegative, as_vector
 
 __all__ = ["Zero", "Constant", "Sinusoid", "WorstCase", "RandomPiecewise"]
 
@@ -81,7 +81,7 @@ class WorstCase:
     def __init__(self, G, bound):
         G = as_matrix("G", G)
         self.q = G.shape[0]
-        lim = np.broadcast_to(np.asarray(bound, dtype=float), (self.q,))
+        lim = as_bound("bound", bound, self.q, positive=False)
         for v in lim:
             as_nonnegative("bound", v)
         self._rows = tuple(tuple(float(v) for v in row) for row in G)

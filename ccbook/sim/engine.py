@@ -156,24 +156,25 @@ def simulate(
 
 def _check_sizes(plant, controller, wfun, x) -> None:
     """One trial evaluation at t = 0: the outputs fit the plant (the controller is reset after it)."""
-    try:
-        u, w = tuple(controller(0.0, x)), tuple(wfun(0.0, x))
-        for name, out, want in (("controller", u, "p"), ("disturbance", w, "q")):
-            size = getattr(plant, want, None)
-            if size is not None and len(out) != size:
-                raise InvalidInput(
-                    name,
-                    out,
-                    f"must return {size} value(s) for this plant ({want} = {size}), returned {len(out)}",
-                )
-        plant(0.0, x, u, w)
-    except (TypeError, ValueError, IndexError) as exc:
-        if isinstance(exc, InvalidInput):
-            raise
-        raise InvalidInput(
-            "controller/disturbance", type(controller).__name__, f"does not fit the plant ({exc})"
-        ) from None
+    u = _trial("controller", lambda: controller(0.0, x), getattr(plant, "p", None), len(x))
+    w = _trial("disturbance", lambda: wfun(0.0, x), getattr(plant, "q", None), len(x))
+    _trial("controller and disturbance", lambda: plant(0.0, x, u, w), len(x), len(x))
     controller.reset()
+
+
+def _trial(name: str, call, size: int | None, n: int) -> tuple:
+    """``call()`` as a tuple of ``size`` values; ``InvalidInput`` naming ``name`` if it fails."""
+    try:
+        out = tuple(call())
+    except InvalidInput:
+        raise
+    except (TypeError, ValueError, IndexError, ArithmeticError) as exc:
+        raise InvalidInput(name, f"{type(exc).__name__}: {exc}", f"must fit the plant (n = {n})") from None
+    if size is not None and len(out) != size:
+        raise InvalidInput(
+            name, out, f"must return {size} value(s) for this plant (n = {n}), returned {len(out)}"
+        )
+    return out
 
 
 def _stack(rows: list[tuple], count: int) -> np.ndarray:

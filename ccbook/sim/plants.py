@@ -14,7 +14,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_positive, as_scalar, as_square, as_vector
+from ccbook.validation import as_bound, as_matrix, as_positive, as_scalar, as_square, as_vector
 
 __all__ = [
     "LinearPlant",
@@ -67,10 +67,7 @@ class LinearPlant:
         if u_max is None:
             self.u_max = None
         else:
-            lim = np.broadcast_to(np.asarray(u_max, dtype=float), (self.p,))
-            if np.any(~np.isfinite(lim)) or np.any(lim <= 0):
-                raise InvalidInput("u_max", u_max, "must be positive and finite")
-            self.u_max = tuple(float(v) for v in lim)
+            self.u_max = tuple(float(v) for v in as_bound("u_max", u_max, self.p))
         limits = None if self.u_max is None else {"u": self.u_max}
         cols = columns(("x", n), ("u", self.p), ("w", self.q), limits=limits)
         self._rhs = compile_affine(np.hstack([self.A, self.B, self.D]), cols, "t, x, u, w")

@@ -49,7 +49,7 @@ from scipy.linalg import expm
 from ccbook.core.affine import compile_affine
 from ccbook.core.intervals import neg, pos, require_metzler
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_positive, as_square, as_vector
+from ccbook.validation import as_bound, as_matrix, as_positive, as_square, as_vector
 
 __all__ = ["IntervalPredictor", "SampledPredictor", "sign_patterns"]
 
@@ -189,10 +189,7 @@ class SampledPredictor:
     def __init__(self, predictor: IntervalPredictor, h: float, u_max, dt: float | None = None):
         self.ip = predictor
         self.h = as_positive("h", h)
-        lim = np.broadcast_to(np.asarray(u_max, dtype=float), (predictor.p,))
-        if np.any(~np.isfinite(lim)) or np.any(lim <= 0):
-            raise InvalidInput("u_max", u_max, "must be positive and finite")
-        self.u_max = lim.copy()
+        self.u_max = as_bound("u_max", u_max, predictor.p)
         m = 2 * predictor.n
         eye, Z = np.eye(m), np.zeros((m, m))
         A0, L = predictor.calA0, predictor.lipschitz

@@ -34,7 +34,7 @@ from ccbook.errors import InvalidInput
 from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet
 from ccbook.lmi.record import Check, Design
-from ccbook.validation import as_matrix
+from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = ["AemDesign", "FORMS"]
 
@@ -187,7 +187,7 @@ class AemDesign:
     def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:
         """The Parameter values for a solve (u0max per input; r and z0 where the design has them)."""
         p = self.B.shape[1]
-        out = {"u2": np.broadcast_to(np.asarray(u0max, float), (p,)) ** 2, "gamma": float(gamma)}
+        out = {"u2": as_bound("u0max", u0max, p) ** 2, "gamma": as_positive("gamma", gamma)}
         if self.F is not None:
             out["r2"] = float(r) ** 2
         if self.E is not None:

@@ -47,7 +47,7 @@ from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, diagonal, he
 from ccbook.lmi.record import Check, Design
 from ccbook.sim.plants import require_controllable
-from ccbook.validation import as_array, as_matrix, as_positive, as_square, as_vector
+from ccbook.validation import as_array, as_count, as_matrix, as_positive, as_square, as_vector
 
 __all__ = ["FORMS", "Lemma7Design"]
 
@@ -83,10 +83,10 @@ class Lemma7Design:
         self.B = as_matrix("B", B, (n, None))
         self.D = as_matrix("D", D, (n, None))
         require_controllable(self.A0, self.B, "(A0, B)")
-        if polytope.n != n:
-            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
+        if not isinstance(polytope, Polytope) or polytope.n != n:
+            raise InvalidInput("polytope", polytope, f"must be a Polytope in dimension {n}")
         self.polytope, self.form = polytope, form
-        self.count = int(vertices)
+        self.count = as_count("vertices", vertices, 1, 2**10)
         p, q = self.B.shape[1], self.D.shape[1]
         var = {
             "X1": cp.Variable((n, n), symmetric=True, name="X1"),

@@ -16,7 +16,7 @@ from ccbook.lmi.record import Check, Design
 from ccbook.methods.sampled.krasovskii import MarginProgram, largest_feasible, lemma9_lmis
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.methods.sampled.lemma8 import Lemma8Check, as_vertices
-from ccbook.validation import as_matrix, as_positive, as_spd
+from ccbook.validation import as_bound, as_matrix, as_positive, as_spd
 
 __all__ = ["Lemma8Check", "Lemma9Design"]
 
@@ -108,8 +108,7 @@ class Lemma9Design:
         if self.input_bound:
             if u_max is None:
                 raise InvalidInput("u_max", u_max, "is required: the valid form bounds |K2 x| on ℰ(P)")
-            lim = np.broadcast_to(np.asarray(u_max, dtype=float), (p,))
-            out["u2"] = np.array([as_positive("u_max", v) for v in lim]) ** 2
+            out["u2"] = as_bound("u_max", u_max, p) ** 2
         return out
 
     def test(self, h: float, base: dict, solver: str = "CLARABEL"):

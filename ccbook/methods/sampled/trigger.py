@@ -26,7 +26,7 @@ from scipy.linalg import expm, sqrtm
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_positive
+from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
     "Rule73",
@@ -57,7 +57,7 @@ class Rule73:
         B = as_matrix("B", B, (n, None))
         K = as_matrix("K", K, (B.shape[1], n))
         self.rho = as_positive("rho", rho)
-        self.u_max = tuple(float(v) for v in np.broadcast_to(np.asarray(u_max, float), (B.shape[1],)))
+        self.u_max = tuple(float(v) for v in as_bound("u_max", u_max, B.shape[1]))
         x = columns(("x", n))
         self._Rx = compile_affine(R, x, "x")
         self._BtRx = compile_affine(B.T @ R, x, "x")
@@ -110,7 +110,7 @@ class SwitchedSampler:
         if self.h_bar < self.h_min:
             raise InvalidInput("h_bar", h_bar, f"must be at least h_min = {h_min:g}")
         self.trigger = trigger
-        lim = tuple(float(v) for v in np.broadcast_to(np.asarray(u_max, float), (p,)))
+        lim = tuple(float(v) for v in as_bound("u_max", u_max, p))
         x = columns(("x", n))
         self._outside = compile_affine(K, x, "t, x", lim)
         self._inside = compile_affine(K2, x, "t, x")
@@ -168,7 +168,7 @@ def excursion_radius(vertex_systems, X1, B, D, u_max, w_max: float, h_min: float
     mats = np.asarray(vertex_systems, dtype=float)
     root = np.real(sqrtm(as_matrix("X1", X1)))
     mu = max(_log_norm(A) for A in mats)
-    lim = np.broadcast_to(np.asarray(u_max, dtype=float), (np.shape(B)[1],))
+    lim = as_bound("u_max", u_max, np.shape(B)[1])
     c = max(np.linalg.norm(A @ root, 2) for A in mats)
     c += np.linalg.norm(B, 2) * np.linalg.norm(lim) + np.linalg.norm(D, 2) * as_positive("w_max", w_max)
     h = as_positive("h_min", h_min)
