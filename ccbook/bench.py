@@ -13,8 +13,8 @@ from statistics import median
 
 import numpy as np
 
+import ccbook.limits as limits
 from ccbook.cases import get_case
-from ccbook.limits import MAX_BENCH_RUNS
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
@@ -29,7 +29,7 @@ TARGETS = {"engine": {"simulate_ms": 20.0}}
 
 def check_runs(runs) -> int:
     """``runs`` as an integer in 1 … ``MAX_BENCH_RUNS``, checked before anything is timed."""
-    return as_count("runs", runs, 1, MAX_BENCH_RUNS)
+    return as_count("runs", runs, 1, limits.MAX_BENCH_RUNS)
 
 
 def _times(fn: Callable[[int], object], runs: int) -> list[float]:

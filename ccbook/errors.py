@@ -30,13 +30,13 @@ def describe(value: Any) -> str:
     """
     if isinstance(value, bool | np.bool_):
         return str(bool(value))
-    if isinstance(value, np.ndarray | list | tuple) and np.size(value) > 0:
+    if isinstance(value, np.ndarray | list | tuple):
         try:
             arr = np.asarray(value)
-            if not np.issubdtype(arr.dtype, np.number) or arr.dtype == object:
-                return repr(value)
         except (TypeError, ValueError):
-            return repr(value)
+            return _short(repr(value))
+        if arr.size == 0 or arr.dtype == object or not np.issubdtype(arr.dtype, np.number):
+            return _short(repr(value))
         if arr.size == 1:
             return describe(arr.reshape(()).item())
         if np.iscomplexobj(arr):
@@ -50,7 +50,11 @@ def describe(value: Any) -> str:
         value = value.item()
     if isinstance(value, float | int):
         return _number(value)
-    return repr(value)
+    return _short(repr(value))
+
+
+def _short(text: str, limit: int = 200) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _number(x: float) -> str:

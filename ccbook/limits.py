@@ -72,17 +72,19 @@ def check_count(names: str, count: float, limit: int, what: str) -> int:
     return int(math.ceil(count))
 
 
-def check_steps(t_final: float, step: float, step_name: str = "dt", limit: int | None = None) -> int:
-    """The number of steps ``t_final / step``, checked against ``MAX_STEPS`` (or ``limit``).
+def check_steps(t_final: float, step: float, step_name: str = "dt") -> int:
+    """``t_final / step``: steps (``dt``, at most ``MAX_STEPS``) or samples (``h``, ``MAX_SAMPLES``).
+
+    The limits are read when the check runs (a test may lower them to bound its work).
 
     Examples
     --------
     >>> check_steps(10.0, 1e-3)
     10000
     """
-    limit = MAX_STEPS if limit is None else limit
-    what = "simulation steps" if step_name == "dt" else "controller samples"
-    return check_count(f"t_final/{step_name}", t_final / step, limit, what)
+    if step_name == "dt":
+        return check_count("t_final/dt", t_final / step, MAX_STEPS, "simulation steps")
+    return check_count(f"t_final/{step_name}", t_final / step, MAX_SAMPLES, "controller samples")
 
 
 def bisection_budget(lo: float, hi: float, tol: float, names: str = "(h_max - h_min)/tol") -> int:

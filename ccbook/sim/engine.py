@@ -17,7 +17,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.limits import MAX_SAMPLES, check_steps
+from ccbook.limits import check_steps
 from ccbook.sim.disturbances import Zero
 from ccbook.validation import as_positive, as_vector
 
@@ -111,7 +111,7 @@ def simulate(
     steps = int(round(t_final / dt))
     period = getattr(controller, "h", None)
     if isinstance(period, float | int) and period > 0:
-        check_steps(t_final, float(period), "h", MAX_SAMPLES)
+        check_steps(t_final, float(period), "h")
     wfun = disturbance if disturbance is not None else Zero(getattr(plant, "q", 0))
     controller.reset()
     _check_sizes(plant, controller, wfun, x)

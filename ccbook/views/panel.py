@@ -54,6 +54,10 @@ def _interactive_backend() -> bool:
     return "ipympl" in backend or backend == "widget"
 
 
+#: the status line's heading for each error kind: a value that is not admissible is not "infeasible"
+_ERROR_TITLES = {"bad_input": "Invalid input", "infeasible": "Infeasible"}
+
+
 class ExplorePanel:
     """An Explore panel for one case.
 
@@ -130,7 +134,8 @@ class ExplorePanel:
         except CcbookError as exc:
             self.error = exc
             kept = " The drawing shows the last feasible setting." if self.result is not None else ""
-            self.status.value = f"<b style='color:{_BAD}'>Infeasible:</b> {html.escape(str(exc))}.{kept}"
+            title = _ERROR_TITLES.get(exc.kind, "Error")
+            self.status.value = f"<b style='color:{_BAD}'>{title}:</b> {html.escape(str(exc))}.{kept}"
             return False
         text = self.case.explore_render(self.artists, result)
         self.result, self.error = result, None

@@ -24,9 +24,9 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import linprog
 
+import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.limits import MAX_ALGORITHM_STEPS
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.aem import AemDesign
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
@@ -164,7 +164,7 @@ class IsmDesign:
         if nu >= 1:
             raise InvalidInput("nu", nu, "must lie in (0, 1)")
         u_i, k = u_max, 0
-        while u_i > 1e-6 * u_max and k < MAX_ALGORITHM_STEPS:
+        while u_i > 1e-6 * u_max and k < limits.MAX_ALGORITHM_STEPS:
             k += 1
             try:
                 design = attempt(u_i)
