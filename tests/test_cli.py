@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from ccbook.cli import main
+from ccbook.errors import InfeasibleDesign, InvalidInput
 
 
 def _run(*args):
@@ -104,3 +105,176 @@ def test_bench_reports_every_figure(capsys):
     ):
         assert row[key] > 0
     assert report["engine"]["simulate_ms"] > 0
+
+
+def _strict(text):
+    def refuse(name):
+        raise ValueError(f"not strict JSON: {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def _error(capsys, argv, code):
+    """Run ``argv`` (with --json) and return the JSON error object; checks the one-line stderr."""
+    assert main([*argv, "--json"]) == code
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and "Traceback" not in err
+    record = _strict(out)
+    assert {"kind", "key", "value", "allowed", "hint", "message"} <= set(record)
+    return record
+
+
+@pytest.mark.parametrize(
+    "argv, key",
+    [
+        (("design", "et-example", "--set", "tol=1e-300"), "tol"),
+        (("design", "et-example", "--set", "tol=1e-15"), "(h_max - h_min)/tol"),
+        (("simulate", "saturation-demo", "--set", "dt=1e-9"), "t_final/dt"),
+        (("simulate", "saturation-demo", "--set", "t_final=1e9"), "t_final"),
+        (("simulate", "saturation-demo", "--set", "t_final=2e5"), "t_final/dt"),
+        (("simulate", "saturation-demo", "--controller", "sample-hold", "--set", "h=1e-9"), "t_final/h"),
+        (("simulate", "ip-example", "--set", "dt=1e-9"), "t_final/dt"),
+        (("bench", "saturation-demo", "--runs", "1000000000"), "runs"),
+        (("bench", "saturation-demo", "--runs", "0"), "runs"),
+        (("bench", "saturation-demo", "--runs", "-3"), "runs"),
+    ],
+)
+def test_requests_above_a_limit_are_refused_before_work(argv, key, capsys):
+    record = _error(capsys, list(argv), 2)
+    assert record["kind"] == "bad_input" and record["key"] == key
+
+
+def test_figures_out_must_be_a_folder_we_can_create(tmp_path, capsys):
+    afile = tmp_path / "file.png"
+    afile.write_text("x")
+    for out, words in (
+        (str(afile), "not a folder"),
+        ("/dev/null", "not a folder"),
+        (str(tmp_path / "missing" / "sub"), "parent"),
+        ("", "must name a folder"),
+        ("   ", "must name a folder"),
+    ):
+        record = _error(capsys, ["figures", "2", "--out", out], 2)
+        assert record["key"] == "--out" and words in record["allowed"]
+    assert not (tmp_path / "missing").exists() and afile.read_text() == "x"
+
+
+@pytest.mark.parametrize(
+    "sets",
+    [
+        ("x_bar=1e-300,1e-300", "x0=0,0"),
+        ("x_bar=1e308,1e308",),
+        ("u_max=1e6",),
+        ("x_bar=1e-5,1e-5", "x0=0,0"),
+    ],
+)
+@pytest.mark.parametrize("case", ["saturation-demo", "et-example"])
+def test_ill_scaled_settings_are_bad_input_not_a_crash_or_infeasible(case, sets, capsys):
+    argv = ["design", case]
+    for s in sets:
+        argv += ["--set", s]
+    record = _error(capsys, argv, 2)
+    assert record["key"] in {"x_bar", "u_max", "x0"}
+
+
+def test_u_max_in_range_relaxes_and_w_max_has_a_documented_floor(capsys):
+    for case in ("saturation-demo", "pendulum", "et-example"):
+        assert main(["design", case, "--set", "u_max=5000", "--json"]) == 0, case
+        assert _strict(capsys.readouterr().out)["feasible"] is True
+    record = _error(capsys, ["design", "et-example", "--set", "w_max=1e-12"], 2)
+    assert record["key"] == "w_max" and "0.0001" in record["allowed"]
+
+
+def test_simulate_uses_the_controller_parameter(capsys):
+    argv = ["simulate", "pendulum", "--set", "t_final=1", "--json"]
+    assert main([*argv, "--set", "controller=linear"]) == 0
+    by_param = _strict(capsys.readouterr().out)
+    assert main([*argv, "--controller", "linear"]) == 0
+    by_flag = _strict(capsys.readouterr().out)
+    assert by_param["controller"] == by_flag["controller"] == "linear"
+    assert by_param["params"]["controller"] == "linear" and by_param["metrics"] == by_flag["metrics"]
+    assert main([*argv, "--controller", "ism"]) == 0
+    assert _strict(capsys.readouterr().out)["metrics"] != by_flag["metrics"]
+    record = _error(capsys, [*argv[:-1], "--set", "controller=linear", "--controller", "ism"], 2)
+    assert record["key"] == "--controller"
+
+
+@pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "ip-example", "et-example"])
+def test_every_json_output_is_strict(name, capsys):
+    assert main(["simulate", name, "--set", "t_final=0.5", "--json"]) == 0
+    _strict(capsys.readouterr().out)
+    record = _error(capsys, ["simulate", name, "--set", "t_final=nan"], 2)
+    assert record["key"] == "t_final"
+
+
+def test_emit_writes_nan_and_inf_as_null(capsys):
+    import numpy as np
+
+    from ccbook.cli import emit
+
+    emit({"a": float("nan"), "b": np.array([np.inf, 1.0]), "c": np.float64(2.0)})
+    assert _strict(capsys.readouterr().out) == {"a": None, "b": [None, 1.0], "c": 2.0}
+
+
+@pytest.mark.parametrize("solver", ["BOGUS", "MOSEK", "OSQP", "HIGHS"])
+@pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "ip-example", "et-example"])
+def test_an_unusable_solver_is_bad_input_listing_the_usable_ones(name, solver, capsys):
+    record = _error(capsys, ["design", name, "--solver", solver], 2)
+    assert record["key"] == "solver" and "CLARABEL" in record["allowed"] and "SCS" in record["allowed"]
+
+
+def test_every_case_honours_the_solver(capsys):
+    from ccbook.cases import get_case
+
+    for name in ("saturation-demo", "ip-example"):
+        case = get_case(name)
+        try:
+            design = case.design(case.parse(), solver="SCS")
+        except InfeasibleDesign:
+            continue  # SCS is less accurate: a refused re-check is an honest answer
+        assert design.solver == "SCS"
+    with pytest.raises(InvalidInput, match="solver"):
+        get_case("ip-example").design({}, solver="BOGUS")
+
+
+@pytest.mark.parametrize(
+    "sets, words",
+    [
+        (("x0=0.1",), "needs 2 comma-separated numbers"),
+        (("u_max=1", "u_max=2"), "given twice"),
+        (("u_max=１",), "must be a number"),
+        (("u_max=1_0",), "must be a number"),
+    ],
+)
+def test_set_values_are_read_strictly(sets, words, capsys):
+    argv = ["design", "saturation-demo"]
+    for s in sets:
+        argv += ["--set", s]
+    record = _error(capsys, argv, 2)
+    assert words in record["message"]
+
+
+def test_json_errors_carry_kind_key_value_allowed_hint(capsys):
+    record = _error(capsys, ["design", "saturation-demo", "--set", "u_max=-2"], 2)
+    assert record["kind"] == "bad_input" and record["key"] == "u_max" and record["value"] == "-2"
+    assert record["allowed"] == "must be > 0"
+    record = _error(capsys, ["design", "saturation-demo", "--set", "u_max=0.3"], 3)
+    assert record["kind"] == "infeasible" and record["value"]["u_max"] == [0.3] and record["hint"]
+    record = _error(capsys, ["nonsense"], 2)
+    assert record["kind"] == "bad_input"
+
+
+def test_cases_json_lists_type_default_range_and_slider(capsys):
+    from ccbook.cases import CASES
+
+    assert main(["cases", "--json"]) == 0
+    listing = _strict(capsys.readouterr().out)
+    for name, cls in CASES.items():
+        assert set(listing[name]["params"]) == {p.name for p in cls.params}
+        for p in cls.params:
+            row = listing[name]["params"][p.name]
+            assert row["type"] == p.kind and set(row["range"]) == {"low", "high", "closed"}
+            assert row["range"]["low"] == p.low and row["range"]["high"] == p.high
+            assert (row["slider"] is None) == (p.slider is None)
+    u = listing["saturation-demo"]["params"]["u_max"]
+    assert u["default"] == 1.0 and u["slider"] == {"min": 0.3, "max": 3.0, "step": 0.05}

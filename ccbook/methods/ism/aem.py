@@ -187,7 +187,7 @@ class AemDesign:
     def values(self, u0max, gamma, r=0.0, dbar=0.0, z0=None) -> dict:
         """The Parameter values for a solve (u0max per input; r and z0 where the design has them)."""
         p = self.B.shape[1]
-        out = {"u2": as_bound("u0max", u0max, p) ** 2, "gamma": as_positive("gamma", gamma)}
+        out = {"u2": as_bound("u0max", u0max, p, positive=False) ** 2, "gamma": as_positive("gamma", gamma)}
         if self.F is not None:
             out["r2"] = float(r) ** 2
         if self.E is not None:
