@@ -126,7 +126,7 @@ class InvalidInput(CcbookError, ValueError):
 
     kind = "bad_input"
 
-    def __init__(self, argument: str, value: Any, problem: str, hint: str | None = None):
+    def __init__(self, argument: str, value: Any, problem: str, *, hint: str | None = None):
         self.argument = argument
         self.value = value
         self.problem = problem
@@ -175,6 +175,7 @@ class InfeasibleDesign(CcbookError):
         case: str,
         reason: str,
         params: Mapping[str, Any] | None = None,
+        *,
         hint: str | None = None,
         status: str | None = None,
     ):
