@@ -57,7 +57,7 @@ def _lemma7(vertices):
     from ccbook.methods.sampled.lemma7 import Lemma7Design
     from ccbook.sim.plants import EtExamplePlant as P
 
-    return Lemma7Design(P.A0, P.B, P.D, Polytope.box([2.0, 1.0]), vertices)
+    return Lemma7Design(P.A0, P.B, P.D, polytope=Polytope.box([2.0, 1.0]), vertices=vertices)
 
 
 def _interval(n):
@@ -67,9 +67,7 @@ def _interval(n):
 
 
 def _design_saturation(B, u_max=1.0):
-    from ccbook.methods.saturation import design_saturation
-
-    return design_saturation(A, B, u_max)
+    return SaturationDesign(A, B, through_x0=False).solve(u_max)
 
 
 def _pendulum(**kw):
@@ -110,9 +108,9 @@ def test_simulate_refuses_a_controller_or_disturbance_of_the_wrong_size():
 
     plant = LinearPlant(A, B, D=B)
     with pytest.raises(InvalidInput, match="controller"):
-        simulate(plant, Linear([[1.0, 2.0, 3.0]]), [0.0, 0.0], 1.0)
+        simulate(plant, Linear([[1.0, 2.0, 3.0]]), [0.0, 0.0], t_final=1.0)
     with pytest.raises(InvalidInput, match="must return 1 value") as info:
-        simulate(plant, Linear([[1.0, 2.0]]), [0.0, 0.0], 1.0, disturbance=Constant([1.0, 2.0]))
+        simulate(plant, Linear([[1.0, 2.0]]), [0.0, 0.0], t_final=1.0, disturbance=Constant([1.0, 2.0]))
     assert info.value.argument == "disturbance"
 
 
@@ -162,19 +160,21 @@ def test_bisection_and_steps_are_bounded_before_work_starts():
 
     for tol in (1e-300, 1e-14):
         with pytest.raises(InvalidInput, match="tol") as info:
-            largest_feasible(test, 0.05, 0.5, tol)
+            largest_feasible(test, 0.05, 0.5, tol=tol)
         assert "limit" in str(info.value) or "spacing" in str(info.value)
     assert calls == []
     with pytest.raises(InvalidInput, match="t_final/dt.*1,000,000"):
-        simulate(LinearPlant(A, B), Linear([[-2.0, -2.0]]), [0.1, 0.0], 1e3, 1e-6)
+        simulate(LinearPlant(A, B), Linear([[-2.0, -2.0]]), [0.1, 0.0], t_final=1e3, dt=1e-6)
     with pytest.raises(InvalidInput, match="t_final/h.*100,000"):
-        simulate(LinearPlant(A, B), SampleAndHold(Linear([[-2.0, -2.0]]), 1e-9), [0.1, 0.0], 1.0)
+        simulate(LinearPlant(A, B), SampleAndHold(Linear([[-2.0, -2.0]]), 1e-9), [0.1, 0.0], t_final=1.0)
 
 
 def test_sample_and_hold_faster_than_the_step_samples_every_step():
     from ccbook.sim.engine import simulate
 
-    traj = simulate(LinearPlant(A, B), SampleAndHold(Linear([[-2.0, -2.0]]), 1e-5), [0.1, 0.0], 0.01, 1e-3)
+    traj = simulate(
+        LinearPlant(A, B), SampleAndHold(Linear([[-2.0, -2.0]]), 1e-5), [0.1, 0.0], t_final=0.01, dt=1e-3
+    )
     assert traj.updates.size == 10
 
 
