@@ -115,7 +115,7 @@ def _cli(capsys, argv):
 
 
 @pytest.mark.parametrize("name", case_names())
-@settings(max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=80, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_parse_accepts_or_names_the_key(name, data):
     case = get_case(name)
@@ -141,7 +141,7 @@ def _argv(command, name, raw):
 
 
 @pytest.mark.parametrize("name", case_names())
-@settings(max_examples=4, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(max_examples=6, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_cli_design_ends_with_a_known_status(name, data, capsys, small_limits):
     raw = data.draw(settings_of(get_case(name), max_keys=1))
@@ -149,7 +149,7 @@ def test_cli_design_ends_with_a_known_status(name, data, capsys, small_limits):
 
 
 @pytest.mark.parametrize("name", case_names())
-@settings(max_examples=3, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(max_examples=4, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_cli_simulate_ends_with_a_known_status(name, data, capsys, small_limits):
     case = get_case(name)
