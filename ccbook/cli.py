@@ -1,4 +1,4 @@
-"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (DESIGN.md section 5).
+"""The command line: ``python -m ccbook cases|design|simulate|figures|bench`` (README, "The command line").
 
 Exit status: 0 success; 2 bad input (unknown case, key or value, an unusable solver, a request
 above a limit of :mod:`ccbook.limits`), one line on stderr; 3 infeasible design, one line naming the
@@ -246,7 +246,7 @@ def _parser() -> argparse.ArgumentParser:
         "--out", required=True, help="folder for the PNGs (created if missing; its parent must exist)"
     )
     p.add_argument("--json", action="store_true")
-    p = sub.add_parser("bench", help="speed figures (DESIGN.md section 6)")
+    p = sub.add_parser("bench", help="speed figures (README, Conventions: Speed)")
     p.add_argument("case", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20, help="repetitions per figure, 1 to 1000")
