@@ -223,18 +223,25 @@ def test_an_unusable_solver_is_bad_input_listing_the_usable_ones(name, solver, c
     assert record["key"] == "solver" and "CLARABEL" in record["allowed"] and "SCS" in record["allowed"]
 
 
-def test_every_case_honours_the_solver(capsys):
+@pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "ip-example", "et-example"])
+def test_every_case_honours_the_solver(name, monkeypatch):
     from ccbook.cases import get_case
+    from ccbook.lmi.program import LmiProgram
 
-    for name in ("saturation-demo", "ip-example"):
-        case = get_case(name)
-        try:
-            design = case.design(case.parse(), solver="SCS")
-        except InfeasibleDesign:
-            continue  # SCS is less accurate: a refused re-check is an honest answer
-        assert design.solver == "SCS"
+    seen = []
+    solve = LmiProgram.solve
+
+    def spy(self, values, solver="CLARABEL", **kwargs):
+        seen.append(solver)  # record what reached the program, then solve as usual (fast)
+        return solve(self, values, "CLARABEL", **kwargs)
+
+    monkeypatch.setattr(LmiProgram, "solve", spy)
+    case = get_case(name)
+    case.design({}, solver="SCS")
+    assert seen and set(seen) == {"SCS"}
+    monkeypatch.undo()
     with pytest.raises(InvalidInput, match="solver"):
-        get_case("ip-example").design({}, solver="BOGUS")
+        case.design({}, solver="BOGUS")
 
 
 @pytest.mark.parametrize(
