@@ -85,15 +85,11 @@ class IntervalFeedbackDesign:
         n, p = as_count("n", n), as_count("p", p)
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
-        if not isinstance(polytope, Polytope):
-            raise InvalidInput("polytope", polytope, "must be a ccbook Polytope")
-        if polytope.n != n:
-            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
-        theta = as_scalar("theta", theta)
-        if not 0.0 < theta < 1.0:
+        if not isinstance(polytope, Polytope) or polytope.n != n:
+            raise InvalidInput("polytope", polytope, f"must be a Polytope in dimension {n}")
+        if not 0.0 < (theta := as_scalar("theta", theta)) < 1.0:
             raise InvalidInput("theta", theta, "must lie in (0, 1)")
-        self.n, self.p, self.form, self.theta = n, p, form, theta
-        self.polytope = polytope
+        self.n, self.p, self.form, self.theta, self.polytope = n, p, form, theta, polytope
         self.faces = interval_faces(polytope)
         m = 2 * n
         par = {
