@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from ccbook.cli import main
-from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.errors import InvalidInput
 
 
 def _run(*args):
