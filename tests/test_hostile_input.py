@@ -106,7 +106,9 @@ def _cli(capsys, argv):
     assert "Traceback" not in err and "Traceback" not in out
     if "--json" in argv:
         record = _strict_json(out)
-        if code:
+        if code == 4 and "kind" not in record:
+            assert record["certified"] is False  # solved, not certified: the design record itself
+        elif code:
             assert record["kind"] == KINDS[code], record
             assert {"key", "value", "allowed", "hint"} <= set(record)
     if code:

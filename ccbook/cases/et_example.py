@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import et_chain
+from ccbook.cases import batch_models, et_chain
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -91,6 +91,19 @@ class EtExample(Case):
         Param("h_max", 0.5, "upper end of the search of Algorithm 5.2 [s]", low=0.0),
         Param("tol", 0.01, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
         Param("x0", (-1.2, 0.45), "initial state"),
+        Param(
+            "input_bound",
+            False,
+            "valid form: impose |Kx| ≤ u_max on ℰ(R) in Lemma 7 (then Lemma 8 covers the saturated hold)",
+        ),
+        Param(
+            "threshold_rounds",
+            4,
+            "valid form: re-solves of Lemma 7 with the ball of radius ε around x(0) in ℰ(R)",
+            low=0.0,
+            closed=True,
+            high=21.0,
+        ),
         Param("x_bar", (2.0, 1.0), "state box |x_i| < x̄_i (65)", low=1e-3, closed=True, high=1e3),
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.01),
@@ -119,18 +132,26 @@ class EtExample(Case):
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
-        return et_chain.compile_lemmas(form, params["x_bar"])
+        return et_chain.compile_lemmas(form, params["x_bar"], params["input_bound"])
+
+    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+        """The state box and whether Lemma 7 imposes |Kx| ≤ u_max on ℰ(R)."""
+        return (tuple(params["x_bar"]), bool(params["input_bound"]))
 
     def solve_problem(self, problem, params, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
-        return et_chain.chain(problem, params, form, solver)["design"]
+        return self._chain(problem, params, form, solver)["design"]
+
+    def _chain(self, problem, params, form, solver, fresh=False) -> dict:
+        valid = None if form == "valid" else self.problem(params, "valid", fresh)
+        return et_chain.chain(problem, params, form, solver=solver, valid_objects=valid)
 
     def chain(
         self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
     ) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
         form = self.resolve_form(params, form)
-        return et_chain.chain(self.problem(params, form, fresh), params, form, solver)
+        return self._chain(self.problem(params, form, fresh), params, form, solver, fresh)
 
     def plant(self, params: Mapping[str, Any]) -> EtExamplePlant:
         """The nonlinear plant (64a) of section 5.4."""
@@ -168,6 +189,10 @@ class EtExample(Case):
         out["max_safe_level"] = float(level.max())
         out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
         return traj, out
+
+    def falsify_model(self, params: Mapping[str, Any], design: Design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.et_model`)."""
+        return batch_models.et_model(self, params, design)
 
     def explore_compute(self, params):
         """The chain and the switched run from x0."""

@@ -4,6 +4,7 @@
 - ℰ(R) ⊂ {|G0_j z| ≤ u_j}:  [X, Z_jᵀ; Z_j, u_j²] ⪰ 0 with Z = G0 X (Schur complement of
   G0_j X G0_jᵀ ≤ u_j²; (23b), (70b), (114b)): where Lemma 3's sector condition applies.
 - z0 ∈ ℰ(R):  [1, z0ᵀ; z0, X] ⪰ 0 (Schur complement of z0ᵀ X⁻¹ z0 ≤ 1).
+- the ball {‖z − z0‖ ≤ ε} ⊂ ℰ(R):  [X, z0, εI; ⋆, 1 − λ, 0; ⋆, ⋆, λI] ⪰ 0 for some λ ≥ 0 (S-procedure).
 
 Each function returns :class:`ccbook.lmi.program.Lmi` objects whose builders read the named entries of
 the value mapping, so the same conditions serve every design module.
@@ -11,9 +12,11 @@ the value mapping, so the same conditions serve every design module.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ccbook.lmi.program import Lmi, block
 
-__all__ = ["inside_polytope", "sector_region", "contains_point"]
+__all__ = ["inside_polytope", "sector_region", "contains_point", "contains_ball"]
 
 
 def inside_polytope(b, X: str = "X1", label: str = "(23c)") -> list[Lmi]:
@@ -40,3 +43,22 @@ def sector_region(p: int, X: str = "X1", Z: str = "Z", *, u2: str = "u2", label:
 def contains_point(point: str = "z0", X: str = "X1", label: str = "z0 in E(R)") -> Lmi:
     """[1, zᵀ; z, X] ⪰ 0 for the column vector ``v[point]`` of shape (n, 1)."""
     return Lmi(label, lambda v: block([[1.0, v[point].T], [None, v[X]]]), strict=False, positive=True)
+
+
+def contains_ball(
+    point: str = "x0", radius: str = "ball", X: str = "X1", lam: str = "lx", label: str = "x0 ball"
+) -> Lmi:
+    """[X, z0, εI; ⋆, 1 − λ, 0; ⋆, ⋆, λI] ⪰ 0: the ball of radius v[radius] around v[point] in ℰ(X⁻¹)."""
+
+    def build(v):
+        n = v[X].shape[0]
+        eye = np.eye(n)
+        return block(
+            [
+                [v[X], v[point], v[radius] * eye],
+                [None, 1.0 - v[lam], np.zeros((1, n))],
+                [None, None, v[lam] * eye],
+            ]
+        )
+
+    return Lmi(label, build, strict=False, positive=True)

@@ -52,6 +52,13 @@ class IsmDesign:
     form : {"valid", "thesis"}
     through_z0, two_stage : bool
         See :class:`ccbook.methods.ism.aem.AemDesign`.
+    D : array_like, shape (N, q), optional
+        Where the disturbance w enters ż (z coordinates). Its matched part B̄(GB̄)⁻¹GD w is removed by
+        the sliding mode (its bound is checked against ρ, ``matched_bound``); its unmatched part ΓD w
+        enters the valid LMIs as a bounded input (:mod:`ccbook.methods.ism.aem`). The printed form has
+        no such term: there a non-zero ΓD fails the hypothesis ``matching_condition``.
+    disturbance_weight : float
+        ε of :mod:`ccbook.methods.ism.aem` (the unmatched disturbance's share of the attractive level).
 
     Examples
     --------
@@ -81,12 +88,19 @@ class IsmDesign:
         through_z0: bool = True,
         two_stage: bool = False,
         name: str = "ism",
+        D=None,
+        disturbance_weight: float = 0.1,
     ):
         self.Abar, self.Bbar, self.F = extended_system(A, B, C)
         require_controllable(self.Abar, self.Bbar, "(Ā, B̄)")
         self.G = sliding_matrix(self.Bbar, G)
         self.Gamma = projector(self.Bbar, self.G)
         self.polytope, self.form, self.name = polytope, form, name
+        N = self.Abar.shape[0]
+        self.D = np.zeros((N, 0)) if D is None else np.asarray(D, float).reshape(N, -1)
+        self.matched = np.linalg.solve(self.G @ self.Bbar, self.G @ self.D)  # (p, q)
+        self.unmatched = self.Gamma @ self.D  # (N, q)
+        self.has_unmatched = bool(np.linalg.norm(self.unmatched) > 1e-10)
         self.aem = AemDesign(
             [self.Abar],
             self.Bbar,
@@ -98,6 +112,8 @@ class IsmDesign:
             through_z0=through_z0,
             two_stage=two_stage,
             name=name,
+            disturbance=self.D.shape[1] if self.has_unmatched else 0,
+            disturbance_weight=disturbance_weight,
         )
         self.z_radius = float(np.max(np.linalg.norm(polytope.vertices(), axis=1)))
         c_out = np.append(np.asarray(C, float).reshape(-1), 0.0)
@@ -120,8 +136,17 @@ class IsmDesign:
         u_Imax=None,
         nu: float = 0.2,
         solver: str = "CLARABEL",
+        disturbance=None,
+        remainder: float = 0.0,
     ) -> Design:
-        """The design for one setting; raises ``InfeasibleDesign`` with a hint when there is none."""
+        """The design for one setting; raises ``InfeasibleDesign`` with a hint when there is none.
+
+        ``w_bar`` is the matched bound the gain ρ (19) uses, in input units. ``disturbance`` is the
+        bound |w| ≤ w̄ of the disturbance entering through ``D`` (with it, the unmatched part enters
+        the LMIs and ``matched_bound`` checks ‖(GB̄)⁻¹GD‖ w̄ + ``remainder`` < w_bar + α, the bound of
+        the whole matched perturbation, ``remainder`` covering any other matched term such as a
+        linearisation error: Lemma 4 then holds with the margin α' = w_bar + α − that bound > 0).
+        """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
         r = as_scalar("r", r)
@@ -143,8 +168,12 @@ class IsmDesign:
             "form": self.form,
         }
 
+        w_dist = 0.0 if disturbance is None else as_nonnegative("disturbance", disturbance)
+        params["disturbance"] = w_dist
+        Dw = self.unmatched * w_dist if self.has_unmatched else None
+
         def attempt(u_i):
-            return self.aem.solve(u_max - u_i, gamma, r, dbar=delta_bar, z0=z0, solver=solver)
+            return self.aem.solve(u_max - u_i, gamma, r, dbar=delta_bar, z0=z0, solver=solver, Dw=Dw)
 
         iterations = 1
         if split in ("corrected", "fixed"):
@@ -173,7 +202,31 @@ class IsmDesign:
             design, u_i, iterations = self._algorithm(
                 attempt, gain, u_max, nu=nu, delta_bar=delta_bar, printed=split == "algorithm", params=params
             )
-        return self._finish(design, gain, u_max, u_i=u_i, params=params, iterations=iterations)
+        design = self._finish(design, gain, u_max, u_i=u_i, params=params, iterations=iterations)
+        if disturbance is None:
+            return design
+        return replace(design, checks={**design.checks, **self._disturbance_checks(gain, w_dist, remainder)})
+
+    def _disturbance_checks(self, gain, w_dist, remainder) -> dict[str, Check]:
+        need = float(np.abs(self.matched).sum(axis=1).max()) * w_dist + float(remainder)
+        room = gain.w_bar + gain.alpha
+        out = {
+            "matched_bound": Check(
+                "matched_bound",
+                need < room,
+                need,
+                f"bound ‖(GB̄)⁻¹GD‖w̄ + remainder of the matched perturbation < w̄ + α of ρ = {room:.4g}",
+            )
+        }
+        if self.form == "thesis":
+            gap = float(np.linalg.norm(self.unmatched, 2)) * w_dist
+            out["matching_condition"] = Check(
+                "matching_condition",
+                not self.has_unmatched or gap == 0.0,
+                gap,
+                "‖ΓD‖ w̄ = 0: the printed LMIs have no term for a disturbance the sliding mode cannot remove",
+            )
+        return out
 
     def _algorithm(self, attempt, gain, u_max, *, nu, delta_bar, printed, params):
         nu = as_positive("nu", nu)
@@ -211,12 +264,6 @@ class IsmDesign:
         peak, printed_peak = gain.peak(R, "min"), gain.peak(R, "max")
         checks = dict(design.checks)
         checks["(20)"] = Check("(20)", peak <= u_i, peak, "max of ρ over ℰ(R) (λ_min) ≤ u_Imax")
-        checks["(20) as printed"] = Check(
-            "(20) as printed",
-            printed_peak <= u_i,
-            printed_peak,
-            "the printed test with λ_max (not sufficient)",
-        )
         checks["budget"] = Check(
             "budget",
             u_i + design.matrices["u0max"][0] <= u_max * (1 + 1e-12),
