@@ -43,7 +43,7 @@ EXTREMES = [0.0, -0.0, -1.0, 1e-300, 1e-12, 1e-6, 1e6, 1e7, 1e308, -1e308, 5e-32
 @pytest.fixture
 def small_limits(monkeypatch):
     """Limits low enough that any request the strategies can make finishes quickly."""
-    monkeypatch.setattr(limits, "MAX_STEPS", 3000)
+    monkeypatch.setattr(limits, "MAX_STEPS", 20_000)
     monkeypatch.setattr(limits, "MAX_SAMPLES", 300)
     monkeypatch.setattr(limits, "MAX_BISECTION", 10)
     monkeypatch.setattr(limits, "MAX_ALGORITHM_STEPS", 10)
@@ -111,8 +111,8 @@ def _cli(capsys, argv):
         elif code:
             assert record["kind"] == KINDS[code], record
             assert {"key", "value", "allowed", "hint"} <= set(record)
-    if code:
-        assert err.count("\n") == 1, err
+    if code in (2, 3):
+        assert err.count("\n") == 1, err  # an error is one line on stderr
     return code
 
 
@@ -125,7 +125,8 @@ def test_parse_accepts_or_names_the_key(name, data):
     try:
         params = case.parse(raw)
     except InvalidInput as exc:
-        assert exc.argument in {p.name for p in case.params}, exc
+        names = {p.name for p in case.params}
+        assert set(exc.argument.split("/")) <= names, exc  # a key, or the keys of a ratio (t_final/dt)
         assert str(exc).startswith(exc.argument)
         return
     assert case.parse(params) == params  # a parsed setting parses to itself

@@ -17,6 +17,7 @@ from typing import Any
 
 from ccbook.cases.param import Param
 from ccbook.errors import InvalidInput
+from ccbook.limits import check_steps
 from ccbook.lmi.record import Design
 from ccbook.sim.engine import Trajectory, simulate
 
@@ -136,6 +137,10 @@ class Case:
                 raise InvalidInput("key", key, "must be text: a parameter name")
             values[key] = self.param(key).convert(raw)
         self.validate(values)
+        if "t_final" in values and "dt" in values:  # bounded before any design or run starts
+            check_steps(values["t_final"], values["dt"])
+            if "h" in values:
+                check_steps(values["t_final"], values["h"], "h")
         return values
 
     def validate(self, params: Mapping[str, Any]) -> None:
