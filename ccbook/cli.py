@@ -11,54 +11,23 @@ every JSON output is strict (NaN and infinities are written as null).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from ccbook.cases import CASES, case_names, cases_of_chapter, get_case
-from ccbook.errors import CcbookError, InvalidInput, plain
+from ccbook.cli_io import (
+    EXIT_CODES,
+    EXIT_NOT_CERTIFIED,
+    EXIT_OK,
+    Parser,
+    emit,
+    fail,
+    out_dir,
+    overrides,
+)
+from ccbook.errors import CcbookError, InvalidInput
 
 __all__ = ["main", "emit", "fail", "EXIT_CODES"]
-
-EXIT_OK, EXIT_BAD_INPUT, EXIT_INFEASIBLE, EXIT_NOT_CERTIFIED = 0, 2, 3, 4
-#: exit status of each error kind (``CcbookError.kind``)
-EXIT_CODES = {"bad_input": EXIT_BAD_INPUT, "infeasible": EXIT_INFEASIBLE, "not_certified": EXIT_NOT_CERTIFIED}
-EXIT_INTERNAL = 1
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors and exit status 2."""
-
-    def error(self, message):
-        raise InvalidInput("command line", self.prog, message, hint="see python -m ccbook --help")
-
-
-def emit(record) -> None:
-    """Print ``record`` as strict JSON (NaN and ±inf become null; numpy becomes plain numbers)."""
-    print(json.dumps(plain(record), indent=2, allow_nan=False))
-
-
-def fail(exc: CcbookError, as_json: bool) -> int:
-    """The one error path: one line on stderr, the JSON object on stdout with ``--json``; the status."""
-    record = exc.to_dict()
-    print(f"ccbook: {record['kind'].replace('_', ' ')}: {' '.join(str(exc).split())}", file=sys.stderr)
-    if as_json:
-        emit(record)
-    return EXIT_CODES.get(record["kind"], EXIT_INTERNAL)
-
-
-def _overrides(pairs: list[str]) -> dict[str, str]:
-    """``--set KEY=VALUE`` pairs as a dict; a key given twice is an error (never "the last one wins")."""
-    out = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        key = key.strip()
-        if not sep or not key:
-            raise InvalidInput("--set", pair, "must be KEY=VALUE")
-        if key in out:
-            raise InvalidInput("--set", key, "is given twice", hint="give each key once")
-        out[key] = value.strip()
-    return out
 
 
 def _cmd_cases(args) -> int:
@@ -88,7 +57,7 @@ def _cmd_design(args) -> int:
     from ccbook.lmi.solvers import check_solver
 
     case = get_case(args.case)
-    params = case.parse(_overrides(args.set))
+    params = case.parse(overrides(args.set))
     form = case.check_form(args.form or params.get("form"))
     design = case.design(params, form=form, solver=check_solver(args.solver))
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
@@ -112,7 +81,7 @@ def _cmd_falsify(args) -> int:
     from ccbook.falsify import falsify
 
     case = get_case(args.case)
-    report = falsify(case, args.runs, args.seed, params=_overrides(args.set), replay=args.replay)
+    report = falsify(case, args.runs, args.seed, params=overrides(args.set), replay=args.replay)
     found = sum(report["violations"].values())
     if args.json:
         emit(report)
@@ -157,10 +126,10 @@ def _cmd_falsify(args) -> int:
 
 def _cmd_simulate(args) -> int:
     case = get_case(args.case)
-    overrides = _overrides(args.set)
-    params = case.parse(overrides)
+    given = overrides(args.set)
+    params = case.parse(given)
     chosen = args.controller
-    if "controller" in overrides:  # a case whose panel toggles the controller has it as a parameter
+    if "controller" in given:  # a case whose panel toggles the controller has it as a parameter
         if chosen is not None and chosen != params["controller"]:
             raise InvalidInput(
                 "--controller",
@@ -205,7 +174,7 @@ def _cmd_figures(args) -> int:
                 hint="chapters with figures: " + ", ".join(map(str, chapters)),
             )
         chapters = [chapter]
-    out = _out_dir(args.out)
+    out = out_dir(args.out)
     from ccbook.views.plotting import book_style
 
     for chapter in chapters:
@@ -222,25 +191,6 @@ def _cmd_figures(args) -> int:
                         ) from None
                     print(path)
     return EXIT_OK
-
-
-def _out_dir(text: str) -> Path:
-    """The folder ``--out``: made if missing (its parent must exist); a file or empty name is an error."""
-    if not text.strip():
-        raise InvalidInput("--out", text, "must name a folder", hint="e.g. --out figures")
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise InvalidInput("--out", text, "exists and is not a folder", hint="name a new or existing folder")
-    if not out.parent.is_dir():
-        raise InvalidInput("--out", text, f"needs an existing parent folder ({out.parent} does not exist)")
-    try:
-        out.mkdir(exist_ok=True)
-        probe = out / ".ccbook-write-test"
-        probe.touch()
-        probe.unlink()
-    except OSError as exc:
-        raise InvalidInput("--out", text, f"is not a writable folder ({exc.strerror or exc})") from None
-    return out
 
 
 def _cmd_bench(args) -> int:
@@ -277,8 +227,8 @@ def _cmd_bench(args) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = Parser(prog="python -m ccbook", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     p = sub.add_parser("cases", help="the case names and their parameters")
     p.add_argument("--json", action="store_true")
     for name, helptext in (
