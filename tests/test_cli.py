@@ -179,7 +179,8 @@ def test_ill_scaled_settings_are_bad_input_not_a_crash_or_infeasible(case, sets,
 
 def test_u_max_in_range_relaxes_and_w_max_has_a_documented_floor(capsys):
     for case in ("saturation-demo", "pendulum", "et-example"):
-        assert main(["design", case, "--set", "u_max=5000", "--json"]) == 0, case
+        # solved (exit 0 certified, 4 solved but not certified), never 3 "infeasible"
+        assert main(["design", case, "--set", "u_max=5000", "--json"]) in (0, 4), case
         assert _strict(capsys.readouterr().out)["feasible"] is True
     record = _error(capsys, ["design", "et-example", "--set", "w_max=1e-12"], 2)
     assert record["key"] == "w_max" and "0.0001" in record["allowed"]
