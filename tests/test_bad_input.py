@@ -190,3 +190,18 @@ def test_panel_says_invalid_input_for_a_value_that_is_not_admissible():
     panel.params["x0"] = (0.5, 0.0)
     panel.controls["u_max"].value = 0.3
     assert "Infeasible" in panel.status.value
+
+
+def test_the_printed_algorithm_5_2_is_bounded_too():
+    from ccbook.thesis.ch5 import algorithm_5_2_as_printed
+
+    calls = []
+
+    def test(h):
+        calls.append(h)
+        return 1.0, None
+
+    with pytest.raises(InvalidInput, match="tol"):
+        algorithm_5_2_as_printed(test, 0.05, 0.5, tol=1e-300)
+    assert calls == []
+    assert algorithm_5_2_as_printed(test, 0.05, 0.5, tol=0.01) > 0.05 and len(calls) == 6

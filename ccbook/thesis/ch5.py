@@ -22,6 +22,7 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.limits import bisection_budget
 from ccbook.lmi.program import Lmi, LmiProgram, block, he
 
 __all__ = [
@@ -162,8 +163,11 @@ def algorithm_5_2_as_printed(test, h_lo: float, h_hi: float, *, tol: float) -> f
     """
     if not (h_hi > h_lo and tol > 0):
         raise InvalidInput("tol", tol, f"needs tol > 0 and h_hi > h_lo (got [{h_lo:g}, {h_hi:g}])")
+    halvings = bisection_budget(h_lo, h_hi, tol)  # refused before any test above MAX_BISECTION
     h_b = 0.5 * (h_lo + h_hi)
-    while h_hi - h_lo > tol:
+    for _ in range(halvings + 1):
+        if not h_hi - h_lo > tol:
+            break
         h_b = 0.5 * (h_lo + h_hi)
         if test(h_b)[1] is not None:
             h_hi = h_b
