@@ -18,13 +18,15 @@ from statistics import median
 
 import numpy as np
 
+import ccbook.limits as limits
 from ccbook.cases import get_case
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
+from ccbook.validation import as_count
 from ccbook.views.panel import panel_figure, prepare_draw
 
-__all__ = ["bench_case", "bench_engine", "solver_clock", "TARGETS"]
+__all__ = ["bench_case", "bench_engine", "check_runs", "solver_clock", "TARGETS"]
 
 #: Targets the issues set (milliseconds), reported beside the measurements.
 TARGETS = {"engine": {"simulate_ms": 10.0}}
@@ -67,6 +69,11 @@ def _resolve_times(case, settings, runs: int) -> tuple[list[float], list[float]]
     return wall, own
 
 
+def check_runs(runs) -> int:
+    """``runs`` as an integer in 1 … ``MAX_BENCH_RUNS``, checked before anything is timed."""
+    return as_count("runs", runs, 1, limits.MAX_BENCH_RUNS)
+
+
 def _times(fn: Callable[[int], object], runs: int) -> list[float]:
     out = []
     for i in range(runs):
@@ -86,6 +93,7 @@ def bench_engine(runs: int = 20) -> dict:
 
     A = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     B = np.array([[0.0], [1.0], [0.0]])
+    runs = check_runs(runs)
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
@@ -106,6 +114,7 @@ def bench_case(name: str, runs: int = 20) -> dict:
         ``rebuild_over_resolve``, the case's ``bench_extra`` figures, ``runs`` and ``targets`` (the
         issues' targets for some of these keys).
     """
+    runs = check_runs(runs)
     case = get_case(name)
     settings = [case.parse(s) for s in case.bench_settings]
     start = time.perf_counter()

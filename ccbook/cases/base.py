@@ -11,15 +11,35 @@ The protocol (the same arguments, in the same order, in every case):
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ccbook.cases.param import Param
 from ccbook.errors import InvalidInput
+from ccbook.limits import check_steps
 from ccbook.lmi.record import Design
 from ccbook.sim.engine import Trajectory, simulate
 
 __all__ = ["Param", "Case"]
+
+_ENTRY_POINTS = ("design", "rebuild", "simulate", "explore_compute")
+
+
+def _checked(method):
+    """``method(self, params, ...)`` with ``params`` parsed and a ``design=`` keyword checked first."""
+
+    @functools.wraps(method)
+    def wrapper(self, params=None, *args, **kwargs):
+        params = self.parse(params)
+        if kwargs.get("design") is not None:
+            kwargs["design"] = self.check_design(kwargs["design"])
+        elif method.__name__ == "simulate" and len(args) >= 2 and args[1] is not None:
+            args = (args[0], self.check_design(args[1]), *args[2:])
+        return method(self, params, *args, **kwargs)
+
+    wrapper._checks_params = True
+    return wrapper
 
 
 class Case:
@@ -54,6 +74,37 @@ class Case:
     #: parameters that change the simulation but no design: the panel's hints do not try them and its
     #: feasibility map is kept when they move
     design_free: tuple[str, ...] = ()
+    #: the ``Design.name`` values this case's designs carry (default: the case name)
+    design_names: tuple[str, ...] = ()
+
+    def __init_subclass__(cls, **kwargs):
+        """Every entry point a case defines parses its ``params`` and checks a ``design`` it is given.
+
+        ``design``, ``rebuild``, ``simulate`` and ``explore_compute`` are wrapped so that a raw or
+        partial mapping (``case.design({"u_max": 1})``) is validated exactly like ``--set`` values, and
+        a design of another case is refused, before any work starts.
+        """
+        super().__init_subclass__(**kwargs)
+        for name in _ENTRY_POINTS:
+            method = cls.__dict__.get(name)
+            if method is not None and not getattr(method, "_checks_params", False):
+                setattr(cls, name, _checked(method))
+
+    def check_design(self, design: Any) -> Design | None:
+        """``design`` if it is a :class:`Design` of this case (or None); ``InvalidInput`` otherwise."""
+        if design is None:
+            return None
+        names = self.design_names or (self.name,)
+        if not isinstance(design, Design):
+            raise InvalidInput("design", design, f"must be a Design of case {self.name}")
+        if design.name not in names:
+            raise InvalidInput(
+                "design",
+                design.name,
+                f"is a design of {design.name!r}; case {self.name} needs one of its own ({', '.join(names)})",
+                hint=f"make it with get_case({self.name!r}).design(params)",
+            )
+        return design
 
     def param(self, key: str) -> Param:
         """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""
@@ -72,11 +123,34 @@ class Case:
         return {p.name: p.default for p in self.params}
 
     def parse(self, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
-        """The defaults updated with validated ``overrides`` (text or values)."""
+        """The defaults updated with validated ``overrides`` (text or values).
+
+        Parsing a parsed setting returns it unchanged, so every entry point can parse what it gets.
+
+        Raises
+        ------
+        InvalidInput
+            ``overrides`` is not a mapping, a key is unknown, or a value is not admissible.
+        """
+        if overrides is None:
+            overrides = {}
+        if not isinstance(overrides, Mapping):
+            raise InvalidInput(
+                "params",
+                overrides,
+                "must be a mapping of parameter name to value",
+                hint=f"e.g. case.parse({{'{self.params[0].name}': {self.params[0].default!r}}})",
+            )
         values = self.defaults()
-        for key, raw in (overrides or {}).items():
+        for key, raw in overrides.items():
+            if not isinstance(key, str):
+                raise InvalidInput("key", key, "must be text: a parameter name")
             values[key] = self.param(key).convert(raw)
         self.validate(values)
+        if "t_final" in values and "dt" in values:  # bounded before any design or run starts
+            check_steps(values["t_final"], values["dt"])
+            if "h" in values:
+                check_steps(values["t_final"], values["h"], "h")
         return values
 
     def validate(self, params: Mapping[str, Any]) -> None:
@@ -120,11 +194,13 @@ class Case:
         key = ("problem", form, *self.problem_key(params))
         return self.compiled(key, lambda: self.build_problem(params, form), fresh)
 
+    @_checked
     def design(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance)."""
         form = self.resolve_form(params, form)
         return self.solve_problem(self.problem(params, form), params, form, solver)
 
+    @_checked
     def rebuild(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
         form = self.resolve_form(params, form)

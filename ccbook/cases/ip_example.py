@@ -71,6 +71,7 @@ class IpExample(Case):
     explore_figsize = (8.4, 4.6)
     bench_targets = {"resolve_ms": 10.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
     bench_targets |= {"cycle_ms": 150.0, "resolve_over_solver": 1.5}
+    design_names = ("certified interval feedback", "lemma 6 (dissipation)", "lemma 6 (thesis)")
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """w̲ ≤ w̄, z0 an interval containing x0, h a multiple of dt."""

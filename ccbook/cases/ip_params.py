@@ -12,7 +12,7 @@ _LEMMA6, _THESIS = ("form", ("dissipation", "thesis")), ("form", ("thesis",))
 
 PARAMS = (
     Param("h", 0.2, "sampling period [s] (a multiple of dt)", low=0.0, slider=(0.05, 0.5, 0.05)),
-    Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, slider=(1.0, 6.0, 0.25)),
+    Param("u_max", 3.5, "input bound |u| ≤ u_max", low=0.0, high=1e3, slider=(1.0, 6.0, 0.25)),
     Param("w_lo", -0.15, "lower disturbance bound w̲ the predictor assumes", slider=(-0.5, 0.0, 0.01)),
     Param("w_hi", 0.25, "upper disturbance bound w̄ the predictor assumes", slider=(0.0, 0.5, 0.05)),
     Param(
@@ -64,7 +64,9 @@ PARAMS = (
         "x_bar",
         (7.0, 7.0),
         "state constraints |x_i| < x̄_i (also the box of the LPV description)",
-        low=0.0,
+        low=1e-3,
+        closed=True,
+        high=1e3,
     ),
     Param("c12", 0.01, "coefficient of x1·x2 in ẋ1"),
     Param("c21", 0.02, "coefficient of x1·x2 in ẋ2 (the thesis prints 0.2; its A_j need 0.02)"),

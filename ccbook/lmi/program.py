@@ -25,9 +25,10 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
-from ccbook.errors import CcbookError, InfeasibleDesign
+from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin, Solution
+from ccbook.lmi.solvers import SCALE_HINT, check_solver, set_parameter
 
 __all__ = [
     "Lmi",
@@ -222,14 +223,23 @@ class LmiProgram:
             On a SolverError, any status but ``optimal``, or (with ``require``) a point that fails
             the re-check.
         """
+        solver = check_solver(solver)
         for key, par in self.parameters.items():
-            par.value = values[key]
+            set_parameter(self.name, key, par, values[key], params)
         start = time.perf_counter()
         try:
             with warnings.catch_warnings():
                 # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
                 self.problem.solve(solver=solver, **options)
+        except ValueError as exc:
+            # cvxpy's own data check ("Problem data contains NaN or Inf"): the setting is ill-scaled
+            raise InvalidInput(
+                self.name,
+                dict(params or {}),
+                f"the LMI data are not finite ({_first_line(exc)})",
+                hint=SCALE_HINT,
+            ) from None
         except cp.error.SolverError as exc:
             raise InfeasibleDesign(
                 self.name,

@@ -18,13 +18,14 @@ for analysis and plots.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
-from ccbook.validation import as_matrix, as_positive, as_vector
+from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
     "saturation",
@@ -50,10 +51,7 @@ def dead_zone(u, u_max):
 
 
 def _limits(u_max, p: int) -> tuple[float, ...]:
-    lim = as_vector("u_max", np.broadcast_to(np.asarray(u_max, dtype=float), (p,)), p)
-    if np.any(lim <= 0):
-        raise InvalidInput("u_max", u_max, "must be positive")
-    return tuple(float(v) for v in lim)
+    return tuple(float(v) for v in as_bound("u_max", u_max, p))
 
 
 class Linear:
@@ -86,6 +84,19 @@ class SaturatedLinear(Linear):
         self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", limits=self.u_max)
 
 
+def next_instant(t: float, h: float) -> float:
+    """The first sampling instant k·h after t (a sample within 1e-9·h of t counts as t itself).
+
+    Computed in one step, so a period far below the simulation step costs nothing.
+
+    Examples
+    --------
+    >>> next_instant(0.0, 0.2), next_instant(0.2 - 1e-12, 0.2)
+    (0.2, 0.4)
+    """
+    return (math.floor(t / h + 1e-9) + 1) * h
+
+
 class SampleAndHold:
     """Zero-order hold of another law with period h: u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h).
 
@@ -109,8 +120,7 @@ class SampleAndHold:
         """The input u(t) for the state x (the controller protocol)."""
         if t >= self._next - 1e-9 * self.h:
             self._held = self.inner(t, x)
-            while self._next <= t + 1e-9 * self.h:
-                self._next += self.h
+            self._next = next_instant(t, self.h)
             self.updated = True
         else:
             self.updated = False

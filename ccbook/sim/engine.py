@@ -17,6 +17,7 @@ import numpy as np
 
 from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
+from ccbook.limits import check_steps
 from ccbook.sim.disturbances import Zero
 from ccbook.validation import as_positive, as_vector
 
@@ -95,6 +96,13 @@ def simulate(
     -------
     Trajectory
 
+    Raises
+    ------
+    InvalidInput
+        Before any step: a bad x0, dt or t_final; more than ``ccbook.limits.MAX_STEPS`` steps, or
+        more than ``MAX_SAMPLES`` samples of a controller with a period ``h``; a controller or
+        disturbance whose output has the wrong size for the plant.
+
     Examples
     --------
     >>> import numpy as np
@@ -109,9 +117,14 @@ def simulate(
     t_final = as_positive("t_final", t_final)
     if method not in ("euler", "rk4"):
         raise InvalidInput("method", method, "must be 'euler' or 'rk4'")
+    check_steps(t_final, dt)
     steps = int(round(t_final / dt))
+    period = getattr(controller, "h", None)
+    if isinstance(period, float | int) and period > 0:
+        check_steps(t_final, float(period), "h")
     wfun = disturbance if disturbance is not None else Zero(getattr(plant, "q", 0))
     controller.reset()
+    _check_sizes(plant, controller, wfun, x)
     track_updates = hasattr(controller, "updated")
     has_signals = hasattr(controller, "signals")
     euler = method == "euler"
@@ -149,6 +162,29 @@ def simulate(
     signals = {name: np.array([s[name] for s in sig]) for name in (sig[0] if sig else {})}
     updates = np.array(ups) if track_updates else t_arr[:-1].copy()
     return Trajectory(t_arr, _stack(xs, n_rec), u_arr, w_arr, updates, signals, diverged)
+
+
+def _check_sizes(plant, controller, wfun, x) -> None:
+    """One trial evaluation at t = 0: the outputs fit the plant (the controller is reset after it)."""
+    u = _trial("controller", lambda: controller(0.0, x), getattr(plant, "p", None), len(x))
+    w = _trial("disturbance", lambda: wfun(0.0, x), getattr(plant, "q", None), len(x))
+    _trial("controller and disturbance", lambda: plant(0.0, x, u, w), len(x), len(x))
+    controller.reset()
+
+
+def _trial(name: str, call, size: int | None, n: int) -> tuple:
+    """``call()`` as a tuple of ``size`` values; ``InvalidInput`` naming ``name`` if it fails."""
+    try:
+        out = tuple(call())
+    except InvalidInput:
+        raise
+    except (TypeError, ValueError, IndexError, ArithmeticError) as exc:
+        raise InvalidInput(name, f"{type(exc).__name__}: {exc}", f"must fit the plant (n = {n})") from None
+    if size is not None and len(out) != size:
+        raise InvalidInput(
+            name, out, f"must return {size} value(s) for this plant (n = {n}), returned {len(out)}"
+        )
+    return out
 
 
 def _stack(rows: list[tuple], count: int) -> np.ndarray:

@@ -91,6 +91,10 @@ def _interactive_backend() -> bool:
     return "ipympl" in backend or backend == "widget"
 
 
+#: the status line's heading for each error kind: a value that is not admissible is not "infeasible"
+_ERROR_TITLES = {"bad_input": "Invalid input", "infeasible": "Infeasible"}
+
+
 class ExplorePanel:
     """An Explore panel for one case.
 

@@ -51,6 +51,7 @@ from ccbook.lmi.record import Design
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import design_record, interval_faces
 from ccbook.thesis.lemma6 import printed_lmis, stack
+from ccbook.validation import as_count, as_scalar
 
 __all__ = ["IntervalFeedbackDesign", "interval_faces"]
 
@@ -82,14 +83,14 @@ class IntervalFeedbackDesign:
     """
 
     def __init__(self, n: int, p: int, polytope: Polytope, *, form: str = "dissipation", theta: float = 0.9):
+        n, p = as_count("n", n), as_count("p", p)
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'dissipation' or 'thesis'")
-        if polytope.n != n:
-            raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
-        if not 0.0 < theta < 1.0:
+        if not isinstance(polytope, Polytope) or polytope.n != n:
+            raise InvalidInput("polytope", polytope, f"must be a Polytope in dimension {n}")
+        if not 0.0 < (theta := as_scalar("theta", theta)) < 1.0:
             raise InvalidInput("theta", theta, "must lie in (0, 1)")
-        self.n, self.p, self.form, self.theta = n, p, form, theta
-        self.polytope = polytope
+        self.n, self.p, self.form, self.theta, self.polytope = n, p, form, theta, polytope
         self.faces = interval_faces(polytope)
         m = 2 * n
         par = {

@@ -24,6 +24,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import linprog
 
+import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
@@ -232,7 +233,7 @@ class IsmDesign:
         if nu >= 1:
             raise InvalidInput("nu", nu, "must lie in (0, 1)")
         u_i, k = u_max, 0
-        while u_i > 1e-6 * u_max and k < 200:
+        while u_i > 1e-6 * u_max and k < limits.MAX_ALGORITHM_STEPS:
             k += 1
             try:
                 design = attempt(u_i)

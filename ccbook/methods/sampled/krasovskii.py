@@ -55,6 +55,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.limits import bisection_budget
 from ccbook.lmi.program import Lmi, LmiProgram, block, he
 
 __all__ = ["T_MIN", "margin_test", "lemma8_lmis", "lemma9_lmis", "largest_feasible"]
@@ -213,9 +214,9 @@ def largest_feasible(
         Stop when the bracket [passed, failed] is shorter than ``tol``. (The printed loop test
         ``h_b > 2εh_min`` never ends, since h_b ≥ h_min.)
     split : {"margin", "midpoint"}
-        Where to cut the bracket: at the midpoint (plain bisection), or where the straight line
-        through the margins at its ends crosses zero (false position, with the Illinois halving
-        and kept tol/2 inside the bracket). Both keep a bracket; "margin" needs fewer solves.
+        The midpoint (bisection) or where the line through the margins at the ends crosses zero
+        (false position with Illinois halving, tol/2 inside the bracket, and, after the midpoint's
+        count of cuts, a midpoint cut after any that does not halve it); "margin" needs fewer solves.
 
     Returns
     -------
@@ -226,9 +227,12 @@ def largest_feasible(
     ------
     InfeasibleDesign
         When the LMIs fail already at ``lo``.
+    InvalidInput
+        Before any solve, if ``tol`` needs more than ``MAX_BISECTION`` halvings (at most 3× as many tests).
     """
     if split not in ("margin", "midpoint"):
         raise InvalidInput("split", split, "must be 'margin' or 'midpoint'")
+    halvings = bisection_budget(lo, hi, tol)
     t_lo, best = test(lo)
     tests = 1
     if best is None:
@@ -241,9 +245,12 @@ def largest_feasible(
         tests += 1
         if found is not None:
             return hi, found, tests
-    while hi - lo > tol:
-        h = 0.5 * (lo + hi)
-        if split == "margin" and np.isfinite(t_hi) and t_lo > t_hi:
+    halve_next = False
+    for k in range(3 * halvings):
+        if hi - lo <= tol:
+            break
+        h, width = 0.5 * (lo + hi), hi - lo
+        if split == "margin" and not halve_next and np.isfinite(t_hi) and t_lo > t_hi:
             h = lo + (hi - lo) * t_lo / (t_lo - t_hi)
             h = min(max(h, lo + 0.5 * tol), hi - 0.5 * tol)
         t, found = test(h)
@@ -256,4 +263,5 @@ def largest_feasible(
             lo, t_lo, best = h, t, found
             t_hi = 0.5 * t_hi if side > 0 else t_hi
             side = 1
+        halve_next = k >= halvings and not halve_next and hi - lo > 0.5 * width
     return lo, best, tests
