@@ -76,6 +76,8 @@ _PUBLIC = {
     "ccbook.views.animation": ("robot_animation",),
     "ccbook.cases.umr_et": ("check_h_min", "check_tau_limits", "tracking_table"),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
+    "ccbook.views.tables": ("markdown_table",),
+    "ccbook.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
     "ccbook.falsify": ("falsify",),
