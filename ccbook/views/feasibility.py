@@ -15,10 +15,10 @@ import numpy as np
 from ccbook.errors import CcbookError
 from ccbook.views.status import STATES, number
 
-__all__ = ["INFEASIBLE", "NOT_CERTIFIED", "CERTIFIED", "feasibility_grid", "map_html", "nearest"]
+__all__ = ["INFEASIBLE", "NOT_CERTIFIED", "CERTIFIED", "FILL", "feasibility_grid", "map_html", "nearest"]
 
 INFEASIBLE, NOT_CERTIFIED, CERTIFIED = 0, 1, 2
-_FILL = {INFEASIBLE: "#f4a6a6", NOT_CERTIFIED: "#f3dd8c", CERTIFIED: "#b7e1a1"}
+FILL = {INFEASIBLE: "#f4a6a6", NOT_CERTIFIED: "#f3dd8c", CERTIFIED: "#b7e1a1"}
 
 
 def feasibility_grid(
@@ -77,13 +77,13 @@ def map_html(grid: np.ndarray, x: str, x_values, y: str, y_values, current: Mapp
     rows = []
     for i in range(len(y_values) - 1, -1, -1):
         cells = "".join(
-            f"<td style='background:{_FILL[int(grid[i, j])]};width:2.2em;text-align:center'>"
+            f"<td style='background:{FILL[int(grid[i, j])]};width:2.2em;text-align:center'>"
             f"{'★' if (i, j) == star else ''}</td>"
             for j in range(len(x_values))
         )
         rows.append(f"<tr><th style='font-weight:normal'>{number(y_values[i], 3)}</th>{cells}</tr>")
     legend = ", ".join(
-        f"<span style='background:{_FILL[k]}'>&nbsp;{STATES[s][0].lower()}&nbsp;</span>"
+        f"<span style='background:{FILL[k]}'>&nbsp;{STATES[s][0].lower()}&nbsp;</span>"
         for k, s in ((CERTIFIED, "certified"), (NOT_CERTIFIED, "not certified"), (INFEASIBLE, "infeasible"))
     )
     return (

@@ -6,15 +6,15 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
-from ccbook.views import plotting
+from ccbook.views.feasibility import CERTIFIED, FILL, INFEASIBLE, NOT_CERTIFIED
 
-__all__ = ["STATES", "plot_feasibility_map"]
+__all__ = ["plot_feasibility_map"]
 
-#: the three states of a cell, their codes and colours (also used by the Explore panels' status line)
-STATES = (
-    ("infeasible", 0, "#d9d9d9"),
-    ("solved, not certified", 1, "#f0a30a"),
-    ("certified", 2, plotting.ATTRACTIVE),
+#: the three states of a cell, their codes and the fill colours of the Explore panel's map
+_STATES = (
+    ("infeasible", INFEASIBLE, FILL[INFEASIBLE]),
+    ("solved, not certified", NOT_CERTIFIED, FILL[NOT_CERTIFIED]),
+    ("certified", CERTIFIED, FILL[CERTIFIED]),
 )
 
 
@@ -33,8 +33,8 @@ def plot_feasibility_map(ax, result, *, legend: bool = True):
     -------
     matplotlib.image.AxesImage
     """
-    code = np.where(result.certified, 2, np.where(result.feasible, 1, 0))
-    cmap = ListedColormap([colour for _, _, colour in STATES])
+    code = np.where(result.certified, CERTIFIED, np.where(result.feasible, NOT_CERTIFIED, INFEASIBLE))
+    cmap = ListedColormap([colour for _, _, colour in _STATES])
     norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5], cmap.N)
     xs, ys = np.asarray(result.xs, float), np.asarray(result.ys, float)
     image = ax.imshow(
@@ -50,7 +50,7 @@ def plot_feasibility_map(ax, result, *, legend: bool = True):
     ax.set_ylabel(result.y_key)
     ax.set_title(f"{result.case}: where designs exist")
     if legend:
-        handles = [Patch(color=colour, label=label) for label, _, colour in STATES]
+        handles = [Patch(color=colour, label=label) for label, _, colour in _STATES]
         ax.legend(handles=handles, loc="upper left", fontsize="small", framealpha=0.9)
     return image
 
