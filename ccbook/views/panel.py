@@ -12,17 +12,14 @@ The panel pattern (README, "Architecture"), the same for every case:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
   invalid input;
-- optionally (``case.explore_map``) a feasibility map over two parameters, computed on a button with a
-  progress bar, never as part of a slider move, and kept per setting.
+- optionally (``case.explore_map``) a feasibility map over two parameters, on a button, kept per setting.
 
-The figure is 8.4 in wide at 100 dpi (840 px, JupyterLab's output area with the file browser open) with a
-constrained layout. With ``%matplotlib widget`` (ipympl) the figure is a live canvas updated in place;
-with any other backend the panel falls back to re-displaying a PNG of the same figure in an Output widget.
+The figure is 8.4 in wide at 100 dpi (840 px) with a constrained layout: a live ipympl canvas updated in
+place under ``%matplotlib widget``, else a PNG re-displayed in an Output widget.
 """
 
 from __future__ import annotations
 
-import base64
 import io
 import time
 from typing import Any
@@ -34,6 +31,7 @@ from ccbook.errors import CcbookError, InvalidInput
 from ccbook.views.controls import Control, find_hint
 from ccbook.views.feasibility import feasibility_grid, map_html
 from ccbook.views.plotting import agg_figure
+from ccbook.views.snapshot import snapshot_html
 from ccbook.views.status import setting_text, state_of, status_html
 
 __all__ = [
@@ -288,18 +286,8 @@ class ExplorePanel:
         self.map_view.value = map_html(grid, spec["x"], spec["x_values"], spec["y"], spec["y_values"], values)
 
     def snapshot_html(self) -> str:
-        """The panel as static HTML: its status line and a PNG of the current drawing.
-
-        Front ends without a widget manager (nbconvert's HTML, ``python -m ccbook html``) show this
-        instead of the live panel.
-        """
-        buf = io.BytesIO()
-        self.fig.savefig(buf, format="png", dpi=80)
-        picture = base64.b64encode(buf.getvalue()).decode("ascii")
-        return (
-            f"<div class='ccbook-snapshot'><div>{self.status.value}</div>"
-            f"<img alt='Explore panel at its default setting' src='data:image/png;base64,{picture}'/></div>"
-        )
+        """The panel as static HTML (status line and a PNG of the drawing), see :func:`snapshot_html`."""
+        return snapshot_html(self.fig, self.status.value)
 
     def _repr_mimebundle_(self, **kwargs):
         bundle = dict(self.widget._repr_mimebundle_(**kwargs))

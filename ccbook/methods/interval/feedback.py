@@ -5,10 +5,9 @@ V(ẑ) = ẑᵀPẑ, P = X1⁻¹ diagonal, the gains are K_i = Y_iᵀ X1⁻¹ an
 
 Notes
 -----
-**Dissipation form** (``form="dissipation"``, the default here; the case's default is the certified
-design of :mod:`ccbook.methods.interval.certified`). For diagonal P, V(ẑ) = V(ẑ⁺) + V(ẑ⁻) and
-ẑ = ẑ⁺ − ẑ⁻, so the closed loop is ẑ_{k+1} = M1 ẑ⁺ + M2 ẑ⁻ + S̃1 d_k with
-M1 = Ā0 + 𝒢𝒜1 + B̄(K0 + K1), M2 = 𝒢𝒜2 − Ā0 + B̄(K2 − K0), S̃1 = I + B̄S1. The dissipation inequality
+**Dissipation form** (``form="dissipation"``). For diagonal P, V(ẑ) = V(ẑ⁺) + V(ẑ⁻) and ẑ = ẑ⁺ − ẑ⁻, so the
+closed loop is ẑ_{k+1} = M1 ẑ⁺ + M2 ẑ⁻ + S̃1 d_k with M1 = Ā0 + 𝒢𝒜1 + B̄(K0 + K1), M2 = 𝒢𝒜2 − Ā0 + B̄(K2 −
+K0), S̃1 = I + B̄S1. The dissipation inequality
 
     V(ẑ_{k+1}) − (1 − α) V(ẑ_k) ≤ d_kᵀ R0 d_k          for every ẑ_k and every d_k          (D)
 
