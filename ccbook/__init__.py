@@ -80,7 +80,8 @@ _PUBLIC = {
     "ccbook.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
-    "ccbook.falsify": ("falsify",),
+    "ccbook.falsification": ("falsify",),
+    "ccbook.sweeps": ("sweep", "SweepResult"),
     "ccbook.sim.batch": ("BatchModel",),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}

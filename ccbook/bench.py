@@ -153,12 +153,12 @@ def bench_case(name: str, runs: int = 20) -> dict:
 
 
 def bench_falsify(runs: int = 10_000, case: str = "pendulum") -> dict:
-    """One :func:`ccbook.falsify.falsify` call: ``runs`` runs of the case's default horizon (10 s).
+    """One :func:`ccbook.falsification.falsify` call: ``runs`` runs of the case's default horizon (10 s).
 
     Reports the wall time (target: 2 minutes for 10,000 pendulum runs), the runs per second and the
     violations found (none, for the certified default design).
     """
-    from ccbook.falsify import falsify
+    from ccbook.falsification import falsify
 
     report = falsify(case, runs=runs, seed=0)
     return {

@@ -78,7 +78,7 @@ def _cmd_design(args) -> int:
 
 
 def _cmd_falsify(args) -> int:
-    from ccbook.falsify import falsify
+    from ccbook.falsification import falsify
 
     case = get_case(args.case)
     report = falsify(case, args.runs, args.seed, params=overrides(args.set), replay=args.replay)

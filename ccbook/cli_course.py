@@ -1,6 +1,6 @@
 """The command line's commands for course use: ``sweep``, ``html`` and ``course``.
 
-``sweep`` writes a feasibility map (CSV and PNG, :mod:`ccbook.sweep`), ``html`` executes every notebook
+``sweep`` writes a feasibility map (CSV and PNG, :mod:`ccbook.sweeps`), ``html`` executes every notebook
 into static pages (:mod:`ccbook.export`), ``course`` builds an nbgrader course folder and autogrades
 submissions (:mod:`ccbook.course`). Each handler takes the parsed arguments and returns the exit status;
 errors are ccbook errors, turned into exit statuses by :func:`ccbook.cli.main`.
@@ -22,7 +22,7 @@ _NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
 def _cmd_sweep(args) -> int:
-    from ccbook.sweep import parse_axis, sweep
+    from ccbook.sweeps import parse_axis, sweep
     from ccbook.views.plotting import book_style, new_figure
     from ccbook.views.sweep import plot_feasibility_map
 

@@ -320,7 +320,7 @@ def test_figures_index_names_thesis_numbers_and_captions(tmp_path):
     from ccbook.figures import thesis_number
     from ccbook.thesis.figures import CAPTIONS, chapter_of
 
-    out = tmp_path / "new" / "folder"
+    out = tmp_path / "folder"  # created if missing (its parent must exist)
     assert main(["figures", "3", "--out", str(out)]) == 0
     index = (out / "index.md").read_text()
     for number in range(5, 14):

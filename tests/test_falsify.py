@@ -8,8 +8,8 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.falsify.runner import integrate
-from ccbook.falsify.scenarios import DIST_KINDS, START_KINDS, draw
+from ccbook.falsification.runner import integrate
+from ccbook.falsification.scenarios import DIST_KINDS, START_KINDS, draw
 
 #: a certified setting of et-example (the defaults are not certified: see test_et_example)
 ET_CERTIFIED = {

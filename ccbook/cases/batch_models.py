@@ -41,7 +41,7 @@ class BatchSaturated:
 
 
 def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsify`: ℰ(R), the vectorised pendulum (26) and the law (14).
+    """The hook of :mod:`ccbook.falsification`: ℰ(R), the vectorised pendulum (26) and the law (14).
 
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
     with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
@@ -95,7 +95,7 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
 
 
 def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -> BatchModel:
-    """The hook of :mod:`ccbook.falsify`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised (no w)."""
+    """The hook of :mod:`ccbook.falsification`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised (no w)."""
     R, u_max = design.matrices["R"], params["u_max"]
 
     def rhs(X, U, W, theta):
@@ -119,7 +119,7 @@ def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -
 
 
 def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsify`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised."""
+    """The hook of :mod:`ccbook.falsification`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised."""
     R, u_max = design.matrices["R"], params["u_max"]
     radius = design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
     edge = erosion_boundary(R, radius, 720)

@@ -5,26 +5,14 @@ on the boundary of the certified set, at x(0) and at extreme points of the set â
 drives them with disturbances at their bound (constant Â±, bang-bang, greedy worst case, sinusoids)
 and uncertain parameters at their extremes, steps them all together as arrays (runs, n) with the
 case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10, and counts
-the violations by kind (:mod:`ccbook.falsify.harness` states each tolerance). A case takes part by
+the violations by kind (:mod:`ccbook.falsification.harness` states each tolerance). A case takes part by
 implementing ``Case.falsify_model(params, design)``, which returns a
 :class:`ccbook.sim.batch.BatchModel` (see the :class:`ccbook.cases.base.Case` docstring).
 
 This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.
-The package itself is callable, ``ccbook.falsify(...)``, so the name means the same function whether
-it is reached as the subpackage or through the lazy public API.
+The function is public as ``ccbook.falsify``; the package has another name, so that the two never clash.
 """
 
-import sys
-import types
-
-from ccbook.falsify.harness import LIMIT, MAX_RUNS, SHRINK, TOLERANCES, falsify
+from ccbook.falsification.harness import LIMIT, MAX_RUNS, SHRINK, TOLERANCES, falsify
 
 __all__ = ["falsify", "TOLERANCES", "SHRINK", "LIMIT", "MAX_RUNS"]
-
-
-class _CallableModule(types.ModuleType):
-    def __call__(self, *args, **kwargs):
-        return falsify(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule

@@ -28,8 +28,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.falsify.runner import Outcome, integrate
-from ccbook.falsify.scenarios import draw
+from ccbook.falsification.runner import Outcome, integrate
+from ccbook.falsification.scenarios import draw
 
 __all__ = ["falsify", "TOLERANCES", "SHRINK", "LIMIT", "MAX_RUNS"]
 
@@ -147,7 +147,7 @@ def falsify(
     runs : int
         Number of runs (1 … 100 000), all stepped together as arrays (runs, n).
     seed : int
-        Run i draws its scenario from ``default_rng([seed, i])`` (:mod:`ccbook.falsify.scenarios`).
+        Run i draws its scenario from ``default_rng([seed, i])`` (:mod:`ccbook.falsification.scenarios`).
     params : mapping, optional
         Case parameters (overrides of the defaults, text or values).
     design : Design, optional

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.falsify.scenarios import Disturbance, Scenarios
+from ccbook.falsification.scenarios import Disturbance, Scenarios
 from ccbook.sim.batch import BatchModel
 
 __all__ = ["Outcome", "integrate", "MAX_WORK"]
