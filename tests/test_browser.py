@@ -86,7 +86,10 @@ def browser():
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
+    """JupyterLab serving a copy of the notebooks (it saves what it runs; the repository stays clean)."""
     port, token = _free_port(), secrets.token_hex(16)
+    served = tmp_path_factory.mktemp("served") / "notebooks"
+    shutil.copytree(ROOT / "notebooks", served)
     args = [
         "jupyter",
         "lab",
@@ -95,7 +98,7 @@ def lab(tmp_path_factory):
         "--ip=127.0.0.1",
         f"--port={port}",
         f"--IdentityProvider.token={token}",
-        f"--ServerApp.root_dir={ROOT / 'notebooks'}",
+        f"--ServerApp.root_dir={served}",
         "--LabApp.news_url=",
         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
     ]
@@ -140,7 +143,7 @@ def _set_readout(page, name, value):
     box.press("Enter")
 
 
-NOTEBOOKS = [("03_ism_linear.ipynb", "u_max", 5.5, 2.0)]
+NOTEBOOKS = [("03_ism_linear.ipynb", "u_max", 5.5, 2.0)]  # served from a copy: JupyterLab saves what it runs
 if (ROOT / "notebooks" / "07_umr_tracking.ipynb").exists():
     NOTEBOOKS.append(("07_umr_tracking.ipynb", "v_max", None, None))
 
