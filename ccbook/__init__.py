@@ -74,7 +74,7 @@ _PUBLIC = {
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.thesis.ch8": ("CH8",),
     "ccbook.views.animation": ("robot_animation",),
-    "ccbook.cases.umr_et": ("check_h_min", "check_tau_limits", "tracking_table"),
+    "ccbook.cases.umr_et": ("tracking_table",),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),

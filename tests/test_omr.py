@@ -244,17 +244,6 @@ def test_cli_falsify(capsys):
     assert out["case"] == "omr" and out["certified"] is True
 
 
-def test_exercise_checkers_test_a_property_of_the_answer(case):
-    from ccbook.cases.omr_exercises import check_fast_robot, check_largest_delta
-
-    params = case.parse({})
-    assert "not attempted" in check_largest_delta(case, params, None)
-    assert check_largest_delta(case, params, 0.053) == "correct"
-    assert check_largest_delta(case, params, 0.03).startswith("too small")
-    assert check_fast_robot(case, params, 4.0, alpha_xy=30.0) == "correct"
-    assert check_fast_robot(case, params, 3.0, alpha_xy=60.0) == "not certified: coriolis_bound"
-
-
 def test_decoupled_without_signals_gives_the_same_run(case, design):
     params = case.parse({"t_final": 1.0})
     quiet = case.controller(design, params, "ism", record=False)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ccbook import get_case
-from ccbook.cases.umr import check_dmax, check_share, check_start, run_table
+from ccbook.cases.umr import run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
@@ -135,18 +135,6 @@ def test_budget_failure_is_explained():
     case = get_case("umr-lemniscate")
     with pytest.raises(InfeasibleDesign, match="budget"):
         case.design(case.parse({"d_max": 0.3}))
-
-
-def test_exercise_checkers_test_the_answer():
-    case = get_case("umr-lemniscate")
-    assert check_share(case, 0.3)
-    assert not check_share(case, 0.95)
-    assert check_start(case, (1.0, -0.002, math.pi / 2 - 0.01))
-    assert not check_start(case, ch7.LEMNISCATE["pose0"])
-    # the largest d_max: where r_e = ((1 − 0.3)τ̄2 − κ − d_max √(v_max² + ω_max²)) / A_max reaches 0
-    tau2 = 0.7 - Lemniscate(0.15).bounds(45.0)["v_max"]
-    d_star = (0.7 * tau2 - 0.05) / math.hypot(0.7, 3.0)
-    assert check_dmax(case, d_star) and not check_dmax(case, d_star - 0.02)
 
 
 @pytest.mark.parametrize(

@@ -21,7 +21,6 @@ import numpy as np
 
 from ccbook.cases.base import Case, Param
 from ccbook.cases.umr_batch import umr_model
-from ccbook.errors import CcbookError
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
@@ -37,9 +36,6 @@ __all__ = [
     "UmrSine",
     "ExtremeSlip",
     "run_table",
-    "check_share",
-    "check_start",
-    "check_dmax",
 ]
 
 
@@ -263,31 +259,3 @@ class UmrSine(UmrCase):
     reference_class = Sine
     params = _params(SINE, (100.0, 1.1), (0.0, -0.002, math.atan2(0.3, 0.15) - 0.01))
     figure_names = ("fig38", "fig39", "fig40", "fig41")
-
-
-def check_share(case: UmrCase, share) -> bool:
-    """Exercise checker: the u0 share (s, s) gives a design that is certified at the default start."""
-    params = case.parse({"u0_share": (share, share)})
-    try:
-        return case.design(params).certified
-    except CcbookError:  # an infeasible share is a wrong answer, not an error of the checker
-        return False
-
-
-def check_start(case: UmrCase, pose0) -> bool:
-    """Exercise checker: the pose lies in the certified ℰ(R) of the default design (e(0)ᵀRe(0) ≤ 1)."""
-    params = case.parse({"pose0": tuple(pose0)})
-    return bool(case.design(params).checks["e0_in_safe_set"].passed)
-
-
-def check_dmax(case: UmrCase, d_max: float, tol: float = 0.005) -> bool:
-    """Exercise checker: a design exists at d_max − tol and none at d_max + tol (the largest d_max)."""
-
-    def exists(d):
-        try:
-            case.design(case.parse({"d_max": d}))
-            return True
-        except CcbookError:
-            return False
-
-    return exists(d_max - tol) and not exists(d_max + tol)

@@ -30,7 +30,7 @@ from ccbook.sim.error_feedback import ErrorFeedback
 from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
 from ccbook.views import umr_et as plots
 
-__all__ = ["UmrEt", "Slips", "tracking_table", "check_h_min", "check_tau_limits"]
+__all__ = ["UmrEt", "Slips", "tracking_table"]
 
 
 class Slips:
@@ -243,25 +243,3 @@ class UmrEt(Case):
         params = self.parse(params)
         result = result if result is not None else self.explore_compute(params)
         return plots.figures(self, result, params)
-
-
-def check_h_min(case: UmrEt, h_min: float) -> str:
-    """Exercise checker: the design is certified at ``h_min`` and no longer at 1.25·h_min (the boundary)."""
-    here = case.design(case.parse({"h_min": h_min}))
-    if not here.certified:
-        return f"not certified at h_min = {h_min:g}: " + ", ".join(here.failures())
-    beyond = case.design(case.parse({"h_min": 1.25 * h_min}))
-    if beyond.certified:
-        return f"still certified at 1.25·h_min = {1.25 * h_min:g}: the boundary lies further out"
-    return (
-        f"right: certified at {h_min:g} s, not at {1.25 * h_min:g} s (" + ", ".join(beyond.failures()) + ")"
-    )
-
-
-def check_tau_limits(tau, omega0: float = 0.15, v_max: float = 0.7, omega_max: float = 3.0) -> bool:
-    """Exercise checker: |τ| ≤ tau keeps |ω_d − τ1| ≤ ω_max and |v_d cos e1 − τ2| ≤ v_max along the lap."""
-    from ccbook.sim.unicycle import Lemniscate
-
-    s = Lemniscate(omega0).sample(np.linspace(0.0, 2 * np.pi / omega0, 4001))
-    t1, t2 = (float(v) for v in tau)
-    return bool(np.max(np.abs(s["omega"])) + t1 <= omega_max and np.max(s["v"]) + t2 <= v_max)
