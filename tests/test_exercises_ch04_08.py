@@ -17,7 +17,7 @@ OUT_OF_RANGE = [
     (ch04.smallest_bias, 6.0),
     (ch04.steady_width, -1.0),
     (ch06.largest_delta, 2.0),
-    (ch06.largest_amplitude, 6.0),
+    (ch06.largest_amplitude, 0.7),
     (ch06.fast_robot, (4.0, 500.0)),
     (ch06.rise_time, 1e3),
     (ch07.largest_share, 1.5),

@@ -34,8 +34,8 @@ def largest_delta(value, *, params: Mapping[str, Any] | None = None) -> Feedback
 
 
 def largest_amplitude(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
-    """Exercise 6.2: the largest reference amplitude A (to 1 %, in (0, 5]) with a certified design."""
-    number = number_in("6.2", value, 1e-6, 5.0, "A")
+    """Exercise 6.2: the largest reference amplitude A (to 1 %, in (0, 0.6]) with a certified design."""
+    number = number_in("6.2", value, 1e-6, 0.6, "A")
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
