@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.exercises import NOT_ATTEMPTED, ch04, ch06, ch07, ch08
+from ccbook.exercises import NOT_ATTEMPTED, ch04, ch05, ch06, ch07, ch08
 from ccbook.exercises._threshold import certified
 from ccbook.exercises.feedback import exists
 from ccbook.sim.unicycle import Lemniscate
@@ -16,6 +16,10 @@ OUT_OF_RANGE = [
     (ch04.tuning, (0.6, 40.0)),
     (ch04.smallest_bias, 6.0),
     (ch04.steady_width, -1.0),
+    (ch05.largest_w_max, 2.0),
+    (ch05.largest_rho, 0.1),
+    (ch05.faster_decay, (0.3, 3.0)),
+    (ch05.disturbance_reach, -1.0),
     (ch06.largest_delta, 2.0),
     (ch06.largest_amplitude, 0.7),
     (ch06.fast_robot, (4.0, 500.0)),
@@ -60,6 +64,37 @@ def test_chapter4_bias_and_width():
     assert ch04.steady_width(float(-np.linalg.solve(ip.width_matrix(), spread)[0]))
     only_a0 = float(-np.linalg.solve(ip.A0, spread)[0])
     assert "A₀ alone" in ch04.steady_width(only_a0).message
+
+
+@pytest.fixture(scope="module")
+def et_design():
+    case = get_case("et-example")
+    return case.design(case.parse({}))
+
+
+def test_chapter5_rho_and_the_reach(et_design):
+    case = get_case("et-example")
+    base = case.parse({})
+
+    def updates(rho):
+        return case.simulate(case.parse({**base, "rho": rho}), "event", et_design)[1]["updates"]
+
+    lo, hi = 0.5, 1.0
+    for _ in range(6):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if updates(mid) <= 100 else (lo, mid)
+    assert ch05.largest_rho(lo, design=et_design)
+    assert "smaller" in ch05.largest_rho(1.0, design=et_design).message  # the default sends more than 100
+    assert "larger" in ch05.largest_rho(0.5, design=et_design).message
+    R, ones = et_design.matrices["R"], np.ones(2)
+    assert ch05.disturbance_reach(float(np.sqrt(ones @ np.linalg.inv(R) @ ones)), design=et_design)
+    assert "R⁻¹" in ch05.disturbance_reach(float(np.sqrt(ones @ R @ ones)), design=et_design).message
+
+
+def test_chapter5_boundary_and_decay():
+    assert "smaller" in ch05.largest_w_max(0.4).message
+    assert ch05.faster_decay((0.4, 2.0))
+    assert "0.16" in ch05.faster_decay((0.5, 3.0)).message
 
 
 def test_chapter6_thresholds_and_the_fast_robot():
