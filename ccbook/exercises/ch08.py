@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases import get_case
+from ccbook.errors import CcbookError
 from ccbook.exercises._threshold import certified
 from ccbook.exercises.feedback import Feedback, number_in, vector_of
 from ccbook.sim.unicycle import Lemniscate
@@ -22,7 +23,8 @@ __all__ = ["largest_h_min", "wheel_safe", "speed_budget"]
 def largest_h_min(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 8.1: the largest h_min ∈ [10⁻⁴, 0.01] s (to within 5 %) with a certified design.
 
-    Property: certified at h_min = value and not at 1.05·value.
+    Property: certified at h_min = value, and at 1.05·value the check ``saturated_hold_covered`` fails
+    (a failure of Lemma 8 (72) alone, a local numerical gap near 1.1 ms, is not that boundary).
     """
     number = number_in("8.1", value, 1e-4, 0.01, "h_min")
     if isinstance(number, Feedback):
@@ -31,9 +33,21 @@ def largest_h_min(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     base = case.parse(dict(params or {}))
     if not certified(case, base, h_min=number):
         return Feedback("8.1", False, f"not certified at h_min = {number:g} s: the largest h_min is smaller")
-    if certified(case, base, h_min=1.05 * number):
+    try:
+        beyond = case.design(case.parse({**base, "h_min": 1.05 * number})).failures()
+    except CcbookError as exc:
+        beyond = [str(exc)]
+    if not beyond:
         return Feedback("8.1", False, f"still certified at 1.05·h_min = {1.05 * number:g} s: it is larger")
-    return Feedback("8.1", True, f"certified at {number:g} s, not at {1.05 * number:g} s")
+    if "saturated_hold_covered" not in beyond:
+        return Feedback(
+            "8.1",
+            False,
+            f"at 1.05·h_min only {', '.join(beyond)} fails: the saturated hold still holds, search higher",
+        )
+    return Feedback(
+        "8.1", True, f"certified at {number:g} s; at {1.05 * number:g} s the saturated hold fails"
+    )
 
 
 def _lap(omega0: float) -> dict:
