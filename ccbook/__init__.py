@@ -78,6 +78,7 @@ _PUBLIC = {
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
+    "ccbook.cases.custom": ("from_matrices",),
     "ccbook.falsify": ("falsify",),
     "ccbook.sim.batch": ("BatchModel",),
 }

@@ -4,6 +4,9 @@ A case bundles one example: its parameters (with defaults, meaning and admissibl
 design, its closed-loop simulations, its figures and the compute/render pair behind its Explore
 panel. Notebooks, the command line, the benchmark and the tests all use the same case objects.
 
+``from_matrices(method, A=..., B=..., ...)`` (:mod:`ccbook.cases.custom`) makes a chapter 2, 3 or 5
+case of a plant of your own (not registered: the command line knows the thesis's cases only).
+
 ``get_case(name)`` returns a fresh instance; a case keeps its compiled design problem on the
 instance, so re-solving with new slider values does not rebuild it, and two instances share nothing.
 """

@@ -19,7 +19,16 @@ from ccbook.methods.sampled.trigger import erosion_boundary
 from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
 from ccbook.sim.plants import EtExamplePlant
 
-__all__ = ["pendulum_model", "saturation_model", "et_model", "BatchSaturated"]
+__all__ = [
+    "pendulum_model",
+    "saturation_model",
+    "et_model",
+    "BatchSaturated",
+    "RhsPlant",
+    "batch_rhs",
+    "ism_law",
+    "linear_ism_model",
+]
 
 B_ET, D_ET = EtExamplePlant.B, EtExamplePlant.D
 
@@ -40,33 +49,91 @@ class BatchSaturated:
         return clip(X @ self.Kt, self.u_max)
 
 
+class RhsPlant:
+    """A user's right-hand side ``f(t, x, u, w)`` as a simulation plant (the plant protocol: ``n``)."""
+
+    def __init__(self, f, n: int):
+        self.f, self.n = f, int(n)
+
+    def __call__(self, t, x, u, w) -> tuple:
+        """f(t, x, u, w) as a tuple of floats."""
+        return tuple(float(v) for v in self.f(t, x, u, w))
+
+
+def batch_rhs(f, u_max):
+    """The vectorised ``rhs(X, U, W, theta)`` of a user's f(t, x, u, w): one call per run, σ(u) applied.
+
+    The batch engine passes no time; f is called at t = 0 (time-invariant plants only).
+    """
+
+    def rhs(X, U, W, theta):
+        Us = clip(U, u_max)
+        return np.array([f(0.0, tuple(x), tuple(u), tuple(w)) for x, u, w in zip(X, Us, W)], dtype=float)
+
+    return rhs
+
+
+def ism_law(case, params: Mapping[str, Any], design: Design):
+    """``law(runs)``: a fresh vectorised law (14) of an ISM design (``params["controller"]`` if ISM)."""
+    d = case.problem(params, design.form)
+    mode = params["controller"] if params["controller"].startswith("ism") else "ism"
+    gain, u0max = d.gain(design), design.scalars["u0max"]
+
+    def law(runs):
+        return BatchIsm(
+            design.matrices["K"],
+            d.G,
+            d.Abar,
+            Bbar=d.Bbar,
+            F=d.F,
+            r=params["r"],
+            u0max=u0max,
+            gain=gain,
+            dt=params["dt"],
+            mode=mode,
+            tau=params["tau"],
+        )
+
+    return law
+
+
+def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, A, B, C, D, f=None) -> BatchModel:
+    """The hook of :mod:`ccbook.falsify` for an ISM design of ẋ = Ax + Bσ(u) + Dw (or f), ẋ_r = r − Cx."""
+    R, r, u_max, n = design.matrices["R"], params["r"], params["u_max"], A.shape[0]
+    plant = batch_rhs(f, u_max) if f is not None else None
+
+    def rhs(Z, U, W, theta):
+        X = Z[:, :n]
+        dX = X @ A.T + clip(U, u_max) @ B.T + W @ D.T if plant is None else plant(X, U, W, theta)
+        return np.hstack([dX, r - X @ C.T])
+
+    return BatchModel(
+        name=case.name,
+        x0=np.asarray(params["z0"], float),
+        R=R,
+        starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
+        b=case.polytope(params).b,
+        u_max=np.array([u_max]),
+        D=np.vstack([D, np.zeros((C.shape[0], D.shape[1]))]),
+        w_max=params["w_bar"],
+        rhs=rhs,
+        controller=ism_law(case, params, design),
+        dt=params["dt"],
+        t_final=params["t_final"],
+        setting=dict(params),
+    )
+
+
 def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsify`: ℰ(R), the vectorised pendulum (26) and the law (14).
 
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
     with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
     """
-    d, plant = case.problem(params, design.form), case.plant(params)
-    mode = params["controller"] if params["controller"].startswith("ism") else "ism"
+    plant = case.plant(params)
     R, r, J, c, u_max = design.matrices["R"], params["r"], plant.J, plant.c, params["u_max"]
-    d1, d2 = plant.d1, plant.d2
-    gain, u0max, dt = d.gain(design), design.scalars["u0max"], params["dt"]
-
-    def law(runs):
-        K = design.matrices["K"]
-        return BatchIsm(
-            K,
-            d.G,
-            d.Abar,
-            Bbar=d.Bbar,
-            F=d.F,
-            r=r,
-            u0max=u0max,
-            gain=gain,
-            dt=dt,
-            mode=mode,
-            tau=params["tau"],
-        )
+    d1, d2, dt = plant.d1, plant.d2, params["dt"]
+    law = ism_law(case, params, design)
 
     def rhs(Z, U, W, theta):
         x1, w, out = Z[:, 0], W[:, 0], np.empty_like(Z)
@@ -94,8 +161,8 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
     )
 
 
-def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -> BatchModel:
-    """The hook of :mod:`ccbook.falsify`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised (no w)."""
+def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B, f=None) -> BatchModel:
+    """The hook of :mod:`ccbook.falsify`: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or f), vectorised (no w)."""
     R, u_max = design.matrices["R"], params["u_max"]
 
     def rhs(X, U, W, theta):
@@ -108,9 +175,9 @@ def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -
         starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
         b=case.polytope(params).b,
         u_max=np.array([u_max]),
-        D=np.zeros((2, 0)),
+        D=np.zeros((A.shape[0], 0)),
         w_max=0.0,
-        rhs=rhs,
+        rhs=rhs if f is None else batch_rhs(f, u_max),
         controller=lambda runs: BatchSaturated(design.matrices["K"], u_max),
         dt=params["dt"],
         t_final=params["t_final"],
@@ -118,8 +185,11 @@ def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B) -
     )
 
 
-def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsify`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised."""
+def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET, rhs=None) -> BatchModel:
+    """The hook of :mod:`ccbook.falsify`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised.
+
+    ``B``, ``D`` and the vectorised ``rhs(X, U, W, theta)`` default to the section 5.4 plant.
+    """
     R, u_max = design.matrices["R"], params["u_max"]
     radius = design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
     edge = erosion_boundary(R, radius, 720)
@@ -128,14 +198,14 @@ def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
         return pool[rng.integers(0, len(pool), count)]
 
-    def rhs(X, U, W, theta):
+    def section54(X, U, W, theta):
         x1, x2, w = X[:, 0], X[:, 1], W[:, 0]
         return np.column_stack([-x1 + (1.0 + x1) * x2 + w, (2.0 * x1 - 1.0) * x2 + U[:, 0] + w])
 
     def law(runs):
         K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
         h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
-        return BatchSwitched(K, K2, u_max, R=R, B=B_ET, rho=params["rho"], P=P, **h)
+        return BatchSwitched(K, K2, u_max, R=R, B=B, rho=params["rho"], P=P, **h)
 
     return BatchModel(
         name=case.name,
@@ -144,9 +214,9 @@ def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         starts=starts,
         b=case.polytope(params).b,
         u_max=np.array([u_max]),
-        D=D_ET,
+        D=D,
         w_max=params["w_max"],
-        rhs=rhs,
+        rhs=section54 if rhs is None else rhs,
         controller=law,
         dt=params["dt"],
         t_final=params["t_final"],

@@ -17,8 +17,8 @@ point (on the LPV box around its ℰ(R)), the valid Lemma 8 at its K and R, and 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -33,21 +33,42 @@ from ccbook.methods.sampled.trigger import erosion_boundary, excursion_radius, t
 from ccbook.methods.sampled.zoh import sampled_check
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
-__all__ = ["compile_lemmas", "chain"]
-
-B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
+__all__ = ["ChainPlant", "SECTION54", "compile_lemmas", "chain"]
 
 
-def compile_lemmas(form: str, x_bar, input_bound: bool = False) -> dict:
-    """The Lemma 7, 8 and 9 problems of a form and state box, compiled (keys ``lemma7/8/9``)."""
-    count = 4 if form == "valid" else 1
+@dataclass(frozen=True)
+class ChainPlant:
+    """The plant data of the chain: ẋ = (A0 + Σ α_j A_j) x + B u + D w, its LPV box model and a name.
+
+    ``lpv(box)`` returns an object with ``vertex_systems()`` (the matrices the decrease LMIs are
+    imposed at, ``count`` of them) valid on the box |x_i| ≤ box_i.
+    """
+
+    A0: np.ndarray
+    B: np.ndarray
+    D: np.ndarray
+    lpv: Callable
+    count: int
+    name: str
+
+
+SECTION54 = ChainPlant(
+    EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D, et_example_lpv, 4, "et-example"
+)
+
+
+def compile_lemmas(form: str, x_bar, input_bound: bool = False, plant: ChainPlant = SECTION54) -> dict:
+    """The Lemma 7, 8 and 9 problems of a form and state box, compiled (keys ``lemma7/8/9``, ``plant``)."""
+    count = plant.count if form == "valid" else 1
     bound = input_bound and form == "valid"
+    B, D = plant.B, plant.D
     return {
         "lemma7": Lemma7Design(
-            A0, B, D, polytope=Polytope.box(x_bar), vertices=count, form=form, input_bound=bound
+            plant.A0, B, D, polytope=Polytope.box(x_bar), vertices=count, form=form, input_bound=bound
         ),
         "lemma8": Lemma8Check(B, D, count, form=form),
         "lemma9": Lemma9Design(B, D, count, form=form),
+        "plant": plant,
     }
 
 
@@ -88,6 +109,7 @@ def _lemma7(objects, verts, model, *, p, box, form, solver):
             x0_ball=True,
         )
     ball_design = objects["lemma7 ball"]
+    B, D = obj.B, obj.D
     for _ in range(int(p.get("threshold_rounds", 0))):
         eps = excursion_radius(
             model.vertex_systems(),
@@ -120,16 +142,18 @@ def chain(
     ``valid_objects`` (the valid form's compiled lemmas) judge a printed-form chain by the valid
     conditions; without them a printed-form chain cannot be certified.
     """
+    pl = objects["plant"]
+    A0, B, D, n = pl.A0, pl.B, pl.D, pl.A0.shape[0]
     x_bar = np.asarray(p["x_bar"], dtype=float)
     box = p["lpv_scale"] * x_bar if form == "valid" else x_bar
-    model = et_example_lpv(box)
-    verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(2)]
+    model = pl.lpv(box)
+    verts = model.vertex_systems() if form == "valid" else [A0 + p["shift"] * np.eye(n)]
     l7 = _lemma7(objects, verts, model, p=p, box=box, form=form, solver=solver)
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
     l8 = objects["lemma8"].solve(
         verts, K, R, h_min=p["h_min"], kappa1=p["kappa1"], gamma2=p["gamma2"], w_max=p["w_max"], solver=solver
     )
-    model_p = et_example_lpv(np.sqrt(np.diag(X2)))
+    model_p = pl.lpv(np.sqrt(np.diag(X2)))
     verts9 = model_p.vertex_systems() if form == "valid" else verts
     l9 = objects["lemma9"].solve(
         verts9,
@@ -149,13 +173,13 @@ def chain(
         eps = excursion_radius(
             model.vertex_systems(), X1, B, D=D, u_max=p["u_max"], w_max=p["w_max"], h_min=p["h_min"]
         )
-        radius, Rs = eps, np.eye(2) / eps**2
+        radius, Rs = eps, np.eye(n) / eps**2
     else:
         eps = thesis_epsilon(A0, p["shift"], K, R=R, D=D, w_max=p["w_max"], h_min=p["h_min"])["epsilon"]
-        radius, Rs = np.sqrt(eps), np.eye(2) / eps
+        radius, Rs = np.sqrt(eps), np.eye(n) / eps
     edge = erosion_boundary(R, radius)
     x0_level = threshold_level(R, radius, p["x0"])
-    design = _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver)
+    design = _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver, pl.name)
     extra = {
         "x0_in_threshold_set": Check(
             "x0_in_threshold_set",
@@ -172,7 +196,7 @@ def chain(
     return out
 
 
-def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Design:
+def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver, name) -> Design:
     margins = {f"{d.name} {k}": m for d in (l7, l8, l9) for k, m in d.margins.items()}
     checks = dict(l7.checks)
     for lemma in (l8, l9):
@@ -202,7 +226,7 @@ def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Des
         "volume": l7.scalars["volume"],
     }
     return Design(
-        name="et-example",
+        name=name,
         form=form,
         matrices=mats,
         scalars=scalars,
@@ -217,6 +241,7 @@ def _combine(form, p, l7, l8, l9, check, eps, Rs, edge, x0_level, solver) -> Des
 
 def _valid_at_point(valid, l7, p, solver) -> dict[str, Check]:
     """A printed-form chain judged by the valid conditions (module notes)."""
+    B, D = SECTION54.B, SECTION54.D
     X1, K, R = l7.matrices["X1"], l7.matrices["K"], l7.matrices["R"]
     if valid is None:
         return {"valid form": Check("valid form", False, None, "not re-checked against the valid conditions")}

@@ -35,8 +35,6 @@ from ccbook.views import et_example as plots
 
 __all__ = ["EtExample"]
 
-B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
-
 
 class EtExample(Case):
     """Lemmas 7–9 and the switched sampled law (68) on the section 5.4 example."""
@@ -113,6 +111,8 @@ class EtExample(Case):
     controllers = ("switched", "event", "periodic")
     bench_settings = ({}, {"u_max": 2.1, "w_max": 0.29})
     bench_targets = {"lemma7_resolve_ms": 5.0, "lemma9_bisection_ms": 60.0, "cycle_ms": 150.0}
+    #: the plant data of the chain (:func:`ccbook.cases.custom.from_matrices` sets others on an instance)
+    chain_plant = et_chain.SECTION54
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 strictly inside the box; h_max above h_min."""
@@ -127,7 +127,7 @@ class EtExample(Case):
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
-        return et_chain.compile_lemmas(form, params["x_bar"], params["input_bound"])
+        return et_chain.compile_lemmas(form, params["x_bar"], params["input_bound"], self.chain_plant)
 
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
         """The state box and whether Lemma 7 imposes |Kx| ≤ u_max on ℰ(R)."""
@@ -156,7 +156,7 @@ class EtExample(Case):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
         name = self.check_controller(name)
         K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
-        trigger = Rule73(R, B, K, u_max=u_max, rho=params["rho"])
+        trigger = Rule73(R, self.chain_plant.B, K, u_max=u_max, rho=params["rho"])
         h_bar = design.scalars["h_bar"]
         if name == "event":
             return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
@@ -171,7 +171,7 @@ class EtExample(Case):
         if params["disturbance"] == "worst-case":
             if design is None:
                 raise InvalidInput("design", design, "the worst-case disturbance needs the design's R")
-            return WorstCase(D.T @ design.matrices["R"], w)
+            return WorstCase(self.chain_plant.D.T @ design.matrices["R"], w)
         return Sinusoid(0.5 * w, 3.0, 0.5 * w)
 
     def simulate(self, params, controller=None, design=None):
@@ -211,7 +211,7 @@ class EtExample(Case):
             f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
             f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
             f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
-            f"K = ({K[0]:.2f}, {K[1]:.2f}), K2 = ({K2[0]:.2f}, {K2[1]:.2f}), "
+            f"K = ({', '.join(f'{k:.2f}' for k in K)}), K2 = ({', '.join(f'{k:.2f}' for k in K2)}), "
             f"{'certified' if d.certified else 'NOT certified: ' + ', '.join(d.failures())}"
         )
 

@@ -131,6 +131,10 @@ class PendulumCase(PendulumViews, Case):
         x1 = params["x_bar"][0]
         return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
 
+    def delta_bar(self, params: Mapping[str, Any]) -> float:
+        """The design bound δ̄ = |δ_p| of the parametric uncertainty."""
+        return abs(params["delta_p"])
+
     def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
@@ -173,7 +177,7 @@ class PendulumCase(PendulumViews, Case):
         return problem.solve(
             params["u_max"],
             self.matched_bound(params, form),
-            abs(params["delta_p"]),
+            self.delta_bar(params),
             r=params["r"],
             alpha=params["alpha"],
             gamma=params["gamma"],

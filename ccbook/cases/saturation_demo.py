@@ -22,6 +22,7 @@ from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.saturation import SaturationDesign
+from ccbook.sim.batch import ellipsoid_boundary
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant
@@ -61,6 +62,10 @@ class SaturationDemo(Case):
     controllers = ("saturated", "sample-hold", "open-loop")
     forms = ("classical",)
     bench_settings = ({"u_max": 1.0}, {"u_max": 1.2})
+    #: the plant data (:func:`ccbook.cases.custom.from_matrices` sets others on an instance)
+    A, B = A, B
+    #: a simulated right-hand side f(t, x, u, w) replacing ẋ = Ax + Bσ(u) (None: the linear plant)
+    rhs = None
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 must lie strictly inside the state box."""
@@ -73,15 +78,17 @@ class SaturationDemo(Case):
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> SaturationDesign:
         """The compiled design of section 2.3 for this state box."""
-        return SaturationDesign(A, B, self.polytope(params), through_x0=True)
+        return SaturationDesign(self.A, self.B, self.polytope(params), through_x0=True)
 
     def solve_problem(self, problem, params, form, solver) -> Design:
         """Re-solve for u_max and x0."""
         return problem.solve(params["u_max"], params["x0"], solver)
 
-    def plant(self, params: Mapping[str, Any]) -> LinearPlant:
-        """The saturating linear plant."""
-        return LinearPlant(A, B, u_max=params["u_max"])
+    def plant(self, params: Mapping[str, Any]):
+        """The saturating linear plant (or ``rhs`` with the attribute ``n``, when set)."""
+        if self.rhs is not None:
+            return batch_models.RhsPlant(self.rhs, self.A.shape[0])
+        return LinearPlant(self.A, self.B, u_max=params["u_max"])
 
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """The named control law built from a design."""
@@ -95,12 +102,14 @@ class SaturationDemo(Case):
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.saturation_model`)."""
-        return batch_models.saturation_model(self, params, design, A=A, B=B)
+        return batch_models.saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
-        """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2)."""
-        ring = Ellipsoid(design.matrices["R"]).boundary(count + 1)
-        return ring[:-1]
+        """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2) (random ones if n > 2)."""
+        R = design.matrices["R"]
+        if R.shape[0] != 2:
+            return ellipsoid_boundary(R, np.random.default_rng(0), count)
+        return Ellipsoid(R).boundary(count + 1)[:-1]
 
     def simulate(self, params, controller=None, design=None):
         """Run from x0 and report the command line's metrics."""
@@ -158,7 +167,7 @@ class SaturationDemo(Case):
         ax_phase.autoscale_view()
         K = design.matrices["K"][0]
         return (
-            f"K = ({K[0]:.3f}, {K[1]:.3f}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
+            f"K = ({', '.join(f'{k:.3f}' for k in K)}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
             f"x0ᵀRx0 = {design.checks['x0_in_safe_set'].value:.3f}"
         )
 

@@ -9,8 +9,6 @@ from ccbook.views import plotting
 
 __all__ = ["PendulumViews"]
 
-_U_GRID = np.linspace(2.0, 10.0, 7)
-_W_GRID = np.linspace(0.0, 8.0, 7)
 _GREEN, _RED = "#b7e1a1", "#f4a6a6"
 _LABELS = {"ism": "ISM", "ism-continuous": "ISM_c", "linear": "u = Kz"}
 _STYLES = {
@@ -36,19 +34,20 @@ class PendulumViews:
         return {"design": design, "traj": traj, "params": dict(params)}
 
     def explore_summary(self, params) -> str:
-        """The feasibility map over (u_max, w̄) as a small HTML grid, the current setting starred."""
-        grid = self.feasibility_map(params, _U_GRID, _W_GRID)
-        j = int(np.argmin(np.abs(_U_GRID - params["u_max"])))
-        i = int(np.argmin(np.abs(_W_GRID - params["w_bar"])))
-        head = "".join(f"<th>{u:g}</th>" for u in _U_GRID)
+        """The feasibility map over (u_max, w̄) (7 × 7 over the sliders' ranges), the setting starred."""
+        u_grid, w_grid = (np.linspace(*self.param(k).slider[:2], 7) for k in ("u_max", "w_bar"))
+        grid = self.feasibility_map(params, u_grid, w_grid)
+        j = int(np.argmin(np.abs(u_grid - params["u_max"])))
+        i = int(np.argmin(np.abs(w_grid - params["w_bar"])))
+        head = "".join(f"<th>{u:g}</th>" for u in u_grid)
         rows = []
-        for k in range(_W_GRID.size - 1, -1, -1):
+        for k in range(w_grid.size - 1, -1, -1):
             cells = "".join(
                 f"<td style='background:{_GREEN if grid[k, m] else _RED};width:2.2em;text-align:center'>"
                 f"{'★' if (k, m) == (i, j) else ''}</td>"
-                for m in range(_U_GRID.size)
+                for m in range(u_grid.size)
             )
-            rows.append(f"<tr><th>{_W_GRID[k]:g}</th>{cells}</tr>")
+            rows.append(f"<tr><th>{w_grid[k]:g}</th>{cells}</tr>")
         return (
             "<div style='font-size:85%'>Designs exist (green) over w̄ (rows) × u_max (columns); "
             f"★ nearest to the current setting.<table><tr><th>w̄ \\ u_max</th>{head}</tr>{''.join(rows)}"
@@ -116,7 +115,7 @@ class PendulumViews:
         z0_level = design.checks["x0_in_safe_set"].value
         K = design.matrices["K"][0]
         return (
-            f"{design.form} form: K = ({K[0]:.2f}, {K[1]:.2f}, {K[2]:.2f}), u_Imax = {s['u_Imax']:.3f}, "
+            f"{design.form} form: K = ({', '.join(f'{k:.2f}' for k in K)}), u_Imax = {s['u_Imax']:.3f}, "
             f"u0max = {s['u0max']:.3f}, z(0)ᵀRz(0) = {z0_level:.3f}"
             + ("" if design.certified else "; NOT certified: " + ", ".join(design.failures()))
         )

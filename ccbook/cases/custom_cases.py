@@ -1,0 +1,163 @@
+"""The case classes behind :func:`ccbook.cases.custom.from_matrices`: the thesis's own, new plant data.
+
+Each class is the thesis's case class for the method with the plant-specific parts replaced: the
+plant data are instance attributes set by ``from_matrices`` (see :mod:`ccbook.cases.custom`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ccbook.cases import batch_models
+from ccbook.cases.base import Param
+from ccbook.cases.et_example import EtExample
+from ccbook.cases.pendulum import PendulumCase
+from ccbook.cases.saturation_demo import SaturationDemo
+from ccbook.errors import InvalidInput
+from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.sim.batch import clip
+from ccbook.sim.plants import LinearPlant
+
+__all__ = ["CustomSaturation", "CustomIsm", "CustomSampled", "Vertex", "case_params"]
+
+
+def _scaled(param: Param, default) -> Param:
+    """``param`` with a new default; its slider range scaled by default / old default (kept if 0)."""
+    slider = param.slider
+    if slider is not None and isinstance(default, float) and default > 0 and param.default:
+        f = default / float(param.default)
+        slider = tuple(float(f"{v * f:.3g}") for v in slider)
+    return replace(param, default=default, slider=slider)
+
+
+def case_params(base, values: dict, drop=()) -> tuple[Param, ...]:
+    """The parameters of ``base`` without ``drop``, the defaults in ``values`` validated and set."""
+    out = []
+    for p in base:
+        if p.name in drop:
+            continue
+        out.append(_scaled(p, p.convert(values[p.name])) if p.name in values else p)
+    return tuple(out)
+
+
+class Vertex:
+    """The LPV description of a linear plant: one vertex, A itself, on every box."""
+
+    def __init__(self, A):
+        self.A = A
+
+    def __call__(self, box):
+        """The description on ``box``: the same single vertex."""
+        return self
+
+    def vertex_systems(self):
+        """[A]."""
+        return [self.A]
+
+
+class _IsmPlant:
+    """z = (x, x_r): ẋ = Ax + Bσ(u) + Dw (or rhs), ẋ_r = r − Cx (the plant of (12))."""
+
+    def __init__(self, A, B, C, D, r, u_max, rhs=None):
+        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else batch_models.RhsPlant(rhs, A.shape[0])
+        self.C, self.r, self.nx, self.u_max = C, float(r), A.shape[0], float(u_max)
+        self.n = self.nx + C.shape[0]
+
+    def __call__(self, t, z, u, w) -> tuple:
+        x = z[: self.nx]
+        if not isinstance(self.x, LinearPlant):
+            u = tuple(min(max(v, -self.u_max), self.u_max) for v in u)
+        return (*self.x(t, x, u, w), *(self.r - float(c @ x) for c in self.C))
+
+
+class CustomSaturation(SaturationDemo):
+    """Chapter 2 on a plant of your own (:func:`from_matrices`)."""
+
+    chapter, title = 2, "Largest invariant ellipsoid of your saturated linear plant (section 2.3)"
+
+
+class CustomIsm(PendulumCase):
+    """Chapter 3 (Theorem 1) on a linear plant of your own (:func:`from_matrices`)."""
+
+    chapter, title = 3, "ISM + attractive ellipsoids on your linear plant (Theorem 1)"
+    forms = ("valid",)
+    rhs = None
+    bench_settings = ({},)
+
+    def plant(self, params):
+        """The plant of (12) with the integral state (linear unless ``rhs`` is set)."""
+        return _IsmPlant(self.A, self.B, self.C, self.D, params["r"], params["u_max"], self.rhs)
+
+    def validate(self, params) -> None:
+        """z(0) inside the box and |r| below the output's bound |C| x̄."""
+        if np.any(np.abs(params["z0"]) >= np.asarray(params["x_bar"])):
+            raise InvalidInput("z0", params["z0"], "must lie inside the constraints |z_i| < x_bar_i")
+        y_bar = float(np.abs(self.C[0]) @ np.asarray(params["x_bar"][: self.A.shape[0]]))
+        if abs(params["r"]) >= y_bar:
+            raise InvalidInput("r", params["r"], f"must lie inside the output's range |r| < {y_bar:.4g}")
+
+    def delta_bar(self, params) -> float:
+        """No parametric uncertainty: δ̄ = 0."""
+        return 0.0
+
+    def remainder(self, params, uncertain: bool = True) -> float:
+        """A linear plant has no linearisation error."""
+        return 0.0
+
+    def problem_key(self, params) -> tuple:
+        """The structural choices: G, stages, the z0 constraint, the box and ε."""
+        keys = ("G", "two_stage", "through_z0", "w_weight")
+        return (*(params[k] for k in keys), tuple(params["x_bar"]))
+
+    def build_problem(self, params, form: str) -> IsmDesign:
+        """The compiled Theorem 1 design of (A, B, C) with w entering through D."""
+        return IsmDesign(
+            self.A,
+            self.B,
+            self.C,
+            polytope=self.polytope(params),
+            G=params["G"],
+            form=form,
+            through_z0=params["through_z0"],
+            two_stage=params["two_stage"],
+            name=self.name,
+            D=np.vstack([self.D, np.zeros((self.C.shape[0], self.D.shape[1]))]),
+            disturbance_weight=params["w_weight"],
+        )
+
+    def falsify_model(self, params, design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.linear_ism_model`)."""
+        mats = {"A": self.A, "B": self.B, "C": self.C, "D": self.D}
+        return batch_models.linear_ism_model(self, params, design, f=self.rhs, **mats)
+
+
+class CustomSampled(EtExample):
+    """Chapter 5 (Lemmas 7–9, the switched law (68)) on a linear plant of your own (:func:`from_matrices`)."""
+
+    chapter, title = 5, "Event-triggered and periodic sampled control of your linear plant (Lemmas 7-9)"
+    forms = ("valid",)
+    rhs = None
+    bench_settings = ({},)
+
+    def plant(self, params):
+        """ẋ = Ax + Bu + Dw (or ``rhs``); the laws saturate u themselves."""
+        pl = self.chain_plant
+        if self.rhs is not None:
+            return batch_models.RhsPlant(self.rhs, pl.A0.shape[0])
+        return LinearPlant(self.A, pl.B, pl.D)
+
+    def falsify_model(self, params, design):
+        """The hook of :mod:`ccbook.falsify` (:func:`ccbook.cases.batch_models.et_model`, this plant)."""
+        A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, params["u_max"]
+
+        def linear(X, U, W, theta):
+            return X @ A.T + clip(U, u_max) @ B.T + W @ D.T
+
+        rhs = linear if self.rhs is None else batch_models.batch_rhs(self.rhs, u_max)
+        return batch_models.et_model(self, params, design, B=B, D=D, rhs=rhs)
+
+    def bench_extra(self, settings, runs: int) -> dict[str, float]:
+        """No case-specific speed figures."""
+        return {}
