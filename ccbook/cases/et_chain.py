@@ -52,9 +52,7 @@ class ChainPlant:
     name: str
 
 
-SECTION54 = ChainPlant(
-    EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D, et_example_lpv, 4, "et-example"
-)
+SECTION54 = ChainPlant(EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D, et_example_lpv, 4, "et-example")
 
 
 def compile_lemmas(form: str, x_bar, input_bound: bool = False, plant: ChainPlant = SECTION54) -> dict:
