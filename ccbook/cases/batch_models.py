@@ -50,13 +50,19 @@ class BatchSaturated:
 
 
 class RhsPlant:
-    """A user's right-hand side ``f(t, x, u, w)`` as a simulation plant (the plant protocol: ``n``)."""
+    """A user's right-hand side ``f(t, x, u, w)`` as a simulation plant (the plant protocol: ``n``).
 
-    def __init__(self, f, n: int):
-        self.f, self.n = f, int(n)
+    With ``u_max`` the input is saturated, |u_j| ≤ u_max, before f sees it (as in :class:`LinearPlant`).
+    """
+
+    def __init__(self, f, n: int, u_max: float | None = None):
+        self.f, self.n, self.u_max = f, int(n), u_max
 
     def __call__(self, t, x, u, w) -> tuple:
-        """f(t, x, u, w) as a tuple of floats."""
+        """f(t, x, σ(u), w) as a tuple of floats."""
+        m = self.u_max
+        if m is not None:
+            u = tuple(m if v > m else (-m if v < -m else v) for v in u)
         return tuple(float(v) for v in self.f(t, x, u, w))
 
 

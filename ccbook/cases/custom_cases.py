@@ -61,14 +61,13 @@ class _IsmPlant:
     """z = (x, x_r): ẋ = Ax + Bσ(u) + Dw (or rhs), ẋ_r = r − Cx (the plant of (12))."""
 
     def __init__(self, A, B, C, D, r, u_max, rhs=None):
-        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else batch_models.RhsPlant(rhs, A.shape[0])
-        self.C, self.r, self.nx, self.u_max = C, float(r), A.shape[0], float(u_max)
-        self.n = self.nx + C.shape[0]
+        n = A.shape[0]
+        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else batch_models.RhsPlant(rhs, n, u_max)
+        self.C, self.r, self.nx = C, float(r), n
+        self.n = n + C.shape[0]
 
     def __call__(self, t, z, u, w) -> tuple:
         x = z[: self.nx]
-        if not isinstance(self.x, LinearPlant):
-            u = tuple(min(max(v, -self.u_max), self.u_max) for v in u)
         return (*self.x(t, x, u, w), *(self.r - float(c @ x) for c in self.C))
 
 
@@ -145,7 +144,7 @@ class CustomSampled(EtExample):
         """ẋ = Ax + Bu + Dw (or ``rhs``); the laws saturate u themselves."""
         pl = self.chain_plant
         if self.rhs is not None:
-            return batch_models.RhsPlant(self.rhs, pl.A0.shape[0])
+            return batch_models.RhsPlant(self.rhs, pl.A0.shape[0], params["u_max"])
         return LinearPlant(self.A, pl.B, pl.D)
 
     def falsify_model(self, params, design):

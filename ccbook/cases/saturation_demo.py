@@ -87,7 +87,7 @@ class SaturationDemo(Case):
     def plant(self, params: Mapping[str, Any]):
         """The saturating linear plant (or ``rhs`` with the attribute ``n``, when set)."""
         if self.rhs is not None:
-            return batch_models.RhsPlant(self.rhs, self.A.shape[0])
+            return batch_models.RhsPlant(self.rhs, self.A.shape[0], params["u_max"])
         return LinearPlant(self.A, self.B, u_max=params["u_max"])
 
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
