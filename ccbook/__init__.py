@@ -82,6 +82,7 @@ _PUBLIC = {
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
     "ccbook.falsification": ("falsify",),
     "ccbook.sweeps": ("sweep", "SweepResult"),
+    "ccbook.cases.custom": ("from_matrices",),
     "ccbook.sim.batch": ("BatchModel",),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}

@@ -113,7 +113,7 @@ class PendulumViews:
         z0_level = design.checks["x0_in_safe_set"].value
         K = design.matrices["K"][0]
         return (
-            f"{design.form} form: K = ({K[0]:.2f}, {K[1]:.2f}, {K[2]:.2f}), u_Imax = {s['u_Imax']:.3f}, "
+            f"{design.form} form: K = ({', '.join(f'{k:.2f}' for k in K)}), u_Imax = {s['u_Imax']:.3f}, "
             f"u0max = {s['u0max']:.3f}, z(0)ᵀRz(0) = {z0_level:.3f}"
         )
 
