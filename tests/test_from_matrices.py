@@ -58,7 +58,8 @@ def test_defaults_and_sliders_follow_the_arguments():
     lo, hi, _ = case.param("u_max").slider
     assert lo < 6.0 < hi
     assert "delta_p" not in [q.name for q in case.params] and case.forms == ("valid",)
-    assert case.explore_summary(p).count(">★</td>") == 1
+    grid = case.explore_map
+    assert grid["x"] == "u_max" and grid["x_values"][0] == lo and grid["x_values"][-1] == hi
 
 
 def test_a_given_rhs_is_what_is_simulated():

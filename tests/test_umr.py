@@ -190,7 +190,7 @@ def test_falsify_hook_reproduces_the_engine_run():
     model = case.falsify_model(p, design)
     assert model.level(model.x0[None])[0] == pytest.approx(design.checks["e0_in_safe_set"].value)
     X = model.x0[None].copy()
-    law = model.controller(1)
+    law = model.controller(1, p["dt"])
     law.reset(X)
     slip = case.disturbance(p)
     steps = int(round(p["t_final"] / p["dt"]))

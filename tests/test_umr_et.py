@@ -128,7 +128,7 @@ def test_printed_reference_bounds_are_those_of_omega0_0_2():
     [("v_max", 0.0), ("v_max", 0.3), ("d_max", 1.0), ("x_max", 1.0), ("omega_max", 0.5), ("dt", 0.005)],
 )
 def test_bad_input(case, key, value):
-    with pytest.raises(InvalidInput, match=key if key != "x_max" else "workspace"):
+    with pytest.raises(InvalidInput, match=key):
         case.parse({key: value})
 
 

@@ -178,6 +178,14 @@ def _ism(A, B, C, D, box, x0, w_bar, r, xr_bar, values) -> CustomIsm:
             for p in case.params
         )
     case.A, case.B, case.C, case.D = A, B, C, D
+    u_lo, u_hi, _ = case.param("u_max").slider
+    w_lo, w_hi, _ = case.param("w_bar").slider
+    case.explore_map = {
+        "x": "u_max",
+        "x_values": tuple(float(v) for v in np.linspace(u_lo, u_hi, 7)),
+        "y": "w_bar",
+        "y_values": tuple(float(v) for v in np.linspace(w_lo, w_hi, 7)),
+    }
     return case
 
 

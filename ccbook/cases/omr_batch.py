@@ -118,11 +118,11 @@ def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
         out[:, 9] = 1.0
         return out
 
-    def law(runs):
+    def law(runs, step):
         return BatchDecoupled(
             [BatchIsm(v["K"], v["G"], v["Abar"], Bbar=v["Bbar"], F=v["F"], r=0.0, u0max=v["u0max"],
-                      gain=v["gain"], dt=dt, mode=mode, tau=params["tau"]) for v in laws],
-            dt,
+                      gain=v["gain"], dt=step, mode=mode, tau=params["tau"]) for v in laws],
+            step,
         )  # fmt: skip
 
     Rs = [design.matrices[f"R_{g}"] for g in _GROUPS]

@@ -80,7 +80,9 @@ class SaturationDemo(Case):
 
     def build_problem(self, params: Mapping[str, Any], form: str) -> SaturationDesign:
         """The compiled design of section 2.3 for this state box."""
-        return SaturationDesign(self.A, self.B, self.polytope(params), through_x0=True)
+        problem = SaturationDesign(self.A, self.B, self.polytope(params), through_x0=True)
+        problem.name = self.name  # its designs carry the case's name (a custom plant's are its own)
+        return problem
 
     def solve_problem(self, problem, params, form, solver) -> Design:
         """Re-solve for u_max and x0."""

@@ -124,6 +124,8 @@ class UmrCase(UmrViews, Case):
     """The unicycle tracking of section 7.5 for one reference (set by the subclasses)."""
 
     chapter = 7
+    #: the name Theorem 4's designs carry, for both references
+    design_names = ("umr",)
     forms = ("valid", "thesis")
     controllers = MODES
     printed: dict = {}

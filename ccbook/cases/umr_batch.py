@@ -49,7 +49,7 @@ def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     mode = params["controller"]
     K = case.printed["K"] if params["gains"] == "printed" else design.matrices["K"]
 
-    def law(runs):
+    def law(runs, step):  # the unit-vector law has no integral state
         return BatchTrackingIsm(
             ref,
             K,

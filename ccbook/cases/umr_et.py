@@ -66,7 +66,7 @@ class UmrEt(Case):
               choices=("valid", "thesis"), toggle=True),
         Param("h_min", 0.001, "minimum inter-update time [s] (thesis: 0.001)", low=0.0,
               slider=(0.001, 0.02, 0.001)),
-        Param("omega0", 0.15, "reference speed ω0 of the lemniscate [rad/s]", low=0.0,
+        Param("omega0", 0.15, "reference speed ω0 of the lemniscate [rad/s]", low=1e-3, closed=True,
               slider=(0.08, 0.2, 0.01)),
         Param("v_max", 0.7, "wheel limit |v| ≤ v_max [m/s]", low=0.0, slider=(0.5, 1.2, 0.05)),
         Param("omega_max", 3.0, "wheel limit |ω| ≤ ω_max [rad/s]", low=0.0, slider=(2.0, 4.0, 0.1)),
@@ -110,7 +110,16 @@ class UmrEt(Case):
             raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
         if params["dt"] > params["h_min"] * (1 + 1e-9):
             raise InvalidInput("dt", params["dt"], f"must not exceed h_min = {params['h_min']:g}")
-        ch.setting(params, "valid")
+        try:
+            ch.setting(params, "valid")
+        except InvalidInput as exc:  # name the case's parameters, not the derived quantity
+            keys = {"workspace": "x_max/y_max", "v_d_range": "omega0"}.get(exc.argument)
+            if keys is None:
+                raise
+            values = tuple(params[k] for k in keys.split("/"))
+            raise InvalidInput(
+                keys, values[0] if len(values) == 1 else values, exc.problem, hint=exc.hint
+            ) from None
 
     def polytope(self, params: Mapping[str, Any]) -> Polytope:
         """The workspace as a polytope in the pose (x, y, θ) (θ free)."""

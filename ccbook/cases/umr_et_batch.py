@@ -59,7 +59,7 @@ def umr_et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
             [-om * W[:, 0] + tau1, rot * e3 - v * W[:, 1] + tau2, -rot * e2 + vd * np.sin(e1)]
         )
 
-    def law(runs):
+    def law(runs, step):  # the sampler holds by time, not by step
         h = {"h_min": params["h_min"], "h_bar": sc["h_bar"]}
         return BatchSwitched(m["K"], m["K2"], lim, R=m["R"], B=B, rho=params["rho"], P=m["P"], **h)
 
