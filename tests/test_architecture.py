@@ -42,3 +42,12 @@ def test_modules_stay_small():
         if (n := len(p.read_text().splitlines())) > 300
     }
     assert not long, f"modules over 300 lines: {long}"
+
+
+def test_readme_lists_every_public_name():
+    import ccbook
+
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("## Public imports") : text.index("## Repository layout")]
+    missing = [name for name in ccbook.__all__ if f"`{name}`" not in section]
+    assert not missing, f"README's Public imports lacks {missing}"
