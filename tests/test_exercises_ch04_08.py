@@ -48,7 +48,16 @@ def test_chapter4_smallest_h_is_a_threshold_on_the_grid():
         mid = (lo + hi) // 2
         lo, hi = (lo, mid) if exists(case, {**base, "h": mid * 1e-3}) else (mid, hi)
     assert ch04.smallest_h(hi * 1e-3)
-    assert "smaller" in ch04.smallest_h((hi + 5) * 1e-3).message
+    # Lemma 6's feasibility is not monotone in h: take a larger h whose lower neighbour also has a design
+    above = next(
+        k
+        for k in range(hi + 2, hi + 60)
+        if exists(case, {**base, "h": k * 1e-3}) and exists(case, {**base, "h": (k - 1) * 1e-3})
+    )
+    assert "smaller" in ch04.smallest_h(above * 1e-3).message
+    gap = next((k for k in range(hi + 1, hi + 60) if not exists(case, {**base, "h": k * 1e-3})), None)
+    if gap is not None:
+        assert "no design" in ch04.smallest_h(gap * 1e-3).message
     assert "multiple" in ch04.smallest_h(hi * 1e-3 + 5e-4).message
 
 

@@ -31,7 +31,8 @@ def _case(params: Mapping[str, Any] | None):
 def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 4.1: the smallest h (a multiple of 10⁻³ in (0, 0.5]) with a dissipation-form design.
 
-    Property: at the case's α and μ, the form ``"dissipation"`` has a design at h and none at h − 10⁻³.
+    Property: at the case's α and μ, the form ``"dissipation"`` has a design at h and none at h − 10⁻³,
+    nor at any multiple of 0.01 below h (the feasibility of Lemma 6 in h is not monotone).
     """
     number = number_in("4.1", value, 1e-3, 0.5, "h")
     if isinstance(number, Feedback):
@@ -43,9 +44,24 @@ def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     here = exists(case, {**base, "form": "dissipation", "h": steps * 1e-3})
     below = steps > 1 and exists(case, {**base, "form": "dissipation", "h": (steps - 1) * 1e-3})
     if here and not below:
-        return Feedback("4.1", True, f"a design exists at h = {number:.3f} and none at {number - 1e-3:.3f}")
+        # feasibility in h is not monotone: no multiple of 0.01 below the answer may have a design either
+        lower = next(
+            (
+                k
+                for k in range(10, steps - 1, 10)
+                if exists(case, {**base, "form": "dissipation", "h": k * 1e-3})
+            ),
+            None,
+        )
+        if lower is not None:
+            return Feedback(
+                "4.1", False, f"a design also exists at h = {lower * 1e-3:.3f}, below {number:.3f}"
+            )
+        return Feedback(
+            "4.1", True, f"a design exists at h = {number:.3f} and none at {number - 1e-3:.3f} or below"
+        )
     if not here:
-        return Feedback("4.1", False, f"no design at h = {number:.3f}: the smallest h is larger")
+        return Feedback("4.1", False, f"no design at h = {number:.3f}")
     return Feedback(
         "4.1", False, f"a design still exists at h = {number - 1e-3:.3f}: the smallest h is smaller"
     )
