@@ -13,7 +13,7 @@ import numpy as np
 
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.exercises.feedback import Feedback, exists, number_in, vector_of
+from ccbook.exercises.feedback import Feedback, number_in, smallest_with_design, vector_of
 from ccbook.sim.controllers import dead_zone
 
 __all__ = ["smallest_u_max", "outside_start", "sector_counterexample", "projection_bound"]
@@ -33,13 +33,7 @@ def smallest_u_max(value, *, params: Mapping[str, Any] | None = None) -> Feedbac
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    above = exists(case, {**base, "u_max": 1.01 * number})
-    below = exists(case, {**base, "u_max": 0.99 * number})
-    if above and not below:
-        return Feedback("2.1", True, f"a design exists at 1.01·{number:.4g} and none at 0.99·{number:.4g}")
-    if not above:
-        return Feedback("2.1", False, f"no design exists even at 1.01·{number:.4g}: the threshold is larger")
-    return Feedback("2.1", False, f"a design still exists at 0.99·{number:.4g}: the threshold is smaller")
+    return smallest_with_design("2.1", case, base, "u_max", number, unit="")
 
 
 def outside_start(x, *, params: Mapping[str, Any] | None = None) -> Feedback:

@@ -12,7 +12,7 @@ import numpy as np
 
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.exercises.feedback import Feedback, exists, number_in
+from ccbook.exercises.feedback import Feedback, number_in, smallest_with_design
 
 __all__ = ["smallest_u_max", "tau_for_pinv", "unmatched_d1", "norm_bound"]
 
@@ -31,15 +31,7 @@ def smallest_u_max(value, *, params: Mapping[str, Any] | None = None) -> Feedbac
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    above = exists(case, {**base, "u_max": 1.01 * number})
-    below = exists(case, {**base, "u_max": 0.99 * number})
-    if above and not below:
-        return Feedback(
-            "3.1", True, f"a design exists at 1.01·{number:.4g} N·m and none at 0.99·{number:.4g}"
-        )
-    if not above:
-        return Feedback("3.1", False, f"no design even at 1.01·{number:.4g} N·m: the threshold is larger")
-    return Feedback("3.1", False, f"a design still exists at 0.99·{number:.4g} N·m: the threshold is smaller")
+    return smallest_with_design("3.1", case, base, "u_max", number, unit=" N·m")
 
 
 def tau_for_pinv(value, *, params: Mapping[str, Any] | None = None) -> Feedback:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of", "exists"]
+__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of", "exists", "smallest_with_design"]
 
 NOT_ATTEMPTED = "not attempted yet: replace the None in the answer cell"
 
@@ -93,3 +93,21 @@ def exists(case, params, *, retries: int = 2) -> bool:
                 return False
             values = {k: (v * (1 + 1e-9) if isinstance(v, float) else v) for k, v in values.items()}
     return False
+
+
+def smallest_with_design(exercise: str, case, params, key: str, value: float, *, unit: str = "") -> Feedback:
+    """Feedback on ``value`` as the smallest ``key`` (to 1 %) at which ``case`` has a design.
+
+    Property: a design exists at 1.01·value and none at 0.99·value (see :func:`exists`).
+    """
+    above = exists(case, {**params, key: 1.01 * value})
+    below = exists(case, {**params, key: 0.99 * value})
+    if above and not below:
+        return Feedback(
+            exercise, True, f"a design exists at 1.01·{value:.4g}{unit} and none at 0.99·{value:.4g}"
+        )
+    if not above:
+        return Feedback(exercise, False, f"no design even at 1.01·{value:.4g}{unit}: the threshold is larger")
+    return Feedback(
+        exercise, False, f"a design still exists at 0.99·{value:.4g}{unit}: the threshold is smaller"
+    )
