@@ -10,21 +10,10 @@ from ccbook.lmi.program import recheck
 from ccbook.methods.interval.controller import feedback_law
 from ccbook.methods.interval.feedback import IntervalFeedbackDesign
 from ccbook.methods.interval.safe_set import orthant_gains
+from ccbook.thesis.ch4 import LEMMA6
 
-# The printed solution of section 4.4 (h = 0.2, gamma = 1e2, alpha = 1e4)
-PRINTED = {
-    "P": [0.1778, 0.1211, 0.2446, 0.2565],
-    "q0": [0.0059, 0.0019, 0.0086, 0.0074],
-    "q1": [-0.0630, -0.0642, -0.0871, -0.0772],
-    "q2": [-0.0862, -0.0769, -0.0602, -0.0621],
-    "r0": [4017.5, 4125.8, 3937.8, 3840.2],
-    "r1": [0.0894, 0.0737, 0.0431, 0.0541],
-    "r2": [0.2254, 0.1771, 0.1173, 0.0891],
-    "K0": [-0.206, -1.5403, -0.2802, -3.0885],
-    "K1": [0.0004, 0, -0.1880, -0.0082],
-    "K2": [0.0938, 0.0069, 0.0015, 0.0016],
-    "S1": [0.0102, 0.0678, 0.0216, 0.1717],
-}
+# The printed solution of section 4.4 (h = 0.2, gamma = 1e2, alpha = 1e4), from ccbook.thesis
+PRINTED = LEMMA6
 
 
 @pytest.fixture(scope="module")
