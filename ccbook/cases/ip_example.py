@@ -129,6 +129,12 @@ class IpExample(Case):
         law = self.controller(design, params, "switched")
         return with_handover(design, law, interval_faces(self.polytope(params)), max_steps=HANDOVER_STEPS)
 
+    def falsify_model(self, params: Mapping[str, Any], design):
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.ip_batch.ip_model`)."""
+        from ccbook.cases.ip_batch import ip_model
+
+        return ip_model(self, params, design)
+
     def mpc(self, params) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M, box))."""
         key = ("mpc", int(params["N"]), params["W"], params["H"], params["M"], tuple(params["x_bar"]))

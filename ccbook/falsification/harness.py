@@ -6,7 +6,9 @@ Tolerances (``TOLERANCES``): a run violates
 - ``state``      when max_i b_i x exceeds 1 + 1e-9 (a state constraint);
 - ``input``      when max_j |u_j|/u_max,j exceeds 1 + 1e-9 (the commanded input, before any actuator);
 - ``h_min``      when two updates of a sampled law are closer than h_min(1 − 1e-9);
-- ``diverged``   when the state blew up.
+- ``diverged``   when the state blew up;
+- a model's further ``checks`` (e.g. ``enclosure`` of chapter 4) when their value exceeds 1 + 1e-9
+  (``CHECK_TOLERANCE``); they are not refined (the model states them for its own integration).
 
 A fixed-step simulation of a certificate can overshoot a level set by O(dt) per step, above all under
 the discontinuous ISM sign law. Before an excess is called integration error, the run is repeated at
@@ -31,9 +33,10 @@ from ccbook.errors import InvalidInput
 from ccbook.falsification.runner import Outcome, integrate
 from ccbook.falsification.scenarios import draw
 
-__all__ = ["falsify", "TOLERANCES", "SHRINK", "LIMIT", "MAX_RUNS"]
+__all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS"]
 
 TOLERANCES = {"level": 1e-9, "state": 1e-9, "input": 1e-9, "h_min": 1e-9}
+CHECK_TOLERANCE = 1e-9
 SHRINK = 0.5
 LIMIT = 0.05
 MAX_RUNS = 100_000
@@ -48,13 +51,14 @@ def _excess(model, out: Outcome) -> dict[str, np.ndarray]:
         "input": out.input - 1.0,
         "diverged": np.where(out.diverged, np.inf, -np.inf),
     }
+    ex.update({kind: value - 1.0 for kind, value in out.extra.items()})
     if model.h_min is not None:
         ex["h_min"] = np.where(np.isfinite(out.gap), 1.0 - out.gap / model.h_min, -np.inf)
     return ex
 
 
 def _violations(ex: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-    return {k: v > TOLERANCES.get(k, 0.0) for k, v in ex.items()}
+    return {k: v > TOLERANCES.get(k, CHECK_TOLERANCE) for k, v in ex.items()}
 
 
 def _refine(model, sc, rows, method, viol, out):
@@ -93,7 +97,7 @@ def _parse_replay(replay: str) -> tuple[int, int]:
 
 def _summary(model, sc, ex, viol, shrink, label) -> dict[str, Any]:
     counts, integration, worst, violating = {}, {}, {}, {}
-    for kind in _KINDS:
+    for kind in _KINDS + tuple(k for k in viol if k not in _KINDS):
         if kind not in viol:
             continue
         bad = viol[kind].copy()

@@ -4,12 +4,14 @@
 w evaluated at the start of the step: the scheme of :func:`ccbook.sim.engine.simulate`, on arrays.
 ``reference``: the same law at the same instants, the plant integrated by classical RK4 with ten
 sub-steps of dt/10 (w held over each sub-step), every sub-step checked. The two share no code but
-the right-hand side.
+the right-hand side. A law with a ``jump`` (a state that restarts, :mod:`ccbook.sim.batch`) has it
+applied before the law at every step, and the restarted state is checked too; the model's further
+``checks`` are tracked like the constraints.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,7 +32,8 @@ class Outcome:
 
     The largest xᵀRx, max_i b_i x and max_j |u_j|/u_max,j over the horizon, the smallest interval
     between two updates (inf without updates), and whether the state blew up (|x| > 1e8 or not
-    finite; the run is frozen there), and the time ``peak`` at which xᵀRx was largest.
+    finite; the run is frozen there), the time ``peak`` at which xᵀRx was largest, and the largest
+    value of each of the model's further ``checks`` (name → (runs,)).
     """
 
     level: np.ndarray
@@ -39,6 +42,7 @@ class Outcome:
     gap: np.ndarray
     diverged: np.ndarray
     peak: np.ndarray
+    extra: dict = field(default_factory=dict)
 
 
 def integrate(
@@ -65,9 +69,20 @@ def integrate(
     inp = np.zeros((runs, u_max.size))
     gap, last = np.full(runs, np.inf), np.full(runs, -np.inf)
     diverged = np.zeros(runs, dtype=bool)
+    checks = dict(model.checks)
+    extra = {kind: f(X) for kind, f in checks.items()}
+    jump = getattr(law, "jump", None)
     h = dt / sub
     for k in range(steps):
         t = k * dt
+        if jump is not None and (restarted := jump(t, X)) is not None:
+            X = restarted
+            now = model.level(X)
+            peak[now > level] = t
+            np.maximum(level, now, out=level)
+            np.maximum(cons, X @ b, out=cons)
+            for kind, f in checks.items():
+                np.maximum(extra[kind], f(X), out=extra[kind])
         U = law(t, X)
         updated = getattr(law, "updated", None)
         if updated is not None and updated.any():
@@ -93,5 +108,7 @@ def integrate(
             peak[now > level] = t + (j + 1) * h
             np.maximum(level, now, out=level)
             np.maximum(cons, X @ b, out=cons)
+            for kind, f in checks.items():
+                np.maximum(extra[kind], f(X), out=extra[kind])
     top = cons.max(axis=1) if cons.shape[1] else np.full(runs, -np.inf)
-    return Outcome(level, top, inp.max(axis=1), gap, diverged, peak)
+    return Outcome(level, top, inp.max(axis=1), gap, diverged, peak, extra)

@@ -9,8 +9,8 @@ state constraints (the support points in the directions ±e_i and ±(1, ±1, ...
 constraints). Disturbances cycle over five kinds, all at the bound |w_j| = w_max: constant +w_max,
 constant −w_max, bang-bang with exponential switching intervals (mean τ log-uniform in
 [0.02, 2] s), the greedy worst case w = w_max sign(Dᵀ R x) (the sign that raises xᵀRx, hence V,
-fastest), and sinusoids w_max sin(ωt + φ) with ω log-uniform in [0.1, 60] rad/s. Each run takes one
-extreme of the uncertain parameters at random.
+fastest; or the model's own ``greedy`` signs), and sinusoids w_max sin(ωt + φ) with ω log-uniform in
+[0.1, 60] rad/s. Each run takes one extreme of the uncertain parameters at random.
 """
 
 from __future__ import annotations
@@ -140,6 +140,7 @@ class Disturbance:
     def __init__(self, model: BatchModel, sc: Scenarios):
         self.w_max, self.q = float(model.w_max), model.D.shape[1]
         self.RD = model.R @ model.D
+        self.greedy = model.greedy
         runs = sc.index.size
         greedy = sc.dist == DIST_KINDS.index("greedy")
         sine = sc.dist == DIST_KINDS.index("sinusoid")
@@ -169,7 +170,7 @@ class Disturbance:
             self.soonest = float(np.min(self.next))
         W = self.w_max * self.sign
         if self.any_greedy:
-            g = np.sign(X[self.gs] @ self.RD)
+            g = np.sign(X[self.gs] @ self.RD) if self.greedy is None else self.greedy(X[self.gs])
             g[g == 0.0] = 1.0
             W[self.gs] = self.w_max * g
         if self.any_sine:

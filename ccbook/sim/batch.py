@@ -9,11 +9,14 @@ called with, which a law with an internal integral, such as the ISM (16), must u
 ``reset(X0)`` (X0 of shape (runs, n)) and ``__call__(t, X) -> U`` of shape (runs, p), called once per
 step, its output held over the step (as in :func:`ccbook.sim.engine.simulate`). A sampled law also
 exposes ``updated``, a boolean array (runs,) of the runs that received a new value at that call.
+A law with a state that restarts (the interval predictor of chapter 4, restarted at every sample) may
+also define ``jump(t, X) -> X or None``, called before the law at every step: the state after the
+restart (None when nothing restarts at t).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,6 +62,11 @@ class BatchModel:
         The case's engine step (explicit Euler, as its simulations) and horizon.
     h_min : float or None
         Minimum inter-update time a sampled law promises.
+    checks : dict of str → callable
+        Further conclusions of the theorem, each ``f(X) -> (runs,)`` that must stay ≤ 1 at every step
+        (e.g. the enclosure x̲ ≤ x ≤ x̄ of chapter 4); reported under their own names. Default none.
+    greedy : callable or None
+        ``greedy(X) -> (runs, q)`` signs of the worst-case w; default sign(Dᵀ R x).
     setting : dict
         The case parameters, for the report.
     """
@@ -77,6 +85,8 @@ class BatchModel:
     dt: float = 1e-3
     t_final: float = 10.0
     h_min: float | None = None
+    checks: Mapping[str, Callable[[np.ndarray], np.ndarray]] = field(default_factory=dict)
+    greedy: Callable[[np.ndarray], np.ndarray] | None = None
     setting: dict = field(default_factory=dict)
 
     @property
