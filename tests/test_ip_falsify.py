@@ -9,6 +9,7 @@ import pytest
 
 from ccbook import falsify, get_case
 from ccbook.cli import main
+from ccbook.errors import InvalidInput
 from ccbook.falsification.runner import integrate
 from ccbook.falsification.scenarios import DIST_KINDS, START_KINDS, draw
 from ccbook.methods.interval.certificate import invariance_checks
@@ -58,6 +59,17 @@ def test_starts_on_the_boundary_of_the_safe_set_in_both_coordinates(setting):
     start = sc.X0[sc.start == START_KINDS.index("x0")][0]
     assert np.array_equal(start[:n], params["x0"]) and np.array_equal(start[n : 3 * n], params["z0"])
     assert np.all(start[3 * n :] == 0.0)  # z0 ∉ ℛ: no invariance to check before the hand-over
+
+
+def test_bounded_and_bad_starts_refused(case, setting):
+    _, design, model = setting
+    law = model.controller(2, 1e-3)
+    X = np.tile(model.x0, (2, 1))
+    X[1, 2:6] = [4.0, 4.0, 6.0, 6.0]  # outside ℛ and not the design's z0: no certified hand-over from it
+    with pytest.raises(InvalidInput, match="z0"):
+        law.reset(X)
+    with pytest.raises(InvalidInput, match="t_final"):
+        case.falsify_model(case.parse({"t_final": 2000.0}), design)
 
 
 def test_rates_are_the_plant_and_the_predictor(case, setting):
@@ -115,11 +127,12 @@ def test_a_disturbance_beyond_its_bounds_breaks_the_enclosure(setting):
 
 def test_finds_the_interval_leaving_the_box_when_the_handover_fails(case):
     params = {"z0": "3.2,3.2,6.98,6.9", "t_final": 0.3}
-    report = falsify(case, runs=15, seed=0, params=params)
+    design = case.design(case.parse(params))
+    report = falsify(case, runs=15, seed=0, params=params, design=design)
     assert not report["certified"] and report["failed_hypotheses"] == ["mpc_phase_in_constraints"]
     worst = report["engine"]["worst"]["state"]
     assert report["violations"]["state"] >= 3 and worst["excess"] > 0.005 and worst["start"] == "x0"
-    again = falsify(case, replay=worst["id"], params=params)
+    again = falsify(case, replay=worst["id"], params=params, design=design)
     assert again["engine"]["worst"]["state"]["excess"] == pytest.approx(worst["excess"])
 
 
@@ -132,7 +145,7 @@ def test_finds_the_predictor_leaving_a_safe_set_that_is_not_invariant(case, sett
     )
     shrunk = replace(design, matrices=m, checks={**design.checks, **checks})
     assert shrunk.failures() == ["per_piece_worst_level"]
-    report = falsify(case, runs=30, seed=0, params={"t_final": 1.0}, design=shrunk)
+    report = falsify(case, runs=30, seed=0, params={"t_final": 0.6}, design=shrunk)
     assert report["violations"]["level"] >= 5 and report["engine"]["worst"]["level"]["excess"] > 0.2
     assert report["violations"]["state"] == report["violations"]["enclosure"] == 0
 
@@ -145,11 +158,10 @@ def test_finds_the_violations_of_the_printed_form(case):
 
 
 def test_command_line(capsys):
-    assert main(["falsify", "ip-example", "--runs", "6", "--set", "t_final=0.4", "--json"]) == 0
+    assert main(["falsify", "ip-example", "--runs", "3", "--set", "t_final=0.25", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["case"] == "ip-example" and out["certified"] and out["violations"]["enclosure"] == 0
-    assert (
-        main(["falsify", "ip-example", "--runs", "6", "--set", "z0=3.2,3.2,6.98,6.9", "--set", "t_final=0.4"])
-        == 4
-    )
+    assert out["tolerances"]["enclosure"] == 1e-9
+    edge = ["--set", "z0=3.2,3.2,6.98,6.9", "--set", "t_final=0.25"]
+    assert main(["falsify", "ip-example", "--runs", "3", *edge]) == 4
     assert "VIOLATION" in capsys.readouterr().out

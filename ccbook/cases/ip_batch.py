@@ -42,10 +42,12 @@ from ccbook.lmi.record import Design
 from ccbook.methods.interval.safe_set import interval_faces
 from ccbook.sim.batch import BatchModel, clip
 
-__all__ = ["ip_model", "BatchIntervalLaw", "SharedSequence", "interval_boundary", "IN_R"]
+__all__ = ["ip_model", "BatchIntervalLaw", "SharedSequence", "interval_boundary", "IN_R", "MAX_SAMPLES"]
 
 #: ẑ counts as inside ℛ when V(ẑ) ≤ 1 + IN_R (the harness's level tolerance)
 IN_R = 1e-9
+#: most samples of a horizon (each may cost an MPC solve in the shared sequence)
+MAX_SAMPLES = 5000
 _ROUNDS = 64
 
 
@@ -196,6 +198,8 @@ def _linear_parts(plant, ip, size):
 def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsification` for ``ip-example`` (module notes)."""
     sampled = case.sampled(params)
+    if params["t_final"] / sampled.h > MAX_SAMPLES:
+        raise InvalidInput("t_final", params["t_final"], f"must be at most {MAX_SAMPLES} periods h")
     ip, n = sampled.ip, sampled.n
     u_max, x_bar = np.asarray(sampled.u_max, float), np.asarray(params["x_bar"], float)
     mid, half = 0.5 * (params["w_lo"] + params["w_hi"]), 0.5 * (params["w_hi"] - params["w_lo"])

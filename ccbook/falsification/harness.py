@@ -231,7 +231,12 @@ def falsify(
         "replay": replay,
         "dt": model.dt,
         "t_final": model.t_final,
-        "tolerances": {**TOLERANCES, "shrink": SHRINK, "richardson_limit": LIMIT},
+        "tolerances": {
+            **TOLERANCES,
+            **dict.fromkeys(model.checks, CHECK_TOLERANCE),
+            "shrink": SHRINK,
+            "richardson_limit": LIMIT,
+        },
         "violations": total,
         **parts,
         "seconds": time.perf_counter() - start_time,
