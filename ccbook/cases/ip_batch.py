@@ -24,8 +24,14 @@ The theorem's conclusions, as the harness checks them:
   the MPC's own u during the hand-over); plant and predictor receive the clipped input;
 - ``level``: V(ẑ_k) ≤ 1 at every sample from the entry into ℛ on (invariance).
 
+The plant and the interval are integrated side by side by the harness: with Euler at dt the interval
+is the one the case's controller reports, step for step (the comparison argument of
+:mod:`ccbook.methods.interval.controller` holds for that pair); with the RK4 reference it is the exact
+flow of (31), which encloses the exact plant. ẑ_k itself comes from (35) in the law, from neither.
+
 Starts: ẑ_0 on ∂ℛ (genuine intervals, x̲ ≤ x̄) with x(0) on the boundary of [ẑ_0] (a vertex, or a
-point of a facet), and the design's (x0, z0). Disturbances: the harness's five kinds with
+point of a facet), and the design's (x0, z0) (the hand-over certifies every x(0) ∈ [z0]; the
+harness's ``x0`` start draws the design's x0 alone). Disturbances: the harness's five kinds with
 w = (w̲ + w̄)/2 + W, |W| ≤ (w̄ − w̲)/2, so every extreme is w̲ or w̄; the greedy kind pushes x towards
 the nearest face of its interval (w moves x only: the predictor does not depend on it).
 """
@@ -175,24 +181,23 @@ def _plant_points(Z, rng) -> np.ndarray:
     return np.where(free, inner, x)
 
 
-def _linear_parts(plant, ip, size):
-    """The constant matrices of the rates (transposed, acting on rows): X, X⁺, u, 1 and w terms.
+def _rate_matrix(plant, ip, size, mid):
+    """M, c: the (x, z) rates are [x, z, z⁺, σ(u), W] M + c but for the products x₁x₂ (M: (3n + p + q, size)).
 
-    The plant's rows come from the plant's own A0, B, D (:class:`ccbook.sim.plants.BilinearPlant`),
-    the predictor's from (31).
+    The plant's columns come from the plant's own A0, B, D (:class:`ccbook.sim.plants.BilinearPlant`),
+    the predictor's from (31), with 𝒜1 z⁺ + 𝒜2 z⁻ = −𝒜2 z + (𝒜1 + 𝒜2) z⁺; w = mid + W.
     """
-    n, m = ip.n, 2 * ip.n
-    lin, pos = np.zeros((size, size)), np.zeros((size, size))
-    lin[:n, :n] = plant.A0.T  # the plant's linear part; its products x1·x2 are added in the rhs
-    lin[n : n + m, n : n + m] = (ip.calA0 - ip.calA2).T  # z⁻ = z⁺ − z
-    pos[n : n + m, n : n + m] = (ip.calA1 + ip.calA2).T
-    inp = np.zeros((ip.p, size))
-    inp[:, :n], inp[:, n : n + m] = plant.B.T, ip.calB.T
-    const = np.zeros(size)
-    const[n : n + m] = ip.delta
-    dist = np.zeros((plant.q, size))
-    dist[:, :n] = plant.D.T
-    return lin, pos, inp, const, dist
+    n, m, p = ip.n, 2 * ip.n, ip.p
+    M = np.zeros((n + 2 * m + p + plant.q, size))
+    M[:n, :n] = plant.A0.T
+    M[n : n + m, n : n + m] = (ip.calA0 - ip.calA2).T
+    M[n + m : n + 2 * m, n : n + m] = (ip.calA1 + ip.calA2).T
+    M[n + 2 * m : n + 2 * m + p, :n], M[n + 2 * m : n + 2 * m + p, n : n + m] = plant.B.T, ip.calB.T
+    M[n + 2 * m + p :, :n] = plant.D.T
+    c = np.zeros(size)
+    c[n : n + m] = ip.delta
+    c[:n] = mid * plant.D.sum(axis=1)
+    return M, c
 
 
 def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
@@ -216,14 +221,19 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     Rx[3 * n :, 3 * n :] = R
 
     plant = case.plant(params)
-    lin, pos, inp, const, dist = _linear_parts(plant, ip, size)
+    M, c = _rate_matrix(plant, ip, size, mid)
+    products = np.array([plant.c12, plant.c21])
+    lo_u, hi_u = -u_max, u_max
 
     def rhs(X, U, W, theta):
-        """(x, z) rates: the plant from its equations, (31) as Z(𝒜0 − 𝒜2) + Z⁺(𝒜1 + 𝒜2) + ℬu + δ."""
-        out = X @ lin + np.maximum(X, 0.0) @ pos + clip(U, u_max) @ inp + const + (mid + W) @ dist
-        p = X[:, 0] * X[:, 1]
-        out[:, 0] += plant.c12 * p
-        out[:, 1] += plant.c21 * p
+        """(x, z) rates in one product (:func:`_rate_matrix`), then the plant's c12 x₁x₂ and c21 x₁x₂."""
+        Z = X[:, n : 3 * n]
+        F = np.concatenate(
+            (X[:, : 3 * n], np.maximum(Z, 0.0), np.minimum(np.maximum(U, lo_u), hi_u), W), axis=1
+        )
+        out = F @ M
+        out += c
+        out[:, :n] += (X[:, 0] * X[:, 1])[:, None] * products
         return out
 
     def enclosure(X):
@@ -248,7 +258,7 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         starts=starts,
         b=b,
         u_max=u_max,
-        D=dist.T,
+        D=np.vstack([plant.D, np.zeros((4 * n, plant.q))]),
         w_max=half,
         rhs=rhs,
         controller=lambda runs, step: BatchIntervalLaw(sampled, design, shared, step),
