@@ -33,7 +33,7 @@ from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.decoupled import Decoupled
 from ccbook.sim.engine import metrics, simulate
-from ccbook.sim.omr import OmrModel, OmrPerturbation, OmrPlant, TanhSteps
+from ccbook.sim.omr import AXES, OmrModel, OmrPerturbation, OmrPlant, TanhSteps
 from ccbook.thesis import ch6
 from ccbook.views.omr import OmrViews
 
@@ -197,23 +197,23 @@ class OmrCase(OmrViews, Case):
         return combine(self.name, form, designs, checks=checks, params=params)
 
     # simulation -------------------------------------------------------------------------------
+    def law_arguments(self, design: Design, params, name: str, axis: str) -> dict[str, Any]:
+        """The arguments of the law (14) of one axis: x and y with the xy gains, θ with its own."""
+        group = _AXIS_GROUP[axis]
+        d = self.designer(params, group, design.form)
+        return dict(
+            K=design.matrices[f"K_{group}"], G=d.G, Abar=d.Abar, Bbar=d.Bbar, F=d.F, r=0.0,
+            gain=d.gain(part(design, group)), u0max=design.scalars[f"u0max_{group}"], dt=params["dt"],
+            mode=name, tau=params["tau"],
+        )  # fmt: skip
+
     def controller(
         self, design: Design, params, name: str | None = None, *, record: bool = True
     ) -> Decoupled:
-        """Three laws (14) side by side, x and y with the xy gains, θ with its own (``record``: signals)."""
+        """Three laws (14) side by side, the reference objects (``record``: expose their signals)."""
         name = self.check_controller(name)
-        laws = []
-        for axis in ("x", "y", "theta"):
-            group = _AXIS_GROUP[axis]
-            d = self.designer(params, group, design.form)
-            gain = d.gain(part(design, group))
-            laws.append(
-                IsmController(
-                    design.matrices[f"K_{group}"], d.G, d.Abar, Bbar=d.Bbar, F=d.F, r=0.0, gain=gain,
-                    u0max=design.scalars[f"u0max_{group}"], dt=params["dt"], mode=name, tau=params["tau"],
-                )
-            )  # fmt: skip
-        return Decoupled(laws, (3, 3, 3), ("x", "y", "theta"), record=record)
+        laws = [IsmController(**self.law_arguments(design, params, name, axis)) for axis in AXES]
+        return Decoupled(laws, (3, 3, 3), AXES, record=record)
 
     def plant(self, params: Mapping[str, Any]) -> OmrPlant:
         """The full robot (91a) with the references and the actuator limits."""
@@ -224,17 +224,28 @@ class OmrCase(OmrViews, Case):
         """w1, w2, w3 of section 6.4, scaled by ``w_scale``."""
         return OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"])
 
-    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
-        """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``x0``)."""
+    def run(self, design, params, x0=None, *, controller=None, disturbance=None, record: bool = True):
+        """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``x0``).
+
+        The case's own controller (a name or None) and disturbance (None) run through the compiled
+        loop of :mod:`ccbook.cases.omr_compiled` (``record``: with the laws' signals); a controller
+        or disturbance object runs through the generic engine :func:`ccbook.sim.engine.simulate`.
+        """
         if x0 is None:
             px, py, pt = params["z0"]
             x0 = (px, 0.0, 0.0, py, 0.0, 0.0, pt, 0.0, 0.0)
-        law = controller if controller is not None and not isinstance(controller, str) else None
-        law = law or self.controller(design, params, controller)
+        own = controller is None or isinstance(controller, str)
         w = self.disturbance(params, design) if disturbance is None else disturbance
-        return simulate(
-            self.plant(params), law, x0, t_final=params["t_final"], dt=params["dt"], disturbance=w
-        )
+        kw = {"t_final": params["t_final"], "dt": params["dt"], "disturbance": w}
+        if own and disturbance is None:
+            from ccbook.cases.omr_compiled import run_compiled
+            from ccbook.methods.ism.law_kernel import ism_coefficients
+
+            name = self.check_controller(controller)
+            laws = [ism_coefficients(**self.law_arguments(design, params, name, axis)) for axis in AXES]
+            return run_compiled(self.plant(params), np.array(laws), x0, record=record, **kw)
+        law = self.controller(design, params, controller, record=record) if own else controller
+        return simulate(self.plant(params), law, x0, **kw)
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.omr_batch.omr_model`)."""

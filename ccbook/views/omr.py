@@ -103,8 +103,7 @@ class OmrViews:
     def explore_compute(self, params):
         """Design and the run of the selected controller (no per-step signals: the panel draws none)."""
         design = self.design(params)
-        law = self.controller(design, params, params["controller"], record=False)
-        traj = self.run(design, params, controller=law)
+        traj = self.run(design, params, controller=params["controller"], record=False)
         return {"design": design, "traj": traj, "params": dict(params), "errors": self.errors(traj, params)}
 
     def explore_figure(self, fig, params):
