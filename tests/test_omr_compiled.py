@@ -89,7 +89,7 @@ def test_a_disturbance_object_goes_through_the_engine(case):
 def test_divergence_stops_both_loops_at_the_same_sample(case):
     params = case.parse({"controller": "linear", "t_final": 5.0})
     design = case.design(params)
-    x0 = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 2.2, 4e7, 0.0)  # θ runs off: |θ| passes 1e8 within a few s
+    x0 = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 2.2, 4e7, 0.0)  # θ̇ = 4e7: the Coriolis terms make Euler blow up
     fast = case.run(design, params, x0, controller="linear")
     ref = _reference(case, design, params, x0)
     assert fast.diverged and ref.diverged
