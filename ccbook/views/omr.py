@@ -119,6 +119,7 @@ class OmrViews:
         return {
             "axes": (ax_p, ax_e, ax_s),
             "box": None,
+            "box_key": None,
             "path": None,
             "err": None,
             "R": None,
@@ -130,15 +131,22 @@ class OmrViews:
         """Update the drawing in place; returns the status text with the certificate state."""
         ax_p, ax_e, ax_s = artists["axes"]
         design, traj, params, err = result["design"], result["traj"], result["params"], result["errors"]
-        box = self.constraints(params)
-        if artists["box"] is not None:
-            for patch in artists["box"]:
+        box, xy_box = self.constraints(params), self.polytope(params, "xy")
+        worst = float(np.max(box.max_constraint(traj.x)))
+        # breaches are looked for (on the full run) only when a face is broken; the xy faces on z_x
+        # are faces of the box, so a run inside the box breaks none of them either
+        broken = worst > 1.0 + 1e-12
+        if artists["box_key"] != box.b.tobytes():  # the workspace moved: draw it again
+            for patch in artists["box"] or ():
                 patch.remove()
-        artists["box"] = [
-            plotting.plot_polytope(ax_p, box, coords=(0, 3)),
-            plotting.plot_polytope(ax_s, self.polytope(params, "xy"), coords=(0, 1)),
-        ]
-        artists["path"] = plotting.plot_phase(ax_p, traj, (0, 3), polytope=box, artists=artists["path"], lw=1)
+            artists["box"] = [
+                plotting.plot_polytope(ax_p, box, coords=(0, 3)),
+                plotting.plot_polytope(ax_s, xy_box, coords=(0, 1)),
+            ]
+            artists["box_key"] = box.b.tobytes()
+        artists["path"] = plotting.plot_phase(
+            ax_p, traj, (0, 3), polytope=box if broken else None, artists=artists["path"], lw=1
+        )
         t = plotting.decimate(traj.t)
         if artists["err"] is None:
             artists["err"] = [
@@ -154,7 +162,7 @@ class OmrViews:
             ax_s, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
         )
         artists["zx"] = plotting.plot_phase(
-            ax_s, _block(traj, 0), (0, 1), polytope=self.polytope(params, "xy"), artists=artists["zx"], lw=0.8
+            ax_s, _block(traj, 0), (0, 1), polytope=xy_box if broken else None, artists=artists["zx"], lw=0.8
         )
         for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
             ax.set_xlabel(xl)
@@ -168,7 +176,6 @@ class OmrViews:
             state = "solved but NOT certified: " + ", ".join(design.failures())
         else:
             state = "LMIs fail the re-check: " + ", ".join(design.failures())
-        worst = float(np.max(box.max_constraint(traj.x)))
         return (
             f"{design.form} form, {state}. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
             f"K_θ = {np.round(design.matrices['K_theta'][0], 2).tolist()}; max b·z over the run = {worst:.3f}"
