@@ -224,6 +224,11 @@ class OmrCase(OmrViews, Case):
         """w1, w2, w3 of section 6.4, scaled by ``w_scale``."""
         return OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"])
 
+    def initial_state(self, params) -> tuple[float, ...]:
+        """The plant state at the pose ``params["z0"]``: velocities and x_r at 0, shape (9,)."""
+        px, py, pt = params["z0"]
+        return (px, 0.0, 0.0, py, 0.0, 0.0, pt, 0.0, 0.0)
+
     def run(self, design, params, x0=None, *, controller=None, disturbance=None, record: bool = True):
         """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``x0``).
 
@@ -231,9 +236,7 @@ class OmrCase(OmrViews, Case):
         loop of :mod:`ccbook.cases.omr_compiled` (``record``: with the laws' signals); a controller
         or disturbance object runs through the generic engine :func:`ccbook.sim.engine.simulate`.
         """
-        if x0 is None:
-            px, py, pt = params["z0"]
-            x0 = (px, 0.0, 0.0, py, 0.0, 0.0, pt, 0.0, 0.0)
+        x0 = self.initial_state(params) if x0 is None else x0
         own = controller is None or isinstance(controller, str)
         w = self.disturbance(params, design) if disturbance is None else disturbance
         kw = {"t_final": params["t_final"], "dt": params["dt"], "disturbance": w}
@@ -246,6 +249,12 @@ class OmrCase(OmrViews, Case):
             return run_compiled(self.plant(params), np.array(laws), x0, record=record, **kw)
         law = self.controller(design, params, controller, record=record) if own else controller
         return simulate(self.plant(params), law, x0, **kw)
+
+    def bench_extra(self, settings, runs: int) -> dict[str, float]:
+        """The 70 s run, compiled and through the engine; numba's compile and load times."""
+        from ccbook.cases.omr_bench import omr_bench
+
+        return omr_bench(self, settings, runs)
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.omr_batch.omr_model`)."""

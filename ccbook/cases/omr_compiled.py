@@ -28,7 +28,7 @@ from ccbook.sim.omr import AXES, OmrPerturbation, OmrPlant
 from ccbook.sim.omr_kernel import omr_rhs, perturbation, plant_arrays
 from ccbook.validation import as_positive, as_vector
 
-__all__ = ["SIGNALS", "run_compiled"]
+__all__ = ["SIGNALS", "run_compiled", "compile_loop"]
 
 _BLOW_UP = 1e8
 #: The recorded signals, in the order of ``Decoupled`` over the axes ``AXES``.
@@ -118,3 +118,25 @@ def run_compiled(
     t = dt * np.arange(count)
     signals = {name: S[:count, i].copy() for i, name in enumerate(SIGNALS)} if record and steps else {}
     return Trajectory(t, X[:count], U[:count], W[:count], t[:-1].copy(), signals, diverged)
+
+
+def compile_loop() -> None:
+    """Compile :func:`_loop` (or load it from numba's cache) for the argument types of a run."""
+    X, S = np.zeros((2, 9)), np.zeros((2, 9))
+    U, W = np.zeros((2, 3)), np.zeros((2, 3))
+    ref, ref_terms = np.zeros((3, 3)), np.zeros((3, 1, 2))
+    _loop(
+        np.zeros(9),
+        1,
+        1e-3,
+        np.zeros(11),
+        ref,
+        ref_terms,
+        np.zeros((3, 4)),
+        0.0,
+        np.ones((3, 19)),
+        X,
+        U,
+        W,
+        S,
+    )

@@ -104,13 +104,15 @@ def norm(z):
             return math.nan
     if big == 0.0 or z.shape[0] == 1:
         return big
+    unit = 1.0
     exponent = math.frexp(big)[1]
-    if exponent < -1023:  # subnormal: scale up by 1/DBL_MIN first, as hypot does
-        return 2.2250738585072014e-308 * norm(z / 2.2250738585072014e-308)
+    if exponent < -1023:  # 2⁻ᵉ would overflow: scale the subnormals up by 1/DBL_MIN first, as hypot does
+        unit = 2.2250738585072014e-308
+        exponent = math.frexp(big / unit)[1]
     scale = math.ldexp(1.0, -exponent)
     total, frac1, frac2 = 1.0, 0.0, 0.0
     for v in z:
-        x = abs(v) * scale
+        x = abs(v) / unit * scale
         hi, lo = _square(x, x)
         s = total + hi
         frac2 += (total - s) + hi
@@ -122,7 +124,7 @@ def norm(z):
     frac2 += (total - s) + hi
     frac1 += lo
     h += (s - 1.0 + (frac1 + frac2)) / (2.0 * h)
-    return h / scale
+    return unit * (h / scale)
 
 
 @numba.njit(cache=True)

@@ -1,0 +1,39 @@
+"""The omr Explore panel redraws only what changed and still marks broken faces."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.views.plotting import agg_figure
+
+
+def _marked(line) -> int:
+    """How many samples a breach line marks (no breach: a single NaN)."""
+    return int(np.isfinite(np.asarray(line.get_xdata(), float)).sum())
+
+
+@pytest.fixture(scope="module")
+def case():
+    return get_case("omr")
+
+
+def test_breaches_are_drawn_when_the_run_leaves_the_workspace(case):
+    params = case.parse({"t_final": 2.0})
+    fig = agg_figure(figsize=(8.4, 3.6))
+    artists = case.explore_figure(fig, params)
+    result = case.explore_compute(params)
+    text = case.explore_render(artists, result)
+    patches = list(artists["box"])
+    assert "CERTIFIED" in text and _marked(artists["path"]["breach"]) == 0
+    outside = dict(result, traj=replace(result["traj"], x=3.0 * result["traj"].x))  # x(0) = 3 > x_max
+    text = case.explore_render(artists, outside)
+    assert float(text.rsplit("=", 1)[1]) > 1.0
+    assert _marked(artists["path"]["breach"]) > 0 and _marked(artists["zx"]["breach"]) > 0
+    assert artists["box"] == patches  # the same workspace is not drawn again
+    moved = case.parse({"t_final": 2.0, "x_max": 2.5})
+    case.explore_render(artists, case.explore_compute(moved))
+    assert artists["box"] != patches and all(p.axes is None for p in patches)  # the old box is removed
+    assert _marked(artists["path"]["breach"]) == 0
+    assert np.isclose(max(abs(v) for v in artists["box"][0].get_xy()[:, 0]), 2.5)
