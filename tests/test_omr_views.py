@@ -37,3 +37,20 @@ def test_breaches_are_drawn_when_the_run_leaves_the_workspace(case):
     assert artists["box"] != patches and all(p.axes is None for p in patches)  # the old box is removed
     assert _marked(artists["path"]["breach"]) == 0
     assert np.isclose(max(abs(v) for v in artists["box"][0].get_xy()[:, 0]), 2.5)
+
+
+def test_the_layout_stays_while_the_bench_sliders_move(case):
+    from ccbook.views.panel import panel_figure, prepare_draw
+
+    settings = [case.parse(dict(s, t_final=20.0)) for s in case.bench_settings]
+    fig = panel_figure(case.explore_figsize)
+    artists = case.explore_figure(fig, settings[0])
+    memo, again = {}, []
+    for s in settings * 2:
+        result = case.explore_compute(s)
+        case.explore_render(artists, result)
+        again.append(prepare_draw(fig, memo))
+        fig.canvas.draw()
+        lo, hi = artists["axes"][1].get_ylim()
+        assert lo == -hi and hi >= 1.05 * np.max(np.abs(result["errors"]))  # every error is in view
+    assert again == [True, False, False, False]

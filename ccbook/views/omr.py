@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 
 import numpy as np
@@ -23,6 +24,18 @@ def _sets(design, params, group):
     """ℰ(R) and ℰ(P_r) (P_r = P/r̄²) of one design group, in z = (q, q̇, x_r)."""
     r_bar = max(abs(params["ref_amp"]), 1e-9)
     return Ellipsoid(design.matrices[f"R_{group}"]), Ellipsoid(design.matrices[f"P_{group}"] / r_bar**2)
+
+
+def _steady_limits(err) -> tuple[float, float]:
+    """Limits ±L of the error plot: L ≥ 1.05 max|e| rounded up to a tenth, never a whole number.
+
+    Between 0.1 and 10 every such L prints with three characters ("0.7", "2.1"), so the panel's
+    layout (:func:`ccbook.views.panel.prepare_draw`) stays while a slider moves the run.
+    """
+    finite = np.abs(err[np.isfinite(err)])
+    peak = 1.05 * float(np.max(finite)) if finite.size else 1.0
+    limit = max(math.ceil(peak * 10.0) / 10.0, 0.1)
+    return (-limit - 0.1, limit + 0.1) if limit == round(limit) else (-limit, limit)
 
 
 def _block(traj, j):
@@ -170,6 +183,7 @@ class OmrViews:
         for ax in (ax_p, ax_e, ax_s):
             ax.relim()
             ax.autoscale_view()
+        ax_e.set_ylim(*_steady_limits(err))
         if design.certified:
             state = "CERTIFIED"
         elif design.feasible:
