@@ -51,3 +51,16 @@ def test_readme_lists_every_public_name():
     section = text[text.index("## Public imports") : text.index("## Repository layout")]
     missing = [name for name in ccbook.__all__ if f"`{name}`" not in section]
     assert not missing, f"README's Public imports lacks {missing}"
+
+
+def test_tests_mirror_the_package():
+    """tests/<pkg>/test_<name>.py sits beside the package it tests: every test folder is a ccbook package."""
+    folders = {p.parent.relative_to(ROOT / "tests") for p in (ROOT / "tests").rglob("test_*.py")}
+    strays = [
+        str(f) for f in folders if f != Path(".") and not (ROOT / "ccbook" / f / "__init__.py").exists()
+    ]
+    assert not strays, f"test folders with no ccbook package of that name: {strays}"
+    names = [p.name for p in (ROOT / "tests").rglob("test_*.py")]
+    assert len(names) == len(set(names)), (
+        "two test files share a name (pytest's rootdir import needs unique ones)"
+    )
