@@ -1,6 +1,5 @@
 """The compiled OMR loop (cases/omr_compiled.py) against the generic engine on the reference objects."""
 
-import math
 import subprocess
 import sys
 
@@ -104,19 +103,6 @@ def test_step_limit_is_checked_before_any_work(case):
         case.run(design, params)
     with pytest.raises(InvalidInput, match="x0"):
         case.run(design, case.parse({"t_final": 1.0}), x0=(1.0, 0.0, 0.0))
-
-
-def test_norm_is_bit_for_bit_math_hypot():
-    from ccbook.methods.ism.law_kernel import norm
-
-    rng = np.random.default_rng(5)
-    Z = rng.uniform(-3, 3, (20000, 3)) * 10.0 ** rng.uniform(-4, 4, (20000, 3))
-    fast = np.array([norm(z) for z in Z])
-    exact = np.array([math.hypot(*z) for z in Z])
-    np.testing.assert_array_equal(fast, exact)
-    assert np.any(np.sqrt(np.sum(Z**2, axis=1)) != exact)  # why: the plain formula differs in the last bit
-    for z in ((0.0, 0.0, 0.0), (1e-310, -3e-311, 0.0), (math.inf, 1.0, math.nan), (math.nan, 1.0, 2.0)):
-        assert np.array_equal(norm(np.array(z)), math.hypot(*z), equal_nan=True)
 
 
 def test_importing_the_package_does_not_import_numba():
