@@ -7,7 +7,7 @@ returns the same :class:`~ccbook.sim.engine.Trajectory` as :func:`ccbook.sim.eng
 reference objects (:class:`~ccbook.sim.omr.OmrPlant`, a :class:`~ccbook.sim.decoupled.Decoupled` of
 three :class:`~ccbook.methods.ism.law.IsmController`, :class:`~ccbook.sim.omr.OmrPerturbation`):
 the same samples, inputs, perturbations, signals and divergence rule (|x| ≥ 1e8 or NaN, tested
-every 64 steps, the run stopping there). ``tests/test_omr_compiled.py`` checks the agreement.
+every 64 steps, the run stopping there). ``tests/cases/test_omr_compiled.py`` checks the agreement.
 
 Notes
 -----
@@ -21,6 +21,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ccbook.errors import InvalidInput
 from ccbook.limits import check_steps
 from ccbook.methods.ism.law_kernel import ism_start, ism_step
 from ccbook.sim.engine import Trajectory
@@ -107,6 +108,8 @@ def run_compiled(
     steps = int(round(t_final / dt))
     arrays = plant_arrays(plant, disturbance)
     laws = np.ascontiguousarray(laws, dtype=float)
+    if laws.shape != (3, 19) or not np.all(np.isfinite(laws)):  # the loop indexes without bounds checks
+        raise InvalidInput("laws", laws.shape, "needs three finite rows of ism_coefficients for N = 3")
     X = np.empty((steps + 1, 9))
     U, W, S = np.empty((steps + 1, 3)), np.empty((steps + 1, 3)), np.empty((steps + 1, 9))
     count, diverged = _loop(x, steps, dt, *arrays, laws, X, U, W, S)
@@ -122,21 +125,6 @@ def run_compiled(
 
 def compile_loop() -> None:
     """Compile :func:`_loop` (or load it from numba's cache) for the argument types of a run."""
-    X, S = np.zeros((2, 9)), np.zeros((2, 9))
-    U, W = np.zeros((2, 3)), np.zeros((2, 3))
-    ref, ref_terms = np.zeros((3, 3)), np.zeros((3, 1, 2))
-    _loop(
-        np.zeros(9),
-        1,
-        1e-3,
-        np.zeros(11),
-        ref,
-        ref_terms,
-        np.zeros((3, 4)),
-        0.0,
-        np.ones((3, 19)),
-        X,
-        U,
-        W,
-        S,
-    )
+    rows9, rows3 = np.zeros((2, 9)), np.zeros((2, 3))
+    arrays = (np.zeros(11), np.zeros((3, 3)), np.zeros((3, 1, 2)), np.zeros((3, 4)), 0.0)
+    _loop(np.zeros(9), 1, 1e-3, *arrays, np.ones((3, 19)), rows9, rows3, rows3.copy(), rows9.copy())

@@ -103,6 +103,13 @@ def test_step_limit_is_checked_before_any_work(case):
         case.run(design, params)
     with pytest.raises(InvalidInput, match="x0"):
         case.run(design, case.parse({"t_final": 1.0}), x0=(1.0, 0.0, 0.0))
+    from ccbook.cases.omr_compiled import run_compiled
+
+    p = case.parse({"t_final": 1.0})
+    with pytest.raises(InvalidInput, match="laws"):
+        run_compiled(
+            case.plant(p), np.zeros((3, 9)), _X0, t_final=1.0, dt=1e-3, disturbance=case.disturbance(p)
+        )
 
 
 def test_importing_the_package_does_not_import_numba():
