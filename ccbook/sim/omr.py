@@ -4,6 +4,10 @@
 from Table 1's parameters and the subsystems (93); :class:`OmrPlant` simulates the full model
 (Coriolis coupling included) with the integral states of (94), in plain floats.
 
+:class:`OmrPlant`, :class:`TanhSteps` and :class:`OmrPerturbation` are the readable reference
+implementation that the generic engine steps; case ``omr`` runs its own loop through the compiled
+fast path of :mod:`ccbook.sim.omr_kernel`, which evaluates the same expressions bit for bit.
+
 Notes
 -----
 With a1 = I2 + J_m r_e², a2 = (2/r²) a1, a3 = r_e²(k_a k_b/R_a + k_v) and the wheel matrix E of
