@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 
 import numpy as np
@@ -23,6 +24,18 @@ def _sets(design, params, group):
     """ℰ(R) and ℰ(P_r) (P_r = P/r̄²) of one design group, in z = (q, q̇, x_r)."""
     r_bar = max(abs(params["ref_amp"]), 1e-9)
     return Ellipsoid(design.matrices[f"R_{group}"]), Ellipsoid(design.matrices[f"P_{group}"] / r_bar**2)
+
+
+def _steady_limits(err) -> tuple[float, float]:
+    """Limits ±L of the error plot: L ≥ 1.05 max|e| rounded up to a tenth, never a whole number.
+
+    Between 0.1 and 10 every such L prints with three characters ("0.7", "2.1"), so the panel's
+    layout (:func:`ccbook.views.panel.prepare_draw`) stays while a slider moves the run.
+    """
+    finite = np.abs(err[np.isfinite(err)])
+    peak = 1.05 * float(np.max(finite)) if finite.size else 1.0
+    limit = max(math.ceil(peak * 10.0) / 10.0, 0.1)
+    return (-limit - 0.1, limit + 0.1) if limit == round(limit) else (-limit, limit)
 
 
 def _block(traj, j):
@@ -103,8 +116,7 @@ class OmrViews:
     def explore_compute(self, params):
         """Design and the run of the selected controller (no per-step signals: the panel draws none)."""
         design = self.design(params)
-        law = self.controller(design, params, params["controller"], record=False)
-        traj = self.run(design, params, controller=law)
+        traj = self.run(design, params, controller=params["controller"], record=False)
         return {"design": design, "traj": traj, "params": dict(params), "errors": self.errors(traj, params)}
 
     def explore_figure(self, fig, params):
@@ -120,6 +132,7 @@ class OmrViews:
         return {
             "axes": (ax_p, ax_e, ax_s),
             "box": None,
+            "box_key": None,
             "path": None,
             "err": None,
             "R": None,
@@ -131,15 +144,22 @@ class OmrViews:
         """Update the drawing in place; returns the status text with the certificate state."""
         ax_p, ax_e, ax_s = artists["axes"]
         design, traj, params, err = result["design"], result["traj"], result["params"], result["errors"]
-        box = self.constraints(params)
-        if artists["box"] is not None:
-            for patch in artists["box"]:
+        box, xy_box = self.constraints(params), self.polytope(params, "xy")
+        worst = float(np.max(box.max_constraint(traj.x)))
+        # breaches are looked for (on the full run) only when a face is broken; the xy faces on z_x
+        # are faces of the box, so a run inside the box breaks none of them either
+        broken = worst > 1.0 + 1e-12
+        if artists["box_key"] != box.b.tobytes():  # the workspace moved: draw it again
+            for patch in artists["box"] or ():
                 patch.remove()
-        artists["box"] = [
-            plotting.plot_polytope(ax_p, box, coords=(0, 3)),
-            plotting.plot_polytope(ax_s, self.polytope(params, "xy"), coords=(0, 1)),
-        ]
-        artists["path"] = plotting.plot_phase(ax_p, traj, (0, 3), polytope=box, artists=artists["path"], lw=1)
+            artists["box"] = [
+                plotting.plot_polytope(ax_p, box, coords=(0, 3)),
+                plotting.plot_polytope(ax_s, xy_box, coords=(0, 1)),
+            ]
+            artists["box_key"] = box.b.tobytes()
+        artists["path"] = plotting.plot_phase(
+            ax_p, traj, (0, 3), polytope=box if broken else None, artists=artists["path"], lw=1
+        )
         t = plotting.decimate(traj.t)
         if artists["err"] is None:
             artists["err"] = [
@@ -155,7 +175,7 @@ class OmrViews:
             ax_s, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
         )
         artists["zx"] = plotting.plot_phase(
-            ax_s, _block(traj, 0), (0, 1), polytope=self.polytope(params, "xy"), artists=artists["zx"], lw=0.8
+            ax_s, _block(traj, 0), (0, 1), polytope=xy_box if broken else None, artists=artists["zx"], lw=0.8
         )
         for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
             ax.set_xlabel(xl)
@@ -163,13 +183,13 @@ class OmrViews:
         for ax in (ax_p, ax_e, ax_s):
             ax.relim()
             ax.autoscale_view()
+        ax_e.set_ylim(*_steady_limits(err))
         if design.certified:
             state = "CERTIFIED"
         elif design.feasible:
             state = "solved but NOT certified: " + ", ".join(design.failures())
         else:
             state = "LMIs fail the re-check: " + ", ".join(design.failures())
-        worst = float(np.max(box.max_constraint(traj.x)))
         return (
             f"{design.form} form, {state}. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
             f"K_θ = {np.round(design.matrices['K_theta'][0], 2).tolist()}; max b·z over the run = {worst:.3f}"
