@@ -1,18 +1,12 @@
 """Chapter 7: the LPV description (104) of the unicycle's error dynamics and Lemma 11 (114).
 
-The error dynamics (101) have A(ρ1) = ρ11 E31 + ρ12 (E23 − E32) with ρ11 = v_d sinc e1 and
-ρ12 = (1 + d1)ω. On the admissible set the parameters are bounded:
-
-- ρ12 ∈ [−(1 + d_max)ω_max, (1 + d_max)ω_max] (|ω| ≤ ω_max, −1 < d1 ≤ d_max);
-- ρ11 ∈ [v̲_d s̲, v̄_d] with s̲ = min sinc e1: sinc(ē1) on |e1| ≤ ē1 < π, or −0.2172 (at e1 ≈ 4.493)
-  with e1 unconstrained, where the lower end becomes v̄_d s̲ < 0.
-
-The convex polytopic method (:mod:`ccbook.core.lpv`) writes A(ρ1) = A0 + Σ_j α_j A_j with
-A0 = c E31 (c the midpoint of the ρ11 range, so A0 is Metzler and (A0, B) is controllable:
-Assumption 9) and four vertices A_j. With G = Bᵀ the projector is Γ = I − BG = diag(0, 0, 1), so
-the sliding-mode dynamics (112) have the vertices A0 + ΓA_j = ρ11^(j) E31 − ρ12^(j) E32: one
-decrease LMI (114a) per vertex is a proof for every convex mix. The printed (114a) replaces them by
-the single matrix A0 + A_max Γ (A_max a scalar), the shift chapter 5 showed is not a bound.
+The LPV description (104) of the error dynamics (101), A0 = c E31 with c the midpoint of the ρ11
+range (so A0 is Metzler and (A0, B) is controllable: Assumption 9) and four vertices A_j, is
+:func:`ccbook.sim.unicycle_lpv.umr_lpv` (shared with chapter 8), as is the slip bound F_max; both are
+re-exported here. With G = Bᵀ the projector is Γ = I − BG = diag(0, 0, 1), so the sliding-mode
+dynamics (112) have the vertices A0 + ΓA_j = ρ11^(j) E31 − ρ12^(j) E32: one decrease LMI (114a) per
+vertex is a proof for every convex mix. The printed (114a) replaces them by the single matrix
+A0 + A_max Γ (A_max a scalar), the shift chapter 5 showed is not a bound.
 
 Lemma 11 is Lemma 5 without the reference column: after the sliding mode nothing drives (112), and
 the γ-term then asks for a decay V̇ ≤ −γeᵀPe. X2 is unbounded without a link to X1, so ℰ(P) ⊂ ℰ(R)
@@ -27,73 +21,19 @@ from dataclasses import replace
 import cvxpy as cp
 import numpy as np
 
-from ccbook.core.lpv import PolytopicModel, Scheduling, polytopic_model
+from ccbook.core.lpv import PolytopicModel
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram, recheck
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.aem import AemDesign
 from ccbook.methods.ism.law import projector, sliding_matrix
-from ccbook.sim.unicycle import B, sinc
+from ccbook.sim.unicycle import B
+from ccbook.sim.unicycle_lpv import SINC_MIN, f_max, umr_lpv
 from ccbook.thesis.ch7 import printed_vertex
 from ccbook.validation import as_positive
 
 __all__ = ["SINC_MIN", "umr_lpv", "a_max", "f_max", "error_polytope", "Lemma11Design"]
-
-#: min over e1 of sin(e1)/e1, at the first root of tan e1 = e1 (e1 ≈ 4.4934)
-SINC_MIN = float(np.sin(4.493409457909064) / 4.493409457909064)
-
-_E31 = np.zeros((3, 3))
-_E31[2, 0] = 1.0
-_ROT = np.zeros((3, 3))
-_ROT[1, 2], _ROT[2, 1] = 1.0, -1.0
-
-
-def umr_lpv(v_range, omega_max: float, d_max: float, *, e1_bar: float | None = None) -> PolytopicModel:
-    """A0 and the four A_j of (104) derived from the reference and velocity bounds.
-
-    Parameters
-    ----------
-    v_range : (float, float)
-        v̲_d, v̄_d of (98), 0 < v̲_d ≤ v̄_d.
-    omega_max : float
-        ω_max of 𝒲.
-    d_max : float
-        Slip bound, 0 ≤ d_max < 1.
-    e1_bar : float, optional
-        |e1| ≤ ē1 < π on the safe set; ``None`` for e1 unconstrained (as printed).
-
-    Returns
-    -------
-    PolytopicModel
-        ``weights`` and ``matrix`` take ρ1 = (ρ11, ρ12) of shape (..., 2).
-
-    Examples
-    --------
-    >>> model = umr_lpv((0.1044, 0.3354), omega_max=3.0, d_max=0.8)
-    >>> float(abs(model.vertices[:, 1, 2]).max()), round(a_max(model), 3)  # (1 + d_max)ω_max, as in (117)
-    (5.4, 5.4)
-    """
-    v_lo, v_hi = (float(v) for v in v_range)
-    if not 0 < v_lo <= v_hi:
-        raise InvalidInput("v_range", v_range, "needs 0 < v̲_d ≤ v̄_d (the reference must keep moving)")
-    omega_max = as_positive("omega_max", omega_max)
-    if not 0 <= d_max < 1:
-        raise InvalidInput("d_max", d_max, "must satisfy 0 ≤ d_max < 1")
-    if e1_bar is None:
-        s_lo = SINC_MIN
-    else:
-        if not 0 < e1_bar < np.pi:
-            raise InvalidInput("e1_bar", e1_bar, "must lie in (0, π)")
-        s_lo = sinc(float(e1_bar))
-    lo = v_lo * s_lo if s_lo >= 0 else v_hi * s_lo
-    c = 0.5 * (lo + v_hi)
-    w = (1.0 + d_max) * omega_max
-    terms = [
-        Scheduling(f"v_d sinc e1 − {c:.4g} at (3, 1)", _E31, lambda r: r[..., 0] - c, lo - c, v_hi - c),
-        Scheduling("(1 + d1) ω at (2, 3), −(1 + d1) ω at (3, 2)", _ROT, lambda r: r[..., 1], -w, w),
-    ]
-    return polytopic_model(c * _E31, terms)
 
 
 def a_max(model: PolytopicModel, matched: bool = True) -> float:
@@ -101,21 +41,16 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
 
     ``matched=True`` bounds what (108) needs, ‖G Σ α_j A_j e‖ ≤ A_max‖e‖ (max_j ‖GA_j‖, by convexity
     of the norm); ``matched=False`` is the printed definition max_j ‖A_j‖, larger but also a bound.
+
+    Examples
+    --------
+    >>> round(a_max(umr_lpv((0.1044, 0.3354), omega_max=3.0, d_max=0.8)), 3)  # (1 + d_max)ω_max
+    5.4
     """
+    if not matched:
+        return model.a_max()
     G = sliding_matrix(B)
-    mats = [G @ Aj if matched else Aj for Aj in model.vertices]
-    return float(max(np.linalg.norm(M, 2) for M in mats))
-
-
-def f_max(d_max: float, v_max: float, omega_max: float, *, form: str = "valid") -> float:
-    """F_max ≥ ‖F(ρ2) d‖ = ‖(ω d1, v d2)‖ for |d_i| ≤ d_max, |v| ≤ v_max, |ω| ≤ ω_max.
-
-    ``"valid"``: d_max·√(v_max² + ω_max²) (the 2-norm the unit-vector law needs); ``"thesis"``:
-    the printed d_max·max(v_max, ω_max), which is smaller.
-    """
-    if form == "thesis":
-        return float(d_max * max(v_max, omega_max))
-    return float(d_max * np.hypot(v_max, omega_max))
+    return float(max(np.linalg.norm(G @ Aj, 2) for Aj in model.vertices))
 
 
 def error_polytope(xy, e1_bar: float | None = None, e_box: float | None = None) -> Polytope:

@@ -7,13 +7,14 @@ reference bounds, never typed in.
 
 Notes
 -----
-**Vertices.** A(ρ1) = ρ11 E1 + ρ12 E2 with E1 = e3←e1 and E2 the rotation e2 ← e3, e3 ← −e2, where
-ρ11 = v_d sinc e1 and ρ12 = (1 + d1)ω. On the safe set |e1| ≤ ē1 < π (a face of ℰ(R), checked by
-Lemma 7's box), sinc e1 ∈ [sinc ē1, 1] > 0 and v_d ∈ [v̲_d, v̄_d], so ρ11 ∈ [v̲_d sinc ē1, v̄_d]; with
-|ω| ≤ ω_max and |d1| ≤ d_max, ρ12 ∈ [−(1 + d_max)ω_max, (1 + d_max)ω_max]. The four corners give the
-vertex systems; A0 = ρ11,min E1 is Metzler and makes (A0, B) controllable (Assumption 7). Without a
-bound on e1 the sign of ρ11 is free (sinc reaches −0.217) and the e1 → e3 coupling flips across the
-vertices: the bound ē1 is a hypothesis of the certificate, not a modelling convenience.
+**Vertices.** The LPV description (104) is :func:`ccbook.sim.unicycle_lpv.vertex_model` (shared
+with chapter 7), with A0 = ρ11,min E1 at the lower end of the ρ11 range. On the safe set |e1| ≤ ē1 < π
+(a face of ℰ(R), checked by Lemma 7's box), sinc e1 ∈ [sinc ē1, 1] > 0 and v_d ∈ [v̲_d, v̄_d], so
+ρ11 ∈ [v̲_d sinc ē1, v̄_d]; with |ω| ≤ ω_max and |d1| ≤ d_max, ρ12 ∈ [−(1 + d_max)ω_max,
+(1 + d_max)ω_max]. The four corners give the vertex systems; A0 is Metzler and makes (A0, B)
+controllable (Assumption 7). Without a bound on e1 the sign of ρ11 is free (sinc reaches −0.217) and
+the e1 → e3 coupling flips across the vertices: the bound ē1 is a hypothesis of the certificate, not
+a modelling convenience.
 
 **Slips.** B F(ρ2) d = B diag(ω_max, v_max) w with w = −(d1 ω/ω_max, d2 v/v_max): |w_i| ≤ d_max while
 |ω| ≤ ω_max and |v| ≤ v_max, so D = B diag(ω_max, v_max) and ‖w‖ ≤ w_max = √2 d_max.
@@ -38,13 +39,15 @@ invariant and ℰ(P) attractive under the held saturated law too; outside forced
 from __future__ import annotations
 
 import math
-from itertools import product
+from dataclasses import dataclass
 
 import numpy as np
 
+from ccbook.core.lpv import PolytopicModel
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.sim.unicycle import B
+from ccbook.sim.unicycle_lpv import E1, E2, rho_ranges, vertex_model
 from ccbook.validation import as_positive
 
 __all__ = [
@@ -60,39 +63,27 @@ __all__ = [
     "disc_faces",
 ]
 
-E1 = np.zeros((3, 3))
-E1[2, 0] = 1.0
-E2 = np.zeros((3, 3))
-E2[1, 2], E2[2, 1] = 1.0, -1.0
 
+@dataclass(frozen=True)
+class TrackingModel(PolytopicModel):
+    """The polytopic description (104) of (119) on {|e1| ≤ ē1} with its slip channel D and w_max.
 
-class TrackingModel:
-    """The polytopic description of (119) on {|e1| ≤ ē1}: A0, A_j, the vertex systems, D and w_max.
+    ``A0``, ``vertices`` (the A_j at the corners of (ρ11, ρ12), shape (4, 3, 3)), ``vertex_systems()``
+    (A0 + A_j) and ``a_max()`` (chapter 5's max_j ‖A_j‖, the thesis's shift A0 + A_max I) are those of
+    :class:`~ccbook.core.lpv.PolytopicModel`.
 
     Attributes
     ----------
-    A0 : ndarray (3, 3)
-    vertices : ndarray (4, 3, 3)
-        The A_j (corners of (ρ11, ρ12)).
     rho11, rho12 : (float, float)
         The scheduling ranges.
     D : ndarray (3, 2)
     w_max : float
     """
 
-    def __init__(self, rho11, rho12, D, *, w_max):
-        self.rho11, self.rho12 = rho11, rho12
-        self.A0 = rho11[0] * E1
-        self.vertices = np.array([(a - rho11[0]) * E1 + b * E2 for a, b in product(rho11, rho12)])
-        self.D, self.w_max = D, w_max
-
-    def vertex_systems(self) -> np.ndarray:
-        """A0 + A_j, shape (4, 3, 3): one LMI per vertex covers every convex mix."""
-        return self.A0 + self.vertices
-
-    def a_max(self) -> float:
-        """Chapter 5's A_max = max_j ‖A_j‖ (the thesis's shift A0 + A_max I)."""
-        return float(max(np.linalg.norm(Aj, 2) for Aj in self.vertices))
+    rho11: tuple[float, float]
+    rho12: tuple[float, float]
+    D: np.ndarray
+    w_max: float
 
 
 def tracking_model(
@@ -111,25 +102,29 @@ def tracking_model(
     d_max : float
         Slip bound, 0 < d_max < 1.
 
+    Returns
+    -------
+    TrackingModel
+        The vertices (104) of :func:`~ccbook.sim.unicycle_lpv.vertex_model` with A0 at the lower end of
+        the ρ11 range, D = B diag(ω_max, v_max) and w_max = √2 d_max.
+
+    Raises
+    ------
+    InvalidInput
+        Naming the argument that is out of its range.
+
     Examples
     --------
     >>> m = tracking_model((0.1, 0.3), 1.0, 3.0, v_max=0.7, d_max=0.03)
     >>> m.vertex_systems().shape, round(m.w_max, 4)
     ((4, 3, 3), 0.0424)
     """
-    lo, hi = (float(v) for v in v_d_range)
-    if not 0.0 < lo <= hi:
-        raise InvalidInput("v_d_range", v_d_range, "must satisfy 0 < v_d_min ≤ v_d_max")
-    e1_bar = as_positive("e1_bar", e1_bar)
-    if e1_bar >= math.pi:
-        raise InvalidInput("e1_bar", e1_bar, "must be below π (sinc e1 > 0 on the safe set)")
-    omega_max, v_max = as_positive("omega_max", omega_max), as_positive("v_max", v_max)
-    d_max = as_positive("d_max", d_max)
-    if d_max >= 1.0:
-        raise InvalidInput("d_max", d_max, "must be below 1 (a slip may not reverse an input)")
-    rot = (1.0 + d_max) * omega_max
+    e1_bar, v_max = as_positive("e1_bar", e1_bar), as_positive("v_max", v_max)
+    omega_max, d_max = as_positive("omega_max", omega_max), as_positive("d_max", d_max)
+    rho11, rho12 = rho_ranges(v_d_range, omega_max, d_max, e1_bar=e1_bar)
+    lpv = vertex_model(rho11, rho12, a0="lower")
     D = B @ np.diag([omega_max, v_max])
-    return TrackingModel((lo * math.sin(e1_bar) / e1_bar, hi), (-rot, rot), D, w_max=math.sqrt(2.0) * d_max)
+    return TrackingModel(lpv.A0, lpv.vertices, lpv.terms, rho11, rho12, D, math.sqrt(2.0) * d_max)
 
 
 def virtual_limits(v_max: float, omega_max: float, *, v_d_max: float, omega_d_max: float) -> np.ndarray:
