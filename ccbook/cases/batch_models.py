@@ -14,6 +14,7 @@ import numpy as np
 
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.batch import BatchIsm
+from ccbook.methods.ism.law import design_law
 from ccbook.methods.sampled.batch import BatchSwitched
 from ccbook.methods.sampled.trigger import erosion_boundary
 from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
@@ -27,6 +28,8 @@ __all__ = [
     "RhsPlant",
     "batch_rhs",
     "ism_law",
+    "linear_rhs",
+    "certified_model",
     "linear_ism_model",
 ]
 
@@ -83,51 +86,57 @@ def ism_law(case, params: Mapping[str, Any], design: Design):
     """``law(runs, step)``: a fresh vectorised law (14) of an ISM design, its integral stepped at ``step``."""
     d = case.problem(params, design.form)
     mode = params["controller"] if params["controller"].startswith("ism") else "ism"
-    gain, u0max = d.gain(design), design.scalars["u0max"]
 
     def law(runs, step):
-        return BatchIsm(
-            design.matrices["K"],
-            d.G,
-            d.Abar,
-            Bbar=d.Bbar,
-            F=d.F,
-            r=params["r"],
-            u0max=u0max,
-            gain=gain,
-            dt=step,
-            mode=mode,
-            tau=params["tau"],
-        )
+        return design_law(BatchIsm, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
 
     return law
 
 
-def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, A, B, C, D, f=None) -> BatchModel:
-    """The falsification hook of an ISM design of ẋ = Ax + Bσ(u) + Dw (or f), ẋ_r = r − Cx."""
-    R, r, u_max, n = design.matrices["R"], params["r"], params["u_max"], A.shape[0]
-    plant = batch_rhs(f, u_max) if f is not None else None
+def linear_rhs(A, B, u_max, D=None):
+    """The vectorised ``rhs(X, U, W, theta)`` of ẋ = Ax + Bσ(u) (+ Dw), |σ(u)_j| ≤ u_max."""
 
-    def rhs(Z, U, W, theta):
-        X = Z[:, :n]
-        dX = X @ A.T + clip(U, u_max) @ B.T + W @ D.T if plant is None else plant(X, U, W, theta)
-        return np.hstack([dX, r - X @ C.T])
+    def rhs(X, U, W, theta):
+        dX = X @ A.T + clip(U, u_max) @ B.T
+        return dX if D is None else dX + W @ D.T
 
+    return rhs
+
+
+def certified_model(case, params: Mapping[str, Any], design: Design, *, x0="z0", starts=None, **fields):
+    """The :class:`BatchModel` of a case's certified loop, with the fields every hook shares.
+
+    ℰ(R) of ``design`` (runs start on its boundary unless ``starts`` is given), the case's faces
+    b x ≤ 1, |u| ≤ u_max, the engine step, the horizon and the setting come from ``case`` and
+    ``params``; ``x0`` names the initial-state parameter and ``fields`` holds the rest (``D``,
+    ``w_max``, ``rhs``, ``controller``, ...).
+    """
+    R = design.matrices["R"]
     return BatchModel(
         name=case.name,
-        x0=np.asarray(params["z0"], float),
+        x0=np.asarray(params[x0], float),
         R=R,
-        starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
+        starts=(lambda rng, count: ellipsoid_boundary(R, rng, count)) if starts is None else starts,
         b=case.polytope(params).b,
-        u_max=np.array([u_max]),
-        D=np.vstack([D, np.zeros((C.shape[0], D.shape[1]))]),
-        w_max=params["w_bar"],
-        rhs=rhs,
-        controller=ism_law(case, params, design),
+        u_max=np.array([params["u_max"]]),
         dt=params["dt"],
         t_final=params["t_final"],
         setting=dict(params),
+        **fields,
     )
+
+
+def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, A, B, C, D, f=None) -> BatchModel:
+    """The falsification hook of an ISM design of ẋ = Ax + Bσ(u) + Dw (or f), ẋ_r = r − Cx."""
+    r, n = params["r"], A.shape[0]
+    plant = batch_rhs(f, params["u_max"]) if f is not None else linear_rhs(A, B, params["u_max"], D)
+
+    def rhs(Z, U, W, theta):
+        return np.hstack([plant(Z[:, :n], U, W, theta), r - Z[:, :n] @ C.T])
+
+    D_z = np.vstack([D, np.zeros((C.shape[0], D.shape[1]))])
+    law = ism_law(case, params, design)
+    return certified_model(case, params, design, D=D_z, w_max=params["w_bar"], rhs=rhs, controller=law)
 
 
 def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
@@ -137,9 +146,8 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
     with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
     """
     plant = case.plant(params)
-    R, r, J, c, u_max = design.matrices["R"], params["r"], plant.J, plant.c, params["u_max"]
-    d1, d2, dt = plant.d1, plant.d2, params["dt"]
-    law = ism_law(case, params, design)
+    r, J, c, u_max = params["r"], plant.J, plant.c, params["u_max"]
+    d1, d2 = plant.d1, plant.d2
 
     def rhs(Z, U, W, theta):
         x1, w, out = Z[:, 0], W[:, 0], np.empty_like(Z)
@@ -149,45 +157,30 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
         return out
 
     dbar = abs(params["delta_p"])
-    return BatchModel(
-        name=case.name,
-        x0=np.asarray(params["z0"], float),
-        R=R,
-        starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
-        b=case.polytope(params).b,
-        u_max=np.array([u_max]),
+    return certified_model(
+        case,
+        params,
+        design,
         D=np.array([[d1], [d2], [0.0]]),
         w_max=params["w_bar"],
         rhs=rhs,
-        controller=law,
+        controller=ism_law(case, params, design),
         thetas=((-dbar,), (dbar,)),
-        dt=dt,
-        t_final=params["t_final"],
-        setting=dict(params),
     )
 
 
 def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B, f=None) -> BatchModel:
     """The falsification hook: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or f), vectorised (no w)."""
-    R, u_max = design.matrices["R"], params["u_max"]
-
-    def rhs(X, U, W, theta):
-        return X @ A.T + clip(U, u_max) @ B.T
-
-    return BatchModel(
-        name=case.name,
-        x0=np.asarray(params["x0"], float),
-        R=R,
-        starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
-        b=case.polytope(params).b,
-        u_max=np.array([u_max]),
+    u_max = params["u_max"]
+    return certified_model(
+        case,
+        params,
+        design,
+        x0="x0",
         D=np.zeros((A.shape[0], 0)),
         w_max=0.0,
-        rhs=rhs if f is None else batch_rhs(f, u_max),
+        rhs=linear_rhs(A, B, u_max) if f is None else batch_rhs(f, u_max),
         controller=lambda runs, step: BatchSaturated(design.matrices["K"], u_max),
-        dt=params["dt"],
-        t_final=params["t_final"],
-        setting=dict(params),
     )
 
 
@@ -213,19 +206,15 @@ def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET,
         h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
         return BatchSwitched(K, K2, u_max, R=R, B=B, rho=params["rho"], P=P, **h)
 
-    return BatchModel(
-        name=case.name,
-        x0=np.asarray(params["x0"], float),
-        R=R,
+    return certified_model(
+        case,
+        params,
+        design,
+        x0="x0",
         starts=starts,
-        b=case.polytope(params).b,
-        u_max=np.array([u_max]),
         D=D,
         w_max=params["w_max"],
         rhs=section54 if rhs is None else rhs,
         controller=law,
-        dt=params["dt"],
-        t_final=params["t_final"],
         h_min=params["h_min"],
-        setting=dict(params),
     )

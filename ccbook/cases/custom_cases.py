@@ -17,7 +17,6 @@ from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
 from ccbook.errors import InvalidInput
 from ccbook.methods.ism.theorem1 import IsmDesign
-from ccbook.sim.batch import clip
 from ccbook.sim.plants import LinearPlant
 
 __all__ = ["CustomSaturation", "CustomIsm", "CustomSampled", "Vertex", "case_params"]
@@ -150,11 +149,8 @@ class CustomSampled(EtExample):
     def falsify_model(self, params, design):
         """The falsification hook (:func:`ccbook.cases.batch_models.et_model` with this plant)."""
         A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, params["u_max"]
-
-        def linear(X, U, W, theta):
-            return X @ A.T + clip(U, u_max) @ B.T + W @ D.T
-
-        rhs = linear if self.rhs is None else batch_models.batch_rhs(self.rhs, u_max)
+        f = self.rhs
+        rhs = batch_models.linear_rhs(A, B, u_max, D) if f is None else batch_models.batch_rhs(f, u_max)
         return batch_models.et_model(self, params, design, B=B, D=D, rhs=rhs)
 
     def bench_extra(self, settings, runs: int) -> dict[str, float]:

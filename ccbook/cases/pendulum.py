@@ -28,7 +28,7 @@ from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.law import IsmController
+from ccbook.methods.ism.law import IsmController, design_law
 from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
@@ -213,19 +213,8 @@ class PendulumCase(PendulumViews, Case):
         """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``), K of the design."""
         name = self.check_controller(name or params["controller"])
         d = self.problem(params, design.form)
-        return IsmController(
-            design.matrices["K"],
-            d.G,
-            d.Abar,
-            Bbar=d.Bbar,
-            F=d.F,
-            r=params["r"],
-            u0max=design.scalars["u0max"],
-            gain=d.gain(design),
-            dt=params["dt"],
-            mode=name,
-            tau=params["tau"],
-        )
+        p = params
+        return design_law(IsmController, d, design, r=p["r"], dt=p["dt"], mode=name, tau=p["tau"])
 
     def with_gain(self, design: Design, K) -> Design:
         """``design`` with the gain ``K`` (e.g. the printed K_sim): no margins or checks, no certificate."""

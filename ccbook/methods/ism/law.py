@@ -24,7 +24,7 @@ from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
 from ccbook.validation import as_matrix, as_nonnegative, as_positive
 
-__all__ = ["extended_system", "sliding_matrix", "projector", "IsmGain", "IsmController"]
+__all__ = ["extended_system", "sliding_matrix", "projector", "IsmGain", "IsmController", "design_law"]
 
 
 def extended_system(A, B, C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -184,3 +184,34 @@ class IsmController:
             u_i = -rho * self.sign * s / (abs(s) + self.tau)
         self.signals = {"s": s, "u_0": u0, "u_I": u_i}
         return (u0 + u_i,)
+
+
+def design_law(cls, problem, design, *, r, dt, mode="ism", tau=0.02):
+    """The law (14) of a Theorem 1 design, built as ``cls``: one run or many.
+
+    Parameters
+    ----------
+    cls : type
+        :class:`IsmController` (one run) or :class:`~ccbook.methods.ism.batch.BatchIsm` (many runs);
+        both take the arguments of :class:`IsmController`.
+    problem : IsmDesign
+        The compiled :class:`~ccbook.methods.ism.theorem1.IsmDesign`: G of (16), Ā, B̄ and F of (12),
+        and ``gain(design)``, the ρ of (19).
+    design : Design
+        Its solution: ``matrices["K"]`` and ``scalars["u0max"]``.
+    r, dt, mode, tau
+        As in :class:`IsmController`.
+    """
+    return cls(
+        design.matrices["K"],
+        problem.G,
+        problem.Abar,
+        Bbar=problem.Bbar,
+        F=problem.F,
+        r=r,
+        u0max=design.scalars["u0max"],
+        gain=problem.gain(design),
+        dt=dt,
+        mode=mode,
+        tau=tau,
+    )
