@@ -33,7 +33,7 @@ from ccbook.methods.sampled.trigger import erosion_boundary, excursion_radius, t
 from ccbook.methods.sampled.zoh import sampled_check
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
-__all__ = ["ChainPlant", "SECTION54", "compile_lemmas", "chain"]
+__all__ = ["ChainPlant", "SECTION54", "compile_lemmas", "lemma7_at", "lemma9_at", "chain"]
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,20 @@ def compile_lemmas(form: str, x_bar, input_bound: bool = False, plant: ChainPlan
     }
 
 
+def lemma7_at(
+    design: Lemma7Design, verts, p: Mapping[str, Any], box, *, solver="CLARABEL", ball=0.0
+) -> Design:
+    """Lemma 7 (70) at the case parameters ``p`` on the box |x_i| ≤ box_i (x(0) ball (70f) if ``ball``)."""
+    opts = {k: p[k] for k in ("gamma", "delta", "p_ratio")} | ({"x0_ball": ball} if ball else {})
+    return design.solve(verts, p["u_max"], p["w_max"], x_bar=box, x0=p["x0"], solver=solver, **opts)
+
+
+def lemma9_at(design: Lemma9Design, verts, X2, p: Mapping[str, Any], *, solver="CLARABEL") -> Design:
+    """Lemma 9 (80) by Algorithm 5.2 (the bisection of h̄) at the case parameters ``p``, inside ℰ(X2⁻¹)."""
+    opts = {k: p[k] for k in ("h_max", "kappa2", "gamma3", "epsilon", "w_max", "u_max", "tol")}
+    return design.solve(verts, X2, p["h_min"], solver=solver, **opts)
+
+
 def _lemma7(objects, verts, model, *, p, box, form, solver):
     """Lemma 7, then (valid form) up to ``threshold_rounds`` re-solves with the x(0) ball (module notes).
 
@@ -78,19 +92,7 @@ def _lemma7(objects, verts, model, *, p, box, form, solver):
     obj = objects["lemma7"]
 
     def solve(ball):
-        design = obj if ball == 0.0 else ball_design
-        return design.solve(
-            verts,
-            p["u_max"],
-            p["w_max"],
-            gamma=p["gamma"],
-            delta=p["delta"],
-            p_ratio=p["p_ratio"],
-            x_bar=box,
-            x0=p["x0"],
-            solver=solver,
-            **({"x0_ball": ball} if ball else {}),
-        )
+        return lemma7_at(obj if ball == 0.0 else ball_design, verts, p, box, solver=solver, ball=ball)
 
     l7 = solve(0.0)
     if form != "valid" or not p.get("threshold_rounds"):
@@ -153,19 +155,7 @@ def chain(
     )
     model_p = pl.lpv(np.sqrt(np.diag(X2)))
     verts9 = model_p.vertex_systems() if form == "valid" else verts
-    l9 = objects["lemma9"].solve(
-        verts9,
-        X2,
-        p["h_min"],
-        h_max=p["h_max"],
-        kappa2=p["kappa2"],
-        gamma3=p["gamma3"],
-        epsilon=p["epsilon"],
-        w_max=p["w_max"],
-        u_max=p["u_max"],
-        tol=p["tol"],
-        solver=solver,
-    )
+    l9 = lemma9_at(objects["lemma9"], verts9, X2, p, solver=solver)
     check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], h_bar=l9.scalars["h_bar"])
     if form == "valid":
         eps = excursion_radius(

@@ -248,30 +248,9 @@ class EtExample(Case):
             box = s["lpv_scale"] * np.asarray(s["x_bar"])
             verts = c["model"].vertex_systems()
             start = perf_counter()
-            obj["lemma7"].solve(
-                verts,
-                s["u_max"],
-                s["w_max"],
-                gamma=s["gamma"],
-                delta=s["delta"],
-                p_ratio=s["p_ratio"],
-                x_bar=box,
-                x0=s["x0"],
-            )
+            et_chain.lemma7_at(obj["lemma7"], verts, s, box)
             l7_times.append(1e3 * (perf_counter() - start))
             start = perf_counter()
-            X2 = c["lemma7"].matrices["X2"]
-            obj["lemma9"].solve(
-                c["model_P"].vertex_systems(),
-                X2,
-                s["h_min"],
-                h_max=s["h_max"],
-                kappa2=s["kappa2"],
-                gamma3=s["gamma3"],
-                epsilon=s["epsilon"],
-                w_max=s["w_max"],
-                u_max=s["u_max"],
-                tol=s["tol"],
-            )
+            et_chain.lemma9_at(obj["lemma9"], c["model_P"].vertex_systems(), c["lemma7"].matrices["X2"], s)
             l9_times.append(1e3 * (perf_counter() - start))
         return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}
