@@ -32,7 +32,7 @@ from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import EtExamplePlant
 from ccbook.views import et_example as plots
-from ccbook.views.status import number
+from ccbook.views.status import fixed, number
 
 __all__ = ["EtExample"]
 
@@ -224,7 +224,7 @@ class EtExample(Case):
             f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
             f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
             f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
-            f"K = ({', '.join(f'{k:.2f}' for k in K)}), K2 = ({', '.join(f'{k:.2f}' for k in K2)}); "
+            f"K = {fixed(K)}, K2 = {fixed(K2)}; "
             f"Lemma 8 (κ1, γ2): (72) margin t = {number(l8['(72)'].value, 3)} (> 0 needed), "
             f"(77) γ2 w_max²/(2κ1) = {number(l8['(77)'].value, 3)} (≤ 1 needed)"
         )

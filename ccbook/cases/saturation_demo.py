@@ -27,6 +27,7 @@ from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant
 from ccbook.views import plotting
+from ccbook.views.status import fixed
 
 __all__ = ["SaturationDemo", "A", "B"]
 
@@ -177,7 +178,7 @@ class SaturationDemo(Case):
         ax_phase.autoscale_view()
         K = design.matrices["K"][0]
         return (
-            f"K = ({', '.join(f'{k:.3f}' for k in K)}), area of ℰ(R) = {design.scalars['volume']:.3f}, "
+            f"K = {fixed(K, 3)}, area of ℰ(R) = {design.scalars['volume']:.3f}, "
             f"x0ᵀRx0 = {design.checks['x0_in_safe_set'].value:.3f}"
         )
 

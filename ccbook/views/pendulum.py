@@ -7,6 +7,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign
 from ccbook.views import plotting
+from ccbook.views.status import fixed
 
 __all__ = ["PendulumViews"]
 
@@ -113,7 +114,7 @@ class PendulumViews:
         z0_level = design.checks["x0_in_safe_set"].value
         K = design.matrices["K"][0]
         return (
-            f"{design.form} form: K = ({', '.join(f'{k:.2f}' for k in K)}), u_Imax = {s['u_Imax']:.3f}, "
+            f"{design.form} form: K = {fixed(K)}, u_Imax = {s['u_Imax']:.3f}, "
             f"u0max = {s['u0max']:.3f}, z(0)ᵀRz(0) = {z0_level:.3f}"
         )
 

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["STATES", "number", "setting_text", "status_html", "state_of"]
+__all__ = ["STATES", "number", "fixed", "setting_text", "status_html", "state_of"]
 
 #: state → (heading, colour)
 STATES = {
@@ -49,6 +49,17 @@ def number(value: Any, digits: int = 4) -> str:
     if arr.dtype.kind in "biuf":
         return "(" + ", ".join(number(v, digits) for v in arr.reshape(-1)) + ")"
     return str(value)
+
+
+def fixed(values, decimals: int = 2) -> str:
+    """A vector in fixed point, as the status lines write a gain row: ``(-1.23, 0.05)``.
+
+    Examples
+    --------
+    >>> fixed(np.array([-1.234, 0.05])), fixed([1.0], 3)
+    ('(-1.23, 0.05)', '(1.000)')
+    """
+    return "(" + ", ".join(f"{v:.{decimals}f}" for v in np.ravel(values)) + ")"
 
 
 def setting_text(values: Mapping[str, Any], names: Iterable[str] | None = None) -> str:
