@@ -49,12 +49,12 @@ def as_array(name: str, value: Any, ndim: int | None = None, allow_inf: bool = F
     if np.iscomplexobj(raw):
         raise InvalidInput(name, value, "must be real, not complex")
     if raw.dtype.kind not in "biuf":
+        if any(isinstance(x, complex | np.complexfloating) for x in raw.flat):
+            raise InvalidInput(name, value, "must be real, not complex")
         try:
             raw = raw.astype(float)
         except (TypeError, ValueError):
             raise InvalidInput(name, value, "must be numeric") from None
-        if np.iscomplexobj(raw):
-            raise InvalidInput(name, value, "must be real, not complex")
     arr = np.array(raw, dtype=float)
     if ndim is not None and arr.ndim != ndim:
         raise InvalidInput(name, value, f"must have {ndim} dimension(s), has {arr.ndim}")

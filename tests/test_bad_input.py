@@ -79,6 +79,7 @@ def _pendulum(**kw):
 ISSUE_10 = [
     (lambda: Ellipsoid(np.eye(2) * (1 + 1j)), "P", "complex"),
     (lambda: LinearPlant(A.astype(complex) + 1j, B), "A", "complex"),
+    (lambda: Ellipsoid(np.array([[np.complex128(1 + 1j), 0], [0, 1]], dtype=object)), "P", "complex"),
     (lambda: Ellipsoid(1e-320 * np.eye(2)), "P", "well conditioned"),
     (lambda: Polytope.box([[1, 2], [3, 4]]), "upper", "vector"),
     (lambda: _pendulum(delta_p=np.nan), "delta_p", "NaN"),
