@@ -15,21 +15,25 @@ from ccbook.lmi.program import Lmi, block, diag
 __all__ = ["printed_lmis", "corrected_printed_lmis", "stack", "minimum"]
 
 
+def _last_column(v) -> list:
+    """The blocks X1Āᵀ + Y0B̄ᵀ, X1(GA1)ᵀ + Y1B̄ᵀ, X1(GA2)ᵀ + Y2B̄ᵀ, X1 + Y3B̄ᵀ of the last column of (38a)."""
+    X1, Bb = diag(v["x1"]), v["Bbar"]
+    return [
+        X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
+        X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
+        X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
+        X1 + v["Y3"] @ Bb.T,
+    ]
+
+
 def printed_lmis(m: int) -> list[Lmi]:
     """(38a), (38b) as printed, Lemma 6's sign conditions and R̃0 ⪯ μI, for a predictor of size m = 2n."""
     Z = np.zeros((m, m))
     eye = np.eye(m)
 
     def printed_38a(v):
-        X1, Bb = diag(v["x1"]), v["Bbar"]
-        col = [
-            X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
-            X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
-            X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
-            X1 + v["Y3"] @ Bb.T,
-            X1,
-            v["Y3"] @ Bb.T,
-        ]
+        X1 = diag(v["x1"])
+        col = [*_last_column(v), X1, v["Y3"] @ v["Bbar"].T]
         g = v["gamma"] * eye
         return block(
             [
@@ -69,13 +73,7 @@ def corrected_printed_lmis(m: int) -> list[Lmi]:
     Z = np.zeros((m, m))
 
     def a38(v):
-        X1, Bb = diag(v["x1"]), v["Bbar"]
-        c = [
-            X1 @ v["Abar"].T + v["Y0"] @ Bb.T,
-            X1 @ v["GA1"].T + v["Y1"] @ Bb.T,
-            X1 @ v["GA2"].T + v["Y2"] @ Bb.T,
-            X1 + v["Y3"] @ Bb.T,
-        ]
+        X1, c = diag(v["x1"]), _last_column(v)
         return block(
             [
                 [-X1 + diag(v["q0"]), diag(v["r1"]), diag(v["r2"]), Z, c[0]],
