@@ -52,6 +52,14 @@ class ExtremeSlip:
         m = self.d_max
         return (m if math.sin(4.4 * t) >= 0 else -m, m if math.sin(2.8 * t + 1.0) >= 0 else -m)
 
+    def samples(self, t) -> np.ndarray:
+        """The slips at the times t (N,), shape (N, 2)."""
+        t = np.asarray(t, dtype=float)
+        m = self.d_max
+        return np.column_stack(
+            [np.where(np.sin(4.4 * t) >= 0, m, -m), np.where(np.sin(2.8 * t + 1.0) >= 0, m, -m)]
+        )
+
 
 def run_table(traj) -> dict:
     """Tables 2-3 computed from a run: (max, min, mean) of e_θ [deg] and e_xy = ‖(e_x, e_y)‖ [m].
@@ -213,6 +221,21 @@ class UmrCase(UmrViews, Case):
             dt=params["dt"],
             mode=name,
             eps=params["eps"],
+        )
+
+    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
+        """One run: compiled for a law given by name and the case's slips, else the generic engine.
+
+        The compiled path is :meth:`ccbook.methods.ism.unit_vector.TrackingIsm.simulate`; a controller
+        or disturbance object goes through :func:`ccbook.sim.engine.simulate` (same record).
+        """
+        if not (controller is None or isinstance(controller, str)) or disturbance is not None:
+            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
+        law = self.controller(design, params, controller)
+        start = params[self.start] if x0 is None else x0
+        slips = self.disturbance(params, design)
+        return law.simulate(
+            self.plant(params), start, t_final=params["t_final"], dt=params["dt"], disturbance=slips
         )
 
     def disturbance(self, params, design: Design | None = None):

@@ -45,6 +45,11 @@ class Slips:
         """(d1, d2) at time t."""
         return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
 
+    def samples(self, t) -> np.ndarray:
+        """The slips at the times t (N,), shape (N, 2)."""
+        t = np.asarray(t, dtype=float)
+        return np.column_stack([self.k * (0.01 * np.cos(t) + 0.01), self.k * (0.02 * np.sin(t) + 0.01)])
+
 
 def tracking_table(traj, reference) -> dict:
     """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
@@ -173,25 +178,52 @@ class UmrEt(Case):
         """The kinematics (96), wheels saturated at (v_max, ω_max)."""
         return Unicycle(u_max=(params["v_max"], params["omega_max"]))
 
+    def _law(self, design: Design, params: Mapping[str, Any]) -> dict:
+        """The numbers both paths build the law from: gains, τ limits, ρ, h_min, h̄."""
+        m = design.matrices
+        return {"gains": {"K": m["K"], "K2": m["K2"], "P": m["P"], "R": m["R"], "B": B}, "rho": params["rho"],
+                "tau_max": (design.scalars["tau1_max"], design.scalars["tau2_max"]),
+                "h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}  # fmt: skip
+
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
 
-        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified).
+        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified). These
+        Python objects are the reference implementation (the generic engine runs them); :meth:`run`
+        takes the compiled path (:mod:`ccbook.methods.sampled.tracking_loop`) for a law given by name.
         """
         name = self.check_controller(name)
-        m = design.matrices
-        lim = (design.scalars["tau1_max"], design.scalars["tau2_max"])
-        h_bar, h_min = design.scalars["h_bar"], params["h_min"]
-        trigger = Rule73(m["R"], B, m["K"], u_max=lim, rho=params["rho"])
+        law = self._law(design, params)
+        g, lim, h_bar, h_min = law["gains"], law["tau_max"], law["h_bar"], law["h_min"]
+        trigger = Rule73(g["R"], B, g["K"], u_max=lim, rho=law["rho"])
         if name == "event":
-            inner = EventTriggered(SaturatedLinear(m["K"], lim), trigger, h_min)
+            inner = EventTriggered(SaturatedLinear(g["K"], lim), trigger, h_min)
         elif name == "periodic":
-            inner = SampleAndHold(Linear(m["K2"]), h_bar)
+            inner = SampleAndHold(Linear(g["K2"]), h_bar)
         elif name == "every-h_min":
-            inner = SampleAndHold(SaturatedLinear(m["K"], lim), h_min)
+            inner = SampleAndHold(SaturatedLinear(g["K"], lim), h_min)
         else:
-            inner = SwitchedSampler(m["K"], lim, trigger, K2=m["K2"], P=m["P"], h_min=h_min, h_bar=h_bar)
+            inner = SwitchedSampler(g["K"], lim, trigger, K2=g["K2"], P=g["P"], h_min=h_min, h_bar=h_bar)
         return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
+
+    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
+        """One run: compiled for a law given by name and the case's slips, else the generic engine.
+
+        A controller or disturbance object goes through :func:`ccbook.sim.engine.simulate`
+        (:meth:`ccbook.cases.base.Case.run`); both paths return the same record.
+        """
+        if not (controller is None or isinstance(controller, str)) or disturbance is not None:
+            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
+        from ccbook.methods.sampled.tracking_loop import simulate_tracking
+
+        name = self.check_controller(controller)
+        kind = "switched" if name == "switched-wheels" else name
+        return simulate_tracking(
+            kind, **self._law(design, params), reference=Lemniscate(params["omega0"]),
+            plant=self.plant(params), x0=params[self.start] if x0 is None else x0,
+            t_final=params["t_final"], dt=params["dt"], disturbance=self.disturbance(params, design),
+            hold_wheels=name == "switched-wheels",
+        )  # fmt: skip
 
     def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
         """The slips (d1, d2)."""

@@ -67,6 +67,11 @@ class Sinusoid:
             return (a * math.sin(om * t + ph) + b,)
         return tuple([a * math.sin(om * t + ph) + b for a, om, b, ph in self._terms])
 
+    def samples(self, t) -> np.ndarray:
+        """w(t_k) on a time grid t of shape (N,), shape (N, q) (the same operations, vectorised)."""
+        t = np.asarray(t, dtype=float)
+        return np.column_stack([a * np.sin(om * t + ph) + b for a, om, b, ph in self._terms])
+
 
 class WorstCase:
     """w_j = bound_j · sign((G x)_j): the bounded input that maximises the rate of xᵀRx.
@@ -127,3 +132,8 @@ class RandomPiecewise:
     def __call__(self, t: float, x: tuple) -> tuple:
         """The disturbance w(t) at the state x."""
         return self._values[int(t / self._hold) % len(self._values)]
+
+    def samples(self, t) -> np.ndarray:
+        """w(t_k) on a time grid t ≥ 0 of shape (N,), shape (N, q)."""
+        index = (np.asarray(t, dtype=float) / self._hold).astype(np.int64) % len(self._values)
+        return np.array(self._values, dtype=float).reshape(len(self._values), self.q)[index]

@@ -122,6 +122,11 @@ class Reference:
         v2 = dx * dx + dy * dy
         return (x, y, math.atan2(dy, dx), math.sqrt(v2), (dx * ddy - dy * ddx) / v2)
 
+    def curve(self, t) -> tuple:
+        """(x, ẋ, ẍ, y, ẏ, ÿ) on a time grid t of shape (N,): six arrays of shape (N,)."""
+        t = np.asarray(t, dtype=float)
+        return tuple(np.broadcast_to(v, t.shape) for v in self._curve(t, np))
+
     def sample(self, t) -> dict:
         """The reference on a time grid: arrays ``x, y, theta`` (continuous, unwrapped), ``v``, ``omega``."""
         t = np.asarray(t, dtype=float)

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.limits import check_steps
+from ccbook.sim.unicycle import wrap_angle
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_vector
 
 __all__ = ["UnitVectorGain", "TrackingIsm", "MODES"]
@@ -92,7 +94,9 @@ class TrackingIsm:
     Notes
     -----
     The controller protocol of :mod:`ccbook.sim.controllers` on the pose (x, y, θ); signals ``e1``,
-    ``e2``, ``e3``, ``s1``, ``s2``, ``u0_1``, ``u0_2``, ``uI_1``, ``uI_2`` are recorded. Plain floats.
+    ``e2``, ``e3``, ``s1``, ``s2``, ``u0_1``, ``u0_2``, ``uI_1``, ``uI_2`` are recorded. Plain floats:
+    this is the reference implementation, which the generic engine runs; :meth:`simulate` is the
+    compiled fast path of the same closed loop (:mod:`ccbook.methods.ism.unit_vector_loop`).
     """
 
     def __init__(self, reference, K, A0, *, u0max, gain: UnitVectorGain, dt, mode="ism-continuous", eps=0.01):
@@ -122,7 +126,7 @@ class TrackingIsm:
         px, py, th = x
         c, s_ = math.cos(th), math.sin(th)
         dx, dy = xd - px, yd - py
-        e1 = math.remainder(thd - th, 2.0 * math.pi)
+        e1 = wrap_angle(thd - th)
         e = (e1, c * dx + s_ * dy, c * dy - s_ * dx)
         (k1, k2) = self._K
         a1 = k1[0] * e[0] + k1[1] * e[1] + k1[2] * e[2]
@@ -140,8 +144,8 @@ class TrackingIsm:
             self._int[0] += self.dt * (g1[0] * e[0] + g1[1] * e[1] + g1[2] * e[2] + u0[0])
             self._int[1] += self.dt * (g2[0] * e[0] + g2[1] * e[1] + g2[2] * e[2] + u0[1])
             g = self.gain
-            zeta = g.kappa + g.f_max + g.a_max * math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
-            norm = math.hypot(*sv)
+            zeta = g.kappa + g.f_max + g.a_max * math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+            norm = math.sqrt(sv[0] * sv[0] + sv[1] * sv[1])
             if self.mode == "ism":
                 scale = -zeta / norm if norm > 0.0 else 0.0
             else:
@@ -160,3 +164,46 @@ class TrackingIsm:
             "uI_2": ui[1],
         }
         return (vd * math.cos(e1) - tau[1], wd - tau[0])
+
+    def simulate(self, plant, x0, *, t_final: float, dt: float, disturbance):
+        """The closed loop with a unicycle, compiled: what ``engine.simulate(plant, self, ...)`` returns.
+
+        Parameters
+        ----------
+        plant : ccbook.sim.unicycle.Unicycle
+        x0 : array_like, shape (3,)
+            Initial pose (x, y, θ).
+        t_final, dt : float
+            Explicit Euler with ``round(t_final / dt)`` steps.
+        disturbance : disturbance with ``samples(t) -> ndarray (N, 2)``
+            Slips (d1, d2) that depend on time only.
+
+        Returns
+        -------
+        ccbook.sim.engine.Trajectory
+            With the signals of this law and ``updates`` at every step.
+
+        Raises
+        ------
+        InvalidInput
+            Too many steps (:func:`ccbook.limits.check_steps`), before any work.
+        """
+        from ccbook.methods.ism.unit_vector_loop import MODE_CODES, SIGNALS, ism_loop
+        from ccbook.sim.kernel_trajectory import kernel_trajectory
+        from ccbook.sim.unicycle_kernel import curve_table
+
+        pose = as_vector("x0", x0, 3)
+        dt, t_final = as_positive("dt", dt), as_positive("t_final", t_final)
+        check_steps(t_final, dt)
+        steps = int(round(t_final / dt))
+        W = np.ascontiguousarray(disturbance.samples(np.arange(steps + 1) * dt), dtype=float).reshape(
+            steps + 1, 2
+        )
+        X, U, S = np.empty((steps + 1, 3)), np.empty((steps + 1, 2)), np.empty((steps + 1, len(SIGNALS)))
+        g = self.gain
+        count, diverged = ism_loop(
+            pose, curve_table(self.reference, steps, dt), W, np.array(self._K), np.array(self._GA0),
+            np.array(self._u0max), np.array([g.kappa, g.f_max, g.a_max]), MODE_CODES[self.mode],
+            self.eps, self.dt, np.array(plant.u_max or (-1.0, -1.0)), dt, X, U, S,
+        )  # fmt: skip
+        return kernel_trajectory(dt, count, X, U, W, S, SIGNALS, None, diverged)
