@@ -1,0 +1,126 @@
+"""The compiled unicycle loops (numba) against the reference: the generic engine on the Python objects.
+
+For every controller each robot case offers, both forms and both slip choices, the compiled run and
+``engine.simulate`` on the case's own plant, law and slips agree to round-off, with the same update
+instants; objects given by the user go through the engine; divergence and the step limit behave as in
+the engine.
+"""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ccbook.cases import get_case
+from ccbook.errors import InvalidInput
+from ccbook.limits import MAX_STEPS
+from ccbook.methods.ism.unit_vector import TrackingIsm, UnitVectorGain
+from ccbook.sim.engine import simulate
+from ccbook.sim.unicycle import Unicycle
+
+#: a setting where the printed (thesis) forms of Lemmas 7-9 have a solution (not certified)
+ET_THESIS = {"form": "thesis", "kappa2": 0.001, "gamma3": 200.0, "p_ratio": 1.2}
+
+
+def _reference(case, design, params, name):
+    law = case.controller(design, params, name)
+    w = case.disturbance(params, design)
+    return simulate(case.plant(params), law, params["pose0"], t_final=params["t_final"], dt=params["dt"],
+                    disturbance=w)  # fmt: skip
+
+
+def _same(fast, ref):
+    assert fast.x.shape == ref.x.shape and fast.diverged == ref.diverged
+    np.testing.assert_array_equal(fast.t, ref.t)
+    np.testing.assert_array_equal(fast.updates, ref.updates)
+    for a, b in ((fast.x, ref.x), (fast.u, ref.u), (fast.w, ref.w)):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+    assert set(fast.signals) == set(ref.signals)
+    for key, value in ref.signals.items():
+        np.testing.assert_allclose(fast.signals[key], value, rtol=0, atol=1e-12, err_msg=key)
+
+
+@pytest.fixture(scope="module")
+def et_designs():
+    case = get_case("umr-et")
+    return {form: case.design(case.parse(dict(over, t_final=4.0)))
+            for form, over in (("valid", {}), ("thesis", ET_THESIS))}  # fmt: skip
+
+
+@pytest.mark.parametrize("slips", ["thesis", "random"])
+@pytest.mark.parametrize("form", ["valid", "thesis"])
+@pytest.mark.parametrize("name", get_case("umr-et").controllers)
+def test_umr_et_compiled_loop_is_the_engine_run(et_designs, form, name, slips):
+    case = get_case("umr-et")
+    over = ET_THESIS if form == "thesis" else {}
+    params = case.parse(dict(over, t_final=4.0, slips=slips))
+    design = et_designs[form]
+    fast, ref = case.run(design, params, controller=name), _reference(case, design, params, name)
+    _same(fast, ref)
+    assert ref.updates.size > 10
+
+
+@pytest.mark.parametrize("form", ["valid", "thesis"])
+@pytest.mark.parametrize("name", ["umr-lemniscate", "umr-sine"])
+def test_umr_ism_compiled_loop_is_the_engine_run_for_every_mode(name, form):
+    case = get_case(name)
+    base = case.thesis_setting() if form == "thesis" else {}
+    design = case.design(case.parse(dict(base, t_final=3.0)))
+    for mode in case.controllers:
+        for slip in ("thesis", "extreme"):
+            params = case.parse(dict(base, t_final=3.0, controller=mode, slip=slip))
+            _same(case.run(design, params), _reference(case, design, params, mode))
+
+
+def test_user_objects_go_through_the_engine(et_designs):
+    case = get_case("umr-et")
+    params = case.parse({"t_final": 2.0})
+    design = et_designs["valid"]
+    law = case.controller(design, params, "event")
+    traj = case.run(design, params, controller=law)
+    assert law.signals and traj.updates.size == _reference(case, design, params, "event").updates.size
+    slips = case.disturbance(params)
+    _same(case.run(design, params, disturbance=slips), _reference(case, design, params, "switched"))
+
+
+def test_divergence_stops_both_paths_at_the_same_step():
+    case = get_case("umr-lemniscate")
+    params = case.parse({"t_final": 20.0, "controller": "linear", "gains": "printed"})
+    design = case.design(params)
+    m = design.matrices
+    unstable = [[0.0, 0.0, 0.0], [0.0, 30.0, 0.0]]  # τ2 = 30 e2: ė2 ≈ 30 e2 without wheel limits
+    law = TrackingIsm(case.reference(params), unstable, m["A0"], u0max=m["u0max"],
+                      gain=UnitVectorGain(0.05, 0.1, 1.0), dt=params["dt"], mode="linear")  # fmt: skip
+    plant, w = Unicycle(), case.disturbance(params)
+    ref = simulate(plant, law, params["pose0"], t_final=20.0, dt=params["dt"], disturbance=w)
+    fast = law.simulate(plant, params["pose0"], t_final=20.0, dt=params["dt"], disturbance=w)
+    assert ref.diverged and fast.diverged and ref.t.size < 10_001
+    np.testing.assert_array_equal(fast.t, ref.t)
+    np.testing.assert_allclose(fast.x[:-1], ref.x[:-1], rtol=1e-12)
+
+
+def test_step_limit_is_checked_before_any_work(et_designs):
+    from ccbook.methods.sampled.tracking_loop import simulate_tracking
+
+    case = get_case("umr-et")
+    params = case.parse({})
+    law = case._law(et_designs["valid"], params)
+    kw = dict(law, reference=None, plant=case.plant(params), x0=params["pose0"], disturbance=None)
+    with pytest.raises(InvalidInput, match="steps"):
+        simulate_tracking("switched", **kw, t_final=10.0, dt=10.0 / (MAX_STEPS + 10))
+    with pytest.raises(InvalidInput, match="kind"):
+        simulate_tracking("sometimes", **kw, t_final=1.0, dt=1e-3)
+    ism = get_case("umr-sine")
+    p = ism.parse({})
+    with pytest.raises(InvalidInput, match="steps"):
+        ism.controller(ism.design(p), p).simulate(ism.plant(p), p["pose0"], t_final=10.0,
+                                                  dt=10.0 / (MAX_STEPS + 10), disturbance=None)  # fmt: skip
+
+
+def test_importing_the_cases_does_not_import_numba():
+    code = (
+        "import sys, ccbook, ccbook.cases; ccbook.get_case('umr-et').parse({}); print('numba' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
