@@ -12,6 +12,7 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
 from ccbook.views.et_example import PC_COLOUR
+from ccbook.views.steady import nice_ceil, set_steady
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -23,9 +24,11 @@ def _errors(traj, params):
     return ref, tracking_errors(traj.x, ref)
 
 
-def _workspace(ax, params) -> None:
+def _workspace(ax, params):
     a, b = params["x_max"], params["y_max"]
-    ax.plot([-a, a, a, -a, -a], [-b, -b, b, b, -b], color=plotting.CONSTRAINT, lw=1, label="workspace")
+    return ax.plot(
+        [-a, a, a, -a, -a], [-b, -b, b, b, -b], color=plotting.CONSTRAINT, lw=1, label="workspace"
+    )[0]
 
 
 def _draw_sets(ax, design, lines=None) -> dict:
@@ -44,18 +47,17 @@ def explore_figure(fig, params) -> dict:
     grid = fig.add_gridspec(2, 3, left=0.06, right=0.98, bottom=0.1, top=0.92, wspace=0.3, hspace=0.35)
     ax_path, ax_set = fig.add_subplot(grid[:, 0]), fig.add_subplot(grid[:, 1])
     ax_e, ax_u = fig.add_subplot(grid[0, 2]), fig.add_subplot(grid[1, 2])
-    _workspace(ax_path, params)
-    ref = Lemniscate(params["omega0"]).pose(np.linspace(0, params["t_final"], 400))
-    (ref_line,) = ax_path.plot(ref[:, 0], ref[:, 1], "--", color="#777777", lw=1, label="reference")
+    walls = _workspace(ax_path, params)
+    (ref_line,) = ax_path.plot([], [], "--", color="#777777", lw=1, label="reference")
     (path,) = ax_path.plot([], [], color=plotting.TRAJECTORY, lw=1.2, label="robot")
     ax_path.set_aspect("equal")
     ax_path.legend(fontsize=7, loc="lower left")
-    ax_path.set_title("path")
+    ax_path.set_title("path", y=1.0)  # a fixed title height: no search for the room above the ticks
     ax_path.set(xlabel="x [m]", ylabel="y [m]")
     (err_path,) = ax_set.plot([], [], color=plotting.TRAJECTORY, lw=1)
     ax_set.set_xlabel("$e_2$")
     ax_set.set_ylabel("$e_3$")
-    ax_set.set_title("ℰ(R), ℰ(P), ℰ(P_c) in $e_2$–$e_3$")
+    ax_set.set_title("ℰ(R), ℰ(P), ℰ(P_c) in $e_2$–$e_3$", y=1.0)
     (e1,) = ax_e.plot([], [], label="|e1| [rad]")
     (exy,) = ax_e.plot([], [], label="‖e_xy‖ [m]")
     ax_e.legend(fontsize=7)
@@ -67,36 +69,70 @@ def explore_figure(fig, params) -> dict:
     ax_u.legend(fontsize=7, loc="lower right")
     ax_u.set_xlabel("t [s]")
     ax_u.set_ylabel("command / limit")
-    ax_e.set(xlabel="t [s]", ylabel="error")
+    ax_e.set_ylabel("error")
+    ax_e.tick_params(labelbottom=False)  # the time axis is labelled once, below
     for ax in (ax_path, ax_set, ax_e, ax_u):
         ax.locator_params(nbins=5)
     return {"axes": (ax_path, ax_set, ax_e, ax_u), "ref": ref_line, "path": path, "err": err_path,
-            "sets": None, "e": (e1, exy), "u": (v, om), "rug": rug}  # fmt: skip
+            "sets": None, "e": (e1, exy), "u": (v, om), "rug": rug, "walls": walls,
+            "colours": (v.get_color(), om.get_color()), "drawn": {}}  # fmt: skip
+
+
+def _rug(updates, t_final: float, bins: int = 1000) -> np.ndarray:
+    """The update instants, at most one per 1/bins of the run (a rug mark is wider than that)."""
+    if updates.size <= bins:
+        return updates
+    keep = np.unique(np.floor(updates * (bins / t_final)), return_index=True)[1]
+    return updates[keep]
 
 
 def explore_render(artists, result) -> None:
-    """Move every artist to the new result; breaches of the workspace or wheels turn WARNING."""
+    """Move the artists to the new result; breaches of the workspace or wheels turn WARNING.
+
+    What did not change (the reference, the workspace, the sets of the same design) is not recomputed;
+    the lines are decimated and the view limits are round numbers (:mod:`ccbook.views.steady`), so the
+    panel rarely lays the figure out again.
+    """
     full, p, d = result["traj"], result["params"], result["design"]
-    traj = plotting.decimate(full)
+    traj = plotting.decimate(full, 1000)
     ax_path, ax_set, ax_e, ax_u = artists["axes"]
+    drawn = artists["drawn"]
     ref, e = _errors(traj, p)
-    artists["ref"].set_data(ref[:, 0], ref[:, 1])
-    out = np.any((np.abs(traj.x[:, 0]) > p["x_max"]) | (np.abs(traj.x[:, 1]) > p["y_max"]))
+    if drawn.get("ref") != (p["omega0"], p["t_final"]):
+        dense = Lemniscate(p["omega0"]).pose(np.linspace(0, p["t_final"], 400))
+        artists["ref"].set_data(dense[:, 0], dense[:, 1])
+        drawn["ref"] = (p["omega0"], p["t_final"])
+    a, b = p["x_max"], p["y_max"]
+    artists["walls"].set_data([-a, a, a, -a, -a], [-b, -b, b, b, -b])
+    out = np.any((np.abs(traj.x[:, 0]) > a) | (np.abs(traj.x[:, 1]) > b))
     artists["path"].set_data(traj.x[:, 0], traj.x[:, 1])
     artists["path"].set_color(plotting.WARNING if out else plotting.TRAJECTORY)
-    artists["sets"] = _draw_sets(ax_set, d, artists["sets"])
+    reach = max(a, b, float(np.max(np.abs(traj.x[:, :2]))))
+    set_steady(ax_path, x=reach, y=reach, margin=1.08)
+    if drawn.get("sets") is not d:
+        artists["sets"] = _draw_sets(ax_set, d, artists["sets"])
+        drawn["sets"] = d
     artists["err"].set_data(e[:, 1], e[:, 2])
+    extent = max(float(np.max(np.abs(line.get_xydata()))) for line in artists["sets"].values())
+    extent = max(extent, float(np.max(np.abs(e[:, 1:]))))
+    set_steady(ax_set, x=extent, y=extent)
+    e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
     artists["e"][0].set_data(traj.t, np.abs(e[:, 0]))
-    artists["e"][1].set_data(traj.t, np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1]))
+    artists["e"][1].set_data(traj.t, e_xy)
+    ax_e.set_ylim(0.0, nice_ceil(1.05 * max(float(np.max(np.abs(e[:, 0]))), float(np.max(e_xy)))))
+    peak = 1.0
     for k, lim in enumerate((p["v_max"], p["omega_max"])):
         ratio = traj.u[:, k] / lim
         artists["u"][k].set_data(traj.t, ratio)
-        if np.any(np.abs(ratio) > 1 + 1e-9):
-            artists["u"][k].set_color(plotting.WARNING)
-    artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1))
-    for ax in artists["axes"]:
-        ax.relim()
-        ax.autoscale_view()
+        beyond = np.any(np.abs(ratio) > 1 + 1e-9)
+        artists["u"][k].set_color(plotting.WARNING if beyond else artists["colours"][k])
+        peak = max(peak, float(np.max(np.abs(ratio))))
+    rug = _rug(full.updates, p["t_final"])
+    artists["rug"].set_data(rug, np.full(rug.size, -1.1))
+    top = 1.25 if peak <= 1.2 else nice_ceil(1.05 * peak)
+    ax_u.set_ylim(-top, top)
+    for ax in (ax_e, ax_u):
+        ax.set_xlim(0.0, p["t_final"])
 
 
 def figures(case, result, params) -> dict:
