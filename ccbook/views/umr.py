@@ -6,11 +6,14 @@ Every figure shows two runs side by side: the workbook's certified setting and t
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.methods.ism.theorem4 import budget, reference_data
 from ccbook.views import plotting
+from ccbook.views.steady import nice_ceil, set_steady
 
 __all__ = ["UmrViews", "workspace_polytope"]
 
@@ -174,31 +177,39 @@ class UmrViews:
         """Path in the workspace, tracking errors, wheel commands (840 px wide)."""
         fig.set_size_inches(_WIDTH, 3.2)
         axes = fig.subplots(1, 3)
-        axes[0].set(xlabel="x [m]", ylabel="y [m]", title="path, reference, walls")
-        axes[1].set(xlabel="t [s]", ylabel="error", title="‖(e_x, e_y)‖ [m], |e_θ| [rad]")
-        axes[2].set(xlabel="t [s]", ylabel="v [m/s], ω [rad/s]", title="v, ω (limits dashed)")
+        for ax, title in zip(axes, ("path, reference, walls", "‖(e_x, e_y)‖ [m], |e_θ| [rad]",
+                                    "v, ω (limits dashed)")):  # fmt: skip
+            ax.set_title(title, y=1.0)  # a fixed title height: no search for the room above the ticks
+        axes[0].set(xlabel="x [m]", ylabel="y [m]")
+        axes[1].set(xlabel="t [s]", ylabel="error")
+        axes[2].set(xlabel="t [s]", ylabel="v [m/s], ω [rad/s]")
         for ax in axes:
             ax.locator_params(nbins=4)
-        return {
-            "axes": axes,
-            "ref": None,
-            "path": None,
-            "walls": [],
-            "exy": None,
-            "eth": None,
-            "v": None,
-            "w": None,
-        }
+        walls = [axes[0].axhline(0.0, color=plotting.WARNING, ls="--", lw=0.8) for _ in (1, -1)]
+        walls += [axes[0].axvline(0.0, color=plotting.WARNING, ls="--", lw=0.8) for _ in (1, -1)]
+        (ref,) = axes[0].plot([], [], color=plotting.CONSTRAINT, ls=":")
+        (exy,) = axes[1].plot([], [], color=plotting.SAFE)
+        (eth,) = axes[1].plot([], [], color=plotting.ATTRACTIVE)
+        return {"axes": axes, "ref": ref, "path": None, "walls": walls, "exy": exy, "eth": eth, "v": None,
+                "w": None, "drawn": {}}  # fmt: skip
 
     def explore_render(self, artists, result) -> str:
-        """Redraw in place; the status names the certificate state and the failed hypotheses."""
+        """Redraw in place; the status names the certificate state and the failed hypotheses.
+
+        The reference and the walls move only when their parameters change; the lines are decimated
+        and the view limits are round numbers (:mod:`ccbook.views.steady`), so the panel rarely lays
+        the figure out again.
+        """
         ax_p, ax_e, ax_u = artists["axes"]
         design, params = result["design"], result["params"]
         traj = plotting.decimate(result["traj"], 800)
-        ref = self.reference(params).sample(traj.t)
-        if artists["ref"] is None:
-            (artists["ref"],) = ax_p.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":")
-        artists["ref"].set_data(ref["x"], ref["y"])
+        drawn = artists["drawn"]
+        first = artists["path"] is None
+        key = (params["omega0"], params["t_final"], self.name)
+        if drawn.get("ref") != key:
+            ref = self.reference(params).sample(np.linspace(0.0, params["t_final"], 800))
+            artists["ref"].set_data(ref["x"], ref["y"])
+            drawn["ref"] = key
         artists["path"] = plotting.plot_phase(
             ax_p,
             traj,
@@ -207,22 +218,15 @@ class UmrViews:
             artists=artists["path"],
             color=plotting.SAFE,
         )
-        for line in artists["walls"]:
-            line.remove()
         xw, yw = params["x_wall"], params["y_wall"]
-        artists["walls"] = [ax_p.axhline(s * yw, color=plotting.WARNING, ls="--", lw=0.8) for s in (1, -1)]
-        if xw < 10:
-            artists["walls"] += [
-                ax_p.axvline(s * xw, color=plotting.WARNING, ls="--", lw=0.8) for s in (1, -1)
-            ]
+        for line, value in zip(artists["walls"], (yw, -yw, xw, -xw)):
+            (line.set_ydata if line in artists["walls"][:2] else line.set_xdata)([value, value])
+        for line in artists["walls"][2:]:
+            line.set_visible(xw < 10)
         exy = np.hypot(traj.signals["e2"], traj.signals["e3"])
-        for key, y, color in (
-            ("exy", exy, plotting.SAFE),
-            ("eth", np.abs(traj.signals["e1"]), plotting.ATTRACTIVE),
-        ):
-            if artists[key] is None:
-                (artists[key],) = ax_e.plot(traj.t, y, color=color)
-            artists[key].set_data(traj.t, y)
+        eth = np.abs(traj.signals["e1"])
+        artists["exy"].set_data(traj.t, exy)
+        artists["eth"].set_data(traj.t, eth)
         artists["v"] = plotting.plot_control(
             ax_u, traj.t, traj.u[:, 0], u_max=params["v_max"], artists=artists["v"], label="v"
         )
@@ -236,9 +240,20 @@ class UmrViews:
             color=plotting.ATTRACTIVE,
             lw=0.8,
         )
-        for ax in (ax_p, ax_e):
-            ax.relim()
-            ax.autoscale_view()
+        if first:  # the helpers label their axes with generic names when they create the lines
+            ax_p.set(xlabel="x [m]", ylabel="y [m]")
+            ax_u.set_ylabel("v [m/s], ω [rad/s]")
+        reach_x = float(np.max(np.abs(traj.x[:, 0])))
+        reach_y = max(yw, float(np.max(np.abs(traj.x[:, 1]))))
+        if xw < 10:
+            set_steady(ax_p, x=max(xw, reach_x), y=reach_y)
+        else:  # the hallway: x runs along the reference
+            x_lo, x_hi = float(np.min(traj.x[:, 0])), float(np.max(traj.x[:, 0]))
+            pad = 0.05 * max(x_hi - x_lo, 1.0)
+            ax_p.set_xlim(math.floor(x_lo - pad), math.ceil(x_hi + pad))
+            set_steady(ax_p, y=reach_y)
+        ax_e.set_xlim(traj.t[0], traj.t[-1])
+        ax_e.set_ylim(0.0, nice_ceil(1.05 * max(float(exy.max()), float(eth.max()))))
         ax_u.set_xlim(traj.t[0], traj.t[-1])
         ax_u.set_ylim(-1.3 * params["v_max"], 1.3 * params["v_max"])
         s = design.scalars
