@@ -105,7 +105,7 @@ def test_step_limit_is_checked_before_any_work(et_designs):
 
     case = get_case("umr-et")
     params = case.parse({})
-    law = case._law(et_designs["valid"], params)
+    law = case.law_data(et_designs["valid"], params)
     kw = dict(law, reference=None, plant=case.plant(params), x0=params["pose0"], disturbance=None)
     with pytest.raises(InvalidInput, match="steps"):
         simulate_tracking("switched", **kw, t_final=10.0, dt=10.0 / (MAX_STEPS + 10))

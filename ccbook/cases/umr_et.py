@@ -178,7 +178,7 @@ class UmrEt(Case):
         """The kinematics (96), wheels saturated at (v_max, ω_max)."""
         return Unicycle(u_max=(params["v_max"], params["omega_max"]))
 
-    def _law(self, design: Design, params: Mapping[str, Any]) -> dict:
+    def law_data(self, design: Design, params: Mapping[str, Any]) -> dict:
         """The numbers both paths build the law from: gains, τ limits, ρ, h_min, h̄."""
         m = design.matrices
         return {"gains": {"K": m["K"], "K2": m["K2"], "P": m["P"], "R": m["R"], "B": B}, "rho": params["rho"],
@@ -193,7 +193,7 @@ class UmrEt(Case):
         takes the compiled path (:mod:`ccbook.methods.sampled.tracking_loop`) for a law given by name.
         """
         name = self.check_controller(name)
-        law = self._law(design, params)
+        law = self.law_data(design, params)
         g, lim, h_bar, h_min = law["gains"], law["tau_max"], law["h_bar"], law["h_min"]
         trigger = Rule73(g["R"], B, g["K"], u_max=lim, rho=law["rho"])
         if name == "event":
@@ -219,7 +219,7 @@ class UmrEt(Case):
         name = self.check_controller(controller)
         kind = "switched" if name == "switched-wheels" else name
         return simulate_tracking(
-            kind, **self._law(design, params), reference=Lemniscate(params["omega0"]),
+            kind, **self.law_data(design, params), reference=Lemniscate(params["omega0"]),
             plant=self.plant(params), x0=params[self.start] if x0 is None else x0,
             t_final=params["t_final"], dt=params["dt"], disturbance=self.disturbance(params, design),
             hold_wheels=name == "switched-wheels",

@@ -5,6 +5,9 @@ robot receives the wheel command u = (v, ω) = (v_d cos e1 − τ2, ω_d − τ1
 (:func:`ccbook.sim.unicycle.inputs_from_virtual`). What the communication channel carries is τ
 (held between updates, as Lemmas 8 and 9 assume); the feed-forward v_d, ω_d and cos e1 are
 evaluated on board at every step (the QBot2 runs its odometry on board).
+
+This is the reference implementation, run by the generic engine; case ``umr-et`` runs its own laws
+through the compiled loop :mod:`ccbook.methods.sampled.tracking_loop`, which repeats these operations.
 """
 
 from __future__ import annotations

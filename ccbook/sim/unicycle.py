@@ -20,6 +20,9 @@ Error dynamics (99)-(100): ė1 = −ωd1 + τ1, ė2 = (1 + d1)ωe3 − vd2 + τ2
 τ1 = ω_d − ω, τ2 = v_d cos e1 − v. LPV form (101): ė = A(ρ1)e + B(τ + F(ρ2)d) with
 A(ρ1) = [[0, 0, 0], [0, 0, ρ12], [ρ11, −ρ12, 0]], ρ11 = v_d sinc e1, ρ12 = (1 + d1)ω,
 B = [[1, 0], [0, 1], [0, 0]], F(ρ2) = diag(−ω, −v).
+
+The plain-float code here is the reference implementation (the generic engine runs it); the same
+equations, compiled with numba for the cases' own closed loops, are :mod:`ccbook.sim.unicycle_kernel`.
 """
 
 from __future__ import annotations

@@ -15,6 +15,10 @@ d‖e‖/dt ≤ μ̄‖e‖ + c with μ̄ = max_j μ₂(A0 + A_j) (the logarithm
 c = max_j ‖(A0 + A_j)X1^{1/2}‖ + ‖B‖‖u_max‖ + ‖D‖w_max. Grönwall's inequality (Lemma 2) gives
 ‖e(t)‖ ≤ ε := c (e^{μ̄ h_min} − 1)/μ̄. ℰ(R_s) is the ball of radius ε (R_s = ε⁻²I) and ℰ(R) − ℰ(R_s)
 is read as the Pontryagin difference {x : x + ℰ(R_s) ⊂ ℰ(R)}: a hold that starts there stays in ℰ(R).
+
+:class:`Rule73` and :class:`SwitchedSampler` are the reference implementations (plain floats, run by
+the generic engine); :mod:`ccbook.methods.sampled.tracking_loop` compiles the same laws for the
+unicycle of chapter 8.
 """
 
 from __future__ import annotations
