@@ -17,7 +17,7 @@ from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_STEPS
 from ccbook.methods.ism.unit_vector import TrackingIsm, UnitVectorGain
 from ccbook.sim.engine import simulate
-from ccbook.sim.unicycle import Unicycle
+from ccbook.sim.unicycle import Lemniscate, Unicycle
 
 #: a setting where the printed (thesis) forms of Lemmas 7-9 have a solution (not certified)
 ET_THESIS = {"form": "thesis", "kappa2": 0.001, "gamma3": 200.0, "p_ratio": 1.2}
@@ -97,6 +97,29 @@ def test_divergence_stops_both_paths_at_the_same_step():
     fast = law.simulate(plant, params["pose0"], t_final=20.0, dt=params["dt"], disturbance=w)
     assert ref.diverged and fast.diverged and ref.t.size < 10_001
     np.testing.assert_array_equal(fast.t, ref.t)
+    np.testing.assert_allclose(fast.x[:-1], ref.x[:-1], rtol=1e-12)
+
+
+def test_divergence_of_the_sampled_loop_matches_the_engine(et_designs):
+    from ccbook.methods.sampled.tracking_loop import simulate_tracking
+    from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
+    from ccbook.sim.error_feedback import ErrorFeedback
+
+    case = get_case("umr-et")
+    params = case.parse({"t_final": 10.0})
+    law = case.law_data(et_designs["valid"], params)
+    unstable = np.array([[0.0, 0.0, 0.0], [0.0, 30.0, 0.0]])
+    law["gains"] = dict(law["gains"], K=unstable)
+    law["tau_max"] = (1e12, 1e12)
+    ref_law = ErrorFeedback(SampleAndHold(SaturatedLinear(unstable, law["tau_max"]), params["h_min"]),
+                            Lemniscate(params["omega0"]))  # fmt: skip
+    plant, w = Unicycle(), case.disturbance(params)
+    ref = simulate(plant, ref_law, params["pose0"], t_final=10.0, dt=params["dt"], disturbance=w)
+    fast = simulate_tracking("every-h_min", **law, reference=Lemniscate(params["omega0"]), plant=plant,
+                             x0=params["pose0"], t_final=10.0, dt=params["dt"], disturbance=w)  # fmt: skip
+    assert ref.diverged and fast.diverged and ref.t.size < 10_001
+    np.testing.assert_array_equal(fast.t, ref.t)
+    np.testing.assert_array_equal(fast.updates, ref.updates)
     np.testing.assert_allclose(fast.x[:-1], ref.x[:-1], rtol=1e-12)
 
 
