@@ -1,4 +1,4 @@
-"""The compiled unicycle loops (numba) against the reference: the generic engine on the Python objects.
+"""The compiled unicycle loops (numba, sim.unicycle_kernel and the two loops) against the engine.
 
 For every controller each robot case offers, both forms and both slip choices, the compiled run and
 ``engine.simulate`` on the case's own plant, law and slips agree to round-off, with the same update
