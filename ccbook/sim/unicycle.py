@@ -130,13 +130,18 @@ class Reference:
         t = np.asarray(t, dtype=float)
         return tuple(np.broadcast_to(v, t.shape) for v in self._curve(t, np))
 
-    def sample(self, t) -> dict:
-        """The reference on a time grid: arrays ``x, y, theta`` (continuous, unwrapped), ``v``, ``omega``."""
+    def sample(self, t, *, heading: bool = True) -> dict:
+        """The reference on a time grid: arrays ``x, y, theta`` (continuous, unwrapped), ``v``, ``omega``.
+
+        ``heading=False`` leaves ``theta`` out (unwrapping is the costly part).
+        """
         t = np.asarray(t, dtype=float)
         x, dx, ddx, y, dy, ddy = self._curve(t, np)
         v2 = dx * dx + dy * dy
-        theta = np.unwrap(np.arctan2(dy, dx)) if t.ndim else np.arctan2(dy, dx)
-        return {"x": x, "y": y, "theta": theta, "v": np.sqrt(v2), "omega": (dx * ddy - dy * ddx) / v2}
+        out = {"x": x, "y": y, "v": np.sqrt(v2), "omega": (dx * ddy - dy * ddx) / v2}
+        if heading:
+            out["theta"] = np.unwrap(np.arctan2(dy, dx)) if t.ndim else np.arctan2(dy, dx)
+        return out
 
     def pose(self, t) -> np.ndarray:
         """Reference poses (x_d, y_d, θ_d), shape (N, 3) for t of shape (N,)."""
@@ -151,9 +156,9 @@ class Reference:
         """
         if not 10 <= int(points) <= 10**6:
             raise InvalidInput("points", points, "must be between 10 and 1e6")
-        s = self.sample(np.linspace(0.0, self.period, int(points)))
+        s = self.sample(np.linspace(0.0, self.period, int(points)), heading=False)
         t_end = self.period if t_final is None else as_positive("t_final", t_final)
-        p = self.sample(np.linspace(0.0, t_end, int(points)))
+        p = self.sample(np.linspace(0.0, t_end, int(points)), heading=False)
         return {
             "v_min": float(s["v"].min()),
             "v_max": float(s["v"].max()),

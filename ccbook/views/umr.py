@@ -99,7 +99,7 @@ class UmrViews:
         axes = self._columns(fig, runs)
         for k, (p, _, traj) in enumerate(runs.values()):
             ax = axes[0, k]
-            ref = self.reference(p).sample(traj.t)
+            ref = self.reference(p).sample(traj.t, heading=False)
             ax.plot(ref["x"], ref["y"], color=plotting.CONSTRAINT, ls=":", label="reference")
             plotting.plot_phase(ax, traj, (0, 1), polytope=workspace_polytope(p), color=plotting.SAFE)
             ax.axhline(p["y_wall"], color=plotting.WARNING, ls="--", lw=0.8)
@@ -207,7 +207,7 @@ class UmrViews:
         first = artists["path"] is None
         key = (params["omega0"], params["t_final"], self.name)
         if drawn.get("ref") != key:
-            ref = self.reference(params).sample(np.linspace(0.0, params["t_final"], 800))
+            ref = self.reference(params).sample(np.linspace(0.0, params["t_final"], 800), heading=False)
             artists["ref"].set_data(ref["x"], ref["y"])
             drawn["ref"] = key
         artists["path"] = plotting.plot_phase(
