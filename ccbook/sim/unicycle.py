@@ -20,6 +20,9 @@ Error dynamics (99)-(100): ė1 = −ωd1 + τ1, ė2 = (1 + d1)ωe3 − vd2 + τ2
 τ1 = ω_d − ω, τ2 = v_d cos e1 − v. LPV form (101): ė = A(ρ1)e + B(τ + F(ρ2)d) with
 A(ρ1) = [[0, 0, 0], [0, 0, ρ12], [ρ11, −ρ12, 0]], ρ11 = v_d sinc e1, ρ12 = (1 + d1)ω,
 B = [[1, 0], [0, 1], [0, 0]], F(ρ2) = diag(−ω, −v).
+
+The plain-float code here is the reference implementation (the generic engine runs it); the same
+equations, compiled with numba for the cases' own closed loops, are :mod:`ccbook.sim.unicycle_kernel`.
 """
 
 from __future__ import annotations
@@ -122,13 +125,23 @@ class Reference:
         v2 = dx * dx + dy * dy
         return (x, y, math.atan2(dy, dx), math.sqrt(v2), (dx * ddy - dy * ddx) / v2)
 
-    def sample(self, t) -> dict:
-        """The reference on a time grid: arrays ``x, y, theta`` (continuous, unwrapped), ``v``, ``omega``."""
+    def curve(self, t) -> tuple:
+        """(x, ẋ, ẍ, y, ẏ, ÿ) on a time grid t of shape (N,): six arrays of shape (N,)."""
+        t = np.asarray(t, dtype=float)
+        return tuple(np.broadcast_to(v, t.shape) for v in self._curve(t, np))
+
+    def sample(self, t, *, heading: bool = True) -> dict:
+        """The reference on a time grid: arrays ``x, y, theta`` (continuous, unwrapped), ``v``, ``omega``.
+
+        ``heading=False`` leaves ``theta`` out (unwrapping is the costly part).
+        """
         t = np.asarray(t, dtype=float)
         x, dx, ddx, y, dy, ddy = self._curve(t, np)
         v2 = dx * dx + dy * dy
-        theta = np.unwrap(np.arctan2(dy, dx)) if t.ndim else np.arctan2(dy, dx)
-        return {"x": x, "y": y, "theta": theta, "v": np.sqrt(v2), "omega": (dx * ddy - dy * ddx) / v2}
+        out = {"x": x, "y": y, "v": np.sqrt(v2), "omega": (dx * ddy - dy * ddx) / v2}
+        if heading:
+            out["theta"] = np.unwrap(np.arctan2(dy, dx)) if t.ndim else np.arctan2(dy, dx)
+        return out
 
     def pose(self, t) -> np.ndarray:
         """Reference poses (x_d, y_d, θ_d), shape (N, 3) for t of shape (N,)."""
@@ -143,9 +156,9 @@ class Reference:
         """
         if not 10 <= int(points) <= 10**6:
             raise InvalidInput("points", points, "must be between 10 and 1e6")
-        s = self.sample(np.linspace(0.0, self.period, int(points)))
+        s = self.sample(np.linspace(0.0, self.period, int(points)), heading=False)
         t_end = self.period if t_final is None else as_positive("t_final", t_final)
-        p = self.sample(np.linspace(0.0, t_end, int(points)))
+        p = self.sample(np.linspace(0.0, t_end, int(points)), heading=False)
         return {
             "v_min": float(s["v"].min()),
             "v_max": float(s["v"].max()),
