@@ -191,3 +191,26 @@ def test_feasible_means_lmis_rechecked_and_certified_means_every_hypothesis():
     assert out["feasible"] is True and out["certified"] is False
     d2 = Design("demo", "valid", {"R": np.eye(2)}, margins={"decrease": bad})
     assert not d2.feasible and not d2.certified
+
+
+def test_solver_defaults_are_passed_and_the_caller_overrides_them(monkeypatch):
+    from ccbook.lmi.solvers import SOLVER_DEFAULTS, solver_options
+
+    program = _lyapunov_program()
+    seen = []
+    original = program.problem.solve
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(program.problem, "solve", spy)
+    first = program.solve({"a": 0.2})
+    second = program.solve({"a": 0.2}, max_threads=2, max_iter=80)
+    assert seen[0] == {"solver": "CLARABEL", **SOLVER_DEFAULTS["CLARABEL"]}
+    assert seen[0]["max_threads"] == 1
+    assert seen[1] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 80}
+    np.testing.assert_allclose(first.values["X"], second.values["X"], atol=1e-7)
+    assert solver_options("SCS", {"eps": 1e-6}) == {"eps": 1e-6}  # no defaults for other solvers
+    with pytest.raises(TypeError):
+        SOLVER_DEFAULTS["CLARABEL"]["max_threads"] = 4  # read-only: no global to mutate

@@ -28,7 +28,7 @@ import numpy as np
 from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.record import Design, Margin, Solution
-from ccbook.lmi.solvers import SCALE_HINT, check_solver, set_parameter
+from ccbook.lmi.solvers import SCALE_HINT, check_solver, set_parameter, solver_options
 
 __all__ = [
     "Lmi",
@@ -216,6 +216,10 @@ class LmiProgram:
             questions such as "how far are these printed numbers from satisfying the LMIs?".
         params, hint
             The setting and the advice an ``InfeasibleDesign`` should carry for the reader.
+        **options
+            Passed to the solver (``cvxpy.Problem.solve``) on top of the solver's defaults
+            :data:`ccbook.lmi.solvers.SOLVER_DEFAULTS` (e.g. Clarabel ``max_threads=1``); an option given
+            here wins, e.g. ``max_threads=2``.
 
         Raises
         ------
@@ -231,7 +235,7 @@ class LmiProgram:
             with warnings.catch_warnings():
                 # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-                self.problem.solve(solver=solver, **options)
+                self.problem.solve(solver=solver, **solver_options(solver, options))
         except ValueError as exc:
             # cvxpy's own data check ("Problem data contains NaN or Inf"): the setting is ill-scaled
             raise InvalidInput(

@@ -1,26 +1,47 @@
-"""Which cvxpy solvers can solve ccbook's LMIs, and the check of a ``solver=`` argument.
+"""Which cvxpy solvers can solve ccbook's LMIs, the check of a ``solver=`` argument, and their defaults.
 
 An LMI program needs a conic solver with a positive-semidefinite cone (and the exponential cone for
 the log-det objectives); of those installed, cvxpy's registry says which. A name that is unknown, not
 installed or unable to solve an SDP is bad input (``InvalidInput``, exit status 2 on the command
 line), never an "infeasible" design.
+
+:data:`SOLVER_DEFAULTS` are the options ccbook passes to a solver unless the caller gives its own
+(:func:`solver_options`, applied by :meth:`ccbook.lmi.program.LmiProgram.solve`): a read-only constant,
+nothing is set in cvxpy or in the solver at import.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from functools import cache
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from ccbook.errors import InvalidInput
 
-__all__ = ["usable_solvers", "check_solver", "set_parameter", "SCALE_HINT", "DATA_LIMIT"]
+__all__ = [
+    "usable_solvers",
+    "check_solver",
+    "set_parameter",
+    "solver_options",
+    "SOLVER_DEFAULTS",
+    "SCALE_HINT",
+    "DATA_LIMIT",
+]
 
 #: largest absolute value of the data fed to a solver (beyond it the LMIs are ill-scaled)
 DATA_LIMIT = 1e12
 SCALE_HINT = "the parameters are too large or too small for double precision (see 'Limits and errors')"
+
+#: Solver options used unless the caller passes its own (solver name → options, both read-only).
+#: Clarabel, ``max_threads=1``: ccbook's LMIs are small (KKT systems of a few hundred rows, PSD blocks of
+#: at most ~14×14), for which Clarabel's threads cost more than they save (on two cores a 14×14
+#: Lemma 9 solve takes ~52 ms with one thread, 85–140 ms with its default; ``python -m ccbook bench``).
+SOLVER_DEFAULTS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
+    {"CLARABEL": MappingProxyType({"max_threads": 1})}
+)
 
 
 @cache
@@ -80,3 +101,18 @@ def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, 
         raise InvalidInput(
             f"{program} data {key}", value, str(exc).splitlines()[0], hint=SCALE_HINT
         ) from None
+
+
+def solver_options(solver: str, options: Mapping[str, Any] | None = None) -> dict:
+    """The options of one solve: :data:`SOLVER_DEFAULTS` of ``solver``, overridden by ``options``.
+
+    Examples
+    --------
+    >>> solver_options("CLARABEL")
+    {'max_threads': 1}
+    >>> solver_options("CLARABEL", {"max_threads": 2, "max_iter": 50})
+    {'max_threads': 2, 'max_iter': 50}
+    >>> solver_options("SCS")
+    {}
+    """
+    return {**SOLVER_DEFAULTS.get(solver, {}), **(options or {})}
