@@ -180,3 +180,26 @@ def test_threshold_surface_lies_in_the_threshold_set(chain):
 def test_saturated_hold_needs_the_channel(case, params):
     d = case.design(dict(params, hold_scale=3.0))
     assert d.feasible and not d.checks["saturated_hold_covered"].passed and not d.certified
+
+
+def test_the_panels_warm_search_gives_the_clis_certified_h_bar(case, params, chain):
+    """Lemma 9 from the panel's last h̄ (explore_compute) and cold (design) agree; h̄ + tol fails."""
+    cold = chain["design"]
+    lemma9 = case.problem(params, "valid")["lemma9"]
+    base = lemma9.values(
+        chain["model_P"].vertex_systems(), chain["lemma7"].matrices["X2"], params["kappa2"],
+        gamma3=params["gamma3"], epsilon=params["epsilon"], w_max=chain["setting"]["model"].w_max,
+        u_max=chain["setting"]["limits"],
+    )  # fmt: skip
+    h_bar, h_fail = cold.scalars["h_bar"], cold.scalars["lemma9_h_fail"]
+    assert np.isnan(cold.scalars["lemma9_start"]) and h_fail == pytest.approx(h_bar + params["tol"])
+    assert lemma9.test(h_bar, base)[1] is not None and lemma9.test(h_fail, base)[1] is None
+    for start in (params["h_min"], h_bar, 0.2):
+        warm = case.chain(params, start=start)["design"]
+        assert warm.certified, warm.failures()
+        assert warm.scalars["h_bar"] == h_bar and warm.scalars["lemma9_start"] == start
+    fresh = get_case("umr-et")
+    first = fresh.explore_compute(params)["design"]
+    again = fresh.explore_compute(params)["design"]
+    assert first.scalars["h_bar"] == again.scalars["h_bar"] == h_bar
+    assert again.scalars["lemma9_start"] == h_bar and again.scalars["lemma9_tests"] == 2

@@ -144,10 +144,13 @@ class UmrEt(Case):
         """The whole chain, re-solving the compiled problems."""
         return ch.chain(problem, params, form, solver)["design"]
 
-    def chain(self, params, form=None, solver="CLARABEL", fresh=False) -> dict:
-        """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name."""
+    def chain(self, params, form=None, solver="CLARABEL", fresh=False, start=None) -> dict:
+        """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name.
+
+        ``start``: a previous h̄ for Lemma 9's grid search (``None``, the default: cold, as the CLI).
+        """
         form = self.resolve_form(params, form)
-        return ch.chain(self.problem(params, form, fresh), params, form, solver)
+        return ch.chain(self.problem(params, form, fresh), params, form, solver, start=start)
 
     def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
         """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
@@ -221,8 +224,19 @@ class UmrEt(Case):
         return traj, out
 
     def explore_compute(self, params):
-        """The chain and the switched run from pose0."""
-        result = self.chain(params)
+        """The chain and the switched run from pose0; Lemma 9's search starts at the last h̄ shown.
+
+        The panel's h̄ comes from the same grid rule as ``python -m ccbook design umr-et``
+        (:mod:`ccbook.methods.sampled.grid_search`) but searched from the h̄ this instance last computed
+        for the same compiled problems (``design.scalars["lemma9_start"]``), in about two solves: the
+        same h̄ whenever the periods that pass form an interval, and certified by its own solve and the
+        exact ``sampled_check`` in every case.
+        """
+        form = self.resolve_form(params)
+        key = ("explore h_bar", form, *self.problem_key(params))
+        last = self.__dict__.setdefault("_explore_h_bar", {})
+        result = self.chain(params, form, start=last.get(key))
+        last[key] = result["design"].scalars["h_bar"]
         result["traj"] = self.run(result["design"], params)
         result["params"] = dict(params)
         return result

@@ -7,6 +7,14 @@ returns every piece by name and their union as one :class:`Design`, whose checks
 came from. The thesis form (``form="thesis"``) uses the printed A0 (117a) with the shift A0 + A_max I,
 X1·D in (70a), the printed τ limits, the faces |e2|, |e3| ≤ xy-bar of (102) and the printed (72),
 (79); it is judged by the same valid checks.
+
+Lemma 8 and Lemma 9 both start from Lemma 7's result and not from each other, so :func:`chain` solves
+them at once (:func:`ccbook.lmi.parallel.beside`; the results are those of solving one after the
+other). Lemma 9's Algorithm 5.2 searches the fixed grid h_min + k·tol
+(:mod:`ccbook.methods.sampled.grid_search`): cold by default (``python -m ccbook design``), or from a
+previous h̄ (``start``, what the Explore panel passes) in about two solves when h̄ moves little; both
+return a certified h̄ whose grid neighbour h̄ + tol fails, the same one whenever the feasible periods
+form an interval.
 """
 
 from __future__ import annotations
@@ -18,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ccbook.core.sets import Polytope
+from ccbook.lmi.parallel import beside
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.sampled.lemma7 import Lemma7Design
 from ccbook.methods.sampled.period import Lemma8Check, Lemma9Design
@@ -94,8 +103,13 @@ def setting(p: Mapping[str, Any], form: str) -> dict:
     return out
 
 
-def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: str = "CLARABEL") -> dict:
-    """Solve the chain with the compiled ``objects`` (see compile_lemmas) at ``p``; every piece by name."""
+def chain(
+    objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: str = "CLARABEL", *, start=None
+) -> dict:
+    """Solve the chain with the compiled ``objects`` (see compile_lemmas) at ``p``; every piece by name.
+
+    ``start`` (a previous h̄, or ``None``: cold) is where Lemma 9's grid search begins (module notes).
+    """
     s = setting(p, form)
     model, D, w_max = s["model"], s["model"].D, s["model"].w_max
     w7 = np.sqrt(2.0) * w_max if form == "valid" else w_max  # ‖(w, δ/s)‖ ≤ √2 w_max
@@ -104,16 +118,19 @@ def chain(objects: Mapping[str, Any], p: Mapping[str, Any], form: str, solver: s
         x_bar=s["box"], x0=s["e0"], solver=solver,
     )  # fmt: skip
     K, R, X1, X2 = (l7.matrices[k] for k in ("K", "R", "X1", "X2"))
-    l8 = _lemma8(objects["lemma8"], s["vertices"], K, R=R, p=p, w_max=w_max, solver=solver)
     e1_p = min(p["e1_bar"], float(np.sqrt(X2[0, 0])) * (1 + 1e-6))
     b = s["bounds"]
     model_p = tracking_model(
         (b["v_min"], b["v_max"]), e1_p, p["omega_max"], v_max=p["v_max"], d_max=p["d_max"]
     )
     verts9 = model_p.vertex_systems() if form == "valid" else s["vertices"]
-    l9 = objects["lemma9"].solve(
-        verts9, X2, p["h_min"], h_max=p["h_max"], kappa2=p["kappa2"], gamma3=p["gamma3"],
-        epsilon=p["epsilon"], w_max=w_max, u_max=s["limits"], tol=p["tol"], solver=solver,
+    l8, l9 = beside(
+        lambda: _lemma8(objects["lemma8"], s["vertices"], K, R=R, p=p, w_max=w_max, solver=solver),
+        lambda: objects["lemma9"].solve(
+            verts9, X2, p["h_min"], h_max=p["h_max"], kappa2=p["kappa2"], gamma3=p["gamma3"],
+            epsilon=p["epsilon"], w_max=w_max, u_max=s["limits"], tol=p["tol"], split="grid",
+            start=start, solver=solver,
+        ),
     )  # fmt: skip
     check = sampled_check(model_p.vertex_systems(), B, l9.matrices["K2"], h_bar=l9.scalars["h_bar"])
     if form == "valid":
@@ -216,6 +233,7 @@ def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
     b = s["bounds"]
     scalars = {
         "h_bar": l9.scalars["h_bar"], "lemma9_tests": l9.scalars["tests"], "lemma9_t": l9.scalars["t"],
+        "lemma9_h_fail": l9.scalars["h_fail"], "lemma9_start": l9.scalars["start"],
         "lemma8_t": l8.scalars["t"], "varepsilon": eps, "worst_rho": check["worst"],
         "x0_threshold_level": level, "workspace_radius": s["radius"], "A_max": s["model"].a_max(),
         "F_max": p["d_max"] * max(p["v_max"], p["omega_max"]), "omega_d_bar": b["omega_max"],

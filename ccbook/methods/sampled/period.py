@@ -14,6 +14,7 @@ import numpy as np
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.program import LmiProgram
 from ccbook.lmi.record import Check, Design
+from ccbook.methods.sampled.grid_search import grid_boundary
 from ccbook.methods.sampled.krasovskii import largest_feasible, lemma9_lmis, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.methods.sampled.lemma8 import Lemma8Check, as_vertices
@@ -131,9 +132,16 @@ class Lemma9Design:
         u_max=None,
         tol: float = 0.01,
         split: str = "margin",
+        start: float | None = None,
         solver: str = "CLARABEL",
     ) -> Design:
         """Algorithm 5.2: bisect for the largest h̄ in [h_min, h_max] that passes, with its K2 and P_c.
+
+        ``split`` "margin" or "midpoint" cut [h_min, h_max] as :func:`largest_feasible`; "grid" searches
+        the fixed grid h_min + k·tol (:func:`ccbook.methods.sampled.grid_search.grid_boundary`), cold
+        or, with ``start`` (a previous h̄), warm: the same h̄ from any start when the feasible periods
+        form an interval. Scalars: ``h_bar``, ``t`` (its margin), ``tests`` (solves), ``h_fail`` (the
+        tested period just above h̄ that fails; grid only, else ``nan``) and ``start`` (``nan``: cold).
 
         Raises
         ------
@@ -156,8 +164,15 @@ class Lemma9Design:
             margins_t[h] = t
             return t, found
 
+        tol = as_positive("tol", tol)
+        h_fail = float("nan")
+        if start is not None and split != "grid":
+            raise InvalidInput("start", start, "a warm start needs split='grid'")
         try:
-            h_bar, sol, tests = largest_feasible(test, h_min, h_max, tol=as_positive("tol", tol), split=split)
+            if split == "grid":
+                h_bar, sol, tests, h_fail = grid_boundary(test, h_min, h_max, step=tol, start=start)
+            else:
+                h_bar, sol, tests = largest_feasible(test, h_min, h_max, tol=tol, split=split)
         except InfeasibleDesign as exc:
             raise InfeasibleDesign(
                 self.name,
@@ -172,6 +187,7 @@ class Lemma9Design:
             search,
             h_bar,
             tests=tests,
+            extra={"h_fail": h_fail, "start": float("nan") if start is None else float(start)},
             base=base,
             w_max=w_max,
             u_max=u_max,
@@ -180,7 +196,9 @@ class Lemma9Design:
             solver=solver,
         )
 
-    def _design(self, sol, search, h_bar, *, tests, base, w_max, u_max, spent, params, solver) -> Design:
+    def _design(
+        self, sol, search, h_bar, *, tests, extra, base, w_max, u_max, spent, params, solver
+    ) -> Design:
         v = sol.values
         X, Pb = v["X"], 0.5 * (v["Pb"] + v["Pb"].T)
         Xi = np.linalg.inv(X)
@@ -206,7 +224,7 @@ class Lemma9Design:
             name=self.name,
             form=self.form,
             matrices=matrices,
-            scalars={"h_bar": h_bar, "t": t, "tests": tests},
+            scalars={"h_bar": h_bar, "t": t, "tests": tests, **extra},
             solver=solver,
             status=sol.status,
             solve_time=spent,
