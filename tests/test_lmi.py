@@ -222,6 +222,7 @@ def test_beside_solves_two_programs_as_one_after_the_other_and_restores_the_filt
     from ccbook.lmi.parallel import beside
 
     one, two = _lyapunov_program(), _lyapunov_program()
+    one.solve({"a": 0.2}), two.solve({"a": 0.4})  # the first solve compiles: compare re-solves
     serial = (one.solve({"a": 0.2}).values["X"], two.solve({"a": 0.4}).values["X"])
     filters = list(warnings.filters)
     both = beside(lambda: one.solve({"a": 0.2}).values["X"], lambda: two.solve({"a": 0.4}).values["X"])
