@@ -9,6 +9,9 @@ both blocks read off one matrix exponential, exp([[A, B], [0, 0]] h) = [[e^{Ah},
 and every convex mix of the vertices, then the frozen vertex systems sampled periodically at any
 h ≤ h̄ are stable: ρ(Φ_j(h)) < 1. That necessary condition is tested here with numpy and scipy
 alone, without the LMIs; :func:`c2d_check` repeats Φ with python-control's zero-order hold.
+
+:func:`sampled_check` tests the uniform grid h_k = kΔ, Δ = h̄/num, k = 1 … num, where one expm per vertex
+suffices: exp(M kΔ) = exp(M Δ)^k exactly, and the k − 1 products add rounding of about k·10⁻¹⁶.
 """
 
 from __future__ import annotations
@@ -54,6 +57,25 @@ def spectral_radii(vertex_systems, B, K, *, periods) -> np.ndarray:
     return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
 
 
+def _grid_radii(vertex_systems, B, K, *, step: float, num: int) -> np.ndarray:
+    """ρ(Φ_j(kΔ)), k = 1 … num, shape (N, num), from powers of exp([[A_j, B], [0, 0]] Δ) (module notes)."""
+    mats = np.asarray(vertex_systems, dtype=float)
+    if mats.ndim != 3 or mats.shape[1] != mats.shape[2]:
+        raise InvalidInput("vertex_systems", vertex_systems, "must have shape (N, n, n)")
+    N, n = mats.shape[:2]
+    B = as_matrix("B", B, (n, None))
+    K = as_matrix("K", K, (B.shape[1], n))
+    p = B.shape[1]
+    aug = np.zeros((N, n + p, n + p))
+    aug[:, :n, :n], aug[:, :n, n:] = mats, B
+    E = np.empty((N, num, n + p, n + p))
+    E[:, 0] = expm(aug * step)
+    for k in range(1, num):
+        E[:, k] = E[:, k - 1] @ E[:, 0]
+    Phi = E[..., :n, :n] + E[..., :n, n:] @ K
+    return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+
+
 def c2d_check(A, B, K, *, h: float) -> float:
     """Max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation."""
     from control import c2d, ss
@@ -73,7 +95,7 @@ def sampled_check(vertex_systems, B, K, *, h_bar: float, num: int = 40) -> dict:
         ``radii`` (N, num) and ``periods`` (num,).
     """
     hs = np.linspace(as_positive("h_bar", h_bar) / num, h_bar, num)
-    radii = spectral_radii(vertex_systems, B, K, periods=hs)
+    radii = _grid_radii(vertex_systems, B, K, step=h_bar / num, num=num)
     j, k = np.unravel_index(np.argmax(radii), radii.shape)
     worst = float(radii[j, k])
     return {
