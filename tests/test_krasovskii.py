@@ -198,3 +198,11 @@ def test_sampled_checks_powers_of_one_expm_match_an_expm_per_period(rng):
     direct = spectral_radii(verts, EtExamplePlant.B, K, periods=out["periods"])
     np.testing.assert_allclose(out["radii"], direct, rtol=1e-12, atol=1e-13)
     assert out["worst"] == pytest.approx(direct.max(), abs=1e-12)
+
+
+def test_the_lemma_8_and_9_programs_carry_their_solver_options():
+    from ccbook.methods.sampled.krasovskii import OPTIONS
+
+    B, D = EtExamplePlant.B, EtExamplePlant.D
+    for program in (Lemma8Check(B, D, 1).program, Lemma9Design(B, D, 1).program):
+        assert program.options == {"CLARABEL": dict(OPTIONS["CLARABEL"])}

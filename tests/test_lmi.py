@@ -212,6 +212,11 @@ def test_solver_defaults_are_passed_and_the_caller_overrides_them(monkeypatch):
     assert seen[1] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 80}
     np.testing.assert_allclose(first.values["X"], second.values["X"], atol=1e-7)
     assert solver_options("SCS", {"eps": 1e-6}) == {"eps": 1e-6}  # no defaults for other solvers
+    program.options = {"CLARABEL": {"max_iter": 77, "max_threads": 2}}  # the program's own options
+    program.solve({"a": 0.2})
+    program.solve({"a": 0.2}, max_iter=90)
+    assert seen[2] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 77}
+    assert seen[3] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 90}
     with pytest.raises(TypeError):
         SOLVER_DEFAULTS["CLARABEL"]["max_threads"] = 4  # read-only: no global to mutate
 

@@ -133,6 +133,9 @@ class LmiProgram:
         t ≤ 1 and maximise t, so that the answer is the largest certified margin. A solver that
         calls an infeasible problem "optimal" then returns t ≤ 0, which the re-check rejects
         (strict LMIs pass only with λ_max ≤ −margin/2). The value is reported as ``values["t"]``.
+    options : mapping of solver name → options, optional
+        This program's solver options, on top of :data:`ccbook.lmi.solvers.SOLVER_DEFAULTS` and under
+        those given to :meth:`solve`.
 
     Examples
     --------
@@ -164,8 +167,10 @@ class LmiProgram:
         margin: float = DEFAULT_MARGIN,
         tighten: float = DEFAULT_TIGHTEN,
         maximize_margin: bool = False,
+        options: Mapping[str, Mapping[str, Any]] | None = None,
     ):
         self.name = name
+        self.options = {k.upper(): dict(v) for k, v in (options or {}).items()}
         self.variables = dict(variables)
         if maximize_margin:
             self.variables["t"] = cp.Variable(name="t")
@@ -218,8 +223,8 @@ class LmiProgram:
             The setting and the advice an ``InfeasibleDesign`` should carry for the reader.
         **options
             Passed to the solver (``cvxpy.Problem.solve``) on top of the solver's defaults
-            :data:`ccbook.lmi.solvers.SOLVER_DEFAULTS` (e.g. Clarabel ``max_threads=1``); an option given
-            here wins, e.g. ``max_threads=2``.
+            :data:`ccbook.lmi.solvers.SOLVER_DEFAULTS` (e.g. Clarabel ``max_threads=1``) and the
+            program's ``options``; an option given here wins, e.g. ``max_threads=2``.
 
         Raises
         ------
@@ -235,7 +240,8 @@ class LmiProgram:
             with warnings.catch_warnings():
                 # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-                self.problem.solve(solver=solver, **solver_options(solver, options))
+                opts = solver_options(solver, {**self.options.get(solver, {}), **options})
+                self.problem.solve(solver=solver, **opts)
         except ValueError as exc:
             # cvxpy's own data check ("Problem data contains NaN or Inf"): the setting is ill-scaled
             raise InvalidInput(

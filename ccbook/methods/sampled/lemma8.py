@@ -12,7 +12,7 @@ import numpy as np
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.krasovskii import lemma8_lmis, margin_test
+from ccbook.methods.sampled.krasovskii import OPTIONS, lemma8_lmis, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.validation import as_matrix, as_positive
 
@@ -68,7 +68,7 @@ class Lemma8Check:
             gamma=cp.Parameter(pos=True, name="gamma2"),
         )
         lmis = lemma8_lmis(self.B, self.D, self.count, form=form)
-        self.program = LmiProgram(self.name, var, par, lmis=lmis, maximize_margin=True)
+        self.program = LmiProgram(self.name, var, par, lmis=lmis, maximize_margin=True, options=OPTIONS)
 
     def solve(self, vertices, K, R, *, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
         """Check (72) and (77) for a Lemma 7 design.

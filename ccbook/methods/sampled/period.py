@@ -15,7 +15,7 @@ from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.program import LmiProgram
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.sampled.grid_search import grid_boundary
-from ccbook.methods.sampled.krasovskii import largest_feasible, lemma9_lmis, margin_test
+from ccbook.methods.sampled.krasovskii import OPTIONS, largest_feasible, lemma9_lmis, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.methods.sampled.lemma8 import Lemma8Check, as_vertices
 from ccbook.validation import as_bound, as_matrix, as_positive, as_spd
@@ -79,7 +79,7 @@ class Lemma9Design:
         if self.input_bound:
             par["u2"] = cp.Parameter(p, pos=True, name="u_max^2")
         self.lmis = lemma9_lmis(self.B, self.D, self.count, form=form, input_bound=self.input_bound)
-        self.program = LmiProgram(self.name, var, par, lmis=self.lmis, maximize_margin=True)
+        self.program = LmiProgram(self.name, var, par, lmis=self.lmis, maximize_margin=True, options=OPTIONS)
 
     def pc_scale(self, kappa2: float, gamma3: float, w_max: float) -> float:
         """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed)."""
