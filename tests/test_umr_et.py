@@ -203,3 +203,9 @@ def test_the_panels_warm_search_gives_the_clis_certified_h_bar(case, params, cha
     again = fresh.explore_compute(params)["design"]
     assert first.scalars["h_bar"] == again.scalars["h_bar"] == h_bar
     assert again.scalars["lemma9_start"] == h_bar and again.scalars["lemma9_tests"] == 2
+
+
+def test_bench_reports_the_panels_design_time_and_solves(case):
+    settings = [case.parse(s) for s in case.bench_settings]
+    row = case.bench_extra(settings, 2)
+    assert row["panel_chain_ms"] > 0 and row["panel_lemma9_solves"] == 2  # both settings share h̄

@@ -241,6 +241,20 @@ class UmrEt(Case):
         result["params"] = dict(params)
         return result
 
+    def bench_extra(self, settings, runs: int) -> dict[str, float]:
+        """The design part of a slider cycle: the chain warm from the last h̄ (median ms, Lemma 9 solves)."""
+        from statistics import median
+        from time import perf_counter
+
+        times, solves, last = [], [], self.design(settings[0]).scalars["h_bar"]
+        for i in range(runs):
+            start = perf_counter()
+            d = self.chain(settings[i % len(settings)], start=last)["design"]
+            times.append(1e3 * (perf_counter() - start))
+            solves.append(d.scalars["lemma9_tests"])
+            last = d.scalars["h_bar"]
+        return {"panel_chain_ms": median(times), "panel_lemma9_solves": median(solves)}
+
     def explore_figure(self, fig, params):
         """Path in the workspace, the e2–e3 sets, the errors and the update instants."""
         return plots.explore_figure(fig, params)
