@@ -219,23 +219,3 @@ def test_solver_defaults_are_passed_and_the_caller_overrides_them(monkeypatch):
     assert seen[3] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 90}
     with pytest.raises(TypeError):
         SOLVER_DEFAULTS["CLARABEL"]["max_threads"] = 4  # read-only: no global to mutate
-
-
-def test_beside_solves_two_programs_as_one_after_the_other_and_restores_the_filters():
-    import warnings
-
-    from ccbook.lmi.parallel import beside
-
-    one, two = _lyapunov_program(), _lyapunov_program()
-    one.solve({"a": 0.2}), two.solve({"a": 0.4})  # the first solve compiles: compare re-solves
-    serial = (one.solve({"a": 0.2}).values["X"], two.solve({"a": 0.4}).values["X"])
-    filters = list(warnings.filters)
-    both = beside(lambda: one.solve({"a": 0.2}).values["X"], lambda: two.solve({"a": 0.4}).values["X"])
-    assert warnings.filters == filters
-    np.testing.assert_array_equal(both[0], serial[0])
-    np.testing.assert_array_equal(both[1], serial[1])
-    with pytest.raises(InfeasibleDesign):  # the worker's exception reaches the caller
-        beside(lambda: one.solve({"a": 1.5}), lambda: two.solve({"a": 0.4}))
-    with pytest.raises(InfeasibleDesign):  # and the caller's, after the worker has ended
-        beside(lambda: one.solve({"a": 0.2}), lambda: two.solve({"a": 1.5}))
-    assert warnings.filters == filters

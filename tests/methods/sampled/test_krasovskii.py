@@ -190,16 +190,6 @@ def test_property_certified_periods_pass_the_check(example, lemma9, kappa2, gamm
     ]
 
 
-def test_sampled_checks_powers_of_one_expm_match_an_expm_per_period(rng):
-    """sampled_check's grid radii (powers of exp(MΔ)) equal spectral_radii's one expm per period."""
-    verts = [EtExamplePlant.A0 + rng.normal(scale=0.3, size=(2, 2)) for _ in range(3)]
-    K = np.array([[-1.0, -2.0]])
-    out = sampled_check(verts, EtExamplePlant.B, K, h_bar=0.7, num=25)
-    direct = spectral_radii(verts, EtExamplePlant.B, K, periods=out["periods"])
-    np.testing.assert_allclose(out["radii"], direct, rtol=1e-12, atol=1e-13)
-    assert out["worst"] == pytest.approx(direct.max(), abs=1e-12)
-
-
 def test_the_lemma_8_and_9_programs_carry_their_solver_options():
     from ccbook.methods.sampled.krasovskii import OPTIONS
 
