@@ -188,3 +188,11 @@ def test_property_certified_periods_pass_the_check(example, lemma9, kappa2, gamm
     assert sampled_check(verts, EtExamplePlant.B, design.matrices["K2"], h_bar=design.scalars["h_bar"])[
         "passed"
     ]
+
+
+def test_the_lemma_8_and_9_programs_carry_their_solver_options():
+    from ccbook.methods.sampled.krasovskii import OPTIONS
+
+    B, D = EtExamplePlant.B, EtExamplePlant.D
+    for program in (Lemma8Check(B, D, 1).program, Lemma9Design(B, D, 1).program):
+        assert program.options == {"CLARABEL": dict(OPTIONS["CLARABEL"])}
