@@ -25,6 +25,7 @@ from ccbook.errors import InvalidInput
 from ccbook.limits import check_steps
 from ccbook.methods.ism.law_kernel import ism_start, ism_step
 from ccbook.sim.engine import Trajectory
+from ccbook.sim.kernel_trajectory import kernel_trajectory
 from ccbook.sim.omr import AXES, OmrPerturbation, OmrPlant
 from ccbook.sim.omr_kernel import omr_rhs, perturbation, plant_arrays
 from ccbook.validation import as_positive, as_vector
@@ -113,14 +114,7 @@ def run_compiled(
     X = np.empty((steps + 1, 9))
     U, W, S = np.empty((steps + 1, 3)), np.empty((steps + 1, 3)), np.empty((steps + 1, 9))
     count, diverged = _loop(x, steps, dt, *arrays, laws, X, U, W, S)
-    if steps:
-        for arr in (U, W, S):
-            arr[count - 1] = arr[count - 2]
-    else:  # no step: no input was sent (as the engine's empty rows)
-        U, W = np.empty((1, 0)), np.empty((1, 0))
-    t = dt * np.arange(count)
-    signals = {name: S[:count, i].copy() for i, name in enumerate(SIGNALS)} if record and steps else {}
-    return Trajectory(t, X[:count], U[:count], W[:count], t[:-1].copy(), signals, diverged)
+    return kernel_trajectory(dt, count, X, U, W, S, SIGNALS if record else (), None, diverged)
 
 
 def compile_loop() -> None:
