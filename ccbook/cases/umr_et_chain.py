@@ -43,6 +43,7 @@ from ccbook.methods.sampled.tracking import (
 from ccbook.methods.sampled.trigger import excursion_radius, thesis_epsilon, threshold_level
 from ccbook.methods.sampled.zoh import sampled_check
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
+from ccbook.sim.unicycle_lpv import f_max
 from ccbook.thesis import ch8
 
 __all__ = ["compile_lemmas", "setting", "chain"]
@@ -236,7 +237,7 @@ def _combine(form, p, s, lemmas, *, check, eps, Rs, level, solver) -> Design:
         "lemma9_h_fail": l9.scalars["h_fail"], "lemma9_start": l9.scalars["start"],
         "lemma8_t": l8.scalars["t"], "varepsilon": eps, "worst_rho": check["worst"],
         "x0_threshold_level": level, "workspace_radius": s["radius"], "A_max": s["model"].a_max(),
-        "F_max": p["d_max"] * max(p["v_max"], p["omega_max"]), "omega_d_bar": b["omega_max"],
+        "F_max": f_max(p["d_max"], p["v_max"], p["omega_max"], form="thesis"), "omega_d_bar": b["omega_max"],
         "v_d_min": b["v_min"], "v_d_max": b["v_max"], "tau1_max": s["u_max"][0], "tau2_max": s["u_max"][1],
     }  # fmt: skip
     keys = ("h_min", "omega0", "v_max", "omega_max", "d_max", "rho", "kappa1", "gamma2", "kappa2", "gamma3")

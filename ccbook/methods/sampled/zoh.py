@@ -38,42 +38,42 @@ def transition(A, B, K, *, h: float) -> np.ndarray:
     return E[:n, :n] + E[:n, n:] @ K
 
 
-def spectral_radii(vertex_systems, B, K, *, periods) -> np.ndarray:
-    """ρ(Φ_j(h)) for every vertex j and period h, shape (N, len(periods)) (one batched expm)."""
+def _augmented(vertex_systems, B, K):
+    """[[A_j, B], [0, 0]] for every vertex, shape (N, n + p, n + p), with n and the checked K."""
     mats = np.asarray(vertex_systems, dtype=float)
     if mats.ndim != 3 or mats.shape[1] != mats.shape[2]:
         raise InvalidInput("vertex_systems", vertex_systems, "must have shape (N, n, n)")
     N, n = mats.shape[:2]
     B = as_matrix("B", B, (n, None))
     K = as_matrix("K", K, (B.shape[1], n))
+    aug = np.zeros((N, n + B.shape[1], n + B.shape[1]))
+    aug[:, :n, :n], aug[:, :n, n:] = mats, B
+    return aug, n, K
+
+
+def _radii(E, n: int, K) -> np.ndarray:
+    """The spectral radius of Φ = E₁₁ + E₁₂ K for every leading index of the augmented exponentials E."""
+    Phi = E[..., :n, :n] + E[..., :n, n:] @ K
+    return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+
+
+def spectral_radii(vertex_systems, B, K, *, periods) -> np.ndarray:
+    """ρ(Φ_j(h)) for every vertex j and period h, shape (N, len(periods)) (one batched expm)."""
+    aug, n, K = _augmented(vertex_systems, B, K)
     hs = np.atleast_1d(np.asarray(periods, dtype=float))
     if np.any(hs <= 0) or not np.all(np.isfinite(hs)):
         raise InvalidInput("periods", periods, "must be positive and finite")
-    p = B.shape[1]
-    aug = np.zeros((N, n + p, n + p))
-    aug[:, :n, :n], aug[:, :n, n:] = mats, B
-    E = expm(aug[:, None] * hs[None, :, None, None])
-    Phi = E[..., :n, :n] + E[..., :n, n:] @ K
-    return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+    return _radii(expm(aug[:, None] * hs[None, :, None, None]), n, K)
 
 
 def _grid_radii(vertex_systems, B, K, *, step: float, num: int) -> np.ndarray:
     """ρ(Φ_j(kΔ)), k = 1 … num, shape (N, num), from powers of exp([[A_j, B], [0, 0]] Δ) (module notes)."""
-    mats = np.asarray(vertex_systems, dtype=float)
-    if mats.ndim != 3 or mats.shape[1] != mats.shape[2]:
-        raise InvalidInput("vertex_systems", vertex_systems, "must have shape (N, n, n)")
-    N, n = mats.shape[:2]
-    B = as_matrix("B", B, (n, None))
-    K = as_matrix("K", K, (B.shape[1], n))
-    p = B.shape[1]
-    aug = np.zeros((N, n + p, n + p))
-    aug[:, :n, :n], aug[:, :n, n:] = mats, B
-    E = np.empty((N, num, n + p, n + p))
+    aug, n, K = _augmented(vertex_systems, B, K)
+    E = np.empty((aug.shape[0], num) + aug.shape[1:])
     E[:, 0] = expm(aug * step)
     for k in range(1, num):
         E[:, k] = E[:, k - 1] @ E[:, 0]
-    Phi = E[..., :n, :n] + E[..., :n, n:] @ K
-    return np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+    return _radii(E, n, K)
 
 
 def c2d_check(A, B, K, *, h: float) -> float:
