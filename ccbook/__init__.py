@@ -75,7 +75,7 @@ _PUBLIC = {
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.thesis.ch8": ("CH8",),
     "ccbook.views.animation": ("robot_animation",),
-    "ccbook.cases.umr_et": ("tracking_table",),
+    "ccbook.cases.umr_et_runs": ("tracking_table",),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.tables": ("markdown_table",),
     "ccbook.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),

@@ -12,7 +12,6 @@ certificate exists; here d_max = 0.005, the start e(0) ≈ (0.47, 0.01, −0.03)
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -20,6 +19,7 @@ import numpy as np
 
 from ccbook.cases import umr_et_chain as ch
 from ccbook.cases.base import Case, Param
+from ccbook.cases.umr_et_runs import Slips, tracking_table
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -31,33 +31,6 @@ from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
 from ccbook.views import umr_et as plots
 
 __all__ = ["UmrEt", "Slips", "tracking_table"]
-
-
-class Slips:
-    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max)."""
-
-    q = 2
-
-    def __init__(self, d_max: float):
-        self.k = d_max / 0.03
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """(d1, d2) at time t."""
-        return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
-
-    def samples(self, t) -> np.ndarray:
-        """The slips at the times t (N,), shape (N, 2)."""
-        t = np.asarray(t, dtype=float)
-        return np.column_stack([self.k * (0.01 * np.cos(t) + 0.01), self.k * (0.02 * np.sin(t) + 0.01)])
-
-
-def tracking_table(traj, reference) -> dict:
-    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
-    ref = reference.pose(traj.t)
-    e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
-    e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
-    return {k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
-            for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))}  # fmt: skip
 
 
 class UmrEt(Case):

@@ -1,0 +1,38 @@
+"""What drives and what measures a run of case ``umr-et`` (section 8.4): the slips and Table 4's rows."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ccbook.sim.unicycle import tracking_errors
+
+__all__ = ["Slips", "tracking_table"]
+
+
+class Slips:
+    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max)."""
+
+    q = 2
+
+    def __init__(self, d_max: float):
+        self.k = d_max / 0.03
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        """(d1, d2) at time t."""
+        return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
+
+    def samples(self, t) -> np.ndarray:
+        """The slips at the times t (N,), shape (N, 2)."""
+        t = np.asarray(t, dtype=float)
+        return np.column_stack([self.k * (0.01 * np.cos(t) + 0.01), self.k * (0.02 * np.sin(t) + 0.01)])
+
+
+def tracking_table(traj, reference) -> dict:
+    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
+    ref = reference.pose(traj.t)
+    e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
+    e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
+    return {k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
+            for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))}  # fmt: skip
