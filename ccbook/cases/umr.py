@@ -124,7 +124,7 @@ def _params(printed: dict, walls: tuple, pose0: tuple) -> tuple[Param, ...]:
         Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
         Param("controller", MODES[0], "controller simulated", choices=MODES),
         Param("t_final", 45.0, "simulated time [s]", low=0.0, high=600.0),
-        Param("dt", 2e-3, "Euler step [s] (the QBot2 runs at 1e-3)", low=0.0, high=0.02),
+        Param("dt", 1e-3, "Euler step [s] (the QBot2's 1 kHz)", low=0.0, high=0.02),
     )
 
 
@@ -138,7 +138,7 @@ class UmrCase(UmrViews, Case):
     controllers = MODES
     printed: dict = {}
     reference_class = Lemniscate
-    bench_settings = ({"t_final": 20.0, "dt": 0.01}, {"t_final": 20.0, "dt": 0.01, "kappa": 0.06})
+    bench_settings = ({}, {"kappa": 0.06})
     bench_targets = {"cycle_ms": 200.0}
 
     start = "pose0"

@@ -8,7 +8,7 @@ The panel pattern (README, "Architecture"), the same for every case:
 - a pure compute step, ``case.explore_compute(params)``, that tests call without any widget;
 - an in-place render, ``case.explore_render(artists, result)``, that moves existing artists
   (``set_data``) and lets the canvas ``draw_idle``;
-- a status line of fixed height (:func:`ccbook.views.status.status_html`) in one of four states:
+- a status line of fixed height, three lines (:func:`ccbook.views.status.status_html`) in one of four states:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
   invalid input;
@@ -32,17 +32,11 @@ from ccbook.views.controls import Control, find_hint
 from ccbook.views.feasibility import feasibility_grid, map_html
 from ccbook.views.plotting import agg_figure
 from ccbook.views.snapshot import snapshot_html
-from ccbook.views.status import setting_text, state_of, status_html
+from ccbook.views.status import STATUS_HEIGHT, setting_text, state_of, status_html
 
 __all__ = [
-    "ExplorePanel",
-    "explore",
-    "panel_figure",
-    "prepare_draw",
-    "PANEL_WIDTH_IN",
-    "PANEL_DPI",
-    "PANEL_SIZE",
-]
+    "ExplorePanel", "explore", "panel_figure", "prepare_draw", "PANEL_WIDTH_IN", "PANEL_DPI", "PANEL_SIZE",
+]  # fmt: skip
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
@@ -126,7 +120,8 @@ class ExplorePanel:
         self.case = case
         self.params = self.case.parse(overrides)
         self.controls = {p.name: Control(p, self.params[p.name]) for p in self.case.slider_params()}
-        self.status = widgets.HTML(layout=widgets.Layout(height="3.4em", overflow="auto", width="100%"))
+        room = widgets.Layout(height=STATUS_HEIGHT, overflow="auto", width="100%")  # the panel never jumps
+        self.status = widgets.HTML(layout=room)
         self.status.add_class("ccbook-status")
         for name, control in self.controls.items():
             control.box.add_class(f"ccbook-control-{name}")

@@ -16,7 +16,13 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["STATES", "number", "fixed", "setting_text", "status_html", "state_of"]
+__all__ = [
+    "STATES", "LINE_HEIGHT", "STATUS_HEIGHT", "number", "fixed", "setting_text", "status_html", "state_of",
+]  # fmt: skip
+
+#: line height of the status text (em); the panel's status box holds three such lines (``STATUS_HEIGHT``)
+LINE_HEIGHT = 1.4
+STATUS_HEIGHT = f"{3 * LINE_HEIGHT + 0.2:.1f}em"
 
 #: state → (heading, colour)
 STATES = {
@@ -125,4 +131,4 @@ def status_html(
         text += f". <i>{html.escape(hint)}</i>"
     if timing:
         text += f" <span style='color:#777'>({html.escape(timing)})</span>"
-    return text
+    return f"<div style='line-height:{LINE_HEIGHT}'>{text}</div>"

@@ -10,7 +10,7 @@ from ccbook.errors import InfeasibleDesign
 from ccbook.views.controls import Control, find_hint, neighbours
 from ccbook.views.feasibility import CERTIFIED, INFEASIBLE, feasibility_grid
 from ccbook.views.panel import panel_figure
-from ccbook.views.status import STATES, number, setting_text, status_html
+from ccbook.views.status import LINE_HEIGHT, STATES, number, setting_text, status_html
 
 
 def _shown(labels, limits, coord):
@@ -97,7 +97,9 @@ def test_status_has_four_states_in_four_colours():
     assert "Solved, not certified (fails Lemma 8 (72))" in html and STATES["not certified"][1] in html
     assert "2 ms" in html and "K = (1, 2)" in html
     html = status_html("infeasible", "u_max = 2", "Lemma 7: x < y", hint="Hint: u_max = 2.1 has a design.")
-    assert html.startswith(f"<b style='color:{STATES['infeasible'][1]}'>Infeasible</b>")
+    colour = STATES["infeasible"][1]
+    assert html.startswith(f"<div style='line-height:{LINE_HEIGHT}'><b style='color:{colour}'>")
+    assert html.endswith("</div>") and "Infeasible</b>" in html
     assert "at u_max = 2" in html and "x &lt; y" in html and "last feasible" in html and "<i>Hint" in html
     assert "Invalid input" in status_html("invalid", "r = 0.6", "r: must lie inside")
     assert "Certified" in status_html("certified") and "not" not in status_html("certified")
