@@ -265,16 +265,15 @@ class UmrEt(Case):
         return plots.explore_figure(fig, params)
 
     def explore_render(self, artists, result) -> str:
-        """Redraw in place; the status line gives h̄, the updates sent and the certificate."""
+        """Redraw in place; the text gives h̄ and the updates sent (the panel names the certificate state)."""
         plots.explore_render(artists, result)
         d, traj, p = result["design"], result["traj"], result["params"]
         gaps = np.diff(traj.updates)
         gap = gaps.min() if gaps.size else float("nan")
-        state = "certified" if d.certified else ("NOT certified: " + ", ".join(d.failures()))
         every = round(p["t_final"] / p["h_min"])
         return (
             f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {traj.updates.size} updates in "
-            f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s; {state}"
+            f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s"
         )
 
     def figures(self, params=None, result=None):

@@ -141,7 +141,7 @@ class OmrViews:
         }
 
     def explore_render(self, artists, result) -> str:
-        """Update the drawing in place; returns the status text with the certificate state."""
+        """Update the drawing in place; returns the status text (the gains and the worst face; the panel names the state)."""
         ax_p, ax_e, ax_s = artists["axes"]
         design, traj, params, err = result["design"], result["traj"], result["params"], result["errors"]
         box, xy_box = self.constraints(params), self.polytope(params, "xy")
@@ -184,13 +184,7 @@ class OmrViews:
             ax.relim()
             ax.autoscale_view()
         ax_e.set_ylim(*_steady_limits(err))
-        if design.certified:
-            state = "CERTIFIED"
-        elif design.feasible:
-            state = "solved but NOT certified: " + ", ".join(design.failures())
-        else:
-            state = "LMIs fail the re-check: " + ", ".join(design.failures())
         return (
-            f"{design.form} form, {state}. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
+            f"{design.form} form. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
             f"K_θ = {np.round(design.matrices['K_theta'][0], 2).tolist()}; max b·z over the run = {worst:.3f}"
         )

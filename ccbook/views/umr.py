@@ -26,14 +26,6 @@ def workspace_polytope(params) -> Polytope:
     return Polytope(np.array([[1 / xw, 0, 0], [-1 / xw, 0, 0], [0, 1 / yw, 0], [0, -1 / yw, 0]]))
 
 
-def _status(design) -> str:
-    if design.certified:
-        return "certified"
-    if design.feasible:
-        return "feasible, NOT certified (" + ", ".join(design.failures()) + ")"
-    return "LMIs not re-checked"
-
-
 class UmrViews:
     """Mixin of :class:`ccbook.cases.umr.UmrCase`: drawing only."""
 
@@ -194,7 +186,7 @@ class UmrViews:
                 "w": None, "drawn": {}}  # fmt: skip
 
     def explore_render(self, artists, result) -> str:
-        """Redraw in place; the status names the certificate state and the failed hypotheses.
+        """Redraw in place; the text gives ζ, e(0)'s level and the mean error (the panel names the state).
 
         The reference and the walls move only when their parameters change; the lines are decimated
         and the view limits are round numbers (:mod:`ccbook.views.steady`), so the panel rarely lays
@@ -258,6 +250,6 @@ class UmrViews:
         ax_u.set_ylim(-1.3 * params["v_max"], 1.3 * params["v_max"])
         s = design.scalars
         return (
-            f"{design.form} form, {_status(design)}; ζ peak {s['zeta_peak']:.3g}, "
+            f"{design.form} form; ζ peak {s['zeta_peak']:.3g}, "
             f"e(0)ᵀRe(0) = {design.checks['e0_in_safe_set'].value:.3g}; mean ‖e_xy‖ = {exy.mean():.4f} m"
         )

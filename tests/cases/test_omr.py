@@ -213,14 +213,12 @@ def test_figures_23_to_30(case):
 
 
 def test_explore_panel_shows_the_certificate_state(case):
-    from ccbook.views.plotting import agg_figure
+    from ccbook.views.panel import ExplorePanel
 
-    params = case.parse({"t_final": 2.0})
-    fig = agg_figure(figsize=(8.4, 3.0))
-    artists = case.explore_figure(fig, params)
-    assert "CERTIFIED" in case.explore_render(artists, case.explore_compute(params))
-    text = case.explore_render(artists, case.explore_compute(case.parse({"t_final": 2.0, "v_max": 4.0})))
-    assert "NOT certified: coriolis_bound" in text
+    panel = ExplorePanel(case, t_final=2.0)
+    assert panel.state == "certified" and "Certified" in panel.status.value and "K_xy" in panel.status.value
+    panel.controls["v_max"].widget.value = 4.0
+    assert panel.state == "not certified" and "fails coriolis_bound" in panel.status.value
     with pytest.raises(InfeasibleDesign):
         case.explore_compute(case.parse({"t_final": 2.0, "gamma": 100.0}))
 

@@ -176,11 +176,9 @@ def test_figures_and_explore_panel_draw():
     fig = agg_figure()
     artists = case.explore_figure(fig, params)
     text = case.explore_render(artists, case.explore_compute(params))
-    assert "certified" in text and fig.get_size_inches()[0] <= 8.4
-    bad = case.explore_render(
-        artists, case.explore_compute(case.parse(dict(params, **case.thesis_setting())))
-    )
-    assert "NOT certified" in bad
+    assert "ζ peak" in text and "certified" not in text and fig.get_size_inches()[0] <= 8.4
+    bad = case.explore_compute(case.parse(dict(params, **case.thesis_setting())))
+    assert "ζ peak" in case.explore_render(artists, bad) and not bad["design"].certified
 
 
 def test_falsify_hook_reproduces_the_engine_run():

@@ -26,7 +26,7 @@ def test_breaches_are_drawn_when_the_run_leaves_the_workspace(case):
     result = case.explore_compute(params)
     text = case.explore_render(artists, result)
     patches = list(artists["box"])
-    assert "CERTIFIED" in text and _marked(artists["path"]["breach"]) == 0
+    assert result["design"].certified and "K_xy" in text and _marked(artists["path"]["breach"]) == 0
     outside = dict(result, traj=replace(result["traj"], x=3.0 * result["traj"].x))  # x(0) = 3 > x_max
     text = case.explore_render(artists, outside)
     assert float(text.rsplit("=", 1)[1]) > 1.0
