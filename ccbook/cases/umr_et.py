@@ -273,7 +273,7 @@ class UmrEt(Case):
         every = round(p["t_final"] / p["h_min"])
         return (
             f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {traj.updates.size} updates in "
-            f"{p['t_final']:g} s (every h_min: {every}), min gap {gap:.4f} s"
+            f"{p['t_final']:g} s (sending every h_min: {every}), min gap {gap:.4f} s"
         )
 
     def figures(self, params=None, result=None):
