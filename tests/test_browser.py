@@ -100,6 +100,7 @@ def lab(tmp_path_factory):
         f"--IdentityProvider.token={token}",
         f"--ServerApp.root_dir={served}",
         "--LabApp.news_url=",
+        f"--LabApp.workspaces_dir={tmp_path_factory.mktemp('workspaces')}",  # not the user's saved tabs
         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
     ]
     log = tmp_path_factory.mktemp("lab") / "lab.log"
@@ -154,7 +155,7 @@ def test_slider_redraws_and_infeasible_setting_is_explained(
 ):
     base, token = lab
     page = browser.new_page(viewport={"width": 1280, "height": 900})
-    page.goto(f"{base}/lab/tree/{notebook}?token={token}")
+    page.goto(f"{base}/lab/tree/{notebook}?reset&token={token}")  # this notebook alone: no restored tabs
     _run_all(page)
     status = page.locator(".ccbook-status").first
     canvas = page.locator(".ccbook-canvas canvas").first

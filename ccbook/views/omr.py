@@ -141,7 +141,7 @@ class OmrViews:
         }
 
     def explore_render(self, artists, result) -> str:
-        """Update the drawing in place; returns the status text (the gains and the worst face; the panel names the state)."""
+        """Update the drawing in place; returns the gains and the worst face (the panel names the state)."""
         ax_p, ax_e, ax_s = artists["axes"]
         design, traj, params, err = result["design"], result["traj"], result["params"], result["errors"]
         box, xy_box = self.constraints(params), self.polytope(params, "xy")
