@@ -198,13 +198,13 @@ class Case:
     def design(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance)."""
         form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form), params, form, solver)
+        return self.solve_problem(self.problem(params, form), params, form=form, solver=solver)
 
     @_checked
     def rebuild(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
         form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form, fresh=True), params, form, solver)
+        return self.solve_problem(self.problem(params, form, fresh=True), params, form=form, solver=solver)
 
     def run(
         self, design: Design, params: Mapping[str, Any], x0=None, *, controller=None, disturbance=None
@@ -245,7 +245,7 @@ class Case:
         """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
         raise NotImplementedError
 
-    def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
+    def solve_problem(self, problem, params: Mapping[str, Any], *, form: str, solver: str) -> Design:
         """Solve the compiled ``problem`` at ``params``."""
         raise NotImplementedError
 

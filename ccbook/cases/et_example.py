@@ -145,7 +145,7 @@ class EtExample(Case):
         """The state box and whether Lemma 7 imposes |Kx| ≤ u_max on ℰ(R)."""
         return (tuple(params["x_bar"]), bool(params["input_bound"]))
 
-    def solve_problem(self, problem, params, form, solver) -> Design:
+    def solve_problem(self, problem, params, *, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
         return self._chain(problem, params, form, solver)["design"]
 

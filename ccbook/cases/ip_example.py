@@ -115,7 +115,7 @@ class IpExample(Case):
             else IntervalFeedbackDesign(2, 1, box, form=form)
         )
 
-    def solve_problem(self, problem, params, form, solver):
+    def solve_problem(self, problem, params, *, form, solver):
         """Re-solve for the sampled predictor of these parameters; the hand-over checks are added."""
         sampled = self.sampled(params)
         if form == "valid":

@@ -184,7 +184,7 @@ class OmrCase(OmrViews, Case):
         """The compiled design of one group, ``"xy"`` or ``"theta"``."""
         return self.problem(params, form)[group]
 
-    def solve_problem(self, problem, params: Mapping[str, Any], form: str, solver: str) -> Design:
+    def solve_problem(self, problem, params: Mapping[str, Any], *, form: str, solver: str) -> Design:
         """Solve both groups (Theorem 1 each) and add the hypotheses across axes."""
         designs = {}
         for group, designer in problem.items():

@@ -191,7 +191,7 @@ class PendulumCase(PendulumViews, Case):
             disturbance_weight=params["w_weight"],
         )
 
-    def solve_problem(self, problem: IsmDesign, params, form, solver) -> Design:
+    def solve_problem(self, problem: IsmDesign, params, *, form, solver) -> Design:
         """Re-solve Theorem 1 (Algorithm 3.1) for the slider values."""
         return problem.solve(
             params["u_max"],

@@ -85,7 +85,7 @@ class SaturationDemo(Case):
         problem.name = self.name  # its designs carry the case's name (a custom plant's are its own)
         return problem
 
-    def solve_problem(self, problem, params, form, solver) -> Design:
+    def solve_problem(self, problem, params, *, form, solver) -> Design:
         """Re-solve for u_max and x0."""
         return problem.solve(params["u_max"], params["x0"], solver)
 

@@ -198,7 +198,7 @@ class UmrCase(UmrViews, Case):
         """The Theorem 4 design object for this reference."""
         return Theorem4Design(self.reference(params), form)
 
-    def solve_problem(self, problem, params, form, solver) -> Design:
+    def solve_problem(self, problem, params, *, form, solver) -> Design:
         """Theorem 4 at these parameters (see :mod:`ccbook.methods.ism.theorem4`)."""
         return problem.solve(self._inputs(params, form), self.initial_error(params), solver)
 

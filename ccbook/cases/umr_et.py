@@ -118,7 +118,7 @@ class UmrEt(Case):
             form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=params["hold_scale"]
         )
 
-    def solve_problem(self, problem, params, form, solver) -> Design:
+    def solve_problem(self, problem, params, *, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
         return ch.chain(problem, params, form, solver)["design"]
 
