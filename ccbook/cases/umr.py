@@ -151,17 +151,17 @@ class UmrCase(UmrViews, Case):
         """(x_bounds, y_bounds) of the workspace."""
         return (-params["x_wall"], params["x_wall"]), (-params["y_wall"], params["y_wall"])
 
+    def reference_data(self, params: Mapping[str, Any]) -> dict:
+        """The reference's bounds within the walls and the wheel limits (InvalidInput if it breaks them)."""
+        xb, yb = self.walls(params)
+        ref = self.reference(params)
+        return reference_data(
+            ref, xb, yb, v_max=params["v_max"], omega_max=params["omega_max"], t_final=params["t_final"]
+        )
+
     def validate(self, params: Mapping[str, Any]) -> None:
         """The reference must respect the wheel limits and stay inside the workspace."""
-        xb, yb = self.walls(params)
-        reference_data(
-            self.reference(params),
-            xb,
-            yb,
-            v_max=params["v_max"],
-            omega_max=params["omega_max"],
-            t_final=params["t_final"],
-        )
+        self.reference_data(params)
 
     def thesis_setting(self) -> dict:
         """Overrides that give the thesis's setting (printed numbers, printed start): not certified."""

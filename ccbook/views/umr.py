@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid, Polytope
-from ccbook.methods.ism.theorem4 import budget, reference_data
+from ccbook.methods.ism.theorem4 import budget
 from ccbook.views import plotting
 from ccbook.views.steady import nice_ceil, set_steady
 
@@ -137,15 +137,7 @@ class UmrViews:
     # The Explore panel
     def explore_summary(self, params) -> str:
         """Theorem 4's budget chain at this setting (no solve): where the certificate ends, and why."""
-        xb, yb = self.walls(params)
-        data = reference_data(
-            self.reference(params),
-            xb,
-            yb,
-            v_max=params["v_max"],
-            omega_max=params["omega_max"],
-            t_final=params["t_final"],
-        )
+        data = self.reference_data(params)
         tau, u0max, u_i, fm, am, radius = budget(params, data)
         e0 = float(np.linalg.norm(self.initial_error(params)))
         verdict = (
