@@ -8,7 +8,10 @@ Architecture
 Subpackages are layers; each imports only the layers below it (``lint-imports`` checks this):
 
 ============  ======================================================================================
-``cases``     the named thesis examples: parameters, design, simulation, figures, Explore panel (top)
+``cli``       the command line, ``python -m ccbook``: ``main``, one module per command group, ``io`` (top)
+``teaching``  exercise checkers, the appendix's comparison helpers, the nbgrader course, HTML export
+``studies``   falsification, sweeps (grids of designs), every figure with its caption, the benchmark
+``cases``     the named thesis examples: parameters, design, simulation, figures, Explore panel
 ``views``     plotting (matplotlib), per-example drawings and the Explore panel (ipywidgets)
 ``methods``   one folder per thesis chapter: ``saturation`` (ch. 2), ``ism`` (ch. 3), ``interval``
               (ch. 4), ``sampled`` (ch. 5); each holds its LMIs, its design objects and its own law
@@ -18,7 +21,7 @@ Subpackages are layers; each imports only the layers below it (``lint-imports`` 
 ``core``      sets, interval arithmetic, LPV descriptions, compiled affine maps (numpy and scipy only)
 ============  ======================================================================================
 
-``errors`` and ``validation`` sit under everything; ``cli`` and ``bench`` sit on top. The data flow is
+``validation``, ``limits`` and ``errors`` sit under everything. The data flow is
 model (``sim.plants``) → design (``methods``, solved with ``lmi``) → certificate (``Design.checks``)
 → simulation (``sim.engine``) → picture (``views``) → panel (``views.panel`` via ``cases``).
 
@@ -78,11 +81,11 @@ _PUBLIC = {
     "ccbook.cases.umr_et_runs": ("tracking_table",),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.tables": ("markdown_table",),
-    "ccbook.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),
+    "ccbook.teaching.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),
     "ccbook.views.sweep": ("plot_feasibility_map",),
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
-    "ccbook.falsification": ("falsify",),
-    "ccbook.sweeps": ("sweep", "SweepResult"),
+    "ccbook.studies.falsification": ("falsify",),
+    "ccbook.studies.sweeps": ("sweep", "SweepResult"),
     "ccbook.cases.custom": ("from_matrices",),
     "ccbook.sim.batch": ("BatchModel",),
 }

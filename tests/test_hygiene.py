@@ -60,7 +60,7 @@ def test_no_module_writes_printoptions_filters_or_rcparams_at_import():
         "ccbook.cases",
         "ccbook.views.panel",
         "ccbook.cli",
-        "ccbook.bench",
+        "ccbook.studies.bench",
     ]
     report = _probe(STATE, repr(modules))
     assert report == {name: [True, True, True] for name in modules}

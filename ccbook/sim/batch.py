@@ -1,4 +1,4 @@
-"""Vectorised closed loops: the per-case hook of the falsification harness (:mod:`ccbook.falsification`).
+"""Vectorised closed loops: the per-case hook of :mod:`ccbook.studies.falsification`.
 
 A case describes its certified closed loop once, as a :class:`BatchModel`, and the harness steps
 many runs together: states are arrays of shape (runs, n), one row per run. Everything here is numpy

@@ -19,12 +19,12 @@ _STATES = (
 
 
 def plot_feasibility_map(ax, result, *, legend: bool = True):
-    """Draw a :class:`ccbook.sweeps.SweepResult` as a map of the three certificate states.
+    """Draw a :class:`ccbook.studies.sweeps.SweepResult` as a map of the three certificate states.
 
     Parameters
     ----------
     ax : matplotlib Axes
-    result : ccbook.sweeps.SweepResult
+    result : ccbook.studies.sweeps.SweepResult
         Its grid has shape (ny, nx): rows are the y parameter, columns the x parameter.
     legend : bool
         Add a legend naming the three states.

@@ -10,11 +10,11 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cli import main
 from ccbook.errors import InvalidInput
-from ccbook.falsification.runner import integrate
-from ccbook.falsification.scenarios import DIST_KINDS, START_KINDS, draw
 from ccbook.methods.interval.certificate import invariance_checks
 from ccbook.methods.interval.safe_set import interval_faces
 from ccbook.sim.disturbances import Constant
+from ccbook.studies.falsification.runner import integrate
+from ccbook.studies.falsification.scenarios import DIST_KINDS, START_KINDS, draw
 
 KINDS = {"level", "state", "input", "enclosure"}
 

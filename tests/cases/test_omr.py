@@ -224,7 +224,7 @@ def test_explore_panel_shows_the_certificate_state(case):
 
 
 def test_falsify_finds_no_violation_of_the_certified_design(case, design):
-    from ccbook.falsification import falsify
+    from ccbook.studies.falsification import falsify
 
     report = falsify(case, runs=9, params={"t_final": 1.0}, design=design)
     assert report["certified"] and report["runs"] == 9

@@ -159,7 +159,7 @@ def test_wheel_held_variant_respects_h_min(case, params, chain):
 
 def test_falsify_hook_finds_no_violation(case, params, chain):
     """Runs once the harness of branch ``cert`` is merged (skipped before)."""
-    falsify = pytest.importorskip("ccbook.falsification")
+    falsify = pytest.importorskip("ccbook.studies.falsification")
     p = dict(params, t_final=5.0)
     out = falsify.falsify(case, runs=24, seed=2, params=p, design=chain["design"])
     assert set(out["violations"]) >= {"level", "state", "input", "h_min"}

@@ -1,0 +1,11 @@
+"""Studies of a case: what the workbook asks of a design beyond one solve.
+
+- :mod:`~ccbook.studies.falsification`: the falsification harness (``falsify``: vectorised worst-case
+  runs against a certified set, with an RK4 reference; ``harness``, ``runner``, ``scenarios``);
+- :mod:`~ccbook.studies.sweeps`: a grid of designs over two parameters on any executor (``sweep``);
+- :mod:`~ccbook.studies.figures`: every figure of a chapter with its thesis caption;
+- :mod:`~ccbook.studies.bench`: the speed figures (``python -m ccbook bench``).
+
+The wing sits above ``cases`` and under ``teaching`` and ``cli``. Nothing is imported here, so importing
+one study loads only what it needs.
+"""

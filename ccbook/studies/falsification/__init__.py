@@ -1,0 +1,19 @@
+"""The falsification harness: adversarial, vectorised simulations of a case's certified design.
+
+``falsify(case, runs=..., seed=..., params=...)`` (also ``python -m ccbook falsify CASE``) starts runs
+on the boundary of the certified set, at x(0) and at extreme points of the set ∩ the constraints,
+drives them with disturbances at their bound (constant ±, bang-bang, greedy worst case, sinusoids)
+and uncertain parameters at their extremes, steps them all together as arrays (runs, n) with the
+case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10, and counts
+the violations by kind (:mod:`ccbook.studies.falsification.harness` states each tolerance), a case's further
+checks among them (``ip-example``: the enclosure x̲ ≤ x ≤ x̄ of its interval predictor,
+:mod:`ccbook.cases.ip_batch`). A case takes part by implementing ``Case.falsify_model(params, design)``,
+which returns a :class:`ccbook.sim.batch.BatchModel` (see the :class:`ccbook.cases.base.Case` docstring).
+
+This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.
+The function is public as ``ccbook.falsify``; the package has another name, so that the two never clash.
+"""
+
+from ccbook.studies.falsification.harness import CHECK_TOLERANCE, LIMIT, MAX_RUNS, SHRINK, TOLERANCES, falsify
+
+__all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS"]
