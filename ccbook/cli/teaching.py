@@ -1,68 +1,24 @@
-"""The command line's commands for course use: ``sweep``, ``html`` and ``course``.
+"""The command line's commands for course use: ``html`` and ``course``.
 
-``sweep`` writes a feasibility map (CSV and PNG, :mod:`ccbook.studies.sweeps`), ``html`` executes every
-notebook into static pages (:mod:`ccbook.teaching.export`), ``course`` builds an nbgrader course folder and
-autogrades submissions (:mod:`ccbook.teaching.course`). Each handler takes the parsed arguments and returns
-the exit status; errors are ccbook errors, turned into exit statuses by :func:`ccbook.cli.main`.
+``html`` executes every notebook into static pages (:mod:`ccbook.teaching.export`), ``course`` builds an
+nbgrader course folder and autogrades submissions (:mod:`ccbook.teaching.course`). Each handler takes the
+parsed arguments and returns the exit status; errors are ccbook errors, turned into exit statuses by
+:func:`ccbook.cli.main.main`.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ccbook.cli.io import EXIT_OK, out_dir, overrides
+from ccbook.cli.io import EXIT_OK, out_dir
 from ccbook.errors import InvalidInput
 
-__all__ = ["COURSE_COMMANDS", "add_course_commands"]
+__all__ = ["COMMANDS", "EXIT_FAILED"]
 
 #: exit status of ``html`` when a notebook failed to run (the others are still exported)
 EXIT_FAILED = 3
 
 _NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
-
-
-def _cmd_sweep(args) -> int:
-    from ccbook.studies.sweeps import parse_axis, sweep
-    from ccbook.views.plotting import book_style, new_figure
-    from ccbook.views.sweep import plot_feasibility_map
-
-    out = Path(args.out)
-    if out.suffix.lower() != ".csv":
-        raise InvalidInput("--out", args.out, "must name a .csv file (the map's PNG is written beside it)")
-    if not out.parent.is_dir():
-        raise InvalidInput("--out", args.out, "its folder does not exist")
-    x, y = parse_axis(args.x), parse_axis(args.y)
-    executor, client = None, None
-    if args.scheduler:
-        from distributed import Client
-
-        client = Client(args.scheduler, timeout="10s")
-        executor = client.get_executor()
-    try:
-        result = sweep(
-            args.case,
-            x,
-            y,
-            params=overrides(args.set),
-            executor=executor,
-            workers=args.workers,
-            progress=True,
-        )
-    finally:
-        if client is not None:
-            client.close()
-    result.to_csv(out)
-    with book_style():
-        fig, ax = new_figure(figsize=(6.0, 4.0), layout="constrained")
-        plot_feasibility_map(ax, result)
-        fig.savefig(out.with_suffix(".png"), dpi=120)
-    n = result.feasible.size
-    print(
-        f"{result.case}: {int(result.certified.sum())} of {n} cells certified, "
-        f"{int(result.feasible.sum())} feasible, {len(result.errors)} errors; "
-        f"wrote {out} and {out.with_suffix('.png')}"
-    )
-    return EXIT_OK
 
 
 def _cmd_html(args) -> int:
@@ -109,27 +65,21 @@ def _cmd_course(args) -> int:
     return EXIT_OK
 
 
-def add_course_commands(sub) -> None:
-    """Add the ``course``, ``html`` and ``sweep`` sub-commands to the command line's parser."""
+def _add_course(sub) -> None:
     p = sub.add_parser("course", help="nbgrader: build the course folder, or autograde submissions")
     p.add_argument("action", choices=("build", "grade"))
     p.add_argument("--course", required=True, metavar="DIR")
     p.add_argument("--notebooks", default=None, metavar="DIR", help="source notebooks (build)")
     p.add_argument("--submissions", default=None, metavar="DIR", help="<student>/<notebook>.ipynb (grade)")
     p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK", help="build only this file")
+
+
+def _add_html(sub) -> None:
     p = sub.add_parser("html", help="every notebook executed and exported to HTML, with an index page")
     p.add_argument("--out", required=True)
     p.add_argument("--notebooks", default=None, metavar="DIR")
     p.add_argument("only", nargs="*", metavar="NOTEBOOK", help="file names in that folder (default: all)")
-    p = sub.add_parser("sweep", help="feasibility map of a case over two parameters (CSV and PNG)")
-    p.add_argument("case")
-    p.add_argument("--x", required=True, metavar="KEY=LO:HI:N")
-    p.add_argument("--y", required=True, metavar="KEY=LO:HI:N")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    group = p.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=int, default=2)
-    group.add_argument("--scheduler", default=None, metavar="ADDRESS")
-    p.add_argument("--out", required=True, metavar="FILE.csv")
 
 
-COURSE_COMMANDS = {"sweep": _cmd_sweep, "html": _cmd_html, "course": _cmd_course}
+#: command name → (add its sub-parser, its handler)
+COMMANDS = {"course": (_add_course, _cmd_course), "html": (_add_html, _cmd_html)}

@@ -1,0 +1,219 @@
+"""The command line's studies of a case: ``falsify``, ``figures``, ``sweep`` and ``bench``.
+
+``falsify`` attacks a design with vectorised worst-case runs (:mod:`ccbook.studies.falsification`; exit
+status 4 when a violation is found), ``figures`` writes every figure of a chapter with its thesis caption
+(:mod:`ccbook.studies.figures`), ``sweep`` writes a feasibility map (CSV and PNG,
+:mod:`ccbook.studies.sweeps`), ``bench`` prints the speed figures (:mod:`ccbook.studies.bench`). Each handler
+takes the parsed arguments and returns the exit status; errors are ccbook errors, turned into exit
+statuses by :func:`ccbook.cli.main.main`. The studies are imported when their command runs, so that
+``import ccbook.cli`` stays light.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ccbook.cases import CASES, case_names, get_case
+from ccbook.cli.io import EXIT_NOT_CERTIFIED, EXIT_OK, emit, out_dir, overrides
+from ccbook.errors import InvalidInput
+
+__all__ = ["COMMANDS"]
+
+
+def _cmd_falsify(args) -> int:
+    from ccbook.studies.falsification import falsify
+
+    case = get_case(args.case)
+    report = falsify(case, args.runs, args.seed, params=overrides(args.set), replay=args.replay)
+    found = sum(report["violations"].values())
+    if args.json:
+        emit(report)
+        return EXIT_NOT_CERTIFIED if found else EXIT_OK
+    verdict = (
+        "CERTIFIED"
+        if report["certified"]
+        else "NOT CERTIFIED (" + ", ".join(report["failed_hypotheses"]) + ")"
+    )
+    print(
+        f"{case.name}: design {verdict}; {report['runs']} runs, seed {report['seed']}, "
+        f"{report['t_final']:g} s at dt = {report['dt']:g}, {report['seconds']:.1f} s"
+    )
+    tol = report["tolerances"]
+    print("  tolerances: " + ", ".join(f"{k} {v:g}" for k, v in tol.items()))
+    for part in ("engine", "reference"):
+        if part not in report:
+            continue
+        row = report[part]
+        print(
+            f"  {part} ({row['runs']} runs): violations {row['violations']}; "
+            f"excesses that shrink with dt (integration error) {row['integration']}"
+        )
+        for kind, worst in row["worst"].items():
+            if row["violations"].get(kind):
+                print(
+                    f"    worst {kind}: excess {worst['excess']:.4g} in run {worst['id']} "
+                    f"(start {worst['start']}, w {worst['disturbance']}, theta {worst['theta']})"
+                )
+        for kind, examples in row["shrinking_examples"].items():
+            e = examples[0]["excess_dt_dt2_dt4"]
+            print(
+                f"    {kind} excess at dt, dt/2, dt/4: {e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g} "
+                f"(run {examples[0]['id']})"
+            )
+    print(
+        f"  {'NO VIOLATION' if not found else f'{found} VIOLATIONS'}"
+        + ("" if not found else "; replay one with --replay ID and the same --set")
+    )
+    return EXIT_NOT_CERTIFIED if found else EXIT_OK
+
+
+def _cmd_figures(args) -> int:
+    chapters = sorted({cls.chapter for cls in CASES.values()})
+    if args.chapter != "all":
+        try:
+            chapter = int(args.chapter)
+        except ValueError:
+            raise InvalidInput("CHAPTER", args.chapter, "must be a chapter number or 'all'") from None
+        if chapter not in chapters:
+            raise InvalidInput(
+                "CHAPTER",
+                chapter,
+                "has no figures yet",
+                hint="chapters with figures: " + ", ".join(map(str, chapters)),
+            )
+        chapters = [chapter]
+    from ccbook.studies.figures import write_figures
+
+    out = out_dir(args.out)
+    try:
+        rows = write_figures(chapters, out)
+    except OSError as exc:
+        raise InvalidInput("--out", str(out), f"cannot be written ({exc.strerror or exc})") from None
+    counterparts = sum(r["figure"] is not None for r in rows)
+    print(f"{len(rows)} figures ({counterparts} thesis counterparts) in {out}; index: {out / 'index.md'}")
+    return EXIT_OK
+
+
+def _cmd_bench(args) -> int:
+    from ccbook.studies.bench import bench_case, bench_engine, bench_falsify, check_runs
+
+    runs = check_runs(args.runs)
+    names = [get_case(args.case).name] if args.case else case_names()
+    report = {"engine": bench_engine(runs), "cases": {n: bench_case(n, runs) for n in names}}
+    if args.falsify_runs and "pendulum" in names:
+        report["falsify"] = bench_falsify(args.falsify_runs)
+    if args.json:
+        emit(report)
+        return EXIT_OK
+    eng = report["engine"]
+    print(
+        f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
+        f"(target {eng['target_ms']:.0f} ms)"
+    )
+    if "falsify" in report:
+        f = report["falsify"]
+        print(
+            f"falsify: {f['runs']} pendulum runs of {f['t_final']:g} s ({f['reference_runs']} also by the "
+            f"RK4 reference): {f['seconds']:.1f} s (target {f['target_s']:.0f} s), "
+            f"violations {f['violations']}"
+        )
+    for name, row in report["cases"].items():
+        print(f"{name} (medians over {row['runs']} runs):")
+        targets = row["targets"]
+        for key, value in row.items():
+            if key not in ("runs", "targets"):
+                goal = f"   target {targets[key]:g}" if key in targets else ""
+                print(f"  {key:<24} {value:10.2f}{goal}")
+    return EXIT_OK
+
+
+def _cmd_sweep(args) -> int:
+    from ccbook.studies.sweeps import parse_axis, sweep
+    from ccbook.views.plotting import book_style, new_figure
+    from ccbook.views.sweep import plot_feasibility_map
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise InvalidInput("--out", args.out, "must name a .csv file (the map's PNG is written beside it)")
+    if not out.parent.is_dir():
+        raise InvalidInput("--out", args.out, "its folder does not exist")
+    x, y = parse_axis(args.x), parse_axis(args.y)
+    executor, client = None, None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler, timeout="10s")
+        executor = client.get_executor()
+    try:
+        result = sweep(
+            args.case,
+            x,
+            y,
+            params=overrides(args.set),
+            executor=executor,
+            workers=args.workers,
+            progress=True,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    result.to_csv(out)
+    with book_style():
+        fig, ax = new_figure(figsize=(6.0, 4.0), layout="constrained")
+        plot_feasibility_map(ax, result)
+        fig.savefig(out.with_suffix(".png"), dpi=120)
+    n = result.feasible.size
+    print(
+        f"{result.case}: {int(result.certified.sum())} of {n} cells certified, "
+        f"{int(result.feasible.sum())} feasible, {len(result.errors)} errors; "
+        f"wrote {out} and {out.with_suffix('.png')}"
+    )
+    return EXIT_OK
+
+
+def _add_falsify(sub) -> None:
+    p = sub.add_parser("falsify", help="attack a case's design with vectorised worst-case simulations")
+    p.add_argument("case")
+    p.add_argument("--runs", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--replay", default=None, metavar="ID")
+    p.add_argument("--json", action="store_true")
+
+
+def _add_figures(sub) -> None:
+    p = sub.add_parser("figures", help="write every figure of a chapter as PNG")
+    p.add_argument("chapter")
+    p.add_argument(
+        "--out", required=True, help="folder for the PNGs (created if missing; its parent must exist)"
+    )
+    p.add_argument("--json", action="store_true")
+
+
+def _add_sweep(sub) -> None:
+    p = sub.add_parser("sweep", help="feasibility map of a case over two parameters (CSV and PNG)")
+    p.add_argument("case")
+    p.add_argument("--x", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--y", required=True, metavar="KEY=LO:HI:N")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=int, default=2)
+    group.add_argument("--scheduler", default=None, metavar="ADDRESS")
+    p.add_argument("--out", required=True, metavar="FILE.csv")
+
+
+def _add_bench(sub) -> None:
+    p = sub.add_parser("bench", help="speed figures (README, Conventions: Speed)")
+    p.add_argument("case", nargs="?")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--runs", type=int, default=20, help="repetitions per figure, 1 to 1000")
+    p.add_argument("--falsify-runs", type=int, default=10_000, help="pendulum falsify runs (0: skip)")
+
+
+#: command name → (add its sub-parser, its handler)
+COMMANDS = {
+    "falsify": (_add_falsify, _cmd_falsify),
+    "figures": (_add_figures, _cmd_figures),
+    "sweep": (_add_sweep, _cmd_sweep),
+    "bench": (_add_bench, _cmd_bench),
+}
