@@ -51,7 +51,7 @@ class Case:
 
     Falsification hook: ``falsify_model(params, design)`` → :class:`ccbook.sim.batch.BatchModel` (ℰ(R),
     boundary ``starts``, constraints, u_max, D, w_max, vectorised ``rhs`` and ``controller(runs)``, the
-    parameter extremes, dt, h_min); :mod:`ccbook.falsification` attacks any case that defines it.
+    parameter extremes, dt, h_min); :mod:`ccbook.studies.falsification` attacks any case that defines it.
     """
 
     name: str = ""

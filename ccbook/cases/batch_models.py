@@ -140,7 +140,7 @@ def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, A, B, C
 
 
 def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsification`: ℰ(R), the vectorised pendulum (26) and the law (14).
+    """The hook of :mod:`ccbook.studies.falsification`: ℰ(R), the vectorised pendulum (26) and the law (14).
 
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
     with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
@@ -185,7 +185,7 @@ def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B, f
 
 
 def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET, rhs=None) -> BatchModel:
-    """The hook of :mod:`ccbook.falsification`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised.
+    """The hook of the falsification harness: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised.
 
     ``B``, ``D`` and the vectorised ``rhs(X, U, W, theta)`` default to the section 5.4 plant.
     """

@@ -126,7 +126,7 @@ class CustomIsm(PendulumCase):
         )
 
     def falsify_model(self, params, design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.linear_ism_model`)."""
+        """The hook of the falsification harness (:func:`ccbook.cases.batch_models.linear_ism_model`)."""
         mats = {"A": self.A, "B": self.B, "C": self.C, "D": self.D}
         return batch_models.linear_ism_model(self, params, design, f=self.rhs, **mats)
 

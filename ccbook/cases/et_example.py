@@ -198,7 +198,7 @@ class EtExample(Case):
         return traj, out
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.et_model`)."""
+        """The hook of :mod:`ccbook.studies.falsification` (:func:`ccbook.cases.batch_models.et_model`)."""
         return batch_models.et_model(self, params, design)
 
     def explore_compute(self, params):

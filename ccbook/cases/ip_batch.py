@@ -201,7 +201,7 @@ def _rate_matrix(plant, ip, size, mid):
 
 
 def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsification` for ``ip-example`` (module notes)."""
+    """The hook of :mod:`ccbook.studies.falsification` for ``ip-example`` (module notes)."""
     sampled = case.sampled(params)
     if params["t_final"] / sampled.h > MAX_SAMPLES:
         raise InvalidInput("t_final", params["t_final"], f"must be at most {MAX_SAMPLES} periods h")

@@ -130,7 +130,7 @@ class IpExample(Case):
         return with_handover(design, law, interval_faces(self.polytope(params)), max_steps=HANDOVER_STEPS)
 
     def falsify_model(self, params: Mapping[str, Any], design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.ip_batch.ip_model`)."""
+        """The hook of :mod:`ccbook.studies.falsification` (:func:`ccbook.cases.ip_batch.ip_model`)."""
         from ccbook.cases.ip_batch import ip_model
 
         return ip_model(self, params, design)

@@ -257,7 +257,7 @@ class OmrCase(OmrViews, Case):
         return omr_bench(self, settings, runs)
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.omr_batch.omr_model`)."""
+        """The hook of :mod:`ccbook.studies.falsification` (:func:`ccbook.cases.omr_batch.omr_model`)."""
         return omr_model(self, params, design)
 
     def errors(self, traj, params) -> np.ndarray:

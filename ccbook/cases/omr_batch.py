@@ -84,7 +84,7 @@ def _product_boundary(Rs, rng, count: int) -> np.ndarray:
 
 
 def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
-    """The hook of :mod:`ccbook.falsification` for case ``omr`` (module notes)."""
+    """The hook of :mod:`ccbook.studies.falsification` for case ``omr`` (module notes)."""
     model, refs = case.model, case.references(params)
     mode = params["controller"] if params["controller"].startswith("ism") else "ism"
     dt = params["dt"]

@@ -232,7 +232,7 @@ class PendulumCase(PendulumViews, Case):
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.pendulum_model`)."""
+        """The hook of the falsification harness (:func:`ccbook.cases.batch_models.pendulum_model`)."""
         return batch_models.pendulum_model(self, params, design)
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:

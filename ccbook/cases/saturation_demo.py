@@ -106,7 +106,7 @@ class SaturationDemo(Case):
         return law
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.saturation_model`)."""
+        """The hook of the falsification harness (:func:`ccbook.cases.batch_models.saturation_model`)."""
         return batch_models.saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:

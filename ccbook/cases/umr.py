@@ -245,7 +245,7 @@ class UmrCase(UmrViews, Case):
         return Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
 
     def falsify_model(self, params, design: Design):
-        """The hook of :mod:`ccbook.falsification` (see :mod:`ccbook.cases.umr_batch`)."""
+        """The hook of :mod:`ccbook.studies.falsification` (see :mod:`ccbook.cases.umr_batch`)."""
         return umr_model(self, params, design)
 
     def simulate(self, params, controller=None, design=None):

@@ -35,7 +35,7 @@ def pose_of_errors(e, ref_pose) -> np.ndarray:
 
 
 def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsification` for the chapter-7 cases (module notes)."""
+    """The hook of :mod:`ccbook.studies.falsification` for the chapter-7 cases (module notes)."""
     ref = case.reference(params)
     ref0 = np.array(ref(0.0)[:3])
     u_max = np.array([params["v_max"], params["omega_max"]])

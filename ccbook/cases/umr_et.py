@@ -145,7 +145,7 @@ class UmrEt(Case):
         return ch.setting(params, "valid")["e0"]
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
+        """The hook of the falsification harness (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
         from ccbook.cases.umr_et_batch import umr_et_model
 
         return umr_et_model(self, params, design)

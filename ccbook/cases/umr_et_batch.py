@@ -6,7 +6,7 @@ The certificate lives in error coordinates: ℰ(R) of e = (e1, e2, e3), the work
 reference of constant speeds per run: the uncertain parameters θ = (v_d, ω_d) take the corners of
 [v̲_d, v̄_d] × [−ω̄_d, ω̄_d] (circular arcs are references of (98) within the bounds the vertices cover).
 Runs start on the boundary of the threshold set ℰ(R) − ℰ(R_s) (the inner parallel surface at ε).
-Needs :mod:`ccbook.falsification` (branch ``cert``); imported only by ``UmrEt.falsify_model``.
+Needs :mod:`ccbook.studies.falsification` (branch ``cert``); imported only by ``UmrEt.falsify_model``.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ def threshold_surface(R, radius: float, rng: np.random.Generator, count: int) ->
 
 
 def umr_et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
-    """The hook of :mod:`ccbook.falsification` for ``umr-et`` (module notes)."""
+    """The hook of :mod:`ccbook.studies.falsification` for ``umr-et`` (module notes)."""
     m, sc = design.matrices, design.scalars
     lim = np.array([sc["tau1_max"], sc["tau2_max"]])
     v_max, om_max = params["v_max"], params["omega_max"]
