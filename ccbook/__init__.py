@@ -8,8 +8,8 @@ Architecture
 Subpackages are layers; each imports only the layers below it (``lint-imports`` checks this):
 
 ============  ======================================================================================
-``cases``     the named thesis examples: parameters, design, simulation, figures, Explore panel (top)
-``views``     plotting (matplotlib), per-example drawings and the Explore panel (ipywidgets)
+``cases``     one folder per thesis example: ``case`` (parameters, design, runs), ``view``, ``batch`` (top)
+``views``     drawing primitives (matplotlib) and the Explore panel (ipywidgets)
 ``methods``   one folder per thesis chapter: ``saturation`` (ch. 2), ``ism`` (ch. 3), ``interval``
               (ch. 4), ``sampled`` (ch. 5); each holds its LMIs, its design objects and its own law
 ``thesis``    what the thesis printed: numbers and printed forms of the LMIs, one module per chapter
@@ -75,7 +75,7 @@ _PUBLIC = {
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.thesis.ch8": ("CH8",),
     "ccbook.views.animation": ("robot_animation",),
-    "ccbook.cases.umr_et_runs": ("tracking_table",),
+    "ccbook.cases.umr_et.runs": ("tracking_table",),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.tables": ("markdown_table",),
     "ccbook.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),

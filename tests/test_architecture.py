@@ -53,14 +53,28 @@ def test_readme_lists_every_public_name():
     assert not missing, f"README's Public imports lacks {missing}"
 
 
+def _import_name(path: Path) -> str:
+    """The module name pytest imports a test file under: its folders up to the first without __init__.py."""
+    parts, folder = [path.stem], path.parent
+    while (folder / "__init__.py").exists():
+        parts.insert(0, folder.name)
+        folder = folder.parent
+    return ".".join(parts)
+
+
 def test_tests_mirror_the_package():
-    """tests/<pkg>/test_<name>.py sits beside the package it tests: every test folder is a ccbook package."""
-    folders = {p.parent.relative_to(ROOT / "tests") for p in (ROOT / "tests").rglob("test_*.py")}
+    """tests/<pkg>/test_<name>.py sits beside the package it tests: every test folder is a ccbook package.
+
+    A case folder's tests have the names of its modules (``tests/cases/pendulum/test_case.py``), so the
+    folders with files of the same name are packages (``__init__.py``): pytest imports every test file
+    under a name of its own.
+    """
+    files = list((ROOT / "tests").rglob("test_*.py"))
+    folders = {p.parent.relative_to(ROOT / "tests") for p in files}
     strays = [
         str(f) for f in folders if f != Path(".") and not (ROOT / "ccbook" / f / "__init__.py").exists()
     ]
     assert not strays, f"test folders with no ccbook package of that name: {strays}"
-    names = [p.name for p in (ROOT / "tests").rglob("test_*.py")]
-    assert len(names) == len(set(names)), (
-        "two test files share a name (pytest's rootdir import needs unique ones)"
-    )
+    names = [_import_name(p) for p in files]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    assert not twice, f"test files imported under the same name (add __init__.py to their folders): {twice}"

@@ -4,6 +4,12 @@ A case bundles one example: its parameters (with defaults, meaning and admissibl
 design, its closed-loop simulations, its figures and the compute/render pair behind its Explore
 panel. Notebooks, the command line, the benchmark and the tests all use the same case objects.
 
+A case is a folder, ``cases/<name>/``: ``case.py`` (the case class: parameters, design, runs),
+``view.py`` (its figures and Explore drawing), ``batch.py`` (its falsification hook) and, where they
+fit, modules of one idea each (``omr/printed.py``: the thesis's printed designs judged by the LMIs).
+``base`` holds the protocol, ``param`` the parameter declaration, ``hooks`` what the falsification
+hooks share.
+
 ``from_matrices(method, A=..., B=..., ...)`` (:mod:`ccbook.cases.custom`) makes a chapter 2, 3 or 5
 case of a plant of your own (not registered: the command line knows the thesis's cases only).
 
@@ -14,13 +20,13 @@ instance, so re-solving with new slider values does not rebuild it, and two inst
 from __future__ import annotations
 
 from ccbook.cases.base import Case, Param
-from ccbook.cases.et_example import EtExample
-from ccbook.cases.ip_example import IpExample
-from ccbook.cases.omr import OmrCase
-from ccbook.cases.pendulum import PendulumCase
-from ccbook.cases.saturation_demo import SaturationDemo
-from ccbook.cases.umr import UmrLemniscate, UmrSine
-from ccbook.cases.umr_et import UmrEt
+from ccbook.cases.et_example.case import EtExample
+from ccbook.cases.ip_example.case import IpExample
+from ccbook.cases.omr.case import OmrCase
+from ccbook.cases.pendulum.case import PendulumCase
+from ccbook.cases.saturation_demo.case import SaturationDemo
+from ccbook.cases.umr.case import UmrLemniscate, UmrSine
+from ccbook.cases.umr_et.case import UmrEt
 
 __all__ = ["Case", "Param", "CASES", "get_case", "case_names", "cases_of_chapter", "explore_case"]
 

@@ -7,8 +7,9 @@ and uncertain parameters at their extremes, steps them all together as arrays (r
 case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10, and counts
 the violations by kind (:mod:`ccbook.falsification.harness` states each tolerance), a case's further
 checks among them (``ip-example``: the enclosure x̲ ≤ x ≤ x̄ of its interval predictor,
-:mod:`ccbook.cases.ip_batch`). A case takes part by implementing ``Case.falsify_model(params, design)``,
-which returns a :class:`ccbook.sim.batch.BatchModel` (see the :class:`ccbook.cases.base.Case` docstring).
+:mod:`ccbook.cases.ip_example.batch`). A case takes part by implementing
+``Case.falsify_model(params, design)``, which returns a :class:`ccbook.sim.batch.BatchModel` (see the
+:class:`ccbook.cases.base.Case` docstring).
 
 This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.
 The function is public as ``ccbook.falsify``; the package has another name, so that the two never clash.

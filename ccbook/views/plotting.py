@@ -43,6 +43,7 @@ SAFE = "#1f77b4"
 ATTRACTIVE = "#2ca02c"
 CONSTRAINT = "#555555"
 TRAJECTORY = "#444444"
+PERIODIC = "#9467bd"  # ℰ(P_c), the set of the periodic law (chapters 5 and 8)
 
 _STYLE = {"figure.figsize": (6.4, 4.0), "figure.dpi": 100, "axes.grid": True, "grid.alpha": 0.3}
 _STYLE |= {"axes.spines.top": False, "axes.spines.right": False, "lines.linewidth": 1.5}

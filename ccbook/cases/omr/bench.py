@@ -1,7 +1,7 @@
 """The speed figures of case ``omr`` beside the generic ones (``python -m ccbook bench omr``).
 
 The Explore slider simulates the thesis's 70 s horizon; the figures compare the compiled loop of
-:mod:`ccbook.cases.omr_compiled` with the generic engine on the reference objects, and give numba's
+:mod:`ccbook.cases.omr.compiled` with the generic engine on the reference objects, and give numba's
 one-off costs, each measured in a fresh Python process: ``compile_cold_ms`` (an empty cache: numba
 compiles the loop) and ``load_warm_ms`` (the cache that run left: numba loads it), both including
 the import of numba (not of the package).
@@ -24,14 +24,14 @@ from ccbook.sim.engine import simulate
 __all__ = ["omr_bench", "compile_times"]
 
 _PROBE = (  # the package is imported first: the time is numba's (import, compile or load) alone
-    "import time, ccbook.cases; t = time.perf_counter(); from ccbook.cases.omr_compiled import compile_loop; "
+    "import time, ccbook.cases; t = time.perf_counter(); from ccbook.cases.omr.compiled import compile_loop; "
     "compile_loop(); print(1e3 * (time.perf_counter() - t))"
 )
 
 
 def compile_times() -> dict[str, float]:
     """``compile_cold_ms`` and ``load_warm_ms`` of :func:`compile_loop`, each in a fresh process."""
-    root = str(Path(__file__).resolve().parents[2])
+    root = str(Path(__file__).resolve().parents[3])
     out = {}
     with tempfile.TemporaryDirectory() as cache:
         env = dict(

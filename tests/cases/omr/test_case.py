@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.cases.omr_thesis import printed_rows
+from ccbook.cases.omr.printed import printed_rows
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.omr import OmrModel, OmrPerturbation, OmrPlant, TanhSteps

@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case
-from ccbook.cases.ip_params import PARAMS
+from ccbook.cases.ip_example.params import PARAMS
+from ccbook.cases.ip_example.view import chapter4_figures, explore_axes, render_explore
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -130,8 +131,8 @@ class IpExample(Case):
         return with_handover(design, law, interval_faces(self.polytope(params)), max_steps=HANDOVER_STEPS)
 
     def falsify_model(self, params: Mapping[str, Any], design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.ip_batch.ip_model`)."""
-        from ccbook.cases.ip_batch import ip_model
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.ip_example.batch.ip_model`)."""
+        from ccbook.cases.ip_example.batch import ip_model
 
         return ip_model(self, params, design)
 
@@ -176,14 +177,10 @@ class IpExample(Case):
 
     def explore_figure(self, fig, params):
         """Four panels: x1 and x2 with the interval tube, the phase plane with ℛ, the control."""
-        from ccbook.views.intervals import explore_axes
-
         return explore_axes(fig, self.polytope(params))
 
     def explore_render(self, artists, result) -> str:
         """Redraw the tube, state, safe-set projection and control; returns the status line."""
-        from ccbook.views.intervals import render_explore
-
         render_explore(artists, result, self.polytope(result["params"]))
         d, log = result["design"], result["log"]
         share = 1.0 - float(np.mean(log["mode"]))
@@ -217,8 +214,6 @@ class IpExample(Case):
 
     def figures(self, params=None):
         """Counterparts of the thesis's Figures 15–18 (Agg figures)."""
-        from ccbook.views.intervals import chapter4_figures
-
         params = self.parse(params)
         open_loop = {f"c21 = {c:g}": self.open_loop(params, c) for c in (0.2, params["c21"])}
         return chapter4_figures(

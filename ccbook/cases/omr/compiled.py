@@ -7,7 +7,7 @@ returns the same :class:`~ccbook.sim.engine.Trajectory` as :func:`ccbook.sim.eng
 reference objects (:class:`~ccbook.sim.omr.OmrPlant`, a :class:`~ccbook.sim.decoupled.Decoupled` of
 three :class:`~ccbook.methods.ism.law.IsmController`, :class:`~ccbook.sim.omr.OmrPerturbation`):
 the same samples, inputs, perturbations, signals and divergence rule (|x| ≥ 1e8 or NaN, tested
-every 64 steps, the run stopping there). ``tests/cases/test_omr_compiled.py`` checks the agreement.
+every 64 steps, the run stopping there). ``tests/cases/omr/test_compiled.py`` checks the agreement.
 
 Notes
 -----

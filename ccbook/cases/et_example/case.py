@@ -21,8 +21,10 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import batch_models, et_chain
+from ccbook.cases import et_chain
 from ccbook.cases.base import Case, Param
+from ccbook.cases.et_example import view as plots
+from ccbook.cases.et_example.batch import et_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -31,7 +33,6 @@ from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, Satura
 from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import EtExamplePlant
-from ccbook.views import et_example as plots
 from ccbook.views.status import fixed, number
 
 __all__ = ["EtExample"]
@@ -198,8 +199,8 @@ class EtExample(Case):
         return traj, out
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.et_model`)."""
-        return batch_models.et_model(self, params, design)
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.et_example.batch.et_model`)."""
+        return et_model(self, params, design)
 
     def explore_compute(self, params):
         """The chain and the switched run from x0."""

@@ -168,7 +168,7 @@ def test_falsify_hook_finds_no_violation(case, params, chain):
 
 def test_threshold_surface_lies_in_the_threshold_set(chain):
     pytest.importorskip("ccbook.sim.batch")
-    from ccbook.cases.umr_et_batch import threshold_surface
+    from ccbook.cases.umr_et.batch import threshold_surface
     from ccbook.methods.sampled.trigger import threshold_level
 
     d = chain["design"]

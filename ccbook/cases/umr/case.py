@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
-from ccbook.cases.umr_batch import umr_model
+from ccbook.cases.umr.batch import umr_model
+from ccbook.cases.umr.view import UmrViews
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
@@ -28,7 +29,6 @@ from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
 from ccbook.sim.unicycle import Lemniscate, Sine, Unicycle, tracking_errors
 from ccbook.thesis.ch7 import BOUNDS, LEMNISCATE, SINE
-from ccbook.views.umr import UmrViews
 
 __all__ = [
     "UmrCase",
@@ -245,7 +245,7 @@ class UmrCase(UmrViews, Case):
         return Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
 
     def falsify_model(self, params, design: Design):
-        """The hook of :mod:`ccbook.falsification` (see :mod:`ccbook.cases.umr_batch`)."""
+        """The hook of :mod:`ccbook.falsification` (see :mod:`ccbook.cases.umr.batch`)."""
         return umr_model(self, params, design)
 
     def simulate(self, params, controller=None, design=None):

@@ -11,16 +11,14 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 
-__all__ = ["explore_figure", "explore_render", "figures", "PC_COLOUR"]
-
-PC_COLOUR = "#9467bd"
+__all__ = ["explore_figure", "explore_render", "figures"]
 
 
 def _sets(ax) -> dict:
     return {
         "R": ax.plot([], [], color=plotting.SAFE, label="ℰ(R)")[0],
         "P": ax.plot([], [], color=plotting.ATTRACTIVE, label="ℰ(P)")[0],
-        "P_c": ax.plot([], [], color=PC_COLOUR, label="ℰ(P_c)")[0],
+        "P_c": ax.plot([], [], color=plotting.PERIODIC, label="ℰ(P_c)")[0],
         "edge": ax.plot([], [], color=plotting.SAFE, ls=":", label="ℰ(R) − ℰ(R_s)")[0],
     }
 

@@ -19,7 +19,8 @@ import numpy as np
 
 from ccbook.cases import umr_et_chain as ch
 from ccbook.cases.base import Case, Param
-from ccbook.cases.umr_et_runs import Slips, tracking_table
+from ccbook.cases.umr_et import view as plots
+from ccbook.cases.umr_et.runs import Slips, tracking_table
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -28,7 +29,6 @@ from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, Satura
 from ccbook.sim.engine import metrics
 from ccbook.sim.error_feedback import ErrorFeedback
 from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
-from ccbook.views import umr_et as plots
 
 __all__ = ["UmrEt", "Slips", "tracking_table"]
 
@@ -145,8 +145,8 @@ class UmrEt(Case):
         return ch.setting(params, "valid")["e0"]
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
-        from ccbook.cases.umr_et_batch import umr_et_model
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.umr_et.batch.umr_et_model`)."""
+        from ccbook.cases.umr_et.batch import umr_et_model
 
         return umr_et_model(self, params, design)
 

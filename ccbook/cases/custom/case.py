@@ -1,7 +1,7 @@
 """The case classes behind :func:`ccbook.cases.custom.from_matrices`: the thesis's own, new plant data.
 
 Each class is the thesis's case class for the method with the plant-specific parts replaced: the
-plant data are instance attributes set by ``from_matrices`` (see :mod:`ccbook.cases.custom`).
+plant data are instance attributes set by ``from_matrices`` (see :mod:`ccbook.cases.custom.matrices`).
 """
 
 from __future__ import annotations
@@ -10,11 +10,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from ccbook.cases import batch_models
 from ccbook.cases.base import Param
-from ccbook.cases.et_example import EtExample
-from ccbook.cases.pendulum import PendulumCase
-from ccbook.cases.saturation_demo import SaturationDemo
+from ccbook.cases.custom.batch import linear_ism_model
+from ccbook.cases.et_example.batch import et_model
+from ccbook.cases.et_example.case import EtExample
+from ccbook.cases.hooks import RhsPlant, batch_rhs, linear_rhs
+from ccbook.cases.pendulum.case import PendulumCase
+from ccbook.cases.saturation_demo.case import SaturationDemo
 from ccbook.errors import InvalidInput
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.plants import LinearPlant
@@ -61,7 +63,7 @@ class _IsmPlant:
 
     def __init__(self, A, B, C, D, r, u_max, rhs=None):
         n = A.shape[0]
-        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else batch_models.RhsPlant(rhs, n, u_max)
+        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else RhsPlant(rhs, n, u_max)
         self.C, self.r, self.nx = C, float(r), n
         self.n = n + C.shape[0]
 
@@ -126,9 +128,9 @@ class CustomIsm(PendulumCase):
         )
 
     def falsify_model(self, params, design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.linear_ism_model`)."""
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.custom.batch.linear_ism_model`)."""
         mats = {"A": self.A, "B": self.B, "C": self.C, "D": self.D}
-        return batch_models.linear_ism_model(self, params, design, f=self.rhs, **mats)
+        return linear_ism_model(self, params, design, f=self.rhs, **mats)
 
 
 class CustomSampled(EtExample):
@@ -143,15 +145,15 @@ class CustomSampled(EtExample):
         """ẋ = Ax + Bu + Dw (or ``rhs``); the laws saturate u themselves."""
         pl = self.chain_plant
         if self.rhs is not None:
-            return batch_models.RhsPlant(self.rhs, pl.A0.shape[0], params["u_max"])
+            return RhsPlant(self.rhs, pl.A0.shape[0], params["u_max"])
         return LinearPlant(self.A, pl.B, pl.D)
 
     def falsify_model(self, params, design):
-        """The falsification hook (:func:`ccbook.cases.batch_models.et_model` with this plant)."""
+        """The falsification hook (:func:`ccbook.cases.et_example.batch.et_model` with this plant)."""
         A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, params["u_max"]
         f = self.rhs
-        rhs = batch_models.linear_rhs(A, B, u_max, D) if f is None else batch_models.batch_rhs(f, u_max)
-        return batch_models.et_model(self, params, design, B=B, D=D, rhs=rhs)
+        rhs = linear_rhs(A, B, u_max, D) if f is None else batch_rhs(f, u_max)
+        return et_model(self, params, design, B=B, D=D, rhs=rhs)
 
     def bench_extra(self, settings, runs: int) -> dict[str, float]:
         """No case-specific speed figures."""

@@ -16,8 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
+from ccbook.cases.hooks import RhsPlant
+from ccbook.cases.saturation_demo.batch import saturation_model
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -92,7 +93,7 @@ class SaturationDemo(Case):
     def plant(self, params: Mapping[str, Any]):
         """The saturating linear plant (or ``rhs`` with the attribute ``n``, when set)."""
         if self.rhs is not None:
-            return batch_models.RhsPlant(self.rhs, self.A.shape[0], params["u_max"])
+            return RhsPlant(self.rhs, self.A.shape[0], params["u_max"])
         return LinearPlant(self.A, self.B, u_max=params["u_max"])
 
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
@@ -106,8 +107,8 @@ class SaturationDemo(Case):
         return law
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.saturation_model`)."""
-        return batch_models.saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
+        """The hook of :mod:`ccbook.falsification` (:mod:`ccbook.cases.saturation_demo.batch`)."""
+        return saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2) (random ones if n > 2)."""

@@ -1,4 +1,4 @@
-"""The compiled OMR loop (cases/omr_compiled.py) against the generic engine on the reference objects."""
+"""The compiled OMR loop (cases/omr/compiled.py) against the generic engine on the reference objects."""
 
 import subprocess
 import sys
@@ -103,7 +103,7 @@ def test_step_limit_is_checked_before_any_work(case):
         case.run(design, params)
     with pytest.raises(InvalidInput, match="x0"):
         case.run(design, case.parse({"t_final": 1.0}), x0=(1.0, 0.0, 0.0))
-    from ccbook.cases.omr_compiled import run_compiled
+    from ccbook.cases.omr.compiled import run_compiled
 
     p = case.parse({"t_final": 1.0})
     with pytest.raises(InvalidInput, match="laws"):

@@ -11,12 +11,15 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
-from ccbook.views.et_example import PC_COLOUR
 from ccbook.views.steady import nice_ceil, set_steady
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
-_SETS = (("R", plotting.SAFE, "ℰ(R)"), ("P", plotting.ATTRACTIVE, "ℰ(P)"), ("P_c", PC_COLOUR, "ℰ(P_c)"))
+_SETS = (
+    ("R", plotting.SAFE, "ℰ(R)"),
+    ("P", plotting.ATTRACTIVE, "ℰ(P)"),
+    ("P_c", plotting.PERIODIC, "ℰ(P_c)"),
+)
 
 
 def _errors(traj, params):

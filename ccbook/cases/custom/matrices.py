@@ -3,12 +3,12 @@
 ``from_matrices(method, A=..., B=..., ...)`` returns an instance of the thesis's own case class for
 the method, with the plant data replaced and the parameter defaults taken from the arguments:
 
-- ``"saturation"`` (chapter 2, :class:`~ccbook.cases.saturation_demo.SaturationDemo`):
+- ``"saturation"`` (chapter 2, :class:`~ccbook.cases.saturation_demo.case.SaturationDemo`):
   ẋ = Ax + Bσ(u), u = σ(Kx), the largest invariant ellipsoid in the box through x(0);
-- ``"ism"`` (chapter 3, Theorem 1, :class:`~ccbook.cases.pendulum.PendulumCase`): regulation of
+- ``"ism"`` (chapter 3, Theorem 1, :class:`~ccbook.cases.pendulum.case.PendulumCase`): regulation of
   y = Cx to r with the integral state ẋ_r = r − y, the disturbance w entering through D (default
   B: matched), no parametric uncertainty (δ̄ = 0) and no linearisation error;
-- ``"sampled"`` (chapter 5, Lemma 7 → 8 → 9, :class:`~ccbook.cases.et_example.EtExample`): the
+- ``"sampled"`` (chapter 5, Lemma 7 → 8 → 9, :class:`~ccbook.cases.et_example.case.EtExample`): the
   linear plant is the single vertex of the LPV description (exact on every box), A0 of Assumption 6
   is the Metzler part of A (the diagonal and the positive off-diagonal entries); n = 2.
 
@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case
-from ccbook.cases.custom_cases import CustomIsm, CustomSampled, CustomSaturation, Vertex, case_params
+from ccbook.cases.custom.case import CustomIsm, CustomSampled, CustomSaturation, Vertex, case_params
 from ccbook.cases.et_chain import ChainPlant
-from ccbook.cases.et_example import EtExample
-from ccbook.cases.pendulum import PendulumCase
-from ccbook.cases.saturation_demo import SaturationDemo
+from ccbook.cases.et_example.case import EtExample
+from ccbook.cases.pendulum.case import PendulumCase
+from ccbook.cases.saturation_demo.case import SaturationDemo
 from ccbook.errors import InvalidInput
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_square, as_vector

@@ -23,8 +23,9 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
-from ccbook.cases.omr_batch import omr_model
-from ccbook.cases.omr_hypotheses import coupling_checks
+from ccbook.cases.omr.batch import omr_model
+from ccbook.cases.omr.hypotheses import coupling_checks
+from ccbook.cases.omr.view import OmrViews
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -35,7 +36,6 @@ from ccbook.sim.decoupled import Decoupled
 from ccbook.sim.engine import metrics, simulate
 from ccbook.sim.omr import AXES, OmrModel, OmrPerturbation, OmrPlant, TanhSteps
 from ccbook.thesis import ch6
-from ccbook.views.omr import OmrViews
 
 __all__ = ["OmrCase"]
 
@@ -233,7 +233,7 @@ class OmrCase(OmrViews, Case):
         """One closed-loop run from the pose ``params["z0"]`` (or a full 9-state ``x0``).
 
         The case's own controller (a name or None) and disturbance (None) run through the compiled
-        loop of :mod:`ccbook.cases.omr_compiled` (``record``: with the laws' signals); a controller
+        loop of :mod:`ccbook.cases.omr.compiled` (``record``: with the laws' signals); a controller
         or disturbance object runs through the generic engine :func:`ccbook.sim.engine.simulate`.
         """
         x0 = self.initial_state(params) if x0 is None else x0
@@ -241,7 +241,7 @@ class OmrCase(OmrViews, Case):
         w = self.disturbance(params, design) if disturbance is None else disturbance
         kw = {"t_final": params["t_final"], "dt": params["dt"], "disturbance": w}
         if own and disturbance is None:
-            from ccbook.cases.omr_compiled import run_compiled
+            from ccbook.cases.omr.compiled import run_compiled
             from ccbook.methods.ism.law_kernel import ism_coefficients
 
             name = self.check_controller(controller)
@@ -252,12 +252,12 @@ class OmrCase(OmrViews, Case):
 
     def bench_extra(self, settings, runs: int) -> dict[str, float]:
         """The 70 s run, compiled and through the engine; numba's compile and load times."""
-        from ccbook.cases.omr_bench import omr_bench
+        from ccbook.cases.omr.bench import omr_bench
 
         return omr_bench(self, settings, runs)
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.omr_batch.omr_model`)."""
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.omr.batch.omr_model`)."""
         return omr_model(self, params, design)
 
     def errors(self, traj, params) -> np.ndarray:

@@ -23,8 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
+from ccbook.cases.pendulum.batch import pendulum_model
+from ccbook.cases.pendulum.view import PendulumViews
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
@@ -34,7 +35,6 @@ from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import Pendulum as PendulumPlant
 from ccbook.thesis.ch3 import PENDULUM
-from ccbook.views.pendulum import PendulumViews
 
 __all__ = ["PendulumCase"]
 
@@ -232,8 +232,8 @@ class PendulumCase(PendulumViews, Case):
         return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.pendulum_model`)."""
-        return batch_models.pendulum_model(self, params, design)
+        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.pendulum.batch.pendulum_model`)."""
+        return pendulum_model(self, params, design)
 
     def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
         """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).
