@@ -11,8 +11,8 @@ Subpackages are layers; each imports only the layers below it (``lint-imports`` 
 ``cli``       the command line, ``python -m ccbook``: ``main``, one module per command group, ``io`` (top)
 ``teaching``  exercise checkers, the appendix's comparison helpers, the nbgrader course, HTML export
 ``studies``   falsification, sweeps (grids of designs), every figure with its caption, the benchmark
-``cases``     the named thesis examples: parameters, design, simulation, figures, Explore panel
-``views``     plotting (matplotlib), per-example drawings and the Explore panel (ipywidgets)
+``cases``     one folder per thesis example: ``case`` (parameters, design, runs), ``view``, ``batch``
+``views``     drawing primitives (matplotlib) and the Explore panel (ipywidgets)
 ``methods``   one folder per thesis chapter: ``saturation`` (ch. 2), ``ism`` (ch. 3), ``interval``
               (ch. 4), ``sampled`` (ch. 5); each holds its LMIs, its design objects and its own law
 ``thesis``    what the thesis printed: numbers and printed forms of the LMIs, one module per chapter
@@ -78,7 +78,7 @@ _PUBLIC = {
     "ccbook.methods.sampled.zoh": ("c2d_check", "sampled_check"),
     "ccbook.thesis.ch8": ("CH8",),
     "ccbook.views.animation": ("robot_animation",),
-    "ccbook.cases.umr_et_runs": ("tracking_table",),
+    "ccbook.cases.umr_et.runs": ("tracking_table",),
     "ccbook.views.intervals": ("plot_tube", "shade_mpc", "tube"),
     "ccbook.views.tables": ("markdown_table",),
     "ccbook.teaching.appendix": ("fmt", "heading_link", "max_gap", "comparison_rows", "missing_anchors"),
