@@ -20,8 +20,8 @@ import numpy as np
 
 import ccbook.limits as limits
 from ccbook.cases import get_case
+from ccbook.loops import simulate
 from ccbook.sim.controllers import SaturatedLinear
-from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
 from ccbook.validation import as_count
 from ccbook.views.panel import panel_figure, prepare_draw

@@ -19,7 +19,8 @@ from ccbook.cases.param import Param
 from ccbook.errors import InvalidInput
 from ccbook.limits import check_steps
 from ccbook.lmi.record import Design
-from ccbook.sim.engine import Trajectory, simulate
+from ccbook.loops import simulate
+from ccbook.sim.engine import Trajectory
 
 __all__ = ["Param", "Case"]
 

@@ -16,6 +16,7 @@ from ccbook.cases.et_example import EtExample
 from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
 from ccbook.errors import InvalidInput
+from ccbook.methods.ism.law import extended_system
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.plants import LinearPlant
 
@@ -57,17 +58,25 @@ class Vertex:
 
 
 class _IsmPlant:
-    """z = (x, x_r): ẋ = Ax + Bσ(u) + Dw (or rhs), ẋ_r = r − Cx (the plant of (12))."""
+    """z = (x, x_r): ẋ = rhs(t, x, σ(u), w), ẋ_r = r − Cx (the plant of (12) around the reader's f)."""
 
-    def __init__(self, A, B, C, D, r, u_max, rhs=None):
-        n = A.shape[0]
-        self.x = LinearPlant(A, B, D, u_max=u_max) if rhs is None else batch_models.RhsPlant(rhs, n, u_max)
+    def __init__(self, C, r, u_max, rhs, n):
+        self.x = batch_models.RhsPlant(rhs, n, u_max)
         self.C, self.r, self.nx = C, float(r), n
         self.n = n + C.shape[0]
 
     def __call__(self, t, z, u, w) -> tuple:
         x = z[: self.nx]
         return (*self.x(t, x, u, w), *(self.r - float(c @ x) for c in self.C))
+
+
+def ism_plant(A, B, C, D, r, u_max, rhs=None):
+    """The plant of (12): ż = Āz + B̄σ(u) + D̄w + Fr (linear), or the reader's ``rhs`` with ẋ_r = r − Cx."""
+    if rhs is not None:
+        return _IsmPlant(C, r, u_max, rhs, A.shape[0])
+    Abar, Bbar, F = extended_system(A, B, C)
+    Dbar = np.vstack([D, np.zeros((C.shape[0], D.shape[1]))])
+    return LinearPlant(Abar, Bbar, Dbar, u_max=u_max, c=F[:, 0] * float(r))
 
 
 class CustomSaturation(SaturationDemo):
@@ -86,7 +95,7 @@ class CustomIsm(PendulumCase):
 
     def plant(self, params):
         """The plant of (12) with the integral state (linear unless ``rhs`` is set)."""
-        return _IsmPlant(self.A, self.B, self.C, self.D, params["r"], params["u_max"], self.rhs)
+        return ism_plant(self.A, self.B, self.C, self.D, params["r"], params["u_max"], self.rhs)
 
     def validate(self, params) -> None:
         """z(0) inside the box and |r| below the output's bound |C| x̄."""

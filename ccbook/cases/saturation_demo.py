@@ -107,7 +107,7 @@ class SaturationDemo(Case):
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.batch_models.saturation_model`)."""
-        return batch_models.saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
+        return batch_models.saturation_model(self, params, design)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2) (random ones if n > 2)."""

@@ -1,5 +1,9 @@
 """Integrate every run of a scenario table together: the case's engine (Euler) or an RK4 reference.
 
+A hook's :class:`ccbook.loops.model.BatchModel` runs through the compiled batch loop
+(:func:`ccbook.loops.batch.attack`): the same scheme, with the case's own plant and law kernels. The
+numpy loop below remains for the hooks that still return a :class:`ccbook.sim.batch.BatchModel`.
+
 ``engine``: explicit Euler with the case's step dt, the law called once per step and held over it,
 w evaluated at the start of the step: the scheme of :func:`ccbook.sim.engine.simulate`, on arrays.
 ``reference``: the same law at the same instants, the plant integrated by classical RK4 with ten
@@ -17,7 +21,10 @@ import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.falsification.scenarios import Disturbance, Scenarios
+from ccbook.loops.batch import Attack, attack
+from ccbook.loops.model import BatchModel as LoopModel
 from ccbook.sim.batch import BatchModel
+from ccbook.sim.kernels import KernelPlant, PythonPlant, compiled, part
 
 __all__ = ["Outcome", "integrate", "MAX_WORK"]
 
@@ -57,6 +64,8 @@ def integrate(
     runs = sc.index.size
     if runs * steps * sub > MAX_WORK:
         raise InvalidInput("runs", runs, f"runs × steps × sub-steps exceeds {MAX_WORK:.0e}: use fewer runs")
+    if isinstance(model, LoopModel):
+        return _compiled(model, sc, dt, steps, sub)
     X = sc.X0.astype(float).copy()
     law = model.controller(runs, dt)
     law.reset(X)
@@ -112,3 +121,28 @@ def integrate(
                 np.maximum(extra[kind], f(X), out=extra[kind])
     top = cons.max(axis=1) if cons.shape[1] else np.full(runs, -np.inf)
     return Outcome(level, top, inp.max(axis=1), gap, diverged, peak, extra)
+
+
+def _compiled(model: LoopModel, sc: Scenarios, dt: float, steps: int, sub: int) -> Outcome:
+    """The runs of ``sc`` through the compiled batch loop (module notes)."""
+    law = model.law(dt)
+    plants = tuple(p.kernel if isinstance(p, KernelPlant) else PythonPlant(p) for p in model.plants)
+    offset = np.zeros(model.q) if model.w_offset is None else model.w_offset
+    table = Attack(
+        np.ascontiguousarray(sc.plant, dtype=np.int64),
+        np.ascontiguousarray(sc.dist, dtype=np.int64),
+        np.ascontiguousarray(sc.sign0, dtype=float),
+        np.ascontiguousarray(sc.switch, dtype=float),
+        np.ascontiguousarray(sc.omega, dtype=float),
+        np.ascontiguousarray(sc.phase, dtype=float),
+        np.ascontiguousarray(model.w_bound, dtype=float),
+        np.ascontiguousarray(offset, dtype=float),
+    )
+    sizes = (law.p, model.q, len(law.signal_names), len(model.checks), law.state_size)
+    fast = compiled(law) and all(isinstance(p, KernelPlant) for p in model.plants)
+    out = attack(
+        plants, part(law), model.monitor, table, sc.X0,
+        steps=steps, dt=dt, substeps=sub, rk4=sub > 1, sizes=sizes, compiled=fast,
+    )  # fmt: skip
+    extra = {name: out.extra[:, i] for i, name in enumerate(model.checks)}
+    return Outcome(out.level, out.constraint, out.input, out.gap, out.diverged, out.peak, extra)

@@ -35,7 +35,8 @@ class Scenarios:
     """The scenario table, one row per run.
 
     ``index``, ``start`` and ``dist`` kinds, ``X0`` (runs, n), the disturbance's ``sign0`` (runs, q),
-    ``switch`` times (runs, q, 64), ``omega`` and ``phase`` (runs, q), ``theta`` (runs, m).
+    ``switch`` times (runs, q, 64), ``omega`` and ``phase`` (runs, q), ``theta`` (runs, m) and the index
+    of that extreme of the uncertain parameters, ``plant`` (runs,).
     """
 
     seed: int
@@ -48,6 +49,7 @@ class Scenarios:
     omega: np.ndarray
     phase: np.ndarray
     theta: np.ndarray
+    plant: np.ndarray
 
     def describe(self, row: int) -> dict:
         """The scenario of one row, JSON-ready."""
@@ -71,7 +73,7 @@ class Scenarios:
         return self.take(np.argsort(self.dist, kind="stable"))
 
 
-_FIELDS = ("index", "start", "dist", "X0", "sign0", "switch", "omega", "phase", "theta")
+_FIELDS = ("index", "start", "dist", "X0", "sign0", "switch", "omega", "phase", "theta", "plant")
 
 
 def extreme_points(model: BatchModel, seed: int) -> np.ndarray:
@@ -91,7 +93,7 @@ def extreme_points(model: BatchModel, seed: int) -> np.ndarray:
 def draw(model: BatchModel, seed: int, indices) -> Scenarios:
     """The scenarios of the runs ``indices`` of ``seed`` (module notes)."""
     indices = np.asarray(indices, dtype=int)
-    runs, q = indices.size, model.D.shape[1]
+    runs, q = indices.size, model.q
     m = len(model.thetas[0]) if model.thetas else 0
     extremes = extreme_points(model, seed)
     start = indices % len(START_KINDS)
@@ -102,6 +104,7 @@ def draw(model: BatchModel, seed: int, indices) -> Scenarios:
     omega = np.empty((runs, q))
     phase = np.empty((runs, q))
     theta = np.zeros((runs, m))
+    plant = np.zeros(runs, dtype=np.int64)
     for row, i in enumerate(indices):
         rng = np.random.default_rng([seed, int(i)])
         kind = START_KINDS[start[row]]
@@ -117,10 +120,11 @@ def draw(model: BatchModel, seed: int, indices) -> Scenarios:
         omega[row] = np.exp(rng.uniform(np.log(0.1), np.log(60.0), q))
         phase[row] = rng.uniform(0.0, 2 * np.pi, q)
         if m:
-            theta[row] = model.thetas[rng.integers(len(model.thetas))]
+            plant[row] = rng.integers(len(model.thetas))
+            theta[row] = model.thetas[plant[row]]
     sign0[dist == DIST_KINDS.index("constant+")] = 1.0
     sign0[dist == DIST_KINDS.index("constant-")] = -1.0
-    return Scenarios(seed, indices, start, dist, X0, sign0, switch, omega, phase, theta)
+    return Scenarios(seed, indices, start, dist, X0, sign0, switch, omega, phase, theta, plant)
 
 
 def _span(mask: np.ndarray):

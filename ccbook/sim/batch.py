@@ -94,6 +94,11 @@ class BatchModel:
         """State dimension."""
         return int(self.R.shape[0])
 
+    @property
+    def q(self) -> int:
+        """Disturbance dimension."""
+        return int(self.D.shape[1])
+
     def level(self, X: np.ndarray) -> np.ndarray:
         """xᵀRx per row of X (runs, n)."""
         return np.einsum("ij,ij->i", X @ self.R, X)

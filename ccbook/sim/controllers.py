@@ -20,11 +20,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
-from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
+from ccbook.sim.kernels import KernelLaw, compiled, kernel, part, reset, step
 from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
@@ -34,6 +35,10 @@ __all__ = [
     "SaturatedLinear",
     "SampleAndHold",
     "EventTriggered",
+    "LinearLaw",
+    "HoldLaw",
+    "clip",
+    "next_instant",
 ]
 
 
@@ -54,19 +59,46 @@ def _limits(u_max, p: int) -> tuple[float, ...]:
     return tuple(float(v) for v in as_bound("u_max", u_max, p))
 
 
-class Linear:
+@kernel
+def clip(v, m):
+    """σ of (9) on one channel: v clipped to [−m, m] (m = ∞: unclipped)."""
+    return min(max(v, -m), m)
+
+
+@kernel
+def linear_reset(law, state):
+    """Nothing is held."""
+
+
+@kernel
+def linear_step(law, state, t, x, u, sig):
+    """U = σ(K x) (row by row, σ at ``law.u_max``; ∞ for the unsaturated u = K x); always sends."""
+    K = law.K
+    for i in range(K.shape[0]):
+        acc = 0.0
+        for j in range(K.shape[1]):
+            acc += K[i, j] * x[j]
+        u[i] = clip(acc, law.u_max[i])
+    return True
+
+
+class LinearLaw(NamedTuple):
+    """The numbers of :class:`Linear` and :class:`SaturatedLinear`: K (p, n) and u_max (p,)."""
+
+    K: np.ndarray
+    u_max: np.ndarray
+    reset = linear_reset
+    step = linear_step
+
+
+class Linear(KernelLaw):
     """u = K x, with K of shape (p, n)."""
 
     def __init__(self, K):
         self.K = as_matrix("K", K)
-        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x")
-
-    def reset(self) -> None:
-        """Nothing is held."""
-
-    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
-        """The input u(t) for the state x (the controller protocol)."""
-        return self._law(t, x)
+        self.p = self.K.shape[0]
+        self.kernel = LinearLaw(np.ascontiguousarray(self.K), np.full(self.p, np.inf))
+        self.reset()
 
 
 class SaturatedLinear(Linear):
@@ -81,9 +113,19 @@ class SaturatedLinear(Linear):
     def __init__(self, K, u_max):
         super().__init__(K)
         self.u_max = _limits(u_max, self.K.shape[0])
-        self._law = compile_affine(self.K, columns(("x", self.K.shape[1])), "t, x", limits=self.u_max)
+        self.kernel = self.kernel._replace(u_max=np.array(self.u_max))
+        self.reset()
 
 
+def _inputs(inner, p: int | None) -> int:
+    """The input size of a law around ``inner``: its own ``p``, or ``p`` given for a plain controller."""
+    size = getattr(inner, "p", p)
+    if size is None:
+        raise InvalidInput("p", p, "the input size is needed for a controller without attribute p")
+    return int(size)
+
+
+@kernel
 def next_instant(t: float, h: float) -> float:
     """The first sampling instant k·h after t (a sample within 1e-9·h of t counts as t itself).
 
@@ -97,34 +139,55 @@ def next_instant(t: float, h: float) -> float:
     return (math.floor(t / h + 1e-9) + 1) * h
 
 
-class SampleAndHold:
+@kernel
+def hold_reset(law, state):
+    """Nothing held: the first call samples (state = next instant, held u (p), the inner law's state)."""
+    state[0] = 0.0
+    reset(law.inner, state[1 + law.p :])
+
+
+@kernel
+def hold_step(law, state, t, x, u, sig):
+    """u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h): sample when t reaches the next instant."""
+    p = law.p
+    sent = t >= state[0] - 1e-9 * law.h
+    if sent:
+        step(law.inner, state[1 + p :], t, x, u, np.empty(law.inner_signals))
+        state[0] = next_instant(t, law.h)
+        for i in range(p):
+            state[1 + i] = u[i]
+    else:
+        for i in range(p):
+            u[i] = state[1 + i]
+    return sent
+
+
+class HoldLaw(NamedTuple):
+    """The numbers of :class:`SampleAndHold`: the inner law's, the period h, p and the inner signal count."""
+
+    inner: tuple
+    h: float
+    p: int
+    inner_signals: int
+    reset = hold_reset
+    step = hold_step
+
+
+class SampleAndHold(KernelLaw):
     """Zero-order hold of another law with period h: u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h).
 
     Sampling instants are t_k = k h, detected with a relative tolerance of 1e-9 so that a step
     size dividing h samples exactly every h/dt steps.
     """
 
-    def __init__(self, inner, h: float):
+    def __init__(self, inner, h: float, p: int | None = None):
         self.inner = inner
         self.h = as_positive("h", h)
+        self.p = _inputs(inner, p)
+        self.compiled = compiled(inner)
+        self.state_size = 1 + self.p + getattr(inner, "state_size", 0)
+        self.kernel = HoldLaw(part(inner), self.h, self.p, len(getattr(inner, "signal_names", ())))
         self.reset()
-
-    def reset(self) -> None:
-        """Forget the held value; the next call samples."""
-        self.inner.reset()
-        self._next = 0.0
-        self._held: tuple[float, ...] = ()
-        self.updated = False
-
-    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
-        """The input u(t) for the state x (the controller protocol)."""
-        if t >= self._next - 1e-9 * self.h:
-            self._held = self.inner(t, x)
-            self._next = next_instant(t, self.h)
-            self.updated = True
-        else:
-            self.updated = False
-        return self._held
 
 
 class EventTriggered:

@@ -2,46 +2,84 @@
 
 A disturbance is a callable ``w(t, x) -> tuple of q floats``. It may depend on the state, which is
 how the worst-case disturbances of the certificate tests are written: the one that pushes the
-Lyapunov function up fastest.
+Lyapunov function up fastest. Each one here is written once, as a kernel (:mod:`ccbook.sim.kernels`):
+its numbers are ``w.kernel`` and one compiled function computes its value, in the compiled loops and
+(uncompiled) when the engine calls it.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.sim.kernels import KernelDisturbance, kernel
 from ccbook.validation import as_bound, as_matrix, as_nonnegative, as_vector
 
-__all__ = ["Zero", "Constant", "Sinusoid", "WorstCase", "RandomPiecewise"]
+__all__ = [
+    "Zero",
+    "Constant",
+    "Sinusoid",
+    "WorstCase",
+    "RandomPiecewise",
+    "ConstantModel",
+    "SinusoidModel",
+    "WorstModel",
+    "PiecewiseModel",
+]
 
 
-class Zero:
+@kernel
+def constant_value(dist, t, x, w):
+    """W = the constant vector ``dist.w`` (empty for q = 0)."""
+    for j in range(w.shape[0]):
+        w[j] = dist.w[j]
+
+
+class ConstantModel(NamedTuple):
+    """The numbers of :class:`Zero` and :class:`Constant`: the vector w (q,)."""
+
+    w: np.ndarray
+    value = constant_value
+
+
+class Zero(KernelDisturbance):
     """w = 0 in R^q (q = 0 gives the empty tuple)."""
 
     def __init__(self, q: int = 0):
         self.q = int(q)
-        self._w = (0.0,) * self.q
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The disturbance w(t) at the state x."""
-        return self._w
+        self.kernel = ConstantModel(np.zeros(self.q))
 
 
-class Constant:
+class Constant(KernelDisturbance):
     """w = value (a vector of q floats)."""
 
     def __init__(self, value):
-        self._w = tuple(float(v) for v in as_vector("value", value))
-        self.q = len(self._w)
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The disturbance w(t) at the state x."""
-        return self._w
+        w = as_vector("value", value)
+        self.q = w.size
+        self.kernel = ConstantModel(np.array(w, dtype=float))
 
 
-class Sinusoid:
+@kernel
+def sinusoid_value(dist, t, x, w):
+    """w_j = a_j sin(ω_j t + φ_j) + b_j."""
+    for j in range(w.shape[0]):
+        w[j] = dist.amplitude[j] * math.sin(dist.omega[j] * t + dist.phase[j]) + dist.bias[j]
+
+
+class SinusoidModel(NamedTuple):
+    """The numbers of :class:`Sinusoid`: amplitude, omega, bias, phase (q,) each."""
+
+    amplitude: np.ndarray
+    omega: np.ndarray
+    bias: np.ndarray
+    phase: np.ndarray
+    value = sinusoid_value
+
+
+class Sinusoid(KernelDisturbance):
     """w_j(t) = amplitude_j sin(omega_j t + phase_j) + bias_j, e.g. 2 sin 2t + 2 in section 3.4.
 
     The bound ``sup |w_j| = |amplitude_j| + |bias_j|`` is available as ``bound``.
@@ -51,29 +89,43 @@ class Sinusoid:
         given = {"amplitude": amplitude, "omega": omega, "bias": bias, "phase": phase}
         vectors = [as_vector(name, value) for name, value in given.items()]
         try:
-            parts = np.broadcast_arrays(*vectors)
+            parts = [np.array(v, dtype=float) for v in np.broadcast_arrays(*vectors)]
         except ValueError:
             raise InvalidInput(
                 "amplitude", amplitude, "omega, bias and phase must match its length"
             ) from None
-        self._terms = tuple(zip(*(tuple(float(v) for v in arr) for arr in parts)))
-        self.q = len(self._terms)
+        self.q = parts[0].size
         self.bound = np.abs(parts[0]) + np.abs(parts[2])
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The disturbance w(t) at the state x."""
-        if self.q == 1:
-            a, om, b, ph = self._terms[0]
-            return (a * math.sin(om * t + ph) + b,)
-        return tuple([a * math.sin(om * t + ph) + b for a, om, b, ph in self._terms])
+        self.kernel = SinusoidModel(*parts)
 
     def samples(self, t) -> np.ndarray:
         """w(t_k) on a time grid t of shape (N,), shape (N, q) (the same operations, vectorised)."""
         t = np.asarray(t, dtype=float)
-        return np.column_stack([a * np.sin(om * t + ph) + b for a, om, b, ph in self._terms])
+        k = self.kernel
+        return np.column_stack([a * np.sin(om * t + ph) + b for a, om, b, ph in zip(*k[:4])])
 
 
-class WorstCase:
+@kernel
+def worst_value(dist, t, x, w):
+    """w_j = bound_j · sign((G x)_j) (0 where (G x)_j = 0)."""
+    G = dist.G
+    for j in range(G.shape[0]):
+        s = 0.0
+        for i in range(G.shape[1]):
+            s += G[j, i] * x[i]
+        m = dist.bound[j]
+        w[j] = m if s > 0 else (-m if s < 0 else 0.0)
+
+
+class WorstModel(NamedTuple):
+    """The numbers of :class:`WorstCase`: G (q, n) and the bound (q,)."""
+
+    G: np.ndarray
+    bound: np.ndarray
+    value = worst_value
+
+
+class WorstCase(KernelDisturbance):
     """w_j = bound_j · sign((G x)_j): the bounded input that maximises the rate of xᵀRx.
 
     Parameters
@@ -89,19 +141,27 @@ class WorstCase:
         lim = as_bound("bound", bound, self.q, positive=False)
         for v in lim:
             as_nonnegative("bound", v)
-        self._rows = tuple(tuple(float(v) for v in row) for row in G)
-        self._bound = tuple(float(v) for v in lim)
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The disturbance w(t) at the state x."""
-        out = []
-        for row, m in zip(self._rows, self._bound):
-            s = sum(a * b for a, b in zip(row, x))
-            out.append(m if s > 0 else (-m if s < 0 else 0.0))
-        return tuple(out)
+        self.kernel = WorstModel(np.ascontiguousarray(G, dtype=float), np.array(lim, dtype=float))
 
 
-class RandomPiecewise:
+@kernel
+def piecewise_value(dist, t, x, w):
+    """W = row ⌊t / hold⌋ (mod the table's length) of the drawn table."""
+    values = dist.values
+    row = int(t / dist.hold) % values.shape[0]
+    for j in range(w.shape[0]):
+        w[j] = values[row, j]
+
+
+class PiecewiseModel(NamedTuple):
+    """The numbers of :class:`RandomPiecewise`: the drawn values (count, q) and the hold."""
+
+    values: np.ndarray
+    hold: float
+    value = piecewise_value
+
+
+class RandomPiecewise(KernelDisturbance):
     """Piecewise-constant random w with |w_j| ≤ bound_j, a new value every ``hold`` seconds.
 
     Parameters
@@ -125,15 +185,11 @@ class RandomPiecewise:
             raise InvalidInput("hold", hold, "must be positive")
         count = int(math.ceil(t_final / hold)) + 1
         draws = rng.uniform(lo, hi, size=(count, hi.size))
-        self._values = tuple(tuple(float(v) for v in row) for row in draws)
-        self._hold = float(hold)
         self.q = hi.size
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The disturbance w(t) at the state x."""
-        return self._values[int(t / self._hold) % len(self._values)]
+        self.kernel = PiecewiseModel(np.ascontiguousarray(draws, dtype=float), float(hold))
 
     def samples(self, t) -> np.ndarray:
         """w(t_k) on a time grid t ≥ 0 of shape (N,), shape (N, q)."""
-        index = (np.asarray(t, dtype=float) / self._hold).astype(np.int64) % len(self._values)
-        return np.array(self._values, dtype=float).reshape(len(self._values), self.q)[index]
+        values, hold = self.kernel
+        index = (np.asarray(t, dtype=float) / hold).astype(np.int64) % len(values)
+        return values[index]

@@ -61,7 +61,7 @@ class _Counter:
 
 
 def test_sample_and_hold_updates_every_h():
-    law = SampleAndHold(_Counter(), 0.1)
+    law = SampleAndHold(_Counter(), 0.1, p=1)
     law.reset()
     sent = [law(k * 1e-3, (0.0,)) for k in range(1000)]
     assert law.inner.calls == 10

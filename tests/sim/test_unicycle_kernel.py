@@ -6,9 +6,6 @@ instants; objects given by the user go through the engine; divergence and the st
 the engine.
 """
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -139,11 +136,3 @@ def test_step_limit_is_checked_before_any_work(et_designs):
     with pytest.raises(InvalidInput, match="steps"):
         ism.controller(ism.design(p), p).simulate(ism.plant(p), p["pose0"], t_final=10.0,
                                                   dt=10.0 / (MAX_STEPS + 10), disturbance=None)  # fmt: skip
-
-
-def test_importing_the_cases_does_not_import_numba():
-    code = (
-        "import sys, ccbook, ccbook.cases; ccbook.get_case('umr-et').parse({}); print('numba' in sys.modules)"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"

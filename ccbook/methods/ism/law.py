@@ -17,14 +17,29 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
+from ccbook.sim.kernels import KernelLaw, kernel
 from ccbook.validation import as_matrix, as_nonnegative, as_positive
 
-__all__ = ["extended_system", "sliding_matrix", "projector", "IsmGain", "IsmController", "design_law"]
+__all__ = [
+    "extended_system",
+    "sliding_matrix",
+    "projector",
+    "IsmGain",
+    "IsmController",
+    "IsmLaw",
+    "ism_step",
+    "norm",
+    "design_law",
+    "MODES",
+]
+
+#: The law's modes, in the order of their code ``IsmLaw.mode``.
+MODES = ("ism", "ism-continuous", "linear")
 
 
 def extended_system(A, B, C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -116,7 +131,79 @@ class IsmGain:
         return float(self.alpha + self.w_bar + self.c * radius)
 
 
-class IsmController:
+@kernel
+def norm(z):
+    """‖z‖ = √(Σ z_i²), z of shape (N,)."""
+    acc = 0.0
+    for v in z:
+        acc += v * v
+    return math.sqrt(acc)
+
+
+@kernel
+def ism_reset(law, state):
+    """A new run: z(0) not seen yet (state = seen, G z(0), the integral of (16))."""
+    state[0] = 0.0
+    state[1] = 0.0
+    state[2] = 0.0
+
+
+@kernel
+def ism_step(law, state, t, z, u, sig):
+    """U = σ(Kz) + u_I of (14) at the extended state z; signals (s, u_0, u_I); always sends.
+
+    The integral of (16) is accumulated by explicit Euler with the law's ``dt``, once per call.
+    """
+    v, gz, gaz = 0.0, 0.0, 0.0
+    for i in range(z.shape[0]):
+        v += law.K[i] * z[i]
+        gz += law.G[i] * z[i]
+        gaz += law.GA[i] * z[i]
+    if state[0] == 0.0:
+        state[0], state[1] = 1.0, gz
+    if law.mode == 2:
+        sig[0], sig[1], sig[2] = 0.0, v, 0.0
+        u[0] = v
+        return True
+    m = law.u0max
+    u0 = m if v > m else (-m if v < -m else v)
+    s = gz - state[1] - state[2]
+    state[2] += law.dt * (gaz + law.gb * u0 + law.gfr)
+    rho = law.alpha + law.w_bar + law.c * norm(z)
+    if law.mode == 0:
+        u_i = -rho * law.sign * (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
+    else:
+        u_i = -rho * law.sign * s / (abs(s) + law.tau)
+    sig[0], sig[1], sig[2] = s, u0, u_i
+    u[0] = u0 + u_i
+    return True
+
+
+class IsmLaw(NamedTuple):
+    """The numbers of :class:`IsmController` (the law (14) with (16), (18)/(25), (19)).
+
+    K, G and GĀ (N,) each; GB̄ and GF r; the level u0max of σ; α, w̄ and c of ρ; sgn(GB̄); the step
+    dt of the integral; τ of (25); the mode's index in ``MODES``.
+    """
+
+    K: np.ndarray
+    G: np.ndarray
+    GA: np.ndarray
+    gb: float
+    gfr: float
+    u0max: float
+    alpha: float
+    w_bar: float
+    c: float
+    sign: float
+    dt: float
+    tau: float
+    mode: int
+    reset = ism_reset
+    step = ism_step
+
+
+class IsmController(KernelLaw):
     """u = σ(Kz) + u_I with the ISM (18) or its continuous version (25), or the linear part alone.
 
     Parameters
@@ -140,50 +227,36 @@ class IsmController:
     -----
     The controller receives the extended state z = (x, x_r); x_r belongs to the controller but is
     simulated as a plant state, which gives it the same Euler step. Signals ``s``, ``u_0`` (the
-    applied σ(u0)) and ``u_I`` are recorded. Works in plain floats for speed.
+    applied σ(u0)) and ``u_I`` are recorded. The law itself is :func:`ism_step` (its numbers
+    :class:`IsmLaw`): the compiled loops run it, and this object calls it in plain Python.
     """
 
+    p, state_size, signal_names = 1, 3, ("s", "u_0", "u_I")
+
     def __init__(self, K, G, Abar, *, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
-        if mode not in ("ism", "ism-continuous", "linear"):
+        if mode not in MODES:
             raise InvalidInput("mode", mode, "must be 'ism', 'ism-continuous' or 'linear'")
         K, G = as_matrix("K", K, (1, None)), as_matrix("G", G, (1, None))
-        N = K.shape[1]
-        # one compiled call gives (Kz, Gz, GĀz): see ccbook.core.affine
-        self._maps = compile_affine(np.vstack([K, G, G @ Abar]), columns(("z", N)), "z")
-        self._g = G
-        self._gb = float((G @ Bbar)[0, 0])
-        self._gfr = float((G @ F)[0, 0]) * float(r)
+        gb = float((G @ Bbar)[0, 0])
         self.u0max, self.gain, self.mode = as_positive("u0max", u0max), gain, mode
         self.dt, self.tau = as_positive("dt", dt), as_positive("tau", tau)
-        self.sign = 1.0 if self._gb > 0 else -1.0
+        self.sign = 1.0 if gb > 0 else -1.0
+        self.kernel = IsmLaw(
+            np.array(K[0], dtype=float),
+            np.array(G[0], dtype=float),
+            np.array((G @ Abar)[0], dtype=float),
+            gb,
+            float((G @ F)[0, 0]) * float(r),
+            self.u0max,
+            float(gain.alpha),
+            float(gain.w_bar),
+            float(gain.c),
+            self.sign,
+            self.dt,
+            self.tau,
+            MODES.index(mode),
+        )
         self.reset()
-
-    def reset(self) -> None:
-        """Forget z(0) and the integral of (16)."""
-        self._gz0 = None
-        self._integral = 0.0
-        self.signals = {"s": 0.0, "u_0": 0.0, "u_I": 0.0}
-
-    def __call__(self, t: float, z: tuple) -> tuple:
-        """The input u = σ(u0) + u_I for the extended state z (the controller protocol)."""
-        v, gz, gaz = self._maps(z)
-        if self._gz0 is None:
-            self._gz0 = gz
-        if self.mode == "linear":
-            self.signals = {"s": 0.0, "u_0": v, "u_I": 0.0}
-            return (v,)
-        m = self.u0max
-        u0 = m if v > m else (-m if v < -m else v)
-        s = gz - self._gz0 - self._integral
-        self._integral += self.dt * (gaz + self._gb * u0 + self._gfr)
-        g = self.gain
-        rho = g.alpha + g.w_bar + g.c * math.hypot(*z)
-        if self.mode == "ism":
-            u_i = -rho * self.sign * (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
-        else:
-            u_i = -rho * self.sign * s / (abs(s) + self.tau)
-        self.signals = {"s": s, "u_0": u0, "u_I": u_i}
-        return (u0 + u_i,)
 
 
 def design_law(cls, problem, design, *, r, dt, mode="ism", tau=0.02):

@@ -1,0 +1,293 @@
+"""Many closed-loop runs at once, compiled: the falsification harness's integrator.
+
+Every run steps the same kernels as a single simulation (:mod:`ccbook.loops.compiled`): the case's
+plant (one of a few, one per extreme of the uncertain parameters), its law, and an adversarial
+disturbance drawn per run (:mod:`ccbook.studies.falsification.scenarios` draws them), while a
+**monitor** kernel reads off the theorem's conclusions. The runs are independent and numba spreads
+them over the cores (one thread per core, each a share of the runs; the compiled loop releases the
+GIL).
+
+The scheme (:func:`attack`), per run: at t_k = k dt the law may restart part of the state (``jump``)
+and then sends u_k, held over the step; the plant is integrated over [t_k, t_k + dt] by ``substeps``
+sub-steps of length h, each with w evaluated at its start and held over it, by explicit Euler
+(``substeps = 1``: the case's own engine) or by classical RK4 (the reference, ten sub-steps of dt/10).
+After every sub-step (and every restart) the monitor's ``checks`` are taken; after every law call its
+``input``; sends closer than h_min are measured. A run whose state leaves |x_i| < 1e8 (or becomes NaN)
+stops there and is marked diverged.
+
+The monitor protocol (a NamedTuple class, as the kernels of :mod:`ccbook.sim.kernels`):
+
+- ``checks(mon, t, x, sig, out)``: ``out[0]`` the level of the certified set (≤ 1 inside), ``out[1]``
+  the largest constraint b_i x (≤ 1 inside), ``out[2:]`` the model's further checks (≤ 1 when they hold);
+- ``input(mon, u, sig) -> float``: the commanded input over its bound (≤ 1 when it holds);
+- ``greedy(mon, t, x, sig, g)``: the signs in [−1, 1] of the greedy worst-case disturbance.
+
+Disturbance kinds (``kind`` per run, the order of ``scenarios.DIST_KINDS``): 0 constant +, 1 constant −,
+2 bang-bang (the sign flips at the drawn switching instants), 3 greedy (the monitor's signs, 0 → +1),
+4 sinusoid (sin(ωt + φ)); w = offset + bound ⊙ s with s the kind's signal.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
+
+import numba
+import numpy as np
+from numba.extending import overload
+
+from ccbook.loops.compiled import BLOW_UP
+from ccbook.sim.kernels import jump, kernel_stamp, quiet_compile, reset, rhs, step, twin
+
+__all__ = ["Attack", "Outcome", "attack", "checks", "input_ratio", "greedy"]
+
+
+def checks(mon, t, x, sig, out):
+    """The monitor's state checks into ``out`` (level, constraint, further checks)."""
+    type(mon).checks(mon, t, x, sig, out)
+
+
+def input_ratio(mon, u, sig):
+    """The monitor's input check: the commanded input over its bound."""
+    return type(mon).input(mon, u, sig)
+
+
+def greedy(mon, t, x, sig, g):
+    """The monitor's signs of the greedy worst-case disturbance into ``g``."""
+    type(mon).greedy(mon, t, x, sig, g)
+
+
+@overload(checks, inline="always")
+def _checks(mon, t, x, sig, out):
+    fn = mon.instance_class.checks
+
+    def impl(mon, t, x, sig, out):
+        fn(mon, t, x, sig, out)
+
+    return impl
+
+
+@overload(input_ratio, inline="always")
+def _input(mon, u, sig):
+    fn = mon.instance_class.input
+
+    def impl(mon, u, sig):
+        return fn(mon, u, sig)
+
+    return impl
+
+
+@overload(greedy, inline="always")
+def _greedy(mon, t, x, sig, g):
+    fn = mon.instance_class.greedy
+
+    def impl(mon, t, x, sig, g):
+        fn(mon, t, x, sig, g)
+
+    return impl
+
+
+class Attack(NamedTuple):
+    """The per-run scenario arrays of :func:`attack` (``runs`` rows; q disturbances; S switches).
+
+    ``plant`` (runs,) indexes the tuple of plants; ``kind`` (runs,) the disturbance kind; ``sign0``
+    (runs, q) the first sign; ``switch`` (runs, q, S) the bang-bang switching instants; ``omega``,
+    ``phase`` (runs, q) the sinusoids; ``bound``, ``offset`` (q,) give w = offset + bound ⊙ s.
+    """
+
+    plant: np.ndarray
+    kind: np.ndarray
+    sign0: np.ndarray
+    switch: np.ndarray
+    omega: np.ndarray
+    phase: np.ndarray
+    bound: np.ndarray
+    offset: np.ndarray
+
+
+class Outcome(NamedTuple):
+    """What each run reached (arrays of shape (runs,); ``extra`` (runs, e) for the further checks).
+
+    The largest level and its instant ``peak``, the largest constraint and input ratio, the smallest
+    interval between two sends (inf without two), whether the run diverged.
+    """
+
+    level: np.ndarray
+    peak: np.ndarray
+    constraint: np.ndarray
+    input: np.ndarray
+    extra: np.ndarray
+    gap: np.ndarray
+    diverged: np.ndarray
+
+
+@twin
+def _run(plants, law, mon, sc, X0, r, steps, dt, substeps, rk4, sizes, out_level, out_peak, out_max, gap):
+    """One run r of the batch (module notes); writes row r of the outputs."""
+    n, p, q, m, e, size = X0.shape[1], sizes[0], sizes[1], sizes[2], sizes[3], sizes[4]
+    plant = plants[sc.plant[r]]
+    x = X0[r].copy()
+    state = np.zeros(size)
+    reset(law, state)
+    u, w, sig, g = np.zeros(p), np.zeros(q), np.zeros(m), np.zeros(q)
+    obs = np.zeros(2 + e)
+    k1, k2, k3, k4, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    sign = sc.sign0[r].copy()
+    nxt = np.full(q, np.inf)
+    ptr = np.zeros(q, np.int64)
+    kind = sc.kind[r]
+    if kind == 2:
+        for j in range(q):
+            nxt[j] = sc.switch[r, j, 0]
+    checks(mon, 0.0, x, sig, obs)
+    out_level[r], out_peak[r] = obs[0], 0.0
+    for i in range(1 + e):
+        out_max[r, 1 + i] = obs[1 + i]
+    out_max[r, 0] = 0.0
+    last = -np.inf
+    h = dt / substeps
+    for k in range(steps):
+        t = k * dt
+        if jump(law, state, t, x):
+            _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e)
+        if step(law, state, t, x, u, sig):
+            gap[r] = min(gap[r], t - last)
+            last = t
+        out_max[r, 0] = max(out_max[r, 0], input_ratio(mon, u, sig))
+        for j in range(substeps):
+            s = t + j * h
+            _disturbance(sc, mon, r, kind, s, x, sig, sign, nxt, ptr, g, w)
+            rhs(plant, s, x, u, w, k1)
+            if rk4:
+                for i in range(n):
+                    y[i] = x[i] + 0.5 * h * k1[i]
+                rhs(plant, s + 0.5 * h, y, u, w, k2)
+                for i in range(n):
+                    y[i] = x[i] + 0.5 * h * k2[i]
+                rhs(plant, s + 0.5 * h, y, u, w, k3)
+                for i in range(n):
+                    y[i] = x[i] + h * k3[i]
+                rhs(plant, s + h, y, u, w, k4)
+                for i in range(n):
+                    y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            else:
+                for i in range(n):
+                    y[i] = x[i] + h * k1[i]
+            for i in range(n):
+                if not abs(y[i]) < BLOW_UP:
+                    return True
+            for i in range(n):
+                x[i] = y[i]
+            _observe(mon, s + h, x, sig, obs, out_level, out_peak, out_max, r, e)
+    return False
+
+
+@twin
+def _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e):
+    checks(mon, t, x, sig, obs)
+    if obs[0] > out_level[r]:
+        out_level[r], out_peak[r] = obs[0], t
+    for i in range(1 + e):
+        out_max[r, 1 + i] = max(out_max[r, 1 + i], obs[1 + i])
+
+
+@twin
+def _disturbance(sc, mon, r, kind, t, x, sig, sign, nxt, ptr, g, w):
+    """W at t for run r (module notes): one bang-bang flip per call, as the switching instants pass."""
+    q = w.shape[0]
+    if kind == 2:
+        for j in range(q):
+            if t >= nxt[j]:
+                sign[j] = -sign[j]
+                ptr[j] += 1
+                last = sc.switch.shape[2]
+                nxt[j] = np.inf if ptr[j] >= last else sc.switch[r, j, min(ptr[j], last - 1)]
+    if kind == 3:
+        greedy(mon, t, x, sig, g)
+        for j in range(q):
+            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if g[j] == 0.0 else g[j])
+    elif kind == 4:
+        for j in range(q):
+            w[j] = sc.offset[j] + sc.bound[j] * math.sin(sc.omega[r, j] * t + sc.phase[r, j])
+    else:
+        for j in range(q):
+            w[j] = sc.offset[j] + sc.bound[j] * sign[j]
+
+
+@functools.cache
+def _loops():
+    stamp = kernel_stamp()
+
+    def batch(
+        plants, law, mon, sc, X0, steps, dt, substeps, rk4, sizes, level, peak, top, gap, diverged, lo, hi
+    ):
+        stamp  # noqa: B018 (the kernels' fingerprint: part of numba's cache key)
+        for r in range(lo, hi):
+            diverged[r] = _run(
+                plants, law, mon, sc, X0, r, steps, dt, substeps, rk4, sizes, level, peak, top, gap
+            )
+
+    return numba.njit(cache=True, nogil=True)(batch)
+
+
+def _workers(runs: int) -> int:
+    """Threads for ``runs`` runs: one per core numba may use, none idle (the loop releases the GIL)."""
+    return max(1, min(runs, numba.config.NUMBA_NUM_THREADS))
+
+
+def attack(
+    plants,
+    law,
+    monitor,
+    sc: Attack,
+    X0,
+    *,
+    steps: int,
+    dt: float,
+    substeps: int,
+    rk4: bool,
+    sizes,
+    compiled=True,
+) -> Outcome:
+    """Run every row of ``X0`` (runs, n) for ``steps`` steps of ``dt`` (module notes).
+
+    Parameters
+    ----------
+    plants : tuple of NamedTuple
+        Plant kernels of one type; run r uses ``plants[sc.plant[r]]``.
+    law, monitor : NamedTuple
+        The law kernel (built for the step ``dt``) and the monitor kernel.
+    sc : Attack
+    X0 : ndarray, shape (runs, n)
+    steps, dt, substeps, rk4
+        The horizon, the law's step, the sub-steps per step and the integrator.
+    sizes : (int, int, int, int, int)
+        p inputs, q disturbances, m law signals, e further checks, the law's state size.
+    compiled : bool
+        False runs the same loop in plain Python (a plant, law or monitor of the reader's own).
+
+    Returns
+    -------
+    Outcome
+    """
+    runs = X0.shape[0]
+    level, peak = np.empty(runs), np.empty(runs)
+    top = np.empty((runs, 2 + sizes[3]))
+    gap, diverged = np.full(runs, np.inf), np.zeros(runs, np.bool_)
+    X0 = np.ascontiguousarray(X0, dtype=np.float64)
+    args = (tuple(plants), law, monitor, sc, X0, steps, dt, substeps, rk4, tuple(sizes))
+    if compiled:
+        outputs = (level, peak, top, gap, diverged)
+        with quiet_compile():
+            loop = _loops()
+            loop(*args, *outputs, 0, min(runs, 1))  # compiles once, before the threads start
+        edges = np.linspace(min(runs, 1), runs, _workers(runs) + 1).astype(int)
+        with ThreadPoolExecutor(len(edges) - 1) as pool:
+            for job in [pool.submit(loop, *args, *outputs, a, b) for a, b in zip(edges[:-1], edges[1:])]:
+                job.result()
+    else:
+        for r in range(runs):
+            diverged[r] = _run(*args[:5], r, *args[5:], level, peak, top, gap)
+    return Outcome(level, peak, top[:, 1], top[:, 0], top[:, 2:], gap, diverged)

@@ -1,0 +1,321 @@
+"""The compiled-step protocol: each plant, law and disturbance written once, as numba functions.
+
+A model's numbers live in a ``typing.NamedTuple`` with named fields (``law.u0max``, ``plant.J``), and
+its class names the one function that steps it:
+
+- a **plant** class has ``rhs(plant, t, x, u, w, dx)``: writes f(t, x, u, w) into ``dx``;
+- a **law** class has ``reset(law, state)`` (the state a run starts from) and
+  ``step(law, state, t, x, u, sig) -> bool``: writes the input into ``u`` and its named signals into
+  ``sig``, updates ``state`` and returns whether a new value was sent at this call; a law whose state
+  restarts part of the plant's (chapter 4's predictor) also has ``jump(law, state, t, x) -> bool``;
+- a **disturbance** class has ``value(dist, t, x, w)``: writes w(t, x) into ``w``.
+
+The arrays are float64 and one-dimensional. :func:`rhs`, :func:`reset`, :func:`step`, :func:`jump` and
+:func:`value` call the function the class names, in compiled code (resolved when a loop is compiled,
+from the NamedTuple's type: nothing is looked up at run time) and in plain Python alike, so a law made of
+other laws (a hold around a law, one law per block of the state) calls its parts the same way.
+:func:`kernel` is the one decorator of those functions (``numba.njit`` with the cache on disk); with
+``NUMBA_DISABLE_JIT=1`` it returns them as written and the whole workbook runs as plain Python.
+
+The Python objects of :mod:`ccbook.sim` and :mod:`ccbook.methods` (the engine's plants, laws and
+disturbances) carry their NamedTuple as ``kernel`` and call these same functions, uncompiled
+(:func:`python`), when the engine steps them one call at a time; :mod:`ccbook.loops` runs the compiled
+loop. :func:`kernel_stamp` fingerprints the source of every module that defines kernels: the compiled
+loops are cached under it, so editing a model recompiles what uses it, and nothing else is needed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import hashlib
+import inspect
+import warnings
+from pathlib import Path
+from typing import NamedTuple
+
+import numba
+import numpy as np
+from numba.core.errors import NumbaIRAssumptionWarning
+from numba.extending import overload
+
+__all__ = [
+    "kernel",
+    "python",
+    "rhs",
+    "reset",
+    "step",
+    "jump",
+    "value",
+    "kernel_stamp",
+    "quiet_compile",
+    "twin",
+    "MARKER",
+    "KernelPlant",
+    "KernelLaw",
+    "KernelDisturbance",
+    "PythonLaw",
+    "PythonPlant",
+    "part",
+    "compiled",
+]
+
+#: The text by which :func:`kernel_stamp` recognises a module that defines kernels.
+MARKER = "@kernel"
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def kernel(function):
+    """Compile ``function`` with numba (no Python objects, cached on disk, inlined into its callers)."""
+    return numba.njit(cache=True)(function)
+
+
+@contextlib.contextmanager
+def quiet_compile():
+    """Compile inside this block without numba's pedantic SSA notes on inlined kernels.
+
+    :func:`kernel` inlines each kernel into its caller at numba's IR level (a call per step would
+    cost more than the step); numba then notes ``NumbaIRAssumptionWarning`` for the loop variables it
+    renames, an internal check, not a fault of the code. The filter lives only inside the block.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
+        yield
+
+
+def twin(function):
+    """``function`` as written, callable from plain Python and from compiled code alike.
+
+    For helpers of the compiled loops that call the dispatching functions of this module: numba
+    compiles ``function`` itself, inlined, wherever compiled code calls it (an overload whose
+    implementation is ``function``), and Python calls it as it is, so one body serves both loops.
+    """
+
+    def typer(*args):
+        return function
+
+    typer.__signature__ = inspect.signature(function)
+    overload(function, inline="always")(typer)
+    return function
+
+
+def python(function):
+    """The plain-Python function behind a :func:`kernel` (itself when numba's JIT is disabled)."""
+    return getattr(function, "py_func", function)
+
+
+def rhs(plant, t, x, u, w, dx):
+    """ẋ = f(t, x, u, w) of ``plant`` into ``dx`` (its class's ``rhs``)."""
+    type(plant).rhs(plant, t, x, u, w, dx)
+
+
+def reset(law, state):
+    """The state of ``law`` at the start of a run, into ``state`` (its class's ``reset``)."""
+    type(law).reset(law, state)
+
+
+def step(law, state, t, x, u, sig):
+    """One call of ``law`` at (t, x): u and the signals written, whether a value was sent returned."""
+    return type(law).step(law, state, t, x, u, sig)
+
+
+def jump(law, state, t, x):
+    """Let ``law`` restart part of the plant's state ``x`` at t (its class's ``jump``, if any)."""
+    own = getattr(type(law), "jump", None)
+    return False if own is None else own(law, state, t, x)
+
+
+def value(dist, t, x, w):
+    """w(t, x) of ``dist`` into ``w`` (its class's ``value``)."""
+    type(dist).value(dist, t, x, w)
+
+
+def _named(kind: str, holder, attribute: str):
+    cls = getattr(holder, "instance_class", None)
+    fn = getattr(cls, attribute, None) if cls is not None else None
+    if fn is None:
+        raise numba.core.errors.TypingError(f"{holder} is not a {kind}: its class has no {attribute!r}")
+    return fn
+
+
+@overload(rhs, inline="always")
+def _rhs(plant, t, x, u, w, dx):
+    fn = _named("plant", plant, "rhs")
+
+    def impl(plant, t, x, u, w, dx):
+        fn(plant, t, x, u, w, dx)
+
+    return impl
+
+
+@overload(reset, inline="always")
+def _reset(law, state):
+    fn = _named("law", law, "reset")
+
+    def impl(law, state):
+        fn(law, state)
+
+    return impl
+
+
+@overload(step, inline="always")
+def _step(law, state, t, x, u, sig):
+    fn = _named("law", law, "step")
+
+    def impl(law, state, t, x, u, sig):
+        return fn(law, state, t, x, u, sig)
+
+    return impl
+
+
+@overload(jump, inline="always")
+def _jump(law, state, t, x):
+    fn = getattr(getattr(law, "instance_class", None), "jump", None)
+    if fn is None:
+
+        def none(law, state, t, x):
+            return False
+
+        return none
+
+    def impl(law, state, t, x):
+        return fn(law, state, t, x)
+
+    return impl
+
+
+@overload(value, inline="always")
+def _value(dist, t, x, w):
+    fn = _named("disturbance", dist, "value")
+
+    def impl(dist, t, x, w):
+        fn(dist, t, x, w)
+
+    return impl
+
+
+@functools.cache
+def kernel_stamp() -> str:
+    """SHA-256 of the source of every ccbook module that defines kernels (the marker :data:`MARKER`).
+
+    Computed once per process; the compiled loops of :mod:`ccbook.loops` key numba's cache on it.
+    """
+    digest = hashlib.sha256()
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        text = path.read_bytes()
+        if MARKER.encode() in text:
+            digest.update(str(path.relative_to(_PACKAGE)).encode())
+            digest.update(text)
+    return digest.hexdigest()
+
+
+class KernelPlant:
+    """An engine plant computed by its kernel: ``plant(t, x, u, w) -> dx`` on tuples of floats.
+
+    Subclasses set ``kernel`` and the sizes ``n``, ``p``, ``q`` in ``__init__``.
+    """
+
+    kernel: tuple
+    n: int
+    p: int
+    q: int
+
+    def __call__(self, t: float, x: tuple, u: tuple, w: tuple) -> tuple:
+        """The right-hand side f(t, x, u, w) of the plant, by the kernel's ``rhs`` in plain Python."""
+        dx = np.empty(self.n)
+        python(type(self.kernel).rhs)(self.kernel, float(t), _floats(x), _floats(u), _floats(w), dx)
+        return tuple(dx.tolist())
+
+
+class KernelLaw:
+    """An engine controller computed by its kernel (the controller protocol of :mod:`ccbook.sim.controllers`).
+
+    Subclasses set ``kernel``, the input size ``p``, the state size ``state_size`` and the names of the
+    signals the kernel writes, ``signal_names``, in ``__init__``, then call :meth:`reset`. ``updated`` tells
+    whether the last call sent a new value; ``signals`` maps each name to its last value. A law built
+    around a law of the reader's own (a plain controller, wrapped by :func:`part`) sets ``compiled``
+    false: it runs in plain Python only.
+    """
+
+    kernel: tuple
+    p: int
+    state_size: int = 0
+    signal_names: tuple[str, ...] = ()
+    compiled: bool = True
+
+    def reset(self) -> None:
+        """Forget everything held: the state of a new run."""
+        self.state = np.zeros(self.state_size)
+        python(type(self.kernel).reset)(self.kernel, self.state)
+        self.updated = False
+        self.signals = dict.fromkeys(self.signal_names, 0.0)
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        """The input u(t) for the state x, by the kernel's ``step`` in plain Python."""
+        u, sig = np.empty(self.p), np.empty(len(self.signal_names))
+        sent = python(type(self.kernel).step)(self.kernel, self.state, float(t), _floats(x), u, sig)
+        self.updated = bool(sent)
+        self.signals = dict(zip(self.signal_names, sig.tolist()))
+        return tuple(u.tolist())
+
+
+def _python_reset(law, state):
+    law.law.reset()
+
+
+def _python_step(law, state, t, x, u, sig):
+    out = law.law(t, tuple(x.tolist()))
+    for i in range(u.shape[0]):
+        u[i] = out[i]
+    return bool(getattr(law.law, "updated", True))
+
+
+class PythonLaw(NamedTuple):
+    """A controller of the reader's own inside a law made of laws: called as it is, in plain Python."""
+
+    law: object
+    reset = _python_reset
+    step = _python_step
+
+
+def _python_rhs(plant, t, x, u, w, dx):
+    out = plant.f(t, tuple(x.tolist()), tuple(u.tolist()), tuple(w.tolist()))
+    for i in range(dx.shape[0]):
+        dx[i] = out[i]
+
+
+class PythonPlant(NamedTuple):
+    """A plant of the reader's own, ``f(t, x, u, w) -> dx`` on tuples, called as it is, in plain Python."""
+
+    f: object
+    rhs = _python_rhs
+
+
+def part(law) -> tuple:
+    """The kernel of ``law`` to build a law of laws with: its own, or a :class:`PythonLaw` around it."""
+    return law.kernel if isinstance(law, KernelLaw) else PythonLaw(law)
+
+
+def compiled(law) -> bool:
+    """Whether ``law`` runs compiled: a :class:`KernelLaw` none of whose parts is a :class:`PythonLaw`."""
+    return isinstance(law, KernelLaw) and law.compiled
+
+
+class KernelDisturbance:
+    """An engine disturbance computed by its kernel: ``w(t, x) -> tuple``.
+
+    Subclasses set ``kernel`` and the size ``q`` in ``__init__``.
+    """
+
+    kernel: tuple
+    q: int
+
+    def __call__(self, t: float, x: tuple) -> tuple:
+        """The disturbance w(t) at the state x, by the kernel's ``value`` in plain Python."""
+        w = np.empty(self.q)
+        python(type(self.kernel).value)(self.kernel, float(t), _floats(x), w)
+        return tuple(w.tolist())
+
+
+def _floats(values) -> np.ndarray:
+    return np.asarray(values, dtype=np.float64)

@@ -1,0 +1,23 @@
+"""The plant catalogue: each model's right-hand side f(t, x, u, w), written once as a kernel.
+
+Every plant is an engine plant (``plant(t, x, u, w) -> dx`` on tuples of floats, attributes ``n``
+states, ``p`` inputs, ``q`` disturbances; :mod:`ccbook.sim.engine`) whose numbers are a NamedTuple
+``plant.kernel`` stepped by one compiled function (:mod:`ccbook.sim.kernels`). One module per model:
+:mod:`~ccbook.sim.plants.linear` (ẋ = Ax + Bσ(u) + Dw, and the controllability check every design
+needs), :mod:`~ccbook.sim.plants.pendulum` (chapter 3), :mod:`~ccbook.sim.plants.bilinear` (the
+examples of sections 4.4 and 5.4).
+"""
+
+from ccbook.sim.plants.bilinear import BilinearPlant, EtExamplePlant, IpExamplePlant, et_example_lpv
+from ccbook.sim.plants.linear import LinearPlant, require_controllable
+from ccbook.sim.plants.pendulum import Pendulum
+
+__all__ = [
+    "LinearPlant",
+    "Pendulum",
+    "BilinearPlant",
+    "IpExamplePlant",
+    "EtExamplePlant",
+    "et_example_lpv",
+    "require_controllable",
+]
