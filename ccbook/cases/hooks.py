@@ -1,10 +1,12 @@
-"""What the falsification hooks of the cases share: the certified-loop record and vectorised pieces.
+"""What the falsification hooks of the cases share: the certified-loop record and the ISM law.
 
-``Case.falsify_model(params, design)`` returns a :class:`~ccbook.sim.batch.BatchModel` (see the
-:class:`ccbook.cases.base.Case` docstring for the hook); each case's ``batch`` module builds it, most of
-them with :func:`certified_model` (the certified set, where runs may start, the constraints, the step and
-horizon), the vectorised right-hand sides :func:`linear_rhs` and :func:`batch_rhs` and the ISM law
-:func:`ism_law`. :class:`RhsPlant` is a user's right-hand side as a simulation plant.
+``Case.falsify_model(params, design)`` returns a :class:`~ccbook.loops.model.BatchModel` (see the
+:class:`ccbook.cases.base.Case` docstring for the hook): the case's own plant and law kernels, the
+monitor of its certificate, where runs may start and the disturbance's bounds. Each case's ``batch``
+module builds it, most of them with :func:`certified_model` (ℰ(R), the constraints, |u| ≤ u_max, the
+step and horizon) and the ISM law :func:`ism_law`. :class:`RhsPlant` is a user's right-hand side as a
+simulation plant. :func:`linear_rhs` and :func:`batch_rhs` are the numpy right-hand sides of the hooks
+that still return a :class:`ccbook.sim.batch.BatchModel` (chapter 5's).
 """
 
 from __future__ import annotations
@@ -15,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.batch import BatchIsm
-from ccbook.methods.ism.law import design_law
-from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
+from ccbook.loops.model import BatchModel, ellipsoid_boundary
+from ccbook.loops.monitors import ellipsoid_monitor
+from ccbook.methods.ism.law import IsmController, design_law
+from ccbook.sim.batch import clip
 
 __all__ = ["RhsPlant", "batch_rhs", "ism_law", "linear_rhs", "certified_model"]
 
@@ -53,12 +56,12 @@ def batch_rhs(f, u_max):
 
 
 def ism_law(case, params: Mapping[str, Any], design: Design):
-    """``law(runs, step)``: a fresh vectorised law (14) of an ISM design, its integral stepped at ``step``."""
+    """``law(step)``: a fresh law (14) of an ISM design, its integral accumulated with ``step``."""
     d = case.problem(params, design.form)
     mode = params["controller"] if params["controller"].startswith("ism") else "ism"
 
-    def law(runs, step):
-        return design_law(BatchIsm, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
+    def law(step):
+        return design_law(IsmController, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
 
     return law
 
@@ -73,22 +76,28 @@ def linear_rhs(A, B, u_max, D=None):
     return rhs
 
 
-def certified_model(case, params: Mapping[str, Any], design: Design, *, x0="z0", starts=None, **fields):
-    """The :class:`BatchModel` of a case's certified loop, with the fields every hook shares.
+def certified_model(
+    case, params: Mapping[str, Any], design: Design, *, plants, law, D, w_max, x0="z0", **fields
+) -> BatchModel:
+    """The :class:`BatchModel` of a case's certified loop ℰ(R), b x ≤ 1, |u| ≤ u_max, with w through D.
 
-    ℰ(R) of ``design`` (runs start on its boundary unless ``starts`` is given), the case's faces
-    b x ≤ 1, |u| ≤ u_max, the engine step, the horizon and the setting come from ``case`` and
-    ``params``; ``x0`` names the initial-state parameter and ``fields`` holds the rest (``D``,
-    ``w_max``, ``rhs``, ``controller``, ...).
+    ℰ(R) of ``design`` (runs start on its boundary), the case's faces b x ≤ 1, |u| ≤ u_max, the engine
+    step, the horizon and the setting come from ``case`` and ``params``; ``x0`` names the
+    initial-state parameter; ``plants`` and ``law`` are the loop's kernels, ``D`` (n, q) and ``w_max``
+    how and how much w enters (``fields``: ``thetas``, ...).
     """
     R = design.matrices["R"]
+    b = case.polytope(params).b
+    u_max = np.array([params["u_max"]])
     return BatchModel(
         name=case.name,
         x0=np.asarray(params[x0], float),
-        R=R,
-        starts=(lambda rng, count: ellipsoid_boundary(R, rng, count)) if starts is None else starts,
-        b=case.polytope(params).b,
-        u_max=np.array([params["u_max"]]),
+        starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
+        b=b,
+        plants=tuple(plants),
+        law=law,
+        monitor=ellipsoid_monitor(R, b, u_max, D),
+        w_bound=np.full(np.shape(D)[1], float(w_max)),
         dt=params["dt"],
         t_final=params["t_final"],
         setting=dict(params),

@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases.hooks import certified_model
 from ccbook.lmi.record import Design
 from ccbook.methods.sampled.batch import BatchSwitched
 from ccbook.methods.sampled.trigger import erosion_boundary
@@ -41,15 +40,19 @@ def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET,
         h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
         return BatchSwitched(K, K2, u_max, R=R, B=B, rho=params["rho"], P=P, **h)
 
-    return certified_model(
-        case,
-        params,
-        design,
-        x0="x0",
+    return BatchModel(
+        name=case.name,
+        x0=np.asarray(params["x0"], float),
+        R=R,
         starts=starts,
+        b=case.polytope(params).b,
+        u_max=np.array([u_max]),
         D=D,
         w_max=params["w_max"],
         rhs=section54 if rhs is None else rhs,
         controller=law,
+        dt=params["dt"],
+        t_final=params["t_final"],
         h_min=params["h_min"],
+        setting=dict(params),
     )

@@ -1,4 +1,4 @@
-"""The falsification hook of case ``saturation-demo``: ℰ(R) and the loop ẋ = Ax + Bσ(Kx), vectorised."""
+"""The falsification hook of case ``saturation-demo``: ℰ(R) and the loop ẋ = Ax + Bσ(Kx)."""
 
 from __future__ import annotations
 
@@ -7,39 +7,25 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases.hooks import batch_rhs, certified_model, linear_rhs
+from ccbook.cases.hooks import certified_model
 from ccbook.lmi.record import Design
-from ccbook.sim.batch import BatchModel, clip
+from ccbook.loops.model import BatchModel
+from ccbook.sim.controllers import SaturatedLinear
 
-__all__ = ["saturation_model", "BatchSaturated"]
-
-
-class BatchSaturated:
-    """u = σ(Kx) for many runs (the falsification hook's law)."""
-
-    updated = None
-
-    def __init__(self, K, u_max):
-        self.Kt, self.u_max = np.asarray(K, float).T, u_max
-
-    def reset(self, X0) -> None:
-        """Nothing is held."""
-
-    def __call__(self, t, X):
-        """U = σ(KX), shape (runs, p)."""
-        return clip(X @ self.Kt, self.u_max)
+__all__ = ["saturation_model"]
 
 
-def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B, f=None) -> BatchModel:
-    """The falsification hook: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or f), vectorised (no w)."""
-    u_max = params["u_max"]
+def saturation_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+    """The falsification hook: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or the reader's f), no w."""
+    u_max, n = params["u_max"], design.matrices["R"].shape[0]
+    K = design.matrices["K"]
     return certified_model(
         case,
         params,
         design,
-        x0="x0",
-        D=np.zeros((A.shape[0], 0)),
+        plants=(case.plant(params),),
+        law=lambda step: SaturatedLinear(K, u_max),
+        D=np.zeros((n, 0)),
         w_max=0.0,
-        rhs=linear_rhs(A, B, u_max) if f is None else batch_rhs(f, u_max),
-        controller=lambda runs, step: BatchSaturated(design.matrices["K"], u_max),
+        x0="x0",
     )

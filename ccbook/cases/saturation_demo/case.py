@@ -108,7 +108,7 @@ class SaturationDemo(Case):
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.studies.falsification` (:mod:`ccbook.cases.saturation_demo.batch`)."""
-        return saturation_model(self, params, design, A=self.A, B=self.B, f=self.rhs)
+        return saturation_model(self, params, design)
 
     def boundary_starts(self, design: Design, count: int) -> np.ndarray:
         """``count`` evenly spaced points on the boundary of ℰ(R), shape (count, 2) (random ones if n > 2)."""
