@@ -196,7 +196,7 @@ def test_hints_are_computed_never_beyond_a_slider_end():
     values = dict(case.parse({}), kappa2=0.05)  # at the slider's minimum: Lemma 9 fails
     with pytest.raises(InfeasibleDesign):
         case.design(case.parse(values))
-    hint = find_hint(case, values, controls)
+    hint = find_hint(case, values, controls, budget_s=120.0)  # a wall-clock budget: none under test
     key, value = hint.split(": ", 1)[1].split(" has")[0].split(" = ")
     assert key != "kappa2" or float(value) > 0.05
     assert case.design(case.parse(dict(values, **{key: float(value)}))) is not None
