@@ -86,6 +86,7 @@ _PUBLIC = {
     "ccbook.cases": ("CASES", "Case", "Param", "case_names", "get_case", "explore_case"),
     "ccbook.studies.falsification": ("falsify",),
     "ccbook.studies.sweeps": ("sweep", "SweepResult"),
+    "ccbook.studies.feasibility": ("certified_at", "design_at", "feasibility_grid", "largest", "smallest"),
     "ccbook.cases.custom": ("from_matrices",),
     "ccbook.sim.batch": ("BatchModel",),
 }

@@ -7,7 +7,8 @@ row is one task that builds the case once and re-solves its compiled problem alo
 process pool (the default) or a ``dask.distributed`` client's executor pays one compile per row.
 
 Results keep the grid's order whatever order the tasks finish in, and a cell whose design raised an
-unexpected error is reported in ``errors``, not lost.
+unexpected error is reported in ``errors``, not lost. Each cell is one
+:func:`ccbook.studies.feasibility.attempt`.
 """
 
 from __future__ import annotations
@@ -25,13 +26,11 @@ import numpy as np
 
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.studies.feasibility import MAX_CELLS, attempt
 from ccbook.validation import as_vector
 
 __all__ = ["SweepResult", "sweep", "parse_axis", "MAX_CELLS"]
-
-#: the largest grid a sweep accepts (rows × columns), checked before any work starts
-MAX_CELLS = 10_000
 
 
 @dataclass(frozen=True)
@@ -125,28 +124,28 @@ def parse_axis(text: str) -> tuple[str, np.ndarray]:
     return key.strip(), np.linspace(lo, hi, n)
 
 
+def _cell(case, setting: dict, form: str | None) -> dict:
+    """One cell of the grid: the design's verdict, the volume of ℰ(R), the solve time, or the reason."""
+    cell = {"feasible": False, "certified": False, "volume": math.nan, "solve_ms": math.nan}
+    start = time.perf_counter()
+    design, error = attempt(case, setting, form=form)
+    if isinstance(error, InfeasibleDesign):
+        cell["reason"] = f"infeasible: {error.reason}"
+    elif error is not None:
+        cell["reason"], cell["error"] = f"error: {error}", str(error)
+    else:
+        cell["solve_ms"] = 1e3 * (time.perf_counter() - start)
+        cell["feasible"], cell["certified"] = design.feasible, design.certified
+        if "R" in design.matrices:
+            cell["volume"] = Ellipsoid(design.matrices["R"]).volume()
+        cell["reason"] = "" if design.certified else "not certified: " + ", ".join(design.failures())
+    return cell
+
+
 def _row(case_name: str, params: dict, form: str | None, x_key: str, xs: list, y_key: str, y: float):
     """Solve one row of the grid with one case instance (runs in a worker)."""
     case = get_case(case_name)
-    cells = []
-    for x in xs:
-        cell = {"feasible": False, "certified": False, "volume": math.nan, "solve_ms": math.nan}
-        try:
-            values = case.parse({**params, x_key: x, y_key: y})
-            start = time.perf_counter()
-            design = case.design(values, form=form)
-            cell["solve_ms"] = 1e3 * (time.perf_counter() - start)
-            cell["feasible"], cell["certified"] = design.feasible, design.certified
-            if "R" in design.matrices:
-                cell["volume"] = Ellipsoid(design.matrices["R"]).volume()
-            cell["reason"] = "" if design.certified else "not certified: " + ", ".join(design.failures())
-        except InfeasibleDesign as exc:
-            cell["reason"] = f"infeasible: {exc.reason}"
-        except CcbookError as exc:
-            cell["reason"] = f"error: {exc}"
-            cell["error"] = str(exc)
-        cells.append(cell)
-    return cells
+    return [_cell(case, {**params, x_key: x, y_key: y}, form) for x in xs]
 
 
 def sweep(

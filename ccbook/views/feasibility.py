@@ -1,7 +1,9 @@
 """Where designs exist over two parameters: the grid evaluation and its small HTML map.
 
-:func:`feasibility_grid` is deliberately one small function of (case, setting, two parameter ranges), so
-that a general sweep can replace it without touching the panel.
+:func:`feasibility_grid` is one small function of (case, setting, two parameter ranges). It is also the
+grid of :func:`ccbook.studies.feasibility.feasibility_grid`, the search over a case's settings that
+exercises and notebooks call: the panel sits below the cases and cannot import that wing, so the wing
+calls the panel's grid, and both colour every cell the same way.
 """
 
 from __future__ import annotations

@@ -15,8 +15,8 @@ from scipy.integrate import solve_ivp
 
 from ccbook.cases import get_case
 from ccbook.cases.ip_example import inclusion_violations
-from ccbook.errors import CcbookError, InfeasibleDesign
-from ccbook.teaching.exercises.feedback import Feedback, exists, number_in, vector_of
+from ccbook.studies.feasibility import certified_at, design_at
+from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
 
 __all__ = ["smallest_h", "tuning", "smallest_bias", "steady_width"]
 
@@ -26,6 +26,11 @@ TUNING_H = 0.15
 def _case(params: Mapping[str, Any] | None):
     case = get_case("ip-example")
     return case, case.parse(dict(params or {}))
+
+
+def _has_design(case, base: Mapping[str, Any], h: float) -> bool:
+    """A dissipation-form design at ``h`` (an inaccurate solve is re-tried, not taken as "none")."""
+    return certified_at(case, {**base, "form": "dissipation", "h": h}, need="feasible", retries=2)
 
 
 def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
@@ -41,18 +46,11 @@ def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     if abs(number * 1e3 - steps) > 1e-6:
         return Feedback("4.1", False, f"h must be a multiple of 10⁻³, got {number:g}")
     case, base = _case(params)
-    here = exists(case, {**base, "form": "dissipation", "h": steps * 1e-3})
-    below = steps > 1 and exists(case, {**base, "form": "dissipation", "h": (steps - 1) * 1e-3})
+    here = _has_design(case, base, steps * 1e-3)
+    below = steps > 1 and _has_design(case, base, (steps - 1) * 1e-3)
     if here and not below:
         # feasibility in h is not monotone: no multiple of 0.01 below the answer may have a design either
-        lower = next(
-            (
-                k
-                for k in range(10, steps - 1, 10)
-                if exists(case, {**base, "form": "dissipation", "h": k * 1e-3})
-            ),
-            None,
-        )
+        lower = next((k for k in range(10, steps - 1, 10) if _has_design(case, base, k * 1e-3)), None)
         if lower is not None:
             return Feedback(
                 "4.1", False, f"a design also exists at h = {lower * 1e-3:.3f}, below {number:.3f}"
@@ -65,21 +63,6 @@ def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     return Feedback(
         "4.1", False, f"a design still exists at h = {number - 1e-3:.3f}: the smallest h is smaller"
     )
-
-
-def _design(case, values: Mapping[str, Any], retries: int = 2):
-    """The design at ``values``, re-solved with a 1e-9 nudge after an inaccurate status; None if none."""
-    values = dict(values)
-    for attempt in range(retries + 1):
-        try:
-            return case.design(values)
-        except InfeasibleDesign as exc:
-            if "inaccurate" not in str(getattr(exc, "status", "")) or attempt == retries:
-                return None
-            values = {k: (v * (1 + 1e-9) if isinstance(v, float) else v) for k, v in values.items()}
-        except CcbookError:
-            return None
-    return None
 
 
 def tuning(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
@@ -96,7 +79,7 @@ def tuning(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
         return Feedback("4.2", False, f"need α in [0.001, 0.5] and μ in [1, 1000], got ({alpha:g}, {mu:g})")
     case, base = _case(params)
     values = {**base, "form": "dissipation", "h": TUNING_H, "alpha": alpha, "r0_bound": mu}
-    design = _design(case, values)
+    design = design_at(case, values, retries=2)
     if design is None or not design.feasible:
         return Feedback("4.2", False, f"no design at h = {TUNING_H} with α = {alpha:g}, μ = {mu:g}")
     check = design.checks["safe_set_in_constraints"]

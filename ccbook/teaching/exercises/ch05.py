@@ -13,8 +13,8 @@ import numpy as np
 
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.errors import CcbookError
-from ccbook.teaching.exercises.feedback import Feedback, exists, number_in, vector_of
+from ccbook.studies.feasibility import attempt, certified_at
+from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
 
 __all__ = ["largest_w_max", "largest_rho", "faster_decay", "disturbance_reach"]
 
@@ -30,14 +30,14 @@ def largest_w_max(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     """Exercise 5.1: the largest w_max ∈ [0.01, 1] (to 1 %) for which the chain (Lemmas 7–9) has a design.
 
     Property: a design exists at 0.99·value and none at 1.01·value (an inaccurate solver status is
-    re-solved, see :func:`~ccbook.teaching.exercises.feedback.exists`).
+    re-tried, see :func:`ccbook.studies.feasibility.attempt`).
     """
     number = number_in("5.1", value, 0.01, 1.0, "w_max")
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    below = exists(case, {**base, "w_max": 0.99 * number})
-    above = exists(case, {**base, "w_max": 1.01 * number})
+    below = certified_at(case, {**base, "w_max": 0.99 * number}, need="feasible", retries=2)
+    above = certified_at(case, {**base, "w_max": 1.01 * number}, need="feasible", retries=2)
     if below and not above:
         return Feedback("5.1", True, f"a design at 0.99·{number:.4g}, none at 1.01·{number:.4g}")
     if above:
@@ -87,10 +87,9 @@ def faster_decay(answer, *, params: Mapping[str, Any] | None = None) -> Feedback
             "5.3", False, f"need κ2 in [0.4, 1] and γ3 in [0.5, 20], got ({kappa2:g}, {gamma3:g})"
         )
     case, base = _case(params)
-    try:
-        design = case.design(case.parse({**base, "kappa2": kappa2, "gamma3": gamma3}))
-    except CcbookError as exc:
-        return Feedback("5.3", False, f"no design: {exc}")
+    design, error = attempt(case, {**base, "kappa2": kappa2, "gamma3": gamma3})
+    if design is None:
+        return Feedback("5.3", False, f"no design: {error}")
     h_bar = design.scalars["h_bar"]
     if not design.checks["sampled_check"].passed:
         return Feedback("5.3", False, f"h̄ = {h_bar:.4f} s, but the exact-discretisation check fails")

@@ -12,9 +12,8 @@ from typing import Any
 from scipy.optimize import brentq
 
 from ccbook.cases import get_case
-from ccbook.errors import CcbookError
-from ccbook.teaching.exercises._threshold import largest
-from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
+from ccbook.studies.feasibility import attempt
+from ccbook.teaching.exercises.feedback import Feedback, largest_certified, number_in, vector_of
 
 __all__ = ["largest_delta", "largest_amplitude", "fast_robot", "rise_time"]
 
@@ -30,7 +29,7 @@ def largest_delta(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    return largest("6.1", case, base, "delta_I", number, rel=0.01)
+    return largest_certified("6.1", case, base, "delta_I", number, rel=0.01)
 
 
 def largest_amplitude(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
@@ -39,7 +38,7 @@ def largest_amplitude(value, *, params: Mapping[str, Any] | None = None) -> Feed
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    return largest("6.2", case, base, "ref_amp", number, rel=0.01)
+    return largest_certified("6.2", case, base, "ref_amp", number, rel=0.01)
 
 
 def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
@@ -51,10 +50,9 @@ def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
     if not (0.5 <= v_c <= 10.0 and 1.0 <= alpha <= 200.0):
         return Feedback("6.3", False, f"need v_c in [0.5, 10] and α_xy in [1, 200], got ({v_c:g}, {alpha:g})")
     case, base = _case(params)
-    try:
-        design = case.design(case.parse({**base, "v_max": 4.0, "v_c": v_c, "alpha_xy": alpha}))
-    except CcbookError as exc:
-        return Feedback("6.3", False, f"no design: {exc}")
+    design, error = attempt(case, {**base, "v_max": 4.0, "v_c": v_c, "alpha_xy": alpha})
+    if design is None:
+        return Feedback("6.3", False, f"no design: {error}")
     if design.certified:
         return Feedback("6.3", True, f"certified at v_max = 4 m/s with v_c = {v_c:g}, α_xy = {alpha:g}")
     hint = " (raise v_c to the new v_max)" if "coriolis_bound" in design.failures() else ""

@@ -12,9 +12,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases import get_case
-from ccbook.errors import CcbookError
 from ccbook.sim.unicycle import Lemniscate
-from ccbook.teaching.exercises._threshold import certified
+from ccbook.studies.feasibility import attempt, certified_at, design_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
 
 __all__ = ["largest_share", "certified_start", "largest_dmax"]
@@ -34,8 +33,8 @@ def largest_share(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     if isinstance(number, Feedback):
         return number
     case, base = _case(params)
-    here = certified(case, base, u0_share=(number, number))
-    beyond = certified(case, base, u0_share=(number + 0.01, number + 0.01))
+    here = certified_at(case, {**base, "u0_share": (number, number)})
+    beyond = certified_at(case, {**base, "u0_share": (number + 0.01, number + 0.01)})
     if here and not beyond:
         return Feedback("7.1", True, f"certified at s = {number:.3f}, not at {number + 0.01:.3f}")
     if not here:
@@ -62,21 +61,17 @@ def certified_start(pose, *, params: Mapping[str, Any] | None = None) -> Feedbac
     reference = np.asarray(case.reference(base)(0.0)[:3])
     if np.max(np.abs(start - reference)) < 1e-3:
         return Feedback("7.2", False, "that is (within 10⁻³) the reference pose, e(0) ≈ 0: choose another")
-    try:
-        check = case.design(case.parse({**base, "pose0": tuple(start)})).checks["e0_in_safe_set"]
-    except CcbookError as exc:
-        return Feedback("7.2", False, f"no design: {exc}")
+    design, error = attempt(case, {**base, "pose0": tuple(start)})
+    if design is None:
+        return Feedback("7.2", False, f"no design: {error}")
+    check = design.checks["e0_in_safe_set"]
     if check.passed:
         return Feedback("7.2", True, f"e(0)ᵀRe(0) = {check.value:.3g} ≤ 1: the start is certified")
     return Feedback("7.2", False, f"e(0)ᵀRe(0) = {check.value:.3g} > 1: e(0) lies outside ℰ(R)")
 
 
 def _exists(case, base, d_max: float) -> bool:
-    try:
-        case.design(case.parse({**base, "d_max": d_max}))
-        return True
-    except CcbookError:
-        return False
+    return design_at(case, {**base, "d_max": d_max}) is not None
 
 
 def largest_dmax(value, *, params: Mapping[str, Any] | None = None) -> Feedback:

@@ -12,9 +12,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases import get_case
-from ccbook.errors import CcbookError
 from ccbook.sim.unicycle import Lemniscate
-from ccbook.teaching.exercises._threshold import certified
+from ccbook.studies.feasibility import attempt, certified_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
 
 __all__ = ["largest_h_min", "wheel_safe", "speed_budget"]
@@ -31,12 +30,10 @@ def largest_h_min(value, *, params: Mapping[str, Any] | None = None) -> Feedback
         return number
     case = get_case("umr-et")
     base = case.parse(dict(params or {}))
-    if not certified(case, base, h_min=number):
+    if not certified_at(case, {**base, "h_min": number}):
         return Feedback("8.1", False, f"not certified at h_min = {number:g} s: the largest h_min is smaller")
-    try:
-        beyond = case.design(case.parse({**base, "h_min": 1.05 * number})).failures()
-    except CcbookError as exc:
-        beyond = [str(exc)]
+    design, error = attempt(case, {**base, "h_min": 1.05 * number})
+    beyond = [str(error)] if design is None else design.failures()
     if not beyond:
         return Feedback("8.1", False, f"still certified at 1.05·h_min = {1.05 * number:g} s: it is larger")
     if "saturated_hold_covered" not in beyond:

@@ -8,7 +8,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of", "exists", "smallest_with_design"]
+from ccbook.studies.feasibility import certified_at
+
+__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of", "smallest_with_design", "largest_certified"]
 
 NOT_ATTEMPTED = "not attempted yet: replace the None in the answer cell"
 
@@ -75,33 +77,14 @@ def vector_of(exercise: str, value: Any, size: int, what: str) -> Feedback | np.
     return arr
 
 
-def exists(case, params, *, retries: int = 2) -> bool:
-    """Whether ``case`` has a design (LMIs solved and re-checked) at ``params``.
-
-    A solve that stops at an inaccurate status is not taken as "no design" at once: the value is
-    nudged by a relative 1e-9 and solved again (at most ``retries`` times), so a valid answer that
-    happens to sit on a numerically awkward grid point is judged by the re-check, not by one status.
-    """
-    from ccbook.errors import InfeasibleDesign
-
-    values = dict(params)
-    for attempt in range(retries + 1):
-        try:
-            return bool(case.design(values).feasible)
-        except InfeasibleDesign as exc:
-            if "inaccurate" not in str(getattr(exc, "status", "")) or attempt == retries:
-                return False
-            values = {k: (v * (1 + 1e-9) if isinstance(v, float) else v) for k, v in values.items()}
-    return False
-
-
 def smallest_with_design(exercise: str, case, params, key: str, value: float, *, unit: str = "") -> Feedback:
     """Feedback on ``value`` as the smallest ``key`` (to 1 %) at which ``case`` has a design.
 
-    Property: a design exists at 1.01·value and none at 0.99·value (see :func:`exists`).
+    Property: a design exists at 1.01·value and none at 0.99·value (a solve that stops at an inaccurate
+    status is re-tried, see :func:`ccbook.studies.feasibility.attempt`).
     """
-    above = exists(case, {**params, key: 1.01 * value})
-    below = exists(case, {**params, key: 0.99 * value})
+    above = certified_at(case, {**params, key: 1.01 * value}, need="feasible", retries=2)
+    below = certified_at(case, {**params, key: 0.99 * value}, need="feasible", retries=2)
     if above and not below:
         return Feedback(
             exercise, True, f"a design exists at 1.01·{value:.4g}{unit} and none at 0.99·{value:.4g}"
@@ -111,3 +94,19 @@ def smallest_with_design(exercise: str, case, params, key: str, value: float, *,
     return Feedback(
         exercise, False, f"a design still exists at 0.99·{value:.4g}{unit}: the threshold is smaller"
     )
+
+
+def largest_certified(
+    exercise: str, case, params, key: str, value: float, *, rel: float, unit: str = ""
+) -> Feedback:
+    """Feedback on ``value`` as the largest ``key`` with a certified design, to the relative ``rel``.
+
+    Property: certified at (1 − rel)·value and not at (1 + rel)·value.
+    """
+    lo, hi = (1 - rel) * value, (1 + rel) * value
+    below, above = certified_at(case, {**params, key: lo}), certified_at(case, {**params, key: hi})
+    if below and not above:
+        return Feedback(exercise, True, f"certified at {lo:.4g}{unit}, not at {hi:.4g}{unit}")
+    if above:
+        return Feedback(exercise, False, f"still certified at {hi:.4g}{unit}: the largest {key} is larger")
+    return Feedback(exercise, False, f"not certified even at {lo:.4g}{unit}: the largest {key} is smaller")

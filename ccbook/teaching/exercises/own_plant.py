@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.custom import from_matrices
-from ccbook.errors import InfeasibleDesign
+from ccbook.studies.feasibility import certified_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in
 
-__all__ = ["MOTOR", "SETTINGS", "motor", "certifies", "smallest_u_max"]
+__all__ = ["MOTOR", "SETTINGS", "motor", "smallest_u_max"]
 
 MOTOR = {
     "A": np.array([[0.0, 1.0], [0.0, -2.0]]),
@@ -46,23 +46,6 @@ def motor(method: str, **overrides: Any):
     return from_matrices(method, **{**MOTOR, **SETTINGS[method][0], **overrides})
 
 
-def certifies(case, params: Mapping[str, Any], *, retries: int = 2) -> bool:
-    """Whether the design of ``case`` at ``params`` is certified (no design: False).
-
-    An inaccurate solver status is not taken as "no design" at once: the floats are nudged by a relative
-    1e-9 and solved again (at most ``retries`` times), as :func:`.feedback.exists` does.
-    """
-    values = dict(params)
-    for attempt in range(retries + 1):
-        try:
-            return bool(case.design(values).certified)
-        except InfeasibleDesign as exc:
-            if "inaccurate" not in str(getattr(exc, "status", "")) or attempt == retries:
-                return False
-            values = {k: (v * (1 + 1e-9) if isinstance(v, float) else v) for k, v in values.items()}
-    return False
-
-
 def smallest_u_max(method: str, value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     """The smallest u_max (to 1 %) for which the ``method`` design of the motor is certified.
 
@@ -77,8 +60,8 @@ def smallest_u_max(method: str, value, *, params: Mapping[str, Any] | None = Non
         return number
     case = motor(method)
     base = case.parse(dict(params or {}))
-    above = certifies(case, {**base, "u_max": 1.01 * number})
-    below = certifies(case, {**base, "u_max": 0.99 * number})
+    above = certified_at(case, {**base, "u_max": 1.01 * number}, retries=2)
+    below = certified_at(case, {**base, "u_max": 0.99 * number}, retries=2)
     if above and not below:
         return Feedback(exercise, True, f"certified at 1.01·{number:.4g} V and not at 0.99·{number:.4g} V")
     if not above:

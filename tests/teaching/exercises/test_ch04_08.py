@@ -7,9 +7,8 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.sim.unicycle import Lemniscate
+from ccbook.studies.feasibility import certified_at, largest, smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, ch04, ch05, ch06, ch07, ch08
-from ccbook.teaching.exercises._threshold import certified
-from ccbook.teaching.exercises.feedback import exists
 
 OUT_OF_RANGE = [
     (ch04.smallest_h, 0.7),
@@ -43,19 +42,18 @@ def test_unanswered_and_out_of_range(check, bad):
 def test_chapter4_smallest_h_is_a_threshold_on_the_grid():
     case = get_case("ip-example")
     base = case.parse({"form": "dissipation"})
-    lo, hi = 150, 200
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        lo, hi = (lo, mid) if exists(case, {**base, "h": mid * 1e-3}) else (mid, hi)
-    assert ch04.smallest_h(hi * 1e-3)
+
+    def exists(h):
+        return certified_at(case, {**base, "h": h}, need="feasible", retries=2)
+
+    h = smallest(case, base, "h", 0.150, 0.200, step=1e-3, need="feasible", retries=2)
+    hi = round(h * 1e3)
+    assert h == hi * 1e-3 and exists(h) and not exists((hi - 1) * 1e-3)
+    assert ch04.smallest_h(h)
     # Lemma 6's feasibility is not monotone in h: take a larger h whose lower neighbour also has a design
-    above = next(
-        k
-        for k in range(hi + 2, hi + 60)
-        if exists(case, {**base, "h": k * 1e-3}) and exists(case, {**base, "h": (k - 1) * 1e-3})
-    )
+    above = next(k for k in range(hi + 2, hi + 60) if exists(k * 1e-3) and exists((k - 1) * 1e-3))
     assert "smaller" in ch04.smallest_h(above * 1e-3).message
-    gap = next((k for k in range(hi + 1, hi + 60) if not exists(case, {**base, "h": k * 1e-3})), None)
+    gap = next((k for k in range(hi + 1, hi + 60) if not exists(k * 1e-3)), None)
     if gap is not None:
         assert "no design" in ch04.smallest_h(gap * 1e-3).message
     assert "multiple" in ch04.smallest_h(hi * 1e-3 + 5e-4).message
@@ -109,12 +107,9 @@ def test_chapter5_boundary_and_decay():
 def test_chapter6_thresholds_and_the_fast_robot():
     case = get_case("omr")
     base = case.parse({})
-    lo, hi = 0.04, 0.07
-    assert certified(case, base, delta_I=lo) and not certified(case, base, delta_I=hi)
-    for _ in range(7):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if certified(case, base, delta_I=mid) else (lo, mid)
-    assert ch06.largest_delta(lo)
+    delta = largest(case, base, "delta_I", 0.04, 0.07, tol=0.03 / 2**7)
+    assert 0.04 < delta < 0.07
+    assert ch06.largest_delta(delta)
     assert "larger" in ch06.largest_delta(0.03).message
     assert ch06.fast_robot((4.0, 30.0))
     assert "coriolis_bound" in ch06.fast_robot((3.0, 60.0)).message
@@ -128,11 +123,8 @@ def test_chapter6_rise_time_and_its_typical_mistakes():
 
 def test_chapter7_checkers():
     case = get_case("umr-lemniscate")
-    lo, hi = 0.3, 0.4
-    for _ in range(4):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if certified(case, case.parse({}), u0_share=(mid, mid)) else (lo, mid)
-    assert ch07.largest_share(lo) and "smaller" in ch07.largest_share(0.5).message
+    share = largest(case, {}, "u0_share", 0.3, 0.4, tol=0.1 / 2**4, as_value=lambda s: (s, s))
+    assert ch07.largest_share(share) and "smaller" in ch07.largest_share(0.5).message
     ref = np.array([1.0, 0.0, math.pi / 2])
     assert "reference" in ch07.certified_start(ref).message
     assert ch07.certified_start((1.0, -0.001, math.pi / 2 - 0.005))

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
+from ccbook.studies.feasibility import smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, Feedback, ch02, ch03
 
 
@@ -27,14 +28,7 @@ def test_unanswered_and_out_of_range(check):
 
 def test_chapter2_thresholds_and_counterexamples():
     demo = get_case("saturation-demo")
-    lo, hi = 0.05, 3.0
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        try:
-            demo.design(demo.parse({"u_max": mid}))
-            hi = mid
-        except Exception:
-            lo = mid
+    hi = smallest(demo, {}, "u_max", 0.05, 3.0, tol=2.95 / 2**20, need="feasible")
     assert ch02.smallest_u_max(hi)
     assert not ch02.smallest_u_max(1.2 * hi) and "smaller" in ch02.smallest_u_max(1.2 * hi).message
     assert not ch02.smallest_u_max(0.8 * hi) and "larger" in ch02.smallest_u_max(0.8 * hi).message

@@ -4,22 +4,13 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
+from ccbook.studies.feasibility import smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, own_plant
 
 
-def threshold(method, lo=0.05, hi=6.0, steps=10):
-    """Bisection (in the ratio) for the smallest certified u_max in [lo, hi]."""
-    case = own_plant.motor(method)
-    base = case.parse()
-    assert own_plant.certifies(case, {**base, "u_max": hi})
-    assert not own_plant.certifies(case, {**base, "u_max": lo})
-    for _ in range(steps):
-        mid = float(np.sqrt(lo * hi))
-        if own_plant.certifies(case, {**base, "u_max": mid}):
-            hi = mid
-        else:
-            lo = mid
-    return hi
+def threshold(method, lo=0.05, hi=6.0):
+    """The smallest certified u_max in [lo, hi], to 1e-3 (bisection)."""
+    return smallest(own_plant.motor(method), {}, "u_max", lo, hi, tol=1e-3, retries=2)
 
 
 @pytest.mark.parametrize("method", sorted(own_plant.SETTINGS))
