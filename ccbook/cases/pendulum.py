@@ -26,7 +26,7 @@ import numpy as np
 from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
-from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.law import IsmController, design_law
 from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
@@ -121,9 +121,6 @@ class PendulumCase(PendulumViews, Case):
     }
 
     start = "z0"
-
-    def __init__(self):
-        self._maps: dict[tuple, Any] = {}
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """The reference and z(0) must respect the constraints."""
@@ -234,26 +231,3 @@ class PendulumCase(PendulumViews, Case):
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of the falsification harness (:func:`ccbook.cases.batch_models.pendulum_model`)."""
         return batch_models.pendulum_model(self, params, design)
-
-    def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
-        """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).
-
-        Memoized on this instance for the other parameters, so moving u_max or w̄ costs nothing.
-        """
-        key = tuple(
-            (k, v)
-            for k, v in sorted(params.items())
-            if k not in ("u_max", "w_bar", "controller", "w_amp", "w_bias", "tau")
-        )
-        key += (tuple(u_values), tuple(w_values))
-        if key not in self._maps:
-            grid = np.zeros((len(w_values), len(u_values)), bool)
-            for i, w in enumerate(w_values):
-                for j, u in enumerate(u_values):
-                    try:
-                        self.design(dict(params, u_max=u, w_bar=w))
-                        grid[i, j] = True
-                    except InfeasibleDesign:
-                        grid[i, j] = False
-            self._maps[key] = grid
-        return self._maps[key]
