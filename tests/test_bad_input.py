@@ -150,7 +150,7 @@ def test_param_reads_text_strictly_and_counts_vector_entries():
 
 
 def test_bisection_and_steps_are_bounded_before_work_starts():
-    from ccbook.methods.sampled.krasovskii import largest_feasible
+    from ccbook.methods.sampled.algorithm52 import largest_feasible
     from ccbook.sim.engine import simulate
 
     calls = []

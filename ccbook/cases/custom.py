@@ -26,11 +26,11 @@ import numpy as np
 
 from ccbook.cases.base import Case
 from ccbook.cases.custom_cases import CustomIsm, CustomSampled, CustomSaturation, Vertex, case_params
-from ccbook.cases.et_chain import ChainPlant
 from ccbook.cases.et_example import EtExample
 from ccbook.cases.pendulum import PendulumCase
 from ccbook.cases.saturation_demo import SaturationDemo
 from ccbook.errors import InvalidInput
+from ccbook.methods.sampled.box_data import ChainPlant
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_square, as_vector
 

@@ -21,11 +21,12 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import batch_models, et_chain
+from ccbook.cases import batch_models
 from ccbook.cases.base import Case, Param
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.methods.sampled import box_data
 from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Sinusoid, WorstCase
@@ -124,7 +125,7 @@ class EtExample(Case):
         "resolve_over_solver": 1.5,
     }
     #: the plant data of the chain (:func:`ccbook.cases.custom.from_matrices` sets others on an instance)
-    chain_plant = et_chain.SECTION54
+    chain_plant = box_data.SECTION54
 
     def validate(self, params: Mapping[str, Any]) -> None:
         """x0 strictly inside the box; h_max above h_min."""
@@ -137,9 +138,9 @@ class EtExample(Case):
         """The state constraints (65) as a polytope."""
         return Polytope.box(params["x_bar"])
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
-        """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
-        return et_chain.compile_lemmas(form, params["x_bar"], params["input_bound"], self.chain_plant)
+    def build_problem(self, params: Mapping[str, Any], form: str):
+        """Theorem 3's chain of a form and state box, compiled (:mod:`ccbook.methods.sampled.box_data`)."""
+        return box_data.box_problem(self.chain_plant, form, params["x_bar"], params["input_bound"])
 
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
         """The state box and whether Lemma 7 imposes |Kx| ≤ u_max on ℰ(R)."""
@@ -151,7 +152,8 @@ class EtExample(Case):
 
     def _chain(self, problem, params, form, solver, fresh=False) -> dict:
         valid = None if form == "valid" else self.problem(params, "valid", fresh)
-        return et_chain.chain(problem, params, form, solver=solver, valid_objects=valid)
+        data = box_data.box_data(self.chain_plant, params, form, valid=valid)
+        return problem.chain(data, params, solver=solver)
 
     def chain(
         self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
@@ -245,12 +247,10 @@ class EtExample(Case):
         l7_times, l9_times = [], []
         for i in range(runs):
             s, c = settings[i % len(settings)], chains[i % len(chains)]
-            box = s["lpv_scale"] * np.asarray(s["x_bar"])
-            verts = c["model"].vertex_systems()
             start = perf_counter()
-            et_chain.lemma7_at(obj["lemma7"], verts, s, box)
+            obj.lemma7_at(c["data"], s)
             l7_times.append(1e3 * (perf_counter() - start))
             start = perf_counter()
-            et_chain.lemma9_at(obj["lemma9"], c["model_P"].vertex_systems(), c["lemma7"].matrices["X2"], s)
+            obj.lemma9_at(c["model_P"].vertex_systems(), c["lemma7"].matrices["X2"], c["data"], s)
             l9_times.append(1e3 * (perf_counter() - start))
         return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}

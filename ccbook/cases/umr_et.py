@@ -1,9 +1,10 @@
 """Case ``umr-et`` (chapter 8, section 8.4): unicycle tracking under communication constraints.
 
 The chapter-5 chain (Lemma 7 → Lemma 8 → Lemma 9 by Algorithm 5.2, the threshold ε, the exact check of h̄)
-is applied to the error dynamics (119) (:mod:`ccbook.cases.umr_et_chain`); the switched law (68)/(120)
-sends τ on the channel, event-triggered by (73) outside ℰ(P) and every h̄ inside, never faster than h_min,
-and the robot turns τ into wheel commands on board (:class:`ccbook.sim.error_feedback.ErrorFeedback`).
+is applied to the error dynamics (119) (:mod:`ccbook.methods.sampled.tracking_data`); the switched law
+(68)/(120) sends τ on the channel, event-triggered by (73) outside ℰ(P) and every h̄ inside, never faster
+than h_min, and the robot turns τ into wheel commands on board
+(:class:`ccbook.sim.error_feedback.ErrorFeedback`).
 
 The defaults are the *nearest certified setting* (see notebook 08): with the thesis's d_max = 0.03 and its
 start (e(0) = (π/2, 0.5, 1.4), ‖(e2, e3)‖ = 1.49 m while the lemniscate leaves 0.5 m to the walls) no
@@ -17,12 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases import umr_et_chain as ch
 from ccbook.cases.base import Case, Param
 from ccbook.cases.umr_et_runs import Slips, tracking_table
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.methods.sampled import tracking_data as td
 from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
@@ -89,7 +90,7 @@ class UmrEt(Case):
         if params["dt"] > params["h_min"] * (1 + 1e-9):
             raise InvalidInput("dt", params["dt"], f"must not exceed h_min = {params['h_min']:g}")
         try:
-            ch.setting(params, "valid")
+            self.derived(params)
         except InvalidInput as exc:  # name the case's parameters, not the derived quantity
             keys = {"workspace": "x_max/y_max", "v_d_range": "omega0"}.get(exc.argument)
             if keys is None:
@@ -106,43 +107,48 @@ class UmrEt(Case):
 
     def problem_key(self, params: Mapping[str, Any]) -> tuple:
         """D (ω_max, v_max), the workspace faces (radius r) and the input-bound LMI are compiled in."""
-        s = ch.setting(params, "valid")
+        s = self.derived(params)
         ib = bool(params["input_bound"])
-        return (ib, params["hold_scale"], params["omega_max"], params["v_max"], round(s["radius"], 12))
+        return (ib, params["hold_scale"], params["omega_max"], params["v_max"], round(s.radius, 12))
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
-        """The compiled Lemma 7, 8 and 9 problems (:func:`ccbook.cases.umr_et_chain.compile_lemmas`)."""
-        s = ch.setting(params, form)
-        ib = bool(params["input_bound"]) and form == "valid"
-        return ch.compile_lemmas(
-            form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=params["hold_scale"]
-        )
+    def derived(self, params: Mapping[str, Any]) -> td.TrackingSetting:
+        """Reference bounds → LPV vertices, D, τ limits, faces: computed once per setting, passed down."""
+        return self.__dict__.setdefault("_derived", td.SettingCache())(params)
+
+    def build_problem(self, params: Mapping[str, Any], form: str):
+        """Theorem 3's chain, compiled (:func:`ccbook.methods.sampled.tracking_data.tracking_problem`)."""
+        return td.tracking_problem(self.derived(params), params, form)
 
     def solve_problem(self, problem, params, *, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
-        return ch.chain(problem, params, form, solver)["design"]
+        return self._chain(problem, params, form, solver)["design"]
+
+    def _chain(self, problem, params, form, solver, start=None) -> dict:
+        data = td.tracking_data(self.derived(params), params, form)
+        return problem.chain(data, params, solver=solver, start=start)
 
     def chain(self, params, form=None, solver="CLARABEL", fresh=False, start=None) -> dict:
-        """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name.
+        """The whole chain (:meth:`ccbook.methods.sampled.theorem3.Theorem3Problem.chain`): every piece.
 
         ``start``: a previous h̄ for Lemma 9's grid search (``None``, the default: cold, as the CLI).
         """
         form = self.resolve_form(params, form)
-        return ch.chain(self.problem(params, form, fresh), params, form, solver, start=start)
+        return self._chain(self.problem(params, form, fresh), params, form, solver, start)
 
     def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
         """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
         form = self.resolve_form(params)
         result = self.chain(params, form)
-        return ch.lemma8_bound(self.problem(params, form), result, params, h_hi=h_hi, tol=tol)
+        problem = self.problem(params, form)
+        return problem.largest_hold(result["data"], result["design"], params, h_hi=h_hi, tol=tol)
 
     def error_polytope(self, params: Mapping[str, Any], form: str = "valid") -> Polytope:
         """The constraints of the certificate on e (workspace polygon, or the faces of (102) as printed)."""
-        return ch.setting(params, form)["polytope"]
+        return self.derived(params).faces(form)
 
     def initial_error(self, params: Mapping[str, Any]) -> np.ndarray:
         """e(0) of (97) from ``pose0`` and the reference at t = 0, shape (3,)."""
-        return ch.setting(params, "valid")["e0"]
+        return self.derived(params).e0
 
     def falsify_model(self, params: Mapping[str, Any], design: Design):
         """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.umr_et_batch.umr_et_model`)."""
@@ -232,7 +238,7 @@ class UmrEt(Case):
         """The chain and the switched run from pose0; Lemma 9's search starts at the last h̄ shown.
 
         The panel's h̄ comes from the same grid rule as ``python -m ccbook design umr-et``
-        (:mod:`ccbook.methods.sampled.grid_search`) but searched from the h̄ this instance last computed
+        (:mod:`ccbook.methods.sampled.algorithm52`) but searched from the h̄ this instance last computed
         for the same compiled problems (``design.scalars["lemma9_start"]``), in about two solves: the
         same h̄ whenever the periods that pass form an interval, and certified by its own solve and the
         exact ``sampled_check`` in every case.

@@ -55,7 +55,7 @@ def test_default_is_certified_with_every_hypothesis_named(chain):
 
 
 def test_vertices_follow_the_bounds(chain, params):
-    model = chain["setting"]["model"]
+    model = chain["setting"].model
     b = Lemniscate(params["omega0"]).bounds(params["t_final"])
     rot = (1 + params["d_max"]) * params["omega_max"]
     verts = model.vertex_systems()
@@ -185,11 +185,11 @@ def test_saturated_hold_needs_the_channel(case, params):
 def test_the_panels_warm_search_gives_the_clis_certified_h_bar(case, params, chain):
     """Lemma 9 from the panel's last h̄ (explore_compute) and cold (design) agree; h̄ + tol fails."""
     cold = chain["design"]
-    lemma9 = case.problem(params, "valid")["lemma9"]
+    lemma9 = case.problem(params, "valid").lemma9
     base = lemma9.values(
         chain["model_P"].vertex_systems(), chain["lemma7"].matrices["X2"], params["kappa2"],
-        gamma3=params["gamma3"], epsilon=params["epsilon"], w_max=chain["setting"]["model"].w_max,
-        u_max=chain["setting"]["limits"],
+        gamma3=params["gamma3"], epsilon=params["epsilon"], w_max=chain["setting"].model.w_max,
+        u_max=chain["setting"].limits,
     )  # fmt: skip
     h_bar, h_fail = cold.scalars["h_bar"], cold.scalars["lemma9_h_fail"]
     assert np.isnan(cold.scalars["lemma9_start"]) and h_fail == pytest.approx(h_bar + params["tol"])

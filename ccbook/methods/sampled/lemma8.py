@@ -1,7 +1,14 @@
 """Lemma 8: whether the Lemma 7 loop with u = K x(t_k) held for at most h_min is ISS ((72) and (77)).
 
-The problem is compiled once (see :mod:`ccbook.methods.sampled.krasovskii` for the LMI and its
-derivation); e^{−2κ1 h_min}, h_min² and 2κ1 R are computed in numpy and fed in as Parameters.
+The LMI (72) (:func:`lemma8_lmis`; its derivation, Φ, in :mod:`ccbook.methods.sampled.krasovskii`) is
+compiled once; e^{−2κ1 h_min}, h_min² and 2κ1 R are computed in numpy and fed in as Parameters. Its
+search, :meth:`Lemma8Check.largest_hold`, is Algorithm 5.2's bracket search on (72).
+
+Notes
+-----
+(72) is homogeneous in (R, P2, P3, S1, R1, S12, γ2): ``scaled=True`` solves it at R/λ_max(R) and
+γ2/λ_max(R), which only conditions the numbers (a small ℰ(R), as the robot's, has a large R); (77) is
+judged with the true γ2.
 """
 
 from __future__ import annotations
@@ -10,13 +17,14 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.lmi.program import LmiProgram
+from ccbook.lmi.program import Lmi, LmiProgram, block, he
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.krasovskii import OPTIONS, lemma8_lmis, margin_test
+from ccbook.methods.sampled.algorithm52 import largest_feasible
+from ccbook.methods.sampled.krasovskii import OPTIONS, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.validation import as_matrix, as_positive
 
-__all__ = ["Lemma8Check", "as_vertices"]
+__all__ = ["Lemma8Check", "as_vertices", "lemma8_lmis"]
 
 
 def as_vertices(vertices, count: int, n: int) -> np.ndarray:
@@ -25,6 +33,61 @@ def as_vertices(vertices, count: int, n: int) -> np.ndarray:
     if mats.shape != (count, n, n) or not np.all(np.isfinite(mats)):
         raise InvalidInput("vertices", vertices, f"must have shape ({count}, {n}, {n})")
     return mats
+
+
+def _zeros(r: int, c: int) -> np.ndarray:
+    return np.zeros((r, c))
+
+
+def lemma8_lmis(B, D, count: int, *, form: str) -> list[Lmi]:
+    """The LMIs of Lemma 8 ((72) as printed, or the derivation above) for K and R given.
+
+    Names used: variables P2, P3, S1, R1, S12; parameters A{j} (j < count), R, kR = 2κ1 R, BK, E, h2, gamma.
+    """
+    n, q = D.shape
+
+    def valid(j):
+        def build(v):
+            A, P2, P3, R1, S12, E = v[f"A{j}"], v["P2"], v["P3"], v["R1"], v["S12"], v["E"]
+            return block(
+                [
+                    [v["kR"] + v["S1"] - E * R1 + he(P2.T @ A), v["R"] - P2.T + A.T @ P3,
+                     E * (R1 - S12) + P2.T @ v["BK"], E * S12, P2.T @ D],
+                    [None, -he(P3) + v["h2"] * R1, P3.T @ v["BK"], _zeros(n, n), P3.T @ D],
+                    [None, None, -E * (2 * R1 - he(S12)), E * (R1 - S12), _zeros(n, q)],
+                    [None, None, None, -E * (v["S1"] + R1), _zeros(n, q)],
+                    [None, None, None, None, -v["gamma"] * np.eye(q)],
+                ]
+            )  # fmt: skip
+
+        return build
+
+    def printed(j):
+        def build(v):
+            A, P2, P3, R1, E = v[f"A{j}"], v["P2"], v["P3"], v["R1"], v["E"]
+            return block(
+                [
+                    [he(P2 @ A) + v["S1"] + 2 * E * R1, v["R"] - P2.T + P3 @ A,
+                     E * R1 + P2.T @ v["BK"], P2.T @ D],
+                    [None, -2 * P3.T + v["h2"] * R1, P3.T @ v["BK"], P3.T @ D],
+                    [None, None, -E * (R1 + v["S1"]), _zeros(n, q)],
+                    [None, None, None, -v["gamma"] * np.eye(q)],
+                ]
+            )  # fmt: skip
+
+        return build
+
+    tag = "" if count == 1 else "[{}]"
+    if form == "thesis":
+        lmis = [Lmi("(72)" + tag.format(j), printed(j), strict=True) for j in range(count)]
+        lmis += [Lmi(f"{k} ≻ 0", lambda v, k=k: v[k], positive=True) for k in ("P2", "P3", "R1", "S1")]
+        return lmis
+    lmis = [Lmi("(72)" + tag.format(j), valid(j), strict=True) for j in range(count)]
+    lmis += [
+        Lmi("S1 ≻ 0", lambda v: v["S1"], positive=True),
+        Lmi("[R1, S12; ⋆, R1] ⪰ 0", lambda v: block([[v["R1"], v["S12"]], [None, v["R1"]]]), positive=True),
+    ]
+    return lmis
 
 
 class Lemma8Check:
@@ -70,8 +133,13 @@ class Lemma8Check:
         lmis = lemma8_lmis(self.B, self.D, self.count, form=form)
         self.program = LmiProgram(self.name, var, par, lmis=lmis, maximize_margin=True, options=OPTIONS)
 
-    def solve(self, vertices, K, R, *, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL") -> Design:
+    def solve(
+        self, vertices, K, R, *, h_min, kappa1, gamma2, w_max, solver: str = "CLARABEL", scaled: bool = False
+    ) -> Design:
         """Check (72) and (77) for a Lemma 7 design.
+
+        ``scaled`` solves (72) at R/λ_max(R), γ2/λ_max(R) (module notes; ``params`` then records
+        ``scale``).
 
         Returns
         -------
@@ -86,12 +154,13 @@ class Lemma8Check:
         R = as_matrix("R", R, (n, n))
         h_min, kappa1 = as_positive("h_min", h_min), as_positive("kappa1", kappa1)
         gamma2, w_max = as_positive("gamma2", gamma2), as_positive("w_max", w_max)
+        scale = _scale(R) if scaled else 1.0
         values = {f"A{j}": mats[j] for j in range(self.count)}
+        R = R / scale
         R = 0.5 * (R + R.T)
-        values.update(
-            R=R, kR=2 * kappa1 * R, BK=self.B @ K, E=np.exp(-2 * kappa1 * h_min), h2=h_min**2, gamma=gamma2
-        )
-        params = {"h_min": h_min, "kappa1": kappa1, "gamma2": gamma2}
+        BK, E = self.B @ K, np.exp(-2 * kappa1 * h_min)
+        values.update(R=R, kR=2 * kappa1 * R, BK=BK, E=E, h2=h_min**2, gamma=gamma2 / scale)
+        params = {"h_min": h_min, "kappa1": kappa1, "gamma2": gamma2} | ({"scale": scale} if scaled else {})
         t, sol = margin_test(self.program, values, solver)
         found = sol is not None
         margins = dict(sol.margins) if found else {}
@@ -113,3 +182,34 @@ class Lemma8Check:
             checks=checks,
             params=params,
         )
+
+    def largest_hold(
+        self, vertices, K, R, *, h_lo, h_hi, kappa1, gamma2, w_max, tol, scaled=False, solver="CLARABEL"
+    ) -> tuple[float, int]:
+        """The largest hold h ∈ [h_lo, h_hi] for which (72) holds with K and R: ``(h, solves)``.
+
+        Algorithm 5.2's bracket search (:func:`ccbook.methods.sampled.algorithm52.largest_feasible`) on
+        (72); a hold h_min is covered by Lemma 8 exactly when h_min ≤ this bound.
+
+        Raises
+        ------
+        InfeasibleDesign
+            Naming Lemma 8 when (72) fails already at ``h_lo``.
+        """
+
+        def test(h):
+            out = self.solve(
+                vertices, K, R, h_min=h, kappa1=kappa1, gamma2=gamma2, w_max=w_max, scaled=scaled
+            )
+            return out.scalars["t"], (out if out.checks["(72)"].passed else None)
+
+        h, _, tests = largest_feasible(test, h_lo, h_hi, tol=tol, name=self.name)
+        return h, tests
+
+
+def _scale(R: np.ndarray) -> float:
+    """λ_max(R), the scale of ``scaled=True`` (module notes); ``InvalidInput`` unless R ≻ 0."""
+    w = np.linalg.eigvalsh(R)
+    if not w[0] > 0:
+        raise InvalidInput("R", R, "must be positive definite")
+    return float(w[-1])

@@ -1,15 +1,22 @@
-"""Algorithm 5.2 on a fixed grid of periods, from a cold bracket or warm from a previous h̄.
+"""Algorithm 5.2: the largest sampling period h in [h_min, h_max] whose LMIs pass, by two searches.
 
-The candidates are h_k = lo + k·step, k = 0 … N, N = ⌊(hi − lo)/step⌋, fixed by (lo, hi, step) alone. The
-search returns an index k whose h_k passes while h_{k+1} fails (or k = N): a certified h̄ within one
-``step`` of the boundary of the feasible periods. Where it starts changes only how many solves it needs,
-not the rule: when the periods that pass form an interval [lo, h*] (the usual case) every start, cold
-or warm, returns the same h̄, the largest grid point ≤ h*. If the feasible set has holes, different
+Both take ``test(h) -> (t, found)``: the margin t of the LMIs at h and a solution, ``found`` ``None`` when
+h fails (:func:`ccbook.methods.sampled.krasovskii.margin_test`). Lemma 9 (the period h̄) uses either;
+Lemma 8's largest hold uses the first.
+
+:func:`largest_feasible` cuts the bracket [h_min, h_max] (the printed algorithm with its branches the
+right way round) until it is shorter than ``tol``; it returns the last h that passed.
+
+:func:`grid_boundary` searches the fixed grid h_k = lo + k·step, k = 0 … N, N = ⌊(hi − lo)/step⌋, fixed by
+(lo, hi, step) alone. It returns an index k whose h_k passes while h_{k+1} fails (or k = N): a certified h̄
+within one ``step`` of the boundary of the feasible periods. Where it starts changes only how many solves
+it needs, not the rule: when the periods that pass form an interval [lo, h*] (the usual case) every start,
+cold or warm, returns the same h̄, the largest grid point ≤ h*. If the feasible set has holes, different
 starts may stop at different pass/fail pairs; each answer is still certified by its own solve.
 
 Notes
 -----
-Cold (``start=None``): test h_0 (it must pass) and h_N, then cut the bracket [pass, fail] where the
+Grid, cold (``start=None``): test h_0 (it must pass) and h_N, then cut the bracket [pass, fail] where the
 line through the two margins crosses zero (false position on the indices, with Illinois halving and a
 midpoint cut after any cut that does not halve the bracket). Warm: test the grid point nearest
 ``start`` and its upper neighbour, and if the pair is not a pass/fail pair, double the stride up (or
@@ -27,7 +34,75 @@ import numpy as np
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.limits import bisection_budget
 
-__all__ = ["grid_boundary"]
+__all__ = ["largest_feasible", "grid_boundary"]
+
+
+def largest_feasible(
+    test: Callable[[float], tuple], lo: float, hi: float, *, tol: float, split: str = "margin", name="Lemma 9"
+):
+    """Algorithm 5.2 with its branches the right way round: the largest h in [lo, hi] that passes.
+
+    Parameters
+    ----------
+    test : callable
+        ``test(h) -> (t, found)``: the margin t and a solution, ``found`` is ``None`` when h fails.
+    lo, hi : float
+        h_min (must pass) and the search limit h_max.
+    tol : float
+        Stop when the bracket [passed, failed] is shorter than ``tol``. (The printed loop test
+        ``h_b > 2εh_min`` never ends, since h_b ≥ h_min.)
+    split : {"margin", "midpoint"}
+        The midpoint (bisection) or where the line through the margins at the ends crosses zero
+        (false position with Illinois halving, tol/2 inside the bracket, and, after the midpoint's
+        count of cuts, a midpoint cut after any that does not halve it); "margin" needs fewer solves.
+    name : str
+        The lemma whose LMIs ``test`` solves, named by the error.
+
+    Returns
+    -------
+    (h, found, tests)
+        h is the last h that passed (never an untested midpoint); ``tests`` counts the solves.
+
+    Raises
+    ------
+    InfeasibleDesign
+        When the LMIs fail already at ``lo``.
+    InvalidInput
+        Before any solve, if ``tol`` needs more than ``MAX_BISECTION`` halvings (at most 3× as many tests).
+    """
+    if split not in ("margin", "midpoint"):
+        raise InvalidInput("split", split, "must be 'margin' or 'midpoint'")
+    halvings = bisection_budget(lo, hi, tol)
+    t_lo, best = test(lo)
+    tests = 1
+    if best is None:
+        raise InfeasibleDesign(name, f"the LMIs fail already at h = h_min = {lo:g} (margin t = {t_lo:.3g})")
+    t_hi, side = np.nan, 0
+    if split == "margin":
+        t_hi, found = test(hi)
+        tests += 1
+        if found is not None:
+            return hi, found, tests
+    halve_next = False
+    for k in range(3 * halvings):
+        if hi - lo <= tol:
+            break
+        h, width = 0.5 * (lo + hi), hi - lo
+        if split == "margin" and not halve_next and np.isfinite(t_hi) and t_lo > t_hi:
+            h = lo + (hi - lo) * t_lo / (t_lo - t_hi)
+            h = min(max(h, lo + 0.5 * tol), hi - 0.5 * tol)
+        t, found = test(h)
+        tests += 1
+        if found is None:
+            hi, t_hi = h, t
+            t_lo = 0.5 * t_lo if side < 0 else t_lo
+            side = -1
+        else:
+            lo, t_lo, best = h, t, found
+            t_hi = 0.5 * t_hi if side > 0 else t_hi
+            side = 1
+        halve_next = k >= halvings and not halve_next and hi - lo > 0.5 * width
+    return lo, best, tests
 
 
 def grid_boundary(

@@ -1,10 +1,10 @@
-"""Algorithm 5.2 on a fixed grid (ccbook.methods.sampled.grid_search): cold and warm starts agree."""
+"""Algorithm 5.2 (ccbook.methods.sampled.algorithm52): the bracket search, the grid cold and warm."""
 
 import numpy as np
 import pytest
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.grid_search import grid_boundary
+from ccbook.methods.sampled.algorithm52 import grid_boundary, largest_feasible
 
 
 def _threshold(limit, calls):
@@ -62,3 +62,24 @@ def test_failures_down_to_h_min_and_bad_starts_are_reported():
         grid_boundary(_threshold(0.1, []), 0.01, 0.3, step=0.01, start=float("nan"))
     with pytest.raises(InvalidInput, match="tol"):
         grid_boundary(_threshold(0.1, []), 0.01, 0.3, step=0.0)
+
+
+def test_search_returns_a_tested_point_and_both_splits_agree():
+    seen = []
+
+    def test(h):
+        seen.append(h)
+        t = 0.3 - h
+        return t, (h if t > 0 else None)
+
+    for split in ("margin", "midpoint"):
+        seen.clear()
+        h, found, tests = largest_feasible(test, 0.1, 1.0, tol=1e-3, split=split)
+        assert h in seen and found == h and 0.3 - 1e-3 <= h < 0.3 and tests == len(seen)
+    with pytest.raises(InfeasibleDesign, match="h_min") as info:
+        largest_feasible(test, 0.5, 1.0, tol=1e-3)
+    assert info.value.case == "Lemma 9"
+    with pytest.raises(InfeasibleDesign, match="Lemma 8"):
+        largest_feasible(test, 0.5, 1.0, tol=1e-3, name="Lemma 8")
+    with pytest.raises(InvalidInput, match="split"):
+        largest_feasible(test, 0.1, 1.0, tol=1e-3, split="golden")

@@ -1,9 +1,9 @@
 """The certified sampling period of chapter 5: Lemma 9 with Algorithm 5.2 (h̄, K2 and ℰ(P_c)).
 
-Lemma 8 (the hold h_min) is :mod:`ccbook.methods.sampled.lemma8`, re-exported here. The problem is
-compiled once (see :mod:`ccbook.methods.sampled.krasovskii` for the LMIs and their
-derivation); the non-linear maps of the slider values (e^{−2κh}, h², εA_j, 2κR, 2κ2/(γ3 w_max²)) are
-computed in numpy and fed in as Parameters, so the bisection over h̄ only re-solves.
+The LMIs Ψ ⪯ 0 and (80) (:func:`lemma9_lmis`; their derivation in
+:mod:`ccbook.methods.sampled.krasovskii`) are compiled once; the non-linear maps of the slider values
+(e^{−2κh}, h², εA_j, 2κR, 2κ2/(γ3 w_max²)) are computed in numpy and fed in as Parameters, so the search
+over h̄ (Algorithm 5.2, :mod:`ccbook.methods.sampled.algorithm52`) only re-solves.
 """
 
 from __future__ import annotations
@@ -12,15 +12,80 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.lmi.program import LmiProgram
+from ccbook.lmi.program import Lmi, LmiProgram, block, he
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.sampled.grid_search import grid_boundary
-from ccbook.methods.sampled.krasovskii import OPTIONS, largest_feasible, lemma9_lmis, margin_test
+from ccbook.methods.sampled.algorithm52 import grid_boundary, largest_feasible
+from ccbook.methods.sampled.krasovskii import OPTIONS, margin_test
 from ccbook.methods.sampled.lemma7 import FORMS
-from ccbook.methods.sampled.lemma8 import Lemma8Check, as_vertices
+from ccbook.methods.sampled.lemma8 import as_vertices
 from ccbook.validation import as_bound, as_matrix, as_positive, as_spd
 
-__all__ = ["Lemma8Check", "Lemma9Design"]
+__all__ = ["Lemma9Design", "lemma9_lmis"]
+
+
+def lemma9_lmis(B, D, count: int, *, form: str, input_bound: bool = True) -> list[Lmi]:
+    """The LMIs of Lemma 9 and (80): the derivation above, or (79) as printed.
+
+    Names used: variables X (P2 of the thesis), Pb (P1), S, R1, S12, Y; parameters A{j}, eA{j} = εA_j,
+    E, h2, eps, k2 = 2κ2, gamma, c80, X2, u2 (and, for the thesis form, the printed c80).
+    """
+    n, p = B.shape
+    q = D.shape[1]
+    zn, zq = np.zeros((n, n)), np.zeros((n, q))
+
+    def valid(j):
+        def build(v):
+            A, X, Pb, R1, S12, E, Y = v[f"A{j}"], v["X"], v["Pb"], v["R1"], v["S12"], v["E"], v["Y"]
+            return block(
+                [
+                    [he(A @ X) + v["k2"] * Pb + v["S"] - E * R1, Pb - X + X.T @ v[f"eA{j}"].T,
+                     E * (R1 - S12) + B @ Y, E * S12, D],
+                    [None, -v["eps"] * he(X) + v["h2"] * R1, v["eps"] * (B @ Y), zn, v["eps"] * D],
+                    [None, None, -E * (2 * R1 - he(S12)), E * (R1 - S12), zq],
+                    [None, None, None, -E * (v["S"] + R1), zq],
+                    [None, None, None, None, -v["gamma"] * np.eye(q)],
+                ]
+            )  # fmt: skip
+
+        return build
+
+    def printed(j):
+        def build(v):
+            A, X, R1, E, Y = v[f"A{j}"], v["X"], v["R1"], v["E"], v["Y"]
+            return block(
+                [
+                    [he(A @ X) + v["k2"] * v["S"] - E * R1, v["Pb"] - X + v[f"eA{j}"] @ X, E * R1 + B @ Y, D],
+                    [None, -2 * v["eps"] * X + v["h2"] * R1, v["eps"] * (B @ Y), v["eps"] * D],
+                    [None, None, -E * (R1 + v["S"]), zq],
+                    [None, None, None, -v["gamma"] * np.eye(q)],
+                ]
+            )  # fmt: skip
+
+        return build
+
+    tag = "" if count == 1 else "[{}]"
+    schur80 = Lmi("(80)", lambda v: block([[v["c80"] * v["Pb"], v["X"].T], [None, v["X2"]]]), positive=True)
+    if form == "thesis":
+        lmis = [Lmi("(79)" + tag.format(j), printed(j), strict=True) for j in range(count)] + [schur80]
+        lmis += [Lmi(f"{k} ≻ 0", lambda v, k=k: v[k], positive=True) for k in ("X", "Pb", "R1", "S")]
+        return lmis
+    lmis = [Lmi("(79)" + tag.format(j), valid(j), strict=True) for j in range(count)]
+    lmis += [
+        schur80,
+        Lmi("P1 ≻ 0", lambda v: v["Pb"], positive=True),
+        Lmi("S ≻ 0", lambda v: v["S"], positive=True),
+        Lmi("[R1, S12; ⋆, R1] ⪰ 0", lambda v: block([[v["R1"], v["S12"]], [None, v["R1"]]]), positive=True),
+    ]
+    if input_bound:
+        lmis += [
+            Lmi(
+                f"input bound[{i}]",
+                lambda v, i=i: block([[he(v["X"]) - v["X2"], v["Y"][i : i + 1, :].T], [None, v["u2"][i]]]),
+                positive=True,
+            )
+            for i in range(p)
+        ]
+    return lmis
 
 
 class Lemma9Design:
@@ -37,9 +102,11 @@ class Lemma9Design:
     input_bound : bool
         Valid form: also require |K2 x| ≤ u_max on ℰ(P), where (78) is used without saturation.
 
-    Notes ----- The returned ``P1`` and ``P2`` are the design variables P̄ and X of
-    :mod:`ccbook.methods.sampled.krasovskii` (the thesis's names in (79)); in the valid form P2 is a general
-    (non-symmetric) invertible matrix.
+    Notes
+    -----
+    The returned ``P1`` and ``P2`` are the design variables P̄ and X of
+    :mod:`ccbook.methods.sampled.krasovskii` (the thesis's names in (79)); in the valid form P2 is a
+    general (non-symmetric) invertible matrix.
     """
 
     name = "Lemma 9"
@@ -138,7 +205,7 @@ class Lemma9Design:
         """Algorithm 5.2: bisect for the largest h̄ in [h_min, h_max] that passes, with its K2 and P_c.
 
         ``split`` "margin" or "midpoint" cut [h_min, h_max] as :func:`largest_feasible`; "grid" searches
-        the fixed grid h_min + k·tol (:func:`ccbook.methods.sampled.grid_search.grid_boundary`), cold
+        the fixed grid h_min + k·tol (:func:`ccbook.methods.sampled.algorithm52.grid_boundary`), cold
         or, with ``start`` (a previous h̄), warm: the same h̄ from any start when the feasible periods
         form an interval. Scalars: ``h_bar``, ``t`` (its margin), ``tests`` (solves), ``h_fail`` (the
         tested period just above h̄ that fails; grid only, else ``nan``) and ``start`` (``nan``: cold).
@@ -182,23 +249,14 @@ class Lemma9Design:
                 status="infeasible",
             ) from None
         search = np.array(sorted(margins_t.items()))
+        t = float(search[search[:, 0] == h_bar, 1][0])
+        start = float("nan") if start is None else float(start)
+        scalars = {"h_bar": h_bar, "t": t, "tests": tests, "h_fail": h_fail, "start": start}
         return self._design(
-            sol,
-            search,
-            h_bar,
-            tests=tests,
-            extra={"h_fail": h_fail, "start": float("nan") if start is None else float(start)},
-            base=base,
-            w_max=w_max,
-            u_max=u_max,
-            spent=sum(spent),
-            params=params,
-            solver=solver,
+            sol, search, scalars, base=base, u_max=u_max, spent=sum(spent), params=params, solver=solver
         )
 
-    def _design(
-        self, sol, search, h_bar, *, tests, extra, base, w_max, u_max, spent, params, solver
-    ) -> Design:
+    def _design(self, sol, search, scalars, *, base, u_max, spent, params, solver) -> Design:
         v = sol.values
         X, Pb = v["X"], 0.5 * (v["Pb"] + v["Pb"].T)
         Xi = np.linalg.inv(X)
@@ -218,13 +276,12 @@ class Lemma9Design:
                 worst,
                 "max_i |K2_i x| / u_max,i over ℰ(P) ≤ 1: û is never saturated where it is used",
             )
-        t = float(search[search[:, 0] == h_bar, 1][0])
         matrices = {"K2": K2, "P1": Pb, "P2": X, "R1": v["R1"], "S": v["S"], "P_c": Pc, "search": search}
         return Design(
             name=self.name,
             form=self.form,
             matrices=matrices,
-            scalars={"h_bar": h_bar, "t": t, "tests": tests, **extra},
+            scalars=scalars,
             solver=solver,
             status=sol.status,
             solve_time=spent,
