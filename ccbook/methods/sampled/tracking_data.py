@@ -122,19 +122,19 @@ class SettingCache:
     """:func:`tracking_setting` of the last values of :data:`SETTING_KEYS` asked for, computed once for them.
 
     A slider move asks for it when the parameters are checked, for the compiled problem's key and for the
-    chain; it is computed on the first of these.
+    chain; it is computed on the first of these. The key and its setting are kept as one pair (one
+    assignment), so a thread never reads the setting of another key.
     """
 
     def __init__(self):
-        self._key: tuple | None = None
-        self._setting: TrackingSetting | None = None
+        self._last: tuple[tuple, TrackingSetting] | None = None
 
     def __call__(self, setting: Mapping[str, Any]) -> TrackingSetting:
         """The derived setting of ``setting`` (raises as :func:`tracking_setting`)."""
-        key = tuple(setting[k] for k in SETTING_KEYS)
-        if self._setting is None or key != self._key:
-            self._setting, self._key = tracking_setting(setting), key
-        return self._setting
+        key, last = tuple(setting[k] for k in SETTING_KEYS), self._last
+        if last is None or last[0] != key:
+            last = self._last = (key, tracking_setting(setting))
+        return last[1]
 
 
 def tracking_problem(s: TrackingSetting, setting: Mapping[str, Any], form: str) -> Theorem3Problem:
