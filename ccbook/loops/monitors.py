@@ -12,21 +12,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ccbook.sim.controllers import quadratic
 from ccbook.sim.kernels import kernel
 
 __all__ = ["EllipsoidMonitor", "ellipsoid_monitor"]
-
-
-@kernel
-def quadratic(R, x):
-    """xᵀ R x for x (n,), R (n, n) (R may cover only the first rows of a longer x)."""
-    acc = 0.0
-    for i in range(R.shape[0]):
-        row = 0.0
-        for j in range(R.shape[1]):
-            row += R[i, j] * x[j]
-        acc += x[i] * row
-    return acc
 
 
 @kernel

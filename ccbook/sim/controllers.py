@@ -25,7 +25,17 @@ from typing import NamedTuple
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.sim.kernels import KernelLaw, compiled, kernel, part, reset, step
+from ccbook.sim.kernels import (
+    KernelLaw,
+    KernelTrigger,
+    compiled,
+    fires,
+    kernel,
+    part,
+    reset,
+    step,
+    trigger_part,
+)
 from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
@@ -37,7 +47,10 @@ __all__ = [
     "EventTriggered",
     "LinearLaw",
     "HoldLaw",
+    "EventLaw",
     "clip",
+    "quadratic",
+    "row_dot",
     "next_instant",
 ]
 
@@ -63,6 +76,24 @@ def _limits(u_max, p: int) -> tuple[float, ...]:
 def clip(v, m):
     """σ of (9) on one channel: v clipped to [−m, m] (m = ∞: unclipped)."""
     return min(max(v, -m), m)
+
+
+@kernel
+def row_dot(M, i, x):
+    """(M x)_i for M (m, n) and x (n,) (x may be longer: its first n entries)."""
+    acc = 0.0
+    for j in range(M.shape[1]):
+        acc += M[i, j] * x[j]
+    return acc
+
+
+@kernel
+def quadratic(R, x):
+    """xᵀ R x for x (n,), R (n, n) (R may cover only the first rows of a longer x)."""
+    acc = 0.0
+    for i in range(R.shape[0]):
+        acc += x[i] * row_dot(R, i, x)
+    return acc
 
 
 @kernel
@@ -190,7 +221,44 @@ class SampleAndHold(KernelLaw):
         self.reset()
 
 
-class EventTriggered:
+@kernel
+def event_reset(law, state):
+    """Nothing held (state = last update time, −∞ before the first; held u (p); the inner law's state)."""
+    state[0] = -np.inf
+    reset(law.inner, state[1 + law.p :])
+
+
+@kernel
+def event_step(law, state, t, x, u, sig):
+    """Send inner(t, x) at the first call and when the trigger fires, h_min after the last update."""
+    p = law.p
+    sent = state[0] == -np.inf or (
+        t - state[0] >= law.h_min * (1.0 - 1e-9) and fires(law.trigger, t, x, state[1 : 1 + p])
+    )
+    if sent:
+        step(law.inner, state[1 + p :], t, x, u, np.empty(law.inner_signals))
+        state[0] = t
+        for i in range(p):
+            state[1 + i] = u[i]
+    else:
+        for i in range(p):
+            u[i] = state[1 + i]
+    return sent
+
+
+class EventLaw(NamedTuple):
+    """The numbers of :class:`EventTriggered`: the inner law's, the trigger's, h_min, p, inner signals."""
+
+    inner: tuple
+    trigger: tuple
+    h_min: float
+    p: int
+    inner_signals: int
+    reset = event_reset
+    step = event_step
+
+
+class EventTriggered(KernelLaw):
     """Send a new value only when ``trigger(t, x, u_held)`` says so, never faster than h_min.
 
     Parameters
@@ -199,31 +267,28 @@ class EventTriggered:
         The law evaluated at each update.
     trigger : callable
         ``trigger(t, x, u_held) -> bool``; True requests an update (an event hook, such as the
-        rule (73) of chapter 5).
+        rule (73) of chapter 5, :class:`ccbook.methods.sampled.trigger.Rule73`, a
+        :class:`~ccbook.sim.kernels.KernelTrigger`; any other callable runs in plain Python).
     h_min : float
         Minimum inter-update time, always enforced (Algorithm 5.1).
+    p : int, optional
+        The input size, for an ``inner`` without attribute ``p``.
+
+    Notes
+    -----
+    The first call sends; afterwards the trigger is asked only once h_min has passed since the last
+    update (with a relative tolerance of 1e-9), and inner(t, x) is sent when it fires.
     """
 
-    def __init__(self, inner, trigger: Callable[[float, tuple, tuple], bool], h_min: float):
+    def __init__(
+        self, inner, trigger: Callable[[float, tuple, tuple], bool], h_min: float, p: int | None = None
+    ):
         self.inner = inner
         self.trigger = trigger
         self.h_min = as_positive("h_min", h_min)
+        self.p = _inputs(inner, p)
+        self.compiled = compiled(inner) and isinstance(trigger, KernelTrigger)
+        self.state_size = 1 + self.p + getattr(inner, "state_size", 0)
+        inner_signals = len(getattr(inner, "signal_names", ()))
+        self.kernel = EventLaw(part(inner), trigger_part(trigger), self.h_min, self.p, inner_signals)
         self.reset()
-
-    def reset(self) -> None:
-        """Forget the held value; the first call always updates."""
-        self.inner.reset()
-        self._last = -np.inf
-        self._held: tuple[float, ...] = ()
-        self.updated = False
-
-    def __call__(self, t: float, x: tuple[float, ...]) -> tuple[float, ...]:
-        """The input u(t) for the state x (the controller protocol)."""
-        ready = t - self._last >= self.h_min * (1.0 - 1e-9)
-        if not self._held or (ready and self.trigger(t, x, self._held)):
-            self._held = self.inner(t, x)
-            self._last = t
-            self.updated = True
-        else:
-            self.updated = False
-        return self._held

@@ -8,12 +8,15 @@ its class names the one function that steps it:
   ``step(law, state, t, x, u, sig) -> bool``: writes the input into ``u`` and its named signals into
   ``sig``, updates ``state`` and returns whether a new value was sent at this call; a law whose state
   restarts part of the plant's (chapter 4's predictor) also has ``jump(law, state, t, x) -> bool``;
-- a **disturbance** class has ``value(dist, t, x, w)``: writes w(t, x) into ``w``.
+- a **disturbance** class has ``value(dist, t, x, w)``: writes w(t, x) into ``w``;
+- a **trigger** class (the event rule of an event-triggered law) has ``fires(trig, t, x, held) -> bool``:
+  whether a new value is asked for at (t, x) while ``held`` is on the channel.
 
-The arrays are float64 and one-dimensional. :func:`rhs`, :func:`reset`, :func:`step`, :func:`jump` and
-:func:`value` call the function the class names, in compiled code (resolved when a loop is compiled,
-from the NamedTuple's type: nothing is looked up at run time) and in plain Python alike, so a law made of
-other laws (a hold around a law, one law per block of the state) calls its parts the same way.
+The arrays are float64 and one-dimensional. :func:`rhs`, :func:`reset`, :func:`step`, :func:`jump`,
+:func:`value` and :func:`fires` call the function the class names, in compiled code (resolved when a
+loop is compiled, from the NamedTuple's type: nothing is looked up at run time) and in plain Python
+alike, so a law made of other laws (a hold around a law, one law per block of the state, an
+event-triggered law around a law and a trigger) calls its parts the same way.
 :func:`kernel` is the one decorator of those functions (``numba.njit`` with the cache on disk); with
 ``NUMBA_DISABLE_JIT=1`` it returns them as written and the whole workbook runs as plain Python.
 
@@ -47,6 +50,7 @@ __all__ = [
     "step",
     "jump",
     "value",
+    "fires",
     "kernel_stamp",
     "quiet_compile",
     "twin",
@@ -54,9 +58,12 @@ __all__ = [
     "KernelPlant",
     "KernelLaw",
     "KernelDisturbance",
+    "KernelTrigger",
     "PythonLaw",
+    "PythonTrigger",
     "PythonPlant",
     "part",
+    "trigger_part",
     "compiled",
 ]
 
@@ -130,6 +137,11 @@ def value(dist, t, x, w):
     type(dist).value(dist, t, x, w)
 
 
+def fires(trig, t, x, held):
+    """Whether ``trig`` asks for a new value at (t, x) while ``held`` is sent (its class's ``fires``)."""
+    return type(trig).fires(trig, t, x, held)
+
+
 def _named(kind: str, holder, attribute: str):
     cls = getattr(holder, "instance_class", None)
     fn = getattr(cls, attribute, None) if cls is not None else None
@@ -190,6 +202,16 @@ def _value(dist, t, x, w):
 
     def impl(dist, t, x, w):
         fn(dist, t, x, w)
+
+    return impl
+
+
+@overload(fires, inline="always")
+def _fires(trig, t, x, held):
+    fn = _named("trigger", trig, "fires")
+
+    def impl(trig, t, x, held):
+        return fn(trig, t, x, held)
 
     return impl
 
@@ -296,8 +318,40 @@ def part(law) -> tuple:
     return law.kernel if isinstance(law, KernelLaw) else PythonLaw(law)
 
 
+class KernelTrigger:
+    """An event rule computed by its kernel: ``trigger(t, x, held) -> bool`` on tuples of floats.
+
+    Subclasses set ``kernel`` (a NamedTuple whose class names ``fires``) in ``__init__``.
+    """
+
+    kernel: tuple
+
+    def __call__(self, t: float, x: tuple, held: tuple) -> bool:
+        """Whether the rule asks for a new value at (t, x) while ``held`` is sent, in plain Python."""
+        return bool(python(type(self.kernel).fires)(self.kernel, float(t), _floats(x), _floats(held)))
+
+
+def _python_fires(trig, t, x, held):
+    return bool(trig.rule(t, tuple(x.tolist()), tuple(held.tolist())))
+
+
+class PythonTrigger(NamedTuple):
+    """A trigger of the reader's own, ``rule(t, x, held) -> bool`` on tuples, called as it is."""
+
+    rule: object
+    fires = _python_fires
+
+
+def trigger_part(trig) -> tuple:
+    """The kernel of the trigger ``trig``: its own, or a :class:`PythonTrigger` around a callable."""
+    return trig.kernel if isinstance(trig, KernelTrigger) else PythonTrigger(trig)
+
+
 def compiled(law) -> bool:
-    """Whether ``law`` runs compiled: a :class:`KernelLaw` none of whose parts is a :class:`PythonLaw`."""
+    """Whether ``law`` runs compiled: a :class:`KernelLaw` none of whose parts runs in plain Python.
+
+    (A part of the reader's own: a :class:`PythonLaw` or a :class:`PythonTrigger`.)
+    """
     return isinstance(law, KernelLaw) and law.compiled
 
 

@@ -71,7 +71,7 @@ def test_sample_and_hold_updates_every_h():
 
 
 def test_event_trigger_respects_h_min():
-    law = EventTriggered(_Counter(), lambda t, x, u: True, h_min=0.05)
+    law = EventTriggered(_Counter(), lambda t, x, u: True, h_min=0.05, p=1)
     law.reset()
     times = []
     for k in range(1000):
@@ -80,7 +80,7 @@ def test_event_trigger_respects_h_min():
             times.append(k * 1e-3)
     assert np.min(np.diff(times)) >= 0.05 - 1e-12
     assert len(times) == 20
-    never = EventTriggered(_Counter(), lambda t, x, u: False, h_min=0.05)
+    never = EventTriggered(_Counter(), lambda t, x, u: False, h_min=0.05, p=1)
     never.reset()
     for k in range(100):
         never(k * 1e-3, (0.0,))

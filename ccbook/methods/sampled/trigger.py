@@ -16,25 +16,34 @@ c = max_j ‖(A0 + A_j)X1^{1/2}‖ + ‖B‖‖u_max‖ + ‖D‖w_max. Grönwal
 ‖e(t)‖ ≤ ε := c (e^{μ̄ h_min} − 1)/μ̄. ℰ(R_s) is the ball of radius ε (R_s = ε⁻²I) and ℰ(R) − ℰ(R_s)
 is read as the Pontryagin difference {x : x + ℰ(R_s) ⊂ ℰ(R)}: a hold that starts there stays in ℰ(R).
 
-:class:`Rule73` and :class:`SwitchedSampler` are the reference implementations (plain floats, run by
-the generic engine); :mod:`ccbook.methods.sampled.tracking_loop` compiles the same laws for the
-unicycle of chapter 8.
+**Kernels.** :class:`Rule73` is a trigger kernel (:func:`rule73_fires`, called by
+:class:`ccbook.sim.controllers.EventTriggered` and by the switched law), :class:`SwitchedSampler` a
+law made of two laws and a trigger (:func:`switched_step`): the same functions run the engine's
+plain-Python steps and the compiled loops of :mod:`ccbook.loops`, for any state size n and input
+size p (chapter 8 applies them to the unicycle's error state, n = 3, p = 2).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import expm, sqrtm
 
-from ccbook.core.affine import columns, compile_affine
 from ccbook.errors import InvalidInput
+from ccbook.sim.controllers import Linear, SaturatedLinear, clip, quadratic, row_dot
+from ccbook.sim.kernels import KernelLaw, KernelTrigger, fires, kernel, python, reset, step, trigger_part
 from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
     "Rule73",
+    "Rule73Trigger",
+    "rule73_fires",
+    "rule73_w",
     "SwitchedSampler",
+    "SwitchedLaw",
+    "switched_step",
     "excursion_radius",
     "thesis_epsilon",
     "erosion_boundary",
@@ -42,8 +51,47 @@ __all__ = [
 ]
 
 
-class Rule73:
-    """The trigger of (73): True when W(t, u0(t_k)) > ρ W(t, u0(t)), in plain floats.
+@kernel
+def safe_gap(R, x):
+    """1 − xᵀRx, the denominator of S_e; 10⁻³⁰⁰ where it vanishes (on ∂ℰ(R))."""
+    gap = 1.0 - quadratic(R, x)
+    return 1e-300 if gap == 0.0 else gap
+
+
+@kernel
+def rule73_w(trig, x, u):
+    """W(t, u) = S_e xᵀRB σ(u) at the state x (x (n,), u (p,))."""
+    acc = 0.0
+    for i in range(trig.BtR.shape[0]):
+        acc += row_dot(trig.BtR, i, x) * clip(u[i], trig.u_max[i])
+    return acc / safe_gap(trig.R, x)
+
+
+@kernel
+def rule73_fires(trig, t, x, held):
+    """(73): W(t, u_held) > ρ W(t, σ(K x)), with u_held (p,) the value on the channel."""
+    gap = safe_gap(trig.R, x)
+    w_held, w_now = 0.0, 0.0
+    for i in range(trig.BtR.shape[0]):
+        s = row_dot(trig.BtR, i, x)
+        w_held += s * clip(held[i], trig.u_max[i])
+        w_now += s * clip(row_dot(trig.K, i, x), trig.u_max[i])
+    return w_held / gap > trig.rho * (w_now / gap)
+
+
+class Rule73Trigger(NamedTuple):
+    """The numbers of :class:`Rule73`: R (n, n), BᵀR (p, n), K (p, n), u_max (p,), ρ."""
+
+    R: np.ndarray
+    BtR: np.ndarray
+    K: np.ndarray
+    u_max: np.ndarray
+    rho: float
+    fires = rule73_fires
+
+
+class Rule73(KernelTrigger):
+    """The trigger of (73): True when W(t, u0(t_k)) > ρ W(t, u0(t)) (the kernel :func:`rule73_fires`).
 
     Parameters
     ----------
@@ -62,35 +110,88 @@ class Rule73:
         K = as_matrix("K", K, (B.shape[1], n))
         self.rho = as_positive("rho", rho)
         self.u_max = tuple(float(v) for v in as_bound("u_max", u_max, B.shape[1]))
-        x = columns(("x", n))
-        self._Rx = compile_affine(R, x, "x")
-        self._BtRx = compile_affine(B.T @ R, x, "x")
-        self._u_now = compile_affine(K, x, "x", limits=self.u_max)
-        self._sat = compile_affine(np.eye(B.shape[1]), columns(("u", B.shape[1])), "u", limits=self.u_max)
+        self.kernel = Rule73Trigger(
+            np.ascontiguousarray(R), np.ascontiguousarray(B.T @ R), np.ascontiguousarray(K),
+            np.array(self.u_max), self.rho,
+        )  # fmt: skip
 
     def w(self, x: tuple, u: tuple) -> float:
         """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
-        gap = 1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])
-        return sum([a * b for a, b in zip(self._BtRx(x), self._sat(u))]) / (gap or 1e-300)
-
-    def __call__(self, t: float, x: tuple, u_held: tuple) -> bool:
-        """True when rule (73) asks for an update of the held input u_held."""
-        gap = (1.0 - sum([a * b for a, b in zip(x, self._Rx(x))])) or 1e-300
-        s = self._BtRx(x)
-        held = sum([a * b for a, b in zip(s, self._sat(u_held))]) / gap
-        now = sum([a * b for a, b in zip(s, self._u_now(x))]) / gap
-        return held > self.rho * now
+        return float(python(rule73_w)(self.kernel, np.asarray(x, dtype=float), np.asarray(u, dtype=float)))
 
 
-class SwitchedSampler:
-    """The switched law (68) on one channel: (73) outside ℰ(P), û = K2 x(t_k) every h̄ inside.
+@kernel
+def switched_reset(law, state):
+    """Nothing held: state = (last update, −∞; its mode, −1; held u (p); outside, inside laws' states)."""
+    state[0] = -np.inf
+    state[1] = -1.0
+    own = 2 + law.p
+    reset(law.outside, state[own : own + law.outside_size])
+    reset(law.inside, state[own + law.outside_size :])
+
+
+@kernel
+def switched_step(law, state, t, x, u, sig):
+    """(68): outside ℰ(P) the outside law when the trigger fires, inside it the inside law every h̄.
+
+    No update before h_min has passed since the last one (of either law); a change of mode, or
+    nothing held, sends at the first instant h_min allows. ``sig[0]`` is the mode of the last update.
+    """
+    p, own = law.p, 2 + law.p
+    since = t - state[0]
+    sent = False
+    if since >= law.h_min * (1.0 - 1e-9):
+        inside = quadratic(law.P, x) <= 1.0
+        mode = 1.0 if inside else 0.0
+        if mode != state[1]:
+            sent = True
+        elif inside:
+            sent = since >= law.h_bar * (1.0 - 1e-9)
+        else:
+            sent = fires(law.trigger, t, x, state[2:own])
+        if sent:
+            if inside:
+                step(law.inside, state[own + law.outside_size :], t, x, u, np.empty(law.inside_signals))
+            else:
+                step(law.outside, state[own : own + law.outside_size], t, x, u, np.empty(law.outside_signals))
+            state[0], state[1] = t, mode
+            for i in range(p):
+                state[2 + i] = u[i]
+    if not sent:
+        for i in range(p):
+            u[i] = state[2 + i]
+    sig[0] = state[1]
+    return sent
+
+
+class SwitchedLaw(NamedTuple):
+    """The numbers of :class:`SwitchedSampler`: the two laws, the trigger, ℰ(P), h_min, h̄ and sizes."""
+
+    outside: tuple
+    inside: tuple
+    trigger: tuple
+    P: np.ndarray
+    h_min: float
+    h_bar: float
+    p: int
+    outside_size: int
+    outside_signals: int
+    inside_signals: int
+    reset = switched_reset
+    step = switched_step
+
+
+class SwitchedSampler(KernelLaw):
+    """The switched law (68): (73) outside ℰ(P), û = K2 x(t_k) every h̄ inside (:func:`switched_step`).
 
     Parameters
     ----------
     K : array_like, shape (p, n)
         Lemma 7's gain; outside ℰ(P) the law sends σ(K x) when ``trigger`` fires.
     u_max : array_like, shape (p,)
-    trigger : Rule73
+    trigger : Rule73 or callable
+        ``trigger(t, x, u_held) -> bool``; a callable other than a
+        :class:`~ccbook.sim.kernels.KernelTrigger` runs in plain Python.
     K2 : array_like, shape (p, n)
         Lemma 9's gain, sent unsaturated inside ℰ(P) every ``h_bar``.
     P : array_like, shape (n, n)
@@ -102,54 +203,27 @@ class SwitchedSampler:
     -----
     Both laws share the channel, so h_min counts from the last update of either. When the mode
     changes, the held value belongs to the other law: the new law sends at the first instant h_min
-    allows. ``signals`` exposes ``mode`` (1 inside ℰ(P)).
+    allows. ``signals`` exposes ``mode`` (1 inside ℰ(P)) of the last update.
     """
 
+    signal_names = ("mode",)
+
     def __init__(self, K, u_max, trigger, *, K2, P, h_min: float, h_bar: float):
-        K = as_matrix("K", K)
-        p, n = K.shape
-        K2 = as_matrix("K2", K2, (p, n))
+        outside = SaturatedLinear(K, u_max)
+        p, n = outside.K.shape
+        inside = Linear(as_matrix("K2", K2, (p, n)))
         P = as_matrix("P", P, (n, n))
         self.h_min, self.h_bar = as_positive("h_min", h_min), as_positive("h_bar", h_bar)
         if self.h_bar < self.h_min:
             raise InvalidInput("h_bar", h_bar, f"must be at least h_min = {h_min:g}")
-        self.trigger = trigger
-        lim = tuple(float(v) for v in as_bound("u_max", u_max, p))
-        x = columns(("x", n))
-        self._outside = compile_affine(K, x, "t, x", limits=lim)
-        self._inside = compile_affine(K2, x, "t, x")
-        self._Px = compile_affine(P, x, "x")
-        self._h_min = self.h_min * (1.0 - 1e-9)
-        self._h_bar = self.h_bar * (1.0 - 1e-9)
+        self.trigger, self.p = trigger, p
+        self.compiled = isinstance(trigger, KernelTrigger)
+        self.state_size = 2 + p
+        self.kernel = SwitchedLaw(
+            outside.kernel, inside.kernel, trigger_part(trigger), np.ascontiguousarray(P),
+            self.h_min, self.h_bar, p, 0, 0, 0,
+        )  # fmt: skip
         self.reset()
-
-    def reset(self) -> None:
-        """Forget the held value; the first call sends."""
-        self._last = -math.inf
-        self._held: tuple[float, ...] = ()
-        self._mode = -1.0
-        self.updated = False
-        self.signals = {"mode": 0.0}
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The input for the state x: event-triggered outside ℰ(P), periodic inside."""
-        since = t - self._last
-        send = False
-        if since >= self._h_min:
-            inside = sum([a * b for a, b in zip(x, self._Px(x))]) <= 1.0
-            mode = 1.0 if inside else 0.0
-            if mode != self._mode or not self._held:
-                send = True
-            elif inside:
-                send = since >= self._h_bar
-            else:
-                send = self.trigger(t, x, self._held)
-            if send:
-                self._held = self._inside(t, x) if inside else self._outside(t, x)
-                self._last, self._mode = t, mode
-                self.signals = {"mode": mode}
-        self.updated = send
-        return self._held
 
 
 def _log_norm(A: np.ndarray) -> float:
