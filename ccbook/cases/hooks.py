@@ -5,8 +5,7 @@
 monitor of its certificate, where runs may start and the disturbance's bounds. Each case's ``batch``
 module builds it, most of them with :func:`certified_model` (ℰ(R), the constraints, |u| ≤ u_max, the
 step and horizon) and the ISM law :func:`ism_law`. :class:`RhsPlant` is a user's right-hand side as a
-simulation plant. :func:`linear_rhs` and :func:`batch_rhs` are the numpy right-hand sides of the hooks
-that still return a :class:`ccbook.sim.batch.BatchModel` (chapter 5's).
+simulation plant (stepped in plain Python by the harness).
 """
 
 from __future__ import annotations
@@ -20,9 +19,8 @@ from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel, ellipsoid_boundary
 from ccbook.loops.monitors import ellipsoid_monitor
 from ccbook.methods.ism.law import IsmController, design_law
-from ccbook.sim.batch import clip
 
-__all__ = ["RhsPlant", "batch_rhs", "ism_law", "linear_rhs", "certified_model"]
+__all__ = ["RhsPlant", "ism_law", "certified_model"]
 
 
 class RhsPlant:
@@ -42,19 +40,6 @@ class RhsPlant:
         return tuple(float(v) for v in self.f(t, x, u, w))
 
 
-def batch_rhs(f, u_max):
-    """The vectorised ``rhs(X, U, W, theta)`` of a user's f(t, x, u, w): one call per run, σ(u) applied.
-
-    The batch engine passes no time; f is called at t = 0 (time-invariant plants only).
-    """
-
-    def rhs(X, U, W, theta):
-        Us = clip(U, u_max)
-        return np.array([f(0.0, tuple(x), tuple(u), tuple(w)) for x, u, w in zip(X, Us, W)], dtype=float)
-
-    return rhs
-
-
 def ism_law(case, params: Mapping[str, Any], design: Design):
     """``law(step)``: a fresh law (14) of an ISM design, its integral accumulated with ``step``."""
     d = case.problem(params, design.form)
@@ -64,16 +49,6 @@ def ism_law(case, params: Mapping[str, Any], design: Design):
         return design_law(IsmController, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
 
     return law
-
-
-def linear_rhs(A, B, u_max, D=None):
-    """The vectorised ``rhs(X, U, W, theta)`` of ẋ = Ax + Bσ(u) (+ Dw), |σ(u)_j| ≤ u_max."""
-
-    def rhs(X, U, W, theta):
-        dX = X @ A.T + clip(U, u_max) @ B.T
-        return dX if D is None else dX + W @ D.T
-
-    return rhs
 
 
 def certified_model(

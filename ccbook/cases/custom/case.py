@@ -12,9 +12,8 @@ import numpy as np
 
 from ccbook.cases.base import Param
 from ccbook.cases.custom.batch import linear_ism_model
-from ccbook.cases.et_example.batch import et_model
 from ccbook.cases.et_example.case import EtExample
-from ccbook.cases.hooks import RhsPlant, batch_rhs, linear_rhs
+from ccbook.cases.hooks import RhsPlant
 from ccbook.cases.pendulum.case import PendulumCase
 from ccbook.cases.saturation_demo.case import SaturationDemo
 from ccbook.errors import InvalidInput
@@ -142,7 +141,11 @@ class CustomIsm(PendulumCase):
 
 
 class CustomSampled(EtExample):
-    """Chapter 5 (Lemmas 7–9, the switched law (68)) on a linear plant of your own (:func:`from_matrices`)."""
+    """Chapter 5 (Lemmas 7–9, the switched law (68)) on a linear plant of your own (:func:`from_matrices`).
+
+    Its falsification hook is et-example's (:func:`ccbook.cases.et_example.batch.et_model`), on this
+    plant: compiled for the linear plant, in plain Python for the reader's f.
+    """
 
     chapter, title = 5, "Event-triggered and periodic sampled control of your linear plant (Lemmas 7-9)"
     forms = ("valid",)
@@ -155,13 +158,6 @@ class CustomSampled(EtExample):
         if self.rhs is not None:
             return RhsPlant(self.rhs, pl.A0.shape[0], params["u_max"])
         return LinearPlant(self.A, pl.B, pl.D)
-
-    def falsify_model(self, params, design):
-        """The falsification hook (:func:`ccbook.cases.et_example.batch.et_model` with this plant)."""
-        A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, params["u_max"]
-        f = self.rhs
-        rhs = linear_rhs(A, B, u_max, D) if f is None else batch_rhs(f, u_max)
-        return et_model(self, params, design, B=B, D=D, rhs=rhs)
 
     def bench_extra(self, settings, runs: int) -> dict[str, float]:
         """No case-specific speed figures."""

@@ -2,28 +2,28 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
+from ccbook.cases.hooks import certified_model
 from ccbook.lmi.record import Design
-from ccbook.methods.sampled.batch import BatchSwitched
+from ccbook.loops.model import BatchModel
 from ccbook.methods.sampled.trigger import erosion_boundary
-from ccbook.sim.batch import BatchModel
-from ccbook.sim.plants import EtExamplePlant
 
 __all__ = ["et_model"]
 
-B_ET, D_ET = EtExamplePlant.B, EtExamplePlant.D
 
+def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+    """The falsification hook: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the case's plant and its law (68).
 
-def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET, rhs=None) -> BatchModel:
-    """The falsification hook: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised.
-
-    ``B``, ``D`` and the vectorised ``rhs(X, U, W, theta)`` default to the section 5.4 plant.
+    The plant is the case's own (:meth:`plant`: the section 5.4 plant, or the linear plant or the
+    reader's f of :func:`ccbook.cases.custom.from_matrices`), the law its ``switched`` controller; w
+    enters through the chain's D with |w| ≤ w_max, and two updates must stay h_min apart.
     """
-    R, u_max = design.matrices["R"], params["u_max"]
+    R = design.matrices["R"]
     radius = design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
     edge = erosion_boundary(R, radius, 720)
 
@@ -31,28 +31,11 @@ def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET,
         pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
         return pool[rng.integers(0, len(pool), count)]
 
-    def section54(X, U, W, theta):
-        x1, x2, w = X[:, 0], X[:, 1], W[:, 0]
-        return np.column_stack([-x1 + (1.0 + x1) * x2 + w, (2.0 * x1 - 1.0) * x2 + U[:, 0] + w])
+    def law(step):
+        return case.controller(design, params, "switched")
 
-    def law(runs, step):
-        K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
-        h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
-        return BatchSwitched(K, K2, u_max, R=R, B=B, rho=params["rho"], P=P, **h)
-
-    return BatchModel(
-        name=case.name,
-        x0=np.asarray(params["x0"], float),
-        R=R,
-        starts=starts,
-        b=case.polytope(params).b,
-        u_max=np.array([u_max]),
-        D=D,
-        w_max=params["w_max"],
-        rhs=section54 if rhs is None else rhs,
-        controller=law,
-        dt=params["dt"],
-        t_final=params["t_final"],
-        h_min=params["h_min"],
-        setting=dict(params),
-    )
+    model = certified_model(
+        case, params, design, plants=(case.plant(params),), law=law, D=case.chain_plant.D,
+        w_max=params["w_max"], x0="x0", h_min=params["h_min"],
+    )  # fmt: skip
+    return dataclasses.replace(model, starts=starts)

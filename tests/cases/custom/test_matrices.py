@@ -83,6 +83,16 @@ def test_a_given_rhs_is_what_is_simulated():
     )
 
 
+def test_a_sampled_case_on_ones_own_f_is_falsified_in_plain_python():
+    """The harness steps the reader's f as it is (plain Python): the same attack as on the linear plant."""
+    linear = LinearPlant(A, B, B)
+    mine, plain = motor("sampled", rhs=lambda t, x, u, w: linear(t, x, u, w)), motor("sampled")
+    own, lin = falsify(mine, runs=6, seed=1), falsify(plain, runs=6, seed=1)
+    assert own["runs"] == lin["runs"] == 6 and sum(own["violations"].values()) == 0
+    for kind in ("level", "state", "input", "h_min"):
+        assert own["engine"]["worst"][kind]["excess"] == pytest.approx(lin["engine"]["worst"][kind]["excess"])
+
+
 def test_explore_pieces_render_for_each_method():
     from ccbook.views import plotting
 

@@ -226,3 +226,43 @@ def test_periodic_law_alone_from_the_switching_set_boundary_with_worst_case_w(ex
         assert np.all(case.polytope(params).contains(run.x)) and np.abs(run.u).max() <= params["u_max"]
         assert Ellipsoid(P_c).level(run.x[-2000:]).max() <= 1.0
         assert np.allclose(np.diff(run.updates), design.scalars["h_bar"], atol=1.5e-3)
+
+
+def _replay(traj, design, params, switched: bool) -> list[int]:
+    """The steps at which Algorithm 5.1 ((73) with h_min), or the switch (68), sends on the recorded run.
+
+    An independent reading of the rules in numpy on the recorded states: outside ℰ(P) (everywhere for
+    the event law) σ(Kx) replaces the held value when W(held) > ρ W(σ(Kx)), h_min after the last update;
+    inside, K2 x every h̄; a change of mode sends as soon as h_min allows. Checks the held input too.
+    """
+    K, K2, R, P = (design.matrices[k] for k in ("K", "K2", "R", "P"))
+    s_row = (EtExamplePlant.B.T @ R)[0]
+    u_max, h_min, h_bar = params["u_max"], params["h_min"], design.scalars["h_bar"]
+    sent, held, last, mode = [], None, -np.inf, -1.0
+    for k, (t, x) in enumerate(zip(traj.t[:-1], traj.x[:-1])):
+        inside = switched and x @ P @ x <= 1.0
+        now = float(np.clip(K[0] @ x, -u_max, u_max))
+        if held is None or (switched and t - last >= h_min * (1 - 1e-9) and float(inside) != mode):
+            send = True
+        elif t - last < h_min * (1 - 1e-9):
+            send = False
+        elif inside:
+            send = t - last >= h_bar * (1 - 1e-9)
+        else:
+            s_e = 1.0 / (1.0 - x @ R @ x)
+            send = s_e * (s_row @ x) * np.clip(held, -u_max, u_max) > params["rho"] * s_e * (s_row @ x) * now
+        if send:
+            held, last, mode = (float(K2[0] @ x) if inside else now), t, float(inside)
+            sent.append(k)
+        assert traj.u[k, 0] == pytest.approx(held, rel=1e-12, abs=1e-12)
+    return sent
+
+
+@pytest.mark.parametrize("name", ["switched", "event"])
+def test_the_laws_send_where_the_rules_say(example, name):
+    """The default run sends exactly at the steps the rules (73) and (68) name, never closer than h_min."""
+    case, params, chain = example
+    traj = case.run(chain["design"], params, controller=name)
+    steps = np.rint(traj.updates / params["dt"]).astype(int)
+    assert steps.tolist() == _replay(traj, chain["design"], params, name == "switched")
+    assert np.diff(traj.updates).min() >= params["h_min"] - 1e-9 and 20 < steps.size < 200

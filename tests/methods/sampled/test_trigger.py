@@ -5,19 +5,22 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InvalidInput
+from ccbook.loops import compiled_path
+from ccbook.loops import simulate as loop_simulate
 from ccbook.methods.sampled.trigger import (
     Rule73,
     SwitchedSampler,
     erosion_boundary,
     excursion_radius,
+    rule73_fires,
     thesis_epsilon,
     threshold_level,
 )
 from ccbook.methods.sampled.zoh import c2d_check, sampled_check, spectral_radii, transition
-from ccbook.sim.controllers import EventTriggered, SaturatedLinear
-from ccbook.sim.disturbances import RandomPiecewise, Sinusoid
+from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid
 from ccbook.sim.engine import simulate
-from ccbook.sim.plants import EtExamplePlant, et_example_lpv
+from ccbook.sim.plants import EtExamplePlant, LinearPlant, et_example_lpv
 
 B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0
 R = np.array([[0.68, 0.49], [0.49, 2.72]])
@@ -41,15 +44,33 @@ def test_rule73_is_the_printed_comparison(rng):
         Rule73(R, B, K, u_max=2.0, rho=0.0)
 
 
+def test_rule73_decides_at_hand_made_states():
+    """R = I, B = e2, K = (−1, −4), u_max = 2 at x = (0, 0.5): S_e = 1/0.75, xᵀRB = 0.5, σ(Kx) = −2.
+
+    W(u) = 0.5 σ(u)/0.75, so W(σ(Kx)) = −4/3: a held +1 (W = 2/3) fires, a held −2 (W = −4/3) does not;
+    with ρ = 0.5 the threshold is −2/3: a held −0.5 (W = −1/3) fires, a held −1.5 (W = −1) does not.
+    """
+    x = np.array([0.0, 0.5])
+    rule = Rule73(np.eye(2), B, [[-1.0, -4.0]], u_max=2.0, rho=1.0)
+    half = Rule73(np.eye(2), B, [[-1.0, -4.0]], u_max=2.0, rho=0.5)
+    assert rule.w(x, (1.0,)) == pytest.approx(2 / 3) and rule.w(x, (-9.0,)) == pytest.approx(-4 / 3)
+    cases = [(rule, 1.0, True), (rule, -2.0, False), (half, -0.5, True), (half, -1.5, False)]
+    for trig, held, fires in cases:
+        assert trig(0.0, tuple(x), (held,)) is fires
+        assert bool(rule73_fires(trig.kernel, 0.0, x, np.array([held]))) is fires  # compiled
+
+
+@pytest.mark.parametrize("sim", [simulate, loop_simulate], ids=["plain-python", "compiled"])
 @pytest.mark.parametrize("h_min", [0.05, 0.1])
-def test_event_and_switched_laws_never_update_faster_than_h_min(h_min):
+def test_event_and_switched_laws_never_update_faster_than_h_min(h_min, sim):
     rule = Rule73(R, B, K, u_max=2.0, rho=1.0)
     laws = [
         EventTriggered(SaturatedLinear(K, 2.0), rule, h_min),
         SwitchedSampler(K, 2.0, rule, K2=K2, P=1.5 * R, h_min=h_min, h_bar=0.16),
     ]
     for law in laws:
-        run = simulate(
+        assert compiled_path(EtExamplePlant(), law)
+        run = sim(
             EtExamplePlant(), law, (-1.2, 0.45), t_final=6.0, dt=1e-3, disturbance=Sinusoid(0.15, 3.0, 0.15)
         )
         gaps = np.diff(run.updates)
@@ -71,6 +92,60 @@ def test_switched_sampler_is_periodic_inside_and_sends_at_a_mode_change():
     assert np.allclose(np.diff(sent_inside)[np.diff(sent_inside) < 0.2], 0.16, atol=1.5e-3)
     with pytest.raises(InvalidInput, match="h_bar"):
         SwitchedSampler(K, 2.0, Rule73(R, B, K, u_max=2.0, rho=1.0), K2=K2, P=R, h_min=0.2, h_bar=0.1)
+
+
+def test_a_trigger_of_ones_own_runs_in_plain_python_with_the_same_decisions():
+    """A lambda around Rule73 (or any callable) makes the law plain Python: same updates, same run."""
+    rule = Rule73(R, B, K, u_max=2.0, rho=1.0)
+
+    def mine(t, x, held):
+        return rule(t, x, held)
+
+    pairs = [
+        (
+            EventTriggered(SaturatedLinear(K, 2.0), rule, 0.05),
+            EventTriggered(SaturatedLinear(K, 2.0), mine, 0.05),
+        ),
+        (
+            SwitchedSampler(K, 2.0, rule, K2=K2, P=1.5 * R, h_min=0.05, h_bar=0.16),
+            SwitchedSampler(K, 2.0, mine, K2=K2, P=1.5 * R, h_min=0.05, h_bar=0.16),
+        ),
+    ]
+    w = Sinusoid(0.15, 3.0, 0.15)
+    for kernel_law, own in pairs:
+        assert kernel_law.compiled and not own.compiled and not compiled_path(EtExamplePlant(), own)
+        fast = loop_simulate(EtExamplePlant(), kernel_law, (-1.2, 0.45), t_final=3.0, disturbance=w)
+        slow = loop_simulate(EtExamplePlant(), own, (-1.2, 0.45), t_final=3.0, disturbance=w)
+        np.testing.assert_array_equal(fast.updates, slow.updates)
+        np.testing.assert_allclose(fast.x, slow.x, rtol=0, atol=1e-12)
+
+
+def test_the_sampled_kernels_take_any_state_and_input_size():
+    """n = 3, p = 2 (as chapter 8's error state): event, switched and every-h_min laws, both paths."""
+    A = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, -2.0, -1.0]])
+    Bm = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    Km = np.array([[-1.0, -2.0, 0.0], [0.0, -1.0, -2.0]])
+    Rm, lim = np.diag([0.3, 0.4, 0.5]), (0.8, 0.5)
+    rule = Rule73(Rm, Bm, Km, u_max=lim, rho=1.0)
+    laws = {
+        "event": EventTriggered(SaturatedLinear(Km, lim), rule, 0.05),
+        "switched": SwitchedSampler(Km, lim, rule, K2=0.5 * Km, P=4.0 * Rm, h_min=0.05, h_bar=0.2),
+        "every-h_min": SampleAndHold(SaturatedLinear(Km, lim), 0.05),
+        "periodic": SampleAndHold(Linear(0.5 * Km), 0.2),
+    }
+    plant = LinearPlant(A, Bm, np.ones((3, 1)))
+    w = Constant([0.05])
+    assert all(compiled_path(plant, law, w) for law in laws.values())
+    for name, law in laws.items():
+        fast = loop_simulate(plant, law, (0.5, -0.4, 0.3), t_final=4.0, disturbance=w)
+        slow = simulate(plant, law, (0.5, -0.4, 0.3), t_final=4.0, disturbance=w)
+        np.testing.assert_array_equal(fast.updates, slow.updates, err_msg=name)
+        np.testing.assert_allclose(fast.x, slow.x, rtol=0, atol=1e-12, err_msg=name)
+        assert np.diff(fast.updates).min() >= 0.05 - 1e-9 and fast.u.shape == (4001, 2)
+        assert np.all(np.abs(fast.u) <= np.array(lim) + 1e-12) or name == "periodic"
+        changed = np.flatnonzero(np.any(np.diff(fast.u[:-1], axis=0) != 0, axis=1)) + 1
+        assert set(changed) <= set(np.rint(fast.updates / 1e-3).astype(int)), name  # held in between
+        assert np.linalg.norm(fast.x[-1]) < 0.5 * np.linalg.norm(fast.x[0]), name
 
 
 def test_excursion_radius_bounds_every_hold(rng):

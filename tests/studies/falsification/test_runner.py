@@ -1,5 +1,6 @@
 """The falsification harness: no violation of certified designs, violations of uncertified ones found."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -79,6 +80,21 @@ def test_finds_the_violations_of_an_uncertified_design():
     assert again["runs"] == 1 and again["engine"]["worst"]["level"]["excess"] == pytest.approx(
         worst["excess"]
     )
+
+
+def test_finds_the_exits_of_a_sampled_law_held_beyond_its_certificate():
+    """et-example's rule (73) with h_min = 0.6 s (Lemma 8 covers 0.05): runs leave ℰ(R) and diverge."""
+    case = get_case("et-example")
+    params = case.parse({"t_final": 4.0})
+    design = case.design(params)
+    model = case.falsify_model(params, design)
+    slow = dict(params, h_min=0.6)
+    held = dataclasses.replace(model, law=lambda step: case.controller(design, slow, "event"))
+    out = integrate(held, draw(held, 0, np.arange(30)))
+    assert np.sum(out.level > 1.0) > 10 and out.diverged.any()
+    assert out.gap.min() >= 0.6 - 1e-9
+    same = integrate(model, draw(model, 0, np.arange(30)))  # the case's own law (68) keeps ℰ(R)
+    assert same.level.max() <= 1.0 and not same.diverged.any()
 
 
 def test_vectorised_engine_matches_the_case_engine():
