@@ -35,6 +35,7 @@ from ccbook.sim.kernels import (
     reset,
     step,
     trigger_part,
+    twin,
 )
 from ccbook.validation import as_bound, as_matrix, as_positive
 
@@ -49,6 +50,7 @@ __all__ = [
     "HoldLaw",
     "EventLaw",
     "clip",
+    "send_or_hold",
     "quadratic",
     "row_dot",
     "next_instant",
@@ -177,20 +179,31 @@ def hold_reset(law, state):
     reset(law.inner, state[1 + law.p :])
 
 
+@twin
+def send_or_hold(sent, inner, inner_state, signals, held, t, x, u):
+    """Sent: u = inner(t, x), kept in ``held``; else u = ``held``. Returns ``sent``.
+
+    ``inner_state`` is the inner law's state, ``signals`` the number of signals it writes. The one
+    step of every law that holds a value between updates (sample-and-hold, event-triggered, (68)).
+    """
+    if sent:
+        step(inner, inner_state, t, x, u, np.empty(signals))
+        for i in range(held.shape[0]):
+            held[i] = u[i]
+    else:
+        for i in range(held.shape[0]):
+            u[i] = held[i]
+    return sent
+
+
 @kernel
 def hold_step(law, state, t, x, u, sig):
     """u(t) = inner(t_k, x(t_k)) on [t_k, t_k + h): sample when t reaches the next instant."""
     p = law.p
     sent = t >= state[0] - 1e-9 * law.h
     if sent:
-        step(law.inner, state[1 + p :], t, x, u, np.empty(law.inner_signals))
         state[0] = next_instant(t, law.h)
-        for i in range(p):
-            state[1 + i] = u[i]
-    else:
-        for i in range(p):
-            u[i] = state[1 + i]
-    return sent
+    return send_or_hold(sent, law.inner, state[1 + p :], law.inner_signals, state[1 : 1 + p], t, x, u)
 
 
 class HoldLaw(NamedTuple):
@@ -236,14 +249,8 @@ def event_step(law, state, t, x, u, sig):
         t - state[0] >= law.h_min * (1.0 - 1e-9) and fires(law.trigger, t, x, state[1 : 1 + p])
     )
     if sent:
-        step(law.inner, state[1 + p :], t, x, u, np.empty(law.inner_signals))
         state[0] = t
-        for i in range(p):
-            state[1 + i] = u[i]
-    else:
-        for i in range(p):
-            u[i] = state[1 + i]
-    return sent
+    return send_or_hold(sent, law.inner, state[1 + p :], law.inner_signals, state[1 : 1 + p], t, x, u)
 
 
 class EventLaw(NamedTuple):

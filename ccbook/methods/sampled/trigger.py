@@ -32,8 +32,8 @@ import numpy as np
 from scipy.linalg import expm, sqrtm
 
 from ccbook.errors import InvalidInput
-from ccbook.sim.controllers import Linear, SaturatedLinear, clip, quadratic, row_dot
-from ccbook.sim.kernels import KernelLaw, KernelTrigger, fires, kernel, python, reset, step, trigger_part
+from ccbook.sim.controllers import Linear, SaturatedLinear, clip, quadratic, row_dot, send_or_hold
+from ccbook.sim.kernels import KernelLaw, KernelTrigger, fires, kernel, python, reset, trigger_part
 from ccbook.validation import as_bound, as_matrix, as_positive
 
 __all__ = [
@@ -137,9 +137,9 @@ def switched_step(law, state, t, x, u, sig):
     No update before h_min has passed since the last one (of either law); a change of mode, or
     nothing held, sends at the first instant h_min allows. ``sig[0]`` is the mode of the last update.
     """
-    p, own = law.p, 2 + law.p
+    own, size = 2 + law.p, law.outside_size
     since = t - state[0]
-    sent = False
+    sent = inside = False
     if since >= law.h_min * (1.0 - 1e-9):
         inside = quadratic(law.P, x) <= 1.0
         mode = 1.0 if inside else 0.0
@@ -150,18 +150,12 @@ def switched_step(law, state, t, x, u, sig):
         else:
             sent = fires(law.trigger, t, x, state[2:own])
         if sent:
-            if inside:
-                step(law.inside, state[own + law.outside_size :], t, x, u, np.empty(law.inside_signals))
-            else:
-                step(law.outside, state[own : own + law.outside_size], t, x, u, np.empty(law.outside_signals))
             state[0], state[1] = t, mode
-            for i in range(p):
-                state[2 + i] = u[i]
-    if not sent:
-        for i in range(p):
-            u[i] = state[2 + i]
     sig[0] = state[1]
-    return sent
+    held = state[2:own]
+    if sent and inside:
+        return send_or_hold(True, law.inside, state[own + size :], law.inside_signals, held, t, x, u)
+    return send_or_hold(sent, law.outside, state[own : own + size], law.outside_signals, held, t, x, u)
 
 
 class SwitchedLaw(NamedTuple):
