@@ -287,11 +287,8 @@ class EventTriggered(KernelLaw):
     update (with a relative tolerance of 1e-9), and inner(t, x) is sent when it fires.
     """
 
-    def __init__(
-        self, inner, trigger: Callable[[float, tuple, tuple], bool], h_min: float, p: int | None = None
-    ):
-        self.inner = inner
-        self.trigger = trigger
+    def __init__(self, inner, trigger: Callable[..., bool], h_min: float, p: int | None = None):
+        self.inner, self.trigger = inner, trigger
         self.h_min = as_positive("h_min", h_min)
         self.p = _inputs(inner, p)
         self.compiled = compiled(inner) and isinstance(trigger, KernelTrigger)
