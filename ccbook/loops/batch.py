@@ -36,10 +36,9 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
-from numba.extending import overload
 
 from ccbook.loops.compiled import BLOW_UP
-from ccbook.sim.kernels import jump, kernel_stamp, quiet_compile, reset, rhs, step, twin
+from ccbook.sim.kernels import dispatch, jump, kernel_stamp, quiet_compile, reset, rhs, step, twin
 
 __all__ = ["Attack", "Outcome", "attack", "checks", "input_ratio", "greedy"]
 
@@ -59,34 +58,9 @@ def greedy(mon, t, x, sig, g):
     type(mon).greedy(mon, t, x, sig, g)
 
 
-@overload(checks, inline="always")
-def _checks(mon, t, x, sig, out):
-    fn = mon.instance_class.checks
-
-    def impl(mon, t, x, sig, out):
-        fn(mon, t, x, sig, out)
-
-    return impl
-
-
-@overload(input_ratio, inline="always")
-def _input(mon, u, sig):
-    fn = mon.instance_class.input
-
-    def impl(mon, u, sig):
-        return fn(mon, u, sig)
-
-    return impl
-
-
-@overload(greedy, inline="always")
-def _greedy(mon, t, x, sig, g):
-    fn = mon.instance_class.greedy
-
-    def impl(mon, t, x, sig, g):
-        fn(mon, t, x, sig, g)
-
-    return impl
+dispatch(checks, "monitor", "checks")
+dispatch(input_ratio, "monitor", "input")
+dispatch(greedy, "monitor", "greedy")
 
 
 class Attack(NamedTuple):

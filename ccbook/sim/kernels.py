@@ -102,7 +102,7 @@ def twin(function):
         return function
 
     typer.__signature__ = inspect.signature(function)
-    overload(function, inline="always")(typer)
+    overload(function)(typer)
     return function
 
 
@@ -142,78 +142,48 @@ def fires(trig, t, x, held):
     return type(trig).fires(trig, t, x, held)
 
 
-def _named(kind: str, holder, attribute: str):
+def _named(role: str, holder, attribute: str):
+    """The Python body of the function ``attribute`` that the class of ``holder`` (a numba type) names."""
     cls = getattr(holder, "instance_class", None)
     fn = getattr(cls, attribute, None) if cls is not None else None
     if fn is None:
-        raise numba.core.errors.TypingError(f"{holder} is not a {kind}: its class has no {attribute!r}")
-    return fn
+        raise numba.core.errors.TypingError(f"{holder} is not a {role}: its class has no {attribute!r}")
+    return python(fn)
 
 
-@overload(rhs, inline="always")
-def _rhs(plant, t, x, u, w, dx):
-    fn = _named("plant", plant, "rhs")
-
-    def impl(plant, t, x, u, w, dx):
-        fn(plant, t, x, u, w, dx)
-
-    return impl
+def _no_jump(law, state, t, x):
+    return False
 
 
-@overload(reset, inline="always")
-def _reset(law, state):
-    fn = _named("law", law, "reset")
+def dispatch(stub, role: str, attribute: str, default=None):
+    """Let compiled code call ``stub`` as Python does: the function the argument's class names.
 
-    def impl(law, state):
-        fn(law, state)
+    numba compiles that function's own body in place of the call (resolved from the first argument's
+    NamedTuple type when the caller is compiled), so a kernel is one function in both worlds. Its
+    arguments must carry the names of ``stub``'s (the protocol's): numba checks that they do.
+    ``default`` is the body to use when the class names none (``jump``: nothing restarts).
+    """
 
-    return impl
+    def typer(*args):
+        cls = getattr(args[0], "instance_class", None)
+        if default is not None and getattr(cls, attribute, None) is None:
+            return default
+        return _named(role, args[0], attribute)
 
-
-@overload(step, inline="always")
-def _step(law, state, t, x, u, sig):
-    fn = _named("law", law, "step")
-
-    def impl(law, state, t, x, u, sig):
-        return fn(law, state, t, x, u, sig)
-
-    return impl
-
-
-@overload(jump, inline="always")
-def _jump(law, state, t, x):
-    fn = getattr(getattr(law, "instance_class", None), "jump", None)
-    if fn is None:
-
-        def none(law, state, t, x):
-            return False
-
-        return none
-
-    def impl(law, state, t, x):
-        return fn(law, state, t, x)
-
-    return impl
+    typer.__signature__ = inspect.signature(stub)
+    overload(stub)(typer)
+    return stub
 
 
-@overload(value, inline="always")
-def _value(dist, t, x, w):
-    fn = _named("disturbance", dist, "value")
-
-    def impl(dist, t, x, w):
-        fn(dist, t, x, w)
-
-    return impl
-
-
-@overload(fires, inline="always")
-def _fires(trig, t, x, held):
-    fn = _named("trigger", trig, "fires")
-
-    def impl(trig, t, x, held):
-        return fn(trig, t, x, held)
-
-    return impl
+for _stub, _role, _attribute, _default in (
+    (rhs, "plant", "rhs", None),
+    (reset, "law", "reset", None),
+    (step, "law", "step", None),
+    (jump, "law", "jump", _no_jump),
+    (value, "disturbance", "value", None),
+    (fires, "trigger", "fires", None),
+):
+    dispatch(_stub, _role, _attribute, _default)
 
 
 @functools.cache

@@ -149,16 +149,16 @@ def ism_reset(law, state):
 
 
 @kernel
-def ism_step(law, state, t, z, u, sig):
-    """U = σ(Kz) + u_I of (14) at the extended state z; signals (s, u_0, u_I); always sends.
+def ism_step(law, state, t, x, u, sig):
+    """The law (14), u = σ(Kz) + u_I, at the extended state z = ``x``; signals (s, u_0, u_I); always sends.
 
     The integral of (16) is accumulated by explicit Euler with the law's ``dt``, once per call.
     """
     v, gz, gaz = 0.0, 0.0, 0.0
-    for i in range(z.shape[0]):
-        v += law.K[i] * z[i]
-        gz += law.G[i] * z[i]
-        gaz += law.GA[i] * z[i]
+    for i in range(x.shape[0]):
+        v += law.K[i] * x[i]
+        gz += law.G[i] * x[i]
+        gaz += law.GA[i] * x[i]
     if state[0] == 0.0:
         state[0], state[1] = 1.0, gz
     if law.mode == 2:
@@ -169,7 +169,7 @@ def ism_step(law, state, t, z, u, sig):
     u0 = m if v > m else (-m if v < -m else v)
     s = gz - state[1] - state[2]
     state[2] += law.dt * (gaz + law.gb * u0 + law.gfr)
-    rho = law.alpha + law.w_bar + law.c * norm(z)
+    rho = law.alpha + law.w_bar + law.c * norm(x)
     if law.mode == 0:
         u_i = -rho * law.sign * (1.0 if s > 0 else (-1.0 if s < 0 else 0.0))
     else:

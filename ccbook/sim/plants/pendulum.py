@@ -14,13 +14,13 @@ __all__ = ["Pendulum", "PendulumModel", "pendulum_rhs"]
 
 
 @kernel
-def pendulum_rhs(plant, t, z, u, w, dx):
-    """(26) with the integral state: ż = (x2 + d1 w, σ(u)/J − (c + δ_p) sin x1 + d2 w, r − x1)."""
-    x1 = z[0]
+def pendulum_rhs(plant, t, x, u, w, dx):
+    """(26) with the integral state: ż = (x2 + d1 w, σ(u)/J − (c + δ_p) sin x1 + d2 w, r − x1), z = ``x``."""
+    x1 = x[0]
     m = plant.u_max
     v = u[0]
     us = m if v > m else (-m if v < -m else v)
-    dx[0] = z[1] + plant.d1 * w[0]
+    dx[0] = x[1] + plant.d1 * w[0]
     dx[1] = us / plant.J - (plant.c + plant.delta_p) * math.sin(x1) + plant.d2 * w[0]
     dx[2] = plant.r - x1
 
