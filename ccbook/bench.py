@@ -20,6 +20,7 @@ import numpy as np
 
 import ccbook.limits as limits
 from ccbook.cases import get_case
+from ccbook.cases.bench_settings import bench_of
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
@@ -111,12 +112,12 @@ def bench_case(name: str, runs: int = 20) -> dict:
         beside it ``solver_ms`` (the solver's own time in the same re-solves) and their ratio
         ``resolve_over_solver``, ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms``
         (re-solve, simulate and redraw on the panel's Agg figure, 840 px wide),
-        ``rebuild_over_resolve``, the case's ``bench_extra`` figures, ``runs`` and ``targets`` (the
+        ``rebuild_over_resolve``, the case's own figures (``extra``), ``runs`` and ``targets`` (the
         issues' targets for some of these keys).
     """
     runs = check_runs(runs)
-    case = get_case(name)
-    settings = [case.parse(s) for s in case.bench_settings]
+    case, bench = get_case(name), bench_of(name)
+    settings = [case.parse(s) for s in bench.settings]
     start = time.perf_counter()
     design = case.design(settings[0])
     first = 1e3 * (time.perf_counter() - start)
@@ -146,9 +147,10 @@ def bench_case(name: str, runs: int = 20) -> dict:
         "cycle_ms": median(cyc),
         "rebuild_over_resolve": median(rebuild) / median(resolve),
     }
-    row.update(case.bench_extra(settings, runs))
+    if bench.extra is not None:
+        row.update(bench.extra(case, settings, runs))
     row["runs"] = runs
-    row["targets"] = dict(case.bench_targets)
+    row["targets"] = dict(bench.targets)
     return row
 
 

@@ -140,7 +140,7 @@ def _cmd_simulate(args) -> int:
         chosen = params["controller"]
     controller = case.check_controller(chosen)
     if "controller" in params:
-        params["controller"] = controller
+        params = case.parse(dict(params, controller=controller))
     traj, metrics = case.simulate(params, controller)
     record = {
         "case": case.name,

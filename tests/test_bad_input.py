@@ -90,7 +90,7 @@ ISSUE_10 = [
     (lambda: _design_saturation(B, [1.0, 2.0]), "u_max", "length 1"),
     (lambda: _design_saturation(B, []), "u_max", "length 1"),
     (lambda: _interval(2.0), "n", "integer"),
-    (lambda: _sat_case().parse("u_max=1"), "params", "mapping"),
+    (lambda: _sat_case().parse("u_max=1"), "setting", "mapping"),
     (lambda: Polytope([[1e308, 0.0]]), "b", "at most"),
     (lambda: Ellipsoid(np.eye(2)).boundary(-1), "num", "integer"),
 ]
@@ -184,11 +184,11 @@ def test_panel_says_invalid_input_for_a_value_that_is_not_admissible():
 
     panel = explore_case("saturation-demo")
     good = panel.result
-    panel.params["x0"] = (5.0, 0.0)  # outside the state box: not admissible, not "infeasible"
+    panel.fixed["x0"] = (5.0, 0.0)  # outside the state box: not admissible, not "infeasible"
     assert panel.update() is False
     assert "Invalid input" in panel.status.value and "Infeasible" not in panel.status.value
     assert "x0 = [5, 0]" in panel.status.value and panel.result is good
-    panel.params["x0"] = (0.5, 0.0)
+    panel.fixed["x0"] = (0.5, 0.0)
     panel.controls["u_max"].value = 0.3
     assert "Infeasible" in panel.status.value
 

@@ -53,9 +53,9 @@ def get_case(name: str) -> Case:
     --------
     >>> from ccbook import get_case
     >>> case = get_case("saturation-demo")
-    >>> params = case.parse({"u_max": 1.0})
-    >>> design = case.design(params)
-    >>> design.certified, case.run(design, params).x.shape[1]
+    >>> setting = case.parse({"u_max": 1.0})
+    >>> design = case.design(setting)
+    >>> design.certified, case.run(design, setting).x.shape[1]
     (True, 2)
     """
     from ccbook.errors import InvalidInput

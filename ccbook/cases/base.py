@@ -1,57 +1,46 @@
-"""The parameter description and the one protocol every case implements.
+"""The case protocol: entry points defined once, which parse at the boundary and call the case's hooks.
 
-The protocol (the same arguments, in the same order, in every case):
+Every entry point takes a raw or partial mapping of values (``case.design({"u_max": 1})``), parses
+it like ``--set`` values into a :class:`~ccbook.cases.setting.Setting` (a setting of this case passes
+unchanged), checks a design it is given (a design of another case is refused), and only then calls
+the case's own hook, so no case can bypass parsing:
 
-- ``design(params, form=None, solver=...)`` → :class:`Design`, re-solving the compiled problem that
-  ``problem(params, form)`` keeps on the instance; ``rebuild`` builds it again first;
-- ``controller(design, params, name=None)`` → a control law (the controller protocol of ``ccbook.sim``);
-- ``run(design, params, x0=None, *, controller=None, disturbance=None)`` → one ``Trajectory``;
-- ``simulate(params, controller=None, design=None)`` → ``(Trajectory, metrics)`` for the command line.
+- ``design(setting, form=None, solver=...)``, ``rebuild`` and ``problem(setting, form)`` →
+  ``problem_key``, ``build_problem``, ``solve_problem`` (the compiled problem is kept on the instance);
+- ``controller(design, setting, name=None)`` → ``_controller``, a control law;
+- ``run(design, setting, x0=None, *, controller=None, disturbance=None)`` → ``_run``, a ``Trajectory``
+  (default: the engine on ``plant``, ``_controller`` and ``disturbance``);
+- ``simulate(setting, controller=None, design=None)`` → ``_simulate``, ``(Trajectory, metrics)``;
+- ``explore_compute(setting)`` → ``compute``, the data the panel draws; ``explore_figure(fig, setting)``
+  and ``explore_render(artists, result)`` → ``_explore_figure``, ``_explore_render`` (the view
+  module's functions on that data);
+- ``figures(setting, data=None)`` → ``figure_data``, then ``_figures`` (the view's, on that data);
+- ``falsify_model(setting, design)`` → ``_batch_model`` (the case's ``batch`` module).
+
+The hooks receive a parsed setting (and a checked design); ``plant``, ``polytope`` and
+``disturbance`` are hooks too. ``params`` names the declarations (``Case.params``), ``setting`` a
+mapping of values.
 """
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ccbook.cases.param import Param
+from ccbook.cases.setting import Setting, parse_setting
 from ccbook.errors import InvalidInput
-from ccbook.limits import check_steps
 from ccbook.lmi.record import Design
 from ccbook.sim.engine import Trajectory, simulate
 
-__all__ = ["Param", "Case"]
-
-_ENTRY_POINTS = ("design", "rebuild", "simulate", "explore_compute")
-
-
-def _checked(method):
-    """``method(self, params, ...)`` with ``params`` parsed and a ``design=`` keyword checked first."""
-
-    @functools.wraps(method)
-    def wrapper(self, params=None, *args, **kwargs):
-        params = self.parse(params)
-        if kwargs.get("design") is not None:
-            kwargs["design"] = self.check_design(kwargs["design"])
-        elif method.__name__ == "simulate" and len(args) >= 2 and args[1] is not None:
-            args = (args[0], self.check_design(args[1]), *args[2:])
-        return method(self, params, *args, **kwargs)
-
-    wrapper._checks_params = True
-    return wrapper
+__all__ = ["Param", "Setting", "Case"]
 
 
 class Case:
-    """The interface every thesis example implements.
+    """The interface every thesis example implements: class attributes, then hooks (module notes).
 
-    Subclasses set the class attributes and implement :meth:`design`, :meth:`simulate`,
-    :meth:`figures` and the Explore-panel trio :meth:`explore_compute`, :meth:`explore_figure`,
-    :meth:`explore_render`.
-
-    Falsification hook: ``falsify_model(params, design)`` → :class:`ccbook.sim.batch.BatchModel` (ℰ(R),
-    boundary ``starts``, constraints, u_max, D, w_max, vectorised ``rhs`` and ``controller(runs)``, the
-    parameter extremes, dt, h_min); :mod:`ccbook.falsification` attacks any case that defines it.
+    ``_batch_model`` → :class:`ccbook.sim.batch.BatchModel` (ℰ(R), boundary ``starts``, constraints, u_max,
+    D, w_max, vectorised ``rhs`` and ``controller(runs)``, parameter extremes, dt, h_min).
     """
 
     name: str = ""
@@ -60,12 +49,7 @@ class Case:
     params: tuple[Param, ...] = ()
     forms: tuple[str, ...] = ("valid",)
     controllers: tuple[str, ...] = ()
-    #: slider settings the benchmark alternates between (overrides of the defaults)
-    bench_settings: tuple[Mapping[str, Any], ...] = ({},)
-    #: speed targets set by the issues, key of the bench row → milliseconds (or a ratio)
-    bench_targets: Mapping[str, float] = {}
-    #: the Explore panel's feasibility map, or None: ``x``, ``y`` (parameter names), ``x_values``,
-    #: ``y_values``
+    #: the Explore panel's feasibility map or None: ``x``, ``y`` (parameter names), ``x_values``, ``y_values``
     explore_map: Mapping[str, Any] | None = None
     #: size of the Explore panel's figure in inches (at most 8.4 wide: 840 px at 100 dpi)
     explore_figsize: tuple[float, float] = (8.4, 3.6)
@@ -76,23 +60,32 @@ class Case:
     design_free: tuple[str, ...] = ()
     #: the ``Design.name`` values this case's designs carry (default: the case name)
     design_names: tuple[str, ...] = ()
+    #: the parameter holding the initial state of :meth:`run`
+    start: str = "x0"
+    #: the case's drawing module (its folder's ``view``: ``explore_figure``, ``explore_render``, ``figures``)
+    view: Any = None
 
-    def __init_subclass__(cls, **kwargs):
-        """Every entry point a case defines parses its ``params`` and checks a ``design`` it is given.
+    # The boundary: values are parsed once, designs checked.
+    def parse(self, setting: Mapping[str, Any] | None = None) -> Setting:
+        """The defaults updated with the validated values of ``setting`` (text or values).
 
-        ``design``, ``rebuild``, ``simulate`` and ``explore_compute`` are wrapped so that a raw or
-        partial mapping (``case.design({"u_max": 1})``) is validated exactly like ``--set`` values, and
-        a design of another case is refused, before any work starts.
+        A :class:`Setting` this case parsed is returned unchanged (nothing is read again); any other
+        mapping is read value by value, as ``--set`` values are.
+
+        Raises
+        ------
+        InvalidInput
+            ``setting`` is not a mapping or is a setting of another case, a key is unknown, or a value
+            is not admissible.
         """
-        super().__init_subclass__(**kwargs)
-        for name in _ENTRY_POINTS:
-            method = cls.__dict__.get(name)
-            if method is not None and not getattr(method, "_checks_params", False):
-                setattr(cls, name, _checked(method))
+        return parse_setting(self, setting)
 
-    def check_design(self, design: Any) -> Design | None:
-        """``design`` if it is a :class:`Design` of this case (or None); ``InvalidInput`` otherwise."""
-        if design is None:
+    def validate(self, values: Mapping[str, Any]) -> None:
+        """Checks that involve several parameters (override when needed)."""
+
+    def check_design(self, design: Any, required: bool = False) -> Design | None:
+        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``)."""
+        if design is None and not required:
             return None
         names = self.design_names or (self.name,)
         if not isinstance(design, Design):
@@ -102,7 +95,7 @@ class Case:
                 "design",
                 design.name,
                 f"is a design of {design.name!r}; case {self.name} needs one of its own ({', '.join(names)})",
-                hint=f"make it with get_case({self.name!r}).design(params)",
+                hint=f"make it with get_case({self.name!r}).design(setting)",
             )
         return design
 
@@ -122,40 +115,6 @@ class Case:
         """Every parameter at its default."""
         return {p.name: p.default for p in self.params}
 
-    def parse(self, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
-        """The defaults updated with validated ``overrides`` (text or values).
-
-        Parsing a parsed setting returns it unchanged, so every entry point can parse what it gets.
-
-        Raises
-        ------
-        InvalidInput
-            ``overrides`` is not a mapping, a key is unknown, or a value is not admissible.
-        """
-        if overrides is None:
-            overrides = {}
-        if not isinstance(overrides, Mapping):
-            raise InvalidInput(
-                "params",
-                overrides,
-                "must be a mapping of parameter name to value",
-                hint=f"e.g. case.parse({{'{self.params[0].name}': {self.params[0].default!r}}})",
-            )
-        values = self.defaults()
-        for key, raw in overrides.items():
-            if not isinstance(key, str):
-                raise InvalidInput("key", key, "must be text: a parameter name")
-            values[key] = self.param(key).convert(raw)
-        self.validate(values)
-        if "t_final" in values and "dt" in values:  # bounded before any design or run starts
-            check_steps(values["t_final"], values["dt"])
-            if "h" in values:
-                check_steps(values["t_final"], values["h"], "h")
-        return values
-
-    def validate(self, params: Mapping[str, Any]) -> None:
-        """Checks that involve several parameters (override when needed)."""
-
     def check_form(self, form: str | None) -> str:
         """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown."""
         if form is None:
@@ -174,6 +133,10 @@ class Case:
             )
         return controller
 
+    def resolve_form(self, setting: Mapping[str, Any], form: str | None = None) -> str:
+        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
+        return self.check_form(form if form is not None else setting.get("form"))
+
     # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
         """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing)."""
@@ -184,38 +147,39 @@ class Case:
             cache[key] = build()
         return cache[key]
 
-    def resolve_form(self, params: Mapping[str, Any], form: str | None = None) -> str:
-        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
-        return self.check_form(form if form is not None else params.get("form"))
-
-    def problem(self, params: Mapping[str, Any], form: str | None = None, fresh: bool = False):
+    def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
         """The compiled design problem of this form and structural setting (kept on the instance)."""
-        form = self.resolve_form(params, form)
-        key = ("problem", form, *self.problem_key(params))
-        return self.compiled(key, lambda: self.build_problem(params, form), fresh)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting, form)
+        key = ("problem", form, *self.problem_key(setting))
+        return self.compiled(key, lambda: self.build_problem(setting, form), fresh)
 
-    @_checked
-    def design(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
+    # The entry points.
+    def design(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance)."""
-        form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form), params, form=form, solver=solver)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting, form)
+        return self.solve_problem(self.problem(setting, form), setting, form=form, solver=solver)
 
-    @_checked
-    def rebuild(self, params: Mapping[str, Any], form: str | None = None, solver: str = "CLARABEL") -> Design:
+    def rebuild(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids)."""
-        form = self.resolve_form(params, form)
-        return self.solve_problem(self.problem(params, form, fresh=True), params, form=form, solver=solver)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting, form)
+        return self.solve_problem(self.problem(setting, form, fresh=True), setting, form=form, solver=solver)
 
-    def run(
-        self, design: Design, params: Mapping[str, Any], x0=None, *, controller=None, disturbance=None
-    ) -> Trajectory:
-        """One closed-loop run of the case's plant.
+    def controller(self, design: Design, setting=None, name: str | None = None, **options):
+        """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``."""
+        setting = self.parse(setting)
+        return self._controller(self.check_design(design, True), setting, name, **options)
+
+    def run(self, design: Design, setting=None, x0=None, *, controller=None, disturbance=None, **options):
+        """One closed-loop run of the case's plant, a :class:`Trajectory`.
 
         Parameters
         ----------
         design : Design
-        params : mapping
-            Parsed parameters (``t_final`` and ``dt`` set the run).
+        setting : mapping
+            ``t_final`` and ``dt`` set the run.
         x0 : array_like, optional
             Initial state (default: the parameter named by ``start``).
         controller : str or control law, optional
@@ -223,77 +187,113 @@ class Case:
             :meth:`controller` (to read its log after the run).
         disturbance : optional
             A disturbance object (default: :meth:`disturbance`).
+        **options
+            Case-specific options of the run (``omr``: ``record``, the laws' signals).
         """
-        law = controller
-        if law is None or isinstance(law, str):
-            law = self.controller(design, params, law)
-        w = self.disturbance(params, design) if disturbance is None else disturbance
-        start = params[self.start] if x0 is None else x0
-        return simulate(
-            self.plant(params), law, start, t_final=params["t_final"], dt=params["dt"], disturbance=w
-        )
+        setting, design = self.parse(setting), self.check_design(design, True)
+        return self._run(design, setting, x0, controller=controller, disturbance=disturbance, **options)
 
-    # The methods below are the case-specific part.
-    #: the parameter holding the initial state of :meth:`run`
-    start: str = "x0"
+    def simulate(self, setting=None, controller: str | None = None, design: Design | None = None):
+        """``(trajectory, metrics)`` of one controller (the command line's ``simulate``).
 
-    def problem_key(self, params: Mapping[str, Any]) -> tuple:
-        """The parameters (besides the form) that change the compiled problem's structure."""
-        return (tuple(params["x_bar"]),)
+        The controller defaults to the ``controller`` parameter (if the case has one), then the first;
+        the design to ``design(setting)``.
+        """
+        setting = self.parse(setting)
+        name = self.check_controller(controller if controller is not None else setting.get("controller"))
+        design = self.check_design(design) or self.design(setting)
+        return self._simulate(design, setting, name)
 
-    def build_problem(self, params: Mapping[str, Any], form: str):
-        """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
-        raise NotImplementedError
-
-    def solve_problem(self, problem, params: Mapping[str, Any], *, form: str, solver: str) -> Design:
-        """Solve the compiled ``problem`` at ``params``."""
-        raise NotImplementedError
-
-    def plant(self, params: Mapping[str, Any]):
-        """The simulated plant (the plant protocol of ``ccbook.sim``)."""
-        raise NotImplementedError
-
-    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
-        """The control law ``name`` (one of ``controllers``; default the first) built from a design."""
-        raise NotImplementedError
-
-    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
-        """The disturbance of a run (default: none)."""
-        return None
-
-    def simulate(
-        self, params: Mapping[str, Any], controller: str | None = None, design: Design | None = None
-    ) -> tuple[Trajectory, dict]:
-        """Return ``(trajectory, metrics)`` for one controller (the command line's ``simulate``)."""
-        raise NotImplementedError
-
-    def figures(self, params: Mapping[str, Any] | None = None) -> dict:
-        """Every figure of this case, name → matplotlib Figure (Agg canvas)."""
-        raise NotImplementedError
-
-    def explore_compute(self, params: Mapping[str, Any]):
-        """Everything an Explore panel draws for ``params``; raises a ccbook error if infeasible.
+    def explore_compute(self, setting=None) -> dict:
+        """Everything an Explore panel draws for ``setting``; raises a ccbook error if infeasible.
 
         Returns a dict with at least ``"design"`` (the :class:`Design` whose ``solve_time`` the
-        status line reports) and ``"params"``.
+        status line reports) and ``"setting"`` (the parsed setting).
         """
-        raise NotImplementedError
+        return self.compute(self.parse(setting))
 
-    def explore_figure(self, fig, params: Mapping[str, Any]):
+    def explore_figure(self, fig, setting=None):
         """Draw the panel's static parts on ``fig``; returns the artists to update."""
-        raise NotImplementedError
+        return self._explore_figure(fig, self.parse(setting))
 
     def explore_render(self, artists, result) -> str:
-        """Update ``artists`` in place from ``result``; returns the status detail.
+        """Update ``artists`` in place from ``result`` (of :meth:`explore_compute`); the status detail.
 
         The panel writes the state (certified, not certified with the failed hypotheses, infeasible) and
         the timing itself (:func:`ccbook.views.status.status_html`); the detail is the design's figures.
         """
+        self.check_design(result["design"], True)
+        return self._explore_render(artists, result)
+
+    def figures(self, setting=None, data=None) -> dict:
+        """Every figure of this case, name → matplotlib Figure (Agg canvas).
+
+        ``data`` (what :meth:`figure_data` returned) draws them without solving or simulating again.
+        """
+        return self._figures(self.figure_data(self.parse(setting)) if data is None else data)
+
+    def falsify_model(self, setting, design: Design):
+        """The hook of :mod:`ccbook.falsification`: the certified loop as a vectorised ``BatchModel``."""
+        setting = self.parse(setting)
+        return self._batch_model(setting, self.check_design(design, True))
+
+    # The hooks: the case-specific part (each receives a parsed setting and a checked design).
+    def problem_key(self, setting: Setting) -> tuple:
+        """The values (besides the form) that change the compiled problem's structure."""
+        return (tuple(setting["x_bar"]),)
+
+    def build_problem(self, setting: Setting, form: str):
+        """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
         raise NotImplementedError
 
-    def bench_extra(self, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[str, float]:
-        """Case-specific speed figures for ``python -m ccbook bench`` (e.g. one MPC step)."""
-        return {}
+    def solve_problem(self, problem, setting: Setting, *, form: str, solver: str) -> Design:
+        """Solve the compiled ``problem`` at ``setting``."""
+        raise NotImplementedError
+
+    def plant(self, setting: Setting):
+        """The simulated plant (the plant protocol of ``ccbook.sim``)."""
+        raise NotImplementedError
+
+    def disturbance(self, setting: Setting, design: Design | None = None):
+        """The disturbance of a run (default: none)."""
+        return None
+
+    def _controller(self, design: Design, setting: Setting, name: str | None = None, **options):
+        raise NotImplementedError
+
+    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None) -> Trajectory:
+        """The generic engine on ``plant``, the law and ``disturbance``, from ``setting[start]``."""
+        law = controller
+        if law is None or isinstance(law, str):
+            law = self._controller(design, setting, law)
+        w = self.disturbance(setting, design) if disturbance is None else disturbance
+        start = setting[self.start] if x0 is None else x0
+        return simulate(
+            self.plant(setting), law, start, t_final=setting["t_final"], dt=setting["dt"], disturbance=w
+        )
+
+    def _simulate(self, design: Design, setting: Setting, controller: str) -> tuple[Trajectory, dict]:
+        raise NotImplementedError
+
+    def compute(self, setting: Setting) -> dict:
+        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws."""
+        raise NotImplementedError
+
+    def _explore_figure(self, fig, setting: Setting):  # the static parts need the constraints only
+        return self.view.explore_figure(fig, self.polytope(setting))
+
+    def _explore_render(self, artists, result) -> str:
+        return self.view.explore_render(artists, result)
+
+    def figure_data(self, setting: Setting):
+        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s)."""
+        return self.compute(setting)
+
+    def _figures(self, data) -> dict:
+        return self.view.figures(data)
+
+    def _batch_model(self, setting: Setting, design: Design):
+        raise InvalidInput("case", self.name, "has no falsification hook (Case._batch_model)")
 
     def slider_params(self) -> Sequence[Param]:
         """The parameters that get a slider (or a toggle for choices)."""

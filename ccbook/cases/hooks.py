@@ -1,6 +1,6 @@
 """What the falsification hooks of the cases share: the certified-loop record and vectorised pieces.
 
-``Case.falsify_model(params, design)`` returns a :class:`~ccbook.sim.batch.BatchModel` (see the
+``Case.falsify_model(setting, design)`` returns a :class:`~ccbook.sim.batch.BatchModel` (see the
 :class:`ccbook.cases.base.Case` docstring for the hook); each case's ``batch`` module builds it, most of
 them with :func:`certified_model` (the certified set, where runs may start, the constraints, the step and
 horizon), the vectorised right-hand sides :func:`linear_rhs` and :func:`batch_rhs` and the ISM law
@@ -52,13 +52,13 @@ def batch_rhs(f, u_max):
     return rhs
 
 
-def ism_law(case, params: Mapping[str, Any], design: Design):
+def ism_law(case, setting: Mapping[str, Any], design: Design):
     """``law(runs, step)``: a fresh vectorised law (14) of an ISM design, its integral stepped at ``step``."""
-    d = case.problem(params, design.form)
-    mode = params["controller"] if params["controller"].startswith("ism") else "ism"
+    d = case.problem(setting, design.form)
+    mode = setting["controller"] if setting["controller"].startswith("ism") else "ism"
 
     def law(runs, step):
-        return design_law(BatchIsm, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
+        return design_law(BatchIsm, d, design, r=setting["r"], dt=step, mode=mode, tau=setting["tau"])
 
     return law
 
@@ -73,24 +73,24 @@ def linear_rhs(A, B, u_max, D=None):
     return rhs
 
 
-def certified_model(case, params: Mapping[str, Any], design: Design, *, x0="z0", starts=None, **fields):
+def certified_model(case, setting: Mapping[str, Any], design: Design, *, x0="z0", starts=None, **fields):
     """The :class:`BatchModel` of a case's certified loop, with the fields every hook shares.
 
     ℰ(R) of ``design`` (runs start on its boundary unless ``starts`` is given), the case's faces
     b x ≤ 1, |u| ≤ u_max, the engine step, the horizon and the setting come from ``case`` and
-    ``params``; ``x0`` names the initial-state parameter and ``fields`` holds the rest (``D``,
+    ``setting``; ``x0`` names the initial-state parameter and ``fields`` holds the rest (``D``,
     ``w_max``, ``rhs``, ``controller``, ...).
     """
     R = design.matrices["R"]
     return BatchModel(
         name=case.name,
-        x0=np.asarray(params[x0], float),
+        x0=np.asarray(setting[x0], float),
         R=R,
         starts=(lambda rng, count: ellipsoid_boundary(R, rng, count)) if starts is None else starts,
-        b=case.polytope(params).b,
-        u_max=np.array([params["u_max"]]),
-        dt=params["dt"],
-        t_final=params["t_final"],
-        setting=dict(params),
+        b=case.polytope(setting).b,
+        u_max=np.array([setting["u_max"]]),
+        dt=setting["dt"],
+        t_final=setting["t_final"],
+        setting=dict(setting),
         **fields,
     )

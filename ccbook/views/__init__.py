@@ -1,4 +1,5 @@
-"""Views layer: matplotlib drawings (``plotting``, per-example views) and the ipywidgets Explore panel.
+"""Views layer: drawing primitives (``plotting``, tubes, tables, ...) and the ipywidgets Explore panel.
 
-Only this layer imports matplotlib at module level and only ``views.panel`` imports ipywidgets.
+Each case's own drawing is its folder's ``view`` module (``ccbook.cases.<name>.view``), built on these.
+Only ``views.panel`` (and its ``views.controls``) imports ipywidgets.
 """

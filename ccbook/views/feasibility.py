@@ -23,20 +23,20 @@ FILL = {INFEASIBLE: "#f4a6a6", NOT_CERTIFIED: "#f3dd8c", CERTIFIED: "#b7e1a1"}
 
 def feasibility_grid(
     case,
-    params: Mapping[str, Any],
+    setting: Mapping[str, Any],
     x: str,
     x_values: Sequence[float],
     y: str,
     y_values: Sequence[float],
     progress: Callable[[int, int], None] | None = None,
 ) -> np.ndarray:
-    """The design state at every (y, x) of a grid, the other parameters at ``params``.
+    """The design state at every (y, x) of a grid, the other parameters at ``setting``.
 
     Parameters
     ----------
     case : ccbook.cases.Case
-        Anything with ``parse(values)`` and ``design(params)``.
-    params : mapping
+        Anything with ``parse(values)`` and ``design(setting)``.
+    setting : mapping
         The setting (parsed values of every parameter).
     x, y : str
         Parameter names of the columns and rows.
@@ -55,7 +55,7 @@ def feasibility_grid(
     for i, yv in enumerate(y_values):
         for j, xv in enumerate(x_values):
             try:
-                design = case.design(case.parse(dict(params, **{x: float(xv), y: float(yv)})))
+                design = case.design(case.parse(dict(setting, **{x: float(xv), y: float(yv)})))
                 grid[i, j] = CERTIFIED if design.certified else NOT_CERTIFIED
             except CcbookError:
                 grid[i, j] = INFEASIBLE

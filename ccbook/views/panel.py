@@ -5,7 +5,7 @@ The panel pattern (README, "Architecture"), the same for every case:
 - one slider per case parameter that declares a slider range (toggle buttons for choices), all with
   ``continuous_update=False`` so a drag triggers one solve, not fifty; a slider whose parameter changes
   nothing in the current mode (``Param.active_when``) is disabled, its tooltip says when it matters;
-- a pure compute step, ``case.explore_compute(params)``, that tests call without any widget;
+- a pure compute step, ``case.explore_compute(setting)``, that tests call without any widget;
 - an in-place render, ``case.explore_render(artists, result)``, that moves existing artists
   (``set_data``) and lets the canvas ``draw_idle``;
 - a status line of fixed height, three lines (:func:`ccbook.views.status.status_html`) in one of four states:
@@ -101,6 +101,8 @@ class ExplorePanel:
 
     Attributes
     ----------
+    fixed : dict
+        The values of the parameters without a widget (and the widgets' starting values).
     controls : dict of str → Control
         ``controls[name].value`` reads or sets a parameter's widget.
     status : ipywidgets.HTML
@@ -118,8 +120,9 @@ class ExplorePanel:
 
     def __init__(self, case, figsize=None, **overrides):
         self.case = case
-        self.params = self.case.parse(overrides)
-        self.controls = {p.name: Control(p, self.params[p.name]) for p in self.case.slider_params()}
+        setting = self.case.parse(overrides)
+        self.fixed = dict(setting)
+        self.controls = {p.name: Control(p, setting[p.name]) for p in self.case.slider_params()}
         room = widgets.Layout(height=STATUS_HEIGHT, overflow="auto", width="100%")  # the panel never jumps
         self.status = widgets.HTML(layout=room)
         self.status.add_class("ccbook-status")
@@ -127,7 +130,7 @@ class ExplorePanel:
             control.box.add_class(f"ccbook-control-{name}")
         self.interactive = _interactive_backend()
         self.fig = self._figure(figsize)
-        self.artists = self.case.explore_figure(self.fig, self.params)
+        self.artists = self.case.explore_figure(self.fig, setting)
         self.output = None if self.interactive else widgets.Output()
         self.result = None
         self.error: CcbookError | None = None
@@ -166,7 +169,7 @@ class ExplorePanel:
 
     def values(self) -> dict[str, Any]:
         """The current parameter values: fixed ones and the sliders'."""
-        current = dict(self.params)
+        current = dict(self.fixed)
         current.update({name: control.value for name, control in self.controls.items()})
         return current
 
@@ -188,8 +191,7 @@ class ExplorePanel:
         for control in self.controls.values():
             control.sync(values)
         try:
-            params = self.case.parse(values)
-            result = self.case.explore_compute(params)
+            result = self.case.explore_compute(values)
         except InvalidInput as exc:
             self.error, self.state = exc, "invalid"
             self.status.value = status_html("invalid", self.setting(values), str(exc))
@@ -260,9 +262,9 @@ class ExplorePanel:
             def progress(done, total):
                 self.map_progress.value = done
 
-            params = self.case.parse(values)
+            setting = self.case.parse(values)
             self._maps[key] = feasibility_grid(
-                self.case, params, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
+                self.case, setting, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
             )
         self._show_map(values)
         return self._maps[key]

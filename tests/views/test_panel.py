@@ -123,7 +123,7 @@ def test_invalid_input_is_its_own_state():
     panel = explore_case("pendulum", t_final=2.0)
     good = panel.result
     panel.controls["r"].value = 0.6  # |r| must stay inside |x1| < 0.698: admissible; now shrink x_bar
-    panel.params["x_bar"] = (0.5, 0.9, 2.5)
+    panel.fixed["x_bar"] = (0.5, 0.9, 2.5)
     panel.update()
     assert panel.state == "invalid" and "Invalid input" in panel.status.value and panel.result is good
 

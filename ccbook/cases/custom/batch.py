@@ -14,14 +14,14 @@ from ccbook.sim.batch import BatchModel
 __all__ = ["linear_ism_model"]
 
 
-def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, A, B, C, D, f=None) -> BatchModel:
+def linear_ism_model(case, setting: Mapping[str, Any], design: Design, *, A, B, C, D, f=None) -> BatchModel:
     """The falsification hook of an ISM design of ẋ = Ax + Bσ(u) + Dw (or f), ẋ_r = r − Cx."""
-    r, n = params["r"], A.shape[0]
-    plant = batch_rhs(f, params["u_max"]) if f is not None else linear_rhs(A, B, params["u_max"], D)
+    r, n = setting["r"], A.shape[0]
+    plant = batch_rhs(f, setting["u_max"]) if f is not None else linear_rhs(A, B, setting["u_max"], D)
 
     def rhs(Z, U, W, theta):
         return np.hstack([plant(Z[:, :n], U, W, theta), r - Z[:, :n] @ C.T])
 
     D_z = np.vstack([D, np.zeros((C.shape[0], D.shape[1]))])
-    law = ism_law(case, params, design)
-    return certified_model(case, params, design, D=D_z, w_max=params["w_bar"], rhs=rhs, controller=law)
+    law = ism_law(case, setting, design)
+    return certified_model(case, setting, design, D=D_z, w_max=setting["w_bar"], rhs=rhs, controller=law)

@@ -84,53 +84,52 @@ class CustomIsm(PendulumCase):
     chapter, title = 3, "ISM + attractive ellipsoids on your linear plant (Theorem 1)"
     forms = ("valid",)
     rhs = None
-    bench_settings = ({},)
 
-    def plant(self, params):
+    def plant(self, setting):
         """The plant of (12) with the integral state (linear unless ``rhs`` is set)."""
-        return _IsmPlant(self.A, self.B, self.C, self.D, params["r"], params["u_max"], self.rhs)
+        return _IsmPlant(self.A, self.B, self.C, self.D, setting["r"], setting["u_max"], self.rhs)
 
-    def validate(self, params) -> None:
+    def validate(self, values) -> None:
         """z(0) inside the box and |r| below the output's bound |C| x̄."""
-        if np.any(np.abs(params["z0"]) >= np.asarray(params["x_bar"])):
-            raise InvalidInput("z0", params["z0"], "must lie inside the constraints |z_i| < x_bar_i")
-        y_bar = float(np.abs(self.C[0]) @ np.asarray(params["x_bar"][: self.A.shape[0]]))
-        if abs(params["r"]) >= y_bar:
-            raise InvalidInput("r", params["r"], f"must lie inside the output's range |r| < {y_bar:.4g}")
+        if np.any(np.abs(values["z0"]) >= np.asarray(values["x_bar"])):
+            raise InvalidInput("z0", values["z0"], "must lie inside the constraints |z_i| < x_bar_i")
+        y_bar = float(np.abs(self.C[0]) @ np.asarray(values["x_bar"][: self.A.shape[0]]))
+        if abs(values["r"]) >= y_bar:
+            raise InvalidInput("r", values["r"], f"must lie inside the output's range |r| < {y_bar:.4g}")
 
-    def delta_bar(self, params) -> float:
+    def delta_bar(self, setting) -> float:
         """No parametric uncertainty: δ̄ = 0."""
         return 0.0
 
-    def remainder(self, params, uncertain: bool = True) -> float:
+    def remainder(self, setting, uncertain: bool = True) -> float:
         """A linear plant has no linearisation error."""
         return 0.0
 
-    def problem_key(self, params) -> tuple:
+    def problem_key(self, setting) -> tuple:
         """The structural choices: G, stages, the z0 constraint, the box and ε."""
         keys = ("G", "two_stage", "through_z0", "w_weight")
-        return (*(params[k] for k in keys), tuple(params["x_bar"]))
+        return (*(setting[k] for k in keys), tuple(setting["x_bar"]))
 
-    def build_problem(self, params, form: str) -> IsmDesign:
+    def build_problem(self, setting, form: str) -> IsmDesign:
         """The compiled Theorem 1 design of (A, B, C) with w entering through D."""
         return IsmDesign(
             self.A,
             self.B,
             self.C,
-            polytope=self.polytope(params),
-            G=params["G"],
+            polytope=self.polytope(setting),
+            G=setting["G"],
             form=form,
-            through_z0=params["through_z0"],
-            two_stage=params["two_stage"],
+            through_z0=setting["through_z0"],
+            two_stage=setting["two_stage"],
             name=self.name,
             D=np.vstack([self.D, np.zeros((self.C.shape[0], self.D.shape[1]))]),
-            disturbance_weight=params["w_weight"],
+            disturbance_weight=setting["w_weight"],
         )
 
-    def falsify_model(self, params, design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.custom.batch.linear_ism_model`)."""
+    def _batch_model(self, setting, design):
+        """The falsification hook (:func:`ccbook.cases.custom.batch.linear_ism_model`)."""
         mats = {"A": self.A, "B": self.B, "C": self.C, "D": self.D}
-        return linear_ism_model(self, params, design, f=self.rhs, **mats)
+        return linear_ism_model(self, setting, design, f=self.rhs, **mats)
 
 
 class CustomSampled(EtExample):
@@ -139,22 +138,17 @@ class CustomSampled(EtExample):
     chapter, title = 5, "Event-triggered and periodic sampled control of your linear plant (Lemmas 7-9)"
     forms = ("valid",)
     rhs = None
-    bench_settings = ({},)
 
-    def plant(self, params):
+    def plant(self, setting):
         """ẋ = Ax + Bu + Dw (or ``rhs``); the laws saturate u themselves."""
         pl = self.chain_plant
         if self.rhs is not None:
-            return RhsPlant(self.rhs, pl.A0.shape[0], params["u_max"])
+            return RhsPlant(self.rhs, pl.A0.shape[0], setting["u_max"])
         return LinearPlant(self.A, pl.B, pl.D)
 
-    def falsify_model(self, params, design):
+    def _batch_model(self, setting, design):
         """The falsification hook (:func:`ccbook.cases.et_example.batch.et_model` with this plant)."""
-        A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, params["u_max"]
+        A, B, D, u_max = self.A, self.chain_plant.B, self.chain_plant.D, setting["u_max"]
         f = self.rhs
         rhs = linear_rhs(A, B, u_max, D) if f is None else batch_rhs(f, u_max)
-        return et_model(self, params, design, B=B, D=D, rhs=rhs)
-
-    def bench_extra(self, settings, runs: int) -> dict[str, float]:
-        """No case-specific speed figures."""
-        return {}
+        return et_model(self, setting, design, B=B, D=D, rhs=rhs)

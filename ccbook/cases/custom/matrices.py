@@ -119,8 +119,8 @@ def from_matrices(
     --------
     >>> from ccbook import from_matrices
     >>> case = from_matrices("saturation", A=[[0, 1], [0, -1]], B=[[0], [1]], box=[2, 2], u_max=1)
-    >>> params = case.parse()
-    >>> case.name, case.design(params).certified
+    >>> setting = case.parse()
+    >>> case.name, case.design(setting).certified
     ('custom-saturation', True)
     """
     if method not in METHODS:

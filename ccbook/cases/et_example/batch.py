@@ -19,17 +19,17 @@ __all__ = ["et_model"]
 B_ET, D_ET = EtExamplePlant.B, EtExamplePlant.D
 
 
-def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET, rhs=None) -> BatchModel:
+def et_model(case, setting: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET, rhs=None) -> BatchModel:
     """The hook of :mod:`ccbook.falsification`: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the law (68) vectorised.
 
     ``B``, ``D`` and the vectorised ``rhs(X, U, W, theta)`` default to the section 5.4 plant.
     """
-    R, u_max = design.matrices["R"], params["u_max"]
+    R, u_max = design.matrices["R"], setting["u_max"]
     radius = design.scalars["varepsilon"] if design.form == "valid" else design.scalars["varepsilon"] ** 0.5
     edge = erosion_boundary(R, radius, 720)
 
     def starts(rng, count):
-        pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
+        pool = edge if len(edge) else np.asarray(setting["x0"], float)[None, :]
         return pool[rng.integers(0, len(pool), count)]
 
     def section54(X, U, W, theta):
@@ -38,18 +38,18 @@ def et_model(case, params: Mapping[str, Any], design: Design, *, B=B_ET, D=D_ET,
 
     def law(runs, step):
         K, K2, P = (design.matrices[k] for k in ("K", "K2", "P"))
-        h = {"h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}
-        return BatchSwitched(K, K2, u_max, R=R, B=B, rho=params["rho"], P=P, **h)
+        h = {"h_min": setting["h_min"], "h_bar": design.scalars["h_bar"]}
+        return BatchSwitched(K, K2, u_max, R=R, B=B, rho=setting["rho"], P=P, **h)
 
     return certified_model(
         case,
-        params,
+        setting,
         design,
         x0="x0",
         starts=starts,
         D=D,
-        w_max=params["w_max"],
+        w_max=setting["w_max"],
         rhs=section54 if rhs is None else rhs,
         controller=law,
-        h_min=params["h_min"],
+        h_min=setting["h_min"],
     )

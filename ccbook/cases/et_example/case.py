@@ -23,7 +23,7 @@ import numpy as np
 
 from ccbook.cases import et_chain
 from ccbook.cases.base import Case, Param
-from ccbook.cases.et_example import view as plots
+from ccbook.cases.et_example import view
 from ccbook.cases.et_example.batch import et_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -33,7 +33,6 @@ from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, Satura
 from ccbook.sim.disturbances import Sinusoid, WorstCase
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import EtExamplePlant
-from ccbook.views.status import fixed, number
 
 __all__ = ["EtExample"]
 
@@ -43,6 +42,7 @@ class EtExample(Case):
 
     name = "et-example"
     chapter = 5
+    view = view
     title = "Event-triggered and periodic sampled control with a minimum inter-sample time (Lemmas 7-9)"
     params = (
         Param(
@@ -117,141 +117,95 @@ class EtExample(Case):
     )
     forms = ("valid", "thesis")
     controllers = ("switched", "event", "periodic")
-    bench_settings = ({}, {"u_max": 2.1, "w_max": 0.29})
-    bench_targets = {
-        "lemma7_resolve_ms": 3.0,
-        "lemma9_bisection_ms": 60.0,
-        "cycle_ms": 100.0,
-        "resolve_over_solver": 1.5,
-    }
     #: the plant data of the chain (:func:`ccbook.cases.custom.from_matrices` sets others on an instance)
     chain_plant = et_chain.SECTION54
 
-    def validate(self, params: Mapping[str, Any]) -> None:
+    def validate(self, values: Mapping[str, Any]) -> None:
         """x0 strictly inside the box; h_max above h_min."""
-        if np.any(np.abs(params["x0"]) >= np.asarray(params["x_bar"])):
-            raise InvalidInput("x0", params["x0"], "must lie strictly inside the box |x_i| < x_bar_i")
-        if params["h_max"] <= params["h_min"]:
-            raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
+        if np.any(np.abs(values["x0"]) >= np.asarray(values["x_bar"])):
+            raise InvalidInput("x0", values["x0"], "must lie strictly inside the box |x_i| < x_bar_i")
+        if values["h_max"] <= values["h_min"]:
+            raise InvalidInput("h_max", values["h_max"], f"must exceed h_min = {values['h_min']:g}")
 
-    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+    def polytope(self, setting: Mapping[str, Any]) -> Polytope:
         """The state constraints (65) as a polytope."""
-        return Polytope.box(params["x_bar"])
+        return Polytope.box(setting["x_bar"])
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> dict:
         """The compiled Lemma 7, 8 and 9 problems of a form and state box (keys ``lemma7/8/9``)."""
-        return et_chain.compile_lemmas(form, params["x_bar"], params["input_bound"], self.chain_plant)
+        return et_chain.compile_lemmas(form, setting["x_bar"], setting["input_bound"], self.chain_plant)
 
-    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+    def problem_key(self, setting: Mapping[str, Any]) -> tuple:
         """The state box and whether Lemma 7 imposes |Kx| ≤ u_max on ℰ(R)."""
-        return (tuple(params["x_bar"]), bool(params["input_bound"]))
+        return (tuple(setting["x_bar"]), bool(setting["input_bound"]))
 
-    def solve_problem(self, problem, params, *, form, solver) -> Design:
+    def solve_problem(self, problem, setting, *, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
-        return self._chain(problem, params, form, solver)["design"]
+        return self._chain(problem, setting, form, solver)["design"]
 
-    def _chain(self, problem, params, form, solver, fresh=False) -> dict:
-        valid = None if form == "valid" else self.problem(params, "valid", fresh)
-        return et_chain.chain(problem, params, form, solver=solver, valid_objects=valid)
+    def _chain(self, problem, setting, form, solver, fresh=False) -> dict:
+        valid = None if form == "valid" else self.problem(setting, "valid", fresh)
+        return et_chain.chain(problem, setting, form, solver=solver, valid_objects=valid)
 
-    def chain(
-        self, params: Mapping[str, Any], form: str | None = None, solver="CLARABEL", fresh=False
-    ) -> dict:
+    def chain(self, setting=None, form: str | None = None, solver="CLARABEL", fresh=False) -> dict:
         """Lemma 7 → Lemma 8 → Lemma 9 (Algorithm 5.2) → threshold and check; every piece, by name."""
-        form = self.resolve_form(params, form)
-        return self._chain(self.problem(params, form, fresh), params, form, solver, fresh)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting, form)
+        return self._chain(self.problem(setting, form, fresh), setting, form, solver, fresh)
 
-    def plant(self, params: Mapping[str, Any]) -> EtExamplePlant:
+    def plant(self, setting: Mapping[str, Any]) -> EtExamplePlant:
         """The nonlinear plant (64a) of section 5.4."""
         return EtExamplePlant()
 
-    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+    def _controller(self, design: Design, setting: Mapping[str, Any], name: str | None = None):
         """``switched`` (68), ``event`` (73) everywhere, or ``periodic`` (78) everywhere."""
         name = self.check_controller(name)
-        K, R, u_max = design.matrices["K"], design.matrices["R"], params["u_max"]
-        trigger = Rule73(R, self.chain_plant.B, K, u_max=u_max, rho=params["rho"])
+        K, R, u_max = design.matrices["K"], design.matrices["R"], setting["u_max"]
+        trigger = Rule73(R, self.chain_plant.B, K, u_max=u_max, rho=setting["rho"])
         h_bar = design.scalars["h_bar"]
         if name == "event":
-            return EventTriggered(SaturatedLinear(K, u_max), trigger, params["h_min"])
+            return EventTriggered(SaturatedLinear(K, u_max), trigger, setting["h_min"])
         if name == "periodic":
             return SampleAndHold(Linear(design.matrices["K2"]), h_bar)
         K2, P = design.matrices["K2"], design.matrices["P"]
-        return SwitchedSampler(K, u_max, trigger, K2=K2, P=P, h_min=params["h_min"], h_bar=h_bar)
+        return SwitchedSampler(K, u_max, trigger, K2=K2, P=P, h_min=setting["h_min"], h_bar=h_bar)
 
-    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
+    def disturbance(self, setting: Mapping[str, Any], design: Design | None = None):
         """The thesis's w(t) scaled to w_max, or the worst case w_max·sign(DᵀRx) (needs the design's R)."""
-        w = params["w_max"]
-        if params["disturbance"] == "worst-case":
+        w = setting["w_max"]
+        if setting["disturbance"] == "worst-case":
             if design is None:
                 raise InvalidInput("design", design, "the worst-case disturbance needs the design's R")
             return WorstCase(self.chain_plant.D.T @ design.matrices["R"], w)
         return Sinusoid(0.5 * w, 3.0, 0.5 * w)
 
-    def simulate(self, params, controller=None, design=None):
+    def _simulate(self, design, setting, controller):
         """Run from x0 and report the command line's metrics (plus the safe-set level and h_min count)."""
-        name = self.check_controller(controller)
-        design = design or self.design(params)
-        traj = self.run(design, params, controller=name)
-        out = metrics(traj, self.polytope(params), params["u_max"])
+        traj = self._run(design, setting, controller=controller)
+        out = metrics(traj, self.polytope(setting), setting["u_max"])
         level = np.einsum("ij,jk,ik->i", traj.x, design.matrices["R"], traj.x)
         out["max_safe_level"] = float(level.max())
-        out["periodic_h_min_updates"] = int(round(params["t_final"] / params["h_min"]))
+        out["periodic_h_min_updates"] = int(round(setting["t_final"] / setting["h_min"]))
         return traj, out
 
-    def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.et_example.batch.et_model`)."""
-        return et_model(self, params, design)
+    def _batch_model(self, setting, design):
+        """The falsification hook (:func:`ccbook.cases.et_example.batch.et_model`)."""
+        return et_model(self, setting, design)
 
-    def explore_compute(self, params):
-        """The chain and the switched run from x0."""
-        result = self.chain(params)
-        result["traj"] = self.run(result["design"], params)
-        result["params"] = dict(params)
-        return result
+    def compute(self, setting) -> dict:
+        """The chain (every piece, by name: ``chain``), its design and the switched run from x0."""
+        chain = self.chain(setting)
+        design = chain["design"]
+        traj = self._run(design, setting)
+        return {
+            "design": design,
+            "setting": setting,
+            "box": self.polytope(setting),
+            "chain": chain,
+            "traj": traj,
+        }
 
-    def explore_figure(self, fig, params):
-        """Phase portrait (left), states and control with the update instants (right)."""
-        return plots.explore_figure(fig, self.polytope(params))
-
-    def explore_render(self, artists, result) -> str:
-        """Redraw in place; the status line gives h̄ and the updates sent."""
-        plots.explore_render(artists, result, self.polytope(result["params"]))
-        d, traj, p = result["design"], result["traj"], result["params"]
-        gaps = np.diff(traj.updates)
-        gap = gaps.min() if gaps.size else float("nan")
-        K, K2 = d.matrices["K"][0], d.matrices["K2"][0]
-        l8 = result["lemma8"].checks
-        return (
-            f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
-            f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
-            f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
-            f"K = {fixed(K)}, K2 = {fixed(K2)}; "
-            f"Lemma 8 (κ1, γ2): (72) margin t = {number(l8['(72)'].value, 3)} (> 0 needed), "
-            f"(77) γ2 w_max²/(2κ1) = {number(l8['(77)'].value, 3)} (≤ 1 needed)"
-        )
-
-    def figures(self, params=None):
-        """Counterparts of Figures 20–22, the update instants, and the Explore view."""
-        params = self.parse(params)
-        result = self.explore_compute(params)
-        return plots.figures(self, result, params)
-
-    def bench_extra(self, settings, runs: int) -> dict[str, float]:
-        """Lemma 7 re-solve and the whole Lemma 9 bisection, medians over ``runs``."""
-        from statistics import median
-        from time import perf_counter
-
-        chains = [self.chain(s) for s in settings]
-        obj = self.problem(settings[0])
-        l7_times, l9_times = [], []
-        for i in range(runs):
-            s, c = settings[i % len(settings)], chains[i % len(chains)]
-            box = s["lpv_scale"] * np.asarray(s["x_bar"])
-            verts = c["model"].vertex_systems()
-            start = perf_counter()
-            et_chain.lemma7_at(obj["lemma7"], verts, s, box)
-            l7_times.append(1e3 * (perf_counter() - start))
-            start = perf_counter()
-            et_chain.lemma9_at(obj["lemma9"], c["model_P"].vertex_systems(), c["lemma7"].matrices["X2"], s)
-            l9_times.append(1e3 * (perf_counter() - start))
-        return {"lemma7_resolve_ms": median(l7_times), "lemma9_bisection_ms": median(l9_times)}
+    def figure_data(self, setting) -> dict:
+        """:meth:`compute`'s data and ``event``, the run of the event-triggered law (73) alone."""
+        data = self.compute(setting)
+        return dict(data, event=self._run(data["design"], setting, controller="event"))

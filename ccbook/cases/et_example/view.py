@@ -1,7 +1,9 @@
 """Drawings of case ``et-example``: the Explore view and the counterparts of Figures 20–22.
 
-Colours: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c) in purple, the threshold set ℰ(R) − ℰ(R_s)
-dashed; parts of a path outside the state box and of u outside ±u_max in WARNING (as everywhere).
+The functions draw what the case computed (``design``, ``setting``, the ``chain`` of designs, the runs,
+the box ``box``); none of them solves or simulates. Colours: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c)
+in purple, the threshold set ℰ(R) − ℰ(R_s) dashed; parts of a path outside the state box and of u
+outside ±u_max in WARNING (as everywhere).
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import numpy as np
 
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
+from ccbook.views.status import fixed, number
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -27,7 +30,7 @@ def _draw_sets(lines: dict, result) -> None:
     d = result["design"]
     for key in ("R", "P", "P_c"):
         plotting.plot_ellipsoid(None, Ellipsoid(d.matrices[key]), artists=lines[key])
-    edge = result["edge"]
+    edge = result["chain"]["edge"]
     closed = np.vstack([edge, edge[:1]]) if len(edge) else np.empty((0, 2))
     lines["edge"].set_data(closed[:, 0], closed[:, 1])
 
@@ -61,10 +64,13 @@ def explore_figure(fig, box) -> dict:
     }
 
 
-def explore_render(artists, result, box) -> None:
-    """Move every artist to the new result (first call creates the path and signal lines)."""
+def explore_render(artists, result) -> str:
+    """Move every artist to the new result (first call creates the path and signal lines); the status.
+
+    The status gives h̄ and the updates sent, the gains and Lemma 8's margins.
+    """
     ax_phase, ax_x, ax_u = artists["axes"]
-    full, params = result["traj"], result["params"]
+    full, setting, box = result["traj"], result["setting"], result["box"]
     traj = plotting.decimate(full)
     _draw_sets(artists["sets"], result)
     artists["path"] = plotting.plot_phase(ax_phase, traj, polytope=box, artists=artists["path"], lw=1.0)
@@ -74,12 +80,29 @@ def explore_render(artists, result, box) -> None:
         )
     ax_x.set_xlabel("")
     ax_x.set_ylabel("$x_1$, $x_2$")
-    u_max = params["u_max"]
+    u_max = setting["u_max"]
     artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max=u_max, artists=artists["u"])
     artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1 * u_max))
     for ax in (ax_phase, ax_x, ax_u):
         ax.relim()
         ax.autoscale_view()
+    return _status(result)
+
+
+def _status(result) -> str:
+    d, traj, p = result["design"], result["traj"], result["setting"]
+    gaps = np.diff(traj.updates)
+    gap = gaps.min() if gaps.size else float("nan")
+    K, K2 = d.matrices["K"][0], d.matrices["K2"][0]
+    l8 = result["chain"]["lemma8"].checks
+    return (
+        f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s ({d.scalars['lemma9_tests']:.0f} solves), "
+        f"{traj.updates.size} updates in {p['t_final']:g} s (periodic at h_min: "
+        f"{round(p['t_final'] / p['h_min'])}), min gap {gap:.3f} s, "
+        f"K = {fixed(K)}, K2 = {fixed(K2)}; "
+        f"Lemma 8 (κ1, γ2): (72) margin t = {number(l8['(72)'].value, 3)} (> 0 needed), "
+        f"(77) γ2 w_max²/(2κ1) = {number(l8['(77)'].value, 3)} (≤ 1 needed)"
+    )
 
 
 def _mode_spans(ax, traj) -> None:
@@ -94,11 +117,13 @@ def _mode_spans(ax, traj) -> None:
                    label="periodic law (inside ℰ(P))" if k == 0 else None)  # fmt: skip
 
 
-def figures(case, result, params) -> dict:
-    """Figures 20 (states), 21 (control), 22 (phase portrait), the updates, and the Explore view."""
-    box = case.polytope(params)
-    traj, design = result["traj"], result["design"]
-    event = case.run(design, params, controller="event")
+def figures(data) -> dict:
+    """Figures 20 (states), 21 (control), 22 (phase portrait), the updates, and the Explore view.
+
+    ``data``: what :func:`explore_render` draws and ``event``, the run of the event-triggered law alone.
+    """
+    box, setting = data["box"], data["setting"]
+    traj, event = data["traj"], data["event"]
     out = {}
     fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
@@ -109,15 +134,17 @@ def figures(case, result, params) -> dict:
     axes[0].set_title("Figure 20: state trajectories")
     out["fig20_states"] = fig
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-    plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max=params["u_max"], label="u (switched)")
-    ax.plot(traj.updates, np.full(traj.updates.size, -1.1 * params["u_max"]), "|", color="k", label="updates")
+    plotting.plot_control(ax, traj.t, traj.u[:, 0], u_max=setting["u_max"], label="u (switched)")
+    ax.plot(
+        traj.updates, np.full(traj.updates.size, -1.1 * setting["u_max"]), "|", color="k", label="updates"
+    )
     _mode_spans(ax, traj)
     ax.legend(fontsize=8, loc="upper right")
     ax.set_title("Figure 21: control signal and update instants")
     out["fig21_control"] = fig
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
     plotting.plot_polytope(ax, box, label="state box")
-    _draw_sets(_sets(ax), result)
+    _draw_sets(_sets(ax), data)
     plotting.plot_phase(ax, traj, polytope=box)
     ax.relim()
     ax.autoscale_view()
@@ -129,7 +156,7 @@ def figures(case, result, params) -> dict:
         ax.step(run.updates, np.arange(1, run.updates.size + 1), where="post", label=name)
     t = traj.t
     ax.plot(
-        t, np.floor(t / params["h_min"]) + 1, color=plotting.CONSTRAINT, ls="--", label="periodic at h_min"
+        t, np.floor(t / setting["h_min"]) + 1, color=plotting.CONSTRAINT, ls="--", label="periodic at h_min"
     )
     ax.set_xlabel("t [s]")
     ax.set_ylabel("updates sent")
@@ -137,7 +164,6 @@ def figures(case, result, params) -> dict:
     ax.set_title("communication: updates sent")
     out["et_updates"] = fig
     fig = plotting.agg_figure(figsize=(8.4, 3.6), layout="constrained")
-    arts = explore_figure(fig, box)
-    explore_render(arts, result, box)
+    explore_render(explore_figure(fig, box), data)
     out["et_explore"] = fig
     return out

@@ -200,27 +200,27 @@ def _rate_matrix(plant, ip, size, mid):
     return M, c
 
 
-def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def ip_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsification` for ``ip-example`` (module notes)."""
-    sampled = case.sampled(params)
-    if params["t_final"] / sampled.h > MAX_SAMPLES:
-        raise InvalidInput("t_final", params["t_final"], f"must be at most {MAX_SAMPLES} periods h")
+    sampled = case.sampled(setting)
+    if setting["t_final"] / sampled.h > MAX_SAMPLES:
+        raise InvalidInput("t_final", setting["t_final"], f"must be at most {MAX_SAMPLES} periods h")
     ip, n = sampled.ip, sampled.n
-    u_max, x_bar = np.asarray(sampled.u_max, float), np.asarray(params["x_bar"], float)
-    mid, half = 0.5 * (params["w_lo"] + params["w_hi"]), 0.5 * (params["w_hi"] - params["w_lo"])
+    u_max, x_bar = np.asarray(sampled.u_max, float), np.asarray(setting["x_bar"], float)
+    mid, half = 0.5 * (setting["w_lo"] + setting["w_hi"]), 0.5 * (setting["w_hi"] - setting["w_lo"])
     R = design.matrices["R"]
-    shared = SharedSequence(case.controller(design, params, "switched"), None)
-    probe = BatchIntervalLaw(sampled, design, shared, params["dt"])
+    shared = SharedSequence(case.controller(design, setting, "switched"), None)
+    probe = BatchIntervalLaw(sampled, design, shared, setting["dt"])
     shared.feedback = probe.feedback
     size = 5 * n
-    box = case.polytope(params).b
+    box = case.polytope(setting).b
     b = np.zeros((box.shape[0] * 2, size))
     b[: box.shape[0], :n] = box
-    b[box.shape[0] :, n : 3 * n] = interval_faces(case.polytope(params))
+    b[box.shape[0] :, n : 3 * n] = interval_faces(case.polytope(setting))
     Rx = np.zeros((size, size))
     Rx[3 * n :, 3 * n :] = R
 
-    plant = case.plant(params)
+    plant = case.plant(setting)
     M, c = _rate_matrix(plant, ip, size, mid)
     products = np.array([plant.c12, plant.c21])
     lo_u, hi_u = -u_max, u_max
@@ -249,11 +249,11 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         Z = interval_boundary(R, rng, count)
         return np.hstack([_plant_points(Z, rng), Z, Z])
 
-    z0 = np.asarray(params["z0"], float)
+    z0 = np.asarray(setting["z0"], float)
     held = z0 if float(z0 @ R @ z0) <= 1.0 + IN_R else np.zeros_like(z0)
     return BatchModel(
         name=case.name,
-        x0=np.concatenate([np.asarray(params["x0"], float), z0, held]),
+        x0=np.concatenate([np.asarray(setting["x0"], float), z0, held]),
         R=Rx,
         starts=starts,
         b=b,
@@ -262,9 +262,9 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         w_max=half,
         rhs=rhs,
         controller=lambda runs, step: BatchIntervalLaw(sampled, design, shared, step),
-        dt=params["dt"],
-        t_final=params["t_final"],
+        dt=setting["dt"],
+        t_final=setting["t_final"],
         checks={"enclosure": enclosure},
         greedy=greedy,
-        setting=dict(params),
+        setting=dict(setting),
     )

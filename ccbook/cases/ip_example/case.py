@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case
+from ccbook.cases.ip_example import view
 from ccbook.cases.ip_example.params import PARAMS
-from ccbook.cases.ip_example.view import chapter4_figures, explore_axes, render_explore
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -62,190 +62,159 @@ class IpExample(Case):
 
     name = "ip-example"
     chapter = 4
+    view = view
     title = "Interval predictor + MPC switched control of an uncertain nonlinear system (Lemma 6, Problem 1)"
     params = PARAMS
     forms = ("valid", "dissipation", "thesis")
     controllers = ("switched", "mpc", "feedback")
-    bench_settings = ({"h": 0.2}, {"h": 0.3})
     hint_toggles = ("tuning",)
     design_free = ("N", "W", "H", "M", "x0", "w_amp", "w_omega", "w_bias", "t_final")
     explore_figsize = (8.4, 4.6)
-    bench_targets = {"resolve_ms": 10.0, "mpc_step_ms": 10.0, "simulate_ms": 1000.0, "mpc_over_switched": 2.8}
-    bench_targets |= {"cycle_ms": 150.0, "resolve_over_solver": 1.5}
     design_names = ("certified interval feedback", "lemma 6 (dissipation)", "lemma 6 (thesis)")
 
-    def validate(self, params: Mapping[str, Any]) -> None:
+    def validate(self, values: Mapping[str, Any]) -> None:
         """w̲ ≤ w̄, z0 an interval containing x0, h a multiple of dt."""
-        if params["w_lo"] > params["w_hi"]:
-            raise InvalidInput("w_lo", params["w_lo"], f"must be ≤ w_hi = {params['w_hi']:g} (Assumption 4)")
-        z0, x0 = np.asarray(params["z0"]), np.asarray(params["x0"])
+        if values["w_lo"] > values["w_hi"]:
+            raise InvalidInput("w_lo", values["w_lo"], f"must be ≤ w_hi = {values['w_hi']:g} (Assumption 4)")
+        z0, x0 = np.asarray(values["z0"]), np.asarray(values["x0"])
         if np.any(z0[:2] > z0[2:]):
-            raise InvalidInput("z0", params["z0"], "needs x_lo ≤ x_hi: (x_lo1, x_lo2, x_hi1, x_hi2)")
+            raise InvalidInput("z0", values["z0"], "needs x_lo ≤ x_hi: (x_lo1, x_lo2, x_hi1, x_hi2)")
         if np.any(x0 < z0[:2]) or np.any(x0 > z0[2:]):
-            raise InvalidInput("z0", params["z0"], f"must contain x0 = {tuple(x0)} (Assumption 4)")
-        steps = params["h"] / params["dt"]
+            raise InvalidInput("z0", values["z0"], f"must contain x0 = {tuple(x0)} (Assumption 4)")
+        steps = values["h"] / values["dt"]
         if abs(steps - round(steps)) > 1e-9 * steps:
-            raise InvalidInput("h", params["h"], f"must be a multiple of dt = {params['dt']:g}")
+            raise InvalidInput("h", values["h"], f"must be a multiple of dt = {values['dt']:g}")
 
-    def plant(self, params) -> IpExamplePlant:
+    def plant(self, setting) -> IpExamplePlant:
         """The true nonlinear plant."""
-        return IpExamplePlant(params["c12"], params["c21"])
+        return IpExamplePlant(setting["c12"], setting["c21"])
 
-    def polytope(self, params) -> Polytope:
+    def polytope(self, setting) -> Polytope:
         """𝒳 = {|x_i| ≤ x̄_i} (29)."""
-        return Polytope.box(params["x_bar"])
+        return Polytope.box(setting["x_bar"])
 
-    def predictor(self, params) -> IntervalPredictor:
+    def predictor(self, setting=None) -> IntervalPredictor:
         """(31) from the polytopic description of the plant on the box (convex polytopic method)."""
-        plant = self.plant(params)
-        model = polytopic_model(plant.A0, plant.scheduling(params["x_bar"]))
+        setting = self.parse(setting)
+        plant = self.plant(setting)
+        model = polytopic_model(plant.A0, plant.scheduling(setting["x_bar"]))
         return IntervalPredictor(
-            plant.A0, model.vertices, plant.B, D=plant.D, w_lo=[params["w_lo"]], w_hi=[params["w_hi"]]
+            plant.A0, model.vertices, plant.B, D=plant.D, w_lo=[setting["w_lo"]], w_hi=[setting["w_hi"]]
         )
 
-    def sampled(self, params):
-        """(35) for the parameters' h, u_max and Euler step."""
-        return self.predictor(params).sample(params["h"], params["u_max"], params["dt"])
+    def sampled(self, setting=None):
+        """(35) for the setting's h, u_max and Euler step."""
+        setting = self.parse(setting)
+        return self.predictor(setting).sample(setting["h"], setting["u_max"], setting["dt"])
 
-    def build_problem(self, params, form: str):
+    def build_problem(self, setting, form: str):
         """The compiled problem: :class:`CertifiedIntervalDesign` (valid) or Lemma 6 (the other forms)."""
-        box = self.polytope(params)
+        box = self.polytope(setting)
         return (
             CertifiedIntervalDesign(2, 1, box)
             if form == "valid"
             else IntervalFeedbackDesign(2, 1, box, form=form)
         )
 
-    def solve_problem(self, problem, params, *, form, solver):
+    def solve_problem(self, problem, setting, *, form, solver):
         """Re-solve for the sampled predictor of these parameters; the hand-over checks are added."""
-        sampled = self.sampled(params)
+        sampled = self.sampled(setting)
         if form == "valid":
             design = problem.solve(sampled, solver=solver)
-        elif params["tuning"] == "grid":
-            design = problem.tune(sampled, gamma=params["gamma"], solver=solver)
+        elif setting["tuning"] == "grid":
+            design = problem.tune(sampled, gamma=setting["gamma"], solver=solver)
         else:
             design = problem.solve(
-                sampled, params["alpha"], params["r0_bound"], gamma=params["gamma"], solver=solver
+                sampled, setting["alpha"], setting["r0_bound"], gamma=setting["gamma"], solver=solver
             )
-        law = self.controller(design, params, "switched")
-        return with_handover(design, law, interval_faces(self.polytope(params)), max_steps=HANDOVER_STEPS)
+        law = self.controller(design, setting, "switched")
+        return with_handover(design, law, interval_faces(self.polytope(setting)), max_steps=HANDOVER_STEPS)
 
-    def falsify_model(self, params: Mapping[str, Any], design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.ip_example.batch.ip_model`)."""
+    def _batch_model(self, setting, design):
+        """The falsification hook (:func:`ccbook.cases.ip_example.batch.ip_model`)."""
         from ccbook.cases.ip_example.batch import ip_model
 
-        return ip_model(self, params, design)
+        return ip_model(self, setting, design)
 
-    def mpc(self, params) -> IntervalMPC:
+    def mpc(self, setting) -> IntervalMPC:
         """Problem 1 for these weights and horizon (compiled once per (N, W, H, M, box))."""
-        key = ("mpc", int(params["N"]), params["W"], params["H"], params["M"], tuple(params["x_bar"]))
+        key = ("mpc", int(setting["N"]), setting["W"], setting["H"], setting["M"], tuple(setting["x_bar"]))
         return self.compiled(
             key,
             lambda: IntervalMPC(
-                2, 1, self.polytope(params), N=int(params["N"]), W=params["W"], H=params["H"],
-                M=params["M"] * np.eye(1),
+                2, 1, self.polytope(setting), N=int(setting["N"]), W=setting["W"], H=setting["H"],
+                M=setting["M"] * np.eye(1),
             ),
         )  # fmt: skip
 
-    def controller(self, design, params, name: str | None = None) -> IntervalPredictorController:
+    def _controller(self, design, setting, name: str | None = None) -> IntervalPredictorController:
         """The IP-based controller in mode ``name`` (switched, mpc or feedback); it keeps the sample log."""
         name = self.check_controller(name)
-        mpc = None if name == "feedback" else self.mpc(params)
-        return IntervalPredictorController(self.sampled(params), params["z0"], name, design=design, mpc=mpc)
+        mpc = None if name == "feedback" else self.mpc(setting)
+        return IntervalPredictorController(self.sampled(setting), setting["z0"], name, design=design, mpc=mpc)
 
-    def disturbance(self, params, design=None) -> Sinusoid:
+    def disturbance(self, setting, design=None) -> Sinusoid:
         """The true w(t)."""
-        return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
+        return Sinusoid(setting["w_amp"], setting["w_omega"], setting["w_bias"])
 
-    def logged_run(self, design, params, name: str | None = None):
+    def logged_run(self, design, setting=None, name: str | None = None):
         """``(trajectory, log)``: a run from x0 and the sample log of its controller."""
-        law = self.controller(design, params, name)
-        return self.run(design, params, controller=law), law.log
+        law = self.controller(design, setting, name)
+        return self.run(design, setting, controller=law), law.log
 
-    def simulate(self, params, controller=None, design=None):
+    def _simulate(self, design, setting, controller):
         """Run and report the command line's metrics, with the inclusion and MPC counts."""
-        traj, log = self.logged_run(design or self.design(params), params, controller)
-        out = metrics(traj, self.polytope(params), params["u_max"])
+        traj, log = self.logged_run(design, setting, controller)
+        out = metrics(traj, self.polytope(setting), setting["u_max"])
         out.update(run_metrics(traj, log))
         return traj, out
 
-    def explore_compute(self, params):
-        """Design, the switched run and its sample log."""
-        design = self.design(params)
-        traj, log = self.logged_run(design, params, "switched")
-        return {"design": design, "traj": traj, "log": log, "params": dict(params)}
+    def compute(self, setting) -> dict:
+        """Design, the switched run, its sample log and its inclusion violations."""
+        design = self.design(setting)
+        traj, log = self.logged_run(design, setting, "switched")
+        return {
+            "design": design,
+            "setting": setting,
+            "box": self.polytope(setting),
+            "traj": traj,
+            "log": log,
+            "inclusion_violations": inclusion_violations(traj),
+        }
 
-    def explore_figure(self, fig, params):
-        """Four panels: x1 and x2 with the interval tube, the phase plane with ℛ, the control."""
-        return explore_axes(fig, self.polytope(params))
-
-    def explore_render(self, artists, result) -> str:
-        """Redraw the tube, state, safe-set projection and control; returns the status line."""
-        render_explore(artists, result, self.polytope(result["params"]))
-        d, log = result["design"], result["log"]
-        share = 1.0 - float(np.mean(log["mode"]))
-        viol = inclusion_violations(result["traj"])
-        return (
-            f"{d.form} form; MPC on {share:.0%} of the samples; inclusion violations {viol}; "
-            f"max |u| = {np.max(np.abs(result['traj'].u)):.2f}"
-        )
-
-    def open_loop(self, params, c21: float):
+    def open_loop(self, setting, c21: float):
         """The plant with u = 0 and coefficient c21, from x0 (Figure 15)."""
-        plant = IpExamplePlant(params["c12"], c21)
+        setting = self.parse(setting)
+        plant = IpExamplePlant(setting["c12"], c21)
         law = Linear(np.zeros((1, 2)))
         return simulate(
             plant,
             law,
-            params["x0"],
-            t_final=params["t_final"],
-            dt=params["dt"],
-            disturbance=self.disturbance(params),
+            setting["x0"],
+            t_final=setting["t_final"],
+            dt=setting["dt"],
+            disturbance=self.disturbance(setting),
         )
 
-    def thesis_runs(self, params, hs=(0.1, 0.2, 0.3, 0.5)) -> dict:
-        """For each h: the design (parameters' form), the switched and MPC-always runs (Figs. 16–18)."""
+    def thesis_runs(self, setting=None, hs=(0.1, 0.2, 0.3, 0.5)) -> dict:
+        """For each h: the design (the setting's form), the switched and MPC-always runs (Figs. 16–18)."""
         out = {}
         for h in hs:
-            p = dict(params, h=h, tuning="grid")
+            p = self.parse(dict(self.parse(setting), h=h, tuning="grid"))
             design = self.design(p)
             out[h] = {"design": design, **{m: self.logged_run(design, p, m) for m in ("switched", "mpc")}}
         return out
 
-    def figures(self, params=None):
+    def figure_data(self, setting) -> dict:
+        """The thesis's runs (:meth:`thesis_runs`) and the open loop for c21 = 0.2 and the case's c21."""
+        open_loop = {f"c21 = {c:g}": self.open_loop(setting, c) for c in (0.2, setting["c21"])}
+        return {"setting": setting, "runs": self.thesis_runs(setting), "open_loop": open_loop}
+
+    def _figures(self, data) -> dict:
         """Counterparts of the thesis's Figures 15–18 (Agg figures)."""
-        params = self.parse(params)
-        open_loop = {f"c21 = {c:g}": self.open_loop(params, c) for c in (0.2, params["c21"])}
-        return chapter4_figures(
-            self.thesis_runs(params), open_loop, self.polytope(params), u_max=params["u_max"]
-        )
-
-    def bench_extra(self, settings, runs):
-        """One MPC step, and the 10 s switched loop against MPC-always, measured in the same run."""
-        import time
-
-        params = dict(settings[0])
-        design = self.design(params)
-        repeats = max(3, runs // 4)
-        times = {"switched": [], "mpc": []}
-        steps, share = [], []
-        for _ in range(repeats):
-            for name in ("switched", "mpc"):
-                start = time.perf_counter()
-                _, log = self.logged_run(design, params, name)
-                times[name].append(1e3 * (time.perf_counter() - start))
-                if name == "mpc":
-                    steps.extend(log["mpc_ms"])
-                else:
-                    share.append(1.0 - float(np.mean(log["mode"])))
-        switched, always = np.median(times["switched"]), np.median(times["mpc"])
-        return {
-            "switched_10s_ms": float(switched),
-            "mpc_always_10s_ms": float(always),
-            "mpc_over_switched": float(always / switched),
-            "mpc_step_ms": float(np.median(steps)),
-            "mpc_share_switched": float(np.median(share)),
-        }
+        setting = data["setting"]
+        box, u_max = self.polytope(setting), setting["u_max"]
+        return view.chapter4_figures(data["runs"], data["open_loop"], box, u_max=u_max)
 
 
 def run_metrics(traj, log) -> dict:

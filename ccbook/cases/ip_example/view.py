@@ -1,6 +1,8 @@
 """Drawings of case ``ip-example``: the Explore view and the counterparts of Figures 15–18.
 
-The tubes and the MPC shading are the generic ones of :mod:`ccbook.views.intervals`.
+The functions draw what the case computed (``design``, ``setting``, the runs and their sample logs,
+the box ``box``); none of them solves or simulates. The tubes and the MPC shading are the generic ones
+of :mod:`ccbook.views.intervals`.
 """
 
 from __future__ import annotations
@@ -11,10 +13,10 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 from ccbook.views.intervals import MPC_COLOUR, plot_tube, shade_mpc, tube
 
-__all__ = ["explore_axes", "render_explore", "chapter4_figures"]
+__all__ = ["explore_figure", "explore_render", "chapter4_figures"]
 
 
-def explore_axes(fig, polytope):
+def explore_figure(fig, polytope):
     """The Explore panel's axes and empty artists (x1, x2 with tubes; phase plane; control)."""
     axes = fig.subplots(2, 2)
     fig.set_layout_engine("constrained")
@@ -38,10 +40,13 @@ def explore_axes(fig, polytope):
     }
 
 
-def render_explore(artists, result, polytope) -> None:
-    """Update the panel from ``result`` (design, traj, log, params); draws every 10th step."""
+def explore_render(artists, result) -> str:
+    """Update the panel from ``result`` (design, setting, box, traj, log); draws every 10th step.
+
+    The status gives the MPC's share of the samples, the inclusion violations and the largest |u|.
+    """
     ax1, ax2, axp, axu = artists["axes"]
-    log, design, params = result["log"], result["design"], result["params"]
+    log, design, setting, polytope = result["log"], result["design"], result["setting"], result["box"]
     traj = plotting.decimate(result["traj"], 1000)
     for k, ax in enumerate((ax1, ax2)):
         lo, hi = tube(traj, k)
@@ -50,7 +55,7 @@ def render_explore(artists, result, polytope) -> None:
             (artists["state"][k],) = ax.plot(traj.t, traj.x[:, k], color="k", lw=1, label="x (not measured)")
         else:
             artists["state"][k].set_data(traj.t, traj.x[:, k])
-        artists["shade"][k] = shade_mpc(ax, log, params["h"], artists=artists["shade"][k])
+        artists["shade"][k] = shade_mpc(ax, log, setting["h"], artists=artists["shade"][k])
         ax.relim()
         ax.autoscale_view()
     ell = Ellipsoid(design.matrices["R"])
@@ -59,11 +64,16 @@ def render_explore(artists, result, polytope) -> None:
         axp, traj, polytope=polytope, artists=artists["phase"], color="k", lw=1
     )
     artists["u"] = plotting.plot_control(
-        axu, traj.t, traj.u[:, 0], u_max=params["u_max"], artists=artists["u"]
+        axu, traj.t, traj.u[:, 0], u_max=setting["u_max"], artists=artists["u"]
     )
     for ax in (axp, axu):
         ax.relim()
         ax.autoscale_view()
+    share = 1.0 - float(np.mean(log["mode"]))
+    return (
+        f"{design.form} form; MPC on {share:.0%} of the samples; inclusion violations "
+        f"{result['inclusion_violations']}; max |u| = {np.max(np.abs(result['traj'].u)):.2f}"
+    )
 
 
 def chapter4_figures(runs: dict, open_loop: dict, polytope, *, u_max: float) -> dict:

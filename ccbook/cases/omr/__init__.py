@@ -1,9 +1,9 @@
 """Case ``omr`` (chapter 6): the chapter-3 design per axis of the omnidirectional robot.
 
-``case`` (parameters, design, runs), ``hypotheses`` (the hypotheses across axes), ``printed`` (the
-thesis's printed designs judged by the LMIs), ``view`` (Figures 23–30 and the Explore drawing),
-``batch`` (the falsification hook), ``compiled`` (the compiled closed loop) and ``bench`` (its speed
-figures).
+``params`` (the parameter declarations), ``case`` (design, runs), ``hypotheses`` (the hypotheses across
+axes), ``printed`` (the thesis's printed designs judged by the LMIs), ``view`` (Figures 23–30 and the
+Explore drawing), ``batch`` (the falsification hook), ``compiled`` (the compiled closed loop) and
+``bench`` (its speed figures).
 """
 
 from ccbook.cases.omr.case import OmrCase

@@ -83,14 +83,14 @@ def _product_boundary(Rs, rng, count: int) -> np.ndarray:
     return out
 
 
-def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
+def omr_model(case, setting: Mapping[str, Any], design: Design) -> ProductModel:
     """The hook of :mod:`ccbook.falsification` for case ``omr`` (module notes)."""
-    model, refs = case.model, case.references(params)
-    mode = params["controller"] if params["controller"].startswith("ism") else "ism"
-    dt = params["dt"]
+    model, refs = case.model, case.references(setting)
+    mode = setting["controller"] if setting["controller"].startswith("ism") else "ism"
+    dt = setting["dt"]
     laws = []
     for group in _GROUPS:
-        d = case.designer(params, group, design.form)
+        d = case.designer(setting, group, design.form)
         gain = d.gain(part(design, group))
         laws.append(
             dict(
@@ -98,8 +98,8 @@ def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
                 u0max=design.scalars[f"u0max_{group}"],
             )
         )  # fmt: skip
-    tau = np.array([params["tau_max_xy"], params["tau_max_xy"], params["tau_max_theta"]])
-    w_bar = np.array([params["w_bar_xy"], params["w_bar_xy"], params["w_bar_theta"]])
+    tau = np.array([setting["tau_max_xy"], setting["tau_max_xy"], setting["tau_max_theta"]])
+    w_bar = np.array([setting["w_bar_xy"], setting["w_bar_xy"], setting["w_bar_theta"]])
     inv_m = np.array([1 / model.M1, 1 / model.M2, 1 / model.M3])
     damping = np.array([model.c_xy, model.c_xy, model.c_theta])
     D = np.zeros((10, 3))
@@ -121,13 +121,13 @@ def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
     def law(runs, step):
         return BatchDecoupled(
             [BatchIsm(v["K"], v["G"], v["Abar"], Bbar=v["Bbar"], F=v["F"], r=0.0, u0max=v["u0max"],
-                      gain=v["gain"], dt=step, mode=mode, tau=params["tau"]) for v in laws],
+                      gain=v["gain"], dt=step, mode=mode, tau=setting["tau"]) for v in laws],
             step,
         )  # fmt: skip
 
     Rs = [design.matrices[f"R_{g}"] for g in _GROUPS]
-    b = case.constraints(params).b
-    px, py, pt = params["z0"]
+    b = case.constraints(setting).b
+    px, py, pt = setting["z0"]
     return ProductModel(
         name=case.name,
         x0=np.array([px, 0, 0, py, 0, 0, pt, 0, 0, 0.0]),
@@ -139,9 +139,9 @@ def omr_model(case, params: Mapping[str, Any], design: Design) -> ProductModel:
         w_max=1.0,
         rhs=rhs,
         controller=law,
-        thetas=((-params["delta_I"],), (params["delta_I"],)),
+        thetas=((-setting["delta_I"],), (setting["delta_I"],)),
         dt=dt,
-        t_final=params["t_final"],
-        setting=dict(params),
+        t_final=setting["t_final"],
+        setting=dict(setting),
         blocks=_BLOCKS,
     )

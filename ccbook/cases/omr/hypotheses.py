@@ -22,15 +22,15 @@ __all__ = ["coupling_checks"]
 
 
 def coupling_checks(
-    model: OmrModel, params: Mapping[str, Any], designs: Mapping[str, Design]
+    model: OmrModel, setting: Mapping[str, Any], designs: Mapping[str, Design]
 ) -> dict[str, Check]:
     """The hypotheses across axes: the Coriolis bound on the safe sets, and |w_j| ≤ w̄_j."""
     v_cert = coordinate_bound(designs["xy"], 1)
     omega_cert = coordinate_bound(designs["theta"], 1)
     needed = model.coriolis_bound(v_cert, omega_cert)
-    assumed = model.coriolis_bound(params["v_c"], params["omega_c"])
-    applied = OmrPerturbation(ch6.PERTURBATION.values(), params["w_scale"]).bounds()
-    bound = np.array([params["w_bar_xy"], params["w_bar_xy"], params["w_bar_theta"]])
+    assumed = model.coriolis_bound(setting["v_c"], setting["omega_c"])
+    applied = OmrPerturbation(ch6.PERTURBATION.values(), setting["w_scale"]).bounds()
+    bound = np.array([setting["w_bar_xy"], setting["w_bar_xy"], setting["w_bar_theta"]])
     return {
         "coriolis_bound": Check(
             "coriolis_bound",

@@ -20,7 +20,7 @@ from ccbook.thesis import ch6
 __all__ = ["printed_check", "printed_rows"]
 
 
-def printed_check(case, params: Mapping[str, Any], group: str, *, form: str) -> dict[str, Any]:
+def printed_check(case, setting: Mapping[str, Any], group: str, *, form: str) -> dict[str, Any]:
     """Margins of (23) and set checks for the printed numbers of one group, in one form.
 
     Returns
@@ -30,10 +30,10 @@ def printed_check(case, params: Mapping[str, Any], group: str, *, form: str) -> 
         :meth:`AemDesign.checks`), ``lmis_pass`` and ``all_pass`` (bools), ``z0_level``.
     """
     printed, data = ch6.PRINTED[group], ch6.DESIGN[group]
-    params = case.parse(params)
-    aem = case.designer(params, group, form).aem
+    setting = case.parse(setting)
+    aem = case.designer(setting, group, form).aem
     X1, X2 = np.linalg.inv(printed["R"]), np.linalg.inv(printed["P"])
-    d = case.group_data(params, group)
+    d = case.group_data(setting, group)
     margins, _ = aem.check_printed(
         X1, X2, printed["K"] @ X1, delta=printed["delta"], u0max=data["tau_Lmax"], gamma=printed["gamma"],
         r=d["r"], dbar=0.0, z0=d["z0"],
@@ -54,12 +54,12 @@ def printed_check(case, params: Mapping[str, Any], group: str, *, form: str) -> 
     }
 
 
-def printed_rows(case, params: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+def printed_rows(case, setting: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
     """One row per (group, form): the largest eigenvalue of (23a), the failed items, z(0)ᵀRz(0)."""
     rows = []
     for group in ("xy", "theta"):
         for form in ("thesis", "valid"):
-            out = printed_check(case, params or {}, group, form=form)
+            out = printed_check(case, setting or {}, group, form=form)
             failed = [m.name for m in out["margins"].values() if not m.passed]
             failed += [c.name for c in out["checks"].values() if not c.passed]
             rows.append(

@@ -1,4 +1,9 @@
-"""Figures and the Explore panel of the ``omr`` case (counterparts of Figures 23–30)."""
+"""Drawings of case ``omr``: the Explore view and the counterparts of Figures 23–30.
+
+The functions draw what the case computed (``design``, ``setting``, the run ``traj``, the references
+``refs``, the workspace ``box`` (92) and the boxes ``groups`` (95) of the design groups); none of them
+solves or simulates.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +15,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 
-__all__ = ["OmrViews"]
+__all__ = ["explore_figure", "explore_render", "figures"]
 
 _AXES = {
     "x": (0, "xy", "x [m]", "ẋ [m/s]"),
@@ -20,9 +25,9 @@ _AXES = {
 _REF = {"color": "k", "lw": 0.8, "ls": "--"}
 
 
-def _sets(design, params, group):
+def _sets(design, setting, group):
     """ℰ(R) and ℰ(P_r) (P_r = P/r̄²) of one design group, in z = (q, q̇, x_r)."""
-    r_bar = max(abs(params["ref_amp"]), 1e-9)
+    r_bar = max(abs(setting["ref_amp"]), 1e-9)
     return Ellipsoid(design.matrices[f"R_{group}"]), Ellipsoid(design.matrices[f"P_{group}"] / r_bar**2)
 
 
@@ -43,148 +48,142 @@ def _block(traj, j):
     return SimpleNamespace(t=traj.t, x=traj.x[:, 3 * j : 3 * j + 3])
 
 
-class OmrViews:
-    """Mixin of :class:`ccbook.cases.omr.OmrCase`: drawing only."""
+def _fig_sets(data, axis):
+    j, group, qlabel, vlabel = _AXES[axis]
+    safe, attractive = _sets(data["design"], data["setting"], group)
+    box = data["groups"][group]
+    fig, ax = plotting.new_figure(figsize=(6, 4.5), layout="constrained")
+    plotting.plot_polytope(ax, box, coords=(0, 1))
+    plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R) (shadow)")
+    plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r) (shadow)")
+    plotting.plot_phase(ax, _block(data["traj"], j), (0, 1), polytope=box, lw=0.8)
+    ax.set_xlabel(qlabel)
+    ax.set_ylabel(vlabel)
+    ax.legend(fontsize=8, loc="upper right")
+    return fig
 
-    def _fig_sets(self, design, params, traj, axis):
-        j, group, qlabel, vlabel = _AXES[axis]
-        safe, attractive = _sets(design, params, group)
-        box = self.polytope(params, group)
-        fig, ax = plotting.new_figure(figsize=(6, 4.5), layout="constrained")
-        plotting.plot_polytope(ax, box, coords=(0, 1))
-        plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R) (shadow)")
-        plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r) (shadow)")
-        plotting.plot_phase(ax, _block(traj, j), (0, 1), polytope=box, lw=0.8)
-        ax.set_xlabel(qlabel)
-        ax.set_ylabel(vlabel)
-        ax.legend(fontsize=8, loc="upper right")
-        return fig
 
-    def _fig_controls(self, traj, params, axis):
-        j, group, _, _ = _AXES[axis]
-        fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-        tau_max = params[f"tau_max_{group}"]
-        plotting.plot_control(ax, traj.t, traj.u[:, j], u_max=tau_max, label=f"τ_{j + 1}")
-        for key, name, color in (("u_0", "L", plotting.ATTRACTIVE), ("u_I", "I", "#9467bd")):
-            signal = traj.signals.get(f"{key}[{axis}]")
-            if signal is not None:
-                plotting.plot_control(ax, traj.t, signal, label=f"τ_{j + 1}{name}", color=color, lw=0.8)
-        ax.set_ylabel(f"τ_{j + 1}L, τ_{j + 1}I, τ_{j + 1}")
-        ax.legend(fontsize=8, ncol=3)
-        return fig
+def _fig_controls(data, axis):
+    j, group, _, _ = _AXES[axis]
+    traj = data["traj"]
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    tau_max = data["setting"][f"tau_max_{group}"]
+    plotting.plot_control(ax, traj.t, traj.u[:, j], u_max=tau_max, label=f"τ_{j + 1}")
+    for key, name, color in (("u_0", "L", plotting.ATTRACTIVE), ("u_I", "I", "#9467bd")):
+        signal = traj.signals.get(f"{key}[{axis}]")
+        if signal is not None:
+            plotting.plot_control(ax, traj.t, signal, label=f"τ_{j + 1}{name}", color=color, lw=0.8)
+    ax.set_ylabel(f"τ_{j + 1}L, τ_{j + 1}I, τ_{j + 1}")
+    ax.legend(fontsize=8, ncol=3)
+    return fig
 
-    def _fig_state(self, traj, params, axis):
-        j, group, qlabel, _ = _AXES[axis]
-        fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-        ref = self.references(params)[j]
-        plotting.plot_state(ax, traj, 3 * j, polytope=self.constraints(params), label=qlabel.split()[0])
-        ax.plot(plotting.decimate(traj.t), plotting.decimate(ref.values(traj.t)), label="reference", **_REF)
-        ax.set_ylabel(qlabel)
-        ax.legend(fontsize=8)
-        return fig
 
-    def _fig_plane(self, traj, params):
-        fig, ax = plotting.new_figure(figsize=(5.5, 5), layout="constrained")
-        box = self.constraints(params)
-        plotting.plot_polytope(ax, box, coords=(0, 3))
-        refs = self.references(params)
-        ax.plot(refs[0].values(traj.t), refs[1].values(traj.t), label="reference", **_REF)
-        plotting.plot_phase(ax, traj, (0, 3), polytope=box, lw=1.0)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_aspect("equal")
-        ax.legend(fontsize=8)
-        return fig
+def _fig_state(data, axis):
+    j, group, qlabel, _ = _AXES[axis]
+    traj = data["traj"]
+    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
+    ref = data["refs"][j]
+    plotting.plot_state(ax, traj, 3 * j, polytope=data["box"], label=qlabel.split()[0])
+    ax.plot(plotting.decimate(traj.t), plotting.decimate(ref.values(traj.t)), label="reference", **_REF)
+    ax.set_ylabel(qlabel)
+    ax.legend(fontsize=8)
+    return fig
 
-    def figures(self, params=None):
-        """Counterparts of Figures 23–30 for the default (valid, certified) design and the ISM law."""
-        params = self.parse(params)
-        design = self.design(params)
-        traj = self.run(design, params, controller=params["controller"])
-        return {
-            "fig23_sets_x": self._fig_sets(design, params, traj, "x"),
-            "fig24_sets_theta": self._fig_sets(design, params, traj, "theta"),
-            "fig25_controls_x": self._fig_controls(traj, params, "x"),
-            "fig26_controls_theta": self._fig_controls(traj, params, "theta"),
-            "fig27_plane": self._fig_plane(traj, params),
-            "fig28_x": self._fig_state(traj, params, "x"),
-            "fig29_y": self._fig_state(traj, params, "y"),
-            "fig30_theta": self._fig_state(traj, params, "theta"),
-        }
 
-    # Explore panel ------------------------------------------------------------------------------
-    def explore_compute(self, params):
-        """Design and the run of the selected controller (no per-step signals: the panel draws none)."""
-        design = self.design(params)
-        traj = self.run(design, params, controller=params["controller"], record=False)
-        return {"design": design, "traj": traj, "params": dict(params), "errors": self.errors(traj, params)}
+def _fig_plane(data):
+    traj, box, refs = data["traj"], data["box"], data["refs"]
+    fig, ax = plotting.new_figure(figsize=(5.5, 5), layout="constrained")
+    plotting.plot_polytope(ax, box, coords=(0, 3))
+    ax.plot(refs[0].values(traj.t), refs[1].values(traj.t), label="reference", **_REF)
+    plotting.plot_phase(ax, traj, (0, 3), polytope=box, lw=1.0)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8)
+    return fig
 
-    def explore_figure(self, fig, params):
-        """The x–y plane with the workspace, the tracking errors, and the x–ẋ shadow of the sets."""
-        ax_p, ax_e, ax_s = fig.subplots(1, 3)
-        ax_p.set_title("path in the x–y plane")
-        ax_e.set_title("errors e = r − q")
-        ax_e.set_xlabel("t [s]")
-        ax_e.set_ylabel("e [m], [rad]")
-        ax_s.set_title("x–ẋ: ℰ(R), ℰ(P_r), box")
-        for ax in (ax_p, ax_e, ax_s):
-            ax.locator_params(nbins=4)
-        return {
-            "axes": (ax_p, ax_e, ax_s),
-            "box": None,
-            "box_key": None,
-            "path": None,
-            "err": None,
-            "R": None,
-            "Pr": None,
-            "zx": None,
-        }
 
-    def explore_render(self, artists, result) -> str:
-        """Update the drawing in place; returns the gains and the worst face (the panel names the state)."""
-        ax_p, ax_e, ax_s = artists["axes"]
-        design, traj, params, err = result["design"], result["traj"], result["params"], result["errors"]
-        box, xy_box = self.constraints(params), self.polytope(params, "xy")
-        worst = float(np.max(box.max_constraint(traj.x)))
-        # breaches are looked for (on the full run) only when a face is broken; the xy faces on z_x
-        # are faces of the box, so a run inside the box breaks none of them either
-        broken = worst > 1.0 + 1e-12
-        if artists["box_key"] != box.b.tobytes():  # the workspace moved: draw it again
-            for patch in artists["box"] or ():
-                patch.remove()
-            artists["box"] = [
-                plotting.plot_polytope(ax_p, box, coords=(0, 3)),
-                plotting.plot_polytope(ax_s, xy_box, coords=(0, 1)),
-            ]
-            artists["box_key"] = box.b.tobytes()
-        artists["path"] = plotting.plot_phase(
-            ax_p, traj, (0, 3), polytope=box if broken else None, artists=artists["path"], lw=1
-        )
-        t = plotting.decimate(traj.t)
-        if artists["err"] is None:
-            artists["err"] = [
-                ax_e.plot(t, plotting.decimate(err[:, j]), lw=1, label=name)[0]
-                for j, name in enumerate(("e_x", "e_y", "e_θ"))
-            ]
-            ax_e.legend(fontsize=7, loc="upper right")
-        for j, line in enumerate(artists["err"]):
-            line.set_data(t, plotting.decimate(err[:, j]))
-        safe, attractive = _sets(design, params, "xy")
-        artists["R"] = plotting.plot_ellipsoid(ax_s, safe, (0, 1), artists=artists["R"])
-        artists["Pr"] = plotting.plot_ellipsoid(
-            ax_s, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
-        )
-        artists["zx"] = plotting.plot_phase(
-            ax_s, _block(traj, 0), (0, 1), polytope=xy_box if broken else None, artists=artists["zx"], lw=0.8
-        )
-        for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
-            ax.set_xlabel(xl)
-            ax.set_ylabel(yl)
-        for ax in (ax_p, ax_e, ax_s):
-            ax.relim()
-            ax.autoscale_view()
-        ax_e.set_ylim(*_steady_limits(err))
-        return (
-            f"{design.form} form. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
-            f"K_θ = {np.round(design.matrices['K_theta'][0], 2).tolist()}; max b·z over the run = {worst:.3f}"
-        )
+def figures(data) -> dict:
+    """Counterparts of Figures 23–30 from ``data``: the design, the run and the sets' boxes."""
+    return {
+        "fig23_sets_x": _fig_sets(data, "x"),
+        "fig24_sets_theta": _fig_sets(data, "theta"),
+        "fig25_controls_x": _fig_controls(data, "x"),
+        "fig26_controls_theta": _fig_controls(data, "theta"),
+        "fig27_plane": _fig_plane(data),
+        "fig28_x": _fig_state(data, "x"),
+        "fig29_y": _fig_state(data, "y"),
+        "fig30_theta": _fig_state(data, "theta"),
+    }
+
+
+def explore_figure(fig) -> dict:
+    """The x–y plane with the workspace, the tracking errors, and the x–ẋ shadow of the sets."""
+    ax_p, ax_e, ax_s = fig.subplots(1, 3)
+    ax_p.set_title("path in the x–y plane")
+    ax_e.set_title("errors e = r − q")
+    ax_e.set_xlabel("t [s]")
+    ax_e.set_ylabel("e [m], [rad]")
+    ax_s.set_title("x–ẋ: ℰ(R), ℰ(P_r), box")
+    for ax in (ax_p, ax_e, ax_s):
+        ax.locator_params(nbins=4)
+    return {
+        "axes": (ax_p, ax_e, ax_s),
+        "box": None,
+        "box_key": None,
+        "path": None,
+        "err": None,
+        "R": None,
+        "Pr": None,
+        "zx": None,
+    }
+
+
+def explore_render(artists, result) -> str:
+    """Update the drawing in place; returns the gains and the worst face (the panel names the state)."""
+    ax_p, ax_e, ax_s = artists["axes"]
+    design, traj, setting, err = result["design"], result["traj"], result["setting"], result["errors"]
+    box, xy_box = result["box"], result["groups"]["xy"]
+    worst = float(np.max(box.max_constraint(traj.x)))
+    # breaches are looked for (on the full run) only when a face is broken; the xy faces on z_x
+    # are faces of the box, so a run inside the box breaks none of them either
+    broken = worst > 1.0 + 1e-12
+    if artists["box_key"] != box.b.tobytes():  # the workspace moved: draw it again
+        for patch in artists["box"] or ():
+            patch.remove()
+        artists["box"] = [
+            plotting.plot_polytope(ax_p, box, coords=(0, 3)),
+            plotting.plot_polytope(ax_s, xy_box, coords=(0, 1)),
+        ]
+        artists["box_key"] = box.b.tobytes()
+    artists["path"] = plotting.plot_phase(
+        ax_p, traj, (0, 3), polytope=box if broken else None, artists=artists["path"], lw=1
+    )
+    t = plotting.decimate(traj.t)
+    if artists["err"] is None:
+        artists["err"] = [
+            ax_e.plot(t, plotting.decimate(err[:, j]), lw=1, label=name)[0]
+            for j, name in enumerate(("e_x", "e_y", "e_θ"))
+        ]
+        ax_e.legend(fontsize=7, loc="upper right")
+    for j, line in enumerate(artists["err"]):
+        line.set_data(t, plotting.decimate(err[:, j]))
+    safe, attractive = _sets(design, setting, "xy")
+    artists["R"] = plotting.plot_ellipsoid(ax_s, safe, (0, 1), artists=artists["R"])
+    artists["Pr"] = plotting.plot_ellipsoid(
+        ax_s, attractive, (0, 1), artists=artists["Pr"], color=plotting.ATTRACTIVE
+    )
+    artists["zx"] = plotting.plot_phase(
+        ax_s, _block(traj, 0), (0, 1), polytope=xy_box if broken else None, artists=artists["zx"], lw=0.8
+    )
+    for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+    for ax in (ax_p, ax_e, ax_s):
+        ax.relim()
+        ax.autoscale_view()
+    ax_e.set_ylim(*_steady_limits(err))
+    return (
+        f"{design.form} form. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "
+        f"K_θ = {np.round(design.matrices['K_theta'][0], 2).tolist()}; max b·z over the run = {worst:.3f}"
+    )

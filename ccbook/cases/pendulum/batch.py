@@ -14,14 +14,14 @@ from ccbook.sim.batch import BatchModel, clip
 __all__ = ["pendulum_model"]
 
 
-def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def pendulum_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsification`: ℰ(R), the vectorised pendulum (26) and the law (14).
 
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound); w enters through D
-    with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else ``"ism"``.
+    with |w| ≤ w̄. The law is ``setting["controller"]`` when it is an ISM law, else ``"ism"``.
     """
-    plant = case.plant(params)
-    r, J, c, u_max = params["r"], plant.J, plant.c, params["u_max"]
+    plant = case.plant(setting)
+    r, J, c, u_max = setting["r"], plant.J, plant.c, setting["u_max"]
     d1, d2 = plant.d1, plant.d2
 
     def rhs(Z, U, W, theta):
@@ -31,14 +31,14 @@ def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchMode
         out[:, 2] = r - x1
         return out
 
-    dbar = abs(params["delta_p"])
+    dbar = abs(setting["delta_p"])
     return certified_model(
         case,
-        params,
+        setting,
         design,
         D=np.array([[d1], [d2], [0.0]]),
-        w_max=params["w_bar"],
+        w_max=setting["w_bar"],
         rhs=rhs,
-        controller=ism_law(case, params, design),
+        controller=ism_law(case, setting, design),
         thetas=((-dbar,), (dbar,)),
     )

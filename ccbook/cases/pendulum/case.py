@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from ccbook.cases.base import Case, Param
+from ccbook.cases.pendulum import view
 from ccbook.cases.pendulum.batch import pendulum_model
-from ccbook.cases.pendulum.view import PendulumViews
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
@@ -39,11 +39,12 @@ from ccbook.thesis.ch3 import PENDULUM
 __all__ = ["PendulumCase"]
 
 
-class PendulumCase(PendulumViews, Case):
+class PendulumCase(Case):
     """The perturbed pendulum of section 3.4 under the controller (14)."""
 
     name = "pendulum"
     chapter = 3
+    view = view
     title = "ISM + attractive ellipsoids: output regulation of the perturbed pendulum (section 3.4)"
     forms = ("valid", "thesis")
     controllers = ("ism", "ism-continuous", "linear")
@@ -105,13 +106,6 @@ class PendulumCase(PendulumViews, Case):
         Param("t_final", 10.0, "simulated time [s]", low=0.0),
         Param("dt", 1e-3, "Euler step [s]", low=0.0, high=0.1),
     )
-    bench_settings = ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5})
-    bench_targets = {
-        "resolve_ms": 10.0,
-        "rebuild_over_resolve": 5.0,
-        "cycle_ms": 50.0,
-        "resolve_over_solver": 1.5,
-    }
     design_free = ("controller", "w_amp", "w_bias", "w_omega", "tau", "t_final", "dt")
     explore_map = {
         "x": "u_max",
@@ -122,138 +116,148 @@ class PendulumCase(PendulumViews, Case):
 
     start = "z0"
 
-    def __init__(self):
-        self._maps: dict[tuple, Any] = {}
-
-    def validate(self, params: Mapping[str, Any]) -> None:
+    def validate(self, values: Mapping[str, Any]) -> None:
         """The reference and z(0) must respect the constraints."""
-        x_bar = params["x_bar"]
-        if abs(params["r"]) >= x_bar[0]:
-            raise InvalidInput("r", params["r"], f"must lie inside the constraint |x1| < {x_bar[0]:.4g}")
-        if np.any(np.abs(params["z0"]) >= np.asarray(x_bar)):
-            raise InvalidInput("z0", params["z0"], "must lie inside the constraints |z_i| < x_bar_i")
+        x_bar = values["x_bar"]
+        if abs(values["r"]) >= x_bar[0]:
+            raise InvalidInput("r", values["r"], f"must lie inside the constraint |x1| < {x_bar[0]:.4g}")
+        if np.any(np.abs(values["z0"]) >= np.asarray(x_bar)):
+            raise InvalidInput("z0", values["z0"], "must lie inside the constraints |z_i| < x_bar_i")
 
-    def plant(self, params: Mapping[str, Any]) -> PendulumPlant:
+    def plant(self, setting: Mapping[str, Any]) -> PendulumPlant:
         """The nonlinear pendulum (26) with the integral state, as simulated."""
-        return PendulumPlant(delta_p=params["delta_p"], r=params["r"], u_max=params["u_max"], D=params["D"])
+        return PendulumPlant(
+            delta_p=setting["delta_p"], r=setting["r"], u_max=setting["u_max"], D=setting["D"]
+        )
 
-    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+    def polytope(self, setting: Mapping[str, Any]) -> Polytope:
         """𝒫 of (13) in z coordinates."""
-        return Polytope.box(params["x_bar"])
+        return Polytope.box(setting["x_bar"])
 
-    def remainder(self, params: Mapping[str, Any], uncertain: bool = True) -> float:
+    def remainder(self, setting: Mapping[str, Any], uncertain: bool = True) -> float:
         """Bound of the matched linearisation error J(c + |δ_p|)(x̄1 − sin x̄1) on |x1| ≤ x̄1, input units.
 
         ``uncertain=False`` leaves out the δ_p part (the bound the gain ρ is built with).
         """
-        p = self.plant(params)
-        x1 = params["x_bar"][0]
+        p = self.plant(setting)
+        x1 = setting["x_bar"][0]
         return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
 
-    def delta_bar(self, params: Mapping[str, Any]) -> float:
+    def delta_bar(self, setting: Mapping[str, Any]) -> float:
         """The design bound δ̄ = |δ_p| of the parametric uncertainty."""
-        return abs(params["delta_p"])
+        return abs(setting["delta_p"])
 
-    def matched_bound(self, params: Mapping[str, Any], form: str) -> float:
+    def matched_bound(self, setting: Mapping[str, Any], form: str) -> float:
         """w̄ in the input units of (10a) (see the module notes)."""
         if form == "thesis":
-            return params["w_bar"]
-        M = self.problem(params, form).matched
-        return float(np.abs(M).sum()) * params["w_bar"] + self.remainder(params, uncertain=False)
+            return setting["w_bar"]
+        M = self.problem(setting, form).matched
+        return float(np.abs(M).sum()) * setting["w_bar"] + self.remainder(setting, uncertain=False)
 
-    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+    def problem_key(self, setting: Mapping[str, Any]) -> tuple:
         """The structural choices: G, stages, the z0 constraint, the box, where w enters and ε."""
         return (
-            params["G"],
-            params["two_stage"],
-            params["through_z0"],
-            tuple(params["x_bar"]),
-            tuple(params["D"]),
-            params["w_weight"],
+            setting["G"],
+            setting["two_stage"],
+            setting["through_z0"],
+            tuple(setting["x_bar"]),
+            tuple(setting["D"]),
+            setting["w_weight"],
         )
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> IsmDesign:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> IsmDesign:
         """The compiled Theorem 1 design for the structural choices."""
-        A, B, C = self.plant(params).linearization()
+        A, B, C = self.plant(setting).linearization()
         E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
         return IsmDesign(
             A,
             B,
             C,
-            polytope=self.polytope(params),
+            polytope=self.polytope(setting),
             uncertainty=(E, Fu),
-            G=params["G"],
+            G=setting["G"],
             form=form,
-            through_z0=params["through_z0"],
-            two_stage=params["two_stage"],
+            through_z0=setting["through_z0"],
+            two_stage=setting["two_stage"],
             name=self.name,
-            D=np.array([[params["D"][0]], [params["D"][1]], [0.0]]),
-            disturbance_weight=params["w_weight"],
+            D=np.array([[setting["D"][0]], [setting["D"][1]], [0.0]]),
+            disturbance_weight=setting["w_weight"],
         )
 
-    def solve_problem(self, problem: IsmDesign, params, *, form, solver) -> Design:
+    def solve_problem(self, problem: IsmDesign, setting, *, form, solver) -> Design:
         """Re-solve Theorem 1 (Algorithm 3.1) for the slider values."""
         return problem.solve(
-            params["u_max"],
-            self.matched_bound(params, form),
-            self.delta_bar(params),
-            r=params["r"],
-            alpha=params["alpha"],
-            gamma=params["gamma"],
-            z0=params["z0"],
-            split=params["split"],
-            u_Imax=params["u_Imax"],
-            nu=params["nu"],
+            setting["u_max"],
+            self.matched_bound(setting, form),
+            self.delta_bar(setting),
+            r=setting["r"],
+            alpha=setting["alpha"],
+            gamma=setting["gamma"],
+            z0=setting["z0"],
+            split=setting["split"],
+            u_Imax=setting["u_Imax"],
+            nu=setting["nu"],
             solver=solver,
-            disturbance=params["w_bar"],
-            remainder=self.remainder(params),
+            disturbance=setting["w_bar"],
+            remainder=self.remainder(setting),
         )
 
-    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+    def _controller(self, design: Design, setting: Mapping[str, Any], name: str | None = None):
         """The law (14) (``ism``), with (25) (``ism-continuous``), or u = Kz (``linear``), K of the design."""
-        name = self.check_controller(name or params["controller"])
-        d = self.problem(params, design.form)
-        p = params
+        name = self.check_controller(name or setting["controller"])
+        d = self.problem(setting, design.form)
+        p = setting
         return design_law(IsmController, d, design, r=p["r"], dt=p["dt"], mode=name, tau=p["tau"])
 
     def with_gain(self, design: Design, K) -> Design:
-        """``design`` with the gain ``K`` (e.g. the printed K_sim): no margins or checks, no certificate."""
-        mats = dict(design.matrices, K=np.asarray(K, dtype=float))
-        return replace(design, name=f"{design.name} with K given", matrices=mats, margins={}, checks={})
+        """``design`` with the gain ``K`` (e.g. the printed K_sim): no margins or checks, no certificate.
 
-    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
-        """The applied w(t) = w_amp sin(w_omega t) + w_bias (section 3.4: 2 sin 2t + 2)."""
-        return Sinusoid(params["w_amp"], params["w_omega"], params["w_bias"])
-
-    def simulate(self, params, controller=None, design=None):
-        """Run from z(0); metrics with the regulation error e_y = r − x1."""
-        design = design or self.design(params)
-        traj = self.run(design, params, controller=controller)
-        return traj, metrics(traj, self.polytope(params), params["u_max"], error=params["r"] - traj.x[:, 0])
-
-    def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.pendulum.batch.pendulum_model`)."""
-        return pendulum_model(self, params, design)
-
-    def feasibility_map(self, params, u_values, w_values) -> np.ndarray:
-        """Whether a design exists on a (w̄, u_max) grid, shape (len(w_values), len(u_values)).
-
-        Memoized on this instance for the other parameters, so moving u_max or w̄ costs nothing.
+        It stays a design of this case (its ``status`` says the gain was given), so it runs as one.
         """
-        key = tuple(
-            (k, v)
-            for k, v in sorted(params.items())
-            if k not in ("u_max", "w_bar", "controller", "w_amp", "w_bias", "tau")
+        mats = dict(self.check_design(design, True).matrices, K=np.asarray(K, dtype=float))
+        return replace(design, status="gain K given", matrices=mats, margins={}, checks={})
+
+    def disturbance(self, setting: Mapping[str, Any], design: Design | None = None):
+        """The applied w(t) = w_amp sin(w_omega t) + w_bias (section 3.4: 2 sin 2t + 2)."""
+        return Sinusoid(setting["w_amp"], setting["w_omega"], setting["w_bias"])
+
+    def _simulate(self, design, setting, controller):
+        """Run from z(0); metrics with the regulation error e_y = r − x1."""
+        traj = self._run(design, setting, controller=controller)
+        return traj, metrics(
+            traj, self.polytope(setting), setting["u_max"], error=setting["r"] - traj.x[:, 0]
         )
-        key += (tuple(u_values), tuple(w_values))
-        if key not in self._maps:
-            grid = np.zeros((len(w_values), len(u_values)), bool)
-            for i, w in enumerate(w_values):
-                for j, u in enumerate(u_values):
-                    try:
-                        self.design(dict(params, u_max=u, w_bar=w))
-                        grid[i, j] = True
-                    except InfeasibleDesign:
-                        grid[i, j] = False
-            self._maps[key] = grid
-        return self._maps[key]
+
+    def _batch_model(self, setting, design):
+        """The falsification hook (:func:`ccbook.cases.pendulum.batch.pendulum_model`)."""
+        return pendulum_model(self, setting, design)
+
+    def compute(self, setting):
+        """Design and the run of the selected controller.
+
+        An infeasible design's reason names w̄ in the input units of (10a); the panel's reader set the
+        slider ``w_bar``, so the reason says how the one follows from the other.
+        """
+        try:
+            design = self.design(setting)
+        except InfeasibleDesign as exc:
+            form = self.resolve_form(setting)
+            wu = self.matched_bound(setting, form)
+            how = "w_bar itself (thesis form)" if form == "thesis" else "J·w_bar + (mgl/2)(x̄₁ − sin x̄₁)"
+            reason = (
+                f"{exc.reason} (w̄ there is the matched bound {how} = {wu:.4g} "
+                f"for w_bar = {setting['w_bar']:g})"
+            )
+            raise InfeasibleDesign(exc.case, reason, status=exc.status) from None
+        traj = self._run(design, setting, controller=setting["controller"])
+        return {"design": design, "setting": setting, "traj": traj}
+
+    def figure_data(self, setting) -> dict:
+        """The design and a run of each controller (the counterparts of Figures 5–13, valid form)."""
+        design = self.design(setting)
+        runs = {name: self._run(design, setting, controller=name) for name in self.controllers}
+        return {"design": design, "setting": setting, "runs": runs, "box": self.polytope(setting)}
+
+    def sliding_figure(self, runs):
+        """The sliding variable s(t) of (15) along the ISM runs, ``runs``: controller name → Trajectory."""
+        return view.sliding_figure(runs)

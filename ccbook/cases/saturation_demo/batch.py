@@ -30,12 +30,12 @@ class BatchSaturated:
         return clip(X @ self.Kt, self.u_max)
 
 
-def saturation_model(case, params: Mapping[str, Any], design: Design, *, A, B, f=None) -> BatchModel:
+def saturation_model(case, setting: Mapping[str, Any], design: Design, *, A, B, f=None) -> BatchModel:
     """The falsification hook: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or f), vectorised (no w)."""
-    u_max = params["u_max"]
+    u_max = setting["u_max"]
     return certified_model(
         case,
-        params,
+        setting,
         design,
         x0="x0",
         D=np.zeros((A.shape[0], 0)),

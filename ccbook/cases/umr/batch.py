@@ -34,20 +34,20 @@ def pose_of_errors(e, ref_pose) -> np.ndarray:
     return np.column_stack([xd - dx, yd - dy, th])
 
 
-def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def umr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsification` for the chapter-7 cases (module notes)."""
-    ref = case.reference(params)
+    ref = case.reference(setting)
     ref0 = np.array(ref(0.0)[:3])
-    u_max = np.array([params["v_max"], params["omega_max"]])
+    u_max = np.array([setting["v_max"], setting["omega_max"]])
     R = np.zeros((7, 7))
     R[:3, :3] = design.matrices["R"]
-    xw, yw = params["x_wall"], params["y_wall"]
+    xw, yw = setting["x_wall"], setting["y_wall"]
     b = np.zeros((4, 7))
     b[0, 3], b[1, 3], b[2, 4], b[3, 4] = 1 / xw, -1 / xw, 1 / yw, -1 / yw
     s = design.scalars
     gain = UnitVectorGain(s["kappa"], s["f_max"], s["a_max"])
-    mode = params["controller"]
-    K = case.printed["K"] if params["gains"] == "printed" else design.matrices["K"]
+    mode = setting["controller"]
+    K = case.printed["K"] if setting["gains"] == "printed" else design.matrices["K"]
 
     def law(runs, step):  # the unit-vector law has no integral state
         return BatchTrackingIsm(
@@ -57,7 +57,7 @@ def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
             u0max=design.matrices["u0max"],
             gain=gain,
             mode=mode,
-            eps=params["eps"],
+            eps=setting["eps"],
         )
 
     def rhs(X, U, W, theta):
@@ -76,21 +76,21 @@ def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         e = ellipsoid_boundary(design.matrices["R"], rng, count)
         return np.column_stack([e, pose_of_errors(e, ref0), np.zeros(count)])
 
-    e0 = case.initial_error(params)
+    e0 = case.initial_error(setting)
     D = np.zeros((7, 2))
     D[0, 0], D[1, 1] = -design.scalars["omega_d_max"], -design.scalars["v_d_max"]
     return BatchModel(
         name=case.name,
-        x0=np.concatenate([e0, np.asarray(params["pose0"], float), [0.0]]),
+        x0=np.concatenate([e0, np.asarray(setting["pose0"], float), [0.0]]),
         R=R,
         starts=starts,
         b=b,
         u_max=u_max,
         D=D,
-        w_max=params["d_max"],
+        w_max=setting["d_max"],
         rhs=rhs,
         controller=law,
-        dt=params["dt"],
-        t_final=params["t_final"],
-        setting=dict(params),
+        dt=setting["dt"],
+        t_final=setting["t_final"],
+        setting=dict(setting),
     )

@@ -19,11 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases.base import Case, Param
+from ccbook.cases.base import Case
+from ccbook.cases.umr import view
 from ccbook.cases.umr.batch import umr_model
-from ccbook.cases.umr.view import UmrViews
+from ccbook.cases.umr.params import case_params
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
+from ccbook.methods.ism.theorem4 import Theorem4Design, budget, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
@@ -75,93 +76,41 @@ def run_table(traj) -> dict:
     }
 
 
-def _params(printed: dict, walls: tuple, pose0: tuple) -> tuple[Param, ...]:
-    return (
-        Param(
-            "v_max", BOUNDS["v_max"], "linear speed limit |v| ≤ v_max [m/s]", low=0.0, slider=(0.4, 1.2, 0.05)
-        ),
-        Param(
-            "omega_max",
-            BOUNDS["omega_max"],
-            "turn-rate limit |ω| ≤ ω_max [rad/s]",
-            low=0.0,
-            slider=(1.0, 4.0, 0.1),
-        ),
-        Param(
-            "d_max",
-            0.03,
-            "design slip bound |d_i| ≤ d_max (printed 0.8)",
-            low=0.0,
-            high=1.0,
-            closed=True,
-            slider=(0.0, 0.3, 0.01),
-        ),
-        Param("omega0", printed["omega0"], "reference speed ω0 [rad/s]", low=0.0, slider=(0.05, 0.3, 0.01)),
-        Param(
-            "x_wall",
-            walls[0],
-            "workspace |x| ≤ x_wall [m]",
-            low=0.0,
-            slider=(1.1, 3.0, 0.1) if walls[0] < 10 else None,
-        ),
-        Param("y_wall", walls[1], "workspace |y| ≤ y_wall [m]", low=0.0, slider=(1.05, 2.0, 0.05)),
-        Param("pose0", pose0, "initial pose (x, y, θ) [m, m, rad] (certified start near the reference)"),
-        Param("kappa", 0.05, "reaching margin κ of (110)", low=0.0, slider=(0.01, 0.5, 0.01)),
-        Param("gamma", printed["gamma"], "γ of (114a) (decay rate)", low=0.0),
-        Param("eps", 0.01, "ε of the continuous ISM (116)", low=0.0),
-        Param("u0_share", (0.3, 0.3), "share of τ̄_i given to u0 (the rest to u_I)", low=0.0, high=1.0),
-        Param(
-            "e1_cap", math.pi / 2, "largest |e1| bound ē1 used for the vertices (< π)", low=0.0, high=math.pi
-        ),
-        Param("through_e0", False, "impose e(0) ∈ ℰ(R) in the LMIs (otherwise only checked)"),
-        Param(
-            "slip",
-            "thesis",
-            "applied slips: printed d1, d2 or ±d_max square waves",
-            choices=("thesis", "extreme"),
-        ),
-        Param("gains", "design", "simulate the solved K or the printed K", choices=("design", "printed")),
-        Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
-        Param("controller", MODES[0], "controller simulated", choices=MODES),
-        Param("t_final", 45.0, "simulated time [s]", low=0.0, high=600.0),
-        Param("dt", 1e-3, "Euler step [s] (the QBot2's 1 kHz)", low=0.0, high=0.02),
-    )
-
-
-class UmrCase(UmrViews, Case):
+class UmrCase(Case):
     """The unicycle tracking of section 7.5 for one reference (set by the subclasses)."""
 
     chapter = 7
+    view = view
     #: the name Theorem 4's designs carry, for both references
     design_names = ("umr",)
     forms = ("valid", "thesis")
     controllers = MODES
     printed: dict = {}
     reference_class = Lemniscate
-    bench_settings = ({}, {"kappa": 0.06})
-    bench_targets = {"cycle_ms": 200.0}
+    #: the names of the figures, in the thesis's order
+    figure_names: tuple[str, ...] = ()
 
     start = "pose0"
 
-    def reference(self, params: Mapping[str, Any]):
+    def reference(self, setting: Mapping[str, Any]):
         """The reference curve (98) at the chosen speed ω0."""
-        return self.reference_class(params["omega0"])
+        return self.reference_class(setting["omega0"])
 
-    def walls(self, params: Mapping[str, Any]) -> tuple:
+    def walls(self, setting: Mapping[str, Any]) -> tuple:
         """(x_bounds, y_bounds) of the workspace."""
-        return (-params["x_wall"], params["x_wall"]), (-params["y_wall"], params["y_wall"])
+        return (-setting["x_wall"], setting["x_wall"]), (-setting["y_wall"], setting["y_wall"])
 
-    def reference_data(self, params: Mapping[str, Any]) -> dict:
+    def reference_data(self, setting: Mapping[str, Any]) -> dict:
         """The reference's bounds within the walls and the wheel limits (InvalidInput if it breaks them)."""
-        xb, yb = self.walls(params)
-        ref = self.reference(params)
+        xb, yb = self.walls(setting)
+        ref = self.reference(setting)
         return reference_data(
-            ref, xb, yb, v_max=params["v_max"], omega_max=params["omega_max"], t_final=params["t_final"]
+            ref, xb, yb, v_max=setting["v_max"], omega_max=setting["omega_max"], t_final=setting["t_final"]
         )
 
-    def validate(self, params: Mapping[str, Any]) -> None:
+    def validate(self, values: Mapping[str, Any]) -> None:
         """The reference must respect the wheel limits and stay inside the workspace."""
-        self.reference_data(params)
+        self.reference_data(values)
 
     def thesis_setting(self) -> dict:
         """Overrides that give the thesis's setting (printed numbers, printed start): not certified."""
@@ -172,15 +121,15 @@ class UmrCase(UmrViews, Case):
             over["x_wall"] = pr["x_bounds"][1]
         return over
 
-    def initial_error(self, params: Mapping[str, Any]) -> np.ndarray:
+    def initial_error(self, setting: Mapping[str, Any]) -> np.ndarray:
         """e(0) of (97) for the initial pose and the reference at t = 0."""
-        return tracking_errors(np.asarray(params["pose0"]), np.asarray(self.reference(params)(0.0)[:3]))
+        return tracking_errors(np.asarray(setting["pose0"]), np.asarray(self.reference(setting)(0.0)[:3]))
 
-    def _inputs(self, params, form):
-        xb, yb = self.walls(params)
+    def _inputs(self, setting, form):
+        xb, yb = self.walls(setting)
         pr = self.printed
         return dict(
-            params,
+            setting,
             x_bounds=xb,
             y_bounds=yb,
             u0max_printed=pr["u0max"],
@@ -190,70 +139,69 @@ class UmrCase(UmrViews, Case):
             form=form,
         )
 
-    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+    def problem_key(self, setting: Mapping[str, Any]) -> tuple:
         """The reference speed shapes the problem (the LMIs are cached inside per bound set)."""
-        return (params["omega0"],)
+        return (setting["omega0"],)
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> Theorem4Design:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> Theorem4Design:
         """The Theorem 4 design object for this reference."""
-        return Theorem4Design(self.reference(params), form)
+        return Theorem4Design(self.reference(setting), form)
 
-    def solve_problem(self, problem, params, *, form, solver) -> Design:
+    def solve_problem(self, problem, setting, *, form, solver) -> Design:
         """Theorem 4 at these parameters (see :mod:`ccbook.methods.ism.theorem4`)."""
-        return problem.solve(self._inputs(params, form), self.initial_error(params), solver)
+        return problem.solve(self._inputs(setting, form), self.initial_error(setting), solver)
 
-    def plant(self, params: Mapping[str, Any]) -> Unicycle:
+    def plant(self, setting: Mapping[str, Any]) -> Unicycle:
         """The kinematics (96) with the wheel limits inside the plant."""
-        return Unicycle(u_max=(params["v_max"], params["omega_max"]))
+        return Unicycle(u_max=(setting["v_max"], setting["omega_max"]))
 
-    def controller(self, design: Design, params, name: str | None = None):
+    def _controller(self, design: Design, setting, name: str | None = None):
         """The tracking law (106) with the design's (or the printed) K."""
-        name = self.check_controller(name or params["controller"])
+        name = self.check_controller(name or setting["controller"])
         s = design.scalars
-        K = self.printed["K"] if params["gains"] == "printed" else design.matrices["K"]
+        K = self.printed["K"] if setting["gains"] == "printed" else design.matrices["K"]
         gain = UnitVectorGain(s["kappa"], s["f_max"], s["a_max"])
         return TrackingIsm(
-            self.reference(params),
+            self.reference(setting),
             K,
             design.matrices["A0"],
             u0max=design.matrices["u0max"],
             gain=gain,
-            dt=params["dt"],
+            dt=setting["dt"],
             mode=name,
-            eps=params["eps"],
+            eps=setting["eps"],
         )
 
-    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
+    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None):
         """One run: compiled for a law given by name and the case's slips, else the generic engine.
 
         The compiled path is :meth:`ccbook.methods.ism.unit_vector.TrackingIsm.simulate`; a controller
         or disturbance object goes through :func:`ccbook.sim.engine.simulate` (same record).
         """
         if not (controller is None or isinstance(controller, str)) or disturbance is not None:
-            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
-        law = self.controller(design, params, controller)
-        start = params[self.start] if x0 is None else x0
-        slips = self.disturbance(params, design)
+            return super()._run(design, setting, x0, controller=controller, disturbance=disturbance)
+        law = self._controller(design, setting, controller)
+        start = setting[self.start] if x0 is None else x0
+        slips = self.disturbance(setting, design)
         return law.simulate(
-            self.plant(params), start, t_final=params["t_final"], dt=params["dt"], disturbance=slips
+            self.plant(setting), start, t_final=setting["t_final"], dt=setting["dt"], disturbance=slips
         )
 
-    def disturbance(self, params, design: Design | None = None):
+    def disturbance(self, setting, design: Design | None = None):
         """The applied slips: the printed d1 = 0.01 cos t + 0.01, d2 = 0.02 sin t + 0.01, or the extremes."""
-        if params["slip"] == "extreme":
-            return ExtremeSlip(params["d_max"])
+        if setting["slip"] == "extreme":
+            return ExtremeSlip(setting["d_max"])
         return Sinusoid([0.01, 0.02], [1.0, 1.0], bias=[0.01, 0.01], phase=[math.pi / 2, 0.0])
 
-    def falsify_model(self, params, design: Design):
-        """The hook of :mod:`ccbook.falsification` (see :mod:`ccbook.cases.umr.batch`)."""
-        return umr_model(self, params, design)
+    def _batch_model(self, setting, design):
+        """The falsification hook (see :mod:`ccbook.cases.umr.batch`)."""
+        return umr_model(self, setting, design)
 
-    def simulate(self, params, controller=None, design=None):
+    def _simulate(self, design, setting, controller):
         """Run; metrics with ``rms`` = {e_theta [deg], e_xy [m]} (means over the run, as Tables 2-3)."""
-        design = design or self.design(params)
-        traj = self.run(design, params, controller=controller)
-        out = metrics(traj, u_max=(params["v_max"], params["omega_max"]))
-        xb, yb = self.walls(params)
+        traj = self._run(design, setting, controller=controller)
+        out = metrics(traj, u_max=(setting["v_max"], setting["omega_max"]))
+        xb, yb = self.walls(setting)
         out["max_constraint"] = float(
             max(np.max(np.abs(traj.x[:, 0])) / xb[1], np.max(np.abs(traj.x[:, 1])) / yb[1])
         )
@@ -263,6 +211,43 @@ class UmrCase(UmrViews, Case):
         out["certified"] = design.certified
         return traj, out
 
+    def runs(self, setting=None) -> dict:
+        """Design and run of the certified setting and of the thesis's setting, by label.
+
+        Label → (setting, design, trajectory): what :meth:`figures` draws (``figures(data=runs)``).
+        """
+        base = self.parse(setting)
+        out = {}
+        for label, over in (("workbook (certified setting)", {}), ("thesis setting", self.thesis_setting())):
+            p = self.parse(dict(base, **over))
+            design = self.design(p)
+            out[label] = (p, design, self._run(design, p))
+        return out
+
+    def figure_data(self, setting) -> dict:
+        """:meth:`runs`."""
+        return self.runs(setting)
+
+    def _figures(self, data) -> dict:
+        """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure."""
+        return view.figures(data, self.figure_names, self.title, self.reference_class)
+
+    def explore_summary(self, setting) -> str:
+        """Theorem 4's budget chain at this setting (no solve): where the certificate ends, and why (HTML)."""
+        setting = self.parse(setting)
+        chain = budget(setting, self.reference_data(setting))
+        e0 = float(np.linalg.norm(self.initial_error(setting)))
+        return view.budget_html(chain, e0, setting["kappa"])
+
+    def compute(self, setting) -> dict:
+        """Design (re-solved), the run of the selected controller and the reference it tracks."""
+        design = self.design(setting)
+        traj = self._run(design, setting)
+        return {"design": design, "setting": setting, "reference": self.reference(setting), "traj": traj}
+
+    def _explore_figure(self, fig, setting):
+        return view.explore_figure(fig)
+
 
 class UmrLemniscate(UmrCase):
     """Section 7.5.1: the lemniscate x_d = cos ω0t, y_d = sin 2ω0t in the box |x|, |y| ≤ 1.5."""
@@ -271,7 +256,7 @@ class UmrLemniscate(UmrCase):
     title = "Unicycle tracking with the unit-vector ISM: lemniscate (section 7.5.1)"
     printed = LEMNISCATE
     reference_class = Lemniscate
-    params = _params(LEMNISCATE, (1.5, 1.5), (1.0, -0.002, math.pi / 2 - 0.01))
+    params = case_params(LEMNISCATE, (1.5, 1.5), (1.0, -0.002, math.pi / 2 - 0.01))
     figure_names = ("fig33", "fig34", "fig35", "fig36", "fig37")
 
 
@@ -282,5 +267,5 @@ class UmrSine(UmrCase):
     title = "Unicycle tracking with the unit-vector ISM: sine (section 7.5.2)"
     printed = SINE
     reference_class = Sine
-    params = _params(SINE, (100.0, 1.1), (0.0, -0.002, math.atan2(0.3, 0.15) - 0.01))
+    params = case_params(SINE, (100.0, 1.1), (0.0, -0.002, math.atan2(0.3, 0.15) - 0.01))
     figure_names = ("fig38", "fig39", "fig40", "fig41")

@@ -37,16 +37,16 @@ def threshold_surface(R, radius: float, rng: np.random.Generator, count: int) ->
     return edge - radius * normal
 
 
-def umr_et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def umr_et_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.falsification` for ``umr-et`` (module notes)."""
     m, sc = design.matrices, design.scalars
     lim = np.array([sc["tau1_max"], sc["tau2_max"]])
-    v_max, om_max = params["v_max"], params["omega_max"]
+    v_max, om_max = setting["v_max"], setting["omega_max"]
     radius = sc["varepsilon"] if design.form == "valid" else sc["varepsilon"] ** 0.5
     thetas = tuple(
         (v, w) for v in (sc["v_d_min"], sc["v_d_max"]) for w in (-sc["omega_d_bar"], sc["omega_d_bar"])
     )
-    faces = case.error_polytope(params, design.form).b
+    faces = case.error_polytope(setting, design.form).b
 
     def rhs(X, U, W, theta):
         e1, e2, e3 = X[:, 0], X[:, 1], X[:, 2]
@@ -60,13 +60,13 @@ def umr_et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         )
 
     def law(runs, step):  # the sampler holds by time, not by step
-        h = {"h_min": params["h_min"], "h_bar": sc["h_bar"]}
-        return BatchSwitched(m["K"], m["K2"], lim, R=m["R"], B=B, rho=params["rho"], P=m["P"], **h)
+        h = {"h_min": setting["h_min"], "h_bar": sc["h_bar"]}
+        return BatchSwitched(m["K"], m["K2"], lim, R=m["R"], B=B, rho=setting["rho"], P=m["P"], **h)
 
     return BatchModel(
-        name=case.name, x0=np.asarray(case.initial_error(params), float), R=m["R"],
+        name=case.name, x0=np.asarray(case.initial_error(setting), float), R=m["R"],
         starts=lambda rng, count: threshold_surface(m["R"], radius, rng, count), b=faces, u_max=lim,
-        D=B @ np.diag([om_max, v_max]), w_max=params["d_max"], rhs=rhs, controller=law,
-        thetas=thetas, dt=params["dt"], t_final=params["t_final"], h_min=params["h_min"],
-        setting=dict(params),
+        D=B @ np.diag([om_max, v_max]), w_max=setting["d_max"], rhs=rhs, controller=law,
+        thetas=thetas, dt=setting["dt"], t_final=setting["t_final"], h_min=setting["h_min"],
+        setting=dict(setting),
     )  # fmt: skip

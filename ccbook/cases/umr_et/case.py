@@ -19,7 +19,7 @@ import numpy as np
 
 from ccbook.cases import umr_et_chain as ch
 from ccbook.cases.base import Case, Param
-from ccbook.cases.umr_et import view as plots
+from ccbook.cases.umr_et import view
 from ccbook.cases.umr_et.runs import Slips, tracking_table
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -38,6 +38,7 @@ class UmrEt(Case):
 
     name = "umr-et"
     chapter = 8
+    view = view
     title = "Unicycle tracking with event-triggered and periodic sampled control (section 8.4)"
     params = (
         Param("form", "valid", "LMI forms: the workbook's valid ones or the printed ones",
@@ -77,91 +78,95 @@ class UmrEt(Case):
     )  # fmt: skip
     forms = ("valid", "thesis")
     controllers = ("switched", "event", "periodic", "every-h_min", "switched-wheels")
-    bench_settings = ({}, {"d_max": 0.004})
-    bench_targets = {"cycle_ms": 200.0}
 
     start = "pose0"
 
-    def validate(self, params: Mapping[str, Any]) -> None:
+    def validate(self, values: Mapping[str, Any]) -> None:
         """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""
-        if params["h_max"] <= params["h_min"]:
-            raise InvalidInput("h_max", params["h_max"], f"must exceed h_min = {params['h_min']:g}")
-        if params["dt"] > params["h_min"] * (1 + 1e-9):
-            raise InvalidInput("dt", params["dt"], f"must not exceed h_min = {params['h_min']:g}")
+        if values["h_max"] <= values["h_min"]:
+            raise InvalidInput("h_max", values["h_max"], f"must exceed h_min = {values['h_min']:g}")
+        if values["dt"] > values["h_min"] * (1 + 1e-9):
+            raise InvalidInput("dt", values["dt"], f"must not exceed h_min = {values['h_min']:g}")
         try:
-            ch.setting(params, "valid")
+            ch.setting(values, "valid")
         except InvalidInput as exc:  # name the case's parameters, not the derived quantity
             keys = {"workspace": "x_max/y_max", "v_d_range": "omega0"}.get(exc.argument)
             if keys is None:
                 raise
-            values = tuple(params[k] for k in keys.split("/"))
+            values = tuple(values[k] for k in keys.split("/"))
             raise InvalidInput(
                 keys, values[0] if len(values) == 1 else values, exc.problem, hint=exc.hint
             ) from None
 
-    def polytope(self, params: Mapping[str, Any]) -> Polytope:
+    def polytope(self, setting: Mapping[str, Any]) -> Polytope:
         """The workspace as a polytope in the pose (x, y, θ) (θ free)."""
-        a, b = 1.0 / params["x_max"], 1.0 / params["y_max"]
+        a, b = 1.0 / setting["x_max"], 1.0 / setting["y_max"]
         return Polytope(np.array([[a, 0, 0], [-a, 0, 0], [0, b, 0], [0, -b, 0]]))
 
-    def problem_key(self, params: Mapping[str, Any]) -> tuple:
+    def problem_key(self, setting: Mapping[str, Any]) -> tuple:
         """D (ω_max, v_max), the workspace faces (radius r) and the input-bound LMI are compiled in."""
-        s = ch.setting(params, "valid")
-        ib = bool(params["input_bound"])
-        return (ib, params["hold_scale"], params["omega_max"], params["v_max"], round(s["radius"], 12))
+        s = ch.setting(setting, "valid")
+        ib = bool(setting["input_bound"])
+        return (ib, setting["hold_scale"], setting["omega_max"], setting["v_max"], round(s["radius"], 12))
 
-    def build_problem(self, params: Mapping[str, Any], form: str) -> dict:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> dict:
         """The compiled Lemma 7, 8 and 9 problems (:func:`ccbook.cases.umr_et_chain.compile_lemmas`)."""
-        s = ch.setting(params, form)
-        ib = bool(params["input_bound"]) and form == "valid"
+        s = ch.setting(setting, form)
+        ib = bool(setting["input_bound"]) and form == "valid"
         return ch.compile_lemmas(
-            form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=params["hold_scale"]
+            form, s["model"].D, s["polytope"], input_bound=ib, hold_scale=setting["hold_scale"]
         )
 
-    def solve_problem(self, problem, params, *, form, solver) -> Design:
+    def solve_problem(self, problem, setting, *, form, solver) -> Design:
         """The whole chain, re-solving the compiled problems."""
-        return ch.chain(problem, params, form, solver)["design"]
+        return ch.chain(problem, setting, form, solver)["design"]
 
-    def chain(self, params, form=None, solver="CLARABEL", fresh=False, start=None) -> dict:
+    def chain(self, setting=None, form=None, solver="CLARABEL", fresh=False, start=None) -> dict:
         """The whole chain (:func:`ccbook.cases.umr_et_chain.chain`), every piece by name.
 
         ``start``: a previous h̄ for Lemma 9's grid search (``None``, the default: cold, as the CLI).
         """
-        form = self.resolve_form(params, form)
-        return ch.chain(self.problem(params, form, fresh), params, form, solver, start=start)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting, form)
+        return ch.chain(self.problem(setting, form, fresh), setting, form, solver, start=start)
 
-    def lemma8_bound(self, params, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
+    def lemma8_bound(self, setting=None, h_hi: float = 0.5, tol: float = 0.002) -> tuple[float, int]:
         """The largest hold for which Lemma 8's (72) holds with the design's K, R: ``(h, solves)``."""
-        form = self.resolve_form(params)
-        result = self.chain(params, form)
-        return ch.lemma8_bound(self.problem(params, form), result, params, h_hi=h_hi, tol=tol)
+        setting = self.parse(setting)
+        form = self.resolve_form(setting)
+        result = self.chain(setting, form)
+        return ch.lemma8_bound(self.problem(setting, form), result, setting, h_hi=h_hi, tol=tol)
 
-    def error_polytope(self, params: Mapping[str, Any], form: str = "valid") -> Polytope:
+    def error_polytope(self, setting: Mapping[str, Any], form: str = "valid") -> Polytope:
         """The constraints of the certificate on e (workspace polygon, or the faces of (102) as printed)."""
-        return ch.setting(params, form)["polytope"]
+        return ch.setting(setting, form)["polytope"]
 
-    def initial_error(self, params: Mapping[str, Any]) -> np.ndarray:
+    def initial_error(self, setting: Mapping[str, Any]) -> np.ndarray:
         """e(0) of (97) from ``pose0`` and the reference at t = 0, shape (3,)."""
-        return ch.setting(params, "valid")["e0"]
+        return ch.setting(setting, "valid")["e0"]
 
-    def falsify_model(self, params: Mapping[str, Any], design: Design):
-        """The hook of :mod:`ccbook.falsification` (:func:`ccbook.cases.umr_et.batch.umr_et_model`)."""
+    def _batch_model(self, setting, design):
+        """The falsification hook (:func:`ccbook.cases.umr_et.batch.umr_et_model`)."""
         from ccbook.cases.umr_et.batch import umr_et_model
 
-        return umr_et_model(self, params, design)
+        return umr_et_model(self, setting, design)
 
-    def plant(self, params: Mapping[str, Any]) -> Unicycle:
+    def plant(self, setting: Mapping[str, Any]) -> Unicycle:
         """The kinematics (96), wheels saturated at (v_max, ω_max)."""
-        return Unicycle(u_max=(params["v_max"], params["omega_max"]))
+        return Unicycle(u_max=(setting["v_max"], setting["omega_max"]))
 
-    def law_data(self, design: Design, params: Mapping[str, Any]) -> dict:
+    def law_data(self, design: Design, setting: Mapping[str, Any]) -> dict:
         """The numbers both paths build the law from: gains, τ limits, ρ, h_min, h̄."""
         m = design.matrices
-        return {"gains": {"K": m["K"], "K2": m["K2"], "P": m["P"], "R": m["R"], "B": B}, "rho": params["rho"],
-                "tau_max": (design.scalars["tau1_max"], design.scalars["tau2_max"]),
-                "h_min": params["h_min"], "h_bar": design.scalars["h_bar"]}  # fmt: skip
+        return {
+            "gains": {"K": m["K"], "K2": m["K2"], "P": m["P"], "R": m["R"], "B": B},
+            "rho": setting["rho"],
+            "tau_max": (design.scalars["tau1_max"], design.scalars["tau2_max"]),
+            "h_min": setting["h_min"],
+            "h_bar": design.scalars["h_bar"],
+        }
 
-    def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
+    def _controller(self, design: Design, setting: Mapping[str, Any], name: str | None = None):
         """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
 
         ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified). These
@@ -169,7 +174,7 @@ class UmrEt(Case):
         takes the compiled path (:mod:`ccbook.methods.sampled.tracking_loop`) for a law given by name.
         """
         name = self.check_controller(name)
-        law = self.law_data(design, params)
+        law = self.law_data(design, setting)
         g, lim, h_bar, h_min = law["gains"], law["tau_max"], law["h_bar"], law["h_min"]
         trigger = Rule73(g["R"], B, g["K"], u_max=lim, rho=law["rho"])
         if name == "event":
@@ -180,107 +185,69 @@ class UmrEt(Case):
             inner = SampleAndHold(SaturatedLinear(g["K"], lim), h_min)
         else:
             inner = SwitchedSampler(g["K"], lim, trigger, K2=g["K2"], P=g["P"], h_min=h_min, h_bar=h_bar)
-        return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
+        return ErrorFeedback(inner, Lemniscate(setting["omega0"]), hold_wheels=name == "switched-wheels")
 
-    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
+    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None):
         """One run: compiled for a law given by name and the case's slips, else the generic engine.
 
         A controller or disturbance object goes through :func:`ccbook.sim.engine.simulate`
         (:meth:`ccbook.cases.base.Case.run`); both paths return the same record.
         """
         if not (controller is None or isinstance(controller, str)) or disturbance is not None:
-            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
+            return super()._run(design, setting, x0, controller=controller, disturbance=disturbance)
         from ccbook.methods.sampled.tracking_loop import simulate_tracking
 
         name = self.check_controller(controller)
         kind = "switched" if name == "switched-wheels" else name
         return simulate_tracking(
-            kind, **self.law_data(design, params), reference=Lemniscate(params["omega0"]),
-            plant=self.plant(params), x0=params[self.start] if x0 is None else x0,
-            t_final=params["t_final"], dt=params["dt"], disturbance=self.disturbance(params, design),
+            kind, **self.law_data(design, setting), reference=Lemniscate(setting["omega0"]),
+            plant=self.plant(setting), x0=setting[self.start] if x0 is None else x0,
+            t_final=setting["t_final"], dt=setting["dt"], disturbance=self.disturbance(setting, design),
             hold_wheels=name == "switched-wheels",
         )  # fmt: skip
 
-    def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
+    def disturbance(self, setting: Mapping[str, Any], design: Design | None = None):
         """The slips (d1, d2)."""
-        if params["slips"] == "random":
+        if setting["slips"] == "random":
             from ccbook.sim.disturbances import RandomPiecewise
 
-            rng = np.random.default_rng(int(params["seed"]))
-            d = params["d_max"]
-            return RandomPiecewise((d, d), 0.5, rng, t_final=params["t_final"], lower=(-d, -d))
-        return Slips(params["d_max"])
+            rng = np.random.default_rng(int(setting["seed"]))
+            d = setting["d_max"]
+            return RandomPiecewise((d, d), 0.5, rng, t_final=setting["t_final"], lower=(-d, -d))
+        return Slips(setting["d_max"])
 
-    def simulate(self, params, controller=None, design=None):
+    def _simulate(self, design, setting, controller):
         """Run from pose0; metrics with ``rms`` (e_theta [deg], e_xy [m], means as in Table 4) and updates."""
-        name = self.check_controller(controller)
-        design = design or self.design(params)
-        traj = self.run(design, params, controller=name)
-        ref = Lemniscate(params["omega0"])
+        traj = self._run(design, setting, controller=controller)
+        ref = Lemniscate(setting["omega0"])
         err = tracking_errors(traj.x, ref.pose(traj.t))
-        out = metrics(traj, self.polytope(params), (params["v_max"], params["omega_max"]), error=err)
+        out = metrics(traj, self.polytope(setting), (setting["v_max"], setting["omega_max"]), error=err)
         table = tracking_table(traj, ref)
         out["rms"] = {"e_theta": table["e_theta_deg"]["mean"], "e_xy": table["e_xy_m"]["mean"]}
         out["table4"] = table
-        periodic = int(round(params["t_final"] / params["h_min"]))
+        periodic = int(round(setting["t_final"] / setting["h_min"]))
         out["periodic_h_min_updates"] = periodic
         out["bandwidth_saved"] = 1.0 - out["updates"] / periodic
         out["certified"] = design.certified
         return traj, out
 
-    def explore_compute(self, params):
-        """The chain and the switched run from pose0; Lemma 9's search starts at the last h̄ shown.
+    def compute(self, setting) -> dict:
+        """The chain (every piece by name: ``chain``), its design and the switched run from pose0.
 
-        The panel's h̄ comes from the same grid rule as ``python -m ccbook design umr-et``
-        (:mod:`ccbook.methods.sampled.grid_search`) but searched from the h̄ this instance last computed
-        for the same compiled problems (``design.scalars["lemma9_start"]``), in about two solves: the
-        same h̄ whenever the periods that pass form an interval, and certified by its own solve and the
-        exact ``sampled_check`` in every case.
+        Lemma 9's search starts at the last h̄ shown. The panel's h̄ comes from the same grid rule as
+        ``python -m ccbook design umr-et`` (:mod:`ccbook.methods.sampled.grid_search`) but searched from
+        the h̄ this instance last computed for the same compiled problems (``design.scalars["lemma9_start"]``),
+        in about two solves: the same h̄ whenever the periods that pass form an interval, and certified
+        by its own solve and the exact ``sampled_check`` in every case.
         """
-        form = self.resolve_form(params)
-        key = ("explore h_bar", form, *self.problem_key(params))
+        form = self.resolve_form(setting)
+        key = ("explore h_bar", form, *self.problem_key(setting))
         last = self.__dict__.setdefault("_explore_h_bar", {})
-        result = self.chain(params, form, start=last.get(key))
-        last[key] = result["design"].scalars["h_bar"]
-        result["traj"] = self.run(result["design"], params)
-        result["params"] = dict(params)
-        return result
+        chain = self.chain(setting, form, start=last.get(key))
+        design = chain["design"]
+        last[key] = design.scalars["h_bar"]
+        return {"design": design, "setting": setting, "chain": chain, "traj": self._run(design, setting)}
 
-    def bench_extra(self, settings, runs: int) -> dict[str, float]:
-        """The design part of a slider cycle: the chain warm from the last h̄ (median ms, Lemma 9 solves)."""
-        from statistics import median
-        from time import perf_counter
-
-        times, solves, last = [], [], self.design(settings[0]).scalars["h_bar"]
-        for i in range(runs):
-            start = perf_counter()
-            d = self.chain(settings[i % len(settings)], start=last)["design"]
-            times.append(1e3 * (perf_counter() - start))
-            solves.append(d.scalars["lemma9_tests"])
-            last = d.scalars["h_bar"]
-        return {"panel_chain_ms": median(times), "panel_lemma9_solves": median(solves)}
-
-    def explore_figure(self, fig, params):
+    def _explore_figure(self, fig, setting):
         """Path in the workspace, the e2–e3 sets, the errors and the update instants."""
-        return plots.explore_figure(fig, params)
-
-    def explore_render(self, artists, result) -> str:
-        """Redraw in place; the text gives h̄ and the updates sent (the panel names the certificate state)."""
-        plots.explore_render(artists, result)
-        d, traj, p = result["design"], result["traj"], result["params"]
-        gaps = np.diff(traj.updates)
-        gap = gaps.min() if gaps.size else float("nan")
-        every = round(p["t_final"] / p["h_min"])
-        return (
-            f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {traj.updates.size} updates in "
-            f"{p['t_final']:g} s (sending every h_min: {every}), min gap {gap:.4f} s"
-        )
-
-    def figures(self, params=None, result=None):
-        """Counterparts of Figures 42–46, the update instants, and the Explore view.
-
-        ``result`` (from :meth:`explore_compute` at the same ``params``) skips the re-solve and the run.
-        """
-        params = self.parse(params)
-        result = result if result is not None else self.explore_compute(params)
-        return plots.figures(self, result, params)
+        return view.explore_figure(fig, setting)

@@ -1,7 +1,8 @@
 """Drawings of case ``umr-et``: the Explore view and the counterparts of Figures 42–46.
 
-Colours as everywhere: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c) in purple; a path outside the
-workspace and wheel commands beyond their limits in WARNING.
+The functions draw what the case computed (``design``, ``setting``, the run ``traj``); none of them
+solves or simulates. Colours as everywhere: ℰ(R) in SAFE, ℰ(P) in ATTRACTIVE, ℰ(P_c) in purple; a path
+outside the workspace and wheel commands beyond their limits in WARNING.
 """
 
 from __future__ import annotations
@@ -22,13 +23,13 @@ _SETS = (
 )
 
 
-def _errors(traj, params):
-    ref = Lemniscate(params["omega0"]).pose(traj.t)
+def _errors(traj, setting):
+    ref = Lemniscate(setting["omega0"]).pose(traj.t)
     return ref, tracking_errors(traj.x, ref)
 
 
-def _workspace(ax, params):
-    a, b = params["x_max"], params["y_max"]
+def _workspace(ax, setting):
+    a, b = setting["x_max"], setting["y_max"]
     return ax.plot(
         [-a, a, a, -a, -a], [-b, -b, b, b, -b], color=plotting.CONSTRAINT, lw=1, label="workspace"
     )[0]
@@ -45,12 +46,12 @@ def _draw_sets(ax, design, lines=None) -> dict:
     return lines
 
 
-def explore_figure(fig, params) -> dict:
+def explore_figure(fig, setting) -> dict:
     """Path (left), e2–e3 plane with the sets (middle), errors and wheel commands (right)."""
     grid = fig.add_gridspec(2, 3, left=0.06, right=0.98, bottom=0.1, top=0.92, wspace=0.3, hspace=0.35)
     ax_path, ax_set = fig.add_subplot(grid[:, 0]), fig.add_subplot(grid[:, 1])
     ax_e, ax_u = fig.add_subplot(grid[0, 2]), fig.add_subplot(grid[1, 2])
-    walls = _workspace(ax_path, params)
+    walls = _workspace(ax_path, setting)
     (ref_line,) = ax_path.plot([], [], "--", color="#777777", lw=1, label="reference")
     (path,) = ax_path.plot([], [], color=plotting.TRAJECTORY, lw=1.2, label="robot")
     ax_path.set_aspect("equal")
@@ -89,14 +90,14 @@ def _rug(updates, t_final: float, bins: int = 1000) -> np.ndarray:
     return updates[keep]
 
 
-def explore_render(artists, result) -> None:
-    """Move the artists to the new result; breaches of the workspace or wheels turn WARNING.
+def explore_render(artists, result) -> str:
+    """Move the artists to the new result; breaches of the workspace or wheels turn WARNING; the status.
 
     What did not change (the reference, the workspace, the sets of the same design) is not recomputed;
     the lines are decimated and the view limits are round numbers (:mod:`ccbook.views.steady`), so the
     panel rarely lays the figure out again.
     """
-    full, p, d = result["traj"], result["params"], result["design"]
+    full, p, d = result["traj"], result["setting"], result["design"]
     traj = plotting.decimate(full, 1000)
     ax_path, ax_set, ax_e, ax_u = artists["axes"]
     drawn = artists["drawn"]
@@ -136,15 +137,26 @@ def explore_render(artists, result) -> None:
     ax_u.set_ylim(-top, top)
     for ax in (ax_e, ax_u):
         ax.set_xlim(0.0, p["t_final"])
+    gaps = np.diff(full.updates)
+    gap = gaps.min() if gaps.size else float("nan")
+    every = round(p["t_final"] / p["h_min"])
+    return (
+        f"{d.form} form: h̄ = {d.scalars['h_bar']:.3f} s, {full.updates.size} updates in "
+        f"{p['t_final']:g} s (sending every h_min: {every}), min gap {gap:.4f} s"
+    )
 
 
-def figures(case, result, params) -> dict:
-    """Figures 42–46, the updates sent against 1 kHz periodic control, and the Explore view."""
+def figures(data) -> dict:
+    """Figures 42–46, the updates sent against 1 kHz periodic control, and the Explore view.
+
+    ``data``: ``design``, ``setting`` and ``traj``, the run of the switched law (120).
+    """
+    result, setting = data, data["setting"]
     traj, d = result["traj"], result["design"]
-    ref, e = _errors(traj, params)
+    ref, e = _errors(traj, setting)
     out = {}
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
-    _workspace(ax, params)
+    _workspace(ax, setting)
     ax.plot(ref[:, 0], ref[:, 1], "--", color="#777777", label="reference")
     ax.plot(traj.x[:, 0], traj.x[:, 1], color=plotting.TRAJECTORY, label="robot (switched (120))")
     ax.set_aspect("equal")
@@ -162,9 +174,9 @@ def figures(case, result, params) -> dict:
     out["fig43"] = fig
     fig = plotting.agg_figure(figsize=(7, 4.5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
-    for k, (ax, name, lim) in enumerate(zip(axes, ("v", "ω"), (params["v_max"], params["omega_max"]))):
+    for k, (ax, name, lim) in enumerate(zip(axes, ("v", "ω"), (setting["v_max"], setting["omega_max"]))):
         plotting.plot_control(ax, traj.t, traj.u[:, k], u_max=lim, label=name)
-    axes[1].plot(traj.updates, np.full(traj.updates.size, -1.1 * params["omega_max"]), "|", color="k")
+    axes[1].plot(traj.updates, np.full(traj.updates.size, -1.1 * setting["omega_max"]), "|", color="k")
     axes[0].set_title("Figure 44: wheel commands (updates marked below)")
     out["fig44"] = fig
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
@@ -185,14 +197,14 @@ def figures(case, result, params) -> dict:
     out["fig46"] = fig
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
     ax.step(traj.updates, np.arange(1, traj.updates.size + 1), where="post", label="switched (120)")
-    ax.plot(traj.t, np.floor(traj.t / params["h_min"]) + 1, "--", color=plotting.CONSTRAINT,
-            label=f"periodic every h_min = {params['h_min']:g} s")  # fmt: skip
+    ax.plot(traj.t, np.floor(traj.t / setting["h_min"]) + 1, "--", color=plotting.CONSTRAINT,
+            label=f"periodic every h_min = {setting['h_min']:g} s")  # fmt: skip
     ax.set_xlabel("t [s]")
     ax.set_ylabel("updates sent")
     ax.legend(fontsize=8)
     ax.set_title("communication: updates sent")
     out["umr_et_updates"] = fig
     fig = plotting.agg_figure(figsize=(8.4, 4))
-    explore_render(explore_figure(fig, params), result)
+    explore_render(explore_figure(fig, setting), result)
     out["umr_et_explore"] = fig
     return out

@@ -128,3 +128,11 @@ def test_bad_input_names_the_argument(method, change, argument):
         from_matrices(method, **{**GOOD, **change})
     assert err.value.argument == argument
     assert err.value.problem
+
+
+def test_an_infeasible_ism_setting_of_your_plant_is_explained_in_the_panel():
+    from ccbook.errors import InfeasibleDesign
+
+    case = from_matrices("ism", A=A, B=B, box=BOX, u_max=0.01, **EXTRA["ism"])
+    with pytest.raises(InfeasibleDesign, match="exceeds u_max"):  # it has no form toggle: no KeyError 'form'
+        case.explore_compute({})

@@ -169,7 +169,7 @@ def test_figures_and_explore_panel_draw():
 
     case = get_case("umr-sine")
     runs = case.runs({"t_final": 8.0})
-    figs = case.figures(runs=runs)
+    figs = case.figures(data=runs)
     assert sorted(figs) == ["fig38", "fig39", "fig40", "fig41"]
     assert all(f.get_size_inches()[0] <= 8.4 for f in figs.values())
     params = case.parse({"t_final": 5.0, "dt": 0.01})

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
+from ccbook.cases.bench_settings import bench_of
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.unicycle import Lemniscate
 from ccbook.thesis import ch8
@@ -206,6 +207,7 @@ def test_the_panels_warm_search_gives_the_clis_certified_h_bar(case, params, cha
 
 
 def test_bench_reports_the_panels_design_time_and_solves(case):
-    settings = [case.parse(s) for s in case.bench_settings]
-    row = case.bench_extra(settings, 2)
+    bench = bench_of("umr-et")
+    settings = [case.parse(s) for s in bench.settings]
+    row = bench.extra(case, settings, 2)
     assert row["panel_chain_ms"] > 0 and row["panel_lemma9_solves"] == 2  # both settings share h̄

@@ -1,0 +1,100 @@
+"""A parsed setting: the value of every parameter of one case, validated once, immutable.
+
+``Case.parse`` turns a raw or partial mapping (``--set`` text, slider values, a Python dict) into a
+:class:`Setting`; every entry point of a case parses what it is given, and a :class:`Setting` of the
+same case passes through unchanged, so a value is read and checked once, at the boundary. ``params``
+stays the word for the declarations (:class:`~ccbook.cases.param.Param`, ``Case.params``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+from ccbook.cases.param import Param
+from ccbook.errors import InvalidInput
+from ccbook.limits import check_steps
+
+__all__ = ["Setting", "parse_setting"]
+
+
+class Setting(Mapping):
+    """The values of every parameter of one case, as :meth:`ccbook.cases.base.Case.parse` returned them.
+
+    A read-only mapping (name → value; the values are numbers, text, booleans and tuples, so the
+    whole setting is immutable). ``dict(setting, u_max=2.0)`` is a raw mapping again, which the
+    case's entry points parse.
+
+    Parameters
+    ----------
+    case : str
+        The name of the case that parsed it.
+    params : tuple of Param
+        The declarations it was parsed against (the case's ``params``): a case takes a setting as
+        parsed only when it has these very declarations.
+    values : mapping of str → object
+        Every parameter's value, already converted and validated.
+    """
+
+    __slots__ = ("case", "params", "_values")
+
+    def __init__(self, case: str, params: tuple[Param, ...], values: Mapping[str, Any]):
+        object.__setattr__(self, "case", case)
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "_values", dict(values))
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"a Setting is read-only: case.parse(dict(setting, {name}=...)) makes another")
+
+    def __getitem__(self, key: str) -> Any:
+        return self._values[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values)
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def __repr__(self) -> str:
+        return f"Setting({self.case!r}, {self._values!r})"
+
+    def __reduce__(self):
+        return (Setting, (self.case, self.params, self._values))
+
+    def of(self, case) -> bool:
+        """Whether this setting was parsed by ``case`` (its name and its very declarations)."""
+        return self.params is case.params and self.case == case.name
+
+
+def parse_setting(case, setting: Mapping[str, Any] | None) -> Setting:
+    """``case``'s defaults updated with the validated values of ``setting`` (see ``Case.parse``).
+
+    A :class:`Setting` of ``case`` is returned as it is; one of another case is refused.
+    """
+    if isinstance(setting, Setting) and setting.of(case):
+        return setting
+    if setting is None:
+        setting = {}
+    if not isinstance(setting, Mapping):
+        first = case.params[0]
+        raise InvalidInput(
+            "setting",
+            setting,
+            "must be a mapping of parameter name to value",
+            hint=f"e.g. case.parse({{'{first.name}': {first.default!r}}})",
+        )
+    if isinstance(setting, Setting) and setting.case != case.name:
+        raise InvalidInput(
+            "setting", setting.case, f"is a setting of another case: {case.name} needs its own"
+        )
+    values = case.defaults()
+    for key, raw in setting.items():
+        if not isinstance(key, str):
+            raise InvalidInput("key", key, "must be text: a parameter name")
+        values[key] = case.param(key).convert(raw)
+    case.validate(values)
+    if "t_final" in values and "dt" in values:  # bounded before any design or run starts
+        check_steps(values["t_final"], values["dt"])
+        if "h" in values:
+            check_steps(values["t_final"], values["h"], "h")
+    return Setting(case.name, case.params, values)
