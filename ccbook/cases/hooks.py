@@ -1,6 +1,6 @@
 """What the falsification hooks of the cases share: the certified-loop record and the ISM law.
 
-``Case.falsify_model(params, design)`` returns a :class:`~ccbook.loops.model.BatchModel` (see the
+``Case.falsify_model(setting, design)`` returns a :class:`~ccbook.loops.model.BatchModel` (see the
 :class:`ccbook.cases.base.Case` docstring for the hook): the case's own plant and law kernels, the
 monitor of its certificate, where runs may start and the disturbance's bounds. Each case's ``batch``
 module builds it, most of them with :func:`certified_model` (ℰ(R), the constraints, |u| ≤ u_max, the
@@ -40,41 +40,41 @@ class RhsPlant:
         return tuple(float(v) for v in self.f(t, x, u, w))
 
 
-def ism_law(case, params: Mapping[str, Any], design: Design):
+def ism_law(case, setting: Mapping[str, Any], design: Design):
     """``law(step)``: a fresh law (14) of an ISM design, its integral accumulated with ``step``."""
-    d = case.problem(params, design.form)
-    mode = params["controller"] if params["controller"].startswith("ism") else "ism"
+    d = case.problem(setting, design.form)
+    mode = setting["controller"] if setting["controller"].startswith("ism") else "ism"
 
     def law(step):
-        return design_law(IsmController, d, design, r=params["r"], dt=step, mode=mode, tau=params["tau"])
+        return design_law(IsmController, d, design, r=setting["r"], dt=step, mode=mode, tau=setting["tau"])
 
     return law
 
 
 def certified_model(
-    case, params: Mapping[str, Any], design: Design, *, plants, law, D, w_max, x0="z0", **fields
+    case, setting: Mapping[str, Any], design: Design, *, plants, law, D, w_max, x0="z0", **fields
 ) -> BatchModel:
     """The :class:`BatchModel` of a case's certified loop ℰ(R), b x ≤ 1, |u| ≤ u_max, with w through D.
 
     ℰ(R) of ``design`` (runs start on its boundary), the case's faces b x ≤ 1, |u| ≤ u_max, the engine
-    step, the horizon and the setting come from ``case`` and ``params``; ``x0`` names the
+    step, the horizon and the setting come from ``case`` and ``setting``; ``x0`` names the
     initial-state parameter; ``plants`` and ``law`` are the loop's kernels, ``D`` (n, q) and ``w_max``
     how and how much w enters (``fields``: ``thetas``, ...).
     """
     R = design.matrices["R"]
-    b = case.polytope(params).b
-    u_max = np.array([params["u_max"]])
+    b = case.polytope(setting).b
+    u_max = np.array([setting["u_max"]])
     return BatchModel(
         name=case.name,
-        x0=np.asarray(params[x0], float),
+        x0=np.asarray(setting[x0], float),
         starts=lambda rng, count: ellipsoid_boundary(R, rng, count),
         b=b,
         plants=tuple(plants),
         law=law,
         monitor=ellipsoid_monitor(R, b, u_max, D),
         w_bound=np.full(np.shape(D)[1], float(w_max)),
-        dt=params["dt"],
-        t_final=params["t_final"],
-        setting=dict(params),
+        dt=setting["dt"],
+        t_final=setting["t_final"],
+        setting=dict(setting),
         **fields,
     )

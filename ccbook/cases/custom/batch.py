@@ -14,12 +14,12 @@ from ccbook.loops.model import BatchModel
 __all__ = ["linear_ism_model"]
 
 
-def linear_ism_model(case, params: Mapping[str, Any], design: Design, *, D, C) -> BatchModel:
+def linear_ism_model(case, setting: Mapping[str, Any], design: Design, *, D, C) -> BatchModel:
     """The falsification hook of an ISM design of ẋ = Ax + Bσ(u) + Dw (or f), ẋ_r = r − Cx.
 
     The plant is the case's own (:meth:`plant`: the extended linear plant of (12), or the reader's f).
     """
     D_z = np.vstack([D, np.zeros((C.shape[0], D.shape[1]))])
-    law = ism_law(case, params, design)
-    plant = case.plant(params)
-    return certified_model(case, params, design, plants=(plant,), law=law, D=D_z, w_max=params["w_bar"])
+    law = ism_law(case, setting, design)
+    plant = case.plant(setting)
+    return certified_model(case, setting, design, plants=(plant,), law=law, D=D_z, w_max=setting["w_bar"])

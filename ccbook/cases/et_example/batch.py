@@ -16,7 +16,7 @@ from ccbook.methods.sampled.trigger import erosion_boundary
 __all__ = ["et_model"]
 
 
-def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def et_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The falsification hook: ℰ(R), starts on ∂(ℰ(R) − ℰ(R_s)), the case's plant and its law (68).
 
     The plant is the case's own (:meth:`plant`: the section 5.4 plant, or the linear plant or the
@@ -28,14 +28,14 @@ def et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     edge = erosion_boundary(R, radius, 720)
 
     def starts(rng, count):
-        pool = edge if len(edge) else np.asarray(params["x0"], float)[None, :]
+        pool = edge if len(edge) else np.asarray(setting["x0"], float)[None, :]
         return pool[rng.integers(0, len(pool), count)]
 
     def law(step):
-        return case.controller(design, params, "switched")
+        return case.controller(design, setting, "switched")
 
     model = certified_model(
-        case, params, design, plants=(case.plant(params),), law=law, D=case.chain_plant.D,
-        w_max=params["w_max"], x0="x0", h_min=params["h_min"],
+        case, setting, design, plants=(case.plant(setting),), law=law, D=case.chain_plant.D,
+        w_max=setting["w_max"], x0="x0", h_min=setting["h_min"],
     )  # fmt: skip
     return dataclasses.replace(model, starts=starts)

@@ -14,23 +14,23 @@ from ccbook.loops.model import BatchModel
 __all__ = ["pendulum_model"]
 
 
-def pendulum_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def pendulum_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The falsification hook: ℰ(R), the pendulum (26) and the law (14).
 
     The uncertain δ_p takes its extremes ±δ̄ (δ̄ = |delta_p|, the design bound: one plant each); w
-    enters through D with |w| ≤ w̄. The law is ``params["controller"]`` when it is an ISM law, else
+    enters through D with |w| ≤ w̄. The law is ``setting["controller"]`` when it is an ISM law, else
     ``"ism"``.
     """
-    dbar = abs(params["delta_p"])
-    plants = tuple(case.plant(dict(params, delta_p=d)) for d in (-dbar, dbar))
+    dbar = abs(setting["delta_p"])
+    plants = tuple(case.plant(dict(setting, delta_p=d)) for d in (-dbar, dbar))
     d1, d2 = plants[0].d1, plants[0].d2
     return certified_model(
         case,
-        params,
+        setting,
         design,
         plants=plants,
-        law=ism_law(case, params, design),
+        law=ism_law(case, setting, design),
         D=np.array([[d1], [d2], [0.0]]),
-        w_max=params["w_bar"],
+        w_max=setting["w_bar"],
         thetas=((-dbar,), (dbar,)),
     )

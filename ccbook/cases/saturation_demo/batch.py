@@ -15,15 +15,15 @@ from ccbook.sim.controllers import SaturatedLinear
 __all__ = ["saturation_model"]
 
 
-def saturation_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
+def saturation_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The falsification hook: ℰ(R) and the loop ẋ = Ax + Bσ(Kx) (or the reader's f), no w."""
-    u_max, n = params["u_max"], design.matrices["R"].shape[0]
+    u_max, n = setting["u_max"], design.matrices["R"].shape[0]
     K = design.matrices["K"]
     return certified_model(
         case,
-        params,
+        setting,
         design,
-        plants=(case.plant(params),),
+        plants=(case.plant(setting),),
         law=lambda step: SaturatedLinear(K, u_max),
         D=np.zeros((n, 0)),
         w_max=0.0,
