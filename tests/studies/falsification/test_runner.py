@@ -88,7 +88,7 @@ def test_finds_the_exits_of_a_sampled_law_held_beyond_its_certificate():
     params = case.parse({"t_final": 4.0})
     design = case.design(params)
     model = case.falsify_model(params, design)
-    slow = dict(params, h_min=0.6)
+    slow = dict(params, h_min=0.6, h_max=0.7)  # a setting the case admits (h_max above h_min)
     held = dataclasses.replace(model, law=lambda step: case.controller(design, slow, "event"))
     out = integrate(held, draw(held, 0, np.arange(30)))
     assert np.sum(out.level > 1.0) > 10 and out.diverged.any()
