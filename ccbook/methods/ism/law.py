@@ -182,13 +182,14 @@ def ism_step(law, state, t, x, u, sig):
 class IsmLaw(NamedTuple):
     """The numbers of :class:`IsmController` (the law (14) with (16), (18)/(25), (19)).
 
-    K, G and GĀ (N,) each; GB̄ and GF r; the level u0max of σ; α, w̄ and c of ρ; sgn(GB̄); the step
+    K, G and GĀ, tuples of N floats (no arrays: the compiled loops read them without reference
+    counting); GB̄ and GF r; the level u0max of σ; α, w̄ and c of ρ; sgn(GB̄); the step
     dt of the integral; τ of (25); the mode's index in ``MODES``.
     """
 
-    K: np.ndarray
-    G: np.ndarray
-    GA: np.ndarray
+    K: tuple
+    G: tuple
+    GA: tuple
     gb: float
     gfr: float
     u0max: float
@@ -242,9 +243,9 @@ class IsmController(KernelLaw):
         self.dt, self.tau = as_positive("dt", dt), as_positive("tau", tau)
         self.sign = 1.0 if gb > 0 else -1.0
         self.kernel = IsmLaw(
-            np.array(K[0], dtype=float),
-            np.array(G[0], dtype=float),
-            np.array((G @ Abar)[0], dtype=float),
+            tuple(float(v) for v in K[0]),
+            tuple(float(v) for v in G[0]),
+            tuple(float(v) for v in (G @ Abar)[0]),
             gb,
             float((G @ F)[0, 0]) * float(r),
             self.u0max,
@@ -260,13 +261,12 @@ class IsmController(KernelLaw):
 
 
 def design_law(cls, problem, design, *, r, dt, mode="ism", tau=0.02):
-    """The law (14) of a Theorem 1 design, built as ``cls``: one run or many.
+    """The law (14) of a Theorem 1 design, built as ``cls``.
 
     Parameters
     ----------
     cls : type
-        :class:`IsmController` (one run) or :class:`~ccbook.methods.ism.batch.BatchIsm` (many runs);
-        both take the arguments of :class:`IsmController`.
+        :class:`IsmController` (or a class that takes its arguments).
     problem : IsmDesign
         The compiled :class:`~ccbook.methods.ism.theorem1.IsmDesign`: G of (16), Ā, B̄ and F of (12),
         and ``gain(design)``, the ρ of (19).
