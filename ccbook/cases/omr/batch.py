@@ -1,147 +1,134 @@
-"""The falsification hook of case ``omr``: the certified OMR loop as a :class:`~ccbook.sim.batch.BatchModel`.
+"""The falsification hook of case ``omr``: its certified loop as a :class:`~ccbook.loops.model.BatchModel`.
 
-The certified set is a **product** ℰ(R_xy) × ℰ(R_xy) × ℰ(R_θ) (one safe set per axis), so the
-model's level is the largest of the three levels z_jᵀR_j z_j, not the level of a block-diagonal R
-(:class:`ProductModel`). The references r_j(t) are time-varying and the harness's right-hand side has
-no time argument, so the batch state carries the clock as a tenth column (ṫ = 1, no face, no level).
-The external perturbations act at their design bounds |w_j| ≤ w̄_j (``D`` holds w̄_j/M_j, ``w_max`` = 1);
-the Coriolis coupling is in the right-hand side, as in :class:`~ccbook.sim.omr.OmrPlant`; the damping
-uncertainty takes its extremes ±δ_I.
+The runs step the case's own kernels: the robot (91a) with its references and the Coriolis coupling
+(:class:`~ccbook.sim.plants.omr.OmrPlant`) at the extremes ±δ_I of the damping uncertainty, and the
+three laws (14) as one (:class:`~ccbook.sim.decoupled.Decoupled`). The certified set is a **product**
+ℰ(R_xy) × ℰ(R_xy) × ℰ(R_θ) (one safe set per axis), so the monitor's level is the largest of the three
+levels z_jᵀR_j z_j, not the level of a block-diagonal R (:class:`ProductMonitor`). The external
+perturbations act at their design bounds |w_j| ≤ w̄_j.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.linalg import block_diag
 
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.batch import BatchIsm
-from ccbook.methods.ism.decoupled import part
-from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
+from ccbook.loops.model import BatchModel, ellipsoid_boundary
+from ccbook.loops.monitors import ellipsoid_input
+from ccbook.sim.kernels import kernel
 
-__all__ = ["ProductModel", "BatchDecoupled", "omr_model"]
+__all__ = ["ProductMonitor", "product_monitor", "omr_model"]
 
-_BLOCKS = (slice(0, 3), slice(3, 6), slice(6, 9))
 _GROUPS = ("xy", "xy", "theta")
 
 
-@dataclass(frozen=True)
-class ProductModel(BatchModel):
-    """A :class:`BatchModel` whose certified set is a product of ellipsoids ℰ(R_j) on state blocks."""
+@kernel
+def product_checks(mon, t, x, sig, out):
+    """The level max_j z_jᵀR_j z_j and the largest face max_j,i F_j,i z_j over the blocks z_j of x."""
+    R, F = mon.R, mon.faces
+    size = len(R[0])
+    level, face = -np.inf, -np.inf
+    for j in range(len(R)):
+        o, Rj, Fj = j * size, R[j], F[j]
+        acc = 0.0
+        for a in range(size):
+            row = 0.0
+            for c in range(size):
+                row += Rj[a][c] * x[o + c]
+            acc += x[o + a] * row
+        level = max(level, acc)
+        for i in range(len(Fj)):
+            acc = 0.0
+            for c in range(size):
+                acc += Fj[i][c] * x[o + c]
+            face = max(face, acc)
+    out[0] = level
+    out[1] = face
 
-    blocks: tuple = ()
 
-    def level(self, X: np.ndarray) -> np.ndarray:
-        """max_j z_jᵀ R_j z_j per row of X (≤ 1 exactly when every block is in its ellipsoid)."""
-        out = np.full(X.shape[0], -np.inf)
-        for block in self.blocks:
-            Z = X[:, block]
-            np.maximum(out, np.einsum("ij,ij->i", Z @ self.R[block, block], Z), out=out)
-        return out
+@kernel
+def product_greedy(mon, t, x, sig, g):
+    """g_j = sign(z_jᵀ R_j d_j): the sign of w_j that raises the level of its block z_j fastest."""
+    size = len(mon.R[0])
+    for j in range(len(mon.RD)):
+        o, RD = j * size, mon.RD[j]
+        acc = 0.0
+        for a in range(size):
+            acc += x[o + a] * RD[a]
+        g[j] = 1.0 if acc > 0 else (-1.0 if acc < 0 else 0.0)
 
 
-class BatchDecoupled:
-    """Three vectorised laws (14) on the state blocks; the ISM integrals follow the caller's step.
+class ProductMonitor(NamedTuple):
+    """ℰ(R_1) × … × ℰ(R_m) and the faces F_j z_j ≤ 1 on consecutive blocks z_j, |u_i| ≤ u_max,i.
 
-    The harness repeats runs at dt/2 and dt/4; the integral of (16) must use the step actually taken,
-    so each call sets the laws' ``dt`` to the time elapsed since the previous call.
+    R_j (r, r), F_j (k, r), u_max (p,) and R_j d_j (r,), where d_j is how w_j enters block j (w_j
+    enters no other block), as tuples of floats: a compiled call reads them without reference
+    counting (arrays in its arguments cost an atomic increment and decrement each).
     """
 
-    updated = None
+    R: tuple
+    faces: tuple
+    u_max: tuple
+    RD: tuple
+    checks = product_checks
+    input = ellipsoid_input
+    greedy = product_greedy
 
-    def __init__(self, laws, dt: float):
-        self.laws, self.dt = tuple(laws), float(dt)
 
-    def reset(self, X0) -> None:
-        """Reset each law on its block; the next step is taken as ``dt``."""
-        for law, block in zip(self.laws, _BLOCKS):
-            law.reset(X0[:, block])
-        self._last = None
+def _nested(values) -> tuple:
+    """A tuple of floats, nested as the array ``values``."""
+    values = np.asarray(values, dtype=float)
+    return tuple(_nested(v) for v in values) if values.ndim else float(values)
 
-    def __call__(self, t, X):
-        """U of shape (runs, 3)."""
-        step = self.dt if self._last is None or t <= self._last else t - self._last
-        self._last = t
-        out = []
-        for law, block in zip(self.laws, _BLOCKS):
-            law.dt = step
-            out.append(law(t, X[:, block]))
-        return np.hstack(out)
+
+def product_monitor(Rs, faces, u_max, ds) -> ProductMonitor:
+    """The monitor of the product of ℰ(R_j) (each (r, r)) inside the faces F_j (k, r) of each block.
+
+    ``u_max`` (p,) bounds the input; w_j enters block j along ``ds[j]`` (r,).
+    """
+    RD = [np.asarray(R, dtype=float) @ np.asarray(d, dtype=float) for R, d in zip(Rs, ds)]
+    return ProductMonitor(_nested(Rs), _nested(faces), _nested(np.atleast_1d(u_max)), _nested(RD))
 
 
 def _product_boundary(Rs, rng, count: int) -> np.ndarray:
     """Points of the product set with at least one block on its boundary (the others inside)."""
-    out = np.zeros((count, 10))
-    full = rng.integers(0, 3, count)
-    for j, (block, R) in enumerate(zip(_BLOCKS, Rs)):
-        scale = np.where(full == j, 1.0, rng.uniform(0.0, 1.0, count) ** (1 / 3))
-        out[:, block] = ellipsoid_boundary(R, rng, count) * scale[:, None]
+    size = Rs[0].shape[0]
+    out = np.zeros((count, size * len(Rs)))
+    full = rng.integers(0, len(Rs), count)
+    for j, R in enumerate(Rs):
+        scale = np.where(full == j, 1.0, rng.uniform(0.0, 1.0, count) ** (1 / size))
+        out[:, j * size : (j + 1) * size] = ellipsoid_boundary(R, rng, count) * scale[:, None]
     return out
 
 
-def omr_model(case, setting: Mapping[str, Any], design: Design) -> ProductModel:
-    """The hook of the falsification harness for case ``omr`` (module notes)."""
-    model, refs = case.model, case.references(setting)
+def omr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
+    """The hook of the falsification harness for case ``omr`` (module notes).
+
+    The law is ``setting["controller"]`` when it is an ISM law, else ``"ism"``; w = w̄ ⊙ s, |s_j| ≤ 1,
+    enters the velocity rows through 1/M_j.
+    """
     mode = setting["controller"] if setting["controller"].startswith("ism") else "ism"
-    dt = setting["dt"]
-    laws = []
-    for group in _GROUPS:
-        d = case.designer(setting, group, design.form)
-        gain = d.gain(part(design, group))
-        laws.append(
-            dict(
-                K=design.matrices[f"K_{group}"], G=d.G, Abar=d.Abar, Bbar=d.Bbar, F=d.F, gain=gain,
-                u0max=design.scalars[f"u0max_{group}"],
-            )
-        )  # fmt: skip
+    delta = setting["delta_I"]
+    plants = tuple(case.plant(dict(setting, delta_I=d)) for d in (-delta, delta))
     tau = np.array([setting["tau_max_xy"], setting["tau_max_xy"], setting["tau_max_theta"]])
     w_bar = np.array([setting["w_bar_xy"], setting["w_bar_xy"], setting["w_bar_theta"]])
-    inv_m = np.array([1 / model.M1, 1 / model.M2, 1 / model.M3])
-    damping = np.array([model.c_xy, model.c_xy, model.c_theta])
-    D = np.zeros((10, 3))
-    D[[1, 4, 7], [0, 1, 2]] = w_bar * inv_m
-
-    def rhs(X, U, W, theta):
-        t, out = X[:, 9], np.empty_like(X)
-        vel = X[:, [1, 4, 7]]
-        acc = -damping * (1 + theta[:, :1]) * vel + (clip(U, tau) + w_bar * W) * inv_m
-        acc[:, 0] -= model.a2 * inv_m[0] * X[:, 7] * X[:, 4]
-        acc[:, 1] += model.a2 * inv_m[1] * X[:, 7] * X[:, 1]
-        for j, ref in enumerate(refs):
-            out[:, 3 * j] = vel[:, j]
-            out[:, 3 * j + 1] = acc[:, j]
-            out[:, 3 * j + 2] = ref.values(t) - X[:, 3 * j]
-        out[:, 9] = 1.0
-        return out
-
-    def law(runs, step):
-        return BatchDecoupled(
-            [BatchIsm(v["K"], v["G"], v["Abar"], Bbar=v["Bbar"], F=v["F"], r=0.0, u0max=v["u0max"],
-                      gain=v["gain"], dt=step, mode=mode, tau=setting["tau"]) for v in laws],
-            step,
-        )  # fmt: skip
-
+    ds = [(0.0, 1.0 / m, 0.0) for m in (case.model.M1, case.model.M2, case.model.M3)]  # w_j: ẍ_j's row
     Rs = [design.matrices[f"R_{g}"] for g in _GROUPS]
     b = case.constraints(setting).b
-    px, py, pt = setting["z0"]
-    return ProductModel(
+    return BatchModel(
         name=case.name,
-        x0=np.array([px, 0, 0, py, 0, 0, pt, 0, 0, 0.0]),
-        R=block_diag(*Rs, np.zeros((1, 1))),
+        x0=np.asarray(case.initial_state(setting), dtype=float),
         starts=lambda rng, count: _product_boundary(Rs, rng, count),
-        b=np.hstack([b, np.zeros((b.shape[0], 1))]),
-        u_max=tau,
-        D=D,
-        w_max=1.0,
-        rhs=rhs,
-        controller=law,
-        thetas=((-setting["delta_I"],), (setting["delta_I"],)),
-        dt=dt,
+        b=b,
+        plants=plants,
+        thetas=((-delta,), (delta,)),
+        law=lambda step: case.controller(design, dict(setting, dt=step), mode),
+        monitor=product_monitor(Rs, [case.polytope(setting, g).b for g in _GROUPS], tau, ds),
+        w_bound=w_bar,
+        dt=setting["dt"],
         t_final=setting["t_final"],
         setting=dict(setting),
-        blocks=_BLOCKS,
     )

@@ -1,10 +1,10 @@
 """The speed figures of case ``omr`` beside the generic ones (``python -m ccbook bench omr``).
 
-The Explore slider simulates the thesis's 70 s horizon; the figures compare the compiled loop of
-:mod:`ccbook.cases.omr.compiled` with the generic engine on the reference objects, and give numba's
-one-off costs, each measured in a fresh Python process: ``compile_cold_ms`` (an empty cache: numba
-compiles the loop) and ``load_warm_ms`` (the cache that run left: numba loads it), both including
-the import of numba (not of the package).
+The Explore slider simulates the thesis's 70 s horizon; the figures time that run through the one
+loop (:func:`ccbook.loops.simulate`, compiled) and through the plain-Python engine on the same
+objects, and give numba's one-off costs, each measured in a fresh Python process:
+``compile_cold_ms`` (an empty cache: numba compiles the closed loop and every kernel it calls) and
+``load_warm_ms`` (the cache that run left: numba loads it); the design is solved first and not timed.
 """
 
 from __future__ import annotations
@@ -19,18 +19,19 @@ from pathlib import Path
 from statistics import median
 from typing import Any
 
-from ccbook.sim.engine import simulate
+from ccbook.sim import engine
 
 __all__ = ["omr_bench", "compile_times"]
 
-_PROBE = (  # the package is imported first: the time is numba's (import, compile or load) alone
-    "import time, ccbook.cases; t = time.perf_counter(); from ccbook.cases.omr.compiled import compile_loop; "
-    "compile_loop(); print(1e3 * (time.perf_counter() - t))"
+_PROBE = (  # the design is solved first: the time is numba's (compile or load) and the short run alone
+    "import time; from ccbook.cases import get_case; case = get_case('omr'); "
+    "p = case.parse({'t_final': 0.01}); d = case.design(p); t = time.perf_counter(); case.run(d, p); "
+    "print(1e3 * (time.perf_counter() - t))"
 )
 
 
 def compile_times() -> dict[str, float]:
-    """``compile_cold_ms`` and ``load_warm_ms`` of :func:`compile_loop`, each in a fresh process."""
+    """``compile_cold_ms`` and ``load_warm_ms`` of the OMR's closed loop, each in a fresh process."""
     root = str(Path(__file__).resolve().parents[3])
     out = {}
     with tempfile.TemporaryDirectory() as cache:
@@ -58,32 +59,32 @@ def omr_bench(case, settings: Sequence[Mapping[str, Any]], runs: int) -> dict[st
     Returns
     -------
     dict
-        ``simulate_70s_ms`` (compiled, median over ``runs``), ``engine_70s_ms`` (one run through the
-        engine), ``engine_over_compiled`` and :func:`compile_times`.
+        ``simulate_70s_ms`` (``case.run``, compiled, median over ``runs``), ``engine_70s_ms`` (one run
+        of the same plant, law and disturbance through :func:`ccbook.sim.engine.simulate`, in plain
+        Python), ``engine_over_compiled`` and :func:`compile_times`.
     """
     params = dict(settings[0])
     design = case.design(params)
     fast = []
     for _ in range(runs):
         start = time.perf_counter()
-        case.run(design, params, record=False)
+        case.run(design, params)
         fast.append(1e3 * (time.perf_counter() - start))
-    x0 = case.initial_state(params)
-    law = case.controller(design, params, params["controller"], record=False)
+    law = case.controller(design, params, params["controller"])
     start = time.perf_counter()
-    simulate(
+    engine.simulate(
         case.plant(params),
         law,
-        x0,
+        case.initial_state(params),
         t_final=params["t_final"],
         dt=params["dt"],
         disturbance=case.disturbance(params),
     )
-    engine = 1e3 * (time.perf_counter() - start)
+    slow = 1e3 * (time.perf_counter() - start)
     row = {
         "simulate_70s_ms": median(fast),
-        "engine_70s_ms": engine,
-        "engine_over_compiled": engine / median(fast),
+        "engine_70s_ms": slow,
+        "engine_over_compiled": slow / median(fast),
     }
     row.update(compile_times())
     return row

@@ -34,8 +34,9 @@ from ccbook.methods.ism.decoupled import combine, part
 from ccbook.methods.ism.law import IsmController
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.sim.decoupled import Decoupled
-from ccbook.sim.engine import metrics, simulate
-from ccbook.sim.omr import AXES, OmrModel, OmrPerturbation, OmrPlant, TanhSteps
+from ccbook.sim.engine import metrics
+from ccbook.sim.plants.omr import AXES, OmrModel, OmrPlant
+from ccbook.sim.plants.omr_signals import OmrPerturbation, TanhSteps
 from ccbook.thesis import ch6
 
 __all__ = ["OmrCase"]
@@ -172,13 +173,11 @@ class OmrCase(Case):
             mode=name, tau=setting["tau"],
         )  # fmt: skip
 
-    def _controller(
-        self, design: Design, setting, name: str | None = None, *, record: bool = True
-    ) -> Decoupled:
-        """Three laws (14) side by side, the reference objects (``record``: expose their signals)."""
+    def _controller(self, design: Design, setting, name: str | None = None) -> Decoupled:
+        """Three laws (14) side by side, one per axis (x and y with the xy gains), as one law."""
         name = self.check_controller(name)
         laws = [IsmController(**self.law_arguments(design, setting, name, axis)) for axis in AXES]
-        return Decoupled(laws, (3, 3, 3), AXES, record=record)
+        return Decoupled(laws, (3, 3, 3), AXES)
 
     def plant(self, setting: Mapping[str, Any]) -> OmrPlant:
         """The full robot (91a) with the references and the actuator limits."""
@@ -194,26 +193,14 @@ class OmrCase(Case):
         px, py, pt = setting["z0"]
         return (px, 0.0, 0.0, py, 0.0, 0.0, pt, 0.0, 0.0)
 
-    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None, record: bool = True):
+    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None):
         """One closed-loop run from the pose ``setting["z0"]`` (or a full 9-state ``x0``).
 
-        The case's own controller (a name or None) and disturbance (None) run through the compiled
-        loop of :mod:`ccbook.cases.omr.compiled` (``record``: with the laws' signals); a controller
-        or disturbance object runs through the generic engine :func:`ccbook.sim.engine.simulate`.
+        As :meth:`Case._run` (through :func:`ccbook.loops.simulate`, compiled when every object has
+        a kernel); the signals ``s[j]``, ``u_0[j]``, ``u_I[j]`` of the three laws are recorded.
         """
         x0 = self.initial_state(setting) if x0 is None else x0
-        own = controller is None or isinstance(controller, str)
-        w = self.disturbance(setting, design) if disturbance is None else disturbance
-        kw = {"t_final": setting["t_final"], "dt": setting["dt"], "disturbance": w}
-        if own and disturbance is None:
-            from ccbook.cases.omr.compiled import run_compiled
-            from ccbook.methods.ism.law_kernel import ism_coefficients
-
-            name = self.check_controller(controller)
-            laws = [ism_coefficients(**self.law_arguments(design, setting, name, axis)) for axis in AXES]
-            return run_compiled(self.plant(setting), np.array(laws), x0, record=record, **kw)
-        law = self._controller(design, setting, controller, record=record) if own else controller
-        return simulate(self.plant(setting), law, x0, **kw)
+        return super()._run(design, setting, x0, controller=controller, disturbance=disturbance)
 
     def _batch_model(self, setting, design):
         """The falsification hook (:func:`ccbook.cases.omr.batch.omr_model`)."""
@@ -244,9 +231,9 @@ class OmrCase(Case):
         return traj, out
 
     def compute(self, setting) -> dict:
-        """Design, the run of the selected controller (no per-step signals: the panel draws none), errors."""
+        """Design, the run of the selected controller and its tracking errors."""
         design = self.design(setting)
-        traj = self._run(design, setting, controller=setting["controller"], record=False)
+        traj = self._run(design, setting, controller=setting["controller"])
         return dict(self._frame(setting), design=design, traj=traj, errors=self.errors(traj, setting))
 
     def _frame(self, setting) -> dict:

@@ -15,7 +15,8 @@ import numpy as np
 
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.decoupled import coordinate_bound
-from ccbook.sim.omr import OmrModel, OmrPerturbation
+from ccbook.sim.plants.omr import OmrModel
+from ccbook.sim.plants.omr_signals import OmrPerturbation
 from ccbook.thesis import ch6
 
 __all__ = ["coupling_checks"]

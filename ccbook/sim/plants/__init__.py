@@ -5,16 +5,20 @@ states, ``p`` inputs, ``q`` disturbances; :mod:`ccbook.sim.engine`) whose number
 ``plant.kernel`` stepped by one compiled function (:mod:`ccbook.sim.kernels`). One module per model:
 :mod:`~ccbook.sim.plants.linear` (ẋ = Ax + Bσ(u) + Dw, and the controllability check every design
 needs), :mod:`~ccbook.sim.plants.pendulum` (chapter 3), :mod:`~ccbook.sim.plants.bilinear` (the
-examples of sections 4.4 and 5.4).
+examples of sections 4.4 and 5.4), :mod:`~ccbook.sim.plants.omr` (the omnidirectional robot of chapter 6,
+with its references and perturbation in :mod:`~ccbook.sim.plants.omr_signals`).
 """
 
 from ccbook.sim.plants.bilinear import BilinearPlant, EtExamplePlant, IpExamplePlant, et_example_lpv
 from ccbook.sim.plants.linear import LinearPlant, require_controllable
+from ccbook.sim.plants.omr import OmrModel, OmrPlant
 from ccbook.sim.plants.pendulum import Pendulum
 
 __all__ = [
     "LinearPlant",
     "Pendulum",
+    "OmrModel",
+    "OmrPlant",
     "BilinearPlant",
     "IpExamplePlant",
     "EtExamplePlant",

@@ -6,22 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from ccbook.cases import get_case
 from ccbook.cases.omr.printed import printed_rows
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.omr import OmrModel, OmrPerturbation, OmrPlant, TanhSteps
+from ccbook.sim.plants.omr import OmrModel, OmrPlant
+from ccbook.sim.plants.omr_signals import OmrPerturbation, TanhSteps
 from ccbook.thesis import ch6
-
-
-@pytest.fixture(scope="module")
-def case():
-    return get_case("omr")
-
-
-@pytest.fixture(scope="module")
-def design(case):
-    return case.design(case.parse())
 
 
 @pytest.fixture(scope="module")
@@ -42,19 +32,31 @@ def test_mass_matrix_is_diagonal_and_matches_the_printed_formulas(model):
     assert B[1, 0] == pytest.approx(1 / model.M1)
 
 
-def test_float_plant_equals_the_matrix_form_of_90_with_coriolis(model):
-    refs = [TanhSteps(0.3, 20, 200, steps=ch6.REFERENCE["steps"][a]) for a in ("x", "y", "theta")]
-    plant = OmrPlant(model, refs, (314.0, 314.0, 48.0), delta_I=0.07)
+def _refs():
+    return [TanhSteps(0.3, 20, 200, steps=ch6.REFERENCE["steps"][a]) for a in ("x", "y", "theta")]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_kernel_plant_equals_the_matrix_form_of_90_with_coriolis(model, compiled):
+    """The kernel (plain Python through the engine's call, or compiled) against M⁻¹ of (90)."""
+    from ccbook.sim.plants.omr import omr_rhs
+
+    plant = OmrPlant(model, _refs(), (314.0, 314.0, 48.0), delta_I=0.07)
     rng = np.random.default_rng(3)
-    for _ in range(20):
-        z = rng.uniform(-3, 3, 9)
-        u = rng.uniform(-400, 400, 3)
-        w = rng.uniform(-2, 2, 3)
-        dz = np.array(plant(0.5, tuple(z), tuple(u), tuple(w)))
+    for t in rng.uniform(0.0, 70.0, 20):
+        z, u, w = rng.uniform(-3, 3, 9), rng.uniform(-400, 400, 3), rng.uniform(-2, 2, 3)
+        if compiled:
+            dz = np.empty(9)
+            omr_rhs(plant.kernel, t, z, u, w, dz)
+        else:
+            dz = np.array(plant(t, tuple(z), tuple(u), tuple(w)))
         np.testing.assert_allclose(dz[[1, 4, 7]], plant.matrix_rhs(z, u, w), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(dz[[0, 3, 6]], z[[1, 4, 7]])
+        np.testing.assert_array_equal(dz[[0, 3, 6]], z[[1, 4, 7]])
+        refs = np.array([ref.values(t) for ref in plant.references])
+        np.testing.assert_allclose(dz[[2, 5, 8]], refs - z[[0, 3, 6]], rtol=0, atol=1e-12)
     coupled = plant(0.0, (0, 1.0, 0, 0, 1.0, 0, 0, 2.0, 0), (0, 0, 0), (0, 0, 0))
-    assert coupled[1] - plant._c[0] == pytest.approx(-model.a2 / model.M1 * 2.0)  # −(a2/M1) θ̇ ẏ
+    assert coupled[1] - plant.kernel.c1 == pytest.approx(-model.a2 / model.M1 * 2.0)  # −(a2/M1) θ̇ ẏ
+    assert coupled[4] - plant.kernel.c2 == pytest.approx(model.a2 / model.M2 * 2.0)  # +(a2/M2) θ̇ ẋ
 
 
 def test_tanh_references_step_at_k_phi_over_omega():
@@ -179,8 +181,27 @@ def test_model_and_perturbation_reject_bad_values(model):
     with pytest.raises(InvalidInput, match="v_bound"):
         model.coriolis_bound(-1.0, 1.0)
     with pytest.raises(InvalidInput, match="delta_I"):
-        OmrPlant(model, [lambda t: 0.0] * 3, (1, 1, 1), delta_I=-1.0)
+        OmrPlant(model, _refs(), (1, 1, 1), delta_I=-1.0)
+    with pytest.raises(InvalidInput, match="references"):
+        OmrPlant(model, [lambda t: 0.0] * 3, (1, 1, 1))
+    with pytest.raises(InvalidInput, match="tau_max"):
+        OmrPlant(model, _refs(), (1, 0, 1))
     np.testing.assert_allclose(OmrPerturbation(ch6.PERTURBATION.values()).bounds(), [2, 2, 3])
+    with pytest.raises(InvalidInput, match="terms"):
+        OmrPerturbation([(0.0, 1.0, 1.0, 0.0)] * 2)
+
+
+def test_perturbation_and_references_are_the_printed_formulas():
+    w = OmrPerturbation(ch6.PERTURBATION.values(), 1.3)
+    rng = np.random.default_rng(4)
+    for t in rng.uniform(0, 70, 30):
+        expected = [1.3 * (b + a * math.sin(f * t + p)) for b, a, f, p in ch6.PERTURBATION.values()]
+        np.testing.assert_allclose(w(t, (0.0,) * 9), expected, rtol=1e-15, atol=1e-15)
+    times = np.concatenate([rng.uniform(0, 70, 200), [9.9, 10.0, 10.05, 30.0, 59.0, 60.0]])
+    for ref in _refs():
+        np.testing.assert_allclose([ref(t) for t in times], ref.values(times), rtol=0, atol=1e-14)
+    constant = TanhSteps(0.25, 1.0, 0.0, steps=())
+    assert constant(3.0) == 0.25 and constant.bound() == 0.25
 
 
 def test_cli_design_and_simulate_json(capsys):
@@ -221,32 +242,3 @@ def test_explore_panel_shows_the_certificate_state(case):
     assert panel.state == "not certified" and "fails coriolis_bound" in panel.status.value
     with pytest.raises(InfeasibleDesign):
         case.explore_compute(case.parse({"t_final": 2.0, "gamma": 100.0}))
-
-
-def test_falsify_finds_no_violation_of_the_certified_design(case, design):
-    from ccbook.studies.falsification import falsify
-
-    report = falsify(case, runs=9, params={"t_final": 1.0}, design=design)
-    assert report["certified"] and report["runs"] == 9
-    assert sum(report["violations"].values()) == 0
-    model = case.falsify_model(case.parse({"t_final": 1.0}), design)
-    starts = model.starts(np.random.default_rng(0), 50)
-    assert np.allclose(model.level(starts), 1.0) and np.all(starts[:, 9] == 0)  # product-set boundary
-    X = np.vstack([model.x0, starts])
-    assert np.allclose(model.rhs(X, np.zeros((51, 3)), np.zeros((51, 3)), np.zeros((51, 1)))[:, 9], 1.0)
-
-
-def test_cli_falsify(capsys):
-    assert main(["falsify", "omr", "--runs", "3", "--set", "t_final=0.5", "--json"]) == 0
-    out = json.loads(capsys.readouterr().out)
-    assert out["case"] == "omr" and out["certified"] is True
-
-
-def test_decoupled_without_signals_gives_the_same_run(case, design):
-    params = case.parse({"t_final": 1.0})
-    quiet = case.controller(design, params, "ism", record=False)
-    assert not hasattr(quiet, "signals")
-    a = case.run(design, params, controller="ism")
-    b = case.run(design, params, controller=quiet)
-    np.testing.assert_array_equal(a.x, b.x)
-    assert "u_I[theta]" in a.signals and not b.signals

@@ -1,12 +1,10 @@
 """The three-wheeled omnidirectional mobile robot (OMR) of chapter 6: model (90)–(91) and its plant.
 
 (90) is M ξ̈ + C(ξ̇) ξ̇ + D ξ̇ = σ(τ) + w with ξ = (x, y, θ). :class:`OmrModel` builds M, C, D, E
-from Table 1's parameters and the subsystems (93); :class:`OmrPlant` simulates the full model
-(Coriolis coupling included) with the integral states of (94), in plain floats.
-
-:class:`OmrPlant`, :class:`TanhSteps` and :class:`OmrPerturbation` are the readable reference
-implementation that the generic engine steps; case ``omr`` runs its own loop through the compiled
-fast path of :mod:`ccbook.sim.omr_kernel`, which evaluates the same expressions bit for bit.
+from Table 1's parameters and the subsystems (93); :class:`OmrPlant` is the full model (Coriolis
+coupling included) with the integral states of (94), whose references r_j(t) are part of the plant
+(ẋ_rj = r_j(t) − q_j, :class:`~ccbook.sim.plants.omr_signals.TanhSteps`). Its right-hand side is
+one kernel, :func:`omr_rhs` (:mod:`ccbook.sim.kernels`): the compiled loops and the engine run it.
 
 Notes
 -----
@@ -28,12 +26,16 @@ a2 v̄ ω̄ while |ẋ|, |ẏ| ≤ v̄ and |θ̇| ≤ ω̄: :meth:`OmrModel.cori
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.sim.controllers import clip
+from ccbook.sim.kernels import KernelPlant, kernel
+from ccbook.sim.plants.omr_signals import TanhSteps, steps_value
 
-__all__ = ["OmrModel", "TanhSteps", "OmrPerturbation", "OmrPlant", "AXES", "STATE_NAMES"]
+__all__ = ["OmrModel", "OmrPlant", "OmrPlantModel", "omr_rhs", "AXES", "STATE_NAMES"]
 
 #: The three decoupled subsystems (93), in plant-state order.
 AXES = ("x", "y", "theta")
@@ -110,98 +112,48 @@ class OmrModel:
         return self.a2 * v_bound * omega_bound
 
 
-class TanhSteps:
-    """r(t) = A[c + Σ_k s_k (1 + tanh(ωt − n_k ϕ))], the smooth step sequences of section 6.4.
+@kernel
+def omr_rhs(plant, t, x, u, w, dx):
+    """ż of (91a) with the integral states of (94) into ``dx`` (module notes), z = ``x`` (9,).
 
-    Parameters
-    ----------
-    amplitude : float
-        A (the printed 0.3).
-    omega, phi : float
-        ω > 0 and ϕ ≥ 0 (printed 20 and 200): step k is centred at t_k = n_k ϕ/ω and lasts about 2/ω.
-    steps : sequence of (sign, n)
-        s_k = ±1 and the multiple n_k of ϕ; c = 1 as printed.
+    ẍ = c1 ẋ − k1 θ̇ ẏ + g1 (σ(τ1) + w1), ÿ = c2 ẏ + k2 θ̇ ẋ + g2 (σ(τ2) + w2),
+    θ̈ = c3 θ̇ + g3 (σ(τ3) + w3), ẋ_rj = r_j(t) − q_j, with c_j = −(1 + δ_I) × the damping of (91a),
+    g_j = 1/M_j, k_j = a2/M_j and σ the saturation at τ_max,j.
     """
-
-    def __init__(self, amplitude: float, omega: float, phi: float, *, steps):
-        if not math.isfinite(amplitude):
-            raise InvalidInput("amplitude", amplitude, "must be finite")
-        if not math.isfinite(omega) or omega <= 0:
-            raise InvalidInput("omega", omega, "must be positive (the reference speed ω)")
-        if not math.isfinite(phi) or phi < 0:
-            raise InvalidInput("phi", phi, "must be ≥ 0 (the step offset ϕ)")
-        self.amplitude, self.omega, self.phi = float(amplitude), float(omega), float(phi)
-        self.steps = tuple((float(s), float(n)) for s, n in steps)
-        self._shifts = tuple((s, n * self.phi) for s, n in self.steps)
-        # r = A(1 + Σ s_k) + Σ (A s_k) tanh(ωt − n_k ϕ), precomputed for the per-step call
-        self._base = self.amplitude * (1.0 + sum(s for s, _ in self.steps))
-        self._terms = tuple((self.amplitude * s, c) for s, c in self._shifts)
-
-    def __call__(self, t: float) -> float:
-        """r(t) in plain floats."""
-        wt, tanh = self.omega * t, math.tanh
-        value = self._base
-        for a, c in self._terms:
-            value += a * tanh(wt - c)
-        return value
-
-    def values(self, t) -> np.ndarray:
-        """R at the times ``t`` (vectorised)."""
-        wt = self.omega * np.asarray(t, float)
-        return self.amplitude * (1.0 + sum(s * (1.0 + np.tanh(wt - c)) for s, c in self._shifts))
-
-    def switch_times(self) -> np.ndarray:
-        """The step centres t_k = n_k ϕ/ω [s]."""
-        return np.array([c / self.omega for _, c in self._shifts])
-
-    def bound(self) -> float:
-        """sup_t |r(t)|: the largest |A(1 + Σ_{k≤m} 2s_k)| over the plateaus m (steps well apart)."""
-        level, out = 1.0, 1.0
-        for s, _ in sorted(self.steps, key=lambda step: step[1]):
-            level += 2 * s
-            out = max(out, abs(level))
-        return abs(self.amplitude) * out
-
-    def peak_rate(self) -> float:
-        """sup_t |ṙ(t)| = |A| ω (the slope of one tanh at its centre, steps well apart)."""
-        return abs(self.amplitude) * self.omega
+    xd, yd, thd = x[1], x[4], x[7]
+    s1, s2, s3 = clip(u[0], plant.tau1), clip(u[1], plant.tau2), clip(u[2], plant.tau3)
+    dx[0] = xd
+    dx[1] = plant.c1 * xd - plant.k1 * thd * yd + plant.g1 * (s1 + w[0])
+    dx[2] = steps_value(plant.r1, t) - x[0]
+    dx[3] = yd
+    dx[4] = plant.c2 * yd + plant.k2 * thd * xd + plant.g2 * (s2 + w[1])
+    dx[5] = steps_value(plant.r2, t) - x[3]
+    dx[6] = thd
+    dx[7] = plant.c3 * thd + plant.g3 * (s3 + w[2])
+    dx[8] = steps_value(plant.r3, t) - x[6]
 
 
-class OmrPerturbation:
-    """w_j(t) = scale·(bias_j + amp_j sin(freq_j t + phase_j)), j = x, y, θ (section 6.4).
+class OmrPlantModel(NamedTuple):
+    """The numbers of :class:`OmrPlant`: c_j, g_j, k_j and τ_max,j of :func:`omr_rhs`, r_1, r_2, r_3."""
 
-    Parameters
-    ----------
-    terms : sequence of three (bias, amplitude, frequency, phase)
-    scale : float
-        Multiplies all three (1 = as printed).
-    """
-
-    def __init__(self, terms, scale: float = 1.0):
-        self.terms = tuple(tuple(float(v) for v in term) for term in terms)
-        if len(self.terms) != 3 or any(len(term) != 4 for term in self.terms):
-            raise InvalidInput("terms", terms, "needs three (bias, amplitude, frequency, phase)")
-        if not math.isfinite(scale) or scale < 0:
-            raise InvalidInput("scale", scale, "must be a finite number ≥ 0")
-        self.scale = float(scale)
-        self.q = 3
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """(w1, w2, w3) at t (the disturbance protocol)."""
-        (b1, a1, f1, p1), (b2, a2, f2, p2), (b3, a3, f3, p3) = self.terms
-        k, sin = self.scale, math.sin
-        return (
-            k * (b1 + a1 * sin(f1 * t + p1)),
-            k * (b2 + a2 * sin(f2 * t + p2)),
-            k * (b3 + a3 * sin(f3 * t + p3)),
-        )
-
-    def bounds(self) -> np.ndarray:
-        """sup_t |w_j| = scale·(|bias_j| + |amp_j|), shape (3,)."""
-        return self.scale * np.array([abs(b) + abs(a) for b, a, _, _ in self.terms])
+    c1: float
+    c2: float
+    c3: float
+    g1: float
+    g2: float
+    g3: float
+    k1: float
+    k2: float
+    tau1: float
+    tau2: float
+    tau3: float
+    r1: tuple
+    r2: tuple
+    r3: tuple
+    rhs = omr_rhs
 
 
-class OmrPlant:
+class OmrPlant(KernelPlant):
     """The full OMR (91a) with the integral states of (94), as an engine plant (9 states, 3 inputs).
 
     State (x, ẋ, x_r1, y, ẏ, x_r2, θ, θ̇, x_r3) (``STATE_NAMES``), ẋ_rj = r_j(t) − q_j; the input
@@ -210,7 +162,8 @@ class OmrPlant:
     Parameters
     ----------
     model : OmrModel
-    references : three callables r_j(t)
+    references : three TanhSteps
+        r_1(t), r_2(t), r_3(t) (a constant reference is a :class:`TanhSteps` without steps).
     tau_max : three positive floats
     delta_I : float
         Parameter uncertainty of (93): the simulated damping is c_j(1 + δ_I), i.e. A_j + Δ_j with
@@ -222,8 +175,8 @@ class OmrPlant:
     def __init__(self, model: OmrModel, references, tau_max, *, delta_I: float = 0.0):
         self.model = model
         self.references = tuple(references)
-        if len(self.references) != 3 or not all(callable(ref) for ref in self.references):
-            raise InvalidInput("references", references, "needs three callables r_j(t)")
+        if len(self.references) != 3 or not all(isinstance(ref, TanhSteps) for ref in self.references):
+            raise InvalidInput("references", references, "needs three TanhSteps r_j(t)")
         lim = tuple(float(v) for v in tau_max)
         if len(lim) != 3 or not all(math.isfinite(v) and v > 0 for v in lim):
             raise InvalidInput("tau_max", tau_max, "needs three positive finite limits")
@@ -231,31 +184,17 @@ class OmrPlant:
             raise InvalidInput("delta_I", delta_I, "must be > −1 (the damping must stay positive)")
         self.tau_max, self.delta_I = lim, float(delta_I)
         k = 1.0 + self.delta_I
-        self._c = (-model.c_xy * k, -model.c_xy * k, -model.c_theta * k)
-        self._g = (1.0 / model.M1, 1.0 / model.M2, 1.0 / model.M3)
-        self._k = (model.a2 / model.M1, model.a2 / model.M2)
-
-    def __call__(self, t: float, z: tuple, u: tuple, w: tuple) -> tuple:
-        """The right-hand side of (91a) and of the integral states."""
-        x, xd, _, y, yd, _, th, thd, _ = z
-        m1, m2, m3 = self.tau_max
-        s1 = m1 if u[0] > m1 else (-m1 if u[0] < -m1 else u[0])
-        s2 = m2 if u[1] > m2 else (-m2 if u[1] < -m2 else u[1])
-        s3 = m3 if u[2] > m3 else (-m3 if u[2] < -m3 else u[2])
-        cx, cy, ct = self._c
-        gx, gy, gt = self._g
-        kx, ky = self._k
-        rx, ry, rt = self.references
-        return (
-            xd,
-            cx * xd - kx * thd * yd + gx * (s1 + w[0]),
-            rx(t) - x,
-            yd,
-            cy * yd + ky * thd * xd + gy * (s2 + w[1]),
-            ry(t) - y,
-            thd,
-            ct * thd + gt * (s3 + w[2]),
-            rt(t) - th,
+        self.kernel = OmrPlantModel(
+            -model.c_xy * k,
+            -model.c_xy * k,
+            -model.c_theta * k,
+            1.0 / model.M1,
+            1.0 / model.M2,
+            1.0 / model.M3,
+            model.a2 / model.M1,
+            model.a2 / model.M2,
+            *lim,
+            *(ref.kernel for ref in self.references),
         )
 
     def matrix_rhs(self, z, u, w) -> np.ndarray:
