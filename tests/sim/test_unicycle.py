@@ -10,14 +10,17 @@ from ccbook.errors import InvalidInput
 from ccbook.sim.controllers import Linear
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import simulate
+from ccbook.sim.plants.unicycle import TrackingErrorPlant, Unicycle, tracking_error_rhs, unicycle_rhs
 from ccbook.sim.unicycle import (
     B,
     Lemniscate,
     Sine,
-    Unicycle,
     error_matrix,
     error_rates,
     inputs_from_virtual,
+    pose_errors,
+    pose_of_errors,
+    reference_model,
     sinc,
     slip_matrix,
     tracking_errors,
@@ -26,6 +29,56 @@ from ccbook.sim.unicycle import (
 )
 
 REFS = [Lemniscate(), Sine(), Lemniscate(omega0=0.3, a=1.2, b=0.8), Sine(omega0=0.1, b=0.5, x_start=-1.0)]
+
+
+def _compiled_rhs(fn, plant, t, x, u, w):
+    out = np.empty(3)
+    fn(plant.kernel, t, np.array(x, float), np.array(u, float), np.array(w, float), out)
+    return tuple(out)
+
+
+def test_compiled_kernels_are_the_formulas_96_and_99_at_random_points():
+    rng = np.random.default_rng(7)
+    pose, errors = Unicycle(u_max=(0.7, 3.0)), TrackingErrorPlant(0.25, -0.4, u_max=(0.7, 3.0))
+    for _ in range(200):
+        x, y, th, e1, e2, e3 = rng.uniform(-3, 3, 6)
+        v, om, tau1, tau2 = rng.uniform(-5, 5, 4)
+        d1, d2 = rng.uniform(-0.9, 0.9, 2)
+        sv, som = min(max(v, -0.7), 0.7), min(max(om, -3.0), 3.0)
+        expect = ((1 + d2) * sv * math.cos(th), (1 + d2) * sv * math.sin(th), (1 + d1) * som)
+        got = _compiled_rhs(unicycle_rhs, pose, 0.0, (x, y, th), (v, om), (d1, d2))
+        assert got == pytest.approx(expect, abs=1e-14)
+        assert pose(0.0, (x, y, th), (v, om), (d1, d2)) == got  # the engine runs the same kernel
+        wv = min(max(0.25 * math.cos(e1) - tau2, -0.7), 0.7)  # the wheels of (100), saturated
+        wo = min(max(-0.4 - tau1, -3.0), 3.0)
+        t1, t2 = -0.4 - wo, 0.25 * math.cos(e1) - wv
+        expect = (-wo * d1 + t1, (1 + d1) * wo * e3 - wv * d2 + t2, -(1 + d1) * wo * e2 + 0.25 * math.sin(e1))
+        got = _compiled_rhs(tracking_error_rhs, errors, 0.0, (e1, e2, e3), (tau1, tau2), (d1, d2))
+        assert got == pytest.approx(expect, abs=1e-14)
+        rates = error_rates((e1, e2, e3), (wv, wo), (d1, d2), v_d=0.25, omega_d=-0.4)
+        assert tuple(rates) == pytest.approx(got, abs=1e-14)
+
+
+def test_the_error_kernel_inverts_pose_of_errors():
+    rng = np.random.default_rng(8)
+    e = np.column_stack([rng.uniform(-3.1, 3.1, 100), rng.uniform(-2, 2, (100, 2))])
+    for ref in rng.uniform(-3, 3, (5, 3)):
+        poses = pose_of_errors(e, ref)
+        back = np.array([pose_errors(*p, *ref) for p in poses])  # compiled, one pose at a time
+        np.testing.assert_allclose(back, e, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(tracking_errors(poses, ref), back, rtol=0, atol=1e-15)
+    assert pose_errors(0.0, 0.0, 0.0, 1.0, 0.0, 3 * math.pi / 2) == pytest.approx((-math.pi / 2, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("ref", REFS, ids=lambda r: f"{r.name}-{r.omega0}")
+def test_the_compiled_reference_model_is_the_python_one(ref):
+    t = np.linspace(0.0, 2 * ref.period, 97)
+    fast = np.array([reference_model(ref.kernel, tk) for tk in t])
+    slow = np.array([ref(float(tk)) for tk in t])
+    np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-15)
+    s = ref.sample(t)
+    arrays = np.column_stack([s[k] for k in ("x", "y", "v", "omega")])
+    np.testing.assert_allclose(fast[:, [0, 1, 3, 4]], arrays, rtol=0, atol=1e-15)
 
 
 def test_kinematics_match_96_and_saturate():
@@ -150,6 +203,8 @@ def test_helpers():
 def test_bad_input():
     with pytest.raises(InvalidInput, match="u_max"):
         Unicycle(u_max=(0.0, 3.0))
+    with pytest.raises(InvalidInput, match="u_max"):
+        TrackingErrorPlant(0.2, 0.1, u_max=None)
     with pytest.raises(InvalidInput, match="omega0"):
         Lemniscate(omega0=-0.1)
     with pytest.raises(InvalidInput, match="points"):

@@ -1,4 +1,4 @@
-"""The compiled unicycle loops (numba, sim.unicycle_kernel and the two loops) against the engine.
+"""The compiled loop of umr-et (sim.unicycle_kernel, methods.sampled.tracking_loop) against the engine.
 
 For every controller each robot case offers, both forms and both slip choices, the compiled run and
 ``engine.simulate`` on the case's own plant, law and slips agree to round-off, with the same update
@@ -12,7 +12,6 @@ import pytest
 from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_STEPS
-from ccbook.methods.ism.unit_vector import TrackingIsm, UnitVectorGain
 from ccbook.sim.engine import simulate
 from ccbook.sim.unicycle import Lemniscate, Unicycle
 
@@ -58,18 +57,6 @@ def test_umr_et_compiled_loop_is_the_engine_run(et_designs, form, name, slips):
     assert ref.updates.size > 10
 
 
-@pytest.mark.parametrize("form", ["valid", "thesis"])
-@pytest.mark.parametrize("name", ["umr-lemniscate", "umr-sine"])
-def test_umr_ism_compiled_loop_is_the_engine_run_for_every_mode(name, form):
-    case = get_case(name)
-    base = case.thesis_setting() if form == "thesis" else {}
-    design = case.design(case.parse(dict(base, t_final=3.0)))
-    for mode in case.controllers:
-        for slip in ("thesis", "extreme"):
-            params = case.parse(dict(base, t_final=3.0, controller=mode, slip=slip))
-            _same(case.run(design, params), _reference(case, design, params, mode))
-
-
 def test_user_objects_go_through_the_engine(et_designs):
     case = get_case("umr-et")
     params = case.parse({"t_final": 2.0})
@@ -79,22 +66,6 @@ def test_user_objects_go_through_the_engine(et_designs):
     assert law.signals and traj.updates.size == _reference(case, design, params, "event").updates.size
     slips = case.disturbance(params)
     _same(case.run(design, params, disturbance=slips), _reference(case, design, params, "switched"))
-
-
-def test_divergence_stops_both_paths_at_the_same_step():
-    case = get_case("umr-lemniscate")
-    params = case.parse({"t_final": 20.0, "controller": "linear", "gains": "printed"})
-    design = case.design(params)
-    m = design.matrices
-    unstable = [[0.0, 0.0, 0.0], [0.0, 30.0, 0.0]]  # τ2 = 30 e2: ė2 ≈ 30 e2 without wheel limits
-    law = TrackingIsm(case.reference(params), unstable, m["A0"], u0max=m["u0max"],
-                      gain=UnitVectorGain(0.05, 0.1, 1.0), dt=params["dt"], mode="linear")  # fmt: skip
-    plant, w = Unicycle(), case.disturbance(params)
-    ref = simulate(plant, law, params["pose0"], t_final=20.0, dt=params["dt"], disturbance=w)
-    fast = law.simulate(plant, params["pose0"], t_final=20.0, dt=params["dt"], disturbance=w)
-    assert ref.diverged and fast.diverged and ref.t.size < 10_001
-    np.testing.assert_array_equal(fast.t, ref.t)
-    np.testing.assert_allclose(fast.x[:-1], ref.x[:-1], rtol=1e-12)
 
 
 def test_divergence_of_the_sampled_loop_matches_the_engine(et_designs):
@@ -131,8 +102,3 @@ def test_step_limit_is_checked_before_any_work(et_designs):
         simulate_tracking("switched", **kw, t_final=10.0, dt=10.0 / (MAX_STEPS + 10))
     with pytest.raises(InvalidInput, match="kind"):
         simulate_tracking("sometimes", **kw, t_final=1.0, dt=1e-3)
-    ism = get_case("umr-sine")
-    p = ism.parse({})
-    with pytest.raises(InvalidInput, match="steps"):
-        ism.controller(ism.design(p), p).simulate(ism.plant(p), p["pose0"], t_final=10.0,
-                                                  dt=10.0 / (MAX_STEPS + 10), disturbance=None)  # fmt: skip

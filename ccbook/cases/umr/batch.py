@@ -1,95 +1,107 @@
 """The falsification hook of ``umr-lemniscate`` and ``umr-sine``: the certified loop as a BatchModel.
 
-State of a run: X = (e1, e2, e3, x, y, θ, t). The errors are integrated with (99) and the pose with
-(96) side by side (two Euler discretisations of one loop, consistent to O(dt)); the time is a state
-because the reference speeds v_d(t), ω_d(t) enter (99). ℰ(R) acts on the errors only (R padded with
-zeros), the workspace faces on (x, y), the input bound is (v_max, ω_max) on the commanded wheel
-speeds, the slips are the disturbance (|d_i| ≤ d_max; D points where −ω d1 and −v d2 push the
-errors), and the starts lie on the boundary of ℰ(R) with the matching pose at t = 0.
+The runs are the case's own closed loop: the unicycle (96) on the pose (x, y, θ) with the wheel limits
+inside the plant, the tracking law (106) of the case's controller, the slips as the disturbance
+(|d_i| ≤ d_max). The certificate lives on the tracking errors, so the monitor (:class:`TrackingMonitor`)
+reads them off the pose and the reference at t with the one error kernel (97),
+:func:`ccbook.sim.unicycle.pose_errors`: the level eᵀRe of ℰ(R), the workspace faces on (x, y), the
+commanded wheel speeds over (v_max, ω_max), and the greedy slips, the signs that raise eᵀRe fastest.
+Runs start on the boundary of ℰ(R), mapped to poses at t = 0 (:func:`ccbook.sim.unicycle.pose_of_errors`).
+
+Notes
+-----
+Greedy slips. With (99), ∂ė/∂d1 = ω(−1, e3, −e2) and ∂ė/∂d2 = v(0, −1, 0), so d(eᵀRe)/dt gains
+2ω(−r1 + e3 r2 − e2 r3) d1 − 2v r2 d2 with r = Re. The wheel speeds are those of the law's last call,
+rebuilt from its signals (τ = u0 + u_I and e1, :data:`ccbook.methods.ism.unit_vector.SIGNALS`) by
+(100) with the reference speeds at t (the wheel limits do not change their signs).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.batch_tracking import BatchTrackingIsm
-from ccbook.methods.ism.unit_vector import UnitVectorGain
-from ccbook.sim.batch import BatchModel, clip, ellipsoid_boundary
-from ccbook.sim.unicycle import error_rates
+from ccbook.loops.model import BatchModel, ellipsoid_boundary
+from ccbook.loops.monitors import ellipsoid_input
+from ccbook.methods.ism.unit_vector import SIGNALS
+from ccbook.sim.kernels import kernel
+from ccbook.sim.unicycle import CurveModel, pose_errors, pose_of_errors, reference_model, wheels
 
-__all__ = ["umr_model", "pose_of_errors"]
+__all__ = ["umr_model", "TrackingMonitor"]
+
+_E1, _U0, _UI = (SIGNALS.index(name) for name in ("e1", "u0_1", "uI_1"))
 
 
-def pose_of_errors(e, ref_pose) -> np.ndarray:
-    """Invert (97): the poses (x, y, θ), shape (N, 3), with errors e (N, 3) from a reference pose (3,)."""
-    e = np.atleast_2d(np.asarray(e, float))
-    xd, yd, thd = ref_pose
-    th = thd - e[:, 0]
-    c, s = np.cos(th), np.sin(th)
-    dx, dy = c * e[:, 1] - s * e[:, 2], s * e[:, 1] + c * e[:, 2]
-    return np.column_stack([xd - dx, yd - dy, th])
+@kernel
+def _errors_and_level(mon, t, x):
+    """The errors (97) of the pose x at t and their level eᵀRe; returns (e1, e2, e3, r1, r2, r3, level)."""
+    xd, yd, thd, vd, omd = reference_model(mon.ref, t)
+    e1, e2, e3 = pose_errors(x[0], x[1], x[2], xd, yd, thd)
+    R = mon.R
+    r1 = R[0, 0] * e1 + R[0, 1] * e2 + R[0, 2] * e3
+    r2 = R[1, 0] * e1 + R[1, 1] * e2 + R[1, 2] * e3
+    r3 = R[2, 0] * e1 + R[2, 1] * e2 + R[2, 2] * e3
+    return e1, e2, e3, r1, r2, r3, e1 * r1 + e2 * r2 + e3 * r3
+
+
+@kernel
+def tracking_checks(mon, t, x, sig, out):
+    """The level eᵀRe of the errors at t and the largest workspace face b x."""
+    out[0] = _errors_and_level(mon, t, x)[6]
+    top = -np.inf
+    for i in range(mon.b.shape[0]):
+        top = max(top, mon.b[i, 0] * x[0] + mon.b[i, 1] * x[1] + mon.b[i, 2] * x[2])
+    out[1] = top
+
+
+@kernel
+def tracking_greedy(mon, t, x, sig, g):
+    """The signs of (d1, d2) that raise eᵀRe fastest (module notes)."""
+    e1, e2, e3, r1, r2, r3, _ = _errors_and_level(mon, t, x)
+    _, _, _, vd, omd = reference_model(mon.ref, t)
+    v, om = wheels(sig[_E1], sig[_U0] + sig[_UI], sig[_U0 + 1] + sig[_UI + 1], vd, omd)
+    a = om * (-r1 + e3 * r2 - e2 * r3)
+    c = -v * r2
+    g[0] = 1.0 if a > 0 else (-1.0 if a < 0 else 0.0)
+    g[1] = 1.0 if c > 0 else (-1.0 if c < 0 else 0.0)
+
+
+class TrackingMonitor(NamedTuple):
+    """ℰ(R) on the errors of the pose from the reference ``ref``, faces b (k, 3), u_max = (v_max, ω_max)."""
+
+    ref: CurveModel
+    R: np.ndarray
+    b: np.ndarray
+    u_max: np.ndarray
+    checks = tracking_checks
+    input = ellipsoid_input  # max(|v|/v_max, |ω|/ω_max) of the commanded wheel speeds
+    greedy = tracking_greedy
 
 
 def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.studies.falsification` for the chapter-7 cases (module notes)."""
     ref = case.reference(params)
     ref0 = np.array(ref(0.0)[:3])
-    u_max = np.array([params["v_max"], params["omega_max"]])
-    R = np.zeros((7, 7))
-    R[:3, :3] = design.matrices["R"]
+    R = np.ascontiguousarray(design.matrices["R"], dtype=float)
     xw, yw = params["x_wall"], params["y_wall"]
-    b = np.zeros((4, 7))
-    b[0, 3], b[1, 3], b[2, 4], b[3, 4] = 1 / xw, -1 / xw, 1 / yw, -1 / yw
-    s = design.scalars
-    gain = UnitVectorGain(s["kappa"], s["f_max"], s["a_max"])
-    mode = params["controller"]
-    K = case.printed["K"] if params["gains"] == "printed" else design.matrices["K"]
-
-    def law(runs, step):  # the unit-vector law has no integral state
-        return BatchTrackingIsm(
-            ref,
-            K,
-            design.matrices["A0"],
-            u0max=design.matrices["u0max"],
-            gain=gain,
-            mode=mode,
-            eps=params["eps"],
-        )
-
-    def rhs(X, U, W, theta):
-        sample = ref.sample(X[:, 6:7])  # (runs, 1): no unwrapping across runs
-        v_d, om_d = sample["v"][:, 0], sample["omega"][:, 0]
-        V = clip(U, u_max)
-        v, om, d1, d2 = V[:, 0], V[:, 1], W[:, 0], W[:, 1]
-        out = np.empty_like(X)
-        out[:, :3] = error_rates(X[:, :3], (v, om), (d1, d2), v_d=v_d, omega_d=om_d)
-        speed = (1.0 + d2) * v
-        out[:, 3], out[:, 4], out[:, 5] = speed * np.cos(X[:, 5]), speed * np.sin(X[:, 5]), (1.0 + d1) * om
-        out[:, 6] = 1.0
-        return out
+    b = np.array([[1 / xw, 0, 0], [-1 / xw, 0, 0], [0, 1 / yw, 0], [0, -1 / yw, 0]], dtype=float)
+    u_max = np.array([params["v_max"], params["omega_max"]], dtype=float)
 
     def starts(rng, count):
-        e = ellipsoid_boundary(design.matrices["R"], rng, count)
-        return np.column_stack([e, pose_of_errors(e, ref0), np.zeros(count)])
+        return pose_of_errors(ellipsoid_boundary(R, rng, count), ref0)
 
-    e0 = case.initial_error(params)
-    D = np.zeros((7, 2))
-    D[0, 0], D[1, 1] = -design.scalars["omega_d_max"], -design.scalars["v_d_max"]
     return BatchModel(
         name=case.name,
-        x0=np.concatenate([e0, np.asarray(params["pose0"], float), [0.0]]),
-        R=R,
+        x0=np.asarray(params["pose0"], float),
         starts=starts,
         b=b,
-        u_max=u_max,
-        D=D,
-        w_max=params["d_max"],
-        rhs=rhs,
-        controller=law,
+        plants=(case.plant(params),),
+        law=lambda step: case.controller(design, dict(params, dt=step)),
+        monitor=TrackingMonitor(ref.kernel, R, b, u_max),
+        w_bound=np.full(2, float(params["d_max"])),
         dt=params["dt"],
         t_final=params["t_final"],
         setting=dict(params),

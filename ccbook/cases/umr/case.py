@@ -21,13 +21,15 @@ import numpy as np
 
 from ccbook.cases.base import Case, Param
 from ccbook.cases.umr.batch import umr_model
+from ccbook.cases.umr.slips import ExtremeSlip
 from ccbook.cases.umr.view import UmrViews
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.theorem4 import Theorem4Design, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
-from ccbook.sim.unicycle import Lemniscate, Sine, Unicycle, tracking_errors
+from ccbook.sim.plants.unicycle import Unicycle
+from ccbook.sim.unicycle import Lemniscate, Sine, tracking_errors
 from ccbook.thesis.ch7 import BOUNDS, LEMNISCATE, SINE
 
 __all__ = [
@@ -37,28 +39,6 @@ __all__ = [
     "ExtremeSlip",
     "run_table",
 ]
-
-
-class ExtremeSlip:
-    """Square-wave slips d_i = ±d_max (the extremes of the admissible set), at 0.7 and 0.45 Hz."""
-
-    q = 2
-
-    def __init__(self, d_max: float):
-        self.d_max = float(d_max)
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The slips (d1, d2) at time t."""
-        m = self.d_max
-        return (m if math.sin(4.4 * t) >= 0 else -m, m if math.sin(2.8 * t + 1.0) >= 0 else -m)
-
-    def samples(self, t) -> np.ndarray:
-        """The slips at the times t (N,), shape (N, 2)."""
-        t = np.asarray(t, dtype=float)
-        m = self.d_max
-        return np.column_stack(
-            [np.where(np.sin(4.4 * t) >= 0, m, -m), np.where(np.sin(2.8 * t + 1.0) >= 0, m, -m)]
-        )
 
 
 def run_table(traj) -> dict:
@@ -221,21 +201,6 @@ class UmrCase(UmrViews, Case):
             dt=params["dt"],
             mode=name,
             eps=params["eps"],
-        )
-
-    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
-        """One run: compiled for a law given by name and the case's slips, else the generic engine.
-
-        The compiled path is :meth:`ccbook.methods.ism.unit_vector.TrackingIsm.simulate`; a controller
-        or disturbance object goes through :func:`ccbook.sim.engine.simulate` (same record).
-        """
-        if not (controller is None or isinstance(controller, str)) or disturbance is not None:
-            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
-        law = self.controller(design, params, controller)
-        start = params[self.start] if x0 is None else x0
-        slips = self.disturbance(params, design)
-        return law.simulate(
-            self.plant(params), start, t_final=params["t_final"], dt=params["dt"], disturbance=slips
         )
 
     def disturbance(self, params, design: Design | None = None):

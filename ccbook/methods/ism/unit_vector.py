@@ -19,17 +19,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.limits import check_steps
-from ccbook.sim.unicycle import wrap_angle
+from ccbook.sim.kernels import KernelLaw, kernel
+from ccbook.sim.unicycle import CurveModel, pose_errors, reference_model, wheels
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_vector
 
-__all__ = ["UnitVectorGain", "TrackingIsm", "MODES"]
+__all__ = ["UnitVectorGain", "TrackingIsm", "TrackingLaw", "tracking_step", "MODES", "SIGNALS"]
 
+#: the law's modes, in the order of their code ``TrackingLaw.mode``
 MODES = ("ism-continuous", "ism", "linear")
+#: the signals the law records, in the order it writes them
+SIGNALS = ("e1", "e2", "e3", "s1", "s2", "u0_1", "u0_2", "uI_1", "uI_2")
 
 
 @dataclass(frozen=True)
@@ -72,7 +76,80 @@ class UnitVectorGain:
         )
 
 
-class TrackingIsm:
+@kernel
+def tracking_reset(law, state):
+    """A new run: e(0) not seen yet (state = seen, e(0) (3), the integral of (107) (2))."""
+    for i in range(6):
+        state[i] = 0.0
+
+
+@kernel
+def unit_vector_tau(law, state, e1, e2, e3, sig):
+    """τ = σ(Ke) + u_I of (106), (109)/(116) at the errors e = (e1, e2, e3), the integral of (107) updated.
+
+    The integral ∫(G A0 e + u0) is accumulated by explicit Euler with the law's ``dt``, once per call;
+    ``sig`` receives the signals :data:`SIGNALS`.
+    """
+    K = law.K
+    a1 = K[0, 0] * e1 + K[0, 1] * e2 + K[0, 2] * e3
+    a2 = K[1, 0] * e1 + K[1, 1] * e2 + K[1, 2] * e3
+    sig[0], sig[1], sig[2] = e1, e2, e3
+    if law.mode == 2:
+        sig[3], sig[4], sig[5], sig[6], sig[7], sig[8] = 0.0, 0.0, a1, a2, 0.0, 0.0
+        return a1, a2
+    if state[0] == 0.0:
+        state[0], state[1], state[2], state[3] = 1.0, e1, e2, e3
+    m1, m2 = law.u0max[0], law.u0max[1]
+    u1 = m1 if a1 > m1 else (-m1 if a1 < -m1 else a1)
+    u2 = m2 if a2 > m2 else (-m2 if a2 < -m2 else a2)
+    s1 = e1 - state[1] - state[4]
+    s2 = e2 - state[2] - state[5]
+    GA = law.GA0
+    state[4] += law.dt * (GA[0, 0] * e1 + GA[0, 1] * e2 + GA[0, 2] * e3 + u1)
+    state[5] += law.dt * (GA[1, 0] * e1 + GA[1, 1] * e2 + GA[1, 2] * e3 + u2)
+    zeta = law.kappa + law.f_max + law.a_max * math.sqrt(e1 * e1 + e2 * e2 + e3 * e3)
+    norm = math.sqrt(s1 * s1 + s2 * s2)
+    if law.mode == 1:
+        scale = -zeta / norm if norm > 0.0 else 0.0
+    else:
+        scale = -zeta / (norm + law.eps)
+    i1, i2 = scale * s1, scale * s2
+    sig[3], sig[4], sig[5], sig[6], sig[7], sig[8] = s1, s2, u1, u2, i1, i2
+    return u1 + i1, u2 + i2
+
+
+@kernel
+def tracking_step(law, state, t, x, u, sig):
+    """The wheel command (v, ω) of (100) for τ of (106) at the pose x = (x, y, θ); always sends."""
+    xd, yd, thd, vd, omd = reference_model(law.ref, t)
+    e1, e2, e3 = pose_errors(x[0], x[1], x[2], xd, yd, thd)
+    tau1, tau2 = unit_vector_tau(law, state, e1, e2, e3, sig)
+    u[0], u[1] = wheels(e1, tau1, tau2, vd, omd)
+    return True
+
+
+class TrackingLaw(NamedTuple):
+    """The numbers of :class:`TrackingIsm`.
+
+    The reference's :class:`~ccbook.sim.unicycle.CurveModel`, K and G A0 (2, 3), u0max (2,), κ, F_max
+    and A_max of (110), ε of (116), the step dt of the integral and the mode's index in :data:`MODES`.
+    """
+
+    ref: CurveModel
+    K: np.ndarray
+    GA0: np.ndarray
+    u0max: np.ndarray
+    kappa: float
+    f_max: float
+    a_max: float
+    eps: float
+    dt: float
+    mode: int
+    reset = tracking_reset
+    step = tracking_step
+
+
+class TrackingIsm(KernelLaw):
     """The unicycle tracking law (106): τ = σ(Ke) + u_I, sent as (v, ω) through (100).
 
     Parameters
@@ -93,117 +170,35 @@ class TrackingIsm:
 
     Notes
     -----
-    The controller protocol of :mod:`ccbook.sim.controllers` on the pose (x, y, θ); signals ``e1``,
-    ``e2``, ``e3``, ``s1``, ``s2``, ``u0_1``, ``u0_2``, ``uI_1``, ``uI_2`` are recorded. Plain floats:
-    this is the reference implementation, which the generic engine runs; :meth:`simulate` is the
-    compiled fast path of the same closed loop (:mod:`ccbook.methods.ism.unit_vector_loop`).
+    A law on the pose (x, y, θ): at each call the reference (98) at t, the errors (97), τ and the
+    wheel command. Signals :data:`SIGNALS` are recorded. The law itself is :func:`tracking_step` (its
+    numbers :class:`TrackingLaw`): :func:`ccbook.loops.simulate` runs it compiled, and this object
+    calls it in plain Python.
     """
+
+    p, state_size, signal_names = 2, 6, SIGNALS
 
     def __init__(self, reference, K, A0, *, u0max, gain: UnitVectorGain, dt, mode="ism-continuous", eps=0.01):
         if mode not in MODES:
             raise InvalidInput("mode", mode, "must be one of " + ", ".join(MODES))
         self.reference = reference
-        self._K = tuple(tuple(float(v) for v in row) for row in as_matrix("K", K, (2, 3)))
+        K = as_matrix("K", K, (2, 3))
         A0 = as_matrix("A0", A0, (3, 3))
-        self._GA0 = tuple(tuple(float(v) for v in row) for row in A0[:2])  # G A0 with G = Bᵀ
         lim = as_vector("u0max", np.broadcast_to(np.asarray(u0max, float), (2,)), 2)
         if np.any(lim <= 0):
             raise InvalidInput("u0max", u0max, "must be positive")
-        self._u0max = (float(lim[0]), float(lim[1]))
         self.gain, self.mode = gain, mode
         self.dt, self.eps = as_positive("dt", dt), as_positive("eps", eps)
-        self.reset()
-
-    def reset(self) -> None:
-        """Forget e(0) and the integral of (107)."""
-        self._e0 = None
-        self._int = [0.0, 0.0]
-        self.signals = {}
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """The wheel command (v, ω) at pose x."""
-        xd, yd, thd, vd, wd = self.reference(t)
-        px, py, th = x
-        c, s_ = math.cos(th), math.sin(th)
-        dx, dy = xd - px, yd - py
-        e1 = wrap_angle(thd - th)
-        e = (e1, c * dx + s_ * dy, c * dy - s_ * dx)
-        (k1, k2) = self._K
-        a1 = k1[0] * e[0] + k1[1] * e[1] + k1[2] * e[2]
-        a2 = k2[0] * e[0] + k2[1] * e[1] + k2[2] * e[2]
-        if self.mode == "linear":
-            tau, u0, ui, sv = (a1, a2), (a1, a2), (0.0, 0.0), (0.0, 0.0)
-        else:
-            m1, m2 = self._u0max
-            u0 = (m1 if a1 > m1 else (-m1 if a1 < -m1 else a1), m2 if a2 > m2 else (-m2 if a2 < -m2 else a2))
-            if self._e0 is None:
-                self._e0 = e
-            e0 = self._e0
-            g1, g2 = self._GA0
-            sv = (e[0] - e0[0] - self._int[0], e[1] - e0[1] - self._int[1])
-            self._int[0] += self.dt * (g1[0] * e[0] + g1[1] * e[1] + g1[2] * e[2] + u0[0])
-            self._int[1] += self.dt * (g2[0] * e[0] + g2[1] * e[1] + g2[2] * e[2] + u0[1])
-            g = self.gain
-            zeta = g.kappa + g.f_max + g.a_max * math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-            norm = math.sqrt(sv[0] * sv[0] + sv[1] * sv[1])
-            if self.mode == "ism":
-                scale = -zeta / norm if norm > 0.0 else 0.0
-            else:
-                scale = -zeta / (norm + self.eps)
-            ui = (scale * sv[0], scale * sv[1])
-            tau = (u0[0] + ui[0], u0[1] + ui[1])
-        self.signals = {
-            "e1": e[0],
-            "e2": e[1],
-            "e3": e[2],
-            "s1": sv[0],
-            "s2": sv[1],
-            "u0_1": u0[0],
-            "u0_2": u0[1],
-            "uI_1": ui[0],
-            "uI_2": ui[1],
-        }
-        return (vd * math.cos(e1) - tau[1], wd - tau[0])
-
-    def simulate(self, plant, x0, *, t_final: float, dt: float, disturbance):
-        """The closed loop with a unicycle, compiled: what ``engine.simulate(plant, self, ...)`` returns.
-
-        Parameters
-        ----------
-        plant : ccbook.sim.unicycle.Unicycle
-        x0 : array_like, shape (3,)
-            Initial pose (x, y, θ).
-        t_final, dt : float
-            Explicit Euler with ``round(t_final / dt)`` steps.
-        disturbance : disturbance with ``samples(t) -> ndarray (N, 2)``
-            Slips (d1, d2) that depend on time only.
-
-        Returns
-        -------
-        ccbook.sim.engine.Trajectory
-            With the signals of this law and ``updates`` at every step.
-
-        Raises
-        ------
-        InvalidInput
-            Too many steps (:func:`ccbook.limits.check_steps`), before any work.
-        """
-        from ccbook.methods.ism.unit_vector_loop import MODE_CODES, SIGNALS, ism_loop
-        from ccbook.sim.kernel_trajectory import kernel_trajectory
-        from ccbook.sim.unicycle_kernel import curve_table
-
-        pose = as_vector("x0", x0, 3)
-        dt, t_final = as_positive("dt", dt), as_positive("t_final", t_final)
-        check_steps(t_final, dt)
-        steps = int(round(t_final / dt))
-        W = np.ascontiguousarray(disturbance.samples(np.arange(steps + 1) * dt), dtype=float).reshape(
-            steps + 1, 2
+        self.kernel = TrackingLaw(
+            reference.kernel,
+            np.array(K, dtype=float),
+            np.array(A0[:2], dtype=float),  # G A0 with G = Bᵀ
+            np.array(lim, dtype=float),
+            float(gain.kappa),
+            float(gain.f_max),
+            float(gain.a_max),
+            self.eps,
+            self.dt,
+            MODES.index(mode),
         )
-        X, U, S = np.empty((steps + 1, 3)), np.empty((steps + 1, 2)), np.empty((steps + 1, len(SIGNALS)))
-        g = self.gain
-        count, diverged = ism_loop(
-            pose, curve_table(self.reference, steps, dt), W, np.array(self._K), np.array(self._GA0),
-            np.array(self._u0max), np.array([g.kappa, g.f_max, g.a_max]), MODE_CODES[self.mode],
-            self.eps, self.dt, np.array(plant.u_max or (-1.0, -1.0)), dt, X, U, S,
-        )  # fmt: skip
-        return kernel_trajectory(dt, count, X, U, W, S, SIGNALS, None, diverged)
+        self.reset()

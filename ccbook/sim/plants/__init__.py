@@ -5,12 +5,14 @@ states, ``p`` inputs, ``q`` disturbances; :mod:`ccbook.sim.engine`) whose number
 ``plant.kernel`` stepped by one compiled function (:mod:`ccbook.sim.kernels`). One module per model:
 :mod:`~ccbook.sim.plants.linear` (ẋ = Ax + Bσ(u) + Dw, and the controllability check every design
 needs), :mod:`~ccbook.sim.plants.pendulum` (chapter 3), :mod:`~ccbook.sim.plants.bilinear` (the
-examples of sections 4.4 and 5.4).
+examples of sections 4.4 and 5.4), :mod:`~ccbook.sim.plants.unicycle` (chapters 7 and 8: the pose (96)
+and the tracking errors (99)).
 """
 
 from ccbook.sim.plants.bilinear import BilinearPlant, EtExamplePlant, IpExamplePlant, et_example_lpv
 from ccbook.sim.plants.linear import LinearPlant, require_controllable
 from ccbook.sim.plants.pendulum import Pendulum
+from ccbook.sim.plants.unicycle import TrackingErrorPlant, Unicycle
 
 __all__ = [
     "LinearPlant",
@@ -20,4 +22,6 @@ __all__ = [
     "EtExamplePlant",
     "et_example_lpv",
     "require_controllable",
+    "Unicycle",
+    "TrackingErrorPlant",
 ]

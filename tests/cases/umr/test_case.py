@@ -8,12 +8,12 @@ import sys
 import numpy as np
 import pytest
 
-from ccbook import get_case
+from ccbook import falsify, get_case
 from ccbook.cases.umr import run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
-from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc, tracking_errors
+from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc
 from ccbook.thesis import ch7
 
 LEM = Lemniscate(0.15).bounds()
@@ -181,25 +181,58 @@ def test_figures_and_explore_panel_draw():
     assert "ζ peak" in case.explore_render(artists, bad) and not bad["design"].certified
 
 
-def test_falsify_hook_reproduces_the_engine_run():
+def test_falsify_hook_runs_the_cases_own_loop_and_reads_the_errors():
     case = get_case("umr-lemniscate")
     p = case.parse({"t_final": 3.0})
     design = case.design(p)
     model = case.falsify_model(p, design)
-    assert model.level(model.x0[None])[0] == pytest.approx(design.checks["e0_in_safe_set"].value)
-    X = model.x0[None].copy()
-    law = model.controller(1, p["dt"])
-    law.reset(X)
-    slip = case.disturbance(p)
-    steps = int(round(p["t_final"] / p["dt"]))
-    for k in range(steps):
-        t = k * p["dt"]
-        U = law(t, X)
-        X = X + p["dt"] * model.rhs(X, U, np.array([slip(t, ())]), np.zeros((1, 0)))
-    traj = case.run(design, p)
-    # two Euler discretisations of one loop (errors by (99), pose by (96)): they agree to O(dt)
-    assert X[0, 3:6] == pytest.approx(traj.x[-1], abs=p["dt"])
-    from_pose = tracking_errors(X[0, 3:6], case.reference(p)(p["t_final"])[:3])
-    assert X[0, :3] == pytest.approx(from_pose, abs=p["dt"])
+    plant = model.plants[0]
+    assert type(plant) is type(case.plant(p)) and plant.u_max == (p["v_max"], p["omega_max"])
+    law = model.law(p["dt"] / 2)
+    assert isinstance(law, type(case.controller(design, p))) and law.dt == p["dt"] / 2
+    assert model.level(model.x0[None])[0] == pytest.approx(design.checks["e0_in_safe_set"].value, rel=1e-12)
     starts = model.starts(np.random.default_rng(0), 5)
-    assert np.allclose(model.level(starts), 1.0)
+    assert np.allclose(model.level(starts), 1.0)  # ∂ℰ(R) mapped to poses at t = 0
+    traj = case.run(design, p)
+    R = design.matrices["R"]
+    e = np.column_stack([traj.signals[f"e{i}"] for i in (1, 2, 3)])
+    for k in (0, 1000, 2999):  # the monitor's level at t is eᵀRe of the law's errors at t
+        assert model.observe(traj.x[k : k + 1], traj.t[k])[0, 0] == pytest.approx(e[k] @ R @ e[k], rel=1e-12)
+
+
+def test_greedy_slips_raise_the_level_fastest():
+    from ccbook.cases.umr.batch import tracking_greedy
+    from ccbook.sim.unicycle import error_rates
+
+    case = get_case("umr-sine")
+    p = case.parse({})
+    design = case.design(p)
+    mon, law = case.falsify_model(p, design).monitor, case.controller(design, p)
+    R, ref, rng = design.matrices["R"], case.reference(p), np.random.default_rng(4)
+    signs = [(a, b) for a in (-1.0, 1.0) for b in (-1.0, 1.0)]
+    for t in rng.uniform(0.0, 40.0, 20):
+        pose = np.array(ref(t)[:3]) + rng.normal(0.0, 0.005, 3)
+        law.reset()
+        u = law(t, tuple(pose))
+        sig = np.array([law.signals[k] for k in law.signal_names])
+        g = np.empty(2)
+        tracking_greedy(mon, t, pose, sig, g)
+        e = np.array([law.signals[k] for k in ("e1", "e2", "e3")])
+        _, _, _, v_d, om_d = ref(t)
+        rate = {s: 2 * e @ R @ error_rates(e, u, s, v_d=v_d, omega_d=om_d) for s in signs}
+        assert rate[tuple(g)] == pytest.approx(max(rate.values()), abs=1e-12)
+
+
+def test_falsify_finds_nothing_against_the_certified_default():
+    report = falsify("umr-sine", runs=24, seed=3, params={"t_final": 3.0})
+    assert report["certified"] and report["reference"]["runs"] == 3
+    assert {"level", "state", "input"} <= set(report["violations"])
+    assert sum(report["violations"].values()) == 0, report["engine"]["worst"]
+
+
+def test_falsify_finds_the_violations_of_the_thesis_setting():
+    case = get_case("umr-lemniscate")
+    report = falsify(case, runs=24, seed=0, params=dict(case.thesis_setting(), t_final=3.0))
+    assert not report["certified"] and "workspace" in report["failed_hypotheses"]
+    assert report["violations"]["level"] > 0 and report["violations"]["state"] > 0
+    assert report["engine"]["worst"]["level"]["excess"] > 1.0
