@@ -1,12 +1,15 @@
 """The falsification hook of case ``umr-et``: the certified loop on the errors (119) as a BatchModel.
 
 The certificate lives in error coordinates: ℰ(R) of e = (e1, e2, e3), the workspace polygon in
-(e2, e3), the τ limits and h_min. The runs integrate the error dynamics (99) with the wheel commands
-ω = ω_d − τ1, v = v_d cos e1 − τ2 clipped at (ω_max, v_max), the slips d = W (‖d‖_∞ ≤ d_max), and a
-reference of constant speeds per run: the uncertain parameters θ = (v_d, ω_d) take the corners of
-[v̲_d, v̄_d] × [−ω̄_d, ω̄_d] (circular arcs are references of (98) within the bounds the vertices cover).
-Runs start on the boundary of the threshold set ℰ(R) − ℰ(R_s) (the inner parallel surface at ε).
-Needs :mod:`ccbook.studies.falsification` (branch ``cert``); imported only by ``UmrEt.falsify_model``.
+(e2, e3), the τ limits and h_min. The runs integrate the error dynamics (99) of
+:class:`ccbook.sim.plants.unicycle.TrackingErrorPlant` (the wheel commands ω = ω_d − τ1,
+v = v_d cos e1 − τ2 clipped at (ω_max, v_max), the slips d = w with |d_i| ≤ d_max) under the case's
+switched law (120) on τ, the kernels of :mod:`ccbook.methods.sampled.trigger` (the inner law of the
+case's ``switched`` controller). The reference has constant speeds per run: the uncertain parameters
+θ = (v_d, ω_d) take the corners of [v̲_d, v̄_d] × [−ω̄_d, ω̄_d] (circular arcs are references of (98)
+within the bounds the vertices cover), one plant each. Runs start on the boundary of the threshold set
+ℰ(R) − ℰ(R_s) (the inner parallel surface at ε). The monitor is the ellipsoid monitor of ℰ(R) with the
+faces, |τ_i| ≤ τ_i,max and the greedy slips sign(eᵀR D), D = B diag(ω_max, v_max), as before.
 """
 
 from __future__ import annotations
@@ -17,9 +20,10 @@ from typing import Any
 import numpy as np
 
 from ccbook.lmi.record import Design
-from ccbook.methods.sampled.batch import BatchSwitched
+from ccbook.loops.model import BatchModel
+from ccbook.loops.monitors import ellipsoid_monitor
 from ccbook.methods.sampled.tracking import B
-from ccbook.sim.batch import BatchModel
+from ccbook.sim.plants.unicycle import TrackingErrorPlant
 
 __all__ = ["umr_et_model", "threshold_surface"]
 
@@ -41,32 +45,25 @@ def umr_et_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.studies.falsification` for ``umr-et`` (module notes)."""
     m, sc = design.matrices, design.scalars
     lim = np.array([sc["tau1_max"], sc["tau2_max"]])
-    v_max, om_max = params["v_max"], params["omega_max"]
+    wheels = (params["v_max"], params["omega_max"])
     radius = sc["varepsilon"] if design.form == "valid" else sc["varepsilon"] ** 0.5
     thetas = tuple(
         (v, w) for v in (sc["v_d_min"], sc["v_d_max"]) for w in (-sc["omega_d_bar"], sc["omega_d_bar"])
     )
     faces = case.error_polytope(params, design.form).b
-
-    def rhs(X, U, W, theta):
-        e1, e2, e3 = X[:, 0], X[:, 1], X[:, 2]
-        vd, omd = theta[:, 0], theta[:, 1]
-        om = np.clip(omd - U[:, 0], -om_max, om_max)
-        v = np.clip(vd * np.cos(e1) - U[:, 1], -v_max, v_max)
-        tau1, tau2 = omd - om, vd * np.cos(e1) - v
-        rot = (1.0 + W[:, 0]) * om
-        return np.column_stack(
-            [-om * W[:, 0] + tau1, rot * e3 - v * W[:, 1] + tau2, -rot * e2 + vd * np.sin(e1)]
-        )
-
-    def law(runs, step):  # the sampler holds by time, not by step
-        h = {"h_min": params["h_min"], "h_bar": sc["h_bar"]}
-        return BatchSwitched(m["K"], m["K2"], lim, R=m["R"], B=B, rho=params["rho"], P=m["P"], **h)
-
+    D = B @ np.diag([params["omega_max"], params["v_max"]])
     return BatchModel(
-        name=case.name, x0=np.asarray(case.initial_error(params), float), R=m["R"],
-        starts=lambda rng, count: threshold_surface(m["R"], radius, rng, count), b=faces, u_max=lim,
-        D=B @ np.diag([om_max, v_max]), w_max=params["d_max"], rhs=rhs, controller=law,
-        thetas=thetas, dt=params["dt"], t_final=params["t_final"], h_min=params["h_min"],
+        name=case.name,
+        x0=np.asarray(case.initial_error(params), float),
+        starts=lambda rng, count: threshold_surface(m["R"], radius, rng, count),
+        b=faces,
+        plants=tuple(TrackingErrorPlant(v, w, u_max=wheels) for v, w in thetas),
+        thetas=thetas,
+        law=lambda step: case.controller(design, params, "switched").inner,  # holds by time, not by step
+        monitor=ellipsoid_monitor(m["R"], faces, lim, D),
+        w_bound=np.full(2, float(params["d_max"])),
+        dt=params["dt"],
+        t_final=params["t_final"],
+        h_min=params["h_min"],
         setting=dict(params),
-    )  # fmt: skip
+    )

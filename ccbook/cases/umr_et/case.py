@@ -28,7 +28,8 @@ from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.error_feedback import ErrorFeedback
-from ccbook.sim.unicycle import B, Lemniscate, Unicycle, tracking_errors
+from ccbook.sim.plants.unicycle import Unicycle
+from ccbook.sim.unicycle import B, Lemniscate, tracking_errors
 
 __all__ = ["UmrEt", "Slips", "tracking_table"]
 
@@ -164,9 +165,9 @@ class UmrEt(Case):
     def controller(self, design: Design, params: Mapping[str, Any], name: str | None = None):
         """The law by name: ``switched`` (120), ``event``, ``periodic``, ``every-h_min``, ``switched-wheels``.
 
-        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified). These
-        Python objects are the reference implementation (the generic engine runs them); :meth:`run`
-        takes the compiled path (:mod:`ccbook.methods.sampled.tracking_loop`) for a law given by name.
+        ``switched-wheels`` is (120) with the wheel command held instead of τ (not certified). Each is
+        the sampled law of chapter 5 on the errors inside :class:`ccbook.sim.error_feedback.ErrorFeedback`
+        (kernels: :meth:`run` steps them compiled through :func:`ccbook.loops.simulate`).
         """
         name = self.check_controller(name)
         law = self.law_data(design, params)
@@ -181,25 +182,6 @@ class UmrEt(Case):
         else:
             inner = SwitchedSampler(g["K"], lim, trigger, K2=g["K2"], P=g["P"], h_min=h_min, h_bar=h_bar)
         return ErrorFeedback(inner, Lemniscate(params["omega0"]), hold_wheels=name == "switched-wheels")
-
-    def run(self, design, params, x0=None, *, controller=None, disturbance=None):
-        """One run: compiled for a law given by name and the case's slips, else the generic engine.
-
-        A controller or disturbance object goes through :func:`ccbook.sim.engine.simulate`
-        (:meth:`ccbook.cases.base.Case.run`); both paths return the same record.
-        """
-        if not (controller is None or isinstance(controller, str)) or disturbance is not None:
-            return super().run(design, params, x0, controller=controller, disturbance=disturbance)
-        from ccbook.methods.sampled.tracking_loop import simulate_tracking
-
-        name = self.check_controller(controller)
-        kind = "switched" if name == "switched-wheels" else name
-        return simulate_tracking(
-            kind, **self.law_data(design, params), reference=Lemniscate(params["omega0"]),
-            plant=self.plant(params), x0=params[self.start] if x0 is None else x0,
-            t_final=params["t_final"], dt=params["dt"], disturbance=self.disturbance(params, design),
-            hold_wheels=name == "switched-wheels",
-        )  # fmt: skip
 
     def disturbance(self, params: Mapping[str, Any], design: Design | None = None):
         """The slips (d1, d2)."""

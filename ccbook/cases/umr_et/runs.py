@@ -6,27 +6,22 @@ import math
 
 import numpy as np
 
+from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.unicycle import tracking_errors
 
 __all__ = ["Slips", "tracking_table"]
 
 
-class Slips:
-    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max)."""
+class Slips(Sinusoid):
+    """The thesis's slips d1 = k(0.01 cos t + 0.01), d2 = k(0.02 sin t + 0.01), k = d_max/0.03 (max d_max).
 
-    q = 2
+    Chapter 7's printed slips (k = 1), scaled: sinusoids (cos t = sin(t + π/2)).
+    """
 
     def __init__(self, d_max: float):
-        self.k = d_max / 0.03
-
-    def __call__(self, t: float, x: tuple) -> tuple:
-        """(d1, d2) at time t."""
-        return (self.k * (0.01 * math.cos(t) + 0.01), self.k * (0.02 * math.sin(t) + 0.01))
-
-    def samples(self, t) -> np.ndarray:
-        """The slips at the times t (N,), shape (N, 2)."""
-        t = np.asarray(t, dtype=float)
-        return np.column_stack([self.k * (0.01 * np.cos(t) + 0.01), self.k * (0.02 * np.sin(t) + 0.01)])
+        self.k = k = d_max / 0.03
+        amplitude, bias = [0.01 * k, 0.02 * k], [0.01 * k, 0.01 * k]
+        super().__init__(amplitude, [1.0, 1.0], bias=bias, phase=[math.pi / 2, 0.0])
 
 
 def tracking_table(traj, reference) -> dict:

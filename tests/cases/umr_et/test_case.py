@@ -158,12 +158,44 @@ def test_wheel_held_variant_respects_h_min(case, params, chain):
 
 
 def test_falsify_hook_finds_no_violation(case, params, chain):
-    """Runs once the harness of branch ``cert`` is merged (skipped before)."""
-    falsify = pytest.importorskip("ccbook.studies.falsification")
+    from ccbook.studies.falsification import falsify
+
     p = dict(params, t_final=5.0)
-    out = falsify.falsify(case, runs=24, seed=2, params=p, design=chain["design"])
+    out = falsify(case, runs=24, seed=2, params=p, design=chain["design"])
     assert set(out["violations"]) >= {"level", "state", "input", "h_min"}
     assert sum(out["violations"].values()) == 0, out["violations"]
+
+
+def test_falsify_hook_is_the_error_plant_at_the_corners_under_the_switched_kernel(case, params, chain):
+    from ccbook.methods.sampled.trigger import SwitchedSampler
+    from ccbook.sim.plants.unicycle import TrackingErrorPlant
+    from ccbook.sim.unicycle import error_rates
+
+    d = chain["design"]
+    model = case.falsify_model(params, d)
+    sc = d.scalars
+    corners = {
+        (v, w) for v in (sc["v_d_min"], sc["v_d_max"]) for w in (-sc["omega_d_bar"], sc["omega_d_bar"])
+    }
+    assert set(model.thetas) == corners and all(isinstance(p, TrackingErrorPlant) for p in model.plants)
+    assert isinstance(model.law(params["dt"]), SwitchedSampler) and model.h_min == params["h_min"]
+    e0 = case.initial_error(params)
+    assert model.level(e0[None])[0] == pytest.approx(e0 @ d.matrices["R"] @ e0)
+    plant, tau, slip = model.plants[0], (0.01, -0.02), (0.004, -0.003)
+    v_d, om_d = model.thetas[0]
+    wheels = (v_d * np.cos(e0[0]) - tau[1], om_d - tau[0])  # (100), inside the wheel limits here
+    assert plant(0.0, tuple(e0), tau, slip) == pytest.approx(
+        tuple(error_rates(e0, wheels, slip, v_d=v_d, omega_d=om_d)), abs=1e-15
+    )
+
+
+def test_falsify_finds_the_input_violations_of_the_printed_forms(case):
+    from ccbook.studies.falsification import falsify
+
+    thesis = {"form": "thesis", "kappa2": 0.001, "gamma3": 200.0, "p_ratio": 1.2, "t_final": 5.0}
+    out = falsify(case, runs=24, seed=0, params=thesis)
+    assert not out["certified"] and "Lemma 9 input_bound" in out["failed_hypotheses"]
+    assert out["violations"]["input"] > 0 and out["engine"]["worst"]["input"]["excess"] > 1.0
 
 
 def test_threshold_surface_lies_in_the_threshold_set(chain):
