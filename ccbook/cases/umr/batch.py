@@ -25,8 +25,7 @@ import numpy as np
 
 from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel, ellipsoid_boundary
-from ccbook.loops.monitors import ellipsoid_input
-from ccbook.methods.ism.unit_vector import SIGNALS
+from ccbook.methods.ism.unit_vector import SIGNALS, rows
 from ccbook.sim.kernels import kernel
 from ccbook.sim.unicycle import CurveModel, pose_errors, pose_of_errors, reference_model, wheels
 
@@ -36,32 +35,39 @@ _E1, _U0, _UI = (SIGNALS.index(name) for name in ("e1", "u0_1", "uI_1"))
 
 
 @kernel
-def _errors_and_level(mon, t, x):
-    """The errors (97) of the pose x at t and their level eᵀRe; returns (e1, e2, e3, r1, r2, r3, level)."""
-    xd, yd, thd, vd, omd = reference_model(mon.ref, t)
-    e1, e2, e3 = pose_errors(x[0], x[1], x[2], xd, yd, thd)
-    R = mon.R
-    r1 = R[0, 0] * e1 + R[0, 1] * e2 + R[0, 2] * e3
-    r2 = R[1, 0] * e1 + R[1, 1] * e2 + R[1, 2] * e3
-    r3 = R[2, 0] * e1 + R[2, 1] * e2 + R[2, 2] * e3
-    return e1, e2, e3, r1, r2, r3, e1 * r1 + e2 * r2 + e3 * r3
+def _level(R, e1, e2, e3):
+    """Re and the level eᵀRe of the errors e; returns (r1, r2, r3, level)."""
+    R0, R1, R2 = R
+    r1 = R0[0] * e1 + R0[1] * e2 + R0[2] * e3
+    r2 = R1[0] * e1 + R1[1] * e2 + R1[2] * e3
+    r3 = R2[0] * e1 + R2[1] * e2 + R2[2] * e3
+    return r1, r2, r3, e1 * r1 + e2 * r2 + e3 * r3
 
 
 @kernel
 def tracking_checks(mon, t, x, sig, out):
-    """The level eᵀRe of the errors at t and the largest workspace face b x."""
-    out[0] = _errors_and_level(mon, t, x)[6]
-    top = -np.inf
-    for i in range(mon.b.shape[0]):
-        top = max(top, mon.b[i, 0] * x[0] + mon.b[i, 1] * x[1] + mon.b[i, 2] * x[2])
-    out[1] = top
+    """The level eᵀRe of the errors (97) of the pose x at t and the largest workspace face b x.
+
+    The faces are |x| ≤ x_wall, |y| ≤ y_wall: b x = ±x/x_wall, ±y/y_wall (``inv_x`` = 1/x_wall).
+    """
+    xd, yd, thd, _, _ = reference_model(mon.ref, t)
+    e1, e2, e3 = pose_errors(x[0], x[1], x[2], xd, yd, thd)
+    out[0] = _level(mon.R, e1, e2, e3)[3]
+    out[1] = max(abs(mon.inv_x * x[0]), abs(mon.inv_y * x[1]))
+
+
+@kernel
+def tracking_input(mon, u, sig):
+    """max(|v|/v_max, |ω|/ω_max) of the commanded wheel speeds."""
+    return max(0.0, abs(u[0]) / mon.v_max, abs(u[1]) / mon.omega_max)
 
 
 @kernel
 def tracking_greedy(mon, t, x, sig, g):
     """The signs of (d1, d2) that raise eᵀRe fastest (module notes)."""
-    e1, e2, e3, r1, r2, r3, _ = _errors_and_level(mon, t, x)
-    _, _, _, vd, omd = reference_model(mon.ref, t)
+    xd, yd, thd, vd, omd = reference_model(mon.ref, t)
+    e1, e2, e3 = pose_errors(x[0], x[1], x[2], xd, yd, thd)
+    r1, r2, r3, _ = _level(mon.R, e1, e2, e3)
     v, om = wheels(sig[_E1], sig[_U0] + sig[_UI], sig[_U0 + 1] + sig[_UI + 1], vd, omd)
     a = om * (-r1 + e3 * r2 - e2 * r3)
     c = -v * r2
@@ -70,14 +76,20 @@ def tracking_greedy(mon, t, x, sig, g):
 
 
 class TrackingMonitor(NamedTuple):
-    """ℰ(R) on the errors of the pose from the reference ``ref``, faces b (k, 3), u_max = (v_max, ω_max)."""
+    """ℰ(R) on the errors of the pose from the reference ``ref``, the walls, the wheel limits.
+
+    R is a tuple of its three rows (floats, like every number here: a NamedTuple without arrays
+    costs a compiled call nothing to pass), ``inv_x``, ``inv_y`` the reciprocals of the walls.
+    """
 
     ref: CurveModel
-    R: np.ndarray
-    b: np.ndarray
-    u_max: np.ndarray
+    R: tuple
+    inv_x: float
+    inv_y: float
+    v_max: float
+    omega_max: float
     checks = tracking_checks
-    input = ellipsoid_input  # max(|v|/v_max, |ω|/ω_max) of the commanded wheel speeds
+    input = tracking_input
     greedy = tracking_greedy
 
 
@@ -100,7 +112,7 @@ def umr_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         b=b,
         plants=(case.plant(params),),
         law=lambda step: case.controller(design, dict(params, dt=step)),
-        monitor=TrackingMonitor(ref.kernel, R, b, u_max),
+        monitor=TrackingMonitor(ref.kernel, rows(R), 1 / xw, 1 / yw, *u_max),
         w_bound=np.full(2, float(params["d_max"])),
         dt=params["dt"],
         t_final=params["t_final"],

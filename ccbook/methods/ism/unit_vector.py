@@ -28,7 +28,7 @@ from ccbook.sim.kernels import KernelLaw, kernel
 from ccbook.sim.unicycle import CurveModel, pose_errors, reference_model, wheels
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_vector
 
-__all__ = ["UnitVectorGain", "TrackingIsm", "TrackingLaw", "tracking_step", "MODES", "SIGNALS"]
+__all__ = ["UnitVectorGain", "TrackingIsm", "TrackingLaw", "tracking_step", "rows", "MODES", "SIGNALS"]
 
 #: the law's modes, in the order of their code ``TrackingLaw.mode``
 MODES = ("ism-continuous", "ism", "linear")
@@ -90,23 +90,23 @@ def unit_vector_tau(law, state, e1, e2, e3, sig):
     The integral ∫(G A0 e + u0) is accumulated by explicit Euler with the law's ``dt``, once per call;
     ``sig`` receives the signals :data:`SIGNALS`.
     """
-    K = law.K
-    a1 = K[0, 0] * e1 + K[0, 1] * e2 + K[0, 2] * e3
-    a2 = K[1, 0] * e1 + K[1, 1] * e2 + K[1, 2] * e3
+    K1, K2 = law.K
+    a1 = K1[0] * e1 + K1[1] * e2 + K1[2] * e3
+    a2 = K2[0] * e1 + K2[1] * e2 + K2[2] * e3
     sig[0], sig[1], sig[2] = e1, e2, e3
     if law.mode == 2:
         sig[3], sig[4], sig[5], sig[6], sig[7], sig[8] = 0.0, 0.0, a1, a2, 0.0, 0.0
         return a1, a2
     if state[0] == 0.0:
         state[0], state[1], state[2], state[3] = 1.0, e1, e2, e3
-    m1, m2 = law.u0max[0], law.u0max[1]
+    m1, m2 = law.u0max
     u1 = m1 if a1 > m1 else (-m1 if a1 < -m1 else a1)
     u2 = m2 if a2 > m2 else (-m2 if a2 < -m2 else a2)
     s1 = e1 - state[1] - state[4]
     s2 = e2 - state[2] - state[5]
-    GA = law.GA0
-    state[4] += law.dt * (GA[0, 0] * e1 + GA[0, 1] * e2 + GA[0, 2] * e3 + u1)
-    state[5] += law.dt * (GA[1, 0] * e1 + GA[1, 1] * e2 + GA[1, 2] * e3 + u2)
+    G1, G2 = law.GA0
+    state[4] += law.dt * (G1[0] * e1 + G1[1] * e2 + G1[2] * e3 + u1)
+    state[5] += law.dt * (G2[0] * e1 + G2[1] * e2 + G2[2] * e3 + u2)
     zeta = law.kappa + law.f_max + law.a_max * math.sqrt(e1 * e1 + e2 * e2 + e3 * e3)
     norm = math.sqrt(s1 * s1 + s2 * s2)
     if law.mode == 1:
@@ -131,14 +131,17 @@ def tracking_step(law, state, t, x, u, sig):
 class TrackingLaw(NamedTuple):
     """The numbers of :class:`TrackingIsm`.
 
-    The reference's :class:`~ccbook.sim.unicycle.CurveModel`, K and G A0 (2, 3), u0max (2,), κ, F_max
-    and A_max of (110), ε of (116), the step dt of the integral and the mode's index in :data:`MODES`.
+    The reference's :class:`~ccbook.sim.unicycle.CurveModel`, K and G A0 (two rows of three floats,
+    :func:`rows`), u0max (two floats), κ, F_max and A_max of (110), ε of (116), the step dt of the
+    integral and the mode's index in :data:`MODES`. Only floats: a NamedTuple that holds arrays makes
+    every compiled call that passes it count references to each of them, which here would cost more
+    than the law's arithmetic.
     """
 
     ref: CurveModel
-    K: np.ndarray
-    GA0: np.ndarray
-    u0max: np.ndarray
+    K: tuple
+    GA0: tuple
+    u0max: tuple
     kappa: float
     f_max: float
     a_max: float
@@ -147,6 +150,11 @@ class TrackingLaw(NamedTuple):
     mode: int
     reset = tracking_reset
     step = tracking_step
+
+
+def rows(M) -> tuple:
+    """A small matrix as a tuple of rows of floats (numbers in a kernel's NamedTuple, no arrays)."""
+    return tuple(tuple(float(v) for v in row) for row in M)
 
 
 class TrackingIsm(KernelLaw):
@@ -191,9 +199,9 @@ class TrackingIsm(KernelLaw):
         self.dt, self.eps = as_positive("dt", dt), as_positive("eps", eps)
         self.kernel = TrackingLaw(
             reference.kernel,
-            np.array(K, dtype=float),
-            np.array(A0[:2], dtype=float),  # G A0 with G = Bᵀ
-            np.array(lim, dtype=float),
+            rows(K),
+            rows(A0[:2]),  # G A0 with G = Bᵀ
+            (float(lim[0]), float(lim[1])),
             float(gain.kappa),
             float(gain.f_max),
             float(gain.a_max),
