@@ -7,12 +7,15 @@ states, ``p`` inputs, ``q`` disturbances; :mod:`ccbook.sim.engine`) whose number
 needs), :mod:`~ccbook.sim.plants.pendulum` (chapter 3), :mod:`~ccbook.sim.plants.bilinear` (the
 examples of sections 4.4 and 5.4), :mod:`~ccbook.sim.plants.omr` (the omnidirectional robot of chapter 6,
 with its references and perturbation in :mod:`~ccbook.sim.plants.omr_signals`).
+examples of sections 4.4 and 5.4), :mod:`~ccbook.sim.plants.unicycle` (chapters 7 and 8: the pose (96)
+and the tracking errors (99)).
 """
 
 from ccbook.sim.plants.bilinear import BilinearPlant, EtExamplePlant, IpExamplePlant, et_example_lpv
 from ccbook.sim.plants.linear import LinearPlant, require_controllable
 from ccbook.sim.plants.omr import OmrModel, OmrPlant
 from ccbook.sim.plants.pendulum import Pendulum
+from ccbook.sim.plants.unicycle import TrackingErrorPlant, Unicycle
 
 __all__ = [
     "LinearPlant",
@@ -24,4 +27,6 @@ __all__ = [
     "EtExamplePlant",
     "et_example_lpv",
     "require_controllable",
+    "Unicycle",
+    "TrackingErrorPlant",
 ]
