@@ -142,13 +142,23 @@ def fires(trig, t, x, held):
     return type(trig).fires(trig, t, x, held)
 
 
-def _named(role: str, holder, attribute: str):
-    """The Python body of the function ``attribute`` that the class of ``holder`` (a numba type) names."""
+def _named(role: str, holder, attribute: str, names: tuple[str, ...]):
+    """The Python body of the function ``attribute`` that the class of ``holder`` (a numba type) names.
+
+    Its arguments must be called ``names`` (the protocol's): numba compiles the body in place of the
+    protocol's call and matches the two by name.
+    """
     cls = getattr(holder, "instance_class", None)
     fn = getattr(cls, attribute, None) if cls is not None else None
     if fn is None:
         raise numba.core.errors.TypingError(f"{holder} is not a {role}: its class has no {attribute!r}")
-    return python(fn)
+    body = python(fn)
+    found = tuple(inspect.signature(body).parameters)
+    if found != names:
+        raise numba.core.errors.TypingError(
+            f"the {role} kernel {body.__qualname__} takes {found}; the protocol's {attribute} takes {names}"
+        )
+    return body
 
 
 def _no_jump(law, state, t, x):
@@ -164,11 +174,13 @@ def dispatch(stub, role: str, attribute: str, default=None):
     ``default`` is the body to use when the class names none (``jump``: nothing restarts).
     """
 
+    names = tuple(inspect.signature(stub).parameters)
+
     def typer(*args):
         cls = getattr(args[0], "instance_class", None)
         if default is not None and getattr(cls, attribute, None) is None:
             return default
-        return _named(role, args[0], attribute)
+        return _named(role, args[0], attribute, names)
 
     typer.__signature__ = inspect.signature(stub)
     overload(stub)(typer)

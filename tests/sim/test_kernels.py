@@ -176,3 +176,18 @@ def test_the_stamp_covers_every_kernel_module():
     marked = [p for p in root.rglob("*.py") if kernels.MARKER in p.read_text()]
     names = {p.relative_to(root).as_posix() for p in marked}
     assert {"sim/plants/pendulum.py", "methods/ism/law.py", "sim/controllers.py"} <= names
+
+
+def _misnamed_rhs(plant, t, e, u, w, de):
+    de[0] = e[0]
+
+
+def test_a_kernel_with_other_argument_names_is_refused_by_name():
+    from typing import NamedTuple
+
+    class Misnamed(NamedTuple):
+        gain: float
+        rhs = numba.njit(_misnamed_rhs)
+
+    with pytest.raises(numba.core.errors.TypingError, match=r"protocol's rhs takes \('plant', 't', 'x'"):
+        _compiled_rhs(Misnamed(1.0), 0.0, np.zeros(1), np.zeros(1), np.zeros(1))

@@ -106,13 +106,13 @@ def error_rates_kernel(e1, e2, e3, v, om, d1, d2, v_d, omega_d):
 
 
 @kernel
-def tracking_error_rhs(plant, t, e, u, w, de):
-    """(99) at the errors e for the virtual input u = τ: the wheel command of (100), saturated."""
-    e1 = e[0]
+def tracking_error_rhs(plant, t, x, u, w, dx):
+    """(99) at the errors x = e for the virtual input u = τ: the wheel command of (100), saturated."""
+    e1 = x[0]
     wm, vm = plant.omega_max, plant.v_max
     om = min(max(plant.omega_d - u[0], -wm), wm)
     v = min(max(plant.v_d * np.cos(e1) - u[1], -vm), vm)
-    de[0], de[1], de[2] = error_rates_kernel(e1, e[1], e[2], v, om, w[0], w[1], plant.v_d, plant.omega_d)
+    dx[0], dx[1], dx[2] = error_rates_kernel(e1, x[1], x[2], v, om, w[0], w[1], plant.v_d, plant.omega_d)
 
 
 class TrackingErrorModel(NamedTuple):
