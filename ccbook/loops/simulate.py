@@ -1,4 +1,9 @@
-"""One closed-loop run: the one place that chooses the compiled loop or the plain Python engine."""
+"""One closed-loop run: the one place that chooses the compiled loop or the plain Python engine.
+
+A law with a part that cannot be compiled but does not depend on the run (chapter 4's MPC: the
+controller measures nothing) has ``prepare(t_final, dt)``: it is called before the compiled loop starts,
+to compute that part for the horizon; the loop then replays it as data.
+"""
 
 from __future__ import annotations
 
@@ -37,7 +42,8 @@ def simulate(
 
     The arguments, the result and the errors are those of :func:`ccbook.sim.engine.simulate`, which
     runs the loop in plain Python and is used when some object has no kernel (:func:`compiled_path`);
-    otherwise the compiled loop of :mod:`ccbook.loops.compiled` runs the same steps.
+    otherwise the compiled loop of :mod:`ccbook.loops.compiled` runs the same steps (after the law's
+    ``prepare(t_final, dt)``, if it has one: module notes).
 
     Examples
     --------
@@ -63,6 +69,9 @@ def simulate(
         check_steps(t_final, float(period), "h")
     w = Zero(plant.q) if disturbance is None else disturbance
     _check_sizes(plant, controller, w)
+    prepare = getattr(controller, "prepare", None)
+    if prepare is not None:
+        prepare(t_final, dt)
     steps = int(round(t_final / dt))
     sizes = (controller.p, w.q, len(controller.signal_names))
     count, diverged, X, U, W, S, sent = closed_loop(

@@ -2,26 +2,30 @@
 
 The certificate lives in predictor coordinates, so the state of a run carries both: X = (x, z, ẑ_R),
 
-- x ∈ Rⁿ, the true plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w, integrated by the
-  harness (Euler at dt, or the RK4 reference) from its own equations, never from the predictor;
-- z ∈ R²ⁿ, the interval (x̲, x̄) the controller reports: the continuous predictor (31) under the held
-  u_k, restarted at every sample t_k = kh from the sampled predictor's ẑ_k (the law's ``jump``);
+- x ∈ Rⁿ, the true plant ẋ₁ = −x₁ + (1 + c12 x₁)x₂ + w, ẋ₂ = (c21 x₁ − 1)x₂ + u + w (the case's plant
+  kernel), integrated by the harness (Euler at dt, or the RK4 reference) beside
+- z ∈ R²ⁿ, the interval (x̲, x̄) the controller reports: the continuous predictor (31) (its kernel,
+  :func:`ccbook.methods.interval.kernels.velocity`) under the held u_k, restarted at every sample
+  t_k = kh from the sampled predictor's ẑ_k by the law's ``jump``;
 - ẑ_R ∈ R²ⁿ, ẑ_k held over the period once the predictor has entered ℛ (zero before), so that the
-  harness's level xᵀRx is V(ẑ_k) = ẑ_kᵀX1⁻¹ẑ_k/ρ at the samples.
+  monitor's level ẑ_RᵀRẑ_R is V(ẑ_k) at the samples.
 
-The law (:class:`BatchIntervalLaw`) runs (35) from each run's ẑ_0 and never reads x or w, so the
-predictor sequence of a run is fixed by its ẑ_0: runs from the design's z0 (outside ℛ) share one
-sequence, that of the case's own switched controller (MPC until the hand-over, then (37)), stepped
-once and replayed; runs from ẑ_0 ∈ ℛ are stepped together under (37). A run whose predictor leaves ℛ
-(the ``level`` violation) stays under (37): the MPC is not vectorised.
+The plant is :class:`PredictedPlant`; the law is the case's switched controller itself
+(:mod:`ccbook.methods.interval.law`, ``restart`` 1). It runs (35) from each run's ẑ_0 and never reads x
+or w, so the predictor sequence of a run is fixed by its ẑ_0: for the runs from the design's z0 (outside
+ℛ) the inputs of the MPC phase are computed once, in Python, by the controller
+(:meth:`~ccbook.methods.interval.controller.IntervalPredictorController.prepare`), and every such run
+replays them, the switched law's own (37) taking over inside ℛ; runs from ẑ_0 ∈ ℛ run under (37). A run
+whose predictor leaves ℛ, where no MPC input was computed, stays under (37): the MPC is not vectorised.
 
-The theorem's conclusions, as the harness checks them:
+The theorem's conclusions, as the monitor (:class:`IntervalMonitor`) checks them:
 
 - ``enclosure`` (a further check): x̲ ≤ x ≤ x̄ at every step and sub-step and at every restart
   (x(t_k) ∈ [ẑ_k]); the value is 1 + max_i max(x̲_i − x_i, x_i − x̄_i)/x̄_bar,i;
 - ``state``: x in the box 𝒳 and the interval in 𝒳 (r_i z ≤ 1, at the samples and between them);
 - ``input``: |û| ≤ u_max for the commanded û of (37) before the controller's clip (Assumption 5;
-  the MPC's own u during the hand-over); plant and predictor receive the clipped input;
+  the MPC's own u during the hand-over): the law's signals ``u_hat``; plant and predictor receive
+  the clipped input;
 - ``level``: V(ẑ_k) ≤ 1 at every sample from the entry into ℛ on (invariance).
 
 The plant and the interval are integrated side by side by the harness: with Euler at dt the interval
@@ -39,123 +43,122 @@ the nearest face of its interval (w moves x only: the predictor does not depend 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.loops.model import BatchModel
+from ccbook.methods.interval.kernels import PredictorModel, level, velocity
+from ccbook.methods.interval.law import IN_R
 from ccbook.methods.interval.safe_set import interval_faces
-from ccbook.sim.batch import BatchModel, clip
+from ccbook.sim.kernels import KernelPlant, kernel, rhs
 
-__all__ = ["ip_model", "BatchIntervalLaw", "SharedSequence", "interval_boundary", "IN_R", "MAX_SAMPLES"]
+__all__ = [
+    "ip_model",
+    "PredictedPlant",
+    "PredictedModel",
+    "IntervalMonitor",
+    "interval_boundary",
+    "IN_R",
+    "MAX_SAMPLES",
+]
 
-#: ẑ counts as inside ℛ when V(ẑ) ≤ 1 + IN_R (the harness's level tolerance)
-IN_R = 1e-9
 #: most samples of a horizon (each may cost an MPC solve in the shared sequence)
 MAX_SAMPLES = 5000
 _ROUNDS = 64
 
 
-class SharedSequence:
-    """The predictor sequence of the case's switched controller from z0, stepped once, extended on demand.
-
-    ``z[k]``, the applied ``u[k]`` and the commanded ``command[k]`` ((37) before its clip at the
-    feedback samples, the MPC's u at the others) of sample k; x is never passed (the law measures
-    nothing), as in :func:`ccbook.methods.interval.handover.handover_checks`.
-    """
-
-    def __init__(self, law, feedback):
-        self.law, self.feedback = law, feedback
-        self.z, self.u, self.command = [], [], []
-        law.reset()
-
-    def at(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(ẑ_k, u_k, û_k) of sample k."""
-        zero = tuple(0.0 for _ in range(self.law.sampled.n))
-        while len(self.z) <= k:
-            self.law(len(self.z) * self.law.sampled.h, zero)
-            z, u = self.law.log["z"][-1], self.law.log["u"][-1]
-            fb = self.law.log["mode"][-1] == 1.0
-            self.z.append(z)
-            self.u.append(u)
-            self.command.append(self.feedback(z[None, :])[0] if fb else u)
-        return self.z[k], self.u[k], self.command[k]
+@kernel
+def predicted_rhs(plant, t, x, u, w, dx):
+    """(ẋ, ż, 0): the plant's own kernel on x, (31) on z under the same u; ẑ_R is held."""
+    inner, ip, n = plant.plant, plant.ip, plant.n
+    rhs(inner, t, x[:n], u, w, dx[:n])
+    velocity(ip, x[n : 3 * n], u, dx[n : 3 * n])
+    for i in range(3 * n, 5 * n):
+        dx[i] = 0.0
 
 
-class BatchIntervalLaw:
-    """The switched law (36) for many runs, from the ẑ_0 in each row of X (module notes).
+class PredictedModel(NamedTuple):
+    """The numbers of :class:`PredictedPlant`: the plant's kernel, (31)'s and the plant's n."""
+
+    plant: tuple
+    ip: PredictorModel
+    n: int
+    rhs = predicted_rhs
+
+
+class PredictedPlant(KernelPlant):
+    """A plant and its interval predictor (31) side by side: the state X = (x, z, ẑ_R) (module notes).
 
     Parameters
     ----------
-    sampled : SampledPredictor
-    design : Design
-        Gains K0, K1, K2, S1 and ℛ (``R`` = X1⁻¹/ρ).
-    shared : SharedSequence
-        The sequence from the design's z0 (the only ẑ_0 outside ℛ the hand-over certifies).
-    step : float
-        The harness's step; h must be a multiple of it.
+    plant : KernelPlant
+        The true plant (n states, p inputs, q disturbances).
+    predictor : IntervalPredictor
+        (31) for that plant (2n states, the same p inputs).
     """
 
-    updated = None
+    def __init__(self, plant: KernelPlant, predictor):
+        self.n, self.p, self.q = 5 * plant.n, plant.p, plant.q
+        self.kernel = PredictedModel(plant.kernel, predictor.kernel, plant.n)
 
-    def __init__(self, sampled, design: Design, shared: SharedSequence, step: float):
-        self.sampled, self.shared, self.n = sampled, shared, sampled.n
-        m = design.matrices
-        self.Kt = [np.asarray(m[k], float).T for k in ("K0", "K1", "K2", "S1")]
-        self.R, self.z0 = m["R"], np.asarray(shared.law.z0, float)
-        self.h, self.tol = sampled.h, 1e-9 * sampled.h
-        count = sampled.h / step
-        if abs(count - round(count)) > 1e-9 * count:
-            raise InvalidInput("dt", step, f"must divide h = {sampled.h:g}")
 
-    def feedback(self, Z) -> np.ndarray:
-        """û of (37) for every row of Z (runs, 2n), before the clip: (runs, p) (four fixed-point steps)."""
-        K0, K1, K2, S1 = self.Kt
-        base = Z @ K0 + np.maximum(Z, 0.0) @ K1 + np.maximum(-Z, 0.0) @ K2
-        U = base + self.sampled.delta_k @ S1
-        for _ in range(4):
-            U = base + self.sampled.d(Z, U) @ S1
-        return U
+@kernel
+def interval_checks(mon, t, x, sig, out):
+    """Level ẑ_RᵀRẑ_R, max_i b_i X (x and the interval in 𝒳) and the enclosure (module notes)."""
+    R, b, x_bar = mon.R, mon.b, mon.x_bar
+    n = x_bar.shape[0]
+    out[0] = level(R, x[3 * n :])
+    top = -np.inf
+    for i in range(b.shape[0]):
+        acc = 0.0
+        for j in range(b.shape[1]):
+            acc += b[i, j] * x[j]
+        top = max(top, acc)
+    out[1] = top
+    worst = -np.inf
+    for i in range(n):
+        worst = max(worst, (x[n + i] - x[i]) / x_bar[i], (x[i] - x[2 * n + i]) / x_bar[i])
+    out[2] = 1.0 + worst
 
-    def level(self, Z) -> np.ndarray:
-        """V(ẑ)/ρ per row."""
-        return np.einsum("ij,ij->i", Z @ self.R, Z)
 
-    def reset(self, X0) -> None:
-        """Take ẑ_0 from X0; rows outside ℛ must start at the design's z0 (they replay its sequence)."""
-        n = self.n
-        self.Z = np.array(X0[:, n : 3 * n], dtype=float)
-        outside = self.level(self.Z) > 1.0 + IN_R
-        if outside.any() and not np.allclose(self.Z[outside], self.z0, rtol=0.0, atol=1e-12):
-            raise InvalidInput("X0", self.Z[outside][0], f"ẑ_0 outside ℛ must be the design's z0 = {self.z0}")
-        self.rows, self.entered = np.flatnonzero(outside), ~outside
-        self.U = np.zeros((X0.shape[0], self.sampled.ip.p))
-        self.k, self.next_t = 0, 0.0
+@kernel
+def interval_input(mon, u, sig):
+    """max_j |û_j| / u_max,j for the commanded û (the law's signals ``u_hat``, after interval and mode)."""
+    u_max = mon.u_max
+    first = 2 * mon.x_bar.shape[0] + 1
+    top = 0.0
+    for j in range(u_max.shape[0]):
+        top = max(top, abs(sig[first + j]) / u_max[j])
+    return top
 
-    def jump(self, t: float, X):
-        """At a sample: ẑ_k by (35), the interval restarted there, ẑ_R updated; None between samples."""
-        if t < self.next_t - self.tol:
-            return None
-        n, k = self.n, self.k
-        if k:
-            self.Z = self.sampled.step(self.Z, clip(self.U, self.sampled.u_max))
-        command = self.feedback(self.Z)
-        if self.rows.size:
-            z, _, u = self.shared.at(k)
-            self.Z[self.rows] = z
-            command[self.rows] = u
-        self.entered |= self.level(self.Z) <= 1.0 + IN_R
-        self.U = command
-        self.k, self.next_t = k + 1, (k + 1) * self.h
-        out = X.copy()
-        out[:, n : 3 * n] = self.Z
-        out[:, 3 * n :] = np.where(self.entered[:, None], self.Z, 0.0)
-        return out
 
-    def __call__(self, t, X) -> np.ndarray:
-        """The held û_k, shape (runs, p)."""
-        return self.U
+@kernel
+def interval_greedy(mon, t, x, sig, g):
+    """+1 (w pushes x up) where x is nearer the upper face of its interval than the lower, else −1."""
+    x_bar = mon.x_bar
+    n = x_bar.shape[0]
+    up, down = np.inf, np.inf
+    for i in range(n):
+        up = min(up, (x[2 * n + i] - x[i]) / x_bar[i])
+        down = min(down, (x[i] - x[n + i]) / x_bar[i])
+    sign = 1.0 if up < down else -1.0
+    for j in range(g.shape[0]):
+        g[j] = sign
+
+
+class IntervalMonitor(NamedTuple):
+    """ℛ's R (2n, 2n), the faces b (k, 5n) of x and of the interval, x̄ (n,) and u_max (p,)."""
+
+    R: np.ndarray
+    b: np.ndarray
+    x_bar: np.ndarray
+    u_max: np.ndarray
+    checks = interval_checks
+    input = interval_input
+    greedy = interval_greedy
 
 
 def interval_boundary(R, rng: np.random.Generator, count: int) -> np.ndarray:
@@ -181,69 +184,22 @@ def _plant_points(Z, rng) -> np.ndarray:
     return np.where(free, inner, x)
 
 
-def _rate_matrix(plant, ip, size, mid):
-    """M, c: the (x, z) rates are [x, z, z⁺, σ(u), W] M + c but for the products x₁x₂ (M: (3n + p + q, size)).
-
-    The plant's columns come from the plant's own A0, B, D (:class:`ccbook.sim.plants.BilinearPlant`),
-    the predictor's from (31), with 𝒜1 z⁺ + 𝒜2 z⁻ = −𝒜2 z + (𝒜1 + 𝒜2) z⁺; w = mid + W.
-    """
-    n, m, p = ip.n, 2 * ip.n, ip.p
-    M = np.zeros((n + 2 * m + p + plant.q, size))
-    M[:n, :n] = plant.A0.T
-    M[n : n + m, n : n + m] = (ip.calA0 - ip.calA2).T
-    M[n + m : n + 2 * m, n : n + m] = (ip.calA1 + ip.calA2).T
-    M[n + 2 * m : n + 2 * m + p, :n], M[n + 2 * m : n + 2 * m + p, n : n + m] = plant.B.T, ip.calB.T
-    M[n + 2 * m + p :, :n] = plant.D.T
-    c = np.zeros(size)
-    c[n : n + m] = ip.delta
-    c[:n] = mid * plant.D.sum(axis=1)
-    return M, c
-
-
 def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of :mod:`ccbook.studies.falsification` for ``ip-example`` (module notes)."""
     sampled = case.sampled(params)
     if params["t_final"] / sampled.h > MAX_SAMPLES:
         raise InvalidInput("t_final", params["t_final"], f"must be at most {MAX_SAMPLES} periods h")
-    ip, n = sampled.ip, sampled.n
-    u_max, x_bar = np.asarray(sampled.u_max, float), np.asarray(params["x_bar"], float)
-    mid, half = 0.5 * (params["w_lo"] + params["w_hi"]), 0.5 * (params["w_hi"] - params["w_lo"])
-    R = design.matrices["R"]
-    shared = SharedSequence(case.controller(design, params, "switched"), None)
-    probe = BatchIntervalLaw(sampled, design, shared, params["dt"])
-    shared.feedback = probe.feedback
-    size = 5 * n
+    n = sampled.n
+    law = case.controller(design, params, "switched")
+    law.prepare(params["t_final"], params["dt"])  # the MPC phase from z0, replayed by the runs from z0
+    R = np.ascontiguousarray(design.matrices["R"], dtype=float)
     box = case.polytope(params).b
-    b = np.zeros((box.shape[0] * 2, size))
+    b = np.zeros((box.shape[0] * 2, 5 * n))
     b[: box.shape[0], :n] = box
     b[box.shape[0] :, n : 3 * n] = interval_faces(case.polytope(params))
-    Rx = np.zeros((size, size))
-    Rx[3 * n :, 3 * n :] = R
-
-    plant = case.plant(params)
-    M, c = _rate_matrix(plant, ip, size, mid)
-    products = np.array([plant.c12, plant.c21])
-    lo_u, hi_u = -u_max, u_max
-
-    def rhs(X, U, W, theta):
-        """(x, z) rates in one product (:func:`_rate_matrix`), then the plant's c12 x₁x₂ and c21 x₁x₂."""
-        Z = X[:, n : 3 * n]
-        F = np.concatenate(
-            (X[:, : 3 * n], np.maximum(Z, 0.0), np.minimum(np.maximum(U, lo_u), hi_u), W), axis=1
-        )
-        out = F @ M
-        out += c
-        out[:, :n] += (X[:, 0] * X[:, 1])[:, None] * products
-        return out
-
-    def enclosure(X):
-        x, lo, hi = X[:, :n], X[:, n : 2 * n], X[:, 2 * n : 3 * n]
-        return 1.0 + np.max(np.maximum(lo - x, x - hi) / x_bar, axis=1)
-
-    def greedy(X):
-        x, lo, hi = X[:, :n], X[:, n : 2 * n], X[:, 2 * n : 3 * n]
-        up = np.min((hi - x) / x_bar, axis=1) < np.min((x - lo) / x_bar, axis=1)
-        return np.where(up, 1.0, -1.0)[:, None]
+    monitor = IntervalMonitor(
+        R, b, np.asarray(params["x_bar"], dtype=float), np.asarray(sampled.u_max, dtype=float)
+    )
 
     def starts(rng, count):
         Z = interval_boundary(R, rng, count)
@@ -254,17 +210,15 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
     return BatchModel(
         name=case.name,
         x0=np.concatenate([np.asarray(params["x0"], float), z0, held]),
-        R=Rx,
         starts=starts,
         b=b,
-        u_max=u_max,
-        D=np.vstack([plant.D, np.zeros((4 * n, plant.q))]),
-        w_max=half,
-        rhs=rhs,
-        controller=lambda runs, step: BatchIntervalLaw(sampled, design, shared, step),
+        plants=(PredictedPlant(case.plant(params), sampled.ip),),
+        law=law.restarting,
+        monitor=monitor,
+        w_bound=np.array([0.5 * (params["w_hi"] - params["w_lo"])]),
+        w_offset=np.array([0.5 * (params["w_lo"] + params["w_hi"])]),
         dt=params["dt"],
         t_final=params["t_final"],
-        checks={"enclosure": enclosure},
-        greedy=greedy,
+        checks=("enclosure",),
         setting=dict(params),
     )

@@ -15,6 +15,10 @@ which the polytopic description holds. Sampling with a held u gives the exact id
 g(z) = 𝒜1 z⁺ + 𝒜2 z⁻, B̄ = 𝒢ℬ, δ_k = 𝒢δ, and the implementable predictor (35) replaces the unknown
 φ_k by a bound: ẑ_{k+1} = Ā0 ẑ_k + B̄ u_k + d_k + 𝒢 g(ẑ_k), d_k = δ_k + φ̄_k.
 
+The classes below build the matrices and give (31) and (35) in matrix form, vectorised, for the MPC
+and the certificates; the closed loops step the kernels of :mod:`ccbook.methods.interval.kernels`
+over the same matrices (each class's ``kernel``).
+
 Notes
 -----
 **The discretisation bound (workbook form).** Write v(τ) = z(t_k + τ) − z_k, c_k = ż(t_k) =
@@ -46,9 +50,9 @@ from itertools import product
 import numpy as np
 from scipy.linalg import expm
 
-from ccbook.core.affine import compile_affine
 from ccbook.core.intervals import neg, pos, require_metzler
 from ccbook.errors import InvalidInput
+from ccbook.methods.interval.kernels import PredictorModel, SampledModel
 from ccbook.validation import as_bound, as_matrix, as_positive, as_square, as_vector
 
 __all__ = ["IntervalPredictor", "SampledPredictor", "sign_patterns"]
@@ -82,6 +86,8 @@ class IntervalPredictor:
         δ = 𝒟 (w̲; w̄).
     lipschitz : ndarray, shape (2n, 2n)
         ℒ = |𝒜1| + |𝒜2|, the entrywise Lipschitz matrix of g.
+    kernel : PredictorModel
+        The matrices for the kernels of :mod:`ccbook.methods.interval.kernels` ((31) in the closed loops).
     """
 
     def __init__(self, A0, vertices, B, *, D, w_lo, w_hi):
@@ -110,6 +116,9 @@ class IntervalPredictor:
         self.calD = np.block([[Dp, -Dn], [-Dn, Dp]])
         self.delta = self.calD @ np.concatenate([self.w_lo, self.w_hi])
         self.lipschitz = np.abs(self.calA1) + np.abs(self.calA2)
+        self.kernel = PredictorModel(
+            *(np.ascontiguousarray(a) for a in (self.calA0, self.calA1, self.calA2, self.calB, self.delta))
+        )
 
     def g(self, z) -> np.ndarray:
         """g(z) = 𝒜1 z⁺ + 𝒜2 z⁻ for z of shape (..., 2n)."""
@@ -132,16 +141,6 @@ class IntervalPredictor:
     def width_abscissa(self) -> float:
         """The largest real part of the eigenvalues of :meth:`width_matrix`."""
         return float(np.max(np.linalg.eigvals(self.width_matrix()).real))
-
-    def float_rhs(self):
-        """(31) compiled for the engine: ``rhs(z, u) -> ż`` on tuples of floats."""
-        m = 2 * self.n
-        cols = [f"z[{i}]" for i in range(m)]
-        cols += [f"(z[{i}] if z[{i}] > 0.0 else 0.0)" for i in range(m)]
-        cols += [f"(-z[{i}] if z[{i}] < 0.0 else 0.0)" for i in range(m)]
-        cols += [f"u[{j}]" for j in range(self.p)] + ["1.0"]
-        M = np.hstack([self.calA0, self.calA1, self.calA2, self.calB, self.delta[:, None]])
-        return compile_affine(M, cols, "z, u")
 
     def sample(self, h: float, u_max, dt: float | None = None) -> SampledPredictor:
         """The sampled predictor (35) for period h, inputs |u| ≤ u_max (and the engine's step dt)."""
@@ -184,6 +183,8 @@ class SampledPredictor:
         δ_k = 𝒢 δ (constant w bounds).
     Phi : ndarray, shape (2n, 2n)
         Φ*: |φ_k| ≤ Φ* |c_k| entrywise.
+    kernel : SampledModel
+        The matrices for the kernels of :mod:`ccbook.methods.interval.kernels` ((35) in the closed loops).
     """
 
     def __init__(self, predictor: IntervalPredictor, h: float, u_max, *, dt: float | None = None):
@@ -216,6 +217,10 @@ class SampledPredictor:
             Phi = np.maximum(Phi, Phi_E + np.abs(G_E - self.G))
         self.Phi = Phi
         self._sign = np.concatenate([-np.ones(predictor.n), np.ones(predictor.n)])
+        self.kernel = SampledModel(
+            predictor.kernel,
+            *(np.ascontiguousarray(a) for a in (self.Abar, self.Bbar, self.G, self.delta_k, self.Phi)),
+        )
 
     @property
     def n(self) -> int:

@@ -10,6 +10,7 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cli import main
 from ccbook.errors import InvalidInput
+from ccbook.loops import simulate
 from ccbook.methods.interval.certificate import invariance_checks
 from ccbook.methods.interval.safe_set import interval_faces
 from ccbook.sim.disturbances import Constant
@@ -45,6 +46,15 @@ def test_no_violation_of_the_certified_design(case, setting):
     assert -0.05 < worst["state"]["excess"] <= 0.0
 
 
+@pytest.mark.parametrize("h", [0.1, 0.3, 0.5])
+def test_no_violation_of_the_certified_design_at_the_thesis_periods(case, h):
+    params = {"h": h, "t_final": 1.5}
+    report = falsify(case, runs=15, seed=1, params=params)
+    assert report["certified"], report["failed_hypotheses"]
+    assert KINDS <= set(report["violations"]) and sum(report["violations"].values()) == 0
+    assert report["engine"]["worst"]["level"]["excess"] == pytest.approx(0.0, abs=1e-12)
+
+
 def test_starts_on_the_boundary_of_the_safe_set_in_both_coordinates(setting):
     params, design, model = setting
     sc = draw(model, 7, np.arange(30))
@@ -61,53 +71,63 @@ def test_starts_on_the_boundary_of_the_safe_set_in_both_coordinates(setting):
     assert np.all(start[3 * n :] == 0.0)  # z0 ∉ ℛ: no invariance to check before the hand-over
 
 
-def test_bounded_and_bad_starts_refused(case, setting):
+def test_bounded_horizon_and_step(case, setting):
     _, design, model = setting
-    law = model.controller(2, 1e-3)
-    X = np.tile(model.x0, (2, 1))
-    X[1, 2:6] = [4.0, 4.0, 6.0, 6.0]  # outside ℛ and not the design's z0: no certified hand-over from it
-    with pytest.raises(InvalidInput, match="z0"):
-        law.reset(X)
     with pytest.raises(InvalidInput, match="t_final"):
         case.falsify_model(case.parse({"t_final": 2000.0}), design)
+    with pytest.raises(InvalidInput, match="dt"):
+        model.law(0.3e-3)  # h = 0.2 is no multiple of it
 
 
 def test_rates_are_the_plant_and_the_predictor(case, setting):
     params, _, model = setting
     rng = np.random.default_rng(0)
     X, U, W = rng.normal(size=(20, 10)) * 4, rng.normal(size=(20, 1)) * 5, rng.uniform(-1, 1, (20, 1))
-    out = model.rhs(X, U, W * model.w_max, np.zeros((20, 0)))
     plant, ip = case.plant(params), case.predictor(params)
-    uc = np.clip(U, -params["u_max"], params["u_max"])
-    w = 0.5 * (params["w_lo"] + params["w_hi"]) + W * model.w_max
-    for row in range(20):
-        assert out[row, :2] == pytest.approx(plant(0.0, tuple(X[row, :2]), tuple(uc[row]), tuple(w[row])))
-    assert np.allclose(out[:, 2:6], ip.velocity(X[:, 2:6], uc)) and np.all(out[:, 6:] == 0.0)
-    assert model.w_max == pytest.approx(0.5 * (params["w_hi"] - params["w_lo"]))
+    (pair,) = model.plants
+    for x, u, w in zip(X, U, W):
+        rates = np.array(pair(0.0, tuple(x), tuple(u), tuple(w)))
+        assert tuple(rates[:2]) == plant(0.0, tuple(x[:2]), tuple(u), tuple(w))
+        np.testing.assert_allclose(rates[2:6], ip.velocity(x[2:6], u), rtol=1e-13, atol=1e-13)
+        assert np.all(rates[6:] == 0.0)
+    assert model.w_bound == pytest.approx([0.5 * (params["w_hi"] - params["w_lo"])])
+    assert model.w_offset == pytest.approx([0.5 * (params["w_hi"] + params["w_lo"])])
 
 
-def test_vectorised_loop_matches_the_case_engine(case, setting):
+def test_batch_law_on_the_carried_interval_is_the_case_run(case, setting):
     params, design, model = setting
     sc = draw(model, 0, np.arange(15))
     out = integrate(model, sc)
-    dt, steps = params["dt"], int(round(params["t_final"] / params["dt"]))
     for row in (0, 3):  # from (x0, z0) under w = w̄ and w = w̲: the MPC phase, the hand-over, (37)
         assert START_KINDS[sc.start[row]] == "x0" and DIST_KINDS[sc.dist[row]].startswith("constant")
         value = params["w_hi"] if sc.sign0[row, 0] > 0 else params["w_lo"]
         law = case.controller(design, params, "switched")
         traj = case.run(design, params, controller=law, disturbance=Constant([value]))
-        lo = np.column_stack([traj.signals["x_lo1"], traj.signals["x_lo2"]])
-        hi = np.column_stack([traj.signals["x_hi1"], traj.signals["x_hi2"]])
-        law, X = model.controller(1, dt), sc.X0[row : row + 1].copy()
-        law.reset(X)
-        W = np.array([[value - 0.5 * (params["w_lo"] + params["w_hi"])]])
-        for k in range(steps):
-            new = law.jump(k * dt, X)
-            X = X if new is None else new
-            assert np.allclose(X[0, :2], traj.x[k], rtol=0, atol=1e-11)
-            assert np.allclose(X[0, 2:6], np.r_[lo[k], hi[k]], rtol=0, atol=1e-11)
-            X = X + dt * model.rhs(X, law(k * dt, X), W, None)
-        assert out.input[row] == pytest.approx(np.abs(traj.u).max() / params["u_max"], rel=1e-12)
+        log = law.log
+        # the harness's plant and law, through the single-run loop (it calls the jump)
+        carried = simulate(
+            model.plants[0],
+            model.law(params["dt"]),
+            sc.X0[row],
+            t_final=params["t_final"],
+            dt=params["dt"],
+            disturbance=Constant([value]),
+        )
+        np.testing.assert_array_equal(carried.x[:, :2], traj.x)  # the same plant steps under the same inputs
+        np.testing.assert_array_equal(carried.u, traj.u)
+        interval = np.column_stack([traj.signals[k] for k in ("x_lo1", "x_lo2", "x_hi1", "x_hi2")])
+        # between samples (at a sample the state is recorded before the restart, the signal after it),
+        # integrated with the step dt (the case's law with t_k − t_{k−1}): equal to rounding
+        between = np.ones(traj.t.size, bool)
+        between[np.rint(traj.updates / params["dt"]).astype(int)] = False
+        between[-1] = False
+        np.testing.assert_allclose(carried.x[between, 2:6], interval[between], rtol=0, atol=1e-11)
+        steps = np.rint(np.array(log["t"]) / params["dt"]).astype(int)  # the samples; ℛ entered at the 5th
+        assert log["mode"][:5] == [0.0, 0.0, 0.0, 0.0, 1.0] and np.all(carried.x[: steps[4] + 1, 6:] == 0.0)
+        for k in range(4, len(steps)):  # then ẑ_R = ẑ_k over every period
+            np.testing.assert_array_equal(carried.x[steps[k] + 1, 6:], log["z"][k])
+        commanded = np.abs(traj.signals["u_hat1"]).max() / params["u_max"]
+        assert out.input[row] == pytest.approx(commanded, rel=1e-12)
         assert out.extra["enclosure"][row] <= 1.0
 
 
@@ -116,9 +136,8 @@ def test_a_disturbance_beyond_its_bounds_breaks_the_enclosure(setting):
     sc = draw(model, 0, np.arange(30))
     honest = integrate(model, sc)
     assert np.all(honest.extra["enclosure"] <= 1.0 + 1e-9)
-    inflated = replace(
-        model, w_max=5.0 * model.w_max
-    )  # w in [−0.95, 1.05], the predictor assumes [−0.15, 0.25]
+    # w in [−0.95, 1.05], the predictor assumes [−0.15, 0.25]
+    inflated = replace(model, w_bound=5.0 * model.w_bound)
     out = integrate(inflated, draw(inflated, 0, np.arange(30)))
     escaped = out.extra["enclosure"] > 1.0 + 1e-9
     assert escaped.sum() >= 3 and out.extra["enclosure"].max() > 1.01
