@@ -191,7 +191,8 @@ def ip_model(case, params: Mapping[str, Any], design: Design) -> BatchModel:
         raise InvalidInput("t_final", params["t_final"], f"must be at most {MAX_SAMPLES} periods h")
     n = sampled.n
     law = case.controller(design, params, "switched")
-    law.prepare(params["t_final"], params["dt"])  # the MPC phase from z0, replayed by the runs from z0
+    # the MPC's inputs from z0, replayed by the runs from z0 (one period more: the refined runs' steps)
+    law.prepare(params["t_final"] + sampled.h, params["dt"])
     R = np.ascontiguousarray(design.matrices["R"], dtype=float)
     box = case.polytope(params).b
     b = np.zeros((box.shape[0] * 2, 5 * n))

@@ -11,8 +11,9 @@ and holds it over the period:
 The MPC is a cvxpy problem, so it is not in the kernel: its inputs are data, ``held[k]`` for sample k
 (NaN where none was computed). They depend on nothing but ẑ_0 and the design (the predictor sequence
 does not see the plant), so the controller object (:mod:`ccbook.methods.interval.controller`) computes
-them in Python before a run, or as a run in plain Python reaches them. A run that started elsewhere
-than the ``z0`` the inputs were computed from (a falsification run from the boundary of ℛ) has no MPC
+them in Python before a run, or as a run in plain Python reaches them; a run that meets an MPC sample
+with no input sends NaN (and diverges) rather than something else. A run that started elsewhere than
+the ``z0`` the inputs were computed from (a falsification run from the boundary of ℛ) has no MPC
 inputs: it takes (37) where the MPC would be due (the MPC is not vectorised).
 
 Two ways to carry the interval:
@@ -34,9 +35,10 @@ scratch row (2n each), the applied and the commanded input (p each).
 
 Notes
 -----
-The functions called at every step take the law's fields into local names first and pass the sample
-its fields one by one: numba passes a NamedTuple holding many arrays to a call at a cost per array
-(reference counts), and the law holds eighteen.
+The functions called at every step take the law's fields into local names first (a NamedTuple's field
+read outside a function's first block costs numba a reference count per array of the tuple, at every
+call: the law holds eighteen), and the harness's step (:func:`restart_step`) holds no call to the
+sample at all; a function that calls the sample still pays about 8 ns per array passed, at every call.
 """
 
 from __future__ import annotations
@@ -126,9 +128,9 @@ def _wants_mpc(mode, value):
 
 @kernel
 def _planned(state, held):
-    """Whether the MPC input of the coming sample is in ``held`` (and the run follows z0)."""
+    """Whether the MPC input of the coming sample is in ``held``."""
     k = int(state[_K])
-    return state[_FOLLOWS] == 1.0 and k < held.shape[0] and held[k, 0] == held[k, 0]
+    return k < held.shape[0] and held[k, 0] == held[k, 0]
 
 
 @kernel
@@ -160,12 +162,14 @@ def _sample(sampled, gains, R, u_max, held, h, mode, state, t):
     z = state[nxt : nxt + m]
     gap = _gap(state, z, state[zc : zc + m])
     value = level(R, z)
-    mpc = _wants_mpc(mode, value) and _planned(state, held)
+    wanted = _wants_mpc(mode, value)
+    mpc = wanted and state[_FOLLOWS] == 1.0
     k = int(state[_K])
     if mpc:
+        missing = not _planned(state, held)  # no input computed for this MPC sample: none is sent
         for j in range(p):
-            state[uh + j] = held[k, j]
-            state[ua + j] = held[k, j]
+            state[uh + j] = np.nan if missing else held[k, j]
+            state[ua + j] = state[uh + j]
     else:
         feedback_input(gains, sampled, z, state[uh : uh + p])
         for j in range(p):

@@ -5,6 +5,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.loops import simulate
+from ccbook.loops.compiled import closed_loop
 from ccbook.sim import engine
 
 
@@ -61,3 +62,14 @@ def test_the_mpc_inputs_are_kept_across_runs(case, setup, monkeypatch):
     assert calls == [] and law.log["mode"][:5] == [0.0, 0.0, 0.0, 0.0, 1.0]
     longer = dict(params, t_final=2.0)  # beyond the inputs computed: the new samples are inside ℛ
     assert len(case.run(design, longer, controller=law).t) == 2001 and calls == []
+
+
+def test_an_mpc_sample_without_its_input_sends_nothing(case, setup):
+    params, _, design = setup
+    law = case.controller(design, params, "switched")  # not prepared: no MPC input computed
+    plant, w = case.plant(params).kernel, case.disturbance(params).kernel
+    x0, sizes = np.array(params["x0"], float), (1, 1, len(law.signal_names))
+    count, diverged, _, U, *_ = closed_loop(
+        plant, law.kernel, w, x0, 300, params["dt"], rk4=False, sizes=sizes, state_size=law.state_size
+    )
+    assert diverged and count < 300 and np.isnan(U[0, 0])
