@@ -4,22 +4,22 @@ Speed is a lesson of the workbook (a slider must answer at once) but it is measu
 demand, and never asserted in tests: absolute times on shared machines drift. Ratios measured in
 the same run (rebuild ÷ re-solve, re-solve ÷ the solver's own time) are the robust figures.
 
-The solver's own time of a re-solve is the sum of ``problem.solver_stats.solve_time`` over every cvxpy
-solve the re-solve makes (a case's design may solve several problems); :func:`solver_clock` collects it
-while a measurement runs and leaves cvxpy as it was afterwards.
+The solver's own time of a re-solve is the sum of the solver's own ``solve_time`` over every solve the
+re-solve makes (a case's design may solve several problems); :func:`ccbook.lmi.clock.solver_clock`
+collects it while a measurement runs and leaves cvxpy as it was afterwards.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from contextlib import contextmanager
 from statistics import median
 
 import numpy as np
 
 import ccbook.limits as limits
 from ccbook.cases import get_case
+from ccbook.lmi.clock import solver_clock
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
@@ -30,31 +30,6 @@ __all__ = ["bench_case", "bench_engine", "check_runs", "solver_clock", "TARGETS"
 
 #: Targets the issues set (milliseconds), reported beside the measurements.
 TARGETS = {"engine": {"simulate_ms": 10.0}}
-
-
-@contextmanager
-def solver_clock():
-    """Collect the solver's own time (seconds) of every cvxpy solve inside the ``with`` block.
-
-    Yields a list to which each solve appends ``problem.solver_stats.solve_time``.
-    """
-    import cvxpy as cp
-
-    times: list[float] = []
-    original = cp.Problem.solve
-
-    def timed(problem, *args, **kwargs):
-        try:
-            return original(problem, *args, **kwargs)
-        finally:
-            stats = problem.solver_stats
-            times.append(float(stats.solve_time or 0.0) if stats is not None else 0.0)
-
-    cp.Problem.solve = timed
-    try:
-        yield times
-    finally:
-        cp.Problem.solve = original
 
 
 def _resolve_times(case, settings, runs: int) -> tuple[list[float], list[float]]:

@@ -19,7 +19,8 @@ __all__ = ["block", "he", "diag", "diagonal", "logdet"]
 
 
 def _is_cvx(x: Any) -> bool:
-    return isinstance(x, cp.Expression)
+    # numpy first: the re-check after every solve calls this on arrays, and cp.Expression is an ABC
+    return not isinstance(x, (np.ndarray, float, int)) and isinstance(x, cp.Expression)
 
 
 def he(M):
@@ -81,4 +82,26 @@ def block(rows: Sequence[Sequence[Any]]):
             grid[i][j] = entry
     if any(_is_cvx(e) for row in grid for e in row):
         return cp.bmat(grid)
-    return np.block([[np.asarray(e, dtype=float) for e in row] for row in grid])
+    return _assemble([[np.asarray(e, dtype=float) for e in row] for row in grid])
+
+
+def _assemble(grid: list[list[np.ndarray]]) -> np.ndarray:
+    """``np.block(grid)``: the same matrix, copied block by block when the blocks fit.
+
+    The re-check of every solve assembles its LMIs here, and ``np.block`` spends most of its time on
+    checking a nesting it must handle in general. A grid whose blocks are not matrices that fit their
+    row and column goes to ``np.block`` itself, which also reports a misfit.
+    """
+    heights = [row[0].shape[0] if row[0].ndim == 2 else -1 for row in grid]
+    widths = [entry.shape[1] if entry.ndim == 2 else -1 for entry in grid[0]]
+    if any(entry.shape != (h, w) for row, h in zip(grid, heights) for entry, w in zip(row, widths)):
+        return np.block(grid)
+    out = np.empty((sum(heights), sum(widths)))
+    top = 0
+    for row, h in zip(grid, heights):
+        left = 0
+        for entry, w in zip(row, widths):
+            out[top : top + h, left : left + w] = entry
+            left += w
+        top += h
+    return out

@@ -2,9 +2,10 @@
 
 An LMI is written once, as a function ``build(v)`` of a mapping ``v`` from names to values. At
 compile time ``v`` holds cvxpy Variables and Parameters and ``build`` returns a cvxpy expression;
-after the solve the same function is called with plain numpy arrays, so the re-check evaluates
-exactly the matrix the solver saw, with numpy alone. :func:`block`, :func:`he` and :func:`diag`
-(:mod:`ccbook.lmi.blocks`, re-exported here) work on both kinds of value.
+after the solve the same function is called with plain numpy arrays, so the re-check
+(:func:`ccbook.lmi.inequality.recheck`) evaluates exactly the matrix the solver saw, with numpy
+alone. :func:`block`, :func:`he` and :func:`diag` (:mod:`ccbook.lmi.blocks`, re-exported here) work
+on both kinds of value.
 
 Margins
 -------
@@ -12,21 +13,32 @@ A strict inequality F ≺ 0 is imposed as F ⪯ −margin·I (default margin 1e-
 re-check only if λ_max(F) ≤ −margin/2 at the returned point. A non-strict one F ⪯ 0 is imposed as
 F ⪯ −tighten·I (default 1e-7), so that rounding in the solver cannot push the returned point
 outside, and accepted only if λ_max(F) ≤ 0. Every re-check reports λ_max per named LMI.
+
+Re-solves
+---------
+The first Clarabel solve of a program goes through ``cvxpy.Problem.solve``, which compiles it; the
+later ones take the compiled path of :mod:`ccbook.lmi.compiled`: the same numbers, without the work
+cvxpy redoes per solve (for a small LMI several times Clarabel's own time). Other solvers, and a
+solve given a keyword of ``Problem.solve`` itself (``verbose``, ``warm_start``, ...), always go
+through cvxpy. Either way the solver's own time reaches :func:`ccbook.lmi.clock.solver_clock`.
 """
 
 from __future__ import annotations
 
+import threading
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
+from ccbook.lmi import clock
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
+from ccbook.lmi.compiled import PROBLEM_KEYWORDS, ClarabelPath
+from ccbook.lmi.inequality import DEFAULT_MARGIN, Lmi, recheck
 from ccbook.lmi.record import Design, Margin, Solution
 from ccbook.lmi.solvers import SCALE_HINT, check_solver, set_parameter, solver_options
 
@@ -44,75 +56,7 @@ __all__ = [
     "Margin",
 ]
 
-DEFAULT_MARGIN = 1e-6
 DEFAULT_TIGHTEN = 1e-7
-_SYMMETRY_RTOL = 1e-9
-
-
-@dataclass(frozen=True)
-class Lmi:
-    """A named matrix inequality F(v) ≺ 0 (or ⪯ 0, or elementwise ≤ 0).
-
-    Parameters
-    ----------
-    name : str
-        Name used in re-checks and error messages, e.g. ``"(23a)"`` or ``"decrease"``.
-    build : callable
-        ``build(v) -> F``; ``v`` maps names to cvxpy objects or numpy arrays.
-    strict : bool
-        F ≺ 0 (imposed with a margin) instead of F ⪯ 0.
-    elementwise : bool
-        F is a vector of scalar inequalities F_i ≤ 0 instead of a symmetric matrix.
-    positive : bool
-        The thesis writes the inequality as F ≻ 0 (or ⪰ 0); it is stored as −F ≺ 0.
-    """
-
-    name: str
-    build: Callable[[Mapping[str, Any]], Any]
-    strict: bool = True
-    elementwise: bool = False
-    positive: bool = False
-
-    def normalized(self, values: Mapping[str, Any]):
-        """The matrix G with the constraint read as G ≺ 0 (or ⪯ 0)."""
-        F = self.build(values)
-        return -F if self.positive else F
-
-
-def recheck(
-    lmis: Sequence[Lmi],
-    values: Mapping[str, Any],
-    margin: float = DEFAULT_MARGIN,
-) -> dict[str, Margin]:
-    """Evaluate each LMI at ``values`` with numpy and report its largest eigenvalue.
-
-    Parameters
-    ----------
-    lmis : sequence of Lmi
-    values : mapping
-        Numpy values of every variable and parameter the builders use.
-    margin : float
-        The margin strict LMIs were imposed with; they pass when λ_max ≤ −margin/2.
-
-    Returns
-    -------
-    dict
-        name → :class:`Margin` (λ_max of the normalized matrix, the bound it must meet, pass/fail).
-    """
-    out = {}
-    for lmi in lmis:
-        G = np.asarray(lmi.normalized(values), dtype=float)
-        if lmi.elementwise:
-            top = float(np.max(G))
-        else:
-            G = np.atleast_2d(G)
-            scale = 1.0 + float(np.max(np.abs(G)))
-            if G.shape[0] != G.shape[1] or np.max(np.abs(G - G.T)) > _SYMMETRY_RTOL * scale:
-                raise CcbookError(f"LMI {lmi.name!r} is not symmetric: an assembly error")
-            top = float(np.linalg.eigvalsh(0.5 * (G + G.T))[-1])
-        bound = -0.5 * margin if lmi.strict else 0.0
-        out[lmi.name] = Margin(lmi.name, top, bound, top <= bound, lmi.strict)
-    return out
 
 
 class LmiProgram:
@@ -198,6 +142,9 @@ class LmiProgram:
         self.problem = cp.Problem(goal, constraints)
         if self.parameters and not self.problem.is_dpp():
             raise CcbookError(f"{name}: the LMI program is not DPP; it would be rebuilt per solve")
+        self._lock = threading.Lock()  # the cvxpy objects' values: a solve, a deferred objective
+        self._clarabel_solves = 0
+        self._compiled: ClarabelPath | bool | None = None  # None: not tried yet, False: not possible
 
     def solve(
         self,
@@ -235,13 +182,13 @@ class LmiProgram:
         solver = check_solver(solver)
         for key, par in self.parameters.items():
             set_parameter(self.name, key, par, values[key], params)
+        opts = solver_options(solver, {**self.options.get(solver, {}), **options})
         start = time.perf_counter()
         try:
             with warnings.catch_warnings():
                 # an inaccurate solve is reported below as InfeasibleDesign, not as a warning
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-                opts = solver_options(solver, {**self.options.get(solver, {}), **options})
-                self.problem.solve(solver=solver, **opts)
+                status, point, objective = self._run(solver, opts)
         except ValueError as exc:
             # cvxpy's own data check ("Problem data contains NaN or Inf"): the setting is ill-scaled
             raise InvalidInput(
@@ -260,12 +207,10 @@ class LmiProgram:
                 status="solver_error",
             ) from None
         elapsed = time.perf_counter() - start
-        status = self.problem.status
         if status != cp.OPTIMAL:
             raise InfeasibleDesign(
                 self.name, f"solver {solver} returned status {status!r}", params, hint=hint, status=status
             )
-        point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
         margins = recheck(self.lmis, point, self.margin)
         failed = [m for m in margins.values() if not m.passed]
@@ -279,7 +224,44 @@ class LmiProgram:
                 hint=hint or "try solver='CLARABEL' or a larger margin",
                 status="recheck_failed",
             )
-        return Solution(point, float(self.problem.value), status, solver, elapsed, margins)
+        return Solution(point, objective, status, solver, elapsed, margins)
+
+    def _run(self, solver: str, opts: Mapping[str, Any]) -> tuple[str, dict | None, Any]:
+        """One solve at the Parameters' values: ``(status, variable values, objective or its deferral)``.
+
+        A re-solve with Clarabel takes the compiled path (:mod:`ccbook.lmi.compiled`), the first solve
+        and any other solver ``Problem.solve``: both give the same numbers.
+        """
+        path = self._path(solver, opts)
+        if path is not None:
+            status, point, own = path.solve(opts)
+            clock.record(own)
+            if status != cp.OPTIMAL:
+                return status, None, None
+            return status, point, lambda: self._objective_at(point)  # the objective has no Parameter
+        with self._lock:
+            self.problem.solve(solver=solver, **opts)
+            status = self.problem.status
+            self._clarabel_solves += solver == cp.CLARABEL  # then cvxpy holds the compiled program
+            if status != cp.OPTIMAL:
+                return status, None, None
+            point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
+            return status, point, float(self.problem.value)
+
+    def _path(self, solver: str, opts: Mapping[str, Any]) -> ClarabelPath | None:
+        """The compiled Clarabel path, made at the second Clarabel solve (a program solved once has none)."""
+        if solver != cp.CLARABEL or not PROBLEM_KEYWORDS.isdisjoint(opts) or not self._clarabel_solves:
+            return None
+        if self._compiled is None:
+            self._compiled = ClarabelPath.compile(self.problem, self.variables, opts) or False
+        return self._compiled or None
+
+    def _objective_at(self, point: Mapping[str, np.ndarray]) -> float:
+        """Cvxpy's value of the objective with the variables at ``point`` (what ``Problem.solve`` reports)."""
+        with self._lock:
+            for name, var in self.variables.items():
+                var.save_value(point[name])
+            return float(self.problem.objective.value)
 
 
 def _as_numpy(value: Any) -> np.ndarray:

@@ -9,7 +9,7 @@ constraints, ...). ``Design.certified`` is true only when every one of them pass
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -187,14 +187,25 @@ def _number(value):
 
 @dataclass(frozen=True)
 class Solution:
-    """What :meth:`LmiProgram.solve` returns: numpy values, status and re-check."""
+    """What :meth:`LmiProgram.solve` returns: numpy values, status and re-check.
+
+    The objective's value at the point is ``objective``; a re-solve hands it over deferred (a function
+    cvxpy evaluates on the first read, :mod:`ccbook.lmi.compiled`), since few callers read it.
+    """
 
     values: Mapping[str, np.ndarray]
-    objective: float
+    _objective: float | Callable[[], float]
     status: str
     solver: str
     solve_time: float
     margins: Mapping[str, Margin] = field(default_factory=dict)
+
+    @property
+    def objective(self) -> float:
+        """The objective's value at ``values`` (cvxpy's ``Problem.value`` of the solve)."""
+        if callable(self._objective):
+            object.__setattr__(self, "_objective", float(self._objective()))
+        return self._objective
 
     def to_design(self, name, form, matrices, *, scalars=None, checks=None, params=None) -> Design:
         """The :class:`Design` of this solution: its solver facts and re-check, with the given content."""

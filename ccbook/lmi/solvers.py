@@ -95,12 +95,38 @@ def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, 
             f"must be finite and at most {DATA_LIMIT:g} in absolute value",
             hint=SCALE_HINT,
         )
+    if _admissible(par, value):
+        par.save_value(value)
+        return
     try:
         par.value = value
     except ValueError as exc:
         raise InvalidInput(
             f"{program} data {key}", value, str(exc).splitlines()[0], hint=SCALE_HINT
         ) from None
+
+
+#: the attributes of a Parameter under which :func:`_admissible` can decide cvxpy's check
+_SIGN_FREE, _NONNEGATIVE = frozenset(), (frozenset({"nonneg"}), frozenset({"pos"}))
+
+
+def _admissible(par, value: Any) -> bool:
+    """Cvxpy's check of ``value`` for ``par`` passes and keeps ``value`` itself.
+
+    That is so for a float64 array of the Parameter's shape (a float for a scalar one) when the
+    Parameter has no attribute, or only ``nonneg`` or ``pos`` and the value is ≥ 0 (cvxpy then finds
+    the value equal to its projection). Anything else is left to cvxpy's own check, which costs more
+    than most of a small solve.
+    """
+    if type(value) is np.ndarray:
+        if value.dtype != np.float64 or value.shape != par.shape:
+            return False
+    elif type(value) not in (float, np.float64) or par.shape != ():
+        return False
+    attributes = frozenset(k for k, v in par.attributes.items() if v is True)
+    if attributes == _SIGN_FREE:
+        return True
+    return attributes in _NONNEGATIVE and bool(np.all(value >= 0))
 
 
 def solver_options(solver: str, options: Mapping[str, Any] | None = None) -> dict:

@@ -194,28 +194,39 @@ def test_feasible_means_lmis_rechecked_and_certified_means_every_hypothesis():
 
 
 def test_solver_defaults_are_passed_and_the_caller_overrides_them(monkeypatch):
+    import clarabel
+    from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL
+
+    from ccbook.lmi.compiled import ClarabelPath
     from ccbook.lmi.solvers import SOLVER_DEFAULTS, solver_options
 
     program = _lyapunov_program()
     seen = []
-    original = program.problem.solve
+    real = CLARABEL.parse_solver_opts
 
-    def spy(*args, **kwargs):
-        seen.append(kwargs)
-        return original(*args, **kwargs)
+    def spy(verbose, opts, settings=None):  # Clarabel's settings of every solve, on both paths
+        out = real(verbose, opts, settings)
+        seen.append({"max_threads": out.max_threads, "max_iter": out.max_iter})
+        return out
 
-    monkeypatch.setattr(program.problem, "solve", spy)
-    first = program.solve({"a": 0.2})
-    second = program.solve({"a": 0.2}, max_threads=2, max_iter=80)
-    assert seen[0] == {"solver": "CLARABEL", **SOLVER_DEFAULTS["CLARABEL"]}
-    assert seen[0]["max_threads"] == 1
-    assert seen[1] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 80}
-    np.testing.assert_allclose(first.values["X"], second.values["X"], atol=1e-7)
+    monkeypatch.setattr(CLARABEL, "parse_solver_opts", staticmethod(spy))
+    default_iter = clarabel.DefaultSettings().max_iter
+
+    def settings(**options):  # the settings Clarabel solved with (the last made in the solve)
+        seen.clear()
+        solution = program.solve({"a": 0.2}, **options)
+        return seen[-1], solution
+
+    first, one = settings()  # through cvxpy.Problem.solve
+    second, two = settings(max_threads=2, max_iter=80)  # the compiled path
+    assert isinstance(program._compiled, ClarabelPath)
+    assert first == {"max_threads": SOLVER_DEFAULTS["CLARABEL"]["max_threads"], "max_iter": default_iter}
+    assert first["max_threads"] == 1
+    assert second == {"max_threads": 2, "max_iter": 80}
+    np.testing.assert_allclose(one.values["X"], two.values["X"], atol=1e-7)
     assert solver_options("SCS", {"eps": 1e-6}) == {"eps": 1e-6}  # no defaults for other solvers
     program.options = {"CLARABEL": {"max_iter": 77, "max_threads": 2}}  # the program's own options
-    program.solve({"a": 0.2})
-    program.solve({"a": 0.2}, max_iter=90)
-    assert seen[2] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 77}
-    assert seen[3] == {"solver": "CLARABEL", "max_threads": 2, "max_iter": 90}
+    assert settings()[0] == {"max_threads": 2, "max_iter": 77}
+    assert settings(max_iter=90)[0] == {"max_threads": 2, "max_iter": 90}
     with pytest.raises(TypeError):
         SOLVER_DEFAULTS["CLARABEL"]["max_threads"] = 4  # read-only: no global to mutate
