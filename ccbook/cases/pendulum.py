@@ -146,9 +146,10 @@ class PendulumCase(PendulumViews, Case):
 
         ``uncertain=False`` leaves out the δ_p part (the bound the gain ρ is built with).
         """
-        p = self.plant(params)
+        p = self.compiled(("plant constants",), PendulumPlant)  # J and c: the slider-free constants
         x1 = params["x_bar"][0]
-        return p.J * (p.c + (abs(p.delta_p) if uncertain else 0.0)) * (x1 - math.sin(x1))
+        delta_p = abs(float(params["delta_p"])) if uncertain else 0.0
+        return p.J * (p.c + delta_p) * (x1 - math.sin(x1))
 
     def delta_bar(self, params: Mapping[str, Any]) -> float:
         """The design bound δ̄ = |δ_p| of the parametric uncertainty."""

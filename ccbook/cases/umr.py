@@ -144,8 +144,9 @@ class UmrCase(UmrViews, Case):
     start = "pose0"
 
     def reference(self, params: Mapping[str, Any]):
-        """The reference curve (98) at the chosen speed ω0."""
-        return self.reference_class(params["omega0"])
+        """The reference curve (98) at the chosen speed ω0 (one object per ω0: it keeps its bounds)."""
+        omega0 = params["omega0"]
+        return self.compiled(("reference", omega0), lambda: self.reference_class(omega0))
 
     def walls(self, params: Mapping[str, Any]) -> tuple:
         """(x_bounds, y_bounds) of the workspace."""

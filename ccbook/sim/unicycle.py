@@ -52,6 +52,7 @@ __all__ = [
 
 B = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
 _TWO_PI = 2.0 * math.pi
+_BOUNDS_KEPT = 8  # horizons whose bounds a reference keeps (Reference.bounds)
 
 
 def wrap_angle(a):
@@ -152,20 +153,27 @@ class Reference:
         """Ranges over one period (speeds) and over [0, t_final] (positions), on a grid.
 
         Returns ``v_min``, ``v_max`` (v̲_d, v̄_d of (98)), ``omega_max`` (ω̄_d), ``x``, ``y``
-        (min, max pairs). A fine grid of a smooth curve: the error is O(period²/points²).
+        (min, max pairs). A fine grid of a smooth curve: the error is O(period²/points²). The result
+        is kept on the instance for the last few horizons (a reference does not change).
         """
         if not 10 <= int(points) <= 10**6:
             raise InvalidInput("points", points, "must be between 10 and 1e6")
-        s = self.sample(np.linspace(0.0, self.period, int(points)), heading=False)
         t_end = self.period if t_final is None else as_positive("t_final", t_final)
-        p = self.sample(np.linspace(0.0, t_end, int(points)), heading=False)
-        return {
-            "v_min": float(s["v"].min()),
-            "v_max": float(s["v"].max()),
-            "omega_max": float(np.abs(s["omega"]).max()),
-            "x": (float(p["x"].min()), float(p["x"].max())),
-            "y": (float(p["y"].min()), float(p["y"].max())),
-        }
+        kept = self.__dict__.setdefault("_bounds", {})  # a umr design asks twice per slider move, ~3 ms each
+        key = (t_end, int(points))
+        if key not in kept:
+            if len(kept) >= _BOUNDS_KEPT:
+                kept.pop(next(iter(kept)))
+            s = self.sample(np.linspace(0.0, self.period, int(points)), heading=False)
+            p = self.sample(np.linspace(0.0, t_end, int(points)), heading=False)
+            kept[key] = {
+                "v_min": float(s["v"].min()),
+                "v_max": float(s["v"].max()),
+                "omega_max": float(np.abs(s["omega"]).max()),
+                "x": (float(p["x"].min()), float(p["x"].max())),
+                "y": (float(p["y"].min()), float(p["y"].max())),
+            }
+        return dict(kept[key])
 
 
 class Lemniscate(Reference):
