@@ -39,6 +39,8 @@ import numpy as np
 import scipy.sparse as sp
 from cvxpy.problems.problem import SolverStats
 
+from ccbook.lmi import clock
+
 __all__ = ["ClarabelPath", "PROBLEM_KEYWORDS"]
 
 #: keywords of ``Problem.solve`` (or of cvxpy's unpacking) rather than Clarabel settings: a solve given
@@ -199,11 +201,12 @@ class ClarabelPath:
         b[self.rows_b] += flat[self.na :]
         return A, b
 
-    def solve(self, options: Mapping[str, Any]) -> tuple[str, dict[str, np.ndarray] | None, float]:
-        """Solve at the Parameters' current values: ``(status, values or None, Clarabel's own time)``.
+    def solve(self, options: Mapping[str, Any]) -> tuple[str, dict[str, np.ndarray] | None]:
+        """Solve at the Parameters' current values: ``(status, values of the variables or None)``.
 
         Raises what ``Problem.solve`` raises: ``ValueError`` for data that are not finite,
-        ``cvxpy.error.SolverError`` when Clarabel stops without a solution.
+        ``cvxpy.error.SolverError`` when Clarabel stops without a solution. Clarabel's own time goes to
+        :func:`ccbook.lmi.clock.record` and to ``problem.solver_stats``, as after ``Problem.solve``.
         """
         problem = self.problem
         for reduction in self.chain.reductions:
@@ -219,13 +222,14 @@ class ClarabelPath:
         }
         self._validate(data)
         result = self._clarabel(data, A, b, options)
+        clock.record(result.solve_time)
         solution = self.chain.solver.invert(_Primal.of(result), self.inverse[-1])
         problem._solver_stats = SolverStats.from_dict(solution.attr, self._solver_name)
         if solution.status != cp.OPTIMAL:
             problem.unpack_results(result, self.chain, self.inverse)  # cvxpy's statuses and errors
-            return problem.status, None, float(result.solve_time)
+            return problem.status, None
         x = np.asarray(result.x, dtype=float)
-        return cp.OPTIMAL, {name: m.read(x) for name, m in self.maps.items()}, float(result.solve_time)
+        return cp.OPTIMAL, {name: m.read(x) for name, m in self.maps.items()}
 
     def _clarabel(self, data, A, b, options):
         import clarabel

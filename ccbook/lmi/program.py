@@ -35,7 +35,6 @@ import cvxpy as cp
 import numpy as np
 
 from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
-from ccbook.lmi import clock
 from ccbook.lmi.blocks import block, diag, diagonal, he, logdet
 from ccbook.lmi.compiled import PROBLEM_KEYWORDS, ClarabelPath
 from ccbook.lmi.inequality import DEFAULT_MARGIN, Lmi, recheck
@@ -169,9 +168,11 @@ class LmiProgram:
         params, hint
             The setting and the advice an ``InfeasibleDesign`` should carry for the reader.
         **options
-            Passed to the solver (``cvxpy.Problem.solve``) on top of the solver's defaults
+            The solver's settings, on top of the solver's defaults
             :data:`ccbook.lmi.solvers.SOLVER_DEFAULTS` (e.g. Clarabel ``max_threads=1``) and the
-            program's ``options``; an option given here wins, e.g. ``max_threads=2``.
+            program's ``options``; an option given here wins, e.g. ``max_threads=2``. A keyword of
+            ``cvxpy.Problem.solve`` itself (``verbose``, ``warm_start``, ...) makes the solve go
+            through ``Problem.solve`` (see the module notes).
 
         Raises
         ------
@@ -234,15 +235,17 @@ class LmiProgram:
         """
         path = self._path(solver, opts)
         if path is not None:
-            status, point, own = path.solve(opts)
-            clock.record(own)
+            status, point = path.solve(opts)
             if status != cp.OPTIMAL:
                 return status, None, None
             return status, point, lambda: self._objective_at(point)  # the objective has no Parameter
         with self._lock:
-            self.problem.solve(solver=solver, **opts)
+            try:
+                self.problem.solve(solver=solver, **opts)
+            finally:
+                if solver == cp.CLARABEL:
+                    self._clarabel_solves += 1  # cvxpy now holds the compiled program
             status = self.problem.status
-            self._clarabel_solves += solver == cp.CLARABEL  # then cvxpy holds the compiled program
             if status != cp.OPTIMAL:
                 return status, None, None
             point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
