@@ -88,7 +88,7 @@ def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, 
     ``params`` (the reader's setting) is what the error shows; the Parameter's own name is internal.
     """
     arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)) or (arr.size and np.max(np.abs(arr)) > DATA_LIMIT):
+    if arr.size and not np.abs(arr).max() <= DATA_LIMIT:  # also NaN and ±inf
         raise InvalidInput(
             f"{program} data {key}",
             dict(params or {}) or value,
@@ -108,15 +108,17 @@ def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, 
 
 #: the attributes of a Parameter under which :func:`_admissible` can decide cvxpy's check
 _SIGN_FREE, _NONNEGATIVE = frozenset(), (frozenset({"nonneg"}), frozenset({"pos"}))
+_SYMMETRIC = frozenset({"symmetric"})
 
 
 def _admissible(par, value: Any) -> bool:
-    """Cvxpy's check of ``value`` for ``par`` passes and keeps ``value`` itself.
+    """Whether the check cvxpy makes of ``value`` for ``par`` passes and keeps ``value`` itself.
 
-    That is so for a float64 array of the Parameter's shape (a float for a scalar one) when the
-    Parameter has no attribute, or only ``nonneg`` or ``pos`` and the value is ≥ 0 (cvxpy then finds
-    the value equal to its projection). Anything else is left to cvxpy's own check, which costs more
-    than most of a small solve.
+    That is so for a float64 array of the Parameter's shape (a float for a scalar one) that equals
+    its projection on the Parameter's attributes: any value without attributes, a value ≥ 0 for
+    ``nonneg`` or ``pos``, a matrix equal to its transpose for ``symmetric`` (finite and at most
+    :data:`DATA_LIMIT`, so that (M + Mᵀ)/2 = M exactly). Anything else is left to cvxpy's own check,
+    which costs more than most of a small solve.
     """
     if type(value) is np.ndarray:
         if value.dtype != np.float64 or value.shape != par.shape:
@@ -126,6 +128,8 @@ def _admissible(par, value: Any) -> bool:
     attributes = frozenset(k for k, v in par.attributes.items() if v is True)
     if attributes == _SIGN_FREE:
         return True
+    if attributes == _SYMMETRIC:
+        return np.ndim(value) == 2 and bool(np.array_equal(value, value.T))
     return attributes in _NONNEGATIVE and bool(np.all(value >= 0))
 
 

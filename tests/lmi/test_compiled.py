@@ -260,3 +260,35 @@ def test_assembly_equals_numpy_block(rng):
     assert _assemble(grid).tobytes() == np.block(grid).tobytes()
     with pytest.raises(ValueError):
         _assemble([[a, b], [b, c]])  # a misfit is numpy's error
+
+
+def test_parameter_values_are_stored_as_cvxpy_stores_them():
+    from ccbook.lmi.solvers import set_parameter
+
+    near = np.array([[1.0, 2.0], [2.0 + 1e-12, 1.0]])  # cvxpy accepts it, unprojected
+    cases = [
+        ({}, np.ones((2, 2))),
+        ({"symmetric": True}, np.array([[1.0, -0.0], [0.0, 3.0]])),
+        ({"symmetric": True}, near),
+        ({"symmetric": True}, np.array([[1.0, 2.0], [0.0, 1.0]])),
+        ({"nonneg": True}, np.array([[0.0, 2.0], [1.0, 3.0]])),
+        ({"pos": True}, np.array([[1e-9, 2.0], [1.0, 3.0]])),
+        ({"nonneg": True}, np.array([[-1e-3, 2.0], [1.0, 3.0]])),
+        ({}, [[1.0, 2.0], [3.0, 4.0]]),
+    ]
+    for attributes, value in cases:
+        mine, theirs = cp.Parameter((2, 2), **attributes), cp.Parameter((2, 2), **attributes)
+        try:
+            theirs.value = value
+        except ValueError as exc:
+            with pytest.raises(InvalidInput, match=str(exc).split(".")[0]):
+                set_parameter("p", "k", mine, value)
+            continue
+        set_parameter("p", "k", mine, value)
+        assert type(mine.value) is type(theirs.value) and _same(
+            np.asarray(mine.value), np.asarray(theirs.value)
+        )
+    scalar, twin = cp.Parameter(pos=True), cp.Parameter(pos=True)
+    set_parameter("p", "k", scalar, np.float64(2.5))
+    twin.value = np.float64(2.5)
+    assert type(scalar.value) is type(twin.value) and scalar.value == twin.value
