@@ -88,19 +88,49 @@ def set_parameter(program: str, key: str, par, value: Any, params: Mapping[str, 
     ``params`` (the reader's setting) is what the error shows; the Parameter's own name is internal.
     """
     arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)) or (arr.size and np.max(np.abs(arr)) > DATA_LIMIT):
+    if arr.size and not np.abs(arr).max() <= DATA_LIMIT:  # also NaN and ±inf
         raise InvalidInput(
             f"{program} data {key}",
             dict(params or {}) or value,
             f"must be finite and at most {DATA_LIMIT:g} in absolute value",
             hint=SCALE_HINT,
         )
+    if _admissible(par, value):
+        par.save_value(value)
+        return
     try:
         par.value = value
     except ValueError as exc:
         raise InvalidInput(
             f"{program} data {key}", value, str(exc).splitlines()[0], hint=SCALE_HINT
         ) from None
+
+
+#: the attributes of a Parameter under which :func:`_admissible` can decide cvxpy's check
+_SIGN_FREE, _NONNEGATIVE = frozenset(), (frozenset({"nonneg"}), frozenset({"pos"}))
+_SYMMETRIC = frozenset({"symmetric"})
+
+
+def _admissible(par, value: Any) -> bool:
+    """Whether the check cvxpy makes of ``value`` for ``par`` passes and keeps ``value`` itself.
+
+    That is so for a float64 array of the Parameter's shape (a float for a scalar one) that equals
+    its projection on the Parameter's attributes: any value without attributes, a value ≥ 0 for
+    ``nonneg`` or ``pos``, a matrix equal to its transpose for ``symmetric`` (finite and at most
+    :data:`DATA_LIMIT`, so that (M + Mᵀ)/2 = M exactly). Anything else is left to cvxpy's own check,
+    which costs more than most of a small solve.
+    """
+    if type(value) is np.ndarray:
+        if value.dtype != np.float64 or value.shape != par.shape:
+            return False
+    elif type(value) not in (float, np.float64) or par.shape != ():
+        return False
+    attributes = frozenset(k for k, v in par.attributes.items() if v is True)
+    if attributes == _SIGN_FREE:
+        return True
+    if attributes == _SYMMETRIC:
+        return np.ndim(value) == 2 and bool(np.array_equal(value, value.T))
+    return attributes in _NONNEGATIVE and bool(np.all(value >= 0))
 
 
 def solver_options(solver: str, options: Mapping[str, Any] | None = None) -> dict:

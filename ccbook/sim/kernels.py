@@ -173,7 +173,6 @@ def dispatch(stub, role: str, attribute: str, default=None):
     arguments must carry the names of ``stub``'s (the protocol's): numba checks that they do.
     ``default`` is the body to use when the class names none (``jump``: nothing restarts).
     """
-
     names = tuple(inspect.signature(stub).parameters)
 
     def typer(*args):
