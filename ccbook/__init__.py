@@ -91,7 +91,7 @@ _PUBLIC = {
     "ccbook.studies.sweeps": ("sweep", "SweepResult"),
     "ccbook.studies.feasibility": ("certified_at", "design_at", "feasibility_grid", "largest", "smallest"),
     "ccbook.cases.custom": ("from_matrices",),
-    "ccbook.sim.batch": ("BatchModel",),
+    "ccbook.loops.model": ("BatchModel",),
 }
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
 _WHERE["plotting"] = "ccbook.views.plotting"

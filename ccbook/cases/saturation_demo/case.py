@@ -24,7 +24,7 @@ from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.saturation import SaturationDesign
-from ccbook.sim.batch import ellipsoid_boundary
+from ccbook.loops.model import ellipsoid_boundary
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant

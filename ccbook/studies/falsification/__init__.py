@@ -8,7 +8,7 @@ case's engine (explicit Euler at its dt) and a share of them with an RK4 referen
 the violations by kind (:mod:`ccbook.studies.falsification.harness` states each tolerance), a case's further
 checks among them (``ip-example``: the enclosure x̲ ≤ x ≤ x̄ of its interval predictor,
 :mod:`ccbook.cases.ip_example.batch`). A case takes part by implementing
-``Case.falsify_model(params, design)``, which returns a :class:`ccbook.sim.batch.BatchModel` (see the
+``Case.falsify_model(params, design)``, which returns a :class:`ccbook.loops.model.BatchModel` (see the
 :class:`ccbook.cases.base.Case` docstring).
 
 This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.

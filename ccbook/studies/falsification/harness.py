@@ -200,7 +200,7 @@ def falsify(
     form = case.check_form(form if form is not None else p.get("form"))
     design = design if design is not None else case.design(p, form=form)
     model = case.falsify_model(p, design)
-    sc = draw(model, int(seed), indices).by_kind()
+    sc = draw(model, int(seed), indices)
     indices = sc.index
     every = 0 if reference_share == 0 else max(1, int(round(1.0 / reference_share)))
     parts = {}

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ccbook.sim.batch import BatchModel
+from ccbook.loops.model import BatchModel
 
-__all__ = ["Scenarios", "Disturbance", "draw", "extreme_points", "START_KINDS", "DIST_KINDS"]
+__all__ = ["Scenarios", "draw", "extreme_points", "START_KINDS", "DIST_KINDS"]
 
 START_KINDS = ("x0", "boundary", "extreme")
 DIST_KINDS = ("constant+", "constant-", "bang-bang", "greedy", "sinusoid")
@@ -67,10 +67,6 @@ class Scenarios:
     def take(self, rows) -> Scenarios:
         """The sub-table of ``rows``."""
         return Scenarios(self.seed, *(getattr(self, k)[rows] for k in _FIELDS))
-
-    def by_kind(self) -> Scenarios:
-        """The same runs sorted by disturbance kind (stable), so that each kind is a slice."""
-        return self.take(np.argsort(self.dist, kind="stable"))
 
 
 _FIELDS = ("index", "start", "dist", "X0", "sign0", "switch", "omega", "phase", "theta", "plant")
@@ -125,58 +121,3 @@ def draw(model: BatchModel, seed: int, indices) -> Scenarios:
     sign0[dist == DIST_KINDS.index("constant+")] = 1.0
     sign0[dist == DIST_KINDS.index("constant-")] = -1.0
     return Scenarios(seed, indices, start, dist, X0, sign0, switch, omega, phase, theta, plant)
-
-
-def _span(mask: np.ndarray):
-    """The rows of ``mask`` as a slice when they are contiguous (cheaper to index), else an index array."""
-    rows = np.flatnonzero(mask)
-    if rows.size and rows[-1] - rows[0] + 1 == rows.size:
-        return slice(int(rows[0]), int(rows[-1]) + 1)
-    return rows
-
-
-class Disturbance:
-    """w(t, x) for every run of a scenario table, stepped forward in time (bang-bang keeps a pointer).
-
-    Rows sorted by disturbance kind (``Scenarios.by_kind``) make every kind a slice of the arrays.
-    """
-
-    def __init__(self, model: BatchModel, sc: Scenarios):
-        self.w_max, self.q = float(model.w_max), model.D.shape[1]
-        self.RD = model.R @ model.D
-        self.greedy = model.greedy
-        runs = sc.index.size
-        greedy = sc.dist == DIST_KINDS.index("greedy")
-        sine = sc.dist == DIST_KINDS.index("sinusoid")
-        self.bang = sc.dist == DIST_KINDS.index("bang-bang")
-        self.gs, self.ss = _span(greedy), _span(sine)
-        self.any_greedy, self.any_sine = bool(greedy.any()), bool(sine.any())
-        self.sign = sc.sign0.copy()
-        self.switch = sc.switch
-        self.omega, self.phase = sc.omega[self.ss], sc.phase[self.ss]
-        self.ptr = np.zeros((runs, self.q), dtype=int)
-        self.next = sc.switch[:, :, 0].copy() if self.q else np.zeros((runs, 0))
-        self.next[~self.bang] = np.inf
-        self.bang_any = bool(self.bang.any()) and self.q > 0
-        self.soonest = float(np.min(self.next)) if self.bang_any else np.inf
-
-    def __call__(self, t: float, X: np.ndarray) -> np.ndarray:
-        """W of shape (runs, q)."""
-        if not self.q:
-            return np.zeros((X.shape[0], 0))
-        if self.bang_any and t >= self.soonest:
-            r, j = np.nonzero(t >= self.next)
-            self.sign[r, j] *= -1.0
-            self.ptr[r, j] += 1
-            done = self.ptr[r, j] >= self.switch.shape[2]
-            nxt = self.switch[r, j, np.minimum(self.ptr[r, j], self.switch.shape[2] - 1)]
-            self.next[r, j] = np.where(done, np.inf, nxt)
-            self.soonest = float(np.min(self.next))
-        W = self.w_max * self.sign
-        if self.any_greedy:
-            g = np.sign(X[self.gs] @ self.RD) if self.greedy is None else self.greedy(X[self.gs])
-            g[g == 0.0] = 1.0
-            W[self.gs] = self.w_max * g
-        if self.any_sine:
-            W[self.ss] = self.w_max * np.sin(self.omega * t + self.phase)
-        return W

@@ -200,7 +200,6 @@ def test_falsify_finds_the_input_violations_of_the_printed_forms(case):
 
 
 def test_threshold_surface_lies_in_the_threshold_set(chain):
-    pytest.importorskip("ccbook.sim.batch")
     from ccbook.cases.umr_et.batch import threshold_surface
     from ccbook.methods.sampled.trigger import threshold_level
 
