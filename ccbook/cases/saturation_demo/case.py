@@ -23,8 +23,8 @@ from ccbook.cases.saturation_demo.batch import saturation_model
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
-from ccbook.methods.saturation import SaturationDesign
 from ccbook.loops.model import ellipsoid_boundary
+from ccbook.methods.saturation import SaturationDesign
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant
