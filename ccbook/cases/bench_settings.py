@@ -38,15 +38,21 @@ class BenchSettings:
     extra: Callable[..., dict[str, float]] | None = None
 
 
-_UMR = BenchSettings(({}, {"kappa": 0.06}), {"cycle_ms": 200.0})
+_UMR = BenchSettings(({}, {"kappa": 0.06}), {"cycle_ms": 80.0, "resolve_over_solver": 2.0})
 
 BENCH: dict[str, BenchSettings] = {
     "saturation-demo": BenchSettings(
-        ({"u_max": 1.0}, {"u_max": 1.2}), {"cycle_ms": 100.0, "resolve_over_solver": 1.5}
+        ({"u_max": 1.0}, {"u_max": 1.2}), {"cycle_ms": 40.0, "resolve_over_solver": 2.0}
     ),
     "pendulum": BenchSettings(
         ({"u_max": 6.0, "w_bar": 4.0}, {"u_max": 6.5, "w_bar": 3.5}),
-        {"resolve_ms": 10.0, "rebuild_over_resolve": 5.0, "cycle_ms": 50.0, "resolve_over_solver": 1.5},
+        {
+            "resolve_ms": 10.0,
+            "rebuild_over_resolve": 5.0,
+            "simulate_ms": 2.0,
+            "cycle_ms": 40.0,
+            "resolve_over_solver": 2.0,
+        },
     ),
     "ip-example": BenchSettings(
         ({"h": 0.2}, {"h": 0.3}),
@@ -56,7 +62,7 @@ BENCH: dict[str, BenchSettings] = {
             "simulate_ms": 1000.0,
             "mpc_over_switched": 2.8,
             "cycle_ms": 150.0,
-            "resolve_over_solver": 1.5,
+            "resolve_over_solver": 2.0,
         },
         ip_bench,
     ),
@@ -65,17 +71,21 @@ BENCH: dict[str, BenchSettings] = {
         {
             "lemma7_resolve_ms": 3.0,
             "lemma9_bisection_ms": 60.0,
-            "cycle_ms": 100.0,
-            "resolve_over_solver": 1.5,
+            "cycle_ms": 80.0,
+            "resolve_over_solver": 2.0,
         },
         et_bench,
     ),
     "omr": BenchSettings(
-        ({"gamma": 3.0, "delta_I": 0.05}, {"gamma": 2.5, "delta_I": 0.04}), {"cycle_ms": 200.0}, omr_bench
+        ({"gamma": 3.0, "delta_I": 0.05}, {"gamma": 2.5, "delta_I": 0.04}),
+        {"cycle_ms": 80.0, "simulate_70s_ms": 35.0, "resolve_over_solver": 2.0},
+        omr_bench,
     ),
     "umr-lemniscate": _UMR,
     "umr-sine": _UMR,
-    "umr-et": BenchSettings(({}, {"d_max": 0.004}), {"cycle_ms": 200.0}, umr_et_bench),
+    "umr-et": BenchSettings(
+        ({}, {"d_max": 0.004}), {"cycle_ms": 120.0, "resolve_over_solver": 2.0}, umr_et_bench
+    ),
 }
 
 

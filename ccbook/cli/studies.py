@@ -11,6 +11,7 @@ statuses by :func:`ccbook.cli.main.main`. The studies are imported when their co
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from ccbook.cases import CASES, case_names, get_case
@@ -95,27 +96,49 @@ def _cmd_figures(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from ccbook.studies.bench import bench_case, bench_engine, bench_falsify, check_runs
+    from ccbook.studies.bench import FALSIFY, bench_case, bench_engine, bench_falsify, check_runs
 
     runs = check_runs(args.runs)
+    if args.falsify_runs < 0:
+        raise InvalidInput(
+            "--falsify-runs", args.falsify_runs, "must be 0 (skip) or a positive number of runs"
+        )
     names = [get_case(args.case).name] if args.case else case_names()
     report = {"engine": bench_engine(runs), "cases": {n: bench_case(n, runs) for n in names}}
-    if args.falsify_runs and "pendulum" in names:
-        report["falsify"] = bench_falsify(args.falsify_runs)
+    attacks = [n for n in FALSIFY if n in names] if args.falsify_all else ["pendulum"] * ("pendulum" in names)
+    if args.falsify_runs and attacks:
+        report["falsify"] = [
+            bench_falsify(args.falsify_runs if name == "pendulum" else None, name) for name in attacks
+        ]
+    if args.compile:
+        from ccbook.studies.compile_bench import compile_times
+
+        report["compile"] = compile_times()
     if args.json:
         emit(report)
         return EXIT_OK
+    _print_bench(report)
+    return EXIT_OK
+
+
+def _print_bench(report: dict) -> None:
+    """The bench report as text: the engine, the attacks, numba's one-off costs, then each case."""
     eng = report["engine"]
     print(
         f"engine: 10 s Euler run, 3-state saturated loop: {eng['simulate_ms']:.1f} ms "
         f"(target {eng['target_ms']:.0f} ms)"
     )
-    if "falsify" in report:
-        f = report["falsify"]
+    for f in report.get("falsify", []):
         print(
-            f"falsify: {f['runs']} pendulum runs of {f['t_final']:g} s ({f['reference_runs']} also by the "
+            f"falsify: {f['runs']} {f['case']} runs of {f['t_final']:g} s ({f['reference_runs']} also by the "
             f"RK4 reference): {f['seconds']:.1f} s (target {f['target_s']:.0f} s), "
             f"violations {f['violations']}"
+        )
+    if "compile" in report:
+        c, goal = report["compile"], report["compile"]["targets"]
+        print(
+            f"numba, every kernel: first compile {c['compile_s']:.1f} s (target {goal['compile_s']:g}), "
+            f"load from the cache {c['load_s']:.2f} s (target {goal['load_s']:g})"
         )
     for name, row in report["cases"].items():
         print(f"{name} (medians over {row['runs']} runs):")
@@ -124,7 +147,6 @@ def _cmd_bench(args) -> int:
             if key not in ("runs", "targets"):
                 goal = f"   target {targets[key]:g}" if key in targets else ""
                 print(f"  {key:<24} {value:10.2f}{goal}")
-    return EXIT_OK
 
 
 def _cmd_sweep(args) -> int:
@@ -208,6 +230,15 @@ def _add_bench(sub) -> None:
     p.add_argument("--json", action="store_true")
     p.add_argument("--runs", type=int, default=20, help="repetitions per figure, 1 to 1000")
     p.add_argument("--falsify-runs", type=int, default=10_000, help="pendulum falsify runs (0: skip)")
+    p.add_argument(
+        "--falsify-all", action="store_true", help="also attack ip-example and the robots (2,000 runs each)"
+    )
+    p.add_argument(
+        "--compile",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="numba's first compile and cache load of every kernel, in fresh processes (minutes)",
+    )
 
 
 #: command name → (add its sub-parser, its handler)

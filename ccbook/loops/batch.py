@@ -37,10 +37,10 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from ccbook.loops.compiled import BLOW_UP
+from ccbook.loops.compiled import BLOW_UP, Horizon, Sizes, work
 from ccbook.sim.kernels import dispatch, jump, kernel_stamp, quiet_compile, reset, rhs, step, twin
 
-__all__ = ["Attack", "Outcome", "attack", "checks", "input_ratio", "greedy"]
+__all__ = ["Attack", "Loop", "Outcome", "Record", "attack", "checks", "input_ratio", "greedy"]
 
 
 def checks(mon, t, x, sig, out):
@@ -64,13 +64,15 @@ dispatch(greedy, "monitor", "greedy")
 
 
 class Attack(NamedTuple):
-    """The per-run scenario arrays of :func:`attack` (``runs`` rows; q disturbances; S switches).
+    """The per-run scenario arrays of :func:`attack` (``runs`` rows; n states; q disturbances; S switches).
 
-    ``plant`` (runs,) indexes the tuple of plants; ``kind`` (runs,) the disturbance kind; ``sign0``
-    (runs, q) the first sign; ``switch`` (runs, q, S) the bang-bang switching instants; ``omega``,
-    ``phase`` (runs, q) the sinusoids; ``bound``, ``offset`` (q,) give w = offset + bound ⊙ s.
+    ``x0`` (runs, n) the starts; ``plant`` (runs,) indexes the tuple of plants; ``kind`` (runs,) the
+    disturbance kind; ``sign0`` (runs, q) the first sign; ``switch`` (runs, q, S) the bang-bang switching
+    instants; ``omega``, ``phase`` (runs, q) the sinusoids; ``bound``, ``offset`` (q,) give
+    w = offset + bound ⊙ s.
     """
 
+    x0: np.ndarray
     plant: np.ndarray
     kind: np.ndarray
     sign0: np.ndarray
@@ -79,6 +81,14 @@ class Attack(NamedTuple):
     phase: np.ndarray
     bound: np.ndarray
     offset: np.ndarray
+
+
+class Loop(NamedTuple):
+    """The kernels of the attacked loop: the plants (one per parameter extreme), the law, the monitor."""
+
+    plants: tuple
+    law: NamedTuple
+    monitor: NamedTuple
 
 
 class Outcome(NamedTuple):
@@ -97,111 +107,148 @@ class Outcome(NamedTuple):
     diverged: np.ndarray
 
 
-@twin
-def _run(plants, law, mon, sc, X0, r, steps, dt, substeps, rk4, sizes, out_level, out_peak, out_max, gap):
-    """One run r of the batch (module notes); writes row r of the outputs."""
-    n, p, q, m, e, size = X0.shape[1], sizes[0], sizes[1], sizes[2], sizes[3], sizes[4]
-    plant = plants[sc.plant[r]]
-    x = X0[r].copy()
-    state = np.zeros(size)
-    reset(law, state)
-    u, w, sig, g = np.zeros(p), np.zeros(q), np.zeros(m), np.zeros(q)
-    obs = np.zeros(2 + e)
-    k1, k2, k3, k4, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    sign = sc.sign0[r].copy()
-    nxt = np.full(q, np.inf)
-    ptr = np.zeros(q, np.int64)
-    kind = sc.kind[r]
-    if kind == 2:
-        for j in range(q):
-            nxt[j] = sc.switch[r, j, 0]
-    checks(mon, 0.0, x, sig, obs)
-    out_level[r], out_peak[r] = obs[0], 0.0
-    for i in range(1 + e):
-        out_max[r, 1 + i] = obs[1 + i]
-    out_max[r, 0] = 0.0
-    last = -np.inf
-    h = dt / substeps
-    for k in range(steps):
-        t = k * dt
-        if jump(law, state, t, x):
-            _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e)
-        if step(law, state, t, x, u, sig):
-            gap[r] = min(gap[r], t - last)
-            last = t
-        out_max[r, 0] = max(out_max[r, 0], input_ratio(mon, u, sig))
-        for j in range(substeps):
-            s = t + j * h
-            _disturbance(sc, mon, r, kind, s, x, sig, sign, nxt, ptr, g, w)
-            rhs(plant, s, x, u, w, k1)
-            if rk4:
-                for i in range(n):
-                    y[i] = x[i] + 0.5 * h * k1[i]
-                rhs(plant, s + 0.5 * h, y, u, w, k2)
-                for i in range(n):
-                    y[i] = x[i] + 0.5 * h * k2[i]
-                rhs(plant, s + 0.5 * h, y, u, w, k3)
-                for i in range(n):
-                    y[i] = x[i] + h * k3[i]
-                rhs(plant, s + h, y, u, w, k4)
-                for i in range(n):
-                    y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            else:
-                for i in range(n):
-                    y[i] = x[i] + h * k1[i]
-            for i in range(n):
-                if not abs(y[i]) < BLOW_UP:
-                    return True
-            for i in range(n):
-                x[i] = y[i]
-            _observe(mon, s + h, x, sig, obs, out_level, out_peak, out_max, r, e)
-    return False
+class Record(NamedTuple):
+    """The running maxima the loop writes, row r per run.
+
+    ``level``, ``peak`` (runs,); ``top`` (runs, 2 + e): the input ratio, the constraint, the further
+    checks; ``gap`` (runs,) the smallest interval between sends; ``diverged`` (runs,).
+    """
+
+    level: np.ndarray
+    peak: np.ndarray
+    top: np.ndarray
+    gap: np.ndarray
+    diverged: np.ndarray
 
 
 @twin
-def _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e):
-    checks(mon, t, x, sig, obs)
-    if obs[0] > out_level[r]:
-        out_level[r], out_peak[r] = obs[0], t
-    for i in range(1 + e):
-        out_max[r, 1 + i] = max(out_max[r, 1 + i], obs[1 + i])
+def _start(loop, sc, r, wk, rec):
+    """Row r's start: x(0), the law's reset, the disturbance's first sign and switch, the first checks."""
+    for i in range(wk.x.shape[0]):
+        wk.x[i] = sc.x0[r, i]
+    for i in range(wk.state.shape[0]):
+        wk.state[i] = 0.0
+    reset(loop.law, wk.state)
+    for i in range(wk.u.shape[0]):
+        wk.u[i] = 0.0
+    for i in range(wk.sig.shape[0]):
+        wk.sig[i] = 0.0
+    for i in range(wk.obs.shape[0]):
+        wk.obs[i] = 0.0
+    for j in range(wk.w.shape[0]):
+        wk.w[j], wk.g[j], wk.ptr[j] = 0.0, 0.0, 0.0
+        wk.sign[j] = sc.sign0[r, j]
+        wk.nxt[j] = sc.switch[r, j, 0] if sc.kind[r] == 2 else np.inf
+    checks(loop.monitor, 0.0, wk.x, wk.sig, wk.obs)
+    rec.level[r], rec.peak[r] = wk.obs[0], 0.0
+    rec.top[r, 0] = 0.0
+    for i in range(1, rec.top.shape[1]):
+        rec.top[r, i] = wk.obs[i]
 
 
 @twin
-def _disturbance(sc, mon, r, kind, t, x, sig, sign, nxt, ptr, g, w):
+def _observe(mon, t, wk, rec, r):
+    """The monitor's checks at t, folded into row r's maxima."""
+    checks(mon, t, wk.x, wk.sig, wk.obs)
+    if wk.obs[0] > rec.level[r]:
+        rec.level[r], rec.peak[r] = wk.obs[0], t
+    for i in range(1, rec.top.shape[1]):
+        rec.top[r, i] = max(rec.top[r, i], wk.obs[i])
+
+
+@twin
+def _disturbance(sc, mon, r, t, wk):
     """W at t for run r (module notes): one bang-bang flip per call, as the switching instants pass."""
-    q = w.shape[0]
+    q, kind, w = wk.w.shape[0], sc.kind[r], wk.w
     if kind == 2:
+        last = sc.switch.shape[2]
         for j in range(q):
-            if t >= nxt[j]:
-                sign[j] = -sign[j]
-                ptr[j] += 1
-                last = sc.switch.shape[2]
-                nxt[j] = np.inf if ptr[j] >= last else sc.switch[r, j, min(ptr[j], last - 1)]
+            if t >= wk.nxt[j]:
+                wk.sign[j] = -wk.sign[j]
+                wk.ptr[j] += 1.0
+                nxt = int(wk.ptr[j])
+                wk.nxt[j] = np.inf if nxt >= last else sc.switch[r, j, nxt]
     if kind == 3:
-        greedy(mon, t, x, sig, g)
+        greedy(mon, t, wk.x, wk.sig, wk.g)
         for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if g[j] == 0.0 else g[j])
+            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if wk.g[j] == 0.0 else wk.g[j])
     elif kind == 4:
         for j in range(q):
             w[j] = sc.offset[j] + sc.bound[j] * math.sin(sc.omega[r, j] * t + sc.phase[r, j])
     else:
         for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * sign[j]
+            w[j] = sc.offset[j] + sc.bound[j] * wk.sign[j]
+
+
+@twin
+def _rk4(plant, s, h, wk):
+    """y: one classical RK4 sub-step of length h from x, u and w held."""
+    x, y, u, w, k1, k2, k3, k4 = wk.x, wk.y, wk.u, wk.w, wk.k1, wk.k2, wk.k3, wk.k4
+    rhs(plant, s, x, u, w, k1)
+    for i in range(x.shape[0]):
+        y[i] = x[i] + 0.5 * h * k1[i]
+    rhs(plant, s + 0.5 * h, y, u, w, k2)
+    for i in range(x.shape[0]):
+        y[i] = x[i] + 0.5 * h * k2[i]
+    rhs(plant, s + 0.5 * h, y, u, w, k3)
+    for i in range(x.shape[0]):
+        y[i] = x[i] + h * k3[i]
+    rhs(plant, s + h, y, u, w, k4)
+    for i in range(x.shape[0]):
+        y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@twin
+def _substep(plant, s, h, rk4, wk):
+    """Advance x by one sub-step of length h (Euler or RK4); False, x kept, when it would blow up."""
+    x, y = wk.x, wk.y
+    if rk4:
+        _rk4(plant, s, h, wk)
+    else:
+        rhs(plant, s, x, wk.u, wk.w, wk.k1)
+        for i in range(x.shape[0]):
+            y[i] = x[i] + h * wk.k1[i]
+    for i in range(x.shape[0]):
+        if not abs(y[i]) < BLOW_UP:
+            return False
+    for i in range(x.shape[0]):
+        x[i] = y[i]
+    return True
+
+
+@twin
+def _run(loop, sc, r, horizon, wk, rec):
+    """One run r of the batch (module notes); writes row r of ``rec``; whether it diverged."""
+    _start(loop, sc, r, wk, rec)
+    plant, law, mon = loop.plants[sc.plant[r]], loop.law, loop.monitor
+    last = -np.inf
+    dt, substeps = horizon.dt, horizon.substeps
+    h = dt / substeps
+    for k in range(horizon.steps):
+        t = k * dt
+        if jump(law, wk.state, t, wk.x):
+            _observe(mon, t, wk, rec, r)
+        if step(law, wk.state, t, wk.x, wk.u, wk.sig):
+            rec.gap[r] = min(rec.gap[r], t - last)
+            last = t
+        rec.top[r, 0] = max(rec.top[r, 0], input_ratio(mon, wk.u, wk.sig))
+        for j in range(substeps):
+            s = t + j * h
+            _disturbance(sc, mon, r, s, wk)
+            if not _substep(plant, s, h, horizon.rk4, wk):
+                return True
+            _observe(mon, s + h, wk, rec, r)
+    return False
 
 
 @functools.cache
 def _loops():
     stamp = kernel_stamp()
 
-    def batch(
-        plants, law, mon, sc, X0, steps, dt, substeps, rk4, sizes, level, peak, top, gap, diverged, lo, hi
-    ):
+    def batch(loop, sc, horizon, wk, rec, rows):
         stamp  # noqa: B018 (the kernels' fingerprint: part of numba's cache key)
-        for r in range(lo, hi):
-            diverged[r] = _run(
-                plants, law, mon, sc, X0, r, steps, dt, substeps, rk4, sizes, level, peak, top, gap
-            )
+        for r in range(rows[0], rows[1]):
+            rec.diverged[r] = _run(loop, sc, r, horizon, wk, rec)
 
     return numba.njit(cache=True, nogil=True)(batch)
 
@@ -211,34 +258,20 @@ def _workers(runs: int) -> int:
     return max(1, min(runs, numba.config.NUMBA_NUM_THREADS))
 
 
-def attack(
-    plants,
-    law,
-    monitor,
-    sc: Attack,
-    X0,
-    *,
-    steps: int,
-    dt: float,
-    substeps: int,
-    rk4: bool,
-    sizes,
-    compiled=True,
-) -> Outcome:
-    """Run every row of ``X0`` (runs, n) for ``steps`` steps of ``dt`` (module notes).
+def attack(loop: Loop, sc: Attack, horizon: Horizon, sizes: Sizes, compiled: bool = True) -> Outcome:
+    """Run every row of the scenario table ``sc`` for ``horizon`` (module notes).
 
     Parameters
     ----------
-    plants : tuple of NamedTuple
-        Plant kernels of one type; run r uses ``plants[sc.plant[r]]``.
-    law, monitor : NamedTuple
-        The law kernel (built for the step ``dt``) and the monitor kernel.
+    loop : Loop
+        The plant kernels (of one type; run r uses ``plants[sc.plant[r]]``), the law kernel (built for
+        the step ``horizon.dt``) and the monitor kernel.
     sc : Attack
-    X0 : ndarray, shape (runs, n)
-    steps, dt, substeps, rk4
-        The horizon, the law's step, the sub-steps per step and the integrator.
-    sizes : (int, int, int, int, int)
-        p inputs, q disturbances, m law signals, e further checks, the law's state size.
+        The runs: starts ``x0`` (runs, n) and disturbances.
+    horizon : Horizon
+        ``steps`` law steps of ``dt``, each integrated by ``substeps`` sub-steps, by RK4 if ``rk4``.
+    sizes : Sizes
+        p inputs, q disturbances, m law signals, the law's state size, e further checks.
     compiled : bool
         False runs the same loop in plain Python (a plant, law or monitor of the reader's own).
 
@@ -246,22 +279,26 @@ def attack(
     -------
     Outcome
     """
-    runs = X0.shape[0]
-    level, peak = np.empty(runs), np.empty(runs)
-    top = np.empty((runs, 2 + sizes[3]))
-    gap, diverged = np.full(runs, np.inf), np.zeros(runs, np.bool_)
-    X0 = np.ascontiguousarray(X0, dtype=np.float64)
-    args = (tuple(plants), law, monitor, sc, X0, steps, dt, substeps, rk4, tuple(sizes))
+    runs, n = sc.x0.shape
+    top = np.empty((runs, 2 + sizes.e))
+    rec = Record(np.empty(runs), np.empty(runs), top, np.full(runs, np.inf), np.zeros(runs, np.bool_))
+    sc = sc._replace(x0=np.ascontiguousarray(sc.x0, dtype=np.float64))
+    horizon = Horizon(int(horizon.steps), float(horizon.dt), int(horizon.substeps), bool(horizon.rk4))
+    loop = Loop(tuple(loop.plants), loop.law, loop.monitor)
     if compiled:
-        outputs = (level, peak, top, gap, diverged)
         with quiet_compile():
-            loop = _loops()
-            loop(*args, *outputs, 0, min(runs, 1))  # compiles once, before the threads start
+            batch = _loops()
+            batch(loop, sc, horizon, work(n, sizes), rec, (0, min(runs, 1)))  # compiles before the threads
         edges = np.linspace(min(runs, 1), runs, _workers(runs) + 1).astype(int)
         with ThreadPoolExecutor(len(edges) - 1) as pool:
-            for job in [pool.submit(loop, *args, *outputs, a, b) for a, b in zip(edges[:-1], edges[1:])]:
+            jobs = [
+                pool.submit(batch, loop, sc, horizon, work(n, sizes), rec, (int(a), int(b)))
+                for a, b in zip(edges[:-1], edges[1:])
+            ]
+            for job in jobs:
                 job.result()
     else:
+        wk = work(n, sizes)
         for r in range(runs):
-            diverged[r] = _run(*args[:5], r, *args[5:], level, peak, top, gap)
-    return Outcome(level, peak, top[:, 1], top[:, 0], top[:, 2:], gap, diverged)
+            rec.diverged[r] = _run(loop, sc, r, horizon, wk, rec)
+    return Outcome(rec.level, rec.peak, rec.top[:, 1], rec.top[:, 0], rec.top[:, 2:], rec.gap, rec.diverged)

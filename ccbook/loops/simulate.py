@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ccbook.errors import InvalidInput
 from ccbook.limits import check_steps
-from ccbook.loops.compiled import closed_loop
+from ccbook.loops.compiled import Horizon, Sizes, closed_loop
 from ccbook.sim import engine
 from ccbook.sim.disturbances import Zero
 from ccbook.sim.kernel_trajectory import kernel_trajectory
@@ -72,12 +72,11 @@ def simulate(
     prepare = getattr(controller, "prepare", None)
     if prepare is not None:
         prepare(t_final, dt)
-    steps = int(round(t_final / dt))
-    sizes = (controller.p, w.q, len(controller.signal_names))
+    horizon = Horizon(int(round(t_final / dt)), dt, rk4=method == "rk4")
+    sizes = Sizes(controller.p, w.q, len(controller.signal_names), controller.state_size)
     count, diverged, X, U, W, S, sent = closed_loop(
-        plant.kernel, controller.kernel, w.kernel, x, steps, dt,
-        rk4=method == "rk4", sizes=sizes, state_size=controller.state_size,
-    )  # fmt: skip
+        plant.kernel, controller.kernel, w.kernel, x, horizon, sizes
+    )
     return kernel_trajectory(dt, count, X, U, W, S, controller.signal_names, sent, diverged)
 
 

@@ -27,7 +27,7 @@ from ccbook.sim.plants import LinearPlant
 from ccbook.validation import as_count
 from ccbook.views.panel import panel_figure, prepare_draw
 
-__all__ = ["bench_case", "bench_engine", "check_runs", "solver_clock", "TARGETS"]
+__all__ = ["bench_case", "bench_engine", "bench_falsify", "check_runs", "solver_clock", "FALSIFY", "TARGETS"]
 
 #: Targets the issues set (milliseconds), reported beside the measurements.
 TARGETS = {"engine": {"simulate_ms": 10.0}}
@@ -60,7 +60,9 @@ def _times(fn: Callable[[int], object], runs: int) -> list[float]:
 
 
 def bench_engine(runs: int = 20) -> dict:
-    """A 10 s Euler run at dt = 1e-3 of a 3-state plant under a saturated linear law.
+    """A 10 s Euler run at dt = 1e-3 of a 3-state plant under a saturated linear law (compiled).
+
+    One run before the timed ones loads (or compiles) the loop.
 
     The plant is the saturation demo's inverted pendulum with an integral state (ẋ₃ = −x₁); the gain
     is python-control's LQR gain for Q = I, R = 1.
@@ -73,7 +75,7 @@ def bench_engine(runs: int = 20) -> dict:
     K, _, _ = lqr(A, B, np.eye(3), np.eye(1))
     plant = LinearPlant(A, B)
     law = SaturatedLinear(-np.asarray(K), 1.0)
-    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], t_final=10.0, dt=1e-3), runs)
+    ms = _times(lambda i: simulate(plant, law, [0.2, 0.0, 0.0], t_final=10.0, dt=1e-3), runs + 1)[1:]
     return {"simulate_ms": median(ms), "runs": runs, "target_ms": TARGETS["engine"]["simulate_ms"]}
 
 
@@ -99,7 +101,7 @@ def bench_case(name: str, runs: int = 20) -> dict:
     resolve, own = _resolve_times(case, settings, runs)
     rebuild = _times(lambda i: case.rebuild(settings[i % len(settings)]), runs)
     ten = dict(settings[0], t_final=10.0)
-    sim = _times(lambda i: case.simulate(ten, design=design), runs)
+    sim = _times(lambda i: case.simulate(ten, design=design), runs + 1)[1:]  # the first loads the loop
     fig = panel_figure(case.explore_figsize)
     artists = case.explore_figure(fig, settings[0])
     memo: dict = {}
@@ -109,7 +111,7 @@ def bench_case(name: str, runs: int = 20) -> dict:
         prepare_draw(fig, memo)  # as the panel does: lay out again only when the text needs it
         fig.canvas.draw()
 
-    cyc = _times(cycle, runs)
+    cyc = _times(cycle, runs + 1)[1:]
     row = {
         "first_design_ms": first,
         "resolve_ms": median(resolve),
@@ -129,14 +131,38 @@ def bench_case(name: str, runs: int = 20) -> dict:
     return row
 
 
-def bench_falsify(runs: int = 10_000, case: str = "pendulum") -> dict:
-    """One :func:`ccbook.studies.falsification.falsify` call: ``runs`` runs of the default horizon (10 s).
+#: Issue 17's falsification figures: case → (runs over the thesis horizon, target seconds).
+FALSIFY = {
+    "pendulum": (10_000, 10.0),
+    "ip-example": (2_000, 60.0),
+    "omr": (2_000, 60.0),
+    "umr-lemniscate": (2_000, 60.0),
+    "umr-sine": (2_000, 60.0),
+    "umr-et": (2_000, 60.0),
+}
 
-    Reports the wall time (target: 2 minutes for 10,000 pendulum runs), the runs per second and the
-    violations found (none, for the certified default design).
+
+def bench_falsify(runs: int | None = None, case: str = "pendulum") -> dict:
+    """One :func:`ccbook.studies.falsification.falsify` call of ``case`` over its default horizon.
+
+    Parameters
+    ----------
+    runs : int, optional
+        Runs to attack with (default: the case's figure in :data:`FALSIFY`, 2,000 for a case not there).
+    case : str
+        The case name.
+
+    Returns
+    -------
+    dict
+        The wall time ``seconds`` (beside ``target_s``, scaled to ``runs`` from the figure in
+        :data:`FALSIFY`), ``runs_per_second``, the runs also integrated by the RK4 reference and the
+        violations found (none, for a certified default design).
     """
     from ccbook.studies.falsification import falsify
 
+    base, target = FALSIFY.get(case, (2_000, 60.0))
+    runs = base if runs is None else runs
     report = falsify(case, runs=runs, seed=0)
     return {
         "case": case,
@@ -146,5 +172,5 @@ def bench_falsify(runs: int = 10_000, case: str = "pendulum") -> dict:
         "seconds": report["seconds"],
         "runs_per_second": runs / report["seconds"],
         "violations": report["violations"],
-        "target_s": 120.0,
+        "target_s": target * runs / base,
     }

@@ -92,8 +92,9 @@ def test_cases_and_figures(tmp_path, capsys):
 
 
 def test_bench_reports_every_figure(capsys):
-    assert main(["bench", "saturation-demo", "--json", "--runs", "2"]) == 0
+    assert main(["bench", "saturation-demo", "--json", "--runs", "2", "--no-compile"]) == 0
     report = json.loads(capsys.readouterr().out)
+    assert "compile" not in report and "falsify" not in report  # no pendulum, no attack
     row = report["cases"]["saturation-demo"]
     for key in (
         "first_design_ms",
@@ -335,8 +336,27 @@ def test_bench_has_the_falsify_figure():
     from ccbook.studies.bench import bench_falsify
 
     row = bench_falsify(12, case="saturation-demo")
-    assert row["runs"] == 12 and row["t_final"] == 10.0 and row["seconds"] > 0 and row["target_s"] == 120.0
+    assert row["runs"] == 12 and row["t_final"] == 10.0 and row["seconds"] > 0
+    assert row["target_s"] == pytest.approx(60.0 * 12 / 2000)  # a case off the table: 2,000 runs in 60 s
     assert sum(row["violations"].values()) == 0
+
+
+def test_the_compile_figures_come_from_two_fresh_processes_sharing_one_cache(monkeypatch):
+    from ccbook.studies import compile_bench
+
+    probe = (
+        "import os; cache = os.environ['NUMBA_CACHE_DIR']; print(len(os.listdir(cache))); "
+        "open(os.path.join(cache, 'x'), 'w').close()"
+    )
+    monkeypatch.setattr(compile_bench, "_PROBE", probe)
+    out = compile_bench.compile_times(timeout=60)
+    assert out["compile_s"] == 0 and out["load_s"] == 1  # the first finds an empty cache, the second its file
+    assert out["targets"] == {"compile_s": 10.0, "load_s": 0.5}
+
+
+def test_bench_refuses_a_negative_attack_before_any_work(capsys):
+    assert main(["bench", "saturation-demo", "--falsify-runs", "-1"]) == 2
+    assert "--falsify-runs" in capsys.readouterr().err
 
 
 def test_design_records_are_strict_json_and_never_round_a_failure_up():

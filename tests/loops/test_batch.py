@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from ccbook.loops.batch import Attack, attack
+from ccbook.loops.batch import Attack, Loop, attack
+from ccbook.loops.compiled import Horizon, Sizes
 from ccbook.loops.monitors import ellipsoid_monitor
 from ccbook.loops.simulate import simulate
 from ccbook.sim.controllers import SaturatedLinear
@@ -15,26 +16,35 @@ A, B, D = np.array([[0.0, 1.0], [-1.0, -0.5]]), np.array([[0.0], [1.0]]), np.arr
 R = np.array([[2.0, 0.3], [0.3, 1.0]])
 
 
-def _table(runs, kind, sign=1.0, bound=0.2):
+def _table(X0, kind, sign=1.0, bound=0.2):
+    runs = X0.shape[0]
     switch = np.cumsum(np.full((runs, 1, 64), 0.25), axis=2)
-    return Attack(np.zeros(runs, np.int64), np.full(runs, kind, np.int64), np.full((runs, 1), sign), switch,
-                  np.full((runs, 1), 3.0), np.zeros((runs, 1)), np.array([bound]), np.zeros(1))  # fmt: skip
+    signs, sines = np.full((runs, 1), sign), (np.full((runs, 1), 3.0), np.zeros((runs, 1)))
+    kinds = np.full(runs, kind, np.int64)
+    return Attack(X0, np.zeros(runs, np.int64), kinds, signs, switch, *sines, np.array([bound]), np.zeros(1))
 
 
-def _run(table, X0, plants, compiled=True, steps=2000, substeps=1):
+def _run(X0, kind, plants, *, sign=1.0, compiled=True, steps=2000, substeps=1):
     law = SaturatedLinear([[-1.0, -1.0]], 0.5)
     mon = ellipsoid_monitor(R, np.array([[1.0, 0.0]]), [0.5], D)
-    return attack(plants, law.kernel, mon, table, X0, steps=steps, dt=1e-3, substeps=substeps,
-                  rk4=substeps > 1, sizes=(1, 1, 0, 0, 0), compiled=compiled)  # fmt: skip
+    horizon = Horizon(steps, 1e-3, substeps, substeps > 1)
+    loop = Loop(plants, law.kernel, mon)
+    return attack(loop, _table(X0, kind, sign), horizon, Sizes(1, 1, 0, 0, 0), compiled=compiled)
 
 
 def test_a_constant_disturbance_run_is_the_single_run():
     plant = LinearPlant(A, B, D, u_max=1.0)
     X0 = np.array([[0.4, -0.2], [0.1, 0.3]])
-    out = _run(_table(2, 1, sign=-1.0), X0, (plant.kernel,))
+    out = _run(X0, 1, (plant.kernel,), sign=-1.0)
     for row in range(2):
-        traj = simulate(plant, SaturatedLinear([[-1.0, -1.0]], 0.5), X0[row], t_final=2.0,
-                        dt=1e-3, disturbance=Constant([-0.2]))  # fmt: skip
+        traj = simulate(
+            plant,
+            SaturatedLinear([[-1.0, -1.0]], 0.5),
+            X0[row],
+            t_final=2.0,
+            dt=1e-3,
+            disturbance=Constant([-0.2]),
+        )
         levels = np.einsum("ij,jk,ik->i", traj.x, R, traj.x)
         assert out.level[row] == pytest.approx(levels.max(), rel=1e-14)
         assert out.peak[row] == pytest.approx(traj.t[np.argmax(levels)])
@@ -47,22 +57,21 @@ def test_the_python_loop_is_the_compiled_loop_and_rk4_converges():
     plant = LinearPlant(A, B, D, u_max=1.0)
     X0 = np.array([[0.4, -0.2], [0.1, 0.3], [-0.3, 0.0]])
     for kind in range(5):
-        table = _table(3, kind)
-        fast = _run(table, X0, (plant.kernel,))
-        slow = _run(table, X0, (PythonPlant(plant),), compiled=False)
+        fast = _run(X0, kind, (plant.kernel,))
+        slow = _run(X0, kind, (PythonPlant(plant),), compiled=False)
         assert np.array_equal(fast.level, slow.level) and np.array_equal(fast.constraint, slow.constraint)
-    euler, rk4 = _run(_table(3, 4), X0, (plant.kernel,)), _run(_table(3, 4), X0, (plant.kernel,), substeps=10)
+    euler, rk4 = _run(X0, 4, (plant.kernel,)), _run(X0, 4, (plant.kernel,), substeps=10)
     assert np.allclose(euler.level, rk4.level, rtol=1e-2)
 
 
 def test_the_greedy_disturbance_raises_the_level_fastest():
     plant = LinearPlant(A, B, D, u_max=1.0)
     X0 = np.array([[0.3, 0.1]])
-    levels = {kind: _run(_table(1, kind), X0, (plant.kernel,), steps=500).level[0] for kind in (0, 1, 3)}
+    levels = {kind: _run(X0, kind, (plant.kernel,), steps=500).level[0] for kind in (0, 1, 3)}
     assert levels[3] >= max(levels[0], levels[1]) - 1e-12
 
 
 def test_a_run_that_blows_up_is_marked_and_stops():
     plant = LinearPlant([[5.0, 0.0], [0.0, 5.0]], B, D)
-    out = _run(_table(1, 0), np.array([[1.0, 1.0]]), (plant.kernel,), steps=20000)
+    out = _run(np.array([[1.0, 1.0]]), 0, (plant.kernel,), steps=20000)
     assert out.diverged[0] and np.isfinite(out.level[0])

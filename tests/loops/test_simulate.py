@@ -88,3 +88,34 @@ def test_bad_input_before_any_step():
         simulate(plant, Linear([[1.0, 1.0]]), (1.0, 0.0), t_final=1.0, dt=1.0 / (MAX_STEPS + 10))
     with pytest.raises(InvalidInput, match="method"):
         simulate(plant, Linear([[1.0, 1.0]]), (1.0, 0.0), t_final=1.0, method="heun")
+
+
+_PLAIN = """
+import numpy as np
+from ccbook import get_case
+traj, _ = get_case("{name}").simulate({{"t_final": 0.1}})
+np.save("{out}", traj.x)
+"""
+
+
+_NAMES = ("pendulum", "umr-et")  # the ISM law (14) and a law of laws around a trigger
+
+
+@pytest.fixture(scope="module")
+def compiled_runs():
+    """The compiled runs (module scope: first imports of the libraries happen outside the state guard)."""
+    from ccbook import get_case
+
+    return {name: get_case(name).simulate({"t_final": 0.1})[0].x for name in _NAMES}
+
+
+@pytest.mark.parametrize("name", _NAMES)
+def test_the_workbook_runs_as_plain_python_without_numba(name, compiled_runs, tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "x.npy"
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    subprocess.run([sys.executable, "-c", _PLAIN.format(name=name, out=out)], env=env, check=True, timeout=300)
+    np.testing.assert_allclose(np.load(out), compiled_runs[name], rtol=0, atol=1e-12)

@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.loops.batch import Attack, attack
+from ccbook.loops.batch import Attack, Loop, attack
+from ccbook.loops.compiled import Horizon, Sizes
 from ccbook.loops.model import BatchModel
 from ccbook.sim.kernels import KernelPlant, PythonPlant, compiled, part
 from ccbook.studies.falsification.scenarios import Scenarios
@@ -71,6 +72,7 @@ def _compiled(model: BatchModel, sc: Scenarios, dt: float, steps: int, sub: int)
     plants = tuple(p.kernel if isinstance(p, KernelPlant) else PythonPlant(p) for p in model.plants)
     offset = np.zeros(model.q) if model.w_offset is None else model.w_offset
     table = Attack(
+        np.ascontiguousarray(sc.X0, dtype=float),
         np.ascontiguousarray(sc.plant, dtype=np.int64),
         np.ascontiguousarray(sc.dist, dtype=np.int64),
         np.ascontiguousarray(sc.sign0, dtype=float),
@@ -80,11 +82,9 @@ def _compiled(model: BatchModel, sc: Scenarios, dt: float, steps: int, sub: int)
         np.ascontiguousarray(model.w_bound, dtype=float),
         np.ascontiguousarray(offset, dtype=float),
     )
-    sizes = (law.p, model.q, len(law.signal_names), len(model.checks), law.state_size)
+    sizes = Sizes(law.p, model.q, len(law.signal_names), law.state_size, len(model.checks))
     fast = compiled(law) and all(isinstance(p, KernelPlant) for p in model.plants)
-    out = attack(
-        plants, part(law), model.monitor, table, sc.X0,
-        steps=steps, dt=dt, substeps=sub, rk4=sub > 1, sizes=sizes, compiled=fast,
-    )  # fmt: skip
+    horizon = Horizon(steps, dt, sub, sub > 1)
+    out = attack(Loop(plants, part(law), model.monitor), table, horizon, sizes, compiled=fast)
     extra = {name: out.extra[:, i] for i, name in enumerate(model.checks)}
     return Outcome(out.level, out.constraint, out.input, out.gap, out.diverged, out.peak, extra)

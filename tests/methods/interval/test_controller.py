@@ -5,7 +5,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.loops import simulate
-from ccbook.loops.compiled import closed_loop
+from ccbook.loops.compiled import Horizon, Sizes, closed_loop
 from ccbook.sim import engine
 
 
@@ -68,8 +68,6 @@ def test_an_mpc_sample_without_its_input_sends_nothing(case, setup):
     params, _, design = setup
     law = case.controller(design, params, "switched")  # not prepared: no MPC input computed
     plant, w = case.plant(params).kernel, case.disturbance(params).kernel
-    x0, sizes = np.array(params["x0"], float), (1, 1, len(law.signal_names))
-    count, diverged, _, U, *_ = closed_loop(
-        plant, law.kernel, w, x0, 300, params["dt"], rk4=False, sizes=sizes, state_size=law.state_size
-    )
+    x0, sizes = np.array(params["x0"], float), Sizes(1, 1, len(law.signal_names), law.state_size)
+    count, diverged, _, U, *_ = closed_loop(plant, law.kernel, w, x0, Horizon(300, params["dt"]), sizes)
     assert diverged and count < 300 and np.isnan(U[0, 0])
