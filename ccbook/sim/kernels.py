@@ -73,7 +73,7 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 
 
 def kernel(function):
-    """Compile ``function`` with numba (no Python objects, cached on disk, inlined into its callers)."""
+    """Compile ``function`` with numba (no Python objects, cached on disk); Python calls its body."""
     return numba.njit(cache=True)(function)
 
 
@@ -81,9 +81,9 @@ def kernel(function):
 def quiet_compile():
     """Compile inside this block without numba's pedantic SSA notes on inlined kernels.
 
-    :func:`kernel` inlines each kernel into its caller at numba's IR level (a call per step would
-    cost more than the step); numba then notes ``NumbaIRAssumptionWarning`` for the loop variables it
-    renames, an internal check, not a fault of the code. The filter lives only inside the block.
+    A helper inlined at numba's IR level (the interval predictor's row sums, where a call per row
+    would cost more than the row) makes numba note ``NumbaIRAssumptionWarning`` for the loop variables
+    it renames, an internal check, not a fault of the code. The filter lives only inside the block.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", NumbaIRAssumptionWarning)
@@ -94,8 +94,8 @@ def twin(function):
     """``function`` as written, callable from plain Python and from compiled code alike.
 
     For helpers of the compiled loops that call the dispatching functions of this module: numba
-    compiles ``function`` itself, inlined, wherever compiled code calls it (an overload whose
-    implementation is ``function``), and Python calls it as it is, so one body serves both loops.
+    compiles ``function`` itself wherever compiled code calls it (an overload whose implementation is
+    ``function``, compiled once per signature), and Python calls it as it is, so one body serves both.
     """
 
     def typer(*args):

@@ -50,9 +50,10 @@ import numpy as np
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel
-from ccbook.methods.interval.kernels import PredictorModel, level, velocity
+from ccbook.methods.interval.kernels import PredictorModel, velocity
 from ccbook.methods.interval.law import IN_R
 from ccbook.methods.interval.safe_set import interval_faces
+from ccbook.sim.controllers import quadratic
 from ccbook.sim.kernels import KernelPlant, kernel, rhs
 
 __all__ = [
@@ -110,7 +111,7 @@ def interval_checks(mon, t, x, sig, out):
     """Level ẑ_RᵀRẑ_R, max_i b_i X (x and the interval in 𝒳) and the enclosure (module notes)."""
     R, b, x_bar = mon.R, mon.b, mon.x_bar
     n = x_bar.shape[0]
-    out[0] = level(R, x[3 * n :])
+    out[0] = quadratic(R, x[3 * n :])
     top = -np.inf
     for i in range(b.shape[0]):
         acc = 0.0

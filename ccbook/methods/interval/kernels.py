@@ -29,6 +29,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from ccbook.sim.controllers import row_dot
 from ccbook.sim.kernels import kernel
 
 __all__ = [
@@ -39,7 +40,6 @@ __all__ = [
     "velocity",
     "sampled_step",
     "feedback_input",
-    "level",
     "ITERATIONS",
 ]
 
@@ -89,15 +89,6 @@ def feedback_gains(design) -> FeedbackGains:
 
 
 @_inline
-def _row(A, i, v):
-    """(A v)_i."""
-    acc = 0.0
-    for j in range(A.shape[1]):
-        acc += A[i, j] * v[j]
-    return acc
-
-
-@_inline
 def _pos(A, i, z):
     """(A z⁺)_i."""
     acc = 0.0
@@ -129,7 +120,7 @@ def velocity(ip, z, u, c):
     """ż of (31) at (z, u) into ``c``: 𝒜0 z + ℬ u + δ + g(z) (z, c (2n,), u (p,))."""
     A0, A1, A2, B, delta = ip.A0, ip.A1, ip.A2, ip.B, ip.delta
     for i in range(z.shape[0]):
-        c[i] = _row(A0, i, z) + _row(B, i, u) + delta[i] + (_pos(A1, i, z) + _neg(A2, i, z))
+        c[i] = row_dot(A0, i, z) + row_dot(B, i, u) + delta[i] + (_pos(A1, i, z) + _neg(A2, i, z))
 
 
 @kernel
@@ -143,7 +134,7 @@ def sampled_step(sp, z, u, out):
     for i in range(m):
         g[i] = _pos(A1, i, z) + _neg(A2, i, z)
     for i in range(m):
-        out[i] = _row(Abar, i, z) + _row(Bbar, i, u) + _d(Phi, delta_k, i, c) + _row(G, i, g)
+        out[i] = row_dot(Abar, i, z) + row_dot(Bbar, i, u) + _d(Phi, delta_k, i, c) + row_dot(G, i, g)
 
 
 @kernel
@@ -154,20 +145,11 @@ def feedback_input(gains, sp, z, u):
     m, p = z.shape[0], u.shape[0]
     base, c, d = np.empty(p), np.empty(m), np.empty(m)
     for i in range(p):
-        base[i] = _row(K0, i, z) + _pos(K1, i, z) + _neg(K2, i, z)
-        u[i] = base[i] + _row(S1, i, delta_k)
+        base[i] = row_dot(K0, i, z) + _pos(K1, i, z) + _neg(K2, i, z)
+        u[i] = base[i] + row_dot(S1, i, delta_k)
     for _ in range(ITERATIONS):
         velocity(ip, z, u, c)
         for j in range(m):
             d[j] = _d(Phi, delta_k, j, c)
         for i in range(p):
-            u[i] = base[i] + _row(S1, i, d)
-
-
-@kernel
-def level(R, z):
-    """ẑᵀ R ẑ (ℛ = {ẑᵀRẑ ≤ 1})."""
-    acc = 0.0
-    for i in range(z.shape[0]):
-        acc += z[i] * _row(R, i, z)
-    return acc
+            u[i] = base[i] + row_dot(S1, i, d)

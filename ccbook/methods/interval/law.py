@@ -51,11 +51,10 @@ from ccbook.methods.interval.kernels import (
     FeedbackGains,
     SampledModel,
     feedback_input,
-    level,
     sampled_step,
     velocity,
 )
-from ccbook.sim.controllers import clip, next_instant
+from ccbook.sim.controllers import clip, next_instant, quadratic
 from ccbook.sim.kernels import kernel
 
 __all__ = [
@@ -139,7 +138,7 @@ def needs_input(law, state, t):
     R, held, mode, h = law.R, law.held, law.mode, law.h
     if not _due(state, t, h) or state[_FOLLOWS] != 1.0:
         return False
-    return _wants_mpc(mode, level(R, state[_HEAD : _HEAD + R.shape[0]])) and not _planned(state, held)
+    return _wants_mpc(mode, quadratic(R, state[_HEAD : _HEAD + R.shape[0]])) and not _planned(state, held)
 
 
 @kernel
@@ -161,7 +160,7 @@ def _sample(sampled, gains, R, u_max, held, h, mode, state, t):
     nxt, zk, zc, _, ua, uh = _offsets(m, p)
     z = state[nxt : nxt + m]
     gap = _gap(state, z, state[zc : zc + m])
-    value = level(R, z)
+    value = quadratic(R, z)
     wanted = _wants_mpc(mode, value)
     mpc = wanted and state[_FOLLOWS] == 1.0
     k = int(state[_K])

@@ -5,7 +5,8 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.methods.interval.controller import feedback_law
-from ccbook.methods.interval.kernels import feedback_gains, feedback_input, level, sampled_step, velocity
+from ccbook.methods.interval.kernels import feedback_gains, feedback_input, sampled_step, velocity
+from ccbook.sim.controllers import quadratic
 from ccbook.sim.kernels import python
 
 
@@ -52,4 +53,4 @@ def test_feedback_kernel_is_the_feedback_law(case, rng, form):
     for z in Z:
         feedback_input(gains, sampled.kernel, z, u)
         np.testing.assert_allclose(u, feedback_law(design, sampled, z), rtol=1e-12, atol=1e-12)
-        assert level(design.matrices["R"], z) == pytest.approx(z @ design.matrices["R"] @ z, rel=1e-14)
+        assert quadratic(design.matrices["R"], z) == pytest.approx(z @ design.matrices["R"] @ z, rel=1e-14)
