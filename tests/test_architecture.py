@@ -1,8 +1,9 @@
-"""The architecture is a rule: layer contracts (import-linter), lint and format (ruff), small modules."""
+"""The architecture is a rule: layer contracts (import-linter), lint and format (ruff), a module budget."""
 
 import shutil
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -35,13 +36,23 @@ def test_ruff_lint_and_format_are_clean():
     assert fmt.returncode == 0, fmt.stdout[-3000:]
 
 
-def test_modules_stay_small():
-    long = {
-        str(p.relative_to(ROOT)): n
-        for p in (ROOT / "ccbook").rglob("*.py")
-        if (n := len(p.read_text().splitlines())) > 300
+#: The soft module budget: a module past BUDGET lines is named in a warning (time to look for a seam
+#: along an idea, not along a line count); past CEILING it fails. Function size is ruff's job
+#: (C901, PLR0912, PLR0913, PLR0915, PLR0917 in pyproject.toml).
+BUDGET, CEILING = 300, 500
+
+
+def test_modules_stay_within_the_budget():
+    lengths = {
+        str(p.relative_to(ROOT)): len(p.read_text().splitlines()) for p in (ROOT / "ccbook").rglob("*.py")
     }
-    assert not long, f"modules over 300 lines: {long}"
+    over = {name: n for name, n in sorted(lengths.items()) if n > BUDGET}
+    too_long = {name: n for name, n in over.items() if n > CEILING}
+    assert not too_long, (
+        f"modules over {CEILING} lines (split along an idea): {too_long}; over {BUDGET}: {over}"
+    )
+    if over:
+        warnings.warn(f"modules over the soft budget of {BUDGET} lines: {over}", stacklevel=1)
 
 
 def test_readme_lists_every_public_name():

@@ -69,5 +69,12 @@ TABLE4 = {
 }
 
 #: Everything above in one mapping (the public name ``ccbook.CH8``).
-CH8 = {"data": DATA, "A0": A0, "A_j": A_J, "lemma7": LEMMA7, "lemma9": LEMMA9, "threshold": THRESHOLD,
-       "table4": TABLE4}  # fmt: skip
+CH8 = {
+    "data": DATA,
+    "A0": A0,
+    "A_j": A_J,
+    "lemma7": LEMMA7,
+    "lemma9": LEMMA9,
+    "threshold": THRESHOLD,
+    "table4": TABLE4,
+}

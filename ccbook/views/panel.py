@@ -35,8 +35,14 @@ from ccbook.views.snapshot import snapshot_html
 from ccbook.views.status import STATUS_HEIGHT, setting_text, state_of, status_html
 
 __all__ = [
-    "ExplorePanel", "explore", "panel_figure", "prepare_draw", "PANEL_WIDTH_IN", "PANEL_DPI", "PANEL_SIZE",
-]  # fmt: skip
+    "ExplorePanel",
+    "explore",
+    "panel_figure",
+    "prepare_draw",
+    "PANEL_WIDTH_IN",
+    "PANEL_DPI",
+    "PANEL_SIZE",
+]
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)

@@ -17,8 +17,15 @@ from typing import Any
 import numpy as np
 
 __all__ = [
-    "STATES", "LINE_HEIGHT", "STATUS_HEIGHT", "number", "fixed", "setting_text", "status_html", "state_of",
-]  # fmt: skip
+    "STATES",
+    "LINE_HEIGHT",
+    "STATUS_HEIGHT",
+    "number",
+    "fixed",
+    "setting_text",
+    "status_html",
+    "state_of",
+]
 
 #: line height of the status text (em); the panel's status box holds three such lines (``STATUS_HEIGHT``)
 LINE_HEIGHT = 1.4

@@ -52,9 +52,19 @@ def test_param_kinds():
 
 # The protocol (issue 17): every entry point parses once at the boundary and checks a given design.
 ENTRY_POINTS = (
-    "parse", "design", "rebuild", "problem", "controller", "run", "simulate", "explore_compute",
-    "explore_figure", "explore_render", "figures", "falsify_model",
-)  # fmt: skip
+    "parse",
+    "design",
+    "rebuild",
+    "problem",
+    "controller",
+    "run",
+    "simulate",
+    "explore_compute",
+    "explore_figure",
+    "explore_render",
+    "figures",
+    "falsify_model",
+)
 
 #: a raw, partial mapping per case (numbers and text, as a notebook or --set gives them)
 RAW = {

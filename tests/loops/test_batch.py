@@ -17,15 +17,34 @@ R = np.array([[2.0, 0.3], [0.3, 1.0]])
 
 def _table(runs, kind, sign=1.0, bound=0.2):
     switch = np.cumsum(np.full((runs, 1, 64), 0.25), axis=2)
-    return Attack(np.zeros(runs, np.int64), np.full(runs, kind, np.int64), np.full((runs, 1), sign), switch,
-                  np.full((runs, 1), 3.0), np.zeros((runs, 1)), np.array([bound]), np.zeros(1))  # fmt: skip
+    return Attack(
+        np.zeros(runs, np.int64),
+        np.full(runs, kind, np.int64),
+        np.full((runs, 1), sign),
+        switch,
+        np.full((runs, 1), 3.0),
+        np.zeros((runs, 1)),
+        np.array([bound]),
+        np.zeros(1),
+    )
 
 
 def _run(table, X0, plants, compiled=True, steps=2000, substeps=1):
     law = SaturatedLinear([[-1.0, -1.0]], 0.5)
     mon = ellipsoid_monitor(R, np.array([[1.0, 0.0]]), [0.5], D)
-    return attack(plants, law.kernel, mon, table, X0, steps=steps, dt=1e-3, substeps=substeps,
-                  rk4=substeps > 1, sizes=(1, 1, 0, 0, 0), compiled=compiled)  # fmt: skip
+    return attack(
+        plants,
+        law.kernel,
+        mon,
+        table,
+        X0,
+        steps=steps,
+        dt=1e-3,
+        substeps=substeps,
+        rk4=substeps > 1,
+        sizes=(1, 1, 0, 0, 0),
+        compiled=compiled,
+    )
 
 
 def test_a_constant_disturbance_run_is_the_single_run():
@@ -33,8 +52,14 @@ def test_a_constant_disturbance_run_is_the_single_run():
     X0 = np.array([[0.4, -0.2], [0.1, 0.3]])
     out = _run(_table(2, 1, sign=-1.0), X0, (plant.kernel,))
     for row in range(2):
-        traj = simulate(plant, SaturatedLinear([[-1.0, -1.0]], 0.5), X0[row], t_final=2.0,
-                        dt=1e-3, disturbance=Constant([-0.2]))  # fmt: skip
+        traj = simulate(
+            plant,
+            SaturatedLinear([[-1.0, -1.0]], 0.5),
+            X0[row],
+            t_final=2.0,
+            dt=1e-3,
+            disturbance=Constant([-0.2]),
+        )
         levels = np.einsum("ij,jk,ik->i", traj.x, R, traj.x)
         assert out.level[row] == pytest.approx(levels.max(), rel=1e-14)
         assert out.peak[row] == pytest.approx(traj.t[np.argmax(levels)])

@@ -19,8 +19,9 @@ def _pendulum_ism(mode="ism"):
     Abar, Bbar, F = extended_system(A, B, C)
     G = Bbar.T
     gain = IsmGain.from_bounds(0.1, 4.0, 0.17, G=G, Bbar=Bbar)
-    law = IsmController([[-30.0, -8.0, 12.0]], G, Abar, Bbar=Bbar, F=F, r=0.17, u0max=3.0, gain=gain,
-                        dt=1e-3, mode=mode)  # fmt: skip
+    law = IsmController(
+        [[-30.0, -8.0, 12.0]], G, Abar, Bbar=Bbar, F=F, r=0.17, u0max=3.0, gain=gain, dt=1e-3, mode=mode
+    )
     return plant, law
 
 

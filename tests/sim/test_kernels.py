@@ -71,11 +71,15 @@ def test_the_linear_kernel_saturates_and_adds_the_constant():
 
 @pytest.mark.parametrize(
     "dist",
-    [Zero(2), Constant([0.3, -0.1]), Sinusoid([2.0, 1.0], [2.0, 5.0], [2.0, 0.0], phase=[0.0, 1.0]),
-     WorstCase([[1.0, -2.0, 0.0], [0.0, 0.0, 1.0]], [0.5, 0.2]),
-     RandomPiecewise([1.0, 2.0], 0.3, np.random.default_rng(0), t_final=5.0)],
+    [
+        Zero(2),
+        Constant([0.3, -0.1]),
+        Sinusoid([2.0, 1.0], [2.0, 5.0], [2.0, 0.0], phase=[0.0, 1.0]),
+        WorstCase([[1.0, -2.0, 0.0], [0.0, 0.0, 1.0]], [0.5, 0.2]),
+        RandomPiecewise([1.0, 2.0], 0.3, np.random.default_rng(0), t_final=5.0),
+    ],
     ids=lambda d: type(d).__name__,
-)  # fmt: skip
+)
 def test_a_disturbance_is_one_function_in_python_and_compiled(dist):
     x = np.array([0.3, 0.2, -0.1])
     for t in (0.0, 0.4, 1.7, 4.9):
@@ -93,11 +97,16 @@ def _ism(mode):
 
 @pytest.mark.parametrize(
     "law",
-    [Linear([[1.0, -2.0, 0.5]]), SaturatedLinear([[10.0, -2.0, 0.5]], 1.5),
-     SampleAndHold(SaturatedLinear([[10.0, -2.0, 0.5]], 1.5), 0.25), _ism("ism"), _ism("ism-continuous"),
-     _ism("linear")],
+    [
+        Linear([[1.0, -2.0, 0.5]]),
+        SaturatedLinear([[10.0, -2.0, 0.5]], 1.5),
+        SampleAndHold(SaturatedLinear([[10.0, -2.0, 0.5]], 1.5), 0.25),
+        _ism("ism"),
+        _ism("ism-continuous"),
+        _ism("linear"),
+    ],
     ids=lambda law: f"{type(law).__name__}-{getattr(law, 'mode', '')}",
-)  # fmt: skip
+)
 def test_a_law_is_one_function_in_python_and_compiled(law):
     x = np.array([0.3, -0.2, 0.1])
     ts = np.arange(40) * 0.05

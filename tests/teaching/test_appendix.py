@@ -45,8 +45,10 @@ def test_heading_link_anchor():
 
 
 def test_missing_anchors_finds_wrong_headings(tmp_path):
-    cells = [{"cell_type": "markdown", "source": ["# Title\n", "text\n", "## Thesis beside workbook"]},
-             {"cell_type": "code", "source": ["# not a heading"], "outputs": []}]  # fmt: skip
+    cells = [
+        {"cell_type": "markdown", "source": ["# Title\n", "text\n", "## Thesis beside workbook"]},
+        {"cell_type": "code", "source": ["# not a heading"], "outputs": []},
+    ]
     (tmp_path / "03_x.ipynb").write_text(json.dumps({"cells": cells}), encoding="utf-8")
     assert notebook_anchors(tmp_path / "03_x.ipynb") == {"Title", "Thesis-beside-workbook"}
     good = heading_link("03_x", "Thesis beside workbook")

@@ -35,7 +35,14 @@ def et_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
         return case.controller(design, setting, "switched")
 
     model = certified_model(
-        case, setting, design, plants=(case.plant(setting),), law=law, D=case.chain_plant.D,
-        w_max=setting["w_max"], x0="x0", h_min=setting["h_min"],
-    )  # fmt: skip
+        case,
+        setting,
+        design,
+        plants=(case.plant(setting),),
+        law=law,
+        D=case.chain_plant.D,
+        w_max=setting["w_max"],
+        x0="x0",
+        h_min=setting["h_min"],
+    )
     return dataclasses.replace(model, starts=starts)

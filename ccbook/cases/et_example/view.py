@@ -113,8 +113,13 @@ def _mode_spans(ax, traj) -> None:
     starts = np.flatnonzero(np.diff(np.concatenate([[0], inside])) == 1)
     ends = np.flatnonzero(np.diff(np.concatenate([[0], inside])) == -1)
     for k, (a, b) in enumerate(zip(starts, ends)):
-        ax.axvspan(traj.t[a], traj.t[min(b, traj.t.size - 1)], color=plotting.ATTRACTIVE, alpha=0.08,
-                   label="periodic law (inside ℰ(P))" if k == 0 else None)  # fmt: skip
+        ax.axvspan(
+            traj.t[a],
+            traj.t[min(b, traj.t.size - 1)],
+            color=plotting.ATTRACTIVE,
+            alpha=0.08,
+            label="periodic law (inside ℰ(P))" if k == 0 else None,
+        )
 
 
 def figures(data) -> dict:

@@ -142,10 +142,15 @@ class IpExample(Case):
         return self.compiled(
             key,
             lambda: IntervalMPC(
-                2, 1, self.polytope(setting), N=int(setting["N"]), W=setting["W"], H=setting["H"],
+                2,
+                1,
+                self.polytope(setting),
+                N=int(setting["N"]),
+                W=setting["W"],
+                H=setting["H"],
                 M=setting["M"] * np.eye(1),
             ),
-        )  # fmt: skip
+        )
 
     def _controller(self, design, setting, name: str | None = None) -> IntervalPredictorController:
         """The IP-based controller in mode ``name`` (switched, mpc or feedback); it keeps the sample log."""

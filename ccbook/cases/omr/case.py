@@ -141,9 +141,14 @@ class OmrCase(Case):
         for group in ("xy", "theta"):
             A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
             out[group] = IsmDesign(
-                A, B, C, polytope=self.polytope(setting, group), uncertainty=_UNCERTAINTY, form=form,
+                A,
+                B,
+                C,
+                polytope=self.polytope(setting, group),
+                uncertainty=_UNCERTAINTY,
+                form=form,
                 name=f"omr-{group}",
-            )  # fmt: skip
+            )
         return out
 
     def designer(self, setting: Mapping[str, Any], group: str, form: str | None = None) -> IsmDesign:
@@ -156,9 +161,17 @@ class OmrCase(Case):
         for group, designer in problem.items():
             d = self.group_data(setting, group)
             designs[group] = designer.solve(
-                d["u_max"], d["w_bar"], d["delta_bar"], r=d["r"], alpha=d["alpha"], gamma=setting["gamma"],
-                z0=d["z0"], split=setting["split"], u_Imax=d["u_Imax"], solver=solver,
-            )  # fmt: skip
+                d["u_max"],
+                d["w_bar"],
+                d["delta_bar"],
+                r=d["r"],
+                alpha=d["alpha"],
+                gamma=setting["gamma"],
+                z0=d["z0"],
+                split=setting["split"],
+                u_Imax=d["u_Imax"],
+                solver=solver,
+            )
         checks = coupling_checks(self.model, setting, designs)
         return combine(self.name, form, designs, checks=checks, params=setting)
 
@@ -168,10 +181,18 @@ class OmrCase(Case):
         group = _AXIS_GROUP[axis]
         d = self.designer(setting, group, design.form)
         return dict(
-            K=design.matrices[f"K_{group}"], G=d.G, Abar=d.Abar, Bbar=d.Bbar, F=d.F, r=0.0,
-            gain=d.gain(part(design, group)), u0max=design.scalars[f"u0max_{group}"], dt=setting["dt"],
-            mode=name, tau=setting["tau"],
-        )  # fmt: skip
+            K=design.matrices[f"K_{group}"],
+            G=d.G,
+            Abar=d.Abar,
+            Bbar=d.Bbar,
+            F=d.F,
+            r=0.0,
+            gain=d.gain(part(design, group)),
+            u0max=design.scalars[f"u0max_{group}"],
+            dt=setting["dt"],
+            mode=name,
+            tau=setting["tau"],
+        )
 
     def _controller(self, design: Design, setting, name: str | None = None) -> Decoupled:
         """Three laws (14) side by side, one per axis (x and y with the xy gains), as one law."""

@@ -35,9 +35,16 @@ def printed_check(case, setting: Mapping[str, Any], group: str, *, form: str) ->
     X1, X2 = np.linalg.inv(printed["R"]), np.linalg.inv(printed["P"])
     d = case.group_data(setting, group)
     margins, _ = aem.check_printed(
-        X1, X2, printed["K"] @ X1, delta=printed["delta"], u0max=data["tau_Lmax"], gamma=printed["gamma"],
-        r=d["r"], dbar=0.0, z0=d["z0"],
-    )  # fmt: skip
+        X1,
+        X2,
+        printed["K"] @ X1,
+        delta=printed["delta"],
+        u0max=data["tau_Lmax"],
+        gamma=printed["gamma"],
+        r=d["r"],
+        dbar=0.0,
+        z0=d["z0"],
+    )
     record = Design(
         "printed",
         form,

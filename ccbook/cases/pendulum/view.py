@@ -210,8 +210,13 @@ def sliding_figure(runs):
     fig, ax = plotting.new_figure(figsize=(7, 3.2), layout="constrained")
     for name in ("ism", "ism-continuous"):
         traj = runs[name]
-        ax.plot(plotting.decimate(traj.t), plotting.decimate(traj.signals["s"]), label=_LABELS[name],
-                lw=0.8, **_STYLES[name])  # fmt: skip
+        ax.plot(
+            plotting.decimate(traj.t),
+            plotting.decimate(traj.signals["s"]),
+            label=_LABELS[name],
+            lw=0.8,
+            **_STYLES[name],
+        )
     ax.axhline(0.0, color=plotting.CONSTRAINT, lw=0.6)
     ax.set(xlabel="t [s]", ylabel="s [rad/(s·kg·m²)]", title="sliding variable s(t) of (15), G = B̄ᵀ")
     ax.legend(fontsize=8, loc="upper right")

@@ -151,8 +151,9 @@ def explore_figure(fig):
     """Path in the workspace, tracking errors, wheel commands (840 px wide)."""
     fig.set_size_inches(_WIDTH, 3.2)
     axes = fig.subplots(1, 3)
-    for ax, title in zip(axes, ("path, reference, walls", "‖(e_x, e_y)‖ [m], |e_θ| [rad]",
-                                "v, ω (limits dashed)")):  # fmt: skip
+    for ax, title in zip(
+        axes, ("path, reference, walls", "‖(e_x, e_y)‖ [m], |e_θ| [rad]", "v, ω (limits dashed)")
+    ):
         ax.set_title(title, y=1.0)  # a fixed title height: no search for the room above the ticks
     axes[0].set(xlabel="x [m]", ylabel="y [m]")
     axes[1].set(xlabel="t [s]", ylabel="error")
@@ -164,8 +165,17 @@ def explore_figure(fig):
     (ref,) = axes[0].plot([], [], color=plotting.CONSTRAINT, ls=":")
     (exy,) = axes[1].plot([], [], color=plotting.SAFE)
     (eth,) = axes[1].plot([], [], color=plotting.ATTRACTIVE)
-    return {"axes": axes, "ref": ref, "path": None, "walls": walls, "exy": exy, "eth": eth, "v": None,
-            "w": None, "drawn": {}}  # fmt: skip
+    return {
+        "axes": axes,
+        "ref": ref,
+        "path": None,
+        "walls": walls,
+        "exy": exy,
+        "eth": eth,
+        "v": None,
+        "w": None,
+        "drawn": {},
+    }
 
 
 def explore_render(artists, result) -> str:

@@ -43,21 +43,44 @@ class UmrEt(Case):
     view = view
     title = "Unicycle tracking with event-triggered and periodic sampled control (section 8.4)"
     params = (
-        Param("form", "valid", "LMI forms: the workbook's valid ones or the printed ones",
-              choices=("valid", "thesis"), toggle=True),
-        Param("h_min", 0.001, "minimum inter-update time [s] (thesis: 0.001)", low=0.0,
-              slider=(0.001, 0.02, 0.001)),
-        Param("omega0", 0.15, "reference speed ω0 of the lemniscate [rad/s]", low=1e-3, closed=True,
-              slider=(0.08, 0.2, 0.01)),
+        Param(
+            "form",
+            "valid",
+            "LMI forms: the workbook's valid ones or the printed ones",
+            choices=("valid", "thesis"),
+            toggle=True,
+        ),
+        Param(
+            "h_min",
+            0.001,
+            "minimum inter-update time [s] (thesis: 0.001)",
+            low=0.0,
+            slider=(0.001, 0.02, 0.001),
+        ),
+        Param(
+            "omega0",
+            0.15,
+            "reference speed ω0 of the lemniscate [rad/s]",
+            low=1e-3,
+            closed=True,
+            slider=(0.08, 0.2, 0.01),
+        ),
         Param("v_max", 0.7, "wheel limit |v| ≤ v_max [m/s]", low=0.0, slider=(0.5, 1.2, 0.05)),
         Param("omega_max", 3.0, "wheel limit |ω| ≤ ω_max [rad/s]", low=0.0, slider=(2.0, 4.0, 0.1)),
-        Param("d_max", 0.005, "slip bound |d_i| ≤ d_max (thesis: 0.03)", low=0.0, high=1.0,
-              slider=(0.001, 0.04, 0.001)),
+        Param(
+            "d_max",
+            0.005,
+            "slip bound |d_i| ≤ d_max (thesis: 0.03)",
+            low=0.0,
+            high=1.0,
+            slider=(0.001, 0.04, 0.001),
+        ),
         Param("x_max", 1.5, "workspace |x| ≤ x_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
         Param("y_max", 1.5, "workspace |y| ≤ y_max [m]", low=0.0, slider=(1.2, 2.0, 0.05)),
         Param("pose0", (0.97, 0.0, 1.1), "initial pose (x, y, θ) (thesis: 0.5, −1.4, 0)"),
-        Param("e1_bar", 1.0, "bound |e1| ≤ ē1 on ℰ(R) where the LPV vertices hold [rad]", low=0.0,
-              high=3.1415),
+        Param(
+            "e1_bar", 1.0, "bound |e1| ≤ ē1 on ℰ(R) where the LPV vertices hold [rad]", low=0.0, high=3.1415
+        ),
         Param("gamma", 0.2, "γ of Lemma 7 (thesis: 0.2)", low=0.0),
         Param("delta", (1.5039, 1.2501), "δ1, δ2 of Lemma 7 (thesis: 1.5039, 1.2501)", low=0.0),
         Param("p_ratio", 3.0, "c in P = c R, the switching set (the printed P is about 1.8 R)", low=1.0),
@@ -74,10 +97,14 @@ class UmrEt(Case):
         Param("tol", 0.005, "bracket length at which Algorithm 5.2 stops [s]", low=0.0),
         Param("t_final", 42.0, "simulated time [s] (one lap at ω0 = 0.15 takes 41.9 s)", low=0.0),
         Param("dt", 1e-3, "Euler step [s] (at most h_min)", low=0.0, high=0.01),
-        Param("slips", "thesis", "the thesis's slips scaled to d_max, or random ones in [−d_max, d_max]",
-              choices=("thesis", "random")),
+        Param(
+            "slips",
+            "thesis",
+            "the thesis's slips scaled to d_max, or random ones in [−d_max, d_max]",
+            choices=("thesis", "random"),
+        ),
         Param("seed", 0, "seed of the random slips", low=-1),
-    )  # fmt: skip
+    )
     forms = ("valid", "thesis")
     controllers = ("switched", "event", "periodic", "every-h_min", "switched-wheels")
 

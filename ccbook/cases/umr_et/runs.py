@@ -29,5 +29,7 @@ def tracking_table(traj, reference) -> dict:
     ref = reference.pose(traj.t)
     e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
     e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])
-    return {k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
-            for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))}  # fmt: skip
+    return {
+        k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
+        for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))
+    }

@@ -77,9 +77,19 @@ def explore_figure(fig, setting) -> dict:
     ax_e.tick_params(labelbottom=False)  # the time axis is labelled once, below
     for ax in (ax_path, ax_set, ax_e, ax_u):
         ax.locator_params(nbins=5)
-    return {"axes": (ax_path, ax_set, ax_e, ax_u), "ref": ref_line, "path": path, "err": err_path,
-            "sets": None, "e": (e1, exy), "u": (v, om), "rug": rug, "walls": walls,
-            "colours": (v.get_color(), om.get_color()), "drawn": {}}  # fmt: skip
+    return {
+        "axes": (ax_path, ax_set, ax_e, ax_u),
+        "ref": ref_line,
+        "path": path,
+        "err": err_path,
+        "sets": None,
+        "e": (e1, exy),
+        "u": (v, om),
+        "rug": rug,
+        "walls": walls,
+        "colours": (v.get_color(), om.get_color()),
+        "drawn": {},
+    }
 
 
 def _rug(updates, t_final: float, bins: int = 1000) -> np.ndarray:
@@ -197,8 +207,13 @@ def figures(data) -> dict:
     out["fig46"] = fig
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
     ax.step(traj.updates, np.arange(1, traj.updates.size + 1), where="post", label="switched (120)")
-    ax.plot(traj.t, np.floor(traj.t / setting["h_min"]) + 1, "--", color=plotting.CONSTRAINT,
-            label=f"periodic every h_min = {setting['h_min']:g} s")  # fmt: skip
+    ax.plot(
+        traj.t,
+        np.floor(traj.t / setting["h_min"]) + 1,
+        "--",
+        color=plotting.CONSTRAINT,
+        label=f"periodic every h_min = {setting['h_min']:g} s",
+    )
     ax.set_xlabel("t [s]")
     ax.set_ylabel("updates sent")
     ax.legend(fontsize=8)

@@ -111,9 +111,12 @@ class Rule73(KernelTrigger):
         self.rho = as_positive("rho", rho)
         self.u_max = tuple(float(v) for v in as_bound("u_max", u_max, B.shape[1]))
         self.kernel = Rule73Trigger(
-            np.ascontiguousarray(R), np.ascontiguousarray(B.T @ R), np.ascontiguousarray(K),
-            np.array(self.u_max), self.rho,
-        )  # fmt: skip
+            np.ascontiguousarray(R),
+            np.ascontiguousarray(B.T @ R),
+            np.ascontiguousarray(K),
+            np.array(self.u_max),
+            self.rho,
+        )
 
     def w(self, x: tuple, u: tuple) -> float:
         """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
@@ -214,9 +217,17 @@ class SwitchedSampler(KernelLaw):
         self.compiled = isinstance(trigger, KernelTrigger)
         self.state_size = 2 + p
         self.kernel = SwitchedLaw(
-            outside.kernel, inside.kernel, trigger_part(trigger), np.ascontiguousarray(P),
-            self.h_min, self.h_bar, p, 0, 0, 0,
-        )  # fmt: skip
+            outside.kernel,
+            inside.kernel,
+            trigger_part(trigger),
+            np.ascontiguousarray(P),
+            self.h_min,
+            self.h_bar,
+            p,
+            0,
+            0,
+            0,
+        )
         self.reset()
 
 

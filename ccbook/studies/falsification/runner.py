@@ -83,8 +83,17 @@ def _compiled(model: BatchModel, sc: Scenarios, dt: float, steps: int, sub: int)
     sizes = (law.p, model.q, len(law.signal_names), len(model.checks), law.state_size)
     fast = compiled(law) and all(isinstance(p, KernelPlant) for p in model.plants)
     out = attack(
-        plants, part(law), model.monitor, table, sc.X0,
-        steps=steps, dt=dt, substeps=sub, rk4=sub > 1, sizes=sizes, compiled=fast,
-    )  # fmt: skip
+        plants,
+        part(law),
+        model.monitor,
+        table,
+        sc.X0,
+        steps=steps,
+        dt=dt,
+        substeps=sub,
+        rk4=sub > 1,
+        sizes=sizes,
+        compiled=fast,
+    )
     extra = {name: out.extra[:, i] for i, name in enumerate(model.checks)}
     return Outcome(out.level, out.constraint, out.input, out.gap, out.diverged, out.peak, extra)

@@ -51,7 +51,7 @@ def test_default_is_certified_with_every_hypothesis_named(chain):
         "Lemma 9 (80)",
         "Lemma 9 input_bound",
     ):
-        assert key in names  # fmt: skip
+        assert key in names
     assert d.scalars["h_bar"] > 10 * d.params["h_min"]
 
 
@@ -136,8 +136,10 @@ def test_bad_input(case, key, value):
 def test_cli_metrics():
     out = subprocess.run(
         [sys.executable, "-m", "ccbook", "simulate", "umr-et", "--set", "t_final=10", "--json"],
-        capture_output=True, text=True, check=True,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     m = json.loads(out.stdout)
     m = m.get("metrics", m)
     for key in ("updates", "min_inter_update", "max_constraint", "max_abs_u", "u_max"):
@@ -219,10 +221,14 @@ def test_the_panels_warm_search_gives_the_clis_certified_h_bar(case, params, cha
     cold = chain["design"]
     lemma9 = case.problem(params, "valid").lemma9
     base = lemma9.values(
-        chain["model_P"].vertex_systems(), chain["lemma7"].matrices["X2"], params["kappa2"],
-        gamma3=params["gamma3"], epsilon=params["epsilon"], w_max=chain["setting"].model.w_max,
+        chain["model_P"].vertex_systems(),
+        chain["lemma7"].matrices["X2"],
+        params["kappa2"],
+        gamma3=params["gamma3"],
+        epsilon=params["epsilon"],
+        w_max=chain["setting"].model.w_max,
         u_max=chain["setting"].limits,
-    )  # fmt: skip
+    )
     h_bar, h_fail = cold.scalars["h_bar"], cold.scalars["lemma9_h_fail"]
     assert np.isnan(cold.scalars["lemma9_start"]) and h_fail == pytest.approx(h_bar + params["tol"])
     assert lemma9.test(h_bar, base)[1] is not None and lemma9.test(h_fail, base)[1] is None

@@ -10,8 +10,15 @@ from ccbook.errors import InvalidInput
 from ccbook.methods.interval.predictor import IntervalPredictor
 from ccbook.sim.plants import IpExamplePlant
 
-PRINTED_AJ = [np.array(m, float) for m in ([[0, 0.07], [0.14, 0]], [[0, 0.07], [-0.14, 0]],
-                                           [[0, -0.07], [0.14, 0]], [[0, -0.07], [-0.14, 0]])]  # fmt: skip
+PRINTED_AJ = [
+    np.array(m, float)
+    for m in (
+        [[0, 0.07], [0.14, 0]],
+        [[0, 0.07], [-0.14, 0]],
+        [[0, -0.07], [0.14, 0]],
+        [[0, -0.07], [-0.14, 0]],
+    )
+]
 
 
 def predictor(c21=0.02, w=(-0.15, 0.25)):
