@@ -144,15 +144,15 @@ def _set_readout(page, name, value):
     box.press("Enter")
 
 
-NOTEBOOKS = [("03_ism_linear.ipynb", "u_max", 5.5, 2.0)]  # served from a copy: JupyterLab saves what it runs
+#: (notebook, (slider, good value, bad value)); served from a copy: JupyterLab saves what it runs
+NOTEBOOKS = [("03_ism_linear.ipynb", ("u_max", 5.5, 2.0))]
 if (ROOT / "notebooks" / "07_umr_tracking.ipynb").exists():
-    NOTEBOOKS.append(("07_umr_tracking.ipynb", "v_max", None, None))
+    NOTEBOOKS.append(("07_umr_tracking.ipynb", ("v_max", None, None)))
 
 
-@pytest.mark.parametrize(("notebook", "slider", "good", "bad"), NOTEBOOKS)
-def test_slider_redraws_and_infeasible_setting_is_explained(
-    browser, lab, notebook, slider, good, bad, capsys
-):
+@pytest.mark.parametrize(("notebook", "move"), NOTEBOOKS)
+def test_slider_redraws_and_infeasible_setting_is_explained(browser, lab, notebook, move, capsys):
+    slider, good, bad = move
     base, token = lab
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     page.goto(f"{base}/lab/tree/{notebook}?reset&token={token}")  # this notebook alone: no restored tabs

@@ -124,31 +124,40 @@ class Param:
         booleans are ``true``/``false``/``1``/``0``. Every number must be finite, inside the
         parameter's range and at most ``MAX_MAGNITUDE`` in absolute value.
         """
-        kind = self.kind
-        if kind == "choice":
-            if not isinstance(raw, str) or raw not in self.choices:
-                raise InvalidInput(self.name, raw, "must be one of " + ", ".join(self.choices))
-            return raw
-        if kind == "bool":
-            if isinstance(raw, bool | np.bool_):
-                return bool(raw)
-            text = raw.strip().lower() if isinstance(raw, str) else None
-            if text not in ("true", "false", "1", "0"):
-                raise InvalidInput(self.name, raw, "must be true or false")
-            return text in ("true", "1")
-        if kind == "vector":
-            parts = raw.split(",") if isinstance(raw, str) else _items(raw)
-            if parts is None or len(parts) != len(self.default):
-                raise InvalidInput(self.name, raw, f"needs {len(self.default)} comma-separated numbers")
-            value = tuple(self._number(v, raw) for v in parts)
-        else:
-            value = self._number(raw, raw)
+        if self.kind == "choice":
+            return self._choice(raw)
+        if self.kind == "bool":
+            return self._bool(raw)
+        value = self._vector(raw) if self.kind == "vector" else self._number(raw, raw)
+        self._check_range(value, raw)
+        return value
+
+    def _choice(self, raw: Any) -> str:
+        if not isinstance(raw, str) or raw not in self.choices:
+            raise InvalidInput(self.name, raw, "must be one of " + ", ".join(self.choices))
+        return raw
+
+    def _bool(self, raw: Any) -> bool:
+        if isinstance(raw, bool | np.bool_):
+            return bool(raw)
+        text = raw.strip().lower() if isinstance(raw, str) else None
+        if text not in ("true", "false", "1", "0"):
+            raise InvalidInput(self.name, raw, "must be true or false")
+        return text in ("true", "1")
+
+    def _vector(self, raw: Any) -> tuple:
+        parts = raw.split(",") if isinstance(raw, str) else _items(raw)
+        if parts is None or len(parts) != len(self.default):
+            raise InvalidInput(self.name, raw, f"needs {len(self.default)} comma-separated numbers")
+        return tuple(self._number(v, raw) for v in parts)
+
+    def _check_range(self, value: Any, raw: Any) -> None:
+        """Every number of ``value`` inside [low, high) (low excluded unless ``closed``)."""
         for v in np.atleast_1d(value):
             if self.low is not None and (v < self.low or (v == self.low and not self.closed)):
                 raise InvalidInput(self.name, raw, f"must be {'≥' if self.closed else '>'} {self.low:g}")
             if self.high is not None and v >= self.high:
                 raise InvalidInput(self.name, raw, f"must be < {self.high:g}")
-        return value
 
     def _number(self, item: Any, raw: Any) -> float | int:
         """One number of this parameter (an int for ``kind == "int"``), finite and not too large."""

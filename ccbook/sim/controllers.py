@@ -180,7 +180,7 @@ def hold_reset(law, state):
 
 
 @twin
-def send_or_hold(sent, inner, inner_state, signals, held, t, x, u):
+def send_or_hold(sent, inner, inner_state, signals, held, t, x, u):  # noqa: PLR0917 (numba kernel)
     """Sent: u = inner(t, x), kept in ``held``; else u = ``held``. Returns ``sent``.
 
     ``inner_state`` is the inner law's state, ``signals`` the number of signals it writes. The one

@@ -130,6 +130,7 @@ def simulate(
     euler = method == "euler"
     n = len(x)
     step = compile_affine(np.hstack([np.eye(n), dt * np.eye(n)]), columns(("x", n), ("d", n)), "x, d")
+    rk4 = None if euler else _rk4_step(plant, wfun, dt)
     xs, us, ws, sig, ups = [x], [], [], [], []
     diverged = False
     for k in range(steps):
@@ -143,7 +144,7 @@ def simulate(
         if euler:
             x = step(x, plant(t, x, u, w))  # x + dt·f(t, x, u, w), compiled for this n and dt
         else:
-            x = _rk4_step(plant, wfun, t, x, u, w, dt)
+            x = rk4(t, x, u, w)
         us.append(u)
         ws.append(w)
         xs.append(x)
@@ -194,17 +195,21 @@ def _stack(rows: list[tuple], count: int) -> np.ndarray:
     return flat.reshape(count, width)
 
 
-def _rk4_step(plant, wfun, t, x, u, w, dt):
-    half = 0.5 * dt
-    k1 = plant(t, x, u, w)
-    x2 = tuple([a + half * b for a, b in zip(x, k1)])
-    w2 = wfun(t + half, x2)
-    k2 = plant(t + half, x2, u, w2)
-    k3 = plant(t + half, tuple([a + half * b for a, b in zip(x, k2)]), u, w2)
-    x4 = tuple([a + dt * b for a, b in zip(x, k3)])
-    k4 = plant(t + dt, x4, u, wfun(t + dt, x4))
-    sixth = dt / 6.0
-    return tuple([a + sixth * (b + 2.0 * c + 2.0 * e + f) for a, b, c, e, f in zip(x, k1, k2, k3, k4)])
+def _rk4_step(plant, wfun, dt):
+    """The RK4 step ``step(t, x, u, w)`` of ``plant`` over ``dt`` (u held, w re-evaluated at the stages)."""
+    half, sixth = 0.5 * dt, dt / 6.0
+
+    def step(t, x, u, w):
+        k1 = plant(t, x, u, w)
+        x2 = tuple([a + half * b for a, b in zip(x, k1)])
+        w2 = wfun(t + half, x2)
+        k2 = plant(t + half, x2, u, w2)
+        k3 = plant(t + half, tuple([a + half * b for a, b in zip(x, k2)]), u, w2)
+        x4 = tuple([a + dt * b for a, b in zip(x, k3)])
+        k4 = plant(t + dt, x4, u, wfun(t + dt, x4))
+        return tuple([a + sixth * (b + 2.0 * c + 2.0 * e + f) for a, b, c, e, f in zip(x, k1, k2, k3, k4)])
+
+    return step
 
 
 def metrics(traj: Trajectory, polytope=None, u_max=None, *, error=None) -> dict:

@@ -15,7 +15,9 @@ from ccbook.sim.engine import Trajectory
 __all__ = ["kernel_trajectory"]
 
 
-def kernel_trajectory(dt, count, x, u, w, signals, names, sent=None, diverged=False) -> Trajectory:
+def kernel_trajectory(  # noqa: PLR0917 (the compiled loops' call, refactored with them)
+    dt, count, x, u, w, signals, names, sent=None, diverged=False
+) -> Trajectory:
     """Pack a compiled run of ``count`` recorded states (the arrays are used in place).
 
     Parameters

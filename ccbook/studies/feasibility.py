@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -161,10 +161,10 @@ def feasibility_grid(
     if xs.size * ys.size > MAX_CELLS:
         raise InvalidInput("grid", f"{ys.size}×{xs.size}", f"must have at most {MAX_CELLS} cells")
     case = _case(case)
-    return _state_grid(case, case.parse(setting), x_key, xs, y_key, ys, progress)
+    return _state_grid(case, case.parse(setting), x_key, xs, y_key, ys, progress=progress)
 
 
-def largest(
+def largest(  # noqa: PLR0913 (public keyword API)
     case,
     setting: Mapping[str, Any],
     key: str,
@@ -212,10 +212,10 @@ def largest(
     InfeasibleDesign
         When ``lo`` itself has no such design.
     """
-    return _search(case, setting, key, lo, hi, False, tol, step, need, form, retries, as_value)
+    return _search(case, setting, key, (lo, hi), _Search(tol, step, need, form, retries, as_value))
 
 
-def smallest(
+def smallest(  # noqa: PLR0913 (public keyword API)
     case,
     setting: Mapping[str, Any],
     key: str,
@@ -248,7 +248,9 @@ def smallest(
     >>> round(smallest("saturation-demo", {}, "u_max", 0.05, 3.0, tol=1e-3), 2)
     0.5
     """
-    return _search(case, setting, key, lo, hi, True, tol, step, need, form, retries, as_value)
+    return _search(
+        case, setting, key, (lo, hi), _Search(tol, step, need, form, retries, as_value), downward=True
+    )
 
 
 def _grid_index(name: str, value: float, step: float) -> int:
@@ -258,10 +260,22 @@ def _grid_index(name: str, value: float, step: float) -> int:
     return k
 
 
-def _search(case, setting, key, lo, hi, downward, tol, step, need, form, retries, as_value) -> float:
+class _Search(NamedTuple):
+    """How :func:`largest` and :func:`smallest` search: the resolution and the verdict asked of a value."""
+
+    tol: float | None
+    step: float | None
+    need: str
+    form: str | None
+    retries: int
+    as_value: Callable[[float], Any] | None
+
+
+def _search(case, setting, key: str, bracket: tuple[float, float], how: _Search, downward=False) -> float:
     """Bisection between a passing end and a failing one (``downward``: the passing end is ``hi``)."""
+    tol, step, need, form, retries, as_value = how
     case, need = _case(case), _check_need(need)
-    lo, hi = as_scalar("lo", lo), as_scalar("hi", hi)
+    lo, hi = as_scalar("lo", bracket[0]), as_scalar("hi", bracket[1])
     if not lo < hi:
         raise InvalidInput("hi", hi, f"must exceed lo = {lo:g}")
     if (tol is None) == (step is None):

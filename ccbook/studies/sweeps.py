@@ -142,9 +142,10 @@ def _cell(case, setting: dict, form: str | None) -> dict:
     return cell
 
 
-def _row(case_name: str, params: dict, form: str | None, x_key: str, xs: list, y_key: str, y: float):
-    """Solve one row of the grid with one case instance (runs in a worker)."""
+def _row(case_name: str, params: dict, form: str | None, x: tuple[str, list], y: tuple[str, float]):
+    """Solve one row of the grid, ``x`` = (name, values) at ``y`` = (name, value), in a worker."""
     case = get_case(case_name)
+    (x_key, xs), (y_key, y) = x, y
     return [_cell(case, {**params, x_key: x, y_key: y}, form) for x in xs]
 
 
@@ -203,7 +204,7 @@ def sweep(
     own = executor is None
     pool = ProcessPoolExecutor(max_workers=max(1, int(workers))) if own else executor
     try:
-        futures = [pool.submit(_row, case, base, form, x_key, xs.tolist(), y_key, float(yv)) for yv in ys]
+        futures = [pool.submit(_row, case, base, form, (x_key, xs.tolist()), (y_key, float(yv))) for yv in ys]
         rows = []
         bar = _bar(len(futures), f"sweep {case}") if progress else None
         for future in futures:

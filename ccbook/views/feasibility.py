@@ -30,6 +30,7 @@ def feasibility_grid(
     x_values: Sequence[float],
     y: str,
     y_values: Sequence[float],
+    *,
     progress: Callable[[int, int], None] | None = None,
 ) -> np.ndarray:
     """The design state at every (y, x) of a grid, the other parameters at ``setting``.

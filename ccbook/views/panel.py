@@ -270,7 +270,13 @@ class ExplorePanel:
 
             setting = self.case.parse(values)
             self._maps[key] = feasibility_grid(
-                self.case, setting, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
+                self.case,
+                setting,
+                spec["x"],
+                spec["x_values"],
+                spec["y"],
+                spec["y_values"],
+                progress=progress,
             )
         self._show_map(values)
         return self._maps[key]

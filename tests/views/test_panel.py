@@ -217,7 +217,7 @@ def test_feasibility_grid_is_one_small_function_of_case_and_two_ranges():
     params = case.parse({})
     seen = []
     grid = feasibility_grid(
-        case, params, "u_max", [2.0, 8.0], "w_bar", [1.0, 7.0], lambda d, n: seen.append(d)
+        case, params, "u_max", [2.0, 8.0], "w_bar", [1.0, 7.0], progress=lambda d, n: seen.append(d)
     )
     assert grid.shape == (2, 2) and seen == [1, 2, 3, 4]
     assert grid[0, 1] == CERTIFIED and grid[1, 0] == INFEASIBLE

@@ -71,7 +71,7 @@ class _IsmPlant:
         return (*self.x(t, x, u, w), *(self.r - float(c @ x) for c in self.C))
 
 
-def ism_plant(A, B, C, D, r, u_max, rhs=None):
+def ism_plant(A, B, C, D, *, r, u_max, rhs=None):
     """The plant of (12): ż = Āz + B̄σ(u) + D̄w + Fr (linear), or the reader's ``rhs`` with ẋ_r = r − Cx."""
     if rhs is not None:
         return _IsmPlant(C, r, u_max, rhs, A.shape[0])
@@ -95,7 +95,7 @@ class CustomIsm(PendulumCase):
 
     def plant(self, setting):
         """The plant of (12) with the integral state (linear unless ``rhs`` is set)."""
-        return ism_plant(self.A, self.B, self.C, self.D, setting["r"], setting["u_max"], self.rhs)
+        return ism_plant(self.A, self.B, self.C, self.D, r=setting["r"], u_max=setting["u_max"], rhs=self.rhs)
 
     def validate(self, values) -> None:
         """z(0) inside the box and |r| below the output's bound |C| x̄."""

@@ -20,7 +20,7 @@ is given; the design always uses the matrices, so a non-linear ``rhs`` is what `
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -37,6 +37,17 @@ from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_square,
 __all__ = ["from_matrices", "METHODS"]
 
 METHODS = ("saturation", "ism", "sampled")
+
+
+class _Plant(NamedTuple):
+    """The checked plant data a method's case is built from (D: None for ``"saturation"``)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    D: np.ndarray | None
+    box: np.ndarray
+    x0: np.ndarray
+    w_bar: float
 
 
 def _box(box, n: int) -> np.ndarray:
@@ -57,7 +68,7 @@ def _one_column(name: str, M, method: str) -> np.ndarray:
     return M
 
 
-def from_matrices(
+def from_matrices(  # noqa: PLR0913 (public keyword API)
     method: str,
     *,
     A,
@@ -135,19 +146,12 @@ def from_matrices(
     x0 = np.eye(n)[0] * 0.25 * box[0] if x0 is None else as_vector("x0", x0, n)
     values = {"u_max": u_max, **defaults}
     if method == "saturation":
-        if w_bar != 0.0:
-            raise InvalidInput("w_bar", w_bar, "method 'saturation' has no disturbance: must be 0")
-        case = CustomSaturation()
-        values.update(x0=tuple(x0), x_bar=tuple(box))
-        case.params = case_params(SaturationDemo.params, values)
-        case.A, case.B = A, B
+        case = _saturation(_Plant(A, B, None, box, x0, w_bar), values)
     else:
         B = _one_column("B", B, method)
         D = B.copy() if D is None else _one_column("D", as_matrix("D", D, (n, None)), method)
-        if method == "ism":
-            case = _ism(A, B, C, D, box, x0, w_bar, r, xr_bar, values)
-        else:
-            case = _sampled(A, B, D, box, x0, w_bar, values)
+        plant = _Plant(A, B, D, box, x0, w_bar)
+        case = _ism(plant, values, C=C, r=r, xr_bar=xr_bar) if method == "ism" else _sampled(plant, values)
     case.rhs, case.name = rhs, name or f"custom-{method}"
     if method == "sampled":
         case.chain_plant = replace(case.chain_plant, name=case.name)
@@ -157,7 +161,18 @@ def from_matrices(
     return case
 
 
-def _ism(A, B, C, D, box, x0, w_bar, r, xr_bar, values) -> CustomIsm:
+def _saturation(plant: _Plant, values: dict) -> CustomSaturation:
+    if plant.w_bar != 0.0:
+        raise InvalidInput("w_bar", plant.w_bar, "method 'saturation' has no disturbance: must be 0")
+    case = CustomSaturation()
+    values.update(x0=tuple(plant.x0), x_bar=tuple(plant.box))
+    case.params = case_params(SaturationDemo.params, values)
+    case.A, case.B = plant.A, plant.B
+    return case
+
+
+def _ism(plant: _Plant, values: dict, *, C, r, xr_bar) -> CustomIsm:
+    A, B, D, box, x0, w_bar = plant
     if C is None:
         raise InvalidInput("C", C, "method 'ism' needs the output matrix C, shape (1, n)")
     C = as_matrix("C", C, (1, A.shape[0]))
@@ -189,7 +204,8 @@ def _ism(A, B, C, D, box, x0, w_bar, r, xr_bar, values) -> CustomIsm:
     return case
 
 
-def _sampled(A, B, D, box, x0, w_bar, values) -> CustomSampled:
+def _sampled(plant: _Plant, values: dict) -> CustomSampled:
+    A, B, D, box, x0, w_bar = plant
     if A.shape[0] != 2:
         raise InvalidInput(
             "A", A, "method 'sampled' needs n = 2 (the threshold set is computed in the plane)"

@@ -198,28 +198,34 @@ def figures(data) -> dict:
     ax.legend(fontsize=8)
     ax.set_title("Figure 45: tracking error and ellipsoids ($e_2$–$e_3$)")
     out["fig45"] = fig
+    out["fig46"] = _error_norms_figure(traj, ref, e)
+    out["umr_et_updates"] = _updates_figure(traj, setting)
+    fig = plotting.agg_figure(figsize=(8.4, 4))
+    explore_render(explore_figure(fig, setting), result)
+    out["umr_et_explore"] = fig
+    return out
+
+
+def _error_norms_figure(traj, ref, e):
+    """Figure 46: ‖(e_x, e_y)‖ and |e_θ| over time."""
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
     ax.plot(traj.t, np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1]), label="‖(e_x, e_y)‖ [m]")
     ax.plot(traj.t, np.abs(e[:, 0]), label="|e_θ| [rad]")
     ax.set_xlabel("t [s]")
     ax.legend(fontsize=8)
     ax.set_title("Figure 46: tracking error norms")
-    out["fig46"] = fig
+    return fig
+
+
+def _updates_figure(traj, setting):
+    """The updates the switched law (120) sent against sending at every h_min."""
     fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
     ax.step(traj.updates, np.arange(1, traj.updates.size + 1), where="post", label="switched (120)")
-    ax.plot(
-        traj.t,
-        np.floor(traj.t / setting["h_min"]) + 1,
-        "--",
-        color=plotting.CONSTRAINT,
-        label=f"periodic every h_min = {setting['h_min']:g} s",
-    )
+    periodic = np.floor(traj.t / setting["h_min"]) + 1
+    label = f"periodic every h_min = {setting['h_min']:g} s"
+    ax.plot(traj.t, periodic, "--", color=plotting.CONSTRAINT, label=label)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("updates sent")
     ax.legend(fontsize=8)
     ax.set_title("communication: updates sent")
-    out["umr_et_updates"] = fig
-    fig = plotting.agg_figure(figsize=(8.4, 4))
-    explore_render(explore_figure(fig, setting), result)
-    out["umr_et_explore"] = fig
-    return out
+    return fig

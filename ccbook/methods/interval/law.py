@@ -155,7 +155,7 @@ def _gap(state, z, zc):
 
 
 @kernel
-def _sample(sampled, gains, R, u_max, held, h, mode, state, t):
+def _sample(sampled, gains, R, u_max, held, h, mode, state, t):  # noqa: PLR0917 (numba kernel)
     """Sample k: u_k and û_k from ẑ_k, then ẑ_{k+1} by (35); the interval restarts from ẑ_k."""
     m, p = R.shape[0], u_max.shape[0]
     nxt, zk, zc, _, ua, uh = _offsets(m, p)

@@ -76,7 +76,7 @@ class AemDesign:
         Allowed loss of log det X1 in the second stage.
     """
 
-    def __init__(
+    def __init__(  # noqa: PLR0913 (the options of Theorem 1 and Lemma 11)
         self,
         vertices,
         B,

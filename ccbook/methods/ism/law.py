@@ -234,7 +234,9 @@ class IsmController(KernelLaw):
 
     p, state_size, signal_names = 1, 3, ("s", "u_0", "u_I")
 
-    def __init__(self, K, G, Abar, *, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02):
+    def __init__(  # noqa: PLR0913 (public keyword API)
+        self, K, G, Abar, *, Bbar, F, r, u0max, gain: IsmGain, dt, mode="ism", tau=0.02
+    ):
         if mode not in MODES:
             raise InvalidInput("mode", mode, "must be 'ism', 'ism-continuous' or 'linear'")
         K, G = as_matrix("K", K, (1, None)), as_matrix("G", G, (1, None))

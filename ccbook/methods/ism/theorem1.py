@@ -75,7 +75,7 @@ class IsmDesign:
     (True, (3, 3))
     """
 
-    def __init__(
+    def __init__(  # noqa: PLR0913 (public keyword API)
         self,
         A,
         B,
@@ -122,7 +122,7 @@ class IsmDesign:
         high = -linprog(-c_out, A_ub=polytope.b, b_ub=ones, bounds=(None, None)).fun
         self.r_range = (float(low), float(high))
 
-    def solve(
+    def solve(  # noqa: PLR0913 (public keyword API)
         self,
         u_max,
         w_bar,

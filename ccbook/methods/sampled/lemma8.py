@@ -183,7 +183,7 @@ class Lemma8Check:
             params=params,
         )
 
-    def largest_hold(
+    def largest_hold(  # noqa: PLR0913 (public keyword API)
         self, vertices, K, R, *, h_lo, h_hi, kappa1, gamma2, w_max, tol, scaled=False, solver="CLARABEL"
     ) -> tuple[float, int]:
         """The largest hold h ∈ [h_lo, h_hi] for which (72) holds with K and R: ``(h, solves)``.

@@ -185,7 +185,7 @@ class Lemma9Design:
         values = dict(base, E=float(np.exp(-2 * base["kappa2"] * h)), h2=h * h)
         return margin_test(self.program, values, solver)
 
-    def solve(
+    def solve(  # noqa: PLR0913 (public keyword API)
         self,
         vertices,
         X2,

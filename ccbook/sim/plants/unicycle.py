@@ -98,7 +98,7 @@ def virtual_kernel(e1, v, om, v_d, omega_d):
 
 
 @kernel
-def error_rates_kernel(e1, e2, e3, v, om, d1, d2, v_d, omega_d):
+def error_rates_kernel(e1, e2, e3, v, om, d1, d2, v_d, omega_d):  # noqa: PLR0917 (numba kernel)
     """ė of (99) for the applied wheel speeds (v, ω), the slips (d1, d2) and the reference speeds."""
     tau1, tau2 = virtual_kernel(e1, v, om, v_d, omega_d)
     rot = (1.0 + d1) * om

@@ -121,8 +121,13 @@ def plant_rhs(params):
     return lambda t, x, u, w: [-x[0] + (1 + c12 * x[0]) * x[1] + w, (c21 * x[0] - 1) * x[1] + u + w]
 
 
-def falsify_run(case, params, design, z0, x0, w_of_t, switches, samples):
-    """The sampled loop with the plant integrated by solve_ivp between samples and switching times."""
+def falsify_run(case, params, design, start, disturbance, samples):
+    """The sampled loop with the plant integrated by solve_ivp between samples and switching times.
+
+    ``start`` is (z0, x0), the initial interval and the plant's state in it; ``disturbance`` is
+    (w_of_t, switches), the disturbance and the times at which it may jump.
+    """
+    (z0, x0), (w_of_t, switches) = start, disturbance
     sampled = case.sampled(params)
     law = IntervalPredictorController(sampled, z0, "feedback", design=design)
     law.reset()
@@ -160,7 +165,7 @@ def test_falsification_from_the_boundary_of_R_with_extreme_disturbances(case, de
         switches = np.sort(rng.uniform(0, 3.0, 6))
         bang = lambda t, s=switches: hi if np.sum(s < t) % 2 else lo  # noqa: E731
         for w_of_t in (lambda t: lo, lambda t: hi, bang):
-            box, level, outside = falsify_run(case, params, d, z0, x0, w_of_t, switches, int(3.0 / h))
+            box, level, outside = falsify_run(case, params, d, (z0, x0), (w_of_t, switches), int(3.0 / h))
             assert box <= 1.0 and level <= 1.0 + 1e-9 and outside == 0
 
 
