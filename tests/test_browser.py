@@ -150,7 +150,7 @@ if (ROOT / "notebooks" / "07_umr_tracking.ipynb").exists():
     NOTEBOOKS.append(("07_umr_tracking.ipynb", ("v_max", None, None)))
 
 
-@pytest.mark.parametrize(("notebook", "move"), NOTEBOOKS)
+@pytest.mark.parametrize(("notebook", "move"), NOTEBOOKS, ids=[name for name, _ in NOTEBOOKS])
 def test_slider_redraws_and_infeasible_setting_is_explained(browser, lab, notebook, move, capsys):
     slider, good, bad = move
     base, token = lab
