@@ -31,7 +31,7 @@ such term.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import cvxpy as cp
 import numpy as np
@@ -44,10 +44,38 @@ from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.hypotheses import set_checks, valid_at_point
 from ccbook.validation import as_bound, as_matrix, as_positive
 
-__all__ = ["AemDesign", "FORMS"]
+__all__ = ["AemDesign", "AemOptions", "FORMS"]
 
 FORMS = ("valid", "thesis")
 _MATCHED_TOL = 1e-10
+
+
+@dataclass(frozen=True)
+class AemOptions:
+    """How the LMIs of :class:`AemDesign` are written and solved (the designer's formulation).
+
+    Parameters
+    ----------
+    form : {"valid", "thesis"}
+    through_z0 : bool
+        Add z0 ∈ ℰ(R) as a constraint (Theorem 1 assumes it).
+    two_stage : bool
+        Second stage: keep log det X1 within ``tolerance`` of its optimum and minimise ‖Y‖ + ‖Z‖,
+        which makes the gains reproducible (the first stage fixes the ellipsoid, not the gains).
+    tolerance : float
+        Allowed loss of log det X1 in the second stage.
+    margin : float
+        The strict LMIs' margin.
+    disturbance_weight : float
+        ε, the unmatched disturbance's share of the attractive level (module notes).
+    """
+
+    form: str = "valid"
+    through_z0: bool = True
+    two_stage: bool = False
+    tolerance: float = 1e-3
+    margin: float = 1e-6
+    disturbance_weight: float = 0.1
 
 
 class AemDesign:
@@ -66,17 +94,14 @@ class AemDesign:
         The projector Γ = I − B̄(GB̄)⁻¹G of (21); needed with ``uncertainty``.
     uncertainty : (E, F_u), optional
         Structure of Δ̄ = E Δ_c F_u with ‖Δ_c‖ ≤ δ̄; E of shape (N, q_e), F_u of shape (q_f, N).
-    form : {"valid", "thesis"}
-    through_z0 : bool
-        Add z0 ∈ ℰ(R) as a constraint (Theorem 1 assumes it).
-    two_stage : bool
-        Second stage: keep log det X1 within ``tolerance`` of its optimum and minimise ‖Y‖ + ‖Z‖,
-        which makes the gains reproducible (the first stage fixes the ellipsoid, not the gains).
-    tolerance : float
-        Allowed loss of log det X1 in the second stage.
+    disturbance : int
+        Number q of unmatched disturbance channels (0: none).
+    name : str
+    options : AemOptions
+        The form of the LMIs and of the search.
     """
 
-    def __init__(  # noqa: PLR0913 (the options of Theorem 1 and Lemma 11)
+    def __init__(
         self,
         vertices,
         B,
@@ -85,15 +110,12 @@ class AemDesign:
         F=None,
         Gamma=None,
         uncertainty=None,
-        form: str = "valid",
-        through_z0: bool = True,
-        two_stage: bool = False,
-        tolerance: float = 1e-3,
-        margin: float = 1e-6,
-        name: str = "aem",
         disturbance: int = 0,
-        disturbance_weight: float = 0.1,
+        name: str = "aem",
+        options: AemOptions = AemOptions(),
     ):
+        form, through_z0, two_stage = options.form, options.through_z0, options.two_stage
+        tolerance, margin, disturbance_weight = options.tolerance, options.margin, options.disturbance_weight
         if form not in FORMS:
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.vertices = [as_matrix("vertices", V) for V in vertices]

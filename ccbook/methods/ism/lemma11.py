@@ -26,7 +26,7 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram, recheck
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemDesign, AemOptions
 from ccbook.methods.ism.law import projector, sliding_matrix
 from ccbook.sim.unicycle import B
 from ccbook.sim.unicycle_lpv import SINC_MIN, f_max, umr_lpv
@@ -108,10 +108,12 @@ class Lemma11Design:
         shift = a_max(model, matched=False) if a_max_printed is None else float(a_max_printed)
         self.shift = shift
         used = self.vertices if form == "valid" else [printed_vertex(model.A0, shift, self.Gamma)]
-        common = {"F": np.zeros((3, 1)), "Gamma": self.Gamma, "through_z0": through_e0, "name": "lemma11"}
-        self.aem = AemDesign(used, B, scaled, form="valid", two_stage=two_stage, **common)
+        common = {"F": np.zeros((3, 1)), "Gamma": self.Gamma, "name": "lemma11"}
+        options = AemOptions("valid", through_z0=through_e0, two_stage=two_stage)
+        self.aem = AemDesign(used, B, scaled, options=options, **common)
+        judge = AemOptions("valid", through_z0=through_e0)
         self.judge = (
-            self.aem if form == "valid" else AemDesign(self.vertices, B, scaled, form="valid", **common)
+            self.aem if form == "valid" else AemDesign(self.vertices, B, scaled, options=judge, **common)
         )
 
     def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:

@@ -28,7 +28,7 @@ import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemDesign, AemOptions
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
@@ -108,12 +108,9 @@ class IsmDesign:
             F=self.F,
             Gamma=self.Gamma,
             uncertainty=uncertainty,
-            form=form,
-            through_z0=through_z0,
-            two_stage=two_stage,
-            name=name,
             disturbance=self.D.shape[1] if self.has_unmatched else 0,
-            disturbance_weight=disturbance_weight,
+            name=name,
+            options=AemOptions(form, through_z0, two_stage, disturbance_weight=disturbance_weight),
         )
         self.z_radius = float(np.max(np.linalg.norm(polytope.vertices(), axis=1)))
         c_out = np.append(np.asarray(C, float).reshape(-1), 0.0)

@@ -5,7 +5,7 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemDesign, AemOptions
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
 from ccbook.methods.ism.theorem1 import IsmDesign
 from ccbook.thesis.ch3 import PENDULUM as THESIS
@@ -169,4 +169,4 @@ def test_infeasible_and_bad_settings(valid):
     with pytest.raises(InvalidInput, match="not controllable"):
         IsmDesign(A, np.zeros((2, 1)), C, polytope=BOX)
     with pytest.raises(InvalidInput, match="form"):
-        AemDesign([np.eye(3)], np.ones((3, 1)), BOX, form="other")
+        AemDesign([np.eye(3)], np.ones((3, 1)), BOX, options=AemOptions(form="other"))
