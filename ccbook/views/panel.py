@@ -35,8 +35,14 @@ from ccbook.views.snapshot import snapshot_html
 from ccbook.views.status import STATUS_HEIGHT, setting_text, state_of, status_html
 
 __all__ = [
-    "ExplorePanel", "explore", "panel_figure", "prepare_draw", "PANEL_WIDTH_IN", "PANEL_DPI", "PANEL_SIZE",
-]  # fmt: skip
+    "ExplorePanel",
+    "explore",
+    "panel_figure",
+    "prepare_draw",
+    "PANEL_WIDTH_IN",
+    "PANEL_DPI",
+    "PANEL_SIZE",
+]
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
@@ -264,7 +270,13 @@ class ExplorePanel:
 
             setting = self.case.parse(values)
             self._maps[key] = feasibility_grid(
-                self.case, setting, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
+                self.case,
+                setting,
+                spec["x"],
+                spec["x_values"],
+                spec["y"],
+                spec["y_values"],
+                progress=progress,
             )
         self._show_map(values)
         return self._maps[key]
