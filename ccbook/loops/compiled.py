@@ -185,9 +185,11 @@ def closed_loop(plant, law, dist, x0, horizon: Horizon, sizes: Sizes):
 
     Returns
     -------
-    tuple
-        (count, diverged, X (steps+1, n), U (steps+1, p), W (steps+1, q), S (steps+1, m), sent (steps,)):
-        ``count`` samples were recorded; the rows after them are unset.
+    count : int
+        Samples recorded; the rows of ``trace`` after them are unset.
+    diverged : bool
+    trace : Trace
+        X (steps+1, n), U (steps+1, p), W (steps+1, q), S (steps+1, m), sent (steps,).
     """
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
     steps, n = int(horizon.steps), x0.size
@@ -199,4 +201,4 @@ def closed_loop(plant, law, dist, x0, horizon: Horizon, sizes: Sizes):
     clock = Horizon(steps, float(horizon.dt), 1, bool(horizon.rk4))
     with quiet_compile():
         count, diverged = _loop()(plant, law, dist, clock, wk, trace)
-    return count, bool(diverged), *trace
+    return count, bool(diverged), trace

@@ -10,9 +10,9 @@ from __future__ import annotations
 from ccbook.errors import InvalidInput
 from ccbook.limits import check_steps
 from ccbook.loops.compiled import Horizon, Sizes, closed_loop
+from ccbook.loops.trajectory import kernel_trajectory
 from ccbook.sim import engine
 from ccbook.sim.disturbances import Zero
-from ccbook.sim.kernel_trajectory import kernel_trajectory
 from ccbook.sim.kernels import KernelDisturbance, KernelPlant, compiled
 from ccbook.validation import as_positive, as_vector
 
@@ -74,10 +74,8 @@ def simulate(
         prepare(t_final, dt)
     horizon = Horizon(int(round(t_final / dt)), dt, rk4=method == "rk4")
     sizes = Sizes(controller.p, w.q, len(controller.signal_names), controller.state_size)
-    count, diverged, X, U, W, S, sent = closed_loop(
-        plant.kernel, controller.kernel, w.kernel, x, horizon, sizes
-    )
-    return kernel_trajectory(dt, count, X, U, W, S, controller.signal_names, sent, diverged)
+    count, diverged, trace = closed_loop(plant.kernel, controller.kernel, w.kernel, x, horizon, sizes)
+    return kernel_trajectory(trace, dt, count, controller.signal_names, diverged)
 
 
 def _check_sizes(plant, controller, w) -> None:

@@ -118,5 +118,7 @@ def test_the_workbook_runs_as_plain_python_without_numba(name, compiled_runs, tm
 
     out = tmp_path / "x.npy"
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
-    subprocess.run([sys.executable, "-c", _PLAIN.format(name=name, out=out)], env=env, check=True, timeout=300)
+    subprocess.run(
+        [sys.executable, "-c", _PLAIN.format(name=name, out=out)], env=env, check=True, timeout=300
+    )
     np.testing.assert_allclose(np.load(out), compiled_runs[name], rtol=0, atol=1e-12)

@@ -69,5 +69,6 @@ def test_an_mpc_sample_without_its_input_sends_nothing(case, setup):
     law = case.controller(design, params, "switched")  # not prepared: no MPC input computed
     plant, w = case.plant(params).kernel, case.disturbance(params).kernel
     x0, sizes = np.array(params["x0"], float), Sizes(1, 1, len(law.signal_names), law.state_size)
-    count, diverged, _, U, *_ = closed_loop(plant, law.kernel, w, x0, Horizon(300, params["dt"]), sizes)
+    count, diverged, trace = closed_loop(plant, law.kernel, w, x0, Horizon(300, params["dt"]), sizes)
+    U = trace.U
     assert diverged and count < 300 and np.isnan(U[0, 0])
