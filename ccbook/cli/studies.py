@@ -149,16 +149,29 @@ def _print_bench(report: dict) -> None:
                 print(f"  {key:<24} {value:10.2f}{goal}")
 
 
+def _sweep_out(text: str) -> Path:
+    """The CSV path of ``sweep --out``, checked with its PNG sibling before any cell is solved."""
+    out = Path(text)
+    if out.suffix.lower() != ".csv":
+        raise InvalidInput("--out", text, "must name a .csv file (the map's PNG is written beside it)")
+    if not out.parent.is_dir():
+        raise InvalidInput("--out", text, "its folder does not exist")
+    for path in (out, out.with_suffix(".png")):
+        if path.is_dir():
+            raise InvalidInput("--out", text, f"{path} is a folder: the sweep writes a file there")
+    return out
+
+
 def _cmd_sweep(args) -> int:
-    from ccbook.studies.sweeps import parse_axis, sweep
+    from ccbook.studies.sweeps import MAX_WORKERS, parse_axis, sweep
+    from ccbook.validation import as_count
     from ccbook.views.plotting import book_style, new_figure
     from ccbook.views.sweep import plot_feasibility_map
 
-    out = Path(args.out)
-    if out.suffix.lower() != ".csv":
-        raise InvalidInput("--out", args.out, "must name a .csv file (the map's PNG is written beside it)")
-    if not out.parent.is_dir():
-        raise InvalidInput("--out", args.out, "its folder does not exist")
+    out = _sweep_out(args.out)
+    workers = as_count("--workers", args.workers, 1, MAX_WORKERS)
+    if args.scheduler is not None and not args.scheduler.strip():
+        raise InvalidInput("--scheduler", args.scheduler, "must be an address such as tcp://127.0.0.1:8786")
     x, y = parse_axis(args.x), parse_axis(args.y)
     executor, client = None, None
     if args.scheduler:
@@ -173,7 +186,7 @@ def _cmd_sweep(args) -> int:
             y,
             params=overrides(args.set),
             executor=executor,
-            workers=args.workers,
+            workers=workers,
             progress=True,
         )
     finally:

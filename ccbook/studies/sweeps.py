@@ -28,9 +28,12 @@ from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.studies.feasibility import MAX_CELLS, attempt
-from ccbook.validation import as_vector
+from ccbook.validation import as_count, as_vector
 
-__all__ = ["SweepResult", "sweep", "parse_axis", "MAX_CELLS"]
+__all__ = ["SweepResult", "sweep", "parse_axis", "MAX_CELLS", "MAX_WORKERS"]
+
+#: Largest pool of worker processes a sweep starts (``--workers``).
+MAX_WORKERS = 32
 
 
 @dataclass(frozen=True)
@@ -121,6 +124,8 @@ def parse_axis(text: str) -> tuple[str, np.ndarray]:
         raise InvalidInput("axis", text, "LO and HI must be numbers and N an integer") from None
     if not (math.isfinite(lo) and math.isfinite(hi)) or n < 1 or (n > 1 and hi <= lo):
         raise InvalidInput("axis", text, "needs finite LO < HI and N ≥ 1")
+    if n > MAX_CELLS:
+        raise InvalidInput("axis", text, f"N must be at most {MAX_CELLS} (the cells of a whole grid)")
     return key.strip(), np.linspace(lo, hi, n)
 
 
@@ -176,7 +181,7 @@ def sweep(
         Where the rows run; e.g. ``dask.distributed.Client(...).get_executor()`` for a cluster. When
         omitted, a ``ProcessPoolExecutor(workers)`` is made for this call and shut down after it.
     workers : int
-        Size of that default pool.
+        Size of that default pool, 1 to :data:`MAX_WORKERS` (no more processes than rows are started).
     progress : bool
         Show a progress bar (tqdm) over the rows.
 
@@ -190,6 +195,7 @@ def sweep(
     once with ``InvalidInput``; the grid size is bounded by :data:`MAX_CELLS`.
     """
     template = get_case(case)
+    workers = as_count("workers", workers, 1, MAX_WORKERS)
     (x_key, xs), (y_key, ys) = x, y
     xs, ys = as_vector(f"{x_key} values", xs), as_vector(f"{y_key} values", ys)
     if x_key == y_key:
@@ -197,12 +203,13 @@ def sweep(
     if xs.size * ys.size > MAX_CELLS:
         raise InvalidInput("grid", f"{ys.size}×{xs.size}", f"must have at most {MAX_CELLS} cells")
     base = dict(params or {})
+    template.parse(base)  # the other values alone first: a bad one fails before any cell
     for value in (xs[0], xs[-1]):
         for other in (ys[0], ys[-1]):
             template.parse({**base, x_key: value, y_key: other})
     template.check_form(form)
     own = executor is None
-    pool = ProcessPoolExecutor(max_workers=max(1, int(workers))) if own else executor
+    pool = ProcessPoolExecutor(max_workers=min(workers, ys.size)) if own else executor
     try:
         futures = [pool.submit(_row, case, base, form, (x_key, xs.tolist()), (y_key, float(yv))) for yv in ys]
         rows = []

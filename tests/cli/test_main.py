@@ -145,6 +145,51 @@ def test_requests_above_a_limit_are_refused_before_work(argv, key, capsys):
     assert record["kind"] == "bad_input" and record["key"] == key
 
 
+_GRID = ("sweep", "pendulum", "--x", "u_max=4:6:2", "--y", "w_bar=1:2:2")
+
+
+@pytest.mark.parametrize(
+    "argv, key",
+    [
+        (("sweep", "pendulum", "--x", "u_max=1:2:10000000000", "--y", "w_bar=1:2:2"), "axis"),
+        ((*_GRID, "--set", "u_max=abc"), "u_max"),
+        ((*_GRID, "--workers", "1000"), "--workers"),
+        ((*_GRID, "--workers", "0"), "--workers"),
+        ((*_GRID, "--workers", "-1"), "--workers"),
+        ((*_GRID, "--scheduler", ""), "--scheduler"),
+        (("falsify", "pendulum", "--runs", "100000", "--set", "t_final=1000"), "runs"),
+        (("bench", "saturation-demo", "--falsify-runs", "-1"), "--falsify-runs"),
+    ],
+)
+def test_work_is_refused_before_it_starts(argv, key, capsys, monkeypatch, tmp_path):
+    import ccbook.studies.bench as bench
+    import ccbook.studies.sweeps as sweeps
+    from ccbook.cases.base import Case
+
+    def started(*args, **kwargs):
+        pytest.fail(f"work started before {key} was checked")
+
+    monkeypatch.setattr(Case, "design", started)
+    monkeypatch.setattr(sweeps, "ProcessPoolExecutor", started)
+    monkeypatch.setattr(bench, "bench_engine", started)
+    out = () if argv[0] != "sweep" else ("--out", str(tmp_path / "map.csv"))
+    assert main([*argv, *out]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"bad input: {key} = " in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_sweep_refuses_an_out_whose_picture_is_a_folder_before_solving(capsys, monkeypatch, tmp_path):
+    import ccbook.studies.sweeps as sweeps
+
+    monkeypatch.setattr(sweeps, "ProcessPoolExecutor", lambda *a, **k: pytest.fail("the sweep started"))
+    (tmp_path / "map.png").mkdir()
+    assert main([*_GRID, "--out", str(tmp_path / "map.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "bad input: --out = " in err and "map.png is a folder" in err
+    assert not (tmp_path / "map.csv").exists()
+
+
 def test_figures_out_must_be_a_folder_we_can_create(tmp_path, capsys):
     afile = tmp_path / "file.png"
     afile.write_text("x")

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ccbook.errors import InvalidInput
-from ccbook.studies.falsification.runner import Outcome, integrate
+from ccbook.studies.falsification.runner import Outcome, check_work, integrate
 from ccbook.studies.falsification.scenarios import draw
 
 __all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS"]
@@ -197,6 +197,10 @@ def falsify(
         raise InvalidInput("reference_share", reference_share, "must lie in [0, 1]")
     if not hasattr(case, "falsify_model"):
         raise InvalidInput("case", case.name, "has no falsification hook (Case.falsify_model)")
+    if "t_final" in p and "dt" in p:  # the work the runs ask for, before the design and the draws
+        steps = int(round(p["t_final"] / p["dt"]))
+        check_work(indices.size, steps, 1)
+        check_work(int(np.ceil(indices.size * float(reference_share))), steps, 10)
     form = case.check_form(form if form is not None else p.get("form"))
     design = design if design is not None else case.design(p, form=form)
     model = case.falsify_model(p, design)

@@ -26,7 +26,7 @@ from ccbook.loops.model import BatchModel
 from ccbook.sim.kernels import KernelPlant, PythonPlant, compiled, part
 from ccbook.studies.falsification.scenarios import Scenarios
 
-__all__ = ["Outcome", "integrate", "MAX_WORK"]
+__all__ = ["Outcome", "integrate", "check_work", "MAX_WORK"]
 
 #: Largest runs × steps × sub-steps one call may take (bounded before work starts).
 MAX_WORK = 4e9
@@ -61,9 +61,22 @@ def integrate(
     steps = int(round((model.t_final if t_final is None else t_final) / dt))
     sub = 10 if method == "rk4" else 1
     runs = sc.index.size
-    if runs * steps * sub > MAX_WORK:
-        raise InvalidInput("runs", runs, f"runs × steps × sub-steps exceeds {MAX_WORK:.0e}: use fewer runs")
+    check_work(runs, steps, sub)
     return _compiled(model, sc, dt, steps, sub)
+
+
+def check_work(runs: int, steps: int, substeps: int) -> None:
+    """Refuse ``runs`` runs of ``steps`` steps of ``substeps`` sub-steps beyond :data:`MAX_WORK`.
+
+    Parameters
+    ----------
+    runs, steps, substeps : int
+        The runs asked for, the steps t_final / dt of each, the sub-steps of each step.
+    """
+    if runs * steps * substeps > MAX_WORK:
+        raise InvalidInput(
+            "runs", runs, f"× {steps} steps × {substeps} sub-steps exceeds {MAX_WORK:.0e}: use fewer runs"
+        )
 
 
 def _compiled(model: BatchModel, sc: Scenarios, dt: float, steps: int, sub: int) -> Outcome:
