@@ -22,6 +22,11 @@ The monitor protocol (a NamedTuple class, as the kernels of :mod:`ccbook.sim.ker
 - ``input(mon, u, sig) -> float``: the commanded input over its bound (≤ 1 when it holds);
 - ``greedy(mon, t, x, sig, g)``: the signs in [−1, 1] of the greedy worst-case disturbance.
 
+The loop's numbers come in records (:class:`Loop`, :class:`Attack`, the ``Horizon`` and ``Sizes`` of
+:mod:`ccbook.loops.compiled`, :class:`Record`); a run reads each once and steps its own local arrays,
+passed one by one to the helpers it calls at every sub-step (a field of a record read inside a compiled
+call costs an atomic reference count: read at every step, it made the loop 1.5 to 2.5 times slower).
+
 Disturbance kinds (``kind`` per run, the order of ``scenarios.DIST_KINDS``): 0 constant +, 1 constant −,
 2 bang-bang (the sign flips at the drawn switching instants), 3 greedy (the monitor's signs, 0 → +1),
 4 sinusoid (sin(ωt + φ)); w = offset + bound ⊙ s with s the kind's signal.
@@ -37,7 +42,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from ccbook.loops.compiled import BLOW_UP, Horizon, Sizes, work
+from ccbook.loops.compiled import BLOW_UP, Horizon, Sizes
 from ccbook.sim.kernels import dispatch, jump, kernel_stamp, quiet_compile, reset, rhs, step, twin
 
 __all__ = ["Attack", "Loop", "Outcome", "Record", "attack", "checks", "input_ratio", "greedy"]
@@ -122,133 +127,109 @@ class Record(NamedTuple):
 
 
 @twin
-def _start(loop, sc, r, wk, rec):
-    """Row r's start: x(0), the law's reset, the disturbance's first sign and switch, the first checks."""
-    for i in range(wk.x.shape[0]):
-        wk.x[i] = sc.x0[r, i]
-    for i in range(wk.state.shape[0]):
-        wk.state[i] = 0.0
-    reset(loop.law, wk.state)
-    for i in range(wk.u.shape[0]):
-        wk.u[i] = 0.0
-    for i in range(wk.sig.shape[0]):
-        wk.sig[i] = 0.0
-    for i in range(wk.obs.shape[0]):
-        wk.obs[i] = 0.0
-    for j in range(wk.w.shape[0]):
-        wk.w[j], wk.g[j], wk.ptr[j] = 0.0, 0.0, 0.0
-        wk.sign[j] = sc.sign0[r, j]
-        wk.nxt[j] = sc.switch[r, j, 0] if sc.kind[r] == 2 else np.inf
-    checks(loop.monitor, 0.0, wk.x, wk.sig, wk.obs)
-    rec.level[r], rec.peak[r] = wk.obs[0], 0.0
-    rec.top[r, 0] = 0.0
-    for i in range(1, rec.top.shape[1]):
-        rec.top[r, i] = wk.obs[i]
-
-
-@twin
-def _observe(mon, t, wk, rec, r):
-    """The monitor's checks at t, folded into row r's maxima."""
-    checks(mon, t, wk.x, wk.sig, wk.obs)
-    if wk.obs[0] > rec.level[r]:
-        rec.level[r], rec.peak[r] = wk.obs[0], t
-    for i in range(1, rec.top.shape[1]):
-        rec.top[r, i] = max(rec.top[r, i], wk.obs[i])
-
-
-@twin
-def _disturbance(sc, mon, r, t, wk):
-    """W at t for run r (module notes): one bang-bang flip per call, as the switching instants pass."""
-    q, kind, w = wk.w.shape[0], sc.kind[r], wk.w
+def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one compiled body: module notes)
+    """One run r of the batch (module notes); writes row r of ``rec``; whether it diverged."""
+    plants, law, mon = loop.plants, loop.law, loop.monitor
+    steps, dt, substeps, rk4 = horizon.steps, horizon.dt, horizon.substeps, horizon.rk4
+    out_level, out_peak, out_max, gap = rec.level, rec.peak, rec.top, rec.gap
+    n, p, q, m, size, e = sc.x0.shape[1], sizes.p, sizes.q, sizes.m, sizes.state, sizes.e
+    plant = plants[sc.plant[r]]
+    x = sc.x0[r].copy()
+    state = np.zeros(size)
+    reset(law, state)
+    u, w, sig, g = np.zeros(p), np.zeros(q), np.zeros(m), np.zeros(q)
+    obs = np.zeros(2 + e)
+    k1, k2, k3, k4, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    sign = sc.sign0[r].copy()
+    nxt = np.full(q, np.inf)
+    ptr = np.zeros(q, np.int64)
+    kind = sc.kind[r]
     if kind == 2:
-        last = sc.switch.shape[2]
         for j in range(q):
-            if t >= wk.nxt[j]:
-                wk.sign[j] = -wk.sign[j]
-                wk.ptr[j] += 1.0
-                nxt = int(wk.ptr[j])
-                wk.nxt[j] = np.inf if nxt >= last else sc.switch[r, j, nxt]
+            nxt[j] = sc.switch[r, j, 0]
+    checks(mon, 0.0, x, sig, obs)
+    out_level[r], out_peak[r] = obs[0], 0.0
+    for i in range(1 + e):
+        out_max[r, 1 + i] = obs[1 + i]
+    out_max[r, 0] = 0.0
+    last = -np.inf
+    h = dt / substeps
+    for k in range(steps):
+        t = k * dt
+        if jump(law, state, t, x):
+            _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e)
+        if step(law, state, t, x, u, sig):
+            gap[r] = min(gap[r], t - last)
+            last = t
+        out_max[r, 0] = max(out_max[r, 0], input_ratio(mon, u, sig))
+        for j in range(substeps):
+            s = t + j * h
+            _disturbance(sc, mon, r, kind, s, x, sig, sign, nxt, ptr, g, w)
+            rhs(plant, s, x, u, w, k1)
+            if rk4:
+                for i in range(n):
+                    y[i] = x[i] + 0.5 * h * k1[i]
+                rhs(plant, s + 0.5 * h, y, u, w, k2)
+                for i in range(n):
+                    y[i] = x[i] + 0.5 * h * k2[i]
+                rhs(plant, s + 0.5 * h, y, u, w, k3)
+                for i in range(n):
+                    y[i] = x[i] + h * k3[i]
+                rhs(plant, s + h, y, u, w, k4)
+                for i in range(n):
+                    y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            else:
+                for i in range(n):
+                    y[i] = x[i] + h * k1[i]
+            for i in range(n):
+                if not abs(y[i]) < BLOW_UP:
+                    return True
+            for i in range(n):
+                x[i] = y[i]
+            _observe(mon, s + h, x, sig, obs, out_level, out_peak, out_max, r, e)
+    return False
+
+
+@twin
+def _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e):  # noqa: PLR0913, PLR0917 (hot path)
+    checks(mon, t, x, sig, obs)
+    if obs[0] > out_level[r]:
+        out_level[r], out_peak[r] = obs[0], t
+    for i in range(1 + e):
+        out_max[r, 1 + i] = max(out_max[r, 1 + i], obs[1 + i])
+
+
+@twin
+def _disturbance(sc, mon, r, kind, t, x, sig, sign, nxt, ptr, g, w):  # noqa: PLR0913, PLR0917 (hot path)
+    """W at t for run r (module notes): one bang-bang flip per call, as the switching instants pass."""
+    q = w.shape[0]
+    if kind == 2:
+        for j in range(q):
+            if t >= nxt[j]:
+                sign[j] = -sign[j]
+                ptr[j] += 1
+                last = sc.switch.shape[2]
+                nxt[j] = np.inf if ptr[j] >= last else sc.switch[r, j, min(ptr[j], last - 1)]
     if kind == 3:
-        greedy(mon, t, wk.x, wk.sig, wk.g)
+        greedy(mon, t, x, sig, g)
         for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if wk.g[j] == 0.0 else wk.g[j])
+            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if g[j] == 0.0 else g[j])
     elif kind == 4:
         for j in range(q):
             w[j] = sc.offset[j] + sc.bound[j] * math.sin(sc.omega[r, j] * t + sc.phase[r, j])
     else:
         for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * wk.sign[j]
-
-
-@twin
-def _rk4(plant, s, h, wk):
-    """y: one classical RK4 sub-step of length h from x, u and w held."""
-    x, y, u, w, k1, k2, k3, k4 = wk.x, wk.y, wk.u, wk.w, wk.k1, wk.k2, wk.k3, wk.k4
-    rhs(plant, s, x, u, w, k1)
-    for i in range(x.shape[0]):
-        y[i] = x[i] + 0.5 * h * k1[i]
-    rhs(plant, s + 0.5 * h, y, u, w, k2)
-    for i in range(x.shape[0]):
-        y[i] = x[i] + 0.5 * h * k2[i]
-    rhs(plant, s + 0.5 * h, y, u, w, k3)
-    for i in range(x.shape[0]):
-        y[i] = x[i] + h * k3[i]
-    rhs(plant, s + h, y, u, w, k4)
-    for i in range(x.shape[0]):
-        y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-
-
-@twin
-def _substep(plant, s, h, rk4, wk):
-    """Advance x by one sub-step of length h (Euler or RK4); False, x kept, when it would blow up."""
-    x, y = wk.x, wk.y
-    if rk4:
-        _rk4(plant, s, h, wk)
-    else:
-        rhs(plant, s, x, wk.u, wk.w, wk.k1)
-        for i in range(x.shape[0]):
-            y[i] = x[i] + h * wk.k1[i]
-    for i in range(x.shape[0]):
-        if not abs(y[i]) < BLOW_UP:
-            return False
-    for i in range(x.shape[0]):
-        x[i] = y[i]
-    return True
-
-
-@twin
-def _run(loop, sc, r, horizon, wk, rec):
-    """One run r of the batch (module notes); writes row r of ``rec``; whether it diverged."""
-    _start(loop, sc, r, wk, rec)
-    plant, law, mon = loop.plants[sc.plant[r]], loop.law, loop.monitor
-    last = -np.inf
-    dt, substeps = horizon.dt, horizon.substeps
-    h = dt / substeps
-    for k in range(horizon.steps):
-        t = k * dt
-        if jump(law, wk.state, t, wk.x):
-            _observe(mon, t, wk, rec, r)
-        if step(law, wk.state, t, wk.x, wk.u, wk.sig):
-            rec.gap[r] = min(rec.gap[r], t - last)
-            last = t
-        rec.top[r, 0] = max(rec.top[r, 0], input_ratio(mon, wk.u, wk.sig))
-        for j in range(substeps):
-            s = t + j * h
-            _disturbance(sc, mon, r, s, wk)
-            if not _substep(plant, s, h, horizon.rk4, wk):
-                return True
-            _observe(mon, s + h, wk, rec, r)
-    return False
+            w[j] = sc.offset[j] + sc.bound[j] * sign[j]
 
 
 @functools.cache
 def _loops():
     stamp = kernel_stamp()
 
-    def batch(loop, sc, horizon, wk, rec, rows):
+    def batch(loop, sc, horizon, sizes, rec, rows):
         stamp  # noqa: B018 (the kernels' fingerprint: part of numba's cache key)
         for r in range(rows[0], rows[1]):
-            rec.diverged[r] = _run(loop, sc, r, horizon, wk, rec)
+            rec.diverged[r] = _run(loop, sc, r, horizon, sizes, rec)
 
     return numba.njit(cache=True, nogil=True)(batch)
 
@@ -279,7 +260,7 @@ def attack(loop: Loop, sc: Attack, horizon: Horizon, sizes: Sizes, compiled: boo
     -------
     Outcome
     """
-    runs, n = sc.x0.shape
+    runs = sc.x0.shape[0]
     top = np.empty((runs, 2 + sizes.e))
     rec = Record(np.empty(runs), np.empty(runs), top, np.full(runs, np.inf), np.zeros(runs, np.bool_))
     sc = sc._replace(x0=np.ascontiguousarray(sc.x0, dtype=np.float64))
@@ -288,17 +269,16 @@ def attack(loop: Loop, sc: Attack, horizon: Horizon, sizes: Sizes, compiled: boo
     if compiled:
         with quiet_compile():
             batch = _loops()
-            batch(loop, sc, horizon, work(n, sizes), rec, (0, min(runs, 1)))  # compiles before the threads
+            batch(loop, sc, horizon, sizes, rec, (0, min(runs, 1)))  # compiles before the threads
         edges = np.linspace(min(runs, 1), runs, _workers(runs) + 1).astype(int)
         with ThreadPoolExecutor(len(edges) - 1) as pool:
             jobs = [
-                pool.submit(batch, loop, sc, horizon, work(n, sizes), rec, (int(a), int(b)))
+                pool.submit(batch, loop, sc, horizon, sizes, rec, (int(a), int(b)))
                 for a, b in zip(edges[:-1], edges[1:])
             ]
             for job in jobs:
                 job.result()
     else:
-        wk = work(n, sizes)
         for r in range(runs):
-            rec.diverged[r] = _run(loop, sc, r, horizon, wk, rec)
+            rec.diverged[r] = _run(loop, sc, r, horizon, sizes, rec)
     return Outcome(rec.level, rec.peak, rec.top[:, 1], rec.top[:, 0], rec.top[:, 2:], rec.gap, rec.diverged)

@@ -7,8 +7,11 @@ w_k = w(t_k, x_k) is evaluated, and x_{k+1} = x_k + dt f(t_k, x_k, u_k, w_k) (RK
 w re-evaluated at the midpoint and the end). The run stops, as the engine's does, at the first check
 (every 64 steps) that finds some |x_i| ≥ 1e8 or NaN.
 
-The loop's numbers travel in three small records: :class:`Horizon` (how long, how finely),
-:class:`Work` (the vectors one run steps in place) and :class:`Trace` (what it records).
+The loop's numbers travel in small records: :class:`Horizon` (how long, how finely), :class:`Sizes`
+and :class:`Trace` (what it records). Inside, the compiled body reads each record once and passes
+its arrays one by one: a field of a record read inside a compiled call costs an atomic reference
+count, and a helper that read its arrays from a record at every step made the loop 1.5 to 2.5 times
+slower (measured with ``python -m ccbook bench``), so the step is one body and its helpers take arrays.
 
 numba compiles the loop once per combination of kernel types (the first run of a case, a few
 seconds) and caches it on disk under :func:`ccbook.sim.kernels.kernel_stamp`, so a kernel edited
@@ -25,7 +28,7 @@ import numpy as np
 
 from ccbook.sim.kernels import jump, kernel_stamp, quiet_compile, reset, rhs, step, twin, value
 
-__all__ = ["closed_loop", "BLOW_UP", "Horizon", "Sizes", "Work", "Trace", "work"]
+__all__ = ["closed_loop", "BLOW_UP", "Horizon", "Sizes", "Trace"]
 
 #: The divergence level of the engine (:mod:`ccbook.sim.engine`).
 BLOW_UP = 1e8
@@ -50,39 +53,6 @@ class Sizes(NamedTuple):
     e: int = 0
 
 
-class Work(NamedTuple):
-    """The vectors one run steps in place (all float, shape (n,), (p,), (q,), ... as named).
-
-    ``x`` the state, ``u`` the input sent, ``w`` the disturbance, ``sig`` the law's signals, ``state``
-    the law's own state, ``k1``–``k4``, ``y``, ``w2`` the integrator's stages; for a batch run
-    (:mod:`ccbook.loops.batch`) also ``obs`` the monitor's checks (2 + e,), and the disturbance's
-    ``sign``, next switching instant ``nxt``, switch count ``ptr`` and greedy signs ``g`` (q,).
-    """
-
-    x: np.ndarray
-    u: np.ndarray
-    w: np.ndarray
-    sig: np.ndarray
-    state: np.ndarray
-    k1: np.ndarray
-    k2: np.ndarray
-    k3: np.ndarray
-    k4: np.ndarray
-    y: np.ndarray
-    w2: np.ndarray
-    obs: np.ndarray
-    sign: np.ndarray
-    nxt: np.ndarray
-    ptr: np.ndarray
-    g: np.ndarray
-
-
-def work(n: int, sizes: Sizes) -> Work:
-    """Fresh :class:`Work` for a state of size n."""
-    p, q, m, s, e = sizes
-    return Work(*(np.zeros(size) for size in (n, p, q, m, s, n, n, n, n, n, q, 2 + e, q, q, q, q)))
-
-
 class Trace(NamedTuple):
     """What a run records: X (steps+1, n), U (steps+1, p), W (steps+1, q), S (steps+1, m), sent (steps,)."""
 
@@ -94,77 +64,74 @@ class Trace(NamedTuple):
 
 
 @twin
-def _rk4(plant, dist, t, dt, wk):
+def _rk4(plant, dist, t, x, u, w, dt, k1, k2, k3, k4, y, w2):  # noqa: PLR0913, PLR0917 (hot path)
     """One RK4 step from x with u held, as the engine's (w re-evaluated at the midpoint and the end)."""
-    x, y, k1, k2, k3, k4, w2 = wk.x, wk.y, wk.k1, wk.k2, wk.k3, wk.k4, wk.w2
+    n = x.shape[0]
     half, sixth = 0.5 * dt, dt / 6.0
-    rhs(plant, t, x, wk.u, wk.w, k1)
-    for i in range(x.shape[0]):
+    rhs(plant, t, x, u, w, k1)
+    for i in range(n):
         y[i] = x[i] + half * k1[i]
     value(dist, t + half, y, w2)
-    rhs(plant, t + half, y, wk.u, w2, k2)
-    for i in range(x.shape[0]):
+    rhs(plant, t + half, y, u, w2, k2)
+    for i in range(n):
         y[i] = x[i] + half * k2[i]
-    rhs(plant, t + half, y, wk.u, w2, k3)
-    for i in range(x.shape[0]):
+    rhs(plant, t + half, y, u, w2, k3)
+    for i in range(n):
         y[i] = x[i] + dt * k3[i]
     value(dist, t + dt, y, w2)
-    rhs(plant, t + dt, y, wk.u, w2, k4)
-    for i in range(x.shape[0]):
+    rhs(plant, t + dt, y, u, w2, k4)
+    for i in range(n):
         x[i] = x[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@twin
-def _euler(plant, t, dt, wk):
-    """One explicit Euler step from x with u and w held."""
-    rhs(plant, t, wk.x, wk.u, wk.w, wk.k1)
-    for i in range(wk.x.shape[0]):
-        wk.x[i] = wk.x[i] + dt * wk.k1[i]
-
-
-@twin
-def _store(trace, k, wk):
-    """Row k of U, W, S and row k + 1 of X."""
-    for i in range(wk.u.shape[0]):
-        trace.U[k, i] = wk.u[i]
-    for i in range(wk.w.shape[0]):
-        trace.W[k, i] = wk.w[i]
-    for i in range(wk.sig.shape[0]):
-        trace.S[k, i] = wk.sig[i]
-    for i in range(wk.x.shape[0]):
-        trace.X[k + 1, i] = wk.x[i]
-
-
-@twin
-def _blown(x):
-    """Whether some |x_i| ≥ 1e8 or is NaN."""
-    for i in range(x.shape[0]):
-        if not abs(x[i]) < BLOW_UP:
-            return True
-    return False
-
-
 @functools.cache
-def _loop():
+def _loop():  # noqa: C901 (the compiled body inside: module notes)
     stamp = kernel_stamp()
 
-    def loop(plant, law, dist, horizon, wk, trace):
+    def loop(plant, law, dist, horizon, trace, state):  # noqa: C901 (one compiled body: module notes)
         stamp  # noqa: B018 (the kernels' fingerprint: part of numba's cache key, see the module notes)
-        reset(law, wk.state)
-        dt = horizon.dt
-        for k in range(horizon.steps):
+        steps, dt, rk4 = horizon.steps, horizon.dt, horizon.rk4
+        X, U, W, S, sent = trace
+        x0 = X[0]
+        n = x0.shape[0]
+        x = np.empty(n)
+        for i in range(n):
+            x[i] = x0[i]
+            X[0, i] = x0[i]
+        reset(law, state)
+        u, w, sig = np.zeros(U.shape[1]), np.zeros(W.shape[1]), np.zeros(S.shape[1])
+        k1, k2, k3, k4, y, w2 = (
+            np.empty(n),
+            np.empty(n),
+            np.empty(n),
+            np.empty(n),
+            np.empty(n),
+            np.empty(w.size),
+        )
+        for k in range(steps):
             t = k * dt
-            jump(law, wk.state, t, wk.x)
-            trace.sent[k] = step(law, wk.state, t, wk.x, wk.u, wk.sig)
-            value(dist, t, wk.x, wk.w)
-            if horizon.rk4:
-                _rk4(plant, dist, t, dt, wk)
+            jump(law, state, t, x)
+            sent[k] = step(law, state, t, x, u, sig)
+            value(dist, t, x, w)
+            if rk4:
+                _rk4(plant, dist, t, x, u, w, dt, k1, k2, k3, k4, y, w2)
             else:
-                _euler(plant, t, dt, wk)
-            _store(trace, k, wk)
-            if k % 64 == 0 and _blown(wk.x):
-                return k + 2, True
-        return horizon.steps + 1, False
+                rhs(plant, t, x, u, w, k1)
+                for i in range(n):
+                    x[i] = x[i] + dt * k1[i]
+            for i in range(u.shape[0]):
+                U[k, i] = u[i]
+            for i in range(w.shape[0]):
+                W[k, i] = w[i]
+            for i in range(sig.shape[0]):
+                S[k, i] = sig[i]
+            for i in range(n):
+                X[k + 1, i] = x[i]
+            if k % 64 == 0:
+                for i in range(n):
+                    if not abs(x[i]) < BLOW_UP:
+                        return k + 2, True
+        return steps + 1, False
 
     return numba.njit(cache=True)(loop)
 
@@ -196,9 +163,7 @@ def closed_loop(plant, law, dist, x0, horizon: Horizon, sizes: Sizes):
     columns = (n, sizes.p, sizes.q, sizes.m)
     trace = Trace(*(np.empty((steps + 1, c)) for c in columns), np.zeros(steps, dtype=np.bool_))
     trace.X[0] = x0
-    wk = work(n, sizes)
-    wk.x[:] = x0
     clock = Horizon(steps, float(horizon.dt), 1, bool(horizon.rk4))
     with quiet_compile():
-        count, diverged = _loop()(plant, law, dist, clock, wk, trace)
+        count, diverged = _loop()(plant, law, dist, clock, trace, np.zeros(sizes.state))
     return count, bool(diverged), trace
