@@ -3,3 +3,7 @@
 Each case's own drawing is its folder's ``view`` module (``ccbook.cases.<name>.view``), built on these.
 Only ``views.panel`` (and its ``views.controls``) imports ipywidgets.
 """
+
+import lazy_loader as _lazy
+
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,0 +1,170 @@
+"""Public names of ccbook, read by type checkers and by ``lazy_loader.attach_stub`` at run time."""
+
+from .cases import CASES, Case, Param, case_names, explore_case, get_case
+from .cases.custom import from_matrices
+from .cases.umr_et.runs import tracking_table
+from .core.intervals import interval_product_bounds, neg, pos, product_bounds, require_metzler
+from .core.lpv import polytopic_model
+from .core.sets import Ellipsoid, Polytope
+from .errors import CcbookError, InfeasibleDesign, InvalidInput
+from .lmi.blocks import block, diag, he
+from .lmi.inscribed import inscribed_ellipsoid
+from .lmi.program import Lmi, LmiProgram, recheck
+from .lmi.record import Check, Design, Margin
+from .loops import simulate
+from .loops.model import BatchModel
+from .methods.interval.certified import CertifiedIntervalDesign
+from .methods.interval.controller import feedback_law
+from .methods.interval.feedback import IntervalFeedbackDesign
+from .methods.interval.mpc import IntervalMPC
+from .methods.ism.law import IsmController, IsmGain, extended_system, projector, sliding_matrix
+from .methods.ism.lemma11 import Lemma11Design, a_max, error_polytope
+from .methods.ism.theorem1 import IsmDesign
+from .methods.ism.theorem4 import Theorem4Design
+from .methods.ism.unit_vector import TrackingIsm, UnitVectorGain
+from .methods.sampled.algorithm52 import largest_feasible
+from .methods.sampled.lemma7 import Lemma7Design
+from .methods.sampled.lemma8 import Lemma8Check
+from .methods.sampled.lemma9 import Lemma9Design
+from .methods.sampled.theorem3 import Theorem3Problem
+from .methods.sampled.trigger import Rule73, excursion_radius, thesis_epsilon, threshold_level
+from .methods.sampled.zoh import c2d_check, sampled_check
+from .methods.saturation import SaturationDesign
+from .sim.controllers import Linear, SampleAndHold, SaturatedLinear, dead_zone, saturation
+from .sim.decoupled import Decoupled
+from .sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
+from .sim.engine import Trajectory, metrics
+from .sim.plants import EtExamplePlant, IpExamplePlant, LinearPlant, Pendulum, et_example_lpv
+from .sim.plants.omr import OmrModel, OmrPlant
+from .sim.plants.omr_signals import OmrPerturbation, TanhSteps
+from .sim.unicycle import Lemniscate, Sine, Unicycle, error_rates, tracking_errors
+from .sim.unicycle_lpv import f_max, umr_lpv
+from .studies.falsification import falsify
+from .studies.feasibility import certified_at, design_at, feasibility_grid, largest, smallest
+from .studies.sweeps import SweepResult, sweep
+from .teaching.appendix import comparison_rows, fmt, heading_link, max_gap, missing_anchors
+from .thesis.ch5 import lemma7_reading_eig, printed_79_margin
+from .thesis.ch8 import CH8
+from .thesis.lemma6 import corrected_printed_lmis
+from .views import plotting
+from .views.animation import robot_animation
+from .views.intervals import plot_tube, shade_mpc, tube
+from .views.sweep import plot_feasibility_map
+from .views.tables import markdown_table
+
+__version__: str
+
+__all__ = [
+    "BatchModel",
+    "CASES",
+    "CH8",
+    "Case",
+    "CcbookError",
+    "CertifiedIntervalDesign",
+    "Check",
+    "Constant",
+    "Decoupled",
+    "Design",
+    "Ellipsoid",
+    "EtExamplePlant",
+    "InfeasibleDesign",
+    "IntervalFeedbackDesign",
+    "IntervalMPC",
+    "InvalidInput",
+    "IpExamplePlant",
+    "IsmController",
+    "IsmDesign",
+    "IsmGain",
+    "Lemma11Design",
+    "Lemma7Design",
+    "Lemma8Check",
+    "Lemma9Design",
+    "Lemniscate",
+    "Linear",
+    "LinearPlant",
+    "Lmi",
+    "LmiProgram",
+    "Margin",
+    "OmrModel",
+    "OmrPerturbation",
+    "OmrPlant",
+    "Param",
+    "Pendulum",
+    "Polytope",
+    "RandomPiecewise",
+    "Rule73",
+    "SampleAndHold",
+    "SaturatedLinear",
+    "SaturationDesign",
+    "Sine",
+    "Sinusoid",
+    "SweepResult",
+    "TanhSteps",
+    "Theorem3Problem",
+    "Theorem4Design",
+    "TrackingIsm",
+    "Trajectory",
+    "Unicycle",
+    "UnitVectorGain",
+    "WorstCase",
+    "Zero",
+    "a_max",
+    "block",
+    "c2d_check",
+    "case_names",
+    "certified_at",
+    "comparison_rows",
+    "corrected_printed_lmis",
+    "dead_zone",
+    "design_at",
+    "diag",
+    "error_polytope",
+    "error_rates",
+    "et_example_lpv",
+    "excursion_radius",
+    "explore_case",
+    "extended_system",
+    "f_max",
+    "falsify",
+    "feasibility_grid",
+    "feedback_law",
+    "fmt",
+    "from_matrices",
+    "get_case",
+    "he",
+    "heading_link",
+    "inscribed_ellipsoid",
+    "interval_product_bounds",
+    "largest",
+    "largest_feasible",
+    "lemma7_reading_eig",
+    "markdown_table",
+    "max_gap",
+    "metrics",
+    "missing_anchors",
+    "neg",
+    "plot_feasibility_map",
+    "plot_tube",
+    "plotting",
+    "polytopic_model",
+    "pos",
+    "printed_79_margin",
+    "product_bounds",
+    "projector",
+    "recheck",
+    "require_metzler",
+    "robot_animation",
+    "sampled_check",
+    "saturation",
+    "shade_mpc",
+    "simulate",
+    "sliding_matrix",
+    "smallest",
+    "sweep",
+    "thesis_epsilon",
+    "threshold_level",
+    "tracking_errors",
+    "tracking_table",
+    "tube",
+    "umr_lpv",
+]

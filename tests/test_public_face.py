@@ -1,0 +1,77 @@
+"""The public face: the stub ``ccbook/__init__.pyi`` is the one list of public names, and it ships."""
+
+import ast
+import importlib
+import tomllib
+import warnings
+from pathlib import Path
+
+import pytest
+
+import ccbook
+
+ROOT = Path(__file__).resolve().parents[1]
+STUB = ROOT / "ccbook" / "__init__.pyi"
+
+
+def _stub_imports(path):
+    """``{name: module}`` of every ``from .x import name`` of a stub, as ``lazy_loader`` reads it."""
+    tree = ast.parse(path.read_text())
+    found = {}
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom):
+            assert node.level == 1, f"{path.name}: only relative imports, got {ast.unparse(node)}"
+            for alias in node.names:
+                assert alias.asname in (None, alias.name), f"{path.name}: renamed import {alias.name}"
+                found[alias.name] = node.module
+    return found
+
+
+def _load(name):
+    """Import a module; the third-party libraries it loads may add warning filters: keep them out."""
+    with warnings.catch_warnings():
+        return importlib.import_module(name)
+
+
+def _stub_all(path):
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.Assign) and [t.id for t in node.targets] == ["__all__"]:
+            return ast.literal_eval(node.value)
+    raise AssertionError(f"{path.name} has no __all__")
+
+
+def test_the_stub_all_is_what_it_imports_and_what_ccbook_exposes():
+    imported = _stub_imports(STUB)
+    assert sorted(_stub_all(STUB)) == sorted(imported)
+    assert ccbook.__all__ == sorted(imported)
+    assert dir(ccbook) == ccbook.__all__
+
+
+@pytest.mark.parametrize("name", sorted(_stub_imports(STUB)))
+def test_every_stub_name_is_the_object_of_its_module(name):
+    module = _stub_imports(STUB)[name]
+    source = _load(f"ccbook.{module}")
+    with warnings.catch_warnings():
+        public = getattr(ccbook, name)
+    assert public is getattr(source, name), f"{name} from ccbook.{module}"
+
+
+def test_plotting_is_the_views_module():
+    with warnings.catch_warnings():
+        assert ccbook.plotting is _load("ccbook.views.plotting")
+
+
+def test_an_unknown_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="nope"):
+        ccbook.nope  # noqa: B018
+
+
+def test_the_stubs_ship_with_the_package():
+    """Every ``*.pyi`` under ccbook/ matches a package-data pattern, so wheels carry the stubs."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    patterns = config["tool"]["setuptools"]["package-data"]["ccbook"]
+    shipped = {p for pattern in patterns for p in (ROOT / "ccbook").glob(pattern)}
+    stubs = set((ROOT / "ccbook").rglob("*.pyi"))
+    assert STUB in stubs
+    assert stubs <= shipped, f"stubs not in package-data: {sorted(map(str, stubs - shipped))}"
+    assert "lazy_loader" in " ".join(config["project"]["dependencies"])
