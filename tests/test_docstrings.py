@@ -1,0 +1,160 @@
+"""Docstrings document what they take and what they give (after python-control's ``docstrings_test.py``).
+
+Every public callable reachable from ``ccbook.__all__`` (functions, compiled functions through their
+``py_func``, classes through their constructor, and the public methods a class defines) has a numpydoc
+``Parameters`` section naming every parameter of its signature (``*args`` and ``**kwargs`` as
+``*args``/``**kwargs``; a class may list its constructor's arguments under ``Attributes``, as the
+records do), and a ``Returns`` (or ``Yields``) section when its body returns a value.
+
+The gaps that remain are listed in ``docstring_gaps.txt`` beside this file. The list only shrinks: a
+new gap fails, and so does a listed gap that was fixed (remove its line).
+"""
+
+import ast
+import inspect
+import re
+import textwrap
+import warnings
+from pathlib import Path
+
+import ccbook
+
+GAPS_FILE = Path(__file__).with_name("docstring_gaps.txt")
+SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}[ \t]*$", re.MULTILINE)
+
+
+def sections(doc):
+    """``{title: body}`` of the numpydoc sections of a docstring."""
+    doc = inspect.cleandoc(doc or "")
+    heads = list(SECTION.finditer(doc))
+    ends = [h.start() for h in heads[1:]] + [len(doc)]
+    return {h.group(1): doc[h.end() : end] for h, end in zip(heads, ends)}
+
+
+def entry_names(body):
+    """The names of a Parameters-like section: the unindented ``name : type`` (or ``a, b : type``) lines."""
+    names = set()
+    for line in body.splitlines():
+        if line and not line[0].isspace():
+            names.update(n.strip() for n in line.split(" : ")[0].split(","))
+    return names
+
+
+def returns_value(fn):
+    """Whether the body of ``fn`` (not of functions nested in it) returns something or yields."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0]
+    except (OSError, TypeError, SyntaxError):
+        return False
+    nodes, found = list(ast.iter_child_nodes(tree)), False
+    while nodes:
+        node = nodes.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda, ast.ClassDef)):
+            continue
+        if isinstance(node, (ast.Yield, ast.YieldFrom)):
+            found = True
+        elif isinstance(node, ast.Return) and node.value is not None:
+            found = found or not (isinstance(node.value, ast.Constant) and node.value.value is None)
+        nodes.extend(ast.iter_child_nodes(node))
+    return found
+
+
+def gaps(qual, fn, doc, *, constructor=False):
+    """What the docstring ``doc`` of ``fn`` leaves out, as ``"qual: ..."`` lines."""
+    found = []
+    parts = sections(doc)
+    titles = ("Parameters", "Other Parameters") + (("Attributes",) if constructor else ())
+    documented = set().union(*(entry_names(parts.get(t, "")) for t in titles))
+    for p in inspect.signature(fn).parameters.values():
+        if p.name in ("self", "cls") or p.name.startswith("_"):
+            continue
+        star = {p.VAR_POSITIONAL: "*", p.VAR_KEYWORD: "**"}.get(p.kind, "")
+        if not {star + p.name, p.name} & documented:
+            found.append(f"{qual}: parameter {star}{p.name} not documented")
+    if not constructor and returns_value(fn) and not {"Returns", "Yields"} & parts.keys():
+        found.append(f"{qual}: returns a value but has no Returns section")
+    return found
+
+
+def _methods(cls):
+    for name, member in vars(cls).items():
+        member = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
+        if not name.startswith("_") and inspect.isfunction(member):
+            yield name, member
+
+
+def public_callables():
+    """``(qualified name, function, docstring, is a constructor)`` of every public callable."""
+    for name in ccbook.__all__:
+        with warnings.catch_warnings():
+            obj = getattr(ccbook, name)
+        obj = getattr(obj, "py_func", obj)  # a numba dispatcher: the Python function it compiles
+        if inspect.isclass(obj) and not issubclass(obj, Exception):
+            init = vars(obj).get("__init__")
+            yield name, obj, "\n".join(filter(None, [obj.__doc__, getattr(init, "__doc__", None)])), True
+            for method_name, method in _methods(obj):
+                yield f"{name}.{method_name}", method, method.__doc__, False
+        elif inspect.isfunction(obj):
+            yield name, obj, obj.__doc__, False
+
+
+def all_gaps():
+    found = []
+    for qual, fn, doc, constructor in public_callables():
+        found += gaps(qual, fn, doc, constructor=constructor)
+    return found
+
+
+def _listed_gaps():
+    lines = GAPS_FILE.read_text().splitlines()
+    return [line for line in lines if line.strip() and not line.startswith("#")]
+
+
+def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
+    def undocumented(a, *args, b=1, **kwargs):
+        """Something."""
+        return a
+
+    def documented(a, *args, b=1, **kwargs):
+        """Something.
+
+        Parameters
+        ----------
+        a, b : float
+            Two numbers.
+        *args, **kwargs
+            Passed on.
+
+        Returns
+        -------
+        float
+            ``a``.
+        """
+        return a
+
+    assert gaps("f", undocumented, undocumented.__doc__) == [
+        "f: parameter a not documented",
+        "f: parameter *args not documented",
+        "f: parameter b not documented",
+        "f: parameter **kwargs not documented",
+        "f: returns a value but has no Returns section",
+    ]
+    assert gaps("f", documented, documented.__doc__) == []
+
+
+def test_the_check_covers_the_public_face():
+    names = {qual for qual, *_ in public_callables()}
+    assert {"simulate", "Ellipsoid", "Ellipsoid.contains", "Theorem3Problem.solve", "get_case"} <= names
+    assert len(names) > 150
+
+
+def test_no_new_docstring_gap():
+    listed = set(_listed_gaps())
+    new = [gap for gap in all_gaps() if gap not in listed]
+    assert not new, "undocumented (document them, numpydoc):\n" + "\n".join(new)
+
+
+def test_fixed_gaps_leave_the_list():
+    current = set(all_gaps())
+    fixed = [gap for gap in _listed_gaps() if gap not in current]
+    assert not fixed, f"fixed: remove these lines from {GAPS_FILE.name}:\n" + "\n".join(fixed)
