@@ -13,23 +13,23 @@ from .lmi.program import Lmi, LmiProgram, recheck
 from .lmi.record import Check, Design, Margin
 from .loops import simulate
 from .loops.model import BatchModel
-from .methods.interval.certified import CertifiedIntervalDesign
+from .methods.interval.certified import CertifiedIntervalDesign, CertifiedIntervalProblem
 from .methods.interval.controller import feedback_law
-from .methods.interval.feedback import IntervalFeedbackDesign
+from .methods.interval.feedback import IntervalFeedbackDesign, IntervalFeedbackProblem
 from .methods.interval.mpc import IntervalMPC
 from .methods.ism.law import IsmController, IsmGain, extended_system, projector, sliding_matrix
-from .methods.ism.lemma11 import Lemma11Design, a_max, error_polytope
-from .methods.ism.theorem1 import IsmDesign
-from .methods.ism.theorem4 import Theorem4Design
+from .methods.ism.lemma11 import Lemma11Design, Lemma11Problem, a_max, error_polytope
+from .methods.ism.theorem1 import IsmDesign, Theorem1Problem
+from .methods.ism.theorem4 import Theorem4Design, Theorem4Problem
 from .methods.ism.unit_vector import TrackingIsm, UnitVectorGain
 from .methods.sampled.algorithm52 import largest_feasible
-from .methods.sampled.lemma7 import Lemma7Design
+from .methods.sampled.lemma7 import Lemma7Design, Lemma7Problem
 from .methods.sampled.lemma8 import Lemma8Check
-from .methods.sampled.lemma9 import Lemma9Design
+from .methods.sampled.lemma9 import Lemma9Design, Lemma9Problem
 from .methods.sampled.theorem3 import Theorem3Problem
 from .methods.sampled.trigger import Rule73, excursion_radius, thesis_epsilon, threshold_level
 from .methods.sampled.zoh import c2d_check, sampled_check
-from .methods.saturation import SaturationDesign
+from .methods.saturation import SaturationDesign, SaturationProblem
 from .sim.controllers import Linear, SampleAndHold, SaturatedLinear, dead_zone, saturation
 from .sim.decoupled import Decoupled
 from .sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
@@ -61,6 +61,7 @@ __all__ = [
     "Case",
     "CcbookError",
     "CertifiedIntervalDesign",
+    "CertifiedIntervalProblem",
     "Check",
     "Constant",
     "Decoupled",
@@ -69,6 +70,7 @@ __all__ = [
     "EtExamplePlant",
     "InfeasibleDesign",
     "IntervalFeedbackDesign",
+    "IntervalFeedbackProblem",
     "IntervalMPC",
     "InvalidInput",
     "IpExamplePlant",
@@ -76,9 +78,12 @@ __all__ = [
     "IsmDesign",
     "IsmGain",
     "Lemma11Design",
+    "Lemma11Problem",
     "Lemma7Design",
+    "Lemma7Problem",
     "Lemma8Check",
     "Lemma9Design",
+    "Lemma9Problem",
     "Lemniscate",
     "Linear",
     "LinearPlant",
@@ -96,12 +101,15 @@ __all__ = [
     "SampleAndHold",
     "SaturatedLinear",
     "SaturationDesign",
+    "SaturationProblem",
     "Sine",
     "Sinusoid",
     "SweepResult",
     "TanhSteps",
+    "Theorem1Problem",
     "Theorem3Problem",
     "Theorem4Design",
+    "Theorem4Problem",
     "TrackingIsm",
     "Trajectory",
     "Unicycle",

@@ -5,7 +5,7 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.methods.saturation import SaturationDesign
+from ccbook.methods.saturation import SaturationProblem
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase
 from ccbook.sim.plants import LinearPlant
@@ -33,8 +33,8 @@ CASES = [
     (lambda: Sinusoid(np.nan, 1.0), "amplitude"),
     (lambda: WorstCase([[1.0, 0.0]], -1.0), "bound"),
     (lambda: RandomPiecewise([1.0], -1.0, np.random.default_rng(0), t_final=1.0), "hold"),
-    (lambda: SaturationDesign(NAN2, B), "A"),
-    (lambda: SaturationDesign(A, np.ones((2, 2, 1))), "B"),
+    (lambda: SaturationProblem(NAN2, B), "A"),
+    (lambda: SaturationProblem(A, np.ones((2, 2, 1))), "B"),
 ]
 
 
@@ -54,20 +54,20 @@ def _sat_case():
 
 
 def _lemma7(vertices):
-    from ccbook.methods.sampled.lemma7 import Lemma7Design
+    from ccbook.methods.sampled.lemma7 import Lemma7Problem
     from ccbook.sim.plants import EtExamplePlant as P
 
-    return Lemma7Design(P.A0, P.B, P.D, polytope=Polytope.box([2.0, 1.0]), vertices=vertices)
+    return Lemma7Problem(P.A0, P.B, P.D, polytope=Polytope.box([2.0, 1.0]), vertices=vertices)
 
 
 def _interval(n):
-    from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+    from ccbook.methods.interval.feedback import IntervalFeedbackProblem
 
-    return IntervalFeedbackDesign(n, 1, Polytope.box([7.0, 7.0]))
+    return IntervalFeedbackProblem(n, 1, Polytope.box([7.0, 7.0]))
 
 
 def _design_saturation(B, u_max=1.0):
-    return SaturationDesign(A, B, through_x0=False).solve(u_max)
+    return SaturationProblem(A, B, through_x0=False).solve(u_max)
 
 
 def _pendulum(**kw):

@@ -89,6 +89,8 @@ def public_callables():
         with warnings.catch_warnings():
             obj = getattr(ccbook, name)
         obj = getattr(obj, "py_func", obj)  # a numba dispatcher: the Python function it compiles
+        if getattr(obj, "__name__", name) != name:
+            continue  # a deprecated alias (IsmDesign): checked under its own name
         if inspect.isclass(obj) and not issubclass(obj, Exception):
             init = vars(obj).get("__init__")
             yield name, obj, "\n".join(filter(None, [obj.__doc__, getattr(init, "__doc__", None)])), True

@@ -198,7 +198,7 @@ MATRICES = st.one_of(
 
 def _constructors():
     from ccbook.core.sets import Ellipsoid, Polytope
-    from ccbook.methods.saturation import SaturationDesign
+    from ccbook.methods.saturation import SaturationProblem
     from ccbook.sim.controllers import Linear, SaturatedLinear
     from ccbook.sim.disturbances import Constant, WorstCase
     from ccbook.sim.plants import LinearPlant
@@ -211,8 +211,8 @@ def _constructors():
         "Polytope.box": lambda M: Polytope.box(M),
         "LinearPlant.A": lambda M: LinearPlant(M, [[0.0], [1.0]]),
         "LinearPlant.B": lambda M: LinearPlant(A, M),
-        "SaturationDesign.B": lambda M: SaturationDesign(A, M),
-        "SaturationDesign.u_max": lambda M: SaturationDesign(A, [[0.0], [1.0]], through_x0=False).solve(M),
+        "SaturationProblem.B": lambda M: SaturationProblem(A, M),
+        "SaturationProblem.u_max": lambda M: SaturationProblem(A, [[0.0], [1.0]], through_x0=False).solve(M),
         "Linear": lambda M: Linear(M),
         "SaturatedLinear": lambda M: SaturatedLinear([[1.0, 0.0]], M),
         "Constant": lambda M: Constant(M),

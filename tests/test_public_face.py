@@ -2,6 +2,7 @@
 
 import ast
 import importlib
+import inspect
 import tomllib
 import warnings
 from pathlib import Path
@@ -75,3 +76,27 @@ def test_the_stubs_ship_with_the_package():
     assert STUB in stubs
     assert stubs <= shipped, f"stubs not in package-data: {sorted(map(str, stubs - shipped))}"
     assert "lazy_loader" in " ".join(config["project"]["dependencies"])
+
+
+ALIASES = {
+    "IsmDesign": "Theorem1Problem",
+    "Theorem4Design": "Theorem4Problem",
+    "SaturationDesign": "SaturationProblem",
+    "Lemma7Design": "Lemma7Problem",
+    "Lemma9Design": "Lemma9Problem",
+    "Lemma11Design": "Lemma11Problem",
+    "IntervalFeedbackDesign": "IntervalFeedbackProblem",
+    "CertifiedIntervalDesign": "CertifiedIntervalProblem",
+}
+
+
+@pytest.mark.parametrize(("old", "new"), sorted(ALIASES.items()))
+def test_the_old_designer_names_are_aliases_for_one_release(old, new):
+    """The designers are named as problems (their ``solve`` returns a ``Design``); old names still work."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        cls = getattr(ccbook, new)
+        assert getattr(ccbook, old) is cls
+    assert cls.__name__ == new
+    assert f"``{old}``" in cls.__doc__ and "one release" in cls.__doc__
+    assert inspect.signature(cls.solve).return_annotation in ("Design", ccbook.Design)

@@ -36,11 +36,13 @@ from ccbook.lmi.record import Check, Design
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_bound, as_matrix, as_square, as_vector
 
-__all__ = ["SaturationDesign"]
+__all__ = ["SaturationProblem", "SaturationDesign"]
 
 
-class SaturationDesign:
+class SaturationProblem:
     """The max-log-det invariant-ellipsoid design for ẋ = Ax + Bσ(Kx), compiled once.
+
+    Deprecated alias: ``SaturationDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -63,9 +65,9 @@ class SaturationDesign:
     The normalised inverted pendulum of case ``saturation-demo``, |u| ≤ 1, in the box |x_i| ≤ 2:
 
     >>> import numpy as np
-    >>> from ccbook import Polytope, SaturationDesign
+    >>> from ccbook import Polytope, SaturationProblem
     >>> A, B = np.array([[0.0, 1.0], [1.0, 0.0]]), np.array([[0.0], [1.0]])
-    >>> design = SaturationDesign(A, B, Polytope.box([2.0, 2.0])).solve(1.0, [0.5, 0.0])
+    >>> design = SaturationProblem(A, B, Polytope.box([2.0, 2.0])).solve(1.0, [0.5, 0.0])
     >>> design.certified, design.matrices["K"].shape
     (True, (1, 2))
     """
@@ -186,3 +188,6 @@ class SaturationDesign:
             checks=checks,
             params=params,
         )
+
+
+SaturationDesign = SaturationProblem  # deprecated alias (the old name), kept for one release

@@ -1,6 +1,6 @@
 """The printed form of Lemma 6, (38a) and (38b), kept for reproduction (``form="thesis"``).
 
-Used by :class:`ccbook.methods.interval.feedback.IntervalFeedbackDesign`; the variables are diagonal
+Used by :class:`ccbook.methods.interval.feedback.IntervalFeedbackProblem`; the variables are diagonal
 (X1 = diag(x1), Q̃_i = diag(q_i), R̃_i = diag(r_i)) and the Parameters those of the workbook form plus
 γ. Why the printed pair is not a valid certificate is explained in :mod:`ccbook.methods.interval.feedback`.
 """

@@ -6,7 +6,7 @@ import pytest
 from ccbook.cases.saturation_demo import A, B
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.saturation import SaturationDesign
+from ccbook.methods.saturation import SaturationProblem
 from ccbook.sim.controllers import SaturatedLinear, dead_zone
 from ccbook.sim.engine import simulate
 from ccbook.sim.plants import LinearPlant
@@ -16,7 +16,7 @@ BOX = Polytope.box([2.0, 2.0])
 
 @pytest.fixture(scope="module")
 def designer():
-    return SaturationDesign(A, B, BOX)
+    return SaturationProblem(A, B, BOX)
 
 
 @pytest.mark.parametrize("u_max", [0.7, 1.0, 2.0])
@@ -86,10 +86,10 @@ def test_resolve_does_not_rebuild(designer):
 
 def test_bad_input():
     with pytest.raises(InvalidInput, match="not controllable"):
-        SaturationDesign(np.diag([1.0, 2.0]), [[1.0], [0.0]], None)
+        SaturationProblem(np.diag([1.0, 2.0]), [[1.0], [0.0]], None)
     with pytest.raises(InvalidInput, match="B"):
-        SaturationDesign(A, np.ones((3, 1)))
-    d = SaturationDesign(A, B, BOX)
+        SaturationProblem(A, np.ones((3, 1)))
+    d = SaturationProblem(A, B, BOX)
     for bad in (0.0, -1.0, np.nan):
         with pytest.raises(InvalidInput, match="u_max"):
             d.solve(bad, [0.5, 0.0])
@@ -98,4 +98,4 @@ def test_bad_input():
     with pytest.raises(InvalidInput, match="x0"):
         d.solve(1.0)
     with pytest.raises(InvalidInput, match="polytope"):
-        SaturationDesign(A, B, Polytope.box([1.0, 1.0, 1.0]))
+        SaturationProblem(A, B, Polytope.box([1.0, 1.0, 1.0]))

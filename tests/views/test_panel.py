@@ -207,7 +207,7 @@ def test_ip_example_hint_names_the_panels_own_toggle():
     panel = explore_case("ip-example", t_final=1.0, form="dissipation")
     panel.controls["h"].value = 0.1  # the fixed (alpha, r0_bound) of Lemma 6 has no design at h = 0.1
     assert panel.state == "infeasible"
-    assert "IntervalFeedbackDesign" not in panel.status.value
+    assert "IntervalFeedbackProblem" not in panel.status.value
     assert "Hint: tuning = grid has a" in panel.status.value  # the panel's toggle, tried first
 
 

@@ -18,7 +18,7 @@ from ccbook.cases.pendulum.case import PendulumCase
 from ccbook.cases.saturation_demo.case import SaturationDemo
 from ccbook.errors import InvalidInput
 from ccbook.methods.ism.law import extended_system
-from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.methods.ism.theorem1 import Theorem1Problem
 from ccbook.sim.plants import LinearPlant
 
 __all__ = ["CustomSaturation", "CustomIsm", "CustomSampled", "Vertex", "case_params"]
@@ -118,9 +118,9 @@ class CustomIsm(PendulumCase):
         keys = ("G", "two_stage", "through_z0", "w_weight")
         return (*(setting[k] for k in keys), tuple(setting["x_bar"]))
 
-    def build_problem(self, setting, form: str) -> IsmDesign:
+    def build_problem(self, setting, form: str) -> Theorem1Problem:
         """The compiled Theorem 1 design of (A, B, C) with w entering through D."""
-        return IsmDesign(
+        return Theorem1Problem(
             self.A,
             self.B,
             self.C,

@@ -29,9 +29,9 @@ from ccbook.cases.ip_example.params import PARAMS
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.methods.interval.certified import CertifiedIntervalDesign
+from ccbook.methods.interval.certified import CertifiedIntervalProblem
 from ccbook.methods.interval.controller import IntervalPredictorController
-from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.feedback import IntervalFeedbackProblem
 from ccbook.methods.interval.handover import with_handover
 from ccbook.methods.interval.mpc import IntervalMPC
 from ccbook.methods.interval.predictor import IntervalPredictor
@@ -108,12 +108,12 @@ class IpExample(Case):
         return self.predictor(setting).sample(setting["h"], setting["u_max"], setting["dt"])
 
     def build_problem(self, setting, form: str):
-        """The compiled problem: :class:`CertifiedIntervalDesign` (valid) or Lemma 6 (the other forms)."""
+        """The compiled problem: :class:`CertifiedIntervalProblem` (valid) or Lemma 6 (the other forms)."""
         box = self.polytope(setting)
         return (
-            CertifiedIntervalDesign(2, 1, box)
+            CertifiedIntervalProblem(2, 1, box)
             if form == "valid"
-            else IntervalFeedbackDesign(2, 1, box, form=form)
+            else IntervalFeedbackProblem(2, 1, box, form=form)
         )
 
     def solve_problem(self, problem, setting, *, form, solver):

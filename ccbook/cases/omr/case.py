@@ -32,7 +32,7 @@ from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.decoupled import combine, part
 from ccbook.methods.ism.law import IsmController
-from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.methods.ism.theorem1 import Theorem1Problem
 from ccbook.sim.decoupled import Decoupled
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants.omr import AXES, OmrModel, OmrPlant
@@ -135,18 +135,18 @@ class OmrCase(Case):
         """The two polytopes (95): they are constants of the compiled LMIs."""
         return tuple(tuple(self.polytope(setting, g).b.ravel()) for g in ("xy", "theta"))
 
-    def build_problem(self, setting: Mapping[str, Any], form: str) -> dict[str, IsmDesign]:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> dict[str, Theorem1Problem]:
         """One compiled chapter-3 design per group (kept by :meth:`Case.problem`)."""
         out = {}
         for group in ("xy", "theta"):
             A, B, C = self.model.subsystem("x" if group == "xy" else "theta")
-            out[group] = IsmDesign(
+            out[group] = Theorem1Problem(
                 A, B, C, polytope=self.polytope(setting, group), uncertainty=_UNCERTAINTY, form=form,
                 name=f"omr-{group}",
             )  # fmt: skip
         return out
 
-    def designer(self, setting: Mapping[str, Any], group: str, form: str | None = None) -> IsmDesign:
+    def designer(self, setting: Mapping[str, Any], group: str, form: str | None = None) -> Theorem1Problem:
         """The compiled design of one group, ``"xy"`` or ``"theta"``."""
         return self.problem(setting, form)[group]
 

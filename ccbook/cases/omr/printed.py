@@ -27,7 +27,7 @@ def printed_check(case, setting: Mapping[str, Any], group: str, *, form: str) ->
     -------
     dict
         ``margins`` (name → Margin, z(0) ∈ ℰ(R) included), ``checks`` (name → Check of
-        :meth:`AemDesign.checks`), ``lmis_pass`` and ``all_pass`` (bools), ``z0_level``.
+        :meth:`AemProblem.checks`), ``lmis_pass`` and ``all_pass`` (bools), ``z0_level``.
     """
     printed, data = ch6.PRINTED[group], ch6.DESIGN[group]
     setting = case.parse(setting)

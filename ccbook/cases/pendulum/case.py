@@ -30,7 +30,7 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.methods.ism.law import IsmController, design_law
-from ccbook.methods.ism.theorem1 import SPLITS, IsmDesign
+from ccbook.methods.ism.theorem1 import SPLITS, Theorem1Problem
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import Pendulum as PendulumPlant
@@ -166,11 +166,11 @@ class PendulumCase(Case):
             setting["w_weight"],
         )
 
-    def build_problem(self, setting: Mapping[str, Any], form: str) -> IsmDesign:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> Theorem1Problem:
         """The compiled Theorem 1 design for the structural choices."""
         A, B, C = self.plant(setting).linearization()
         E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
-        return IsmDesign(
+        return Theorem1Problem(
             A,
             B,
             C,
@@ -185,7 +185,7 @@ class PendulumCase(Case):
             disturbance_weight=setting["w_weight"],
         )
 
-    def solve_problem(self, problem: IsmDesign, setting, *, form, solver) -> Design:
+    def solve_problem(self, problem: Theorem1Problem, setting, *, form, solver) -> Design:
         """Re-solve Theorem 1 (Algorithm 3.1) for the slider values."""
         return problem.solve(
             setting["u_max"],

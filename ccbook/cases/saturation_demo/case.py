@@ -24,7 +24,7 @@ from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.loops.model import ellipsoid_boundary
-from ccbook.methods.saturation import SaturationDesign
+from ccbook.methods.saturation import SaturationProblem
 from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.plants import LinearPlant
@@ -78,9 +78,9 @@ class SaturationDemo(Case):
         """The state box as a polytope {x : b x ≤ 1}."""
         return Polytope.box(setting["x_bar"])
 
-    def build_problem(self, setting: Mapping[str, Any], form: str) -> SaturationDesign:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> SaturationProblem:
         """The compiled design of section 2.3 for this state box."""
-        problem = SaturationDesign(self.A, self.B, self.polytope(setting), through_x0=True)
+        problem = SaturationProblem(self.A, self.B, self.polytope(setting), through_x0=True)
         problem.name = self.name  # its designs carry the case's name (a custom plant's are its own)
         return problem
 

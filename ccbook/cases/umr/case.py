@@ -25,7 +25,7 @@ from ccbook.cases.umr.batch import umr_model
 from ccbook.cases.umr.params import case_params
 from ccbook.cases.umr.slips import ExtremeSlip
 from ccbook.lmi.record import Design
-from ccbook.methods.ism.theorem4 import Theorem4Design, budget, reference_data
+from ccbook.methods.ism.theorem4 import Theorem4Problem, budget, reference_data
 from ccbook.methods.ism.unit_vector import MODES, TrackingIsm, UnitVectorGain
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.engine import metrics
@@ -124,9 +124,9 @@ class UmrCase(Case):
         """The reference speed shapes the problem (the LMIs are cached inside per bound set)."""
         return (setting["omega0"],)
 
-    def build_problem(self, setting: Mapping[str, Any], form: str) -> Theorem4Design:
+    def build_problem(self, setting: Mapping[str, Any], form: str) -> Theorem4Problem:
         """The Theorem 4 design object for this reference."""
-        return Theorem4Design(self.reference(setting), form)
+        return Theorem4Problem(self.reference(setting), form)
 
     def solve_problem(self, problem, setting, *, form, solver) -> Design:
         """Theorem 4 at these parameters (see :mod:`ccbook.methods.ism.theorem4`)."""

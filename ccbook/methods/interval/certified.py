@@ -48,7 +48,7 @@ from ccbook.methods.interval.pieces import closed_loop_pieces
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import interval_faces
 
-__all__ = ["CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
+__all__ = ["CertifiedIntervalProblem", "CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
 
 #: the values of the S-procedure multiplier λ the bounded 1-D search may try (at most all of them)
 LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
@@ -56,8 +56,10 @@ LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
 KAPPA_STEPS = 4
 
 
-class CertifiedIntervalDesign:
+class CertifiedIntervalProblem:
     """The per-piece invariance design for one plant size and box, compiled once, re-solved per h.
+
+    Deprecated alias: ``CertifiedIntervalDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -290,3 +292,6 @@ def _invariance(v, i, s):
             [None, None, None, None, U],
         ]
     )
+
+
+CertifiedIntervalDesign = CertifiedIntervalProblem  # deprecated alias (the old name), kept for one release

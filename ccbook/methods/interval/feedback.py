@@ -52,13 +52,15 @@ from ccbook.methods.interval.safe_set import design_record, interval_faces
 from ccbook.thesis.lemma6 import printed_lmis, stack
 from ccbook.validation import as_count, as_scalar
 
-__all__ = ["IntervalFeedbackDesign", "interval_faces"]
+__all__ = ["IntervalFeedbackProblem", "IntervalFeedbackDesign", "interval_faces"]
 
 FORMS = ("dissipation", "thesis")
 
 
-class IntervalFeedbackDesign:
+class IntervalFeedbackProblem:
     """Lemma 6 for one plant size and constraint polytope, compiled once, re-solved per (h, w, α, …).
+
+    Deprecated alias: ``IntervalFeedbackDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -72,10 +74,10 @@ class IntervalFeedbackDesign:
 
     Examples
     --------
-    >>> from ccbook import IntervalFeedbackDesign, get_case
+    >>> from ccbook import IntervalFeedbackProblem, get_case
     >>> case = get_case("ip-example")
     >>> params = case.parse({})
-    >>> lemma6 = IntervalFeedbackDesign(2, 1, case.polytope(params))
+    >>> lemma6 = IntervalFeedbackProblem(2, 1, case.polytope(params))
     >>> design = lemma6.solve(case.sampled(params), params["alpha"], params["r0_bound"])
     >>> design.feasible, design.matrices["X1"].shape
     (True, (4, 4))
@@ -255,7 +257,7 @@ class IntervalFeedbackDesign:
                 params,
                 status=exc.status,
                 hint="the feasible (alpha, r0_bound) window is narrow and moves with h: try "
-                "IntervalFeedbackDesign.tune",
+                "IntervalFeedbackProblem.tune",
             ) from None
         return design_record(self, sampled, sol, values=values, params=params, solver=solver)
 
@@ -298,3 +300,6 @@ def _ys(v, s, j):
     """Column j of Y_s = Y0 + S Y1 − (I − S) Y2: K_s = Y_sᵀ X1⁻¹ is the gain on orthant s."""
     col = slice(j, j + 1)
     return v["Y0"][:, col] + np.diag(s) @ v["Y1"][:, col] - np.diag(1.0 - s) @ v["Y2"][:, col]
+
+
+IntervalFeedbackDesign = IntervalFeedbackProblem  # deprecated alias (the old name), kept for one release

@@ -44,14 +44,16 @@ from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.hypotheses import set_checks, valid_at_point
 from ccbook.validation import as_bound, as_matrix, as_positive
 
-__all__ = ["AemDesign", "FORMS"]
+__all__ = ["AemProblem", "AemDesign", "FORMS"]
 
 FORMS = ("valid", "thesis")
 _MATCHED_TOL = 1e-10
 
 
-class AemDesign:
+class AemProblem:
     """The LMIs (23a)–(23d) with max log det X1 (24), compiled once with Parameters.
+
+    Deprecated alias: ``AemDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -298,3 +300,6 @@ class AemDesign:
 
 def _zeros(a, b):
     return np.zeros((a.shape[1], b.shape[1]))
+
+
+AemDesign = AemProblem  # deprecated alias (the old name), kept for one release

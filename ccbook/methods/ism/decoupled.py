@@ -2,7 +2,7 @@
 
 When the inputs of a plant act on separate subsystems (the OMR's (93): one per axis) and the
 coupling between them is treated as a matched perturbation, each subsystem gets its own
-:class:`ccbook.methods.ism.theorem1.IsmDesign`. The closed loop is certified only if every
+:class:`ccbook.methods.ism.theorem1.Theorem1Problem`. The closed loop is certified only if every
 subsystem's design is, *and* the coupling stays within the perturbation bound each design assumed
 — a hypothesis about the other subsystems' safe sets, checked by the caller and passed in here.
 """

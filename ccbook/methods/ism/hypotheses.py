@@ -18,7 +18,7 @@ __all__ = ["set_checks", "valid_at_point"]
 
 
 def set_checks(aem, design: Design, r=0.0, *, z0=None) -> dict[str, Check]:
-    """Set-level facts for an :class:`~ccbook.methods.ism.aem.AemDesign` and one of its designs."""
+    """Set-level facts for an :class:`~ccbook.methods.ism.aem.AemProblem` and one of its designs."""
     R, K = design.matrices["R"], design.matrices["K"]
     safe = Ellipsoid(R)
     out = {}

@@ -267,8 +267,8 @@ def design_law(cls, problem, design, *, r, dt, mode="ism", tau=0.02):
     ----------
     cls : type
         :class:`IsmController` (or a class that takes its arguments).
-    problem : IsmDesign
-        The compiled :class:`~ccbook.methods.ism.theorem1.IsmDesign`: G of (16), Ā, B̄ and F of (12),
+    problem : Theorem1Problem
+        The compiled :class:`~ccbook.methods.ism.theorem1.Theorem1Problem`: G of (16), Ā, B̄ and F of (12),
         and ``gain(design)``, the ρ of (19).
     design : Design
         Its solution: ``matrices["K"]`` and ``scalars["u0max"]``.

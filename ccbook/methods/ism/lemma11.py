@@ -11,7 +11,7 @@ A0 + A_max Γ (A_max a scalar), the shift chapter 5 showed is not a bound.
 Lemma 11 is Lemma 5 without the reference column: after the sliding mode nothing drives (112), and
 the γ-term then asks for a decay V̇ ≤ −γeᵀPe. X2 is unbounded without a link to X1, so ℰ(P) ⊂ ℰ(R)
 (X2 ⪯ X1, the (23d) of chapter 3 with r = 1) closes the problem; it is implemented as a zero
-reference column of :class:`~ccbook.methods.ism.aem.AemDesign` with r = 1.
+reference column of :class:`~ccbook.methods.ism.aem.AemProblem` with r = 1.
 """
 
 from __future__ import annotations
@@ -26,14 +26,14 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram, recheck
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemProblem
 from ccbook.methods.ism.law import projector, sliding_matrix
 from ccbook.sim.unicycle import B
 from ccbook.sim.unicycle_lpv import SINC_MIN, f_max, umr_lpv
 from ccbook.thesis.ch7 import printed_vertex
 from ccbook.validation import as_positive
 
-__all__ = ["SINC_MIN", "umr_lpv", "a_max", "f_max", "error_polytope", "Lemma11Design"]
+__all__ = ["SINC_MIN", "umr_lpv", "a_max", "f_max", "error_polytope", "Lemma11Problem", "Lemma11Design"]
 
 
 def a_max(model: PolytopicModel, matched: bool = True) -> float:
@@ -64,8 +64,10 @@ def error_polytope(xy, e1_bar: float | None = None, e_box: float | None = None) 
     return Polytope(np.array(rows))
 
 
-class Lemma11Design:
+class Lemma11Problem:
     """The LMIs (114) with max log det X1, valid (one LMI per vertex) or printed (A_max shift).
+
+    Deprecated alias: ``Lemma11Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -109,9 +111,9 @@ class Lemma11Design:
         self.shift = shift
         used = self.vertices if form == "valid" else [printed_vertex(model.A0, shift, self.Gamma)]
         common = {"F": np.zeros((3, 1)), "Gamma": self.Gamma, "through_z0": through_e0, "name": "lemma11"}
-        self.aem = AemDesign(used, B, scaled, form="valid", two_stage=two_stage, **common)
+        self.aem = AemProblem(used, B, scaled, form="valid", two_stage=two_stage, **common)
         self.judge = (
-            self.aem if form == "valid" else AemDesign(self.vertices, B, scaled, form="valid", **common)
+            self.aem if form == "valid" else AemProblem(self.vertices, B, scaled, form="valid", **common)
         )
 
     def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:
@@ -151,3 +153,6 @@ class Lemma11Design:
             return float("inf")
         strict = [m for m in recheck(lmis, point).values() if m.strict]
         return float(max(m.max_eig for m in strict))
+
+
+Lemma11Design = Lemma11Problem  # deprecated alias (the old name), kept for one release

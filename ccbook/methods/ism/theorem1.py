@@ -28,18 +28,20 @@ import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemProblem
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
 
-__all__ = ["IsmDesign", "SPLITS"]
+__all__ = ["Theorem1Problem", "IsmDesign", "SPLITS"]
 
 SPLITS = ("corrected", "algorithm", "algorithm-corrected", "fixed")
 
 
-class IsmDesign:
+class Theorem1Problem:
     """The chapter-3 design for (10): extended system, G, Lemma 5 LMIs, ISM gain and split.
+
+    Deprecated alias: ``IsmDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -51,7 +53,7 @@ class IsmDesign:
     G : {"transpose", "pinv"}
     form : {"valid", "thesis"}
     through_z0, two_stage : bool
-        See :class:`ccbook.methods.ism.aem.AemDesign`.
+        See :class:`ccbook.methods.ism.aem.AemProblem`.
     D : array_like, shape (N, q), optional
         Where the disturbance w enters ż (z coordinates). Its matched part B̄(GB̄)⁻¹GD w is removed by
         the sliding mode (its bound is checked against ρ, ``matched_bound``); its unmatched part ΓD w
@@ -65,11 +67,11 @@ class IsmDesign:
     The pendulum of section 3.4 linearised (u_max = 6, w̄ = 2.19, δ̄ = 0.1734, r = π/18):
 
     >>> import numpy as np
-    >>> from ccbook import IsmDesign, Polytope
+    >>> from ccbook import Theorem1Problem, Polytope
     >>> A, B, C = np.array([[0.0, 1.0], [-6.94, 0.0]]), np.array([[0.0], [2.0]]), np.array([[1.0, 0.0]])
     >>> box = Polytope.box([10 * np.pi / 45, 10 * np.pi / 35, 2.5])
     >>> E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
-    >>> ism = IsmDesign(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
+    >>> ism = Theorem1Problem(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
     >>> design = ism.solve(6.0, 2.19, 0.1734, r=np.pi / 18, alpha=0.1, gamma=50.0)
     >>> design.feasible, design.matrices["R"].shape
     (True, (3, 3))
@@ -101,7 +103,7 @@ class IsmDesign:
         self.matched = np.linalg.solve(self.G @ self.Bbar, self.G @ self.D)  # (p, q)
         self.unmatched = self.Gamma @ self.D  # (N, q)
         self.has_unmatched = bool(np.linalg.norm(self.unmatched) > 1e-10)
-        self.aem = AemDesign(
+        self.aem = AemProblem(
             [self.Abar],
             self.Bbar,
             polytope,
@@ -291,3 +293,6 @@ class IsmDesign:
         """The ρ of (19) a design was made with."""
         s = design.scalars
         return IsmGain(s["alpha"], s["w_bar"], s["rho_c"])
+
+
+IsmDesign = Theorem1Problem  # deprecated alias (the old name), kept for one release

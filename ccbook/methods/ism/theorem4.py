@@ -27,12 +27,12 @@ import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.lemma11 import Lemma11Design, a_max, error_polytope, f_max, umr_lpv
+from ccbook.methods.ism.lemma11 import Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
 from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
-__all__ = ["reference_data", "budget", "Theorem4Design"]
+__all__ = ["reference_data", "budget", "Theorem4Problem", "Theorem4Design"]
 
 _CACHE = 16  # compiled Lemma 11 problems kept per design object (one per bound set met on the sliders)
 
@@ -77,8 +77,10 @@ def budget(p, data) -> tuple:
     return tau, u0max, u_i, fm, am, radius
 
 
-class Theorem4Design:
+class Theorem4Problem:
     """Theorem 4 for one reference: Lemma 11's LMIs, the ISM gain (110) and the checks of (115).
+
+    Deprecated alias: ``Theorem4Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -90,11 +92,11 @@ class Theorem4Design:
         if form not in ("valid", "thesis"):
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.reference, self.form = reference, form
-        self._cache: dict[tuple, Lemma11Design] = {}
+        self._cache: dict[tuple, Lemma11Problem] = {}
 
     def lemma11(
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
-    ) -> Lemma11Design:
+    ) -> Lemma11Problem:
         """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
         key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
         if key not in self._cache:
@@ -103,7 +105,7 @@ class Theorem4Design:
             polytope = error_polytope(xy, e1, box)
             if len(self._cache) >= _CACHE:  # bounded: the oldest compiled problem goes first
                 self._cache.pop(next(iter(self._cache)))
-            self._cache[key] = Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
+            self._cache[key] = Lemma11Problem(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
         return self._cache[key]
 
     def solve(self, p: dict, e0, solver: str = "CLARABEL") -> Design:
@@ -214,3 +216,6 @@ class Theorem4Design:
             "(A0, B) stabilizable: here controllable, rank [B, A0B, A0²B] = 3",
         )
         return out
+
+
+Theorem4Design = Theorem4Problem  # deprecated alias (the old name), kept for one release

@@ -56,13 +56,15 @@ from ccbook.methods.sampled.safe_set import lemma7_checks
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_array, as_count, as_matrix, as_positive, as_square, as_vector
 
-__all__ = ["FORMS", "Lemma7Design"]
+__all__ = ["FORMS", "Lemma7Problem", "Lemma7Design"]
 
 FORMS = ("valid", "thesis")
 
 
-class Lemma7Design:
+class Lemma7Problem:
     """Lemma 7 compiled once: max log det X1 subject to (70a)–(70e) and x0 ∈ ℰ(R).
+
+    Deprecated alias: ``Lemma7Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -87,9 +89,9 @@ class Lemma7Design:
     --------
     The example of section 5.4 on the box 0.65·(2, 1) (four vertices), w_max = 0.3:
 
-    >>> from ccbook import EtExamplePlant, Lemma7Design, Polytope, et_example_lpv
+    >>> from ccbook import EtExamplePlant, Lemma7Problem, Polytope, et_example_lpv
     >>> A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D
-    >>> lemma7 = Lemma7Design(A0, B, D, polytope=Polytope.box([2.0, 1.0]), vertices=4)
+    >>> lemma7 = Lemma7Problem(A0, B, D, polytope=Polytope.box([2.0, 1.0]), vertices=4)
     >>> verts = et_example_lpv((1.3, 0.65)).vertex_systems()
     >>> design = lemma7.solve(
     ...     verts, 2.0, 0.3, gamma=0.3, delta=0.4486, p_ratio=1.5, x_bar=(1.3, 0.65), x0=(-1.2, 0.45)
@@ -298,3 +300,6 @@ def _positive_vector(name: str, value, size: int) -> np.ndarray:
     if np.any(arr <= 0):
         raise InvalidInput(name, value, "must be positive")
     return arr
+
+
+Lemma7Design = Lemma7Problem  # deprecated alias (the old name), kept for one release

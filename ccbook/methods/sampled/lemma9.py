@@ -20,7 +20,7 @@ from ccbook.methods.sampled.lemma7 import FORMS
 from ccbook.methods.sampled.lemma8 import as_vertices
 from ccbook.validation import as_bound, as_matrix, as_positive, as_spd
 
-__all__ = ["Lemma9Design", "lemma9_lmis"]
+__all__ = ["Lemma9Problem", "Lemma9Design", "lemma9_lmis"]
 
 
 def lemma9_lmis(B, D, count: int, *, form: str, input_bound: bool = True) -> list[Lmi]:
@@ -88,8 +88,10 @@ def lemma9_lmis(B, D, count: int, *, form: str, input_bound: bool = True) -> lis
     return lmis
 
 
-class Lemma9Design:
+class Lemma9Problem:
     """Lemma 9 and (80) compiled once, and Algorithm 5.2: the largest certified period h̄ and its K2.
+
+    Deprecated alias: ``Lemma9Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -289,3 +291,6 @@ class Lemma9Design:
             checks=checks,
             params=params,
         )
+
+
+Lemma9Design = Lemma9Problem  # deprecated alias (the old name), kept for one release

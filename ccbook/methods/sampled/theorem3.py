@@ -37,9 +37,9 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.parallel import beside
 from ccbook.lmi.record import Design
-from ccbook.methods.sampled.lemma7 import FORMS, Lemma7Design
+from ccbook.methods.sampled.lemma7 import FORMS, Lemma7Problem
 from ccbook.methods.sampled.lemma8 import Lemma8Check
-from ccbook.methods.sampled.lemma9 import Lemma9Design
+from ccbook.methods.sampled.lemma9 import Lemma9Problem
 from ccbook.methods.sampled.theorem3_data import ChainOptions, Theorem3Data
 from ccbook.methods.sampled.trigger import excursion_radius, thesis_epsilon, threshold_level
 from ccbook.methods.sampled.zoh import sampled_check
@@ -103,13 +103,13 @@ class Theorem3Problem:
             raise InvalidInput("options.search", options.search, "must be 'margin' or 'grid'")
         self.form, self.options = form, options
         D7 = D if lemma7_D is None else lemma7_D
-        self.lemma7 = Lemma7Design(
+        self.lemma7 = Lemma7Problem(
             A0, B, D7, polytope=polytope, vertices=vertices, form=form, input_bound=lemma7_bound
         )
         self.lemma8 = Lemma8Check(B, D, vertices, form=form)
-        self.lemma9 = Lemma9Design(B, D, vertices, form=form, input_bound=lemma9_bound)
+        self.lemma9 = Lemma9Problem(B, D, vertices, form=form, input_bound=lemma9_bound)
         self.B, self.D = self.lemma8.B, self.lemma8.D
-        self._ball: Lemma7Design | None = None
+        self._ball: Lemma7Problem | None = None
 
     def lemma7_at(self, data: Theorem3Data, setting: Mapping[str, Any], *, solver="CLARABEL", ball=0.0):
         """Lemma 7 (70) at ``setting`` (γ, δ, c); with ``ball`` > 0 the ball around x(0) in ℰ(R): a Design."""
@@ -194,14 +194,14 @@ class Theorem3Problem:
         out["design"] = self._design(data, out, cert, Rs)
         return out
 
-    def _lemma7_design(self, ball: float) -> Lemma7Design:
+    def _lemma7_design(self, ball: float) -> Lemma7Problem:
         """Lemma 7 as compiled, or (``ball`` > 0) its variant with the x(0) ball, compiled on first use."""
         if not ball:
             return self.lemma7
         if self._ball is None:
             d = self.lemma7
             opts = {"polytope": d.polytope, "vertices": d.count, "form": d.form, "input_bound": d.input_bound}
-            self._ball = Lemma7Design(d.A0, d.B, d.D, x0_ball=True, **opts)
+            self._ball = Lemma7Problem(d.A0, d.B, d.D, x0_ball=True, **opts)
         return self._ball
 
     def _lemma7(self, data, setting, solver) -> Design:

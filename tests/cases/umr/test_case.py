@@ -11,7 +11,7 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cases.umr import run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Design, a_max, error_polytope, f_max, umr_lpv
+from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
 from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc
 from ccbook.thesis import ch7
@@ -67,8 +67,8 @@ def test_vertex_form_needs_the_e1_bound():
     free = umr_lpv(v, 3.0, 0.8)
     assert free.vertices[:, 2, 0].min() + free.A0[2, 0] == pytest.approx(LEM["v_max"] * SINC_MIN)
     with pytest.raises(InfeasibleDesign):
-        Lemma11Design(free, error_polytope(6.0), two_stage=False).solve([1.5263, 0.3162], 0.3)
-    bounded = Lemma11Design(
+        Lemma11Problem(free, error_polytope(6.0), two_stage=False).solve([1.5263, 0.3162], 0.3)
+    bounded = Lemma11Problem(
         umr_lpv(v, 3.0, 0.8, e1_bar=math.pi / 2), error_polytope(6.0, math.pi / 2), two_stage=False
     )
     design = bounded.solve([1.5263, 0.3162], 0.3)

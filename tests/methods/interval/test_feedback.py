@@ -8,7 +8,7 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.program import recheck
 from ccbook.methods.interval.controller import feedback_law
-from ccbook.methods.interval.feedback import IntervalFeedbackDesign
+from ccbook.methods.interval.feedback import IntervalFeedbackProblem
 from ccbook.methods.interval.safe_set import orthant_gains
 from ccbook.thesis.ch4 import LEMMA6
 
@@ -86,7 +86,7 @@ def test_resolve_for_a_new_h_uses_the_compiled_problem(case):
 @pytest.mark.parametrize("h", [0.1, 0.2, 0.3, 0.5])
 def test_tuning_finds_a_design_for_every_thesis_h(case, h):
     params = case.parse({"h": h})
-    design = IntervalFeedbackDesign(2, 1, case.polytope(params)).tune(case.sampled(params))
+    design = IntervalFeedbackProblem(2, 1, case.polytope(params)).tune(case.sampled(params))
     assert design.checks["safe_set_in_constraints"].passed and design.checks["input_bound_on_safe_set"].passed
 
 

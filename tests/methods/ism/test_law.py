@@ -5,9 +5,9 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.aem import AemDesign
+from ccbook.methods.ism.aem import AemProblem
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
-from ccbook.methods.ism.theorem1 import IsmDesign
+from ccbook.methods.ism.theorem1 import Theorem1Problem
 from ccbook.thesis.ch3 import PENDULUM as THESIS
 
 C_P = 1.0 * 9.815 * 0.707 / (2 * 0.5)
@@ -23,7 +23,7 @@ R_REF = np.pi / 18
 
 @pytest.fixture(scope="module")
 def valid():
-    return IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), form="valid")
+    return Theorem1Problem(A, B, C, polytope=BOX, uncertainty=(E, FU), form="valid")
 
 
 def test_extended_system_and_projector():
@@ -79,7 +79,7 @@ def test_printed_numbers_satisfy_the_printed_form_only():
     Y = THESIS["K"] @ X1
     out = {}
     for form in ("thesis", "valid"):
-        aem = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), form=form, through_z0=False).aem
+        aem = Theorem1Problem(A, B, C, polytope=BOX, uncertainty=(E, FU), form=form, through_z0=False).aem
         margins, _ = aem.check_printed(
             X1,
             X2,
@@ -98,7 +98,7 @@ def test_printed_numbers_satisfy_the_printed_form_only():
 def test_young_bound_covers_every_unmatched_uncertainty(rng):
     """With Δ̄ = [I 0; 0 0] (not matched), the valid LMI holds for every ‖Δ‖ ≤ δ̄ at the solution."""
     Eu, Fu = np.vstack([np.eye(2), np.zeros((1, 2))]), np.hstack([np.eye(2), np.zeros((2, 1))])
-    des = IsmDesign(A, B, C, polytope=BOX, uncertainty=(Eu, Fu), form="valid", through_z0=False)
+    des = Theorem1Problem(A, B, C, polytope=BOX, uncertainty=(Eu, Fu), form="valid", through_z0=False)
     dbar = 0.3
     d = des.solve(6.0, 1.0, dbar, r=R_REF, alpha=0.1, gamma=10.0)
     X1, X2, K, G0 = (d.matrices[k] for k in ("X1", "X2", "K", "G0"))
@@ -120,10 +120,10 @@ def test_young_bound_covers_every_unmatched_uncertainty(rng):
 
 
 def test_two_stage_keeps_the_safe_set_and_shrinks_the_gains():
-    one = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=False).solve(
+    one = Theorem1Problem(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=False).solve(
         6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0
     )
-    two = IsmDesign(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=True).solve(
+    two = Theorem1Problem(A, B, C, polytope=BOX, uncertainty=(E, FU), two_stage=True).solve(
         6.0, 2.19, 0.1734, r=R_REF, alpha=0.1, gamma=50.0, z0=Z0
     )
     assert two.certified
@@ -167,6 +167,6 @@ def test_infeasible_and_bad_settings(valid):
         with pytest.raises(InvalidInput, match=name):
             valid.solve(**args, z0=Z0)
     with pytest.raises(InvalidInput, match="not controllable"):
-        IsmDesign(A, np.zeros((2, 1)), C, polytope=BOX)
+        Theorem1Problem(A, np.zeros((2, 1)), C, polytope=BOX)
     with pytest.raises(InvalidInput, match="form"):
-        AemDesign([np.eye(3)], np.ones((3, 1)), BOX, form="other")
+        AemProblem([np.eye(3)], np.ones((3, 1)), BOX, form="other")

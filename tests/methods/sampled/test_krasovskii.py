@@ -7,7 +7,7 @@ from ccbook.lmi.program import Lmi, LmiProgram
 from ccbook.methods.sampled.algorithm52 import largest_feasible
 from ccbook.methods.sampled.krasovskii import OPTIONS, margin_test
 from ccbook.methods.sampled.lemma8 import Lemma8Check, lemma8_lmis
-from ccbook.methods.sampled.lemma9 import Lemma9Design
+from ccbook.methods.sampled.lemma9 import Lemma9Problem
 from ccbook.methods.sampled.zoh import spectral_radii
 from ccbook.sim.plants import EtExamplePlant
 
@@ -56,5 +56,5 @@ def test_benchmark_certified_period_is_below_the_true_limit():
 
 def test_the_lemma_8_and_9_programs_carry_their_solver_options():
     B, D = EtExamplePlant.B, EtExamplePlant.D
-    for program in (Lemma8Check(B, D, 1).program, Lemma9Design(B, D, 1).program):
+    for program in (Lemma8Check(B, D, 1).program, Lemma9Problem(B, D, 1).program):
         assert program.options == {"CLARABEL": dict(OPTIONS["CLARABEL"])}

@@ -6,7 +6,7 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.lemma7 import Lemma7Design
+from ccbook.methods.sampled.lemma7 import Lemma7Problem
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.disturbances import WorstCase
 from ccbook.sim.engine import simulate
@@ -20,7 +20,7 @@ SCHED = (1.3, 0.65)
 
 @pytest.fixture(scope="module")
 def valid():
-    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=4)
+    designer = Lemma7Problem(A0, B, D, polytope=BOX, vertices=4)
     verts = et_example_lpv(SCHED).vertex_systems()
     return (
         designer,
@@ -80,14 +80,14 @@ def test_certificate_by_simulation_from_the_boundary_with_worst_case_w(valid):
 
 
 def test_thesis_data_are_infeasible_in_the_valid_form():
-    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=4)
+    designer = Lemma7Problem(A0, B, D, polytope=BOX, vertices=4)
     verts = et_example_lpv((2.0, 1.0)).vertex_systems()
     with pytest.raises(InfeasibleDesign, match="Lemma 7"):
         designer.solve(verts, 2.0, 0.4, gamma=0.2, delta=0.4486, p_ratio=2.0, x_bar=(2.0, 1.0), x0=X0)
 
 
 def test_printed_shift_form_with_the_defined_a_max_is_infeasible_through_x0():
-    designer = Lemma7Design(A0, B, D, polytope=BOX, vertices=1, form="thesis")
+    designer = Lemma7Problem(A0, B, D, polytope=BOX, vertices=1, form="thesis")
     a_max = et_example_lpv((2.0, 1.0)).a_max()
     assert a_max == pytest.approx(2.0)
     with pytest.raises(InfeasibleDesign, match="Lemma 7"):
@@ -99,9 +99,9 @@ def test_printed_shift_form_with_the_defined_a_max_is_infeasible_through_x0():
 @pytest.mark.parametrize(
     "make, argument",
     [
-        (lambda: Lemma7Design(np.array([[-1.0, -1.0], [0.0, -1.0]]), B, D, polytope=BOX, vertices=4), "A0"),
+        (lambda: Lemma7Problem(np.array([[-1.0, -1.0], [0.0, -1.0]]), B, D, polytope=BOX, vertices=4), "A0"),
         (
-            lambda: Lemma7Design(
+            lambda: Lemma7Problem(
                 np.array([[-1.0, 0.0], [0.0, -1.0]]),
                 np.array([[0.0], [1.0]]) * 0,
                 D,
@@ -110,8 +110,8 @@ def test_printed_shift_form_with_the_defined_a_max_is_infeasible_through_x0():
             ),
             "(A0, B)",
         ),
-        (lambda: Lemma7Design(A0, B, D, polytope=Polytope.box([1.0, 1.0, 1.0]), vertices=4), "polytope"),
-        (lambda: Lemma7Design(A0, B, D, polytope=BOX, vertices=4, form="printed"), "form"),
+        (lambda: Lemma7Problem(A0, B, D, polytope=Polytope.box([1.0, 1.0, 1.0]), vertices=4), "polytope"),
+        (lambda: Lemma7Problem(A0, B, D, polytope=BOX, vertices=4, form="printed"), "form"),
     ],
 )
 def test_bad_construction(make, argument):
@@ -144,7 +144,7 @@ def test_bad_solve_arguments(valid, change, argument):
 
 
 def test_the_input_bound_lmi_keeps_the_hold_unsaturated():
-    designer = Lemma7Design(A0, B, D, polytope=Polytope.box((2.0, 1.0)), vertices=4, input_bound=True)
+    designer = Lemma7Problem(A0, B, D, polytope=Polytope.box((2.0, 1.0)), vertices=4, input_bound=True)
     box = (1.4, 0.7)
     design = designer.solve(
         et_example_lpv(box).vertex_systems(), 4.0, 0.1, gamma=0.1, delta=0.4486, p_ratio=1.5, x_bar=box, x0=X0

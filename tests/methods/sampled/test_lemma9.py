@@ -6,14 +6,14 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.lemma9 import Lemma9Design
+from ccbook.methods.sampled.lemma9 import Lemma9Problem
 from ccbook.methods.sampled.zoh import sampled_check
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 
 @pytest.fixture(scope="module")
 def lemma9():
-    return Lemma9Design(EtExamplePlant.B, EtExamplePlant.D, 4)
+    return Lemma9Problem(EtExamplePlant.B, EtExamplePlant.D, 4)
 
 
 @pytest.mark.parametrize(
@@ -30,7 +30,7 @@ def test_every_certified_period_passes_the_independent_check(example, kappa2, ga
     _, _, chain = example
     X2 = chain["lemma7"].matrices["X2"]
     verts = chain["model_P"].vertex_systems()
-    designer = Lemma9Design(EtExamplePlant.B, EtExamplePlant.D, 4)
+    designer = Lemma9Problem(EtExamplePlant.B, EtExamplePlant.D, 4)
     design = designer.solve(
         verts, X2, 0.05, h_max=0.5, kappa2=kappa2, gamma3=gamma3, epsilon=epsilon, w_max=w_max, u_max=2.0
     )
@@ -42,7 +42,7 @@ def test_every_certified_period_passes_the_independent_check(example, kappa2, ga
 def test_printed_79_certifies_a_period_the_check_rejects(example):
     """(79) as printed with A_ψ = A0 (the shift the printed K points to) accepts K2 = 0 at any h̄."""
     _, _, chain = example
-    designer = Lemma9Design(EtExamplePlant.B, EtExamplePlant.D, 1, form="thesis")
+    designer = Lemma9Problem(EtExamplePlant.B, EtExamplePlant.D, 1, form="thesis")
     X2 = chain["lemma7"].matrices["X2"]
     design = designer.solve(
         [EtExamplePlant.A0], X2, 0.05, h_max=2.0, kappa2=1.0, gamma3=3.0, epsilon=0.5, w_max=0.3, u_max=2.0
@@ -55,7 +55,7 @@ def test_printed_79_certifies_a_period_the_check_rejects(example):
 
 
 def test_bad_input():
-    designer = Lemma9Design(EtExamplePlant.B, EtExamplePlant.D, 4)
+    designer = Lemma9Problem(EtExamplePlant.B, EtExamplePlant.D, 4)
     verts = et_example_lpv((1.0, 0.5)).vertex_systems()
     with pytest.raises(InvalidInput, match="h_max"):
         designer.solve(
