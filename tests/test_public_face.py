@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 import ccbook
+from tests.test_docstrings import public_callables, returns_value
 
 ROOT = Path(__file__).resolve().parents[1]
 STUB = ROOT / "ccbook" / "__init__.pyi"
@@ -100,3 +101,21 @@ def test_the_old_designer_names_are_aliases_for_one_release(old, new):
     assert cls.__name__ == new
     assert f"``{old}``" in cls.__doc__ and "one release" in cls.__doc__
     assert inspect.signature(cls.solve).return_annotation in ("Design", ccbook.Design)
+
+
+def _unannotated(fn):
+    """The parameters of ``fn`` without an annotation (and ``return`` if a value-returning one lacks it)."""
+    sig = inspect.signature(fn)
+    missing = [
+        p.name for p in sig.parameters.values() if p.name not in ("self", "cls") and p.annotation is p.empty
+    ]
+    if sig.return_annotation is sig.empty and returns_value(fn) and not inspect.isclass(fn):
+        missing.append("return")
+    return missing
+
+
+def test_py_typed_only_when_every_public_signature_is_annotated():
+    """PEP 561's marker promises annotations: it may ship only when every public signature has them."""
+    missing = {qual: m for qual, fn, _, _ in public_callables() if (m := _unannotated(fn))}
+    assert missing, "every public signature is annotated: add ccbook/py.typed (and to package-data)"
+    assert not (ROOT / "ccbook" / "py.typed").exists(), f"py.typed, but {len(missing)} callables lack types"
