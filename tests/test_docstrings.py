@@ -4,13 +4,16 @@ Every public callable reachable from ``ccbook.__all__`` (functions, compiled fun
 ``py_func``, classes through their constructor, and the public methods a class defines) has a numpydoc
 ``Parameters`` section naming every parameter of its signature (``*args`` and ``**kwargs`` as
 ``*args``/``**kwargs``; a class may list its constructor's arguments under ``Attributes``, as the
-records do), and a ``Returns`` (or ``Yields``) section when its body returns a value.
+records do), and a ``Returns`` (or ``Yields``) section when its body returns a value. A docstring
+without a Parameters section that says its arguments "are those of :func:`other`" is checked against
+``other``'s docstring (python-control's "See `other` for" rule, made checkable).
 
 The gaps that remain are listed in ``docstring_gaps.txt`` beside this file. The list only shrinks: a
 new gap fails, and so does a listed gap that was fixed (remove its line).
 """
 
 import ast
+import importlib
 import inspect
 import re
 import textwrap
@@ -21,6 +24,7 @@ import ccbook
 
 GAPS_FILE = Path(__file__).with_name("docstring_gaps.txt")
 SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}[ \t]*$", re.MULTILINE)
+DELEGATE = re.compile(r"are those of\s+:(?:func|meth|class):`~?([\w.]+)`")
 
 
 def sections(doc):
@@ -59,10 +63,18 @@ def returns_value(fn):
     return found
 
 
+def _resolve(dotted):
+    module, _, attr = dotted.rpartition(".")
+    return getattr(importlib.import_module(module), attr)
+
+
 def gaps(qual, fn, doc, *, constructor=False):
     """What the docstring ``doc`` of ``fn`` leaves out, as ``"qual: ..."`` lines."""
     found = []
     parts = sections(doc)
+    if "Parameters" not in parts and (match := DELEGATE.search(doc or "")):
+        target = _resolve(match.group(1))
+        parts = sections(getattr(target, "py_func", target).__doc__)
     titles = ("Parameters", "Other Parameters") + (("Attributes",) if constructor else ())
     documented = set().union(*(entry_names(parts.get(t, "")) for t in titles))
     for p in inspect.signature(fn).parameters.values():
@@ -74,6 +86,23 @@ def gaps(qual, fn, doc, *, constructor=False):
     if not constructor and returns_value(fn) and not {"Returns", "Yields"} & parts.keys():
         found.append(f"{qual}: returns a value but has no Returns section")
     return found
+
+
+def DOCUMENTED(a, *args, b=1, **kwargs):  # noqa: N802 (a target of the delegation self-test)
+    """Something.
+
+    Parameters
+    ----------
+    a, b : float
+        Two numbers.
+    *args, **kwargs
+        Passed on.
+
+    Returns
+    -------
+    float
+    """
+    return a
 
 
 def _methods(cls):
@@ -142,6 +171,13 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
         "f: returns a value but has no Returns section",
     ]
     assert gaps("f", documented, documented.__doc__) == []
+
+    def delegating(a, *args, b=1, **kwargs):
+        """Something; the arguments are those of :func:`tests.test_docstrings.DOCUMENTED`."""
+        return a
+
+    assert gaps("f", delegating, delegating.__doc__) == []
+    assert len(gaps("g", undocumented, "The arguments are those of :func:`ccbook.sim.engine.simulate`.")) == 4
 
 
 def test_the_check_covers_the_public_face():

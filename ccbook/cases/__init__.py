@@ -37,12 +37,27 @@ CASES: dict[str, type[Case]] = {
 
 
 def case_names() -> list[str]:
-    """The registered case names, in chapter order."""
+    """The registered case names, in chapter order.
+
+    Returns
+    -------
+    list of str
+        The names ``get_case`` accepts, ordered by chapter, then name.
+    """
     return sorted(CASES, key=lambda name: (CASES[name].chapter, name))
 
 
 def get_case(name: str) -> Case:
     """A fresh instance of the case ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`case_names`.
+
+    Returns
+    -------
+    Case
 
     Raises
     ------
@@ -75,6 +90,18 @@ def explore_case(case: Case | str, **overrides):
 
     ``case`` is a case name or a :class:`Case` instance (whose compiled problem the panel re-solves);
     ``overrides`` set the starting value of any parameter. Needs ipywidgets.
+
+    Parameters
+    ----------
+    case : str or Case
+        The case.
+    **overrides
+        Starting values, by parameter name.
+
+    Returns
+    -------
+    ExplorePanel
+        The panel (:class:`ccbook.views.panel.ExplorePanel`; it displays itself in a notebook).
     """
     from ccbook.views.panel import explore
 

@@ -37,6 +37,8 @@ class Param:
         Meaning and unit.
     low, high : float, optional
         Admissible open interval (low < value < high); ``closed=True`` admits ``value == low``.
+    closed : bool
+        Whether ``low`` itself is admitted (low ≤ value < high).
     choices : tuple of str, optional
         For text parameters.
     slider : (min, max, step), optional

@@ -22,12 +22,34 @@ __all__ = [
 
 
 def pos(A) -> np.ndarray:
-    """A⁺ = max{0, A}, elementwise."""
+    """A⁺ = max{0, A}, elementwise.
+
+    Parameters
+    ----------
+    A : array_like
+        Any shape.
+
+    Returns
+    -------
+    ndarray
+        A⁺, the shape of ``A``, entries ≥ 0.
+    """
     return np.maximum(np.asarray(A, dtype=float), 0.0)
 
 
 def neg(A) -> np.ndarray:
-    """A⁻ = A⁺ − A = max{0, −A}, elementwise (non-negative)."""
+    """A⁻ = A⁺ − A = max{0, −A}, elementwise (non-negative).
+
+    Parameters
+    ----------
+    A : array_like
+        Any shape.
+
+    Returns
+    -------
+    ndarray
+        A⁻, the shape of ``A``, entries ≥ 0 (A = A⁺ − A⁻).
+    """
     return np.maximum(-np.asarray(A, dtype=float), 0.0)
 
 
@@ -99,7 +121,27 @@ def is_metzler(A, tol: float = 0.0) -> bool:
 
 
 def require_metzler(name: str, A, tol: float = 0.0) -> np.ndarray:
-    """Return A, or raise ``InvalidInput`` naming the most negative off-diagonal entry."""
+    """Return A, or raise ``InvalidInput`` naming the most negative off-diagonal entry.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    A : array_like, shape (n, n)
+        The matrix that must be Metzler (off-diagonal entries ≥ −tol).
+    tol : float
+        How negative an off-diagonal entry may be (rounding).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        ``A`` as a float array.
+
+    Raises
+    ------
+    InvalidInput
+        If ``A`` is not square, or not Metzler.
+    """
     A = as_square(name, A)
     if not is_metzler(A, tol):
         masked = np.where(np.eye(A.shape[0], dtype=bool), np.inf, A)

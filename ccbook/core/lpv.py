@@ -111,6 +111,18 @@ class PolytopicModel:
 def polytopic_model(A0, terms: Sequence[Scheduling]) -> PolytopicModel:
     """Build the vertex matrices A_j from the scheduling terms (the convex polytopic method).
 
+    Parameters
+    ----------
+    A0 : array_like, shape (n, n)
+        The constant part of f(x) = (A0 + Σ θ_i(x) E_i) x; Metzler.
+    terms : sequence of Scheduling
+        The m scheduling terms θ_i(x) E_i with the bounds of θ_i on the state box.
+
+    Returns
+    -------
+    PolytopicModel
+        A0 and the N = 2^m vertex matrices A_j = Σ_i θ_i^(j) E_i, one per corner of the θ box.
+
     Raises
     ------
     InvalidInput

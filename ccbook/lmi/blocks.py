@@ -24,12 +24,32 @@ def _is_cvx(x: Any) -> bool:
 
 
 def he(M):
-    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions."""
+    """He{M} = M + Mᵀ (section 2.1), for numpy arrays or cvxpy expressions.
+
+    Parameters
+    ----------
+    M : ndarray or cvxpy.Expression, shape (n, n)
+
+    Returns
+    -------
+    ndarray or cvxpy.Expression, shape (n, n)
+        M + Mᵀ, of the type of ``M``.
+    """
     return M + M.T
 
 
 def diag(x):
-    """A diagonal matrix from a vector (numpy or cvxpy)."""
+    """A diagonal matrix from a vector (numpy or cvxpy).
+
+    Parameters
+    ----------
+    x : array_like or cvxpy.Expression, shape (n,)
+
+    Returns
+    -------
+    ndarray or cvxpy.Expression, shape (n, n)
+        diag(x), of the type of ``x``.
+    """
     return cp.diag(x) if _is_cvx(x) else np.diag(np.asarray(x, dtype=float).reshape(-1))
 
 

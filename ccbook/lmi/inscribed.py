@@ -25,6 +25,8 @@ def inscribed_ellipsoid(polytope, centered: bool = True, solver: str = "CLARABEL
     centered : bool
         Centre fixed at the origin (the thesis's ℰ(R)): max log det X s.t. b_i X b_iᵀ ≤ 1, R = X⁻¹.
         Otherwise ℰ = {c + E u : ‖u‖ ≤ 1}: max log det E s.t. ‖E b_iᵀ‖ + b_i c ≤ 1, P = E⁻².
+    solver : str
+        The cvxpy solver.
 
     Returns
     -------

@@ -58,7 +58,25 @@ __all__ = [
 
 
 def saturation(u, u_max):
-    """σ(u) of (9), elementwise: u clipped to [−u_max, u_max]; u shape (..., p), u_max (p,) or scalar."""
+    """σ(u) of (9), elementwise: u clipped to [−u_max, u_max]; u shape (..., p), u_max (p,) or scalar.
+
+    Parameters
+    ----------
+    u : array_like, shape (..., p)
+        The input before the actuator.
+    u_max : float or array_like, shape (p,)
+        The actuator bounds, positive and finite (one per channel, or one for all).
+
+    Returns
+    -------
+    ndarray, shape (..., p)
+        σ(u), as floats.
+
+    Raises
+    ------
+    InvalidInput
+        If some ``u_max`` is not positive and finite.
+    """
     u_max = np.asarray(u_max, dtype=float)
     if np.any(u_max <= 0) or np.any(~np.isfinite(u_max)):
         raise InvalidInput("u_max", u_max, "must be positive and finite")
@@ -66,7 +84,20 @@ def saturation(u, u_max):
 
 
 def dead_zone(u, u_max):
-    """φ(u) = σ(u) − u (section 2.3): zero inside the linear region, opposes u outside it."""
+    """φ(u) = σ(u) − u (section 2.3): zero inside the linear region, opposes u outside it.
+
+    Parameters
+    ----------
+    u : array_like, shape (..., p)
+        The input before the actuator.
+    u_max : float or array_like, shape (p,)
+        The actuator bounds of :func:`saturation`.
+
+    Returns
+    -------
+    ndarray, shape (..., p)
+        φ(u) = σ(u) − u.
+    """
     return saturation(u, u_max) - np.asarray(u, dtype=float)
 
 
@@ -125,7 +156,13 @@ class LinearLaw(NamedTuple):
 
 
 class Linear(KernelLaw):
-    """u = K x, with K of shape (p, n)."""
+    """u = K x, with K of shape (p, n).
+
+    Parameters
+    ----------
+    K : array_like, shape (p, n)
+        The state-feedback gain (unsaturated: the plant receives K x as it is).
+    """
 
     def __init__(self, K):
         self.K = as_matrix("K", K)
@@ -222,6 +259,15 @@ class SampleAndHold(KernelLaw):
 
     Sampling instants are t_k = k h, detected with a relative tolerance of 1e-9 so that a step
     size dividing h samples exactly every h/dt steps.
+
+    Parameters
+    ----------
+    inner : law
+        The law held between samples (any ccbook law: ``inner(t, x)`` gives u, shape (p,)).
+    h : float
+        The sampling period [s], positive.
+    p : int, optional
+        The number of inputs, if ``inner`` does not say (its ``p`` attribute).
     """
 
     def __init__(self, inner, h: float, p: int | None = None):

@@ -46,7 +46,13 @@ class ConstantModel(NamedTuple):
 
 
 class Zero(KernelDisturbance):
-    """w = 0 in R^q (q = 0 gives the empty tuple)."""
+    """w = 0 in R^q (q = 0 gives the empty tuple).
+
+    Parameters
+    ----------
+    q : int
+        The number of disturbance channels.
+    """
 
     def __init__(self, q: int = 0):
         self.q = int(q)
@@ -54,7 +60,13 @@ class Zero(KernelDisturbance):
 
 
 class Constant(KernelDisturbance):
-    """w = value (a vector of q floats)."""
+    """w = value (a vector of q floats).
+
+    Parameters
+    ----------
+    value : array_like, shape (q,)
+        The constant disturbance, finite.
+    """
 
     def __init__(self, value):
         w = as_vector("value", value)
@@ -83,6 +95,16 @@ class Sinusoid(KernelDisturbance):
     """w_j(t) = amplitude_j sin(omega_j t + phase_j) + bias_j, e.g. 2 sin 2t + 2 in section 3.4.
 
     The bound ``sup |w_j| = |amplitude_j| + |bias_j|`` is available as ``bound``.
+
+    Parameters
+    ----------
+    amplitude, omega, bias, phase : float or array_like, shape (q,)
+        a_j, ω_j [rad/s], b_j and φ_j [rad] of each channel; scalars broadcast to the longest.
+
+    Raises
+    ------
+    InvalidInput
+        If the four do not broadcast to one length.
     """
 
     def __init__(self, amplitude, omega, bias=0.0, *, phase=0.0):

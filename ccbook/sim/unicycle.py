@@ -193,6 +193,13 @@ class Reference:
 class Lemniscate(Reference):
     """x_d = a cos(ω0 t), y_d = b sin(2ω0 t) (section 7.5.1: a = b = 1, ω0 = 0.15).
 
+    Parameters
+    ----------
+    omega0 : float
+        ω0 [rad/s], positive: the period is 2π/ω0.
+    a, b : float
+        The half-widths along x and y [m], positive.
+
     Examples
     --------
     >>> x_d, y_d, theta_d, v_d, omega_d = Lemniscate()(0.0)
@@ -210,7 +217,17 @@ class Lemniscate(Reference):
 
 
 class Sine(Reference):
-    """x_d = x_start + ω0 t, y_d = b sin(2ω0 t) (section 7.5.2: x_start = 0, b = 1, ω0 = 0.15)."""
+    """x_d = x_start + ω0 t, y_d = b sin(2ω0 t) (section 7.5.2: x_start = 0, b = 1, ω0 = 0.15).
+
+    Parameters
+    ----------
+    omega0 : float
+        ω0 [rad/s], positive: x_d advances by ω0 per second.
+    b : float
+        The amplitude along y [m], positive.
+    x_start : float
+        x_d(0) [m].
+    """
 
     name = "sine"
 
@@ -241,6 +258,18 @@ def tracking_errors(pose, ref_pose) -> np.ndarray:
 
     :func:`pose_errors` on arrays: e1 = θ_d − θ (wrapped to (−π, π]), e2 = cθ(x_d − x) + sθ(y_d − y),
     e3 = cθ(y_d − y) − sθ(x_d − x).
+
+    Parameters
+    ----------
+    pose : array_like, shape (..., 3)
+        The robot's poses (x [m], y [m], θ [rad]).
+    ref_pose : array_like, shape (..., 3)
+        The reference poses (x_d, y_d, θ_d), broadcast against ``pose``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        e = (e1 [rad], e2 [m], e3 [m]) of (97).
     """
     p, r = np.asarray(pose, dtype=float), np.asarray(ref_pose, dtype=float)
     e = python(pose_errors)(p[..., 0], p[..., 1], p[..., 2], r[..., 0], r[..., 1], r[..., 2])
@@ -269,7 +298,24 @@ def inputs_from_virtual(e1: float, tau: tuple, *, v_d: float, omega_d: float) ->
 
 
 def error_rates(e, u, d, *, v_d, omega_d) -> np.ndarray:
-    """ė of (99) for errors e (..., 3), input u = (v, ω), slip d = (d1, d2), reference v_d, ω_d."""
+    """ė of (99) for errors e (..., 3), input u = (v, ω), slip d = (d1, d2), reference v_d, ω_d.
+
+    Parameters
+    ----------
+    e : array_like, shape (..., 3)
+        The errors (e1, e2, e3) of (97).
+    u : (v, omega)
+        The robot's linear [m/s] and angular [rad/s] velocities (floats or arrays broadcast with ``e``).
+    d : (d1, d2)
+        The slips of (98).
+    v_d, omega_d : float or array_like
+        The reference's velocities.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ė of (99).
+    """
     e = np.asarray(e, dtype=float)
     rates = python(error_rates_kernel)(e[..., 0], e[..., 1], e[..., 2], *u, *d, v_d, omega_d)
     return np.stack(np.broadcast_arrays(*rates), axis=-1)

@@ -139,6 +139,20 @@ def f_max(d_max: float, v_max: float, omega_max: float, *, form: str = "valid") 
 
     ``"valid"``: d_max·√(v_max² + ω_max²) (the 2-norm the unit-vector law needs); ``"thesis"``:
     the printed d_max·max(v_max, ω_max) of Lemma 10 and chapter 8, which is smaller.
+
+    Parameters
+    ----------
+    d_max : float
+        The bound of the slips |d_i|.
+    v_max, omega_max : float
+        The bounds of |v| [m/s] and |ω| [rad/s] on the region.
+    form : {"valid", "thesis"}
+        The 2-norm bound or the printed one.
+
+    Returns
+    -------
+    float
+        F_max.
     """
     if form == "thesis":
         return float(d_max * max(v_max, omega_max))

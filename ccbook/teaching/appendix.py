@@ -67,6 +67,25 @@ def heading_link(notebook: str, heading: str, label: str | None = None) -> str:
 
     JupyterLab gives each heading the anchor ``#`` + its text with spaces replaced by ``-``.
     ``label`` defaults to the notebook's number and the heading.
+
+    Parameters
+    ----------
+    notebook : str
+        The notebook's name in notebooks/, without ``.ipynb``.
+    heading : str
+        The text of one of its Markdown headings (without ``|``).
+    label : str, optional
+        The link's text.
+
+    Returns
+    -------
+    str
+        ``[label](notebook.ipynb#anchor)``.
+
+    Raises
+    ------
+    InvalidInput
+        For a path or a ``.ipynb`` name, or an empty heading.
     """
     if not notebook or "/" in notebook or notebook.endswith(".ipynb"):
         raise InvalidInput("notebook", notebook, "a notebook name in notebooks/ without '.ipynb'")
@@ -78,6 +97,16 @@ def heading_link(notebook: str, heading: str, label: str | None = None) -> str:
 
 def max_gap(printed, computed) -> float:
     """Largest absolute entrywise difference between a printed and a computed number or matrix.
+
+    Parameters
+    ----------
+    printed, computed : float or array_like
+        The thesis's number and the workbook's, of the same shape.
+
+    Returns
+    -------
+    float
+        max |printed − computed| (0 for empty arrays).
 
     Raises
     ------
@@ -95,6 +124,17 @@ def comparison_rows(items: Iterable[tuple], digits: int = 4) -> list[tuple[str, 
 
     ``items`` are ``(name, printed, computed)``; a ``None`` or text entry is shown as given and its
     difference as ``—``.
+
+    Parameters
+    ----------
+    items : iterable of (name, printed, computed)
+        Numbers or arrays (or ``None`` or text).
+    digits : int
+        Significant digits shown (:func:`fmt`).
+
+    Returns
+    -------
+    list of (str, str, str, str)
     """
     rows = []
     for name, printed, computed in items:
@@ -120,7 +160,20 @@ def notebook_anchors(path) -> set[str]:
 
 
 def missing_anchors(links: Iterable[str], folder) -> list[str]:
-    """The links of :func:`heading_link` whose notebook (in ``folder``) or heading does not exist."""
+    """The links of :func:`heading_link` whose notebook (in ``folder``) or heading does not exist.
+
+    Parameters
+    ----------
+    links : iterable of str
+        Markdown links made by :func:`heading_link`.
+    folder : path-like
+        The notebooks' folder.
+
+    Returns
+    -------
+    list of str
+        The broken links (also those that are not links of :func:`heading_link`).
+    """
     missing, cache = [], {}
     for link in links:
         m = _LINK.search(link)

@@ -82,6 +82,22 @@ def lemma7_reading_eig(vertex_systems, B, D, *, x1_d: bool, he_x1a: bool, q_w: f
     −γ q_w. Z is free subject to [X1, Zᵀ; Z, u_max²] ⪰ 0 (u_max = 2). Minimises t with every vertex's
     matrix ⪯ tI and returns the largest eigenvalue over the vertices, re-checked with numpy at the
     solver's Z: negative means the printed numbers satisfy this reading.
+
+    Parameters
+    ----------
+    vertex_systems : array_like, shape (N, n, n)
+        A0 + A_j at every vertex.
+    B : array_like, shape (n, p)
+    D : array_like, shape (n, q)
+    x1_d, he_x1a : bool
+        The reading of the (1,3) block and of the He term.
+    q_w : float
+        The factor of −γ in the (3,3) block.
+
+    Returns
+    -------
+    float
+        The largest eigenvalue at the best Z (negative: the printed numbers satisfy this reading).
     """
     R, K, delta, gamma = LEMMA7["R"], LEMMA7["K"], LEMMA7["delta"], LEMMA7["gamma"]
     X1 = np.linalg.inv(R)
@@ -117,6 +133,26 @@ def printed_79_margin(Y, A, *, B, D, kappa2: float, h: float = 0.2, eps_d: float
 
     ``Y`` is the reading of the gain (K2 P2 or K2 P2⁻¹), ``A`` the matrix (79) is imposed at. Positive
     means the printed numbers fit (79) as printed.
+
+    Parameters
+    ----------
+    Y : array_like, shape (p, n)
+        The gain term, as read.
+    A : array_like, shape (n, n)
+        The matrix (79) is imposed at.
+    B : array_like, shape (n, p)
+    D : array_like, shape (n, q)
+    kappa2 : float
+        κ2 of (79).
+    h : float
+        The period [s] in e^{−2κ2 h}.
+    eps_d : float
+        The disturbance weight.
+
+    Returns
+    -------
+    float
+        The margin, re-checked with numpy (positive: (79) holds as printed).
     """
     P1, P2 = LEMMA9["P1"], LEMMA9["P2"]
     E = math.exp(-2 * kappa2 * h)

@@ -69,6 +69,16 @@ def corrected_printed_lmis(m: int) -> list[Lmi]:
     (38a) keeps the printed block structure (Q̃_i, R̃_i multipliers, X1 = diag(x1)) without the two γ
     rows; (38b) becomes the two inequalities α x1 − q0 − q1 − 2 r1 ≥ 0 and α x1 − q0 − q2 + 2 r2 ≥ 0 the
     sign regions need. The same Parameters as :func:`printed_lmis` (without γ).
+
+    Parameters
+    ----------
+    m : int
+        The plant's size (X1 = diag(x1) is m × m).
+
+    Returns
+    -------
+    list of Lmi
+        (38a) and the two halves of (38b).
     """
     Z = np.zeros((m, m))
 

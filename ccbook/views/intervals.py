@@ -17,7 +17,20 @@ MPC_COLOUR = "#ff7f0e"
 
 
 def tube(traj, i: int) -> tuple[np.ndarray, np.ndarray]:
-    """The reported interval of state i along a run of the IP-based controller: (x̲_i(t), x̄_i(t))."""
+    """The reported interval of state i along a run of the IP-based controller: (x̲_i(t), x̄_i(t)).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run whose signals hold ``x_lo<i+1>`` and ``x_hi<i+1>``.
+    i : int
+        The state's index (0-based).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        x̲_i(t) and x̄_i(t), shape (T,) each.
+    """
     return traj.signals[f"x_lo{i + 1}"], traj.signals[f"x_hi{i + 1}"]
 
 
@@ -26,7 +39,22 @@ def _tube_xy(t, lo, hi) -> np.ndarray:
 
 
 def plot_tube(ax, t, lo, *, hi, artists=None, **style):
-    """The band lo(t) ≤ · ≤ hi(t) as one polygon; returns it (``artists=`` replaces its vertices)."""
+    """The band lo(t) ≤ · ≤ hi(t) as one polygon; returns it (``artists=`` replaces its vertices).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t, lo, hi : array_like, shape (T,)
+        The times and the band's lower and upper edges.
+    artists : matplotlib.patches.Polygon, optional
+        The polygon of an earlier call: its vertices are replaced (no new artist).
+    **style
+        Polygon properties (defaults: the safe-set colour, alpha 0.25, no edge).
+
+    Returns
+    -------
+    matplotlib.patches.Polygon
+    """
     xy = _tube_xy(np.asarray(t), np.asarray(lo), np.asarray(hi))
     if artists is not None:
         artists.set_xy(xy)
@@ -42,7 +70,22 @@ def plot_tube(ax, t, lo, *, hi, artists=None, **style):
 
 
 def shade_mpc(ax, log, h: float, *, artists=None):
-    """Shade the sampling intervals on which the MPC chose the input; returns the collection."""
+    """Shade the sampling intervals on which the MPC chose the input; returns the collection.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    log : mapping
+        The controller's log: ``t`` (the sampling instants) and ``mode`` (0 where the MPC chose u).
+    h : float
+        The sampling period [s].
+    artists : matplotlib.collections.PolyCollection, optional
+        The shading of an earlier call, removed first.
+
+    Returns
+    -------
+    matplotlib.collections.PolyCollection
+    """
     if artists is not None:
         artists.remove()
     t = np.asarray(log["t"])

@@ -62,6 +62,18 @@ def _escape(cell) -> str:
 def markdown_table(header: Sequence, rows: Iterable[Sequence]) -> str:
     r"""A GFM table (text for ``IPython.display.Markdown``), its cells escaped, its rows checked.
 
+    Parameters
+    ----------
+    header : sequence
+        The column titles.
+    rows : iterable of sequences
+        The cells, as many per row as the header (any value; shown with ``str``).
+
+    Returns
+    -------
+    str
+        The table's Markdown.
+
     Raises
     ------
     ValueError

@@ -25,7 +25,20 @@ class Slips(Sinusoid):
 
 
 def tracking_table(traj, reference) -> dict:
-    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m]."""
+    """Table 4's rows from a run: max, min, mean over time of |e_θ| [deg] and ‖(x_d − x, y_d − y)‖ [m].
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A unicycle run (poses x, y, θ in ``traj.x``).
+    reference : Reference
+        Its reference (``pose(t)``).
+
+    Returns
+    -------
+    dict
+        ``{"e_theta_deg": {...}, "e_xy_m": {...}}``, each with ``max``, ``min`` and ``mean``.
+    """
     ref = reference.pose(traj.t)
     e_theta = np.degrees(np.abs(tracking_errors(traj.x, ref)[:, 0]))
     e_xy = np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1])

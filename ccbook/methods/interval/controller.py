@@ -60,6 +60,22 @@ def feedback_law(design: Design, sampled: SampledPredictor, z, *, iterations: in
     u ↦ base + S1 d(ẑ, u) is a contraction with factor ‖S1‖ ‖Φ*ℬ‖ (about 1e-3 here), and a few
     fixed-point iterations solve it to rounding. The controller runs the kernel
     :func:`ccbook.methods.interval.kernels.feedback_input`; this is the numpy form for analysis.
+
+    Parameters
+    ----------
+    design : Design
+        A Lemma 6 design (its matrices K0, K1, K2, S1).
+    sampled : SampledPredictor
+        The sampled interval predictor of the design (Φ*, ℬ, the disturbance bounds).
+    z : array_like, shape (n,)
+        The predictor's estimate ẑ (K0 ẑ, its positive and negative parts in K1 ẑ⁺, K2 ẑ⁻).
+    iterations : int
+        The fixed-point iterations.
+
+    Returns
+    -------
+    ndarray, shape (p,)
+        û.
     """
     z = np.asarray(z, dtype=float)
     m = design.matrices

@@ -45,6 +45,13 @@ MODES = ("ism", "ism-continuous", "linear")
 def extended_system(A, B, C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Ā, B̄, F of (12) for ẋ = Ax + Bu, y_r = Cx (one regulated output).
 
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+    B : array_like, shape (n, p)
+    C : array_like, shape (1, n)
+        The plant ẋ = Ax + Bu and its regulated output y_r = Cx; x_r integrates y_ref − y_r.
+
     Returns
     -------
     Abar : ndarray, shape (n+1, n+1)
@@ -66,6 +73,23 @@ def sliding_matrix(Bbar, kind: str = "transpose") -> np.ndarray:
     """G of (16): B̄ᵀ (``"transpose"``, [32]) or the left pseudoinverse B̄† (``"pinv"``, [33]).
 
     Raises ``InvalidInput`` if G B̄ is singular (then no sliding mode exists).
+
+    Parameters
+    ----------
+    Bbar : array_like, shape (N, p)
+        B̄ of (12).
+    kind : {"transpose", "pinv"}
+        Which G.
+
+    Returns
+    -------
+    ndarray, shape (p, N)
+        G, with G B̄ non-singular.
+
+    Raises
+    ------
+    InvalidInput
+        For another ``kind``, or if G B̄ is singular.
     """
     Bbar = as_matrix("Bbar", Bbar)
     if kind == "transpose":
@@ -88,7 +112,20 @@ def require_nonsingular(G, Bbar) -> np.ndarray:
 
 
 def projector(Bbar, G) -> np.ndarray:
-    """Γ = I − B̄(GB̄)⁻¹G of (21): what of Δ̄z the sliding mode cannot remove."""
+    """Γ = I − B̄(GB̄)⁻¹G of (21): what of Δ̄z the sliding mode cannot remove.
+
+    Parameters
+    ----------
+    Bbar : array_like, shape (N, p)
+        B̄ of (12).
+    G : array_like, shape (p, N)
+        The sliding matrix (:func:`sliding_matrix`).
+
+    Returns
+    -------
+    ndarray, shape (N, N)
+        Γ (Γ B̄ = 0).
+    """
     Bbar = np.asarray(Bbar, float)
     return np.eye(Bbar.shape[0]) - Bbar @ np.linalg.solve(G @ Bbar, G)
 

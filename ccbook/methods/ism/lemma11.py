@@ -42,6 +42,18 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
     ``matched=True`` bounds what (108) needs, ‖G Σ α_j A_j e‖ ≤ A_max‖e‖ (max_j ‖GA_j‖, by convexity
     of the norm); ``matched=False`` is the printed definition max_j ‖A_j‖, larger but also a bound.
 
+    Parameters
+    ----------
+    model : PolytopicModel
+        The error system's vertices A_j (:func:`umr_lpv`).
+    matched : bool
+        The bound of the matched part ‖G A_j‖ (True) or the printed max_j ‖A_j‖ (False).
+
+    Returns
+    -------
+    float
+        A_max (1/s).
+
     Examples
     --------
     >>> round(a_max(umr_lpv((0.1044, 0.3354), omega_max=3.0, d_max=0.8)), 3)  # (1 + d_max)ω_max
@@ -54,7 +66,22 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
 
 
 def error_polytope(xy, e1_bar: float | None = None, e_box: float | None = None) -> Polytope:
-    """The faces of ℰ (102) in e: |e2|, |e3| ≤ xy; optionally |e1| ≤ ē1 and |e_i| ≤ e_box for all i."""
+    """The faces of ℰ (102) in e: |e2|, |e3| ≤ xy; optionally |e1| ≤ ē1 and |e_i| ≤ e_box for all i.
+
+    Parameters
+    ----------
+    xy : float
+        The bound of |e2| and |e3| [m], positive.
+    e1_bar : float, optional
+        The bound ē1 of |e1| [rad] (no face when omitted).
+    e_box : float, optional
+        A bound of every |e_i| (the smaller bound wins).
+
+    Returns
+    -------
+    Polytope
+        ℰ = {e : b e ≤ 1}, two faces per bounded coordinate.
+    """
     upper = np.array([np.inf, float(xy), float(xy)])
     if e1_bar is not None:
         upper[0] = float(e1_bar)

@@ -61,6 +61,8 @@ class Theorem1Problem:
         no such term: there a non-zero ΓD fails the hypothesis ``matching_condition``.
     disturbance_weight : float
         ε of :mod:`ccbook.methods.ism.aem` (the unmatched disturbance's share of the attractive level).
+    name : str
+        The design's name (``Design.name``, shown in reports and errors).
 
     Examples
     --------

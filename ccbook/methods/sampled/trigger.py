@@ -236,6 +236,11 @@ def excursion_radius(vertex_systems, X1, B, *, D, u_max, w_max: float, h_min: fl
     B, D : arrays (n, p), (n, q)
     u_max : array_like (p,)
     w_max, h_min : float
+
+    Returns
+    -------
+    float
+        ε, the radius of the ball around x(t_k) that holds x(t) for t ∈ [t_k, t_k + h_min].
     """
     mats = np.asarray(vertex_systems, dtype=float)
     root = np.real(sqrtm(as_matrix("X1", X1)))
@@ -249,7 +254,29 @@ def excursion_radius(vertex_systems, X1, B, *, D, u_max, w_max: float, h_min: fl
 
 
 def thesis_epsilon(A0, a_max: float, K, *, R, D, w_max: float, h_min: float, num: int = 201) -> dict:
-    """(74)–(76) as printed: ε = ‖e^{A_ψ h_min}‖ λ_max(R)^{−1/2} + h_min ε1 ε2, A_ψ = A0 + A_max I."""
+    """(74)–(76) as printed: ε = ‖e^{A_ψ h_min}‖ λ_max(R)^{−1/2} + h_min ε1 ε2, A_ψ = A0 + A_max I.
+
+    Parameters
+    ----------
+    A0 : array_like, shape (n, n)
+    a_max : float
+        A_max of chapter 5 (:meth:`PolytopicModel.a_max`).
+    K : array_like, shape (p, n)
+    R : array_like, shape (n, n)
+        The gain and the ellipsoid ℰ(R) of the design.
+    D : array_like, shape (n, q)
+    w_max : float
+        The disturbance bound.
+    h_min : float
+        The smallest inter-event time [s].
+    num : int
+        The grid of s ∈ [0, h_min] over which ε2 = max ‖e^{A_ψ (h_min − s)}‖ is taken.
+
+    Returns
+    -------
+    dict
+        ``epsilon``, ``epsilon1`` and ``epsilon2`` of (74)–(76).
+    """
     A = np.asarray(A0, dtype=float) + a_max * np.eye(np.shape(A0)[0])
     lam = float(np.linalg.eigvalsh(np.asarray(R, dtype=float))[-1])
     eps1 = np.linalg.norm(K, 2) * lam**-0.5 + math.sqrt(2) * np.linalg.norm(D, 2) * w_max
@@ -277,7 +304,22 @@ def erosion_boundary(R, radius: float, num: int = 400) -> np.ndarray:
 
 
 def threshold_level(R, radius: float, x) -> float:
-    """Max of yᵀRy over the ball ‖y − x‖ ≤ radius (exact): ≤ 1 exactly when x ∈ ℰ(R) − ℰ(R_s)."""
+    """Max of yᵀRy over the ball ‖y − x‖ ≤ radius (exact): ≤ 1 exactly when x ∈ ℰ(R) − ℰ(R_s).
+
+    Parameters
+    ----------
+    R : array_like, shape (n, n)
+        ℰ(R) = {y : yᵀRy ≤ 1}.
+    radius : float
+        The ball's radius, positive.
+    x : array_like, shape (n,)
+        The ball's centre.
+
+    Returns
+    -------
+    float
+        max yᵀRy over the ball.
+    """
     from ccbook.core.sets import Ellipsoid
 
     R = as_matrix("R", R)

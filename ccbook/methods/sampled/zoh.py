@@ -77,7 +77,22 @@ def _grid_radii(vertex_systems, B, K, *, step: float, num: int) -> np.ndarray:
 
 
 def c2d_check(A, B, K, *, h: float) -> float:
-    """Max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation."""
+    """Max |Φ − Φ_c2d|: our Φ(h) against python-control's zero-order-hold discretisation.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+    B : array_like, shape (n, p)
+    K : array_like, shape (p, n)
+        The plant ẋ = Ax + Bu and the gain held over a period (u = K x(t_k)).
+    h : float
+        The period [s].
+
+    Returns
+    -------
+    float
+        The largest entrywise difference (rounding: about 1e-15).
+    """
     from control import c2d, ss
 
     n = np.shape(A)[0]
@@ -87,6 +102,18 @@ def c2d_check(A, B, K, *, h: float) -> float:
 
 def sampled_check(vertex_systems, B, K, *, h_bar: float, num: int = 40) -> dict:
     """The independent validity check of a period: ρ(Φ_j(h)) < 1 for every vertex and h ∈ (0, h̄].
+
+    Parameters
+    ----------
+    vertex_systems : array_like, shape (N, n, n)
+        A0 + A_j at every vertex.
+    B : array_like, shape (n, p)
+    K : array_like, shape (p, n)
+        The gain held over a period.
+    h_bar : float
+        The largest period h̄ [s] to check.
+    num : int
+        The number of periods on the grid (h̄/num, ..., h̄).
 
     Returns
     -------

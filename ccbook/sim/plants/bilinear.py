@@ -94,6 +94,11 @@ class IpExamplePlant(BilinearPlant):
 
     The thesis prints c21 = 0.2, but its printed vertices (±0.14 at (2, 1) on |x_i| < 7) follow from
     c21 = 0.02; chapter 4's notebook shows both readings and why the workbook uses 0.02.
+
+    Parameters
+    ----------
+    c12, c21 : float
+        The coefficients of x₁x₂ in ẋ₁ and ẋ₂ (:class:`BilinearPlant`).
     """
 
     def __init__(self, c12: float = 0.01, c21: float = 0.02):

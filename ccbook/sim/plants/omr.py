@@ -49,8 +49,9 @@ class OmrModel:
 
     Parameters
     ----------
-    m1, m2, r, L, ka, kb, kv, Ra, re, I1, I2, I3, Jm : float
-        Table 1 (SI units), all positive; :func:`ccbook.thesis.ch6.table1` gives the printed ones.
+    **table : float
+        Table 1's parameters by name, ``m1, m2, r, L, ka, kb, kv, Ra, re, I1, I2, I3, Jm`` (SI units),
+        all positive; :func:`ccbook.thesis.ch6.table1` gives the printed ones.
 
     Examples
     --------
