@@ -73,6 +73,17 @@ class Case:
         A :class:`Setting` this case parsed is returned unchanged (nothing is read again); any other
         mapping is read value by value, as ``--set`` values are.
 
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+
+        Returns
+        -------
+        Setting
+            A read-only mapping of every parameter of the case.
+
         Raises
         ------
         InvalidInput
@@ -82,10 +93,39 @@ class Case:
         return parse_setting(self, setting)
 
     def validate(self, values: Mapping[str, Any]) -> None:
-        """Checks that involve several parameters (override when needed)."""
+        """Checks that involve several parameters (override when needed).
+
+        Parameters
+        ----------
+        values : mapping
+            Every parameter's value, each one already admissible on its own.
+
+        Raises
+        ------
+        InvalidInput
+            Naming the parameters whose values do not go together.
+        """
 
     def check_design(self, design: Any, required: bool = False) -> Design | None:
-        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``)."""
+        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``).
+
+        Parameters
+        ----------
+        design : Design or None
+            What the caller passed.
+        required : bool
+            Whether ``None`` is refused.
+
+        Returns
+        -------
+        Design or None
+            ``design``, unchanged.
+
+        Raises
+        ------
+        InvalidInput
+            If ``design`` is not a :class:`Design`, or the design of another case.
+        """
         if design is None and not required:
             return None
         names = self.design_names or (self.name,)
@@ -101,7 +141,17 @@ class Case:
         return design
 
     def param(self, key: str) -> Param:
-        """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""
+        """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise.
+
+        Parameters
+        ----------
+        key : str
+            A parameter's name.
+
+        Returns
+        -------
+        Param
+        """
         for p in self.params:
             if p.name == key:
                 return p
@@ -113,11 +163,27 @@ class Case:
         )
 
     def defaults(self) -> dict[str, Any]:
-        """Every parameter at its default."""
+        """Every parameter at its default.
+
+        Returns
+        -------
+        dict
+            Parameter name → default value.
+        """
         return {p.name: p.default for p in self.params}
 
     def check_form(self, form: str | None) -> str:
-        """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown."""
+        """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown.
+
+        Parameters
+        ----------
+        form : str or None
+            A form's name (``"valid"``, ``"thesis"``, ...), or None for the default.
+
+        Returns
+        -------
+        str
+        """
         if form is None:
             return self.forms[0]
         if form not in self.forms:
@@ -125,7 +191,22 @@ class Case:
         return form
 
     def check_controller(self, controller: str | None) -> str:
-        """The controller name to use (the first by default)."""
+        """The controller name to use (the first by default).
+
+        Parameters
+        ----------
+        controller : str or None
+            One of ``controllers``, or None for the default.
+
+        Returns
+        -------
+        str
+
+        Raises
+        ------
+        InvalidInput
+            For a name the case does not have.
+        """
         if controller is None:
             return self.controllers[0]
         if controller not in self.controllers:
@@ -135,12 +216,39 @@ class Case:
         return controller
 
     def resolve_form(self, setting: Mapping[str, Any], form: str | None = None) -> str:
-        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
+        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first.
+
+        Parameters
+        ----------
+        setting : mapping
+            Its ``form`` value, if it has one, is the second choice.
+        form : str, optional
+            The first choice.
+
+        Returns
+        -------
+        str
+        """
         return self.check_form(form if form is not None else setting.get("form"))
 
     # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing)."""
+        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing).
+
+        Parameters
+        ----------
+        key : tuple
+            What identifies the object (hashable).
+        build : callable
+            ``build()`` makes it.
+        fresh : bool
+            Build a new one and keep nothing.
+
+        Returns
+        -------
+        object
+            What ``build()`` returned (now or for an earlier call with this ``key``).
+        """
         if fresh:
             return build()
         cache = self.__dict__.setdefault("_compiled", {})
@@ -149,7 +257,24 @@ class Case:
         return cache[key]
 
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
-        """The compiled design problem of this form and structural setting (kept on the instance)."""
+        """The compiled design problem of this form and structural setting (kept on the instance).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        form : str, optional
+            One of ``forms`` (:meth:`resolve_form` when omitted).
+        fresh : bool
+            Compile anew, keep nothing.
+
+        Returns
+        -------
+        object
+            The case's compiled problem (a ``*Problem`` of :mod:`ccbook.methods`, or what its
+            :meth:`build_problem` makes).
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         key = ("problem", form, *self.problem_key(setting))
@@ -157,19 +282,74 @@ class Case:
 
     # The entry points.
     def design(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
-        """Solve (re-solving the compiled problem held by this instance)."""
+        """Solve (re-solving the compiled problem held by this instance).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        form : str, optional
+            One of ``forms`` (:meth:`resolve_form` when omitted).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            Re-checked with numpy; ``certified`` says whether every hypothesis holds.
+
+        Raises
+        ------
+        InfeasibleDesign
+            If the LMIs have no solution at this setting.
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         return self.solve_problem(self.problem(setting, form), setting, form=form, solver=solver)
 
     def rebuild(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
-        """Build the design problem from scratch and solve it (what re-solving avoids)."""
+        """Build the design problem from scratch and solve it (what re-solving avoids).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        form : str, optional
+            One of ``forms`` (:meth:`resolve_form` when omitted).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            The same design as :meth:`design` gives.
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         return self.solve_problem(self.problem(setting, form, fresh=True), setting, form=form, solver=solver)
 
     def controller(self, design: Design, setting=None, name: str | None = None, **options):
-        """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``."""
+        """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``.
+
+        Parameters
+        ----------
+        design : Design
+            A design of this case (:meth:`design`).
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        name : str, optional
+            One of ``controllers``.
+        **options
+            Case-specific options of the law.
+
+        Returns
+        -------
+        control law
+            A law of :mod:`ccbook.sim.controllers` or of the chapter's method (``law(t, x)`` gives u).
+        """
         setting = self.parse(setting)
         return self._controller(self.check_design(design, True), setting, name, **options)
 
@@ -190,6 +370,11 @@ class Case:
             A disturbance object (default: :meth:`disturbance`).
         **options
             Case-specific options of the run (``omr``: ``record``, the laws' signals).
+
+        Returns
+        -------
+        Trajectory
+            t, x, u and the law's signals at every step.
         """
         setting, design = self.parse(setting), self.check_design(design, True)
         return self._run(design, setting, x0, controller=controller, disturbance=disturbance, **options)
@@ -199,6 +384,21 @@ class Case:
 
         The controller defaults to the ``controller`` parameter (if the case has one), then the first;
         the design to ``design(setting)``.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        controller : str, optional
+            One of ``controllers``.
+        design : Design, optional
+            A design of this case (default: solved at ``setting``).
+
+        Returns
+        -------
+        (Trajectory, dict)
+            The run and its :func:`ccbook.metrics`.
         """
         setting = self.parse(setting)
         name = self.check_controller(controller if controller is not None else setting.get("controller"))
@@ -210,11 +410,36 @@ class Case:
 
         Returns a dict with at least ``"design"`` (the :class:`Design` whose ``solve_time`` the
         status line reports) and ``"setting"`` (the parsed setting).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+
+        Returns
+        -------
+        dict
+            ``design``, ``setting`` and what the case's view draws.
         """
         return self.compute(self.parse(setting))
 
     def explore_figure(self, fig, setting=None):
-        """Draw the panel's static parts on ``fig``; returns the artists to update."""
+        """Draw the panel's static parts on ``fig``; returns the artists to update.
+
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+            The panel's figure.
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+
+        Returns
+        -------
+        object
+            The artists :meth:`explore_render` updates (the view decides their form).
+        """
         return self._explore_figure(fig, self.parse(setting))
 
     def explore_render(self, artists, result) -> str:
@@ -222,6 +447,18 @@ class Case:
 
         The panel writes the state (certified, not certified with the failed hypotheses, infeasible) and
         the timing itself (:func:`ccbook.views.status.status_html`); the detail is the design's figures.
+
+        Parameters
+        ----------
+        artists : object
+            What :meth:`explore_figure` returned.
+        result : dict
+            What :meth:`explore_compute` returned.
+
+        Returns
+        -------
+        str
+            The status line's detail (HTML).
         """
         self.check_design(result["design"], True)
         return self._explore_render(artists, result)
@@ -230,33 +467,128 @@ class Case:
         """Every figure of this case, name → matplotlib Figure (Agg canvas).
 
         ``data`` (what :meth:`figure_data` returned) draws them without solving or simulating again.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        data : object, optional
+            What :meth:`figure_data` returned for this setting.
+
+        Returns
+        -------
+        dict
+            Figure name → ``matplotlib.figure.Figure``.
         """
         return self._figures(self.figure_data(self.parse(setting)) if data is None else data)
 
     def falsify_model(self, setting, design: Design):
-        """The hook of :mod:`ccbook.falsification`: the certified loop as a vectorised ``BatchModel``."""
+        """The hook of :mod:`ccbook.falsification`: the certified loop as a vectorised ``BatchModel``.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
+            defaults. A :class:`Setting` of this case is used as it is.
+        design : Design
+            A design of this case (:meth:`design`).
+
+        Returns
+        -------
+        BatchModel
+
+        Raises
+        ------
+        InvalidInput
+            If the case has no falsification hook.
+        """
         setting = self.parse(setting)
         return self._batch_model(setting, self.check_design(design, True))
 
     # The hooks: the case-specific part (each receives a parsed setting and a checked design).
     def problem_key(self, setting: Setting) -> tuple:
-        """The values (besides the form) that change the compiled problem's structure."""
+        """The values (besides the form) that change the compiled problem's structure.
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+
+        Returns
+        -------
+        tuple
+            Hashable values; a new value compiles a new problem (default: the state box ``x_bar``).
+        """
         return (tuple(setting["x_bar"]),)
 
     def build_problem(self, setting: Setting, form: str):
-        """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
+        """Compile the design problem (cvxpy built once, with Parameters for the slider values).
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+        form : str
+            One of ``forms``.
+
+        Returns
+        -------
+        object
+            The compiled problem :meth:`solve_problem` re-solves.
+        """
         raise NotImplementedError
 
     def solve_problem(self, problem, setting: Setting, *, form: str, solver: str) -> Design:
-        """Solve the compiled ``problem`` at ``setting``."""
+        """Solve the compiled ``problem`` at ``setting``.
+
+        Parameters
+        ----------
+        problem : object
+            What :meth:`build_problem` made.
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+        form : str
+            One of ``forms``.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+        """
         raise NotImplementedError
 
     def plant(self, setting: Setting):
-        """The simulated plant (the plant protocol of ``ccbook.sim``)."""
+        """The simulated plant (the plant protocol of ``ccbook.sim``).
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+
+        Returns
+        -------
+        plant
+            ``plant(t, x, u, w)`` gives ẋ (a kernel plant of :mod:`ccbook.sim`).
+        """
         raise NotImplementedError
 
     def disturbance(self, setting: Setting, design: Design | None = None):
-        """The disturbance of a run (default: none)."""
+        """The disturbance of a run (default: none).
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+        design : Design, optional
+            The design the run uses (a worst-case disturbance may depend on it).
+
+        Returns
+        -------
+        disturbance or None
+            ``w(t, x)``; None is zero.
+        """
         return None
 
     def _controller(self, design: Design, setting: Setting, name: str | None = None, **options):
@@ -277,7 +609,17 @@ class Case:
         raise NotImplementedError
 
     def compute(self, setting: Setting) -> dict:
-        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws."""
+        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws.
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+
+        Returns
+        -------
+        dict
+        """
         raise NotImplementedError
 
     def _explore_figure(self, fig, setting: Setting):  # the static parts need the constraints only
@@ -287,7 +629,18 @@ class Case:
         return self.view.explore_render(artists, result)
 
     def figure_data(self, setting: Setting):
-        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s)."""
+        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s).
+
+        Parameters
+        ----------
+        setting : Setting
+            A setting this case parsed (:meth:`parse`).
+
+        Returns
+        -------
+        object
+            What :meth:`figures` draws.
+        """
         return self.compute(setting)
 
     def _figures(self, data) -> dict:
@@ -297,5 +650,10 @@ class Case:
         raise InvalidInput("case", self.name, "has no falsification hook (Case._batch_model)")
 
     def slider_params(self) -> Sequence[Param]:
-        """The parameters that get a slider (or a toggle for choices)."""
+        """The parameters that get a slider (or a toggle for choices).
+
+        Returns
+        -------
+        list of Param
+        """
         return [p for p in self.params if p.slider is not None or p.toggle]

@@ -72,19 +72,49 @@ class Ellipsoid:
         return self._inv
 
     def level(self, x) -> np.ndarray | float:
-        """(x − c)ᵀ P (x − c) for a point ``(n,)`` (a float) or a batch ``(N, n)`` (shape (N,))."""
+        """(x − c)ᵀ P (x − c) for a point ``(n,)`` (a float) or a batch ``(N, n)`` (shape (N,)).
+
+        Parameters
+        ----------
+        x : array_like, shape (n,) or (N, n)
+
+        Returns
+        -------
+        float or ndarray, shape (N,)
+        """
         pts, single = as_points("x", x, self.n)
         d = pts - self.center
         val = np.einsum("ij,jk,ik->i", d, self.P, d)
         return float(val[0]) if single else val
 
     def contains(self, x, tol: float = 0.0) -> np.ndarray | bool:
-        """Whether the point(s) satisfy (x − c)ᵀ P (x − c) ≤ 1 + tol."""
+        """Whether the point(s) satisfy (x − c)ᵀ P (x − c) ≤ 1 + tol.
+
+        Parameters
+        ----------
+        x : array_like, shape (n,) or (N, n)
+        tol : float
+            Slack on the level (rounding).
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (N,)
+        """
         val = self.level(x)
         return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
 
     def support(self, d) -> np.ndarray | float:
-        """Max over ℰ of dᵀx = dᵀc + (dᵀ P⁻¹ d)^½ for a direction ``(n,)`` or rows ``(k, n)``."""
+        """Max over ℰ of dᵀx = dᵀc + (dᵀ P⁻¹ d)^½ for a direction ``(n,)`` or rows ``(k, n)``.
+
+        Parameters
+        ----------
+        d : array_like, shape (n,) or (k, n)
+
+        Returns
+        -------
+        float or ndarray, shape (k,)
+            h_ℰ(d).
+        """
         dirs, single = as_points("d", d, self.n)
         val = dirs @ self.center + np.sqrt(np.einsum("ij,jk,ik->i", dirs, self._inv, dirs))
         return float(val[0]) if single else val
@@ -93,6 +123,16 @@ class Ellipsoid:
         """The projection onto the coordinates ``coords`` (a sequence of indices).
 
         The returned matrix is ((P⁻¹)[coords, coords])⁻¹, the Schur complement of the other block.
+
+        Parameters
+        ----------
+        coords : sequence of int
+            The kept coordinates, in the order wanted.
+
+        Returns
+        -------
+        Ellipsoid
+            In dimension ``len(coords)``.
         """
         idx = np.asarray(coords, dtype=int).reshape(-1)
         if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
@@ -101,19 +141,45 @@ class Ellipsoid:
         return Ellipsoid(np.linalg.inv(sub), self.center[idx])
 
     def scaled(self, level: float) -> Ellipsoid:
-        """The level set {x : (x − c)ᵀ P (x − c) ≤ level}."""
+        """The level set {x : (x − c)ᵀ P (x − c) ≤ level}.
+
+        Parameters
+        ----------
+        level : float
+            Positive.
+
+        Returns
+        -------
+        Ellipsoid
+            P / level, the same centre.
+        """
         if not level > 0:
             raise InvalidInput("level", level, "must be positive")
         return Ellipsoid(self.P / level, self.center)
 
     def volume(self) -> float:
-        """Lebesgue volume: the unit-ball volume times det(P)^(−½)."""
+        """Lebesgue volume: the unit-ball volume times det(P)^(−½).
+
+        Returns
+        -------
+        float
+        """
         unit = pi ** (self.n / 2) / gamma(self.n / 2 + 1)
         _, logdet = np.linalg.slogdet(self.P)
         return float(unit * np.exp(-0.5 * logdet))
 
     def boundary(self, num: int = 200) -> np.ndarray:
-        """``num`` points on the boundary of a 2-D ellipsoid, shape (num, 2), closed curve."""
+        """``num`` points on the boundary of a 2-D ellipsoid, shape (num, 2), closed curve.
+
+        Parameters
+        ----------
+        num : int
+            The number of points (the first is repeated at the end).
+
+        Returns
+        -------
+        ndarray, shape (num, 2)
+        """
         if self.n != 2:
             raise InvalidInput("ellipsoid", self.n, "boundary() needs a 2-D ellipsoid; project first")
         theta = np.linspace(0.0, 2.0 * pi, as_count("num", num, 1, MAX_POINTS))
@@ -121,7 +187,18 @@ class Ellipsoid:
         return self.center + self._map_unit(circle)
 
     def surface(self, num: int = 40) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Grid ``(X, Y, Z)``, each of shape (num, num), on the surface of a 3-D ellipsoid."""
+        """Grid ``(X, Y, Z)``, each of shape (num, num), on the surface of a 3-D ellipsoid.
+
+        Parameters
+        ----------
+        num : int
+            Points per grid direction.
+
+        Returns
+        -------
+        (ndarray, ndarray, ndarray)
+            X, Y, Z of shape (num, num), for ``plot_surface``.
+        """
         if self.n != 3:
             raise InvalidInput("ellipsoid", self.n, "surface() needs a 3-D ellipsoid")
         num = as_count("num", num, 2, 2000)
@@ -132,17 +209,51 @@ class Ellipsoid:
         return X, Y, Z
 
     def sample_boundary(self, rng: np.random.Generator, num: int) -> np.ndarray:
-        """``num`` random points on the boundary, shape (num, n), uniform in direction."""
+        """``num`` random points on the boundary, shape (num, n), uniform in direction.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The source of randomness (seeded by the caller).
+        num : int
+            The number of points.
+
+        Returns
+        -------
+        ndarray, shape (num, n)
+        """
         u = rng.standard_normal((as_count("num", num, 1, MAX_POINTS), self.n))
         u /= np.linalg.norm(u, axis=1, keepdims=True)
         return self.center + self._map_unit(u)
 
     def contains_ellipsoid(self, other: Ellipsoid, tol: float = 0.0) -> bool:
-        """Exact test of ``other`` ⊂ ``self`` (with centres): max over other of the level ≤ 1 + tol."""
+        """Exact test of ``other`` ⊂ ``self`` (with centres): max over other of the level ≤ 1 + tol.
+
+        Parameters
+        ----------
+        other : Ellipsoid
+            Of the same dimension.
+        tol : float
+            Slack on the level (rounding).
+
+        Returns
+        -------
+        bool
+        """
         return self.max_level_on(other) <= 1.0 + tol
 
     def max_level_on(self, other: Ellipsoid) -> float:
         """Max of (x − c)ᵀ P (x − c) over x in ``other``: a trust-region problem solved exactly.
+
+        Parameters
+        ----------
+        other : Ellipsoid
+            Of the same dimension.
+
+        Returns
+        -------
+        float
+            At most 1 exactly when ``other`` ⊂ ``self``.
 
         Notes
         -----

@@ -49,7 +49,19 @@ class Polytope:
 
     @classmethod
     def box(cls, upper, lower=None) -> Polytope:
-        """The box lower ≤ x ≤ upper (default lower = −upper); infinite bounds give no face."""
+        """The box lower ≤ x ≤ upper (default lower = −upper); infinite bounds give no face.
+
+        Parameters
+        ----------
+        upper : array_like, shape (n,)
+            The upper bounds, positive (``inf``: no face).
+        lower : array_like, shape (n,), optional
+            The lower bounds, negative (default ``-upper``): the origin is inside, as {x : b x ≤ 1} needs.
+
+        Returns
+        -------
+        Polytope
+        """
         hi = as_vector("upper", upper, allow_inf=True)
         lo = -hi if lower is None else as_vector("lower", lower, hi.size, allow_inf=True)
         if np.any(hi <= 0) or np.any(lo >= 0):
@@ -75,18 +87,47 @@ class Polytope:
         return self.b.shape[0]
 
     def values(self, x) -> np.ndarray:
-        """B x for a point ``(n,)`` (shape (k,)) or a batch ``(N, n)`` (shape (N, k))."""
+        """B x for a point ``(n,)`` (shape (k,)) or a batch ``(N, n)`` (shape (N, k)).
+
+        Parameters
+        ----------
+        x : array_like, shape (n,) or (N, n)
+
+        Returns
+        -------
+        ndarray, shape (k,) or (N, k)
+        """
         pts, single = as_points("x", x, self.n)
         val = pts @ self.b.T
         return val[0] if single else val
 
     def max_constraint(self, x) -> np.ndarray | float:
-        """max_i b_i x: at most 1 exactly when the point is inside."""
+        """max_i b_i x: at most 1 exactly when the point is inside.
+
+        Parameters
+        ----------
+        x : array_like, shape (n,) or (N, n)
+
+        Returns
+        -------
+        float or ndarray, shape (N,)
+        """
         val = np.max(np.atleast_2d(self.values(x)), axis=1)
         return float(val[0]) if np.ndim(x) == 1 else val
 
     def contains(self, x, tol: float = 0.0) -> np.ndarray | bool:
-        """Whether the point(s) satisfy b x ≤ 1 + tol."""
+        """Whether the point(s) satisfy b x ≤ 1 + tol.
+
+        Parameters
+        ----------
+        x : array_like, shape (n,) or (N, n)
+        tol : float
+            Slack on every face (rounding).
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (N,)
+        """
         val = self.max_constraint(x)
         return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
 
@@ -94,13 +135,34 @@ class Polytope:
         """Max over the ellipsoid of b_i x for each face: b_i c + (b_i P⁻¹ b_iᵀ)^½, shape (k,).
 
         With the centre at the origin, ``margins ** 2`` are the thesis's b_i R⁻¹ b_iᵀ.
+
+        Parameters
+        ----------
+        ellipsoid : Ellipsoid
+            Of the polytope's dimension.
+
+        Returns
+        -------
+        ndarray, shape (k,)
         """
         if ellipsoid.n != self.n:
             raise InvalidInput("ellipsoid", ellipsoid.n, f"must have dimension {self.n}")
         return np.asarray(ellipsoid.support(self.b), dtype=float).reshape(-1)
 
     def contains_ellipsoid(self, ellipsoid: Ellipsoid, tol: float = 0.0) -> bool:
-        """Exact test of ℰ ⊂ 𝒫: every face satisfies b_i c + (b_i P⁻¹ b_iᵀ)^½ ≤ 1 + tol."""
+        """Exact test of ℰ ⊂ 𝒫: every face satisfies b_i c + (b_i P⁻¹ b_iᵀ)^½ ≤ 1 + tol.
+
+        Parameters
+        ----------
+        ellipsoid : Ellipsoid
+            Of the polytope's dimension.
+        tol : float
+            Slack on every face (rounding).
+
+        Returns
+        -------
+        bool
+        """
         return bool(np.all(self.ellipsoid_margins(ellipsoid) <= 1.0 + tol))
 
     def project(self, coords) -> Polytope:
@@ -109,6 +171,16 @@ class Polytope:
         Faces on dropped coordinates alone vanish (the origin satisfies them, so they cut nothing
         from the projection). Faces that couple kept and dropped coordinates would need
         Fourier–Motzkin elimination, which is not implemented: they raise ``InvalidInput``.
+
+        Parameters
+        ----------
+        coords : sequence of int
+            The kept coordinates.
+
+        Returns
+        -------
+        Polytope
+            In dimension ``len(coords)``.
         """
         idx = np.asarray(coords, dtype=int).reshape(-1)
         if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
@@ -123,7 +195,12 @@ class Polytope:
         return Polytope(self.b[np.ix_(kept, idx)])
 
     def is_bounded(self) -> bool:
-        """Whether 𝒫 is bounded (a linear programme per coordinate direction)."""
+        """Whether 𝒫 is bounded (a linear programme per coordinate direction).
+
+        Returns
+        -------
+        bool
+        """
         if self._bounded is None:
             self._bounded = True
             for j in range(self.n):
@@ -137,7 +214,12 @@ class Polytope:
         return self._bounded
 
     def vertices(self) -> np.ndarray:
-        """The vertices, shape (m, n); counter-clockwise in 2-D. The polytope must be bounded."""
+        """The vertices, shape (m, n); counter-clockwise in 2-D. The polytope must be bounded.
+
+        Returns
+        -------
+        ndarray, shape (m, n)
+        """
         if not self.is_bounded():
             raise InvalidInput("b", self.b, "the polytope is unbounded: it has no vertex list")
         rows = self.b[np.any(self.b != 0, axis=1)]
@@ -152,7 +234,12 @@ class Polytope:
         return np.unique(np.round(verts, 12), axis=0)
 
     def volume(self) -> float:
-        """Lebesgue volume of a bounded polytope."""
+        """Lebesgue volume of a bounded polytope.
+
+        Returns
+        -------
+        float
+        """
         verts = self.vertices()
         if self.n == 1:
             return float(verts[0, 0] - verts[1, 0])
