@@ -7,9 +7,6 @@ Every public callable reachable from ``ccbook.__all__`` (functions, compiled fun
 records do), and a ``Returns`` (or ``Yields``) section when its body returns a value. A docstring
 without a Parameters section that says its arguments "are those of :func:`other`" is checked against
 ``other``'s docstring (python-control's "See `other` for" rule, made checkable).
-
-The gaps that remain are listed in ``docstring_gaps.txt`` beside this file. The list only shrinks: a
-new gap fails, and so does a listed gap that was fixed (remove its line).
 """
 
 import ast
@@ -18,11 +15,9 @@ import inspect
 import re
 import textwrap
 import warnings
-from pathlib import Path
 
 import ccbook
 
-GAPS_FILE = Path(__file__).with_name("docstring_gaps.txt")
 SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}[ \t]*$", re.MULTILINE)
 DELEGATE = re.compile(r"are those of\s+:(?:func|meth|class):`~?([\w.]+)`")
 
@@ -136,11 +131,6 @@ def all_gaps():
     return found
 
 
-def _listed_gaps():
-    lines = GAPS_FILE.read_text().splitlines()
-    return [line for line in lines if line.strip() and not line.startswith("#")]
-
-
 def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
     def undocumented(a, *args, b=1, **kwargs):
         """Something."""
@@ -186,13 +176,6 @@ def test_the_check_covers_the_public_face():
     assert len(names) > 150
 
 
-def test_no_new_docstring_gap():
-    listed = set(_listed_gaps())
-    new = [gap for gap in all_gaps() if gap not in listed]
-    assert not new, "undocumented (document them, numpydoc):\n" + "\n".join(new)
-
-
-def test_fixed_gaps_leave_the_list():
-    current = set(all_gaps())
-    fixed = [gap for gap in _listed_gaps() if gap not in current]
-    assert not fixed, f"fixed: remove these lines from {GAPS_FILE.name}:\n" + "\n".join(fixed)
+def test_every_public_callable_documents_its_parameters_and_returns():
+    missing = all_gaps()
+    assert not missing, "document them (numpydoc):\n" + "\n".join(missing)

@@ -63,14 +63,29 @@ class Param:
     active_when: tuple[str, tuple[str, ...]] | None = None
 
     def is_active(self, values: Mapping[str, Any]) -> bool:
-        """Whether this parameter changes anything at the setting ``values`` (see ``active_when``)."""
+        """Whether this parameter changes anything at the setting ``values`` (see ``active_when``).
+
+        Parameters
+        ----------
+        values : mapping
+            The case's values by name.
+
+        Returns
+        -------
+        bool
+        """
         if self.active_when is None:
             return True
         key, allowed = self.active_when
         return values.get(key) in allowed
 
     def when_active(self) -> str:
-        """When the parameter matters, in words (empty when it always does)."""
+        """When the parameter matters, in words (empty when it always does).
+
+        Returns
+        -------
+        str
+        """
         if self.active_when is None:
             return ""
         key, allowed = self.active_when
@@ -90,7 +105,12 @@ class Param:
         return "float"
 
     def allowed(self) -> str:
-        """What a value must be, in words (the ``allowed`` of an error)."""
+        """What a value must be, in words (the ``allowed`` of an error).
+
+        Returns
+        -------
+        str
+        """
         kind = self.kind
         if kind == "choice":
             return "one of " + ", ".join(self.choices)
@@ -107,7 +127,12 @@ class Param:
         return f"{what} ({', '.join(bounds)}; ASCII decimal literals)"
 
     def to_dict(self) -> dict:
-        """The parameter for ``cases --json``: type, default, doc, range and slider."""
+        """The parameter for ``cases --json``: type, default, doc, range and slider.
+
+        Returns
+        -------
+        dict
+        """
         return {
             "type": self.kind,
             "default": list(self.default) if isinstance(self.default, tuple) else self.default,
@@ -125,6 +150,16 @@ class Param:
         ``1_0``, no full-width digits, no ``nan`` or ``inf``), vectors are comma-separated numbers,
         booleans are ``true``/``false``/``1``/``0``. Every number must be finite, inside the
         parameter's range and at most ``MAX_MAGNITUDE`` in absolute value.
+
+        Parameters
+        ----------
+        raw : str or value
+            Text (as ``--set`` gives it) or a value.
+
+        Returns
+        -------
+        float, int, str, bool or tuple of float
+            The value, of the default's type.
         """
         kind = self.kind
         if kind == "choice":

@@ -51,7 +51,18 @@ class Lmi:
     positive: bool = False
 
     def normalized(self, values: Mapping[str, Any]):
-        """The matrix G with the constraint read as G ≺ 0 (or ⪯ 0)."""
+        """The matrix G with the constraint read as G ≺ 0 (or ⪯ 0).
+
+        Parameters
+        ----------
+        values : mapping
+            A value for every variable and Parameter the LMI reads (numpy), or cvxpy objects.
+
+        Returns
+        -------
+        ndarray or cvxpy.Expression
+            G, symmetric.
+        """
         F = self.build(values)
         return -F if self.positive else F
 

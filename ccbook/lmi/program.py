@@ -174,6 +174,11 @@ class LmiProgram:
             ``cvxpy.Problem.solve`` itself (``verbose``, ``warm_start``, ...) makes the solve go
             through ``Problem.solve`` (see the module notes).
 
+        Returns
+        -------
+        Solution
+            The values at the point, the objective, the status and the re-checked margins.
+
         Raises
         ------
         InfeasibleDesign

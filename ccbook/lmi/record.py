@@ -133,7 +133,12 @@ class Design:
         return self.feasible and all(c.passed for c in self.checks.values())
 
     def hypotheses(self) -> list[dict[str, Any]]:
-        """Every hypothesis as ``{name, passed, value, meaning}``: the LMIs first, then the checks."""
+        """Every hypothesis as ``{name, passed, value, meaning}``: the LMIs first, then the checks.
+
+        Returns
+        -------
+        list of dict
+        """
         rows = [
             {
                 "name": f"LMI {m.name}",
@@ -150,7 +155,13 @@ class Design:
         return rows
 
     def failures(self) -> list[str]:
-        """Names of the LMIs and checks that did not pass."""
+        """Names of the LMIs and checks that did not pass.
+
+        Returns
+        -------
+        list of str
+            Empty when the design is certified.
+        """
         bad = [m.name for m in self.margins.values() if not m.passed]
         return bad + [c.name for c in self.checks.values() if not c.passed]
 
@@ -159,6 +170,10 @@ class Design:
 
         Strict JSON: a value that is not finite (e.g. the margin −inf of an LMI with no solution) is
         ``None``; its ``passed`` says what it means.
+
+        Returns
+        -------
+        dict
         """
         checks: dict[str, Any] = {"lmi_margins": {k: _number(m.max_eig) for k, m in self.margins.items()}}
         checks["lmi_passed"] = {k: m.passed for k, m in self.margins.items()}

@@ -84,6 +84,17 @@ class BatchModel:
         """The monitor's checks (level, constraint, further checks) of each row of X (runs, n) at t.
 
         Computed by the monitor kernel itself (in plain Python), with no law signals (shape (runs, 2 + e)).
+
+        Parameters
+        ----------
+        X : array_like, shape (runs, n)
+            One state per run.
+        t : float
+            The time [s].
+
+        Returns
+        -------
+        ndarray, shape (runs, 2 + e)
         """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         out = np.empty((X.shape[0], 2 + len(self.checks)))
@@ -93,11 +104,29 @@ class BatchModel:
         return out
 
     def level(self, X) -> np.ndarray:
-        """The certified set's level of each row of X (≤ 1 inside), shape (runs,)."""
+        """The certified set's level of each row of X (≤ 1 inside), shape (runs,).
+
+        Parameters
+        ----------
+        X : array_like, shape (runs, n)
+
+        Returns
+        -------
+        ndarray, shape (runs,)
+        """
         return self.observe(X)[:, 0]
 
     def constraint(self, X) -> np.ndarray:
-        """max_i b_i x of each row of X (≤ 1 inside the constraints), shape (runs,)."""
+        """max_i b_i x of each row of X (≤ 1 inside the constraints), shape (runs,).
+
+        Parameters
+        ----------
+        X : array_like, shape (runs, n)
+
+        Returns
+        -------
+        ndarray, shape (runs,)
+        """
         return self.observe(X)[:, 1]
 
 

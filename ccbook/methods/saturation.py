@@ -132,6 +132,11 @@ class SaturationProblem:
             Required when the design was built with ``through_x0=True``.
         solver : str
 
+        Returns
+        -------
+        Design
+            K, R and the checks of the invariance theorem.
+
         Raises
         ------
         InvalidInput

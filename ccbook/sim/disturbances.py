@@ -121,7 +121,17 @@ class Sinusoid(KernelDisturbance):
         self.kernel = SinusoidModel(*parts)
 
     def samples(self, t) -> np.ndarray:
-        """w(t_k) on a time grid t of shape (N,), shape (N, q) (the same operations, vectorised)."""
+        """w(t_k) on a time grid t of shape (N,), shape (N, q) (the same operations, vectorised).
+
+        Parameters
+        ----------
+        t : array_like, shape (N,)
+            Times [s].
+
+        Returns
+        -------
+        ndarray, shape (N, q)
+        """
         t = np.asarray(t, dtype=float)
         k = self.kernel
         return np.column_stack([a * np.sin(om * t + ph) + b for a, om, b, ph in zip(*k[:4])])
@@ -211,7 +221,17 @@ class RandomPiecewise(KernelDisturbance):
         self.kernel = PiecewiseModel(np.ascontiguousarray(draws, dtype=float), float(hold))
 
     def samples(self, t) -> np.ndarray:
-        """w(t_k) on a time grid t ≥ 0 of shape (N,), shape (N, q)."""
+        """w(t_k) on a time grid t ≥ 0 of shape (N,), shape (N, q).
+
+        Parameters
+        ----------
+        t : array_like, shape (N,)
+            Times ≥ 0 [s].
+
+        Returns
+        -------
+        ndarray, shape (N, q)
+        """
         values, hold = self.kernel
         index = (np.asarray(t, dtype=float) / hold).astype(np.int64) % len(values)
         return values[index]

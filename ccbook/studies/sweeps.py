@@ -70,7 +70,12 @@ class SweepResult:
     params: Mapping[str, Any] = field(default_factory=dict)
 
     def rows(self) -> list[dict[str, Any]]:
-        """One dictionary per cell, row by row (the CSV rows)."""
+        """One dictionary per cell, row by row (the CSV rows).
+
+        Returns
+        -------
+        list of dict
+        """
         out = []
         for i, y in enumerate(self.ys):
             for j, x in enumerate(self.xs):
@@ -88,7 +93,17 @@ class SweepResult:
         return out
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write :meth:`rows` as CSV (empty fields where a number is undefined); returns the path."""
+        """Write :meth:`rows` as CSV (empty fields where a number is undefined); returns the path.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write (its folder must exist).
+
+        Returns
+        -------
+        Path
+        """
         path = Path(path)
         rows = self.rows()
         with path.open("w", newline="") as fh:

@@ -132,7 +132,22 @@ class CertifiedIntervalProblem:
         )
 
     def parameter_values(self, sampled: SampledPredictor, lam: float, kappa) -> dict:
-        """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ."""
+        """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor (h, bounds, u_max).
+        lam : float
+            λ of the search.
+        kappa : float or array_like, shape (k,)
+            κ per face of the box: the margin left for the inter-sample excursion.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
         if not 0.0 < lam < 1.0:
@@ -211,6 +226,10 @@ class CertifiedIntervalProblem:
         solver : str
         lam : float, optional
             Use this λ instead of the search over :data:`LAMBDAS`.
+
+        Returns
+        -------
+        Design
 
         Raises
         ------

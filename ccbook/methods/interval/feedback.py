@@ -190,7 +190,20 @@ class IntervalFeedbackProblem:
         return lmis
 
     def parameter_values(self, sampled: SampledPredictor, alpha, r0_bound, *, gamma=1e2) -> dict:
-        """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks)."""
+        """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks).
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor (h, bounds, u_max).
+        alpha, r0_bound, gamma : float
+            As in :meth:`solve`.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
         alpha = float(alpha)
@@ -237,6 +250,13 @@ class IntervalFeedbackProblem:
         gamma : float
             Weight of φ_k, φ̄ in the printed (38a) (thesis form only).
 
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+
         Raises
         ------
         InvalidInput
@@ -267,6 +287,21 @@ class IntervalFeedbackProblem:
         "Best" is the certified design with the smallest discretisation-budget value (the most margin
         for φ̄_k), else the feasible one with the smallest such value. Raises ``InfeasibleDesign`` when
         no grid point is feasible.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor.
+        alphas, r0_bounds : sequence of float, optional
+            The grid (defaults: the module's).
+        gamma : float
+            As in :meth:`solve`.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
         """
         alphas = np.array([0.005, 0.01, 0.02, 0.03, 0.05]) if alphas is None else np.asarray(alphas, float)
         r0_bounds = np.geomspace(5.0, 640.0, 8) if r0_bounds is None else np.asarray(r0_bounds, float)

@@ -144,7 +144,17 @@ class IntervalMPC:
         self._u = u
 
     def configure(self, sampled: SampledPredictor, X1, rho) -> None:
-        """Set the predictor (h, w bounds, u_max) and the terminal set ℛ = {ẑᵀX1⁻¹ẑ ≤ ρ}."""
+        """Set the predictor (h, w bounds, u_max) and the terminal set ℛ = {ẑᵀX1⁻¹ẑ ≤ ρ}.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor (h, w bounds, u_max).
+        X1 : array_like, shape (2n, 2n)
+            The terminal set's matrix (Lemma 6's X1), diagonal and positive.
+        rho : float
+            The terminal level ρ.
+        """
         x1 = np.diag(np.asarray(X1, dtype=float)) if np.ndim(X1) == 2 else np.asarray(X1, dtype=float)
         if sampled.n != self.n or x1.shape != (2 * self.n,) or np.any(x1 <= 0) or not rho > 0:
             raise InvalidInput("X1", X1, f"needs a positive diagonal of length {2 * self.n} and ρ > 0")
@@ -166,6 +176,18 @@ class IntervalMPC:
         linear because the sign σ_m of c_m is fixed in the region), then r_i ẑ_N ≤ 1. ``sz``, ``sc``
         have shape (N, 2n) (the signs of ẑ_m and c_m, m = 0 … N−1); ``u`` stacks u_0, …, u_{N−1}.
         The sign rows are those of ẑ_1 … ẑ_{N−1} and of c_0 … c_{N−1}.
+
+        Parameters
+        ----------
+        z0 : array_like, shape (2n,)
+            ẑ_0.
+        sz, sc : array_like, shape (N, 2n)
+            The signs of ẑ_m and c_m.
+
+        Returns
+        -------
+        tuple of ndarray
+            G, c, SG, Sc, FG, Fc.
         """
         m, p, N = 2 * self.n, self.p, self.N
         ip = self.sampled.ip
@@ -204,6 +226,17 @@ class IntervalMPC:
         signs of c_m, and r_i ẑ_N); the state slack reported is the excess of the predicted intervals over 𝒳
         at the samples ẑ_1 … ẑ_N. The applied periods are certified by the hand-over check
         (:mod:`ccbook.methods.interval.handover`), with a sharper bound than these linear rows.
+
+        Parameters
+        ----------
+        trajectory : array_like, shape (N+1, 2n)
+            The true predictor ẑ_0 … ẑ_N (35) under ``u``.
+        u : array_like, shape (N, p)
+            The inputs.
+
+        Returns
+        -------
+        (float, float, float)
         """
         z, u = np.asarray(trajectory), np.atleast_2d(u)
         stage = np.einsum("ij,jk,ik->", z[:-1], self.H, z[:-1]) + np.einsum("ij,jk,ik->", u, self.M, u)
@@ -218,7 +251,22 @@ class IntervalMPC:
         return float(value), sT, sX
 
     def solve(self, z0, guess=None, solver: str = "CLARABEL") -> MpcStep:
-        """One MPC call from ẑ_k = z0; ``guess`` (shape (N, p)) gives the first region sequence."""
+        """One MPC call from ẑ_k = z0; ``guess`` (shape (N, p)) gives the first region sequence.
+
+        Parameters
+        ----------
+        z0 : array_like, shape (2n,)
+            ẑ_k.
+        guess : array_like, shape (N, p), optional
+            Inputs whose region sequence the first QP uses.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        MpcStep
+            The input sequence, the cost and the region iterations.
+        """
         sampled, m, N, p = self.sampled, 2 * self.n, self.N, self.p
         z0 = np.asarray(z0, dtype=float)
         u_seq = np.zeros((N, p)) if guess is None else np.clip(guess, -sampled.u_max, sampled.u_max)

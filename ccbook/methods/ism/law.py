@@ -150,7 +150,23 @@ class IsmGain:
 
     @classmethod
     def from_bounds(cls, alpha, w_bar, delta_bar, *, G, Bbar) -> IsmGain:
-        """(19) from α, w̄, δ̄ and G; validates the bounds."""
+        """(19) from α, w̄, δ̄ and G; validates the bounds.
+
+        Parameters
+        ----------
+        alpha : float
+            α > 0.
+        w_bar, delta_bar : float
+            w̄ ≥ 0 and δ̄ ≥ 0.
+        G : array_like, shape (p, N)
+            The sliding matrix.
+        Bbar : array_like, shape (N, p)
+            B̄ of (12).
+
+        Returns
+        -------
+        IsmGain
+        """
         alpha = as_positive("alpha", alpha)
         w_bar = as_nonnegative("w_bar", w_bar)
         delta_bar = as_nonnegative("delta_bar", delta_bar)
@@ -158,11 +174,32 @@ class IsmGain:
         return cls(alpha, w_bar, float(c))
 
     def rho(self, z) -> np.ndarray | float:
-        """ρ(z) for z of shape (N,) or (M, N)."""
+        """ρ(z) for z of shape (N,) or (M, N).
+
+        Parameters
+        ----------
+        z : array_like, shape (N,) or (M, N)
+
+        Returns
+        -------
+        float or ndarray, shape (M,)
+        """
         return self.alpha + self.w_bar + self.c * np.linalg.norm(np.asarray(z, float), axis=-1)
 
     def peak(self, R, end: str = "min") -> float:
-        """Max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``)."""
+        """Max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``).
+
+        Parameters
+        ----------
+        R : array_like, shape (N, N)
+            ℰ(R).
+        end : {"min", "max"}
+            λ_min(R) (exact) or the printed λ_max(R).
+
+        Returns
+        -------
+        float
+        """
         lam = np.linalg.eigvalsh(np.asarray(R, float))
         radius = lam[0] ** -0.5 if end == "min" else lam[-1] ** -0.5
         return float(self.alpha + self.w_bar + self.c * radius)

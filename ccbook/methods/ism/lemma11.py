@@ -144,7 +144,23 @@ class Lemma11Problem:
         )
 
     def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:
-        """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one."""
+        """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one.
+
+        Parameters
+        ----------
+        u0max : array_like, shape (2,)
+            (u0_1max, u0_2max), the linear part's budget per channel.
+        gamma : float
+            γ > 0 of (114).
+        e0 : array_like, shape (3,), optional
+            The initial error, required in ℰ(R).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+        """
         k = self.scale
         u0 = np.asarray(u0max, float) / k
         e0 = None if e0 is None else np.asarray(e0, float) / k
@@ -168,6 +184,22 @@ class Lemma11Problem:
         """λ_max of the valid vertex LMIs at X1, X2, Y of ``design`` (δ and Z chosen for the best margin).
 
         ``design``, ``u0max`` and ``e0`` are in the solver's units (see ``scale``).
+
+        Parameters
+        ----------
+        design : Design
+            A design of this problem.
+        u0max : array_like, shape (2,)
+        gamma : float
+        e0 : array_like, shape (3,), optional
+            As in :meth:`solve`.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        float
+            Negative when the valid LMIs hold at the design's X1, X2, Y.
         """
         X1, X2 = design.matrices["X1"], design.matrices["X2"]
         fixed = {"X1": X1, "X2": X2, "Y": design.matrices["K"] @ X1}

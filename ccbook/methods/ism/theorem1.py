@@ -150,6 +150,47 @@ class Theorem1Problem:
         the LMIs and ``matched_bound`` checks ‖(GB̄)⁻¹GD‖ w̄ + ``remainder`` < w_bar + α, the bound of
         the whole matched perturbation, ``remainder`` covering any other matched term such as a
         linearisation error: Lemma 4 then holds with the margin α' = w_bar + α − that bound > 0).
+
+        Parameters
+        ----------
+        u_max : float
+            The actuator bound |u| ≤ u_max of (10), shared as u_Imax + u0max ≤ u_max (Remark 1).
+        w_bar : float
+            w̄ of (19), ≥ 0.
+        delta_bar : float
+            δ̄, the bound of ‖Δ_c‖, ≥ 0.
+        r : float
+            The constant reference y_ref, strictly inside the output constraints.
+        alpha : float
+            α > 0 of (19).
+        gamma : float
+            γ > 0 of the LMIs (23).
+        z0 : array_like, shape (n+1,), optional
+            The initial extended state, required in ℰ(R) when the problem was built ``through_z0``.
+        split : {"corrected", "algorithm", "algorithm-corrected", "fixed"}
+            How u_max is split (module notes).
+        u_Imax : float, optional
+            The sliding-mode budget of ``split="fixed"``.
+        nu : float
+            ν ∈ (0, 1), the step of Algorithm 3.1 (u_Imax ← (1 − ν) u_Imax).
+        solver : str
+            The cvxpy solver.
+        disturbance : float, optional
+            The bound w̄ of the disturbance entering through ``D``.
+        remainder : float
+            Any other matched term's bound (≥ 0).
+
+        Returns
+        -------
+        Design
+            R, K, X1, X2, G, Γ, R_p and the split's scalars; its checks are the hypotheses of Theorem 1.
+
+        Raises
+        ------
+        InvalidInput
+            A bound out of range, r outside the output constraints, an unknown split.
+        InfeasibleDesign
+            No split of u_max leaves the LMIs feasible (the hint names the knob).
         """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
@@ -292,7 +333,17 @@ class Theorem1Problem:
         return replace(design, name=self.name, matrices=mats, scalars=scalars, checks=checks, params=params)
 
     def gain(self, design: Design) -> IsmGain:
-        """The ρ of (19) a design was made with."""
+        """The ρ of (19) a design was made with.
+
+        Parameters
+        ----------
+        design : Design
+            A design of this problem.
+
+        Returns
+        -------
+        IsmGain
+        """
         s = design.scalars
         return IsmGain(s["alpha"], s["w_bar"], s["rho_c"])
 

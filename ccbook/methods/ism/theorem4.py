@@ -97,7 +97,29 @@ class Theorem4Problem:
     def lemma11(
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
     ) -> Lemma11Problem:
-        """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
+        """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters).
+
+        Parameters
+        ----------
+        v_range : (float, float)
+            The reference's linear velocity range [m/s].
+        omega_max : float
+            The bound of |ω| [rad/s].
+        d_max : float
+            The slips' bound.
+        e1_bar : float
+            The bound of |e1| [rad].
+        polytope_key : (float, float or None, float or None)
+            ``(xy, e1_bar, e_box)`` of :func:`error_polytope`.
+        a_shift : float, optional
+            The printed form's A_max shift.
+        scale : float
+            The solver's unit scale.
+
+        Returns
+        -------
+        Lemma11Problem
+        """
         key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
         if key not in self._cache:
             model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
@@ -109,7 +131,22 @@ class Theorem4Problem:
         return self._cache[key]
 
     def solve(self, p: dict, e0, solver: str = "CLARABEL") -> Design:
-        """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0."""
+        """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0.
+
+        Parameters
+        ----------
+        p : mapping
+            The case's values (bounds, κ, the horizon).
+        e0 : array_like, shape (3,)
+            The initial tracking error (97).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            Its checks are Theorem 4's hypotheses (:meth:`checks`).
+        """
         data = reference_data(
             self.reference,
             p["x_bounds"],
@@ -178,7 +215,32 @@ class Theorem4Problem:
         return replace(design, name="umr", scalars=scalars, matrices=mats, checks=checks, params=params)
 
     def checks(self, design, gain, lemma, *, data, tau, valid_tau, u0max, u_i, e0, p) -> dict:
-        """Lemma 10 and (115) per channel, e(0) ∈ ℰ(R), workspace, wheel limits, Assumption 9."""
+        """Lemma 10 and (115) per channel, e(0) ∈ ℰ(R), workspace, wheel limits, Assumption 9.
+
+        Parameters
+        ----------
+        design : Design
+            Lemma 11's design.
+        gain : UnitVectorGain
+            The gain (110).
+        lemma : Lemma11Problem
+            The problem that made ``design``.
+        data : dict
+            The reference's bounds (:func:`reference_data`).
+        tau, valid_tau : ndarray, shape (2,)
+            The wheel budget τ̄ and the largest one the wheel limits allow.
+        u0max, u_i : ndarray, shape (2,)
+            The linear and sliding-mode budgets per channel.
+        e0 : array_like, shape (3,)
+            The initial error.
+        p : mapping
+            The case's values.
+
+        Returns
+        -------
+        dict
+            Check name → :class:`Check`.
+        """
         R, X1 = design.matrices["R"], design.matrices["X1"]
         fm_valid = f_max(p["d_max"], p["v_max"], p["omega_max"])
         am_valid = a_max(lemma.model)

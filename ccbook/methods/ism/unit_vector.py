@@ -66,11 +66,30 @@ class UnitVectorGain:
         as_nonnegative("a_max", self.a_max)
 
     def zeta(self, e) -> np.ndarray | float:
-        """ζ(e) for e of shape (3,) or (N, 3)."""
+        """ζ(e) for e of shape (3,) or (N, 3).
+
+        Parameters
+        ----------
+        e : array_like, shape (3,) or (N, 3)
+
+        Returns
+        -------
+        float or ndarray, shape (N,)
+        """
         return self.kappa + self.f_max + self.a_max * np.linalg.norm(np.asarray(e, float), axis=-1)
 
     def peak(self, R) -> float:
-        """Max ζ over ℰ(R) = κ + F_max + A_max λ_min(R)^(−½) (exact)."""
+        """Max ζ over ℰ(R) = κ + F_max + A_max λ_min(R)^(−½) (exact).
+
+        Parameters
+        ----------
+        R : array_like, shape (3, 3)
+            ℰ(R).
+
+        Returns
+        -------
+        float
+        """
         return float(
             self.kappa + self.f_max + self.a_max * np.linalg.eigvalsh(np.asarray(R, float))[0] ** -0.5
         )

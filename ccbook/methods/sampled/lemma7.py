@@ -223,6 +223,13 @@ class Lemma7Problem:
             Radius ε ≥ 0 of the ball around x0 required inside ℰ(R) (x0 ∈ ℰ(R) − ℰ(R_s)); only for a
             design built with ``x0_ball=True`` (otherwise the LMI is x0 ∈ ℰ(R)).
 
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+
         Raises
         ------
         InvalidInput

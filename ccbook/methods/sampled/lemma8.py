@@ -141,6 +141,24 @@ class Lemma8Check:
         ``scaled`` solves (72) at R/λ_max(R), γ2/λ_max(R) (module notes; ``params`` then records
         ``scale``).
 
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices (72) is imposed at (as Lemma 7's).
+        K : array_like, shape (p, n)
+        R : array_like, shape (n, n)
+            Lemma 7's gain and ellipsoid.
+        kappa1, gamma2 : float
+            κ1 and γ2 of (72) and (77).
+        w_max : float
+            |w| ≤ w_max.
+        h_min : float
+            The hold [s].
+        solver : str
+            The cvxpy solver.
+        scaled : bool
+            Solve at the scaled R (module notes).
+
         Returns
         -------
         Design
@@ -190,6 +208,31 @@ class Lemma8Check:
 
         Algorithm 5.2's bracket search (:func:`ccbook.methods.sampled.algorithm52.largest_feasible`) on
         (72); a hold h_min is covered by Lemma 8 exactly when h_min ≤ this bound.
+
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices (72) is imposed at (as Lemma 7's).
+        K : array_like, shape (p, n)
+        R : array_like, shape (n, n)
+            Lemma 7's gain and ellipsoid.
+        kappa1, gamma2 : float
+            κ1 and γ2 of (72) and (77).
+        w_max : float
+            |w| ≤ w_max.
+        h_lo, h_hi : float
+            The search interval [s].
+        tol : float
+            The bracket's final width [s].
+        scaled : bool
+            Solve at the scaled R.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        (float, int)
+            The largest hold and the number of solves.
 
         Raises
         ------

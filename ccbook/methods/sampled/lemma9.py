@@ -151,13 +151,44 @@ class Lemma9Problem:
         self.program = LmiProgram(self.name, var, par, lmis=self.lmis, maximize_margin=True, options=OPTIONS)
 
     def pc_scale(self, kappa2: float, gamma3: float, w_max: float) -> float:
-        """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed)."""
+        """P_c = scale · P2⁻ᵀ P1 P2⁻¹: 2κ2/(γ3 w_max²) (derivation) or 2κ2 γ3² w_max² (as printed).
+
+        Parameters
+        ----------
+        kappa2, gamma3 : float
+            κ2 and γ3.
+        w_max : float
+            |w| ≤ w_max.
+
+        Returns
+        -------
+        float
+        """
         if self.form == "thesis":
             return 2 * kappa2 * gamma3**2 * w_max**2
         return 2 * kappa2 / (gamma3 * w_max**2)
 
     def values(self, vertices, X2, kappa2, *, gamma3, epsilon, w_max, u_max=None) -> dict:
-        """The Parameter values of every h-independent quantity (checked)."""
+        """The Parameter values of every h-independent quantity (checked).
+
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices (79)–(80) are imposed at.
+        X2 : array_like, shape (n, n)
+            Lemma 7's X2: Lemma 9 works inside ℰ(X2⁻¹).
+        kappa2, gamma3, epsilon : float
+            κ2, γ3 and ε of (79)–(80).
+        w_max : float
+            |w| ≤ w_max.
+        u_max : float or array_like, shape (p,), optional
+            The bound |K2 x| ≤ u_max on ℰ(P), when the problem was built with an input bound.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         n, p = self.B.shape
         mats = as_vertices(vertices, self.count, n)
         X2 = as_spd("X2", X2)
@@ -183,7 +214,22 @@ class Lemma9Problem:
         return out
 
     def test(self, h: float, base: dict, solver: str = "CLARABEL"):
-        """The margin solution at period h (``None`` if the LMIs fail there)."""
+        """The margin solution at period h (``None`` if the LMIs fail there).
+
+        Parameters
+        ----------
+        h : float
+            The period [s].
+        base : dict
+            What :meth:`values` returned.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        object or None
+            The solution (its margin t and values), or None.
+        """
         values = dict(base, E=float(np.exp(-2 * base["kappa2"] * h)), h2=h * h)
         return margin_test(self.program, values, solver)
 
@@ -211,6 +257,34 @@ class Lemma9Problem:
         or, with ``start`` (a previous h̄), warm: the same h̄ from any start when the feasible periods
         form an interval. Scalars: ``h_bar``, ``t`` (its margin), ``tests`` (solves), ``h_fail`` (the
         tested period just above h̄ that fails; grid only, else ``nan``) and ``start`` (``nan``: cold).
+
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices (79)–(80) are imposed at.
+        X2 : array_like, shape (n, n)
+            Lemma 7's X2: Lemma 9 works inside ℰ(X2⁻¹).
+        kappa2, gamma3, epsilon : float
+            κ2, γ3 and ε of (79)–(80).
+        w_max : float
+            |w| ≤ w_max.
+        u_max : float or array_like, shape (p,), optional
+            The bound |K2 x| ≤ u_max on ℰ(P), when the problem was built with an input bound.
+        h_min, h_max : float
+            The search interval [s].
+        tol : float
+            The bisection's final width (or the grid step) [s].
+        split : {"margin", "midpoint", "grid"}
+            How the interval is cut.
+        start : float, optional
+            A previous h̄ (grid search only).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            K2, P_c and the scalars above.
 
         Raises
         ------

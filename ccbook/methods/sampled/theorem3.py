@@ -112,7 +112,23 @@ class Theorem3Problem:
         self._ball: Lemma7Problem | None = None
 
     def lemma7_at(self, data: Theorem3Data, setting: Mapping[str, Any], *, solver="CLARABEL", ball=0.0):
-        """Lemma 7 (70) at ``setting`` (γ, δ, c); with ``ball`` > 0 the ball around x(0) in ℰ(R): a Design."""
+        """Lemma 7 (70) at ``setting`` (γ, δ, c); with ``ball`` > 0 the ball around x(0) in ℰ(R): a Design.
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        solver : str
+            The cvxpy solver.
+        ball : float
+            The radius ε ≥ 0 of the ball around x(0) required in ℰ(R).
+
+        Returns
+        -------
+        Design
+        """
         opts = {k: setting[k] for k in ("gamma", "delta", "p_ratio")} | ({"x0_ball": ball} if ball else {})
         design = self._lemma7_design(ball)
         return design.solve(
@@ -120,13 +136,51 @@ class Theorem3Problem:
         )
 
     def lemma8_at(self, data: Theorem3Data, K, R, setting: Mapping[str, Any], *, solver="CLARABEL") -> Design:
-        """Lemma 8 ((72), (77)) with Lemma 7's K and R at the hold h_min of ``setting`` (κ1, γ2)."""
+        """Lemma 8 ((72), (77)) with Lemma 7's K and R at the hold h_min of ``setting`` (κ1, γ2).
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        K : array_like, shape (p, n)
+        R : array_like, shape (n, n)
+            Lemma 7's gain and ellipsoid.
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            A check: (72) and (77) as hypotheses.
+        """
         opts = {k: setting[k] for k in ("h_min", "kappa1", "gamma2")}
         scaled = self.options.scaled_lemma8
         return self.lemma8.solve(data.vertices, K, R, w_max=data.w_max, solver=solver, scaled=scaled, **opts)
 
     def lemma9_at(self, vertices, X2, data: Theorem3Data, setting, *, solver="CLARABEL", start=None):
-        """Lemma 9 by Algorithm 5.2 (h_min, h_max, tol, κ2, γ3, ε of ``setting``) inside ℰ(X2⁻¹): a Design."""
+        """Lemma 9 by Algorithm 5.2 (h_min, h_max, tol, κ2, γ3, ε of ``setting``) inside ℰ(X2⁻¹): a Design.
+
+        Parameters
+        ----------
+        vertices : array_like, shape (N, n, n)
+            The matrices around ℰ(X2⁻¹).
+        X2 : array_like, shape (n, n)
+            Lemma 7's X2 (ℰ(P) with P = X2⁻¹).
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        solver : str
+            The cvxpy solver.
+        start : float, optional
+            A previous h̄ where the grid search begins (None: cold).
+
+        Returns
+        -------
+        Design
+        """
         opts = {k: setting[k] for k in ("h_max", "kappa2", "gamma3", "epsilon", "tol")}
         opts.update(
             w_max=data.w_max, u_max=data.limits, split=self.options.search, start=start, solver=solver
@@ -134,7 +188,22 @@ class Theorem3Problem:
         return self.lemma9.solve(vertices, X2, setting["h_min"], **opts)
 
     def hold_radius(self, data: Theorem3Data, X1, h_min: float) -> float:
-        """ε: the largest ‖x(t) − x(t_k)‖ over a hold of h_min from ℰ(X1⁻¹), at the vertices of ``model``."""
+        """ε: the largest ‖x(t) − x(t_k)‖ over a hold of h_min from ℰ(X1⁻¹), at the vertices of ``model``.
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        X1 : array_like, shape (n, n)
+            R⁻¹.
+        h_min : float
+            The hold [s].
+
+        Returns
+        -------
+        float
+            ε.
+        """
         verts = data.model.vertex_systems()
         return excursion_radius(verts, X1, self.B, D=self.D, u_max=data.limits, w_max=data.w_max, h_min=h_min)
 
@@ -145,6 +214,26 @@ class Theorem3Problem:
 
         Lemma 8's search (:meth:`ccbook.methods.sampled.lemma8.Lemma8Check.largest_hold`); h_min is
         covered exactly when it is at most this bound.
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        design : Design
+            The chain's design (K and R).
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        h_hi : float
+            The upper end of the search [s].
+        tol : float
+            The bracket's width at the end [s].
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        (float, int)
+            The largest hold and the number of solves.
         """
         K, R = design.matrices["K"], design.matrices["R"]
         opts = {k: setting[k] for k in ("kappa1", "gamma2")} | {"scaled": self.options.scaled_lemma8}
@@ -152,7 +241,23 @@ class Theorem3Problem:
         return self.lemma8.largest_hold(data.vertices, K, R, **opts)
 
     def solve(self, data: Theorem3Data, setting: Mapping[str, Any], *, solver="CLARABEL", start=None):
-        """The chain's :class:`~ccbook.lmi.record.Design` at ``data`` and ``setting`` (see :meth:`chain`)."""
+        """The chain's :class:`~ccbook.lmi.record.Design` at ``data`` and ``setting`` (see :meth:`chain`).
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        solver : str
+            The cvxpy solver.
+        start : float, optional
+            A previous h̄ (None: cold).
+
+        Returns
+        -------
+        Design
+        """
         return self.chain(data, setting, solver=solver, start=start)["design"]
 
     def chain(self, data: Theorem3Data, setting: Mapping[str, Any], *, solver="CLARABEL", start=None) -> dict:
@@ -163,6 +268,22 @@ class Theorem3Problem:
         (printed form) and optionally threshold_rounds. ``start`` (a previous h̄, or ``None``: cold) is where
         a grid search begins. The result also holds ``data``, ``model`` (its ``model``), ``model_P`` (the
         description around ℰ(P)) and what the plant's certificate adds.
+
+        Parameters
+        ----------
+        data : Theorem3Data
+            The plant's setting as the chain needs it (derived once per parse).
+        setting : mapping
+            The case's values (the constants of :meth:`chain`).
+        solver : str
+            The cvxpy solver.
+        start : float, optional
+            A previous h̄ (None: cold).
+
+        Returns
+        -------
+        dict
+            ``lemma7``, ``lemma8``, ``lemma9``, the checks, ``design`` and the items named above.
 
         Raises
         ------

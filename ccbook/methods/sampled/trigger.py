@@ -116,7 +116,19 @@ class Rule73(KernelTrigger):
         )  # fmt: skip
 
     def w(self, x: tuple, u: tuple) -> float:
-        """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R))."""
+        """W(t, u) = S_e xᵀRB σ(u) at the state x, with S_e = 1/(1 − xᵀRx) (1/10⁻³⁰⁰ on ∂ℰ(R)).
+
+        Parameters
+        ----------
+        x : sequence of float, shape (n,)
+            The state.
+        u : sequence of float, shape (p,)
+            The input before saturation.
+
+        Returns
+        -------
+        float
+        """
         return float(python(rule73_w)(self.kernel, np.asarray(x, dtype=float), np.asarray(u, dtype=float)))
 
 

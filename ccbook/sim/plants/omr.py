@@ -82,12 +82,28 @@ class OmrModel:
         self.c_theta = 3 * L**2 * self.a3 / (r**2 * self.M3)
 
     def E(self) -> np.ndarray:
-        """The wheel matrix E of (90), shape (3, 3)."""
+        """The wheel matrix E of (90), shape (3, 3).
+
+        Returns
+        -------
+        ndarray, shape (3, 3)
+        """
         s, L = math.sqrt(3.0) / 2.0, self.L
         return -1.0 / self.r * np.array([[s, -0.5, -L], [0.0, 1.0, -L], [-s, -0.5, -L]]).T
 
     def matrices(self, thetadot: float = 0.0) -> dict[str, np.ndarray]:
-        """M, C(ξ̇) (with the coefficient a2 of (91a)), D and B of (90)."""
+        """M, C(ξ̇) (with the coefficient a2 of (91a)), D and B of (90).
+
+        Parameters
+        ----------
+        thetadot : float
+            θ̇ [rad/s], on which C depends.
+
+        Returns
+        -------
+        dict
+            ``M``, ``C``, ``D``, ``B``, each shape (3, 3).
+        """
         E = self.E()
         Mr = np.diag([self.m1 + 3 * self.m2] * 2 + [3 * self.m2 * self.L**2 + self.I1 + 3 * self.I3])
         B = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
@@ -99,14 +115,41 @@ class OmrModel:
         }
 
     def subsystem(self, axis: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """A_j, B_j, C_z of (93) for ``axis`` in ``AXES`` (x and y are equal)."""
+        """A_j, B_j, C_z of (93) for ``axis`` in ``AXES`` (x and y are equal).
+
+        Parameters
+        ----------
+        axis : {"x", "y", "theta"}
+
+        Returns
+        -------
+        (ndarray, ndarray, ndarray)
+            A_j (2, 2), B_j (2, 1), C_z (1, 2).
+
+        Raises
+        ------
+        InvalidInput
+            For another axis.
+        """
         if axis not in AXES:
             raise InvalidInput("axis", axis, "must be one of " + ", ".join(AXES))
         c, m = (self.c_theta, self.M3) if axis == "theta" else (self.c_xy, self.M1)
         return np.array([[0.0, 1.0], [0.0, -c]]), np.array([[0.0], [1.0 / m]]), np.array([[1.0, 0.0]])
 
     def coriolis_bound(self, v_bound: float, omega_bound: float) -> float:
-        """Sup |a2 θ̇ q̇| for |q̇| ≤ v_bound, |θ̇| ≤ omega_bound: the Coriolis part of w̃ in (93), force units."""
+        """Sup |a2 θ̇ q̇| for |q̇| ≤ v_bound, |θ̇| ≤ omega_bound: the Coriolis part of w̃ in (93), force units.
+
+        Parameters
+        ----------
+        v_bound : float
+            The bound of |q̇| [m/s].
+        omega_bound : float
+            The bound of |θ̇| [rad/s].
+
+        Returns
+        -------
+        float
+        """
         for name, value in (("v_bound", v_bound), ("omega_bound", omega_bound)):
             if not math.isfinite(value) or value < 0:
                 raise InvalidInput(name, value, "must be a finite number ≥ 0")
@@ -199,7 +242,22 @@ class OmrPlant(KernelPlant):
         )
 
     def matrix_rhs(self, z, u, w) -> np.ndarray:
-        """ξ̈ = M⁻¹(σ(τ) + w − C(ξ̇)ξ̇ − (1 + δ_I)Dξ̇) from the matrices of (90), shape (3,) (for checks)."""
+        """ξ̈ = M⁻¹(σ(τ) + w − C(ξ̇)ξ̇ − (1 + δ_I)Dξ̇) from the matrices of (90), shape (3,) (for checks).
+
+        Parameters
+        ----------
+        z : array_like, shape (9,)
+            The plant's state (ξ̇ at indices 1, 4, 7).
+        u : array_like, shape (3,)
+            The torques τ before saturation.
+        w : array_like, shape (3,)
+            The perturbation.
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            ξ̈.
+        """
         z = np.asarray(z, float)
         xi_dot = z[[1, 4, 7]]
         mats = self.model.matrices(thetadot=float(xi_dot[2]))

@@ -85,16 +85,38 @@ class TanhSteps:
         return python(steps_value)(self.kernel, float(t))
 
     def values(self, t) -> np.ndarray:
-        """R at the times ``t`` (vectorised)."""
+        """R at the times ``t`` (vectorised).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times [s].
+
+        Returns
+        -------
+        ndarray
+            r(t), the shape of ``t``.
+        """
         wt = self.omega * np.asarray(t, float)
         return self.amplitude * (1.0 + sum(s * (1.0 + np.tanh(wt - c)) for s, c in self._shifts))
 
     def switch_times(self) -> np.ndarray:
-        """The step centres t_k = n_k ϕ/ω [s]."""
+        """The step centres t_k = n_k ϕ/ω [s].
+
+        Returns
+        -------
+        ndarray
+            t_k [s], in increasing order.
+        """
         return np.array([c / self.omega for _, c in self._shifts])
 
     def bound(self) -> float:
-        """sup_t |r(t)|: the largest |A(1 + Σ_{k≤m} 2s_k)| over the plateaus m (steps well apart)."""
+        """sup_t |r(t)|: the largest |A(1 + Σ_{k≤m} 2s_k)| over the plateaus m (steps well apart).
+
+        Returns
+        -------
+        float
+        """
         level, out = 1.0, 1.0
         for s, _ in sorted(self.steps, key=lambda step: step[1]):
             level += 2 * s
@@ -102,7 +124,12 @@ class TanhSteps:
         return abs(self.amplitude) * out
 
     def peak_rate(self) -> float:
-        """sup_t |ṙ(t)| = |A| ω (the slope of one tanh at its centre, steps well apart)."""
+        """sup_t |ṙ(t)| = |A| ω (the slope of one tanh at its centre, steps well apart).
+
+        Returns
+        -------
+        float
+        """
         return abs(self.amplitude) * self.omega
 
 
@@ -144,5 +171,10 @@ class OmrPerturbation(KernelDisturbance):
         self.kernel = PerturbationModel(self.terms, self.scale)
 
     def bounds(self) -> np.ndarray:
-        """sup_t |w_j| = scale·(|bias_j| + |amp_j|), shape (3,)."""
+        """sup_t |w_j| = scale·(|bias_j| + |amp_j|), shape (3,).
+
+        Returns
+        -------
+        ndarray, shape (3,)
+        """
         return self.scale * np.array([abs(b) + abs(a) for b, a, _, _ in self.terms])

@@ -70,6 +70,12 @@ class Pendulum(KernelPlant):
         self.kernel = PendulumModel(self.J, self.c, self.delta_p, self.d1, self.d2, self.r, self.u_max)
 
     def linearization(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """A, B, C of section 3.4 (the linearization at the upright equilibrium, without δ_p)."""
+        """A, B, C of section 3.4 (the linearization at the upright equilibrium, without δ_p).
+
+        Returns
+        -------
+        (ndarray, ndarray, ndarray)
+            A (2, 2), B (2, 1), C (1, 2).
+        """
         A = np.array([[0.0, 1.0], [-self.c, 0.0]])
         return A, np.array([[0.0], [1.0 / self.J]]), np.array([[1.0, 0.0]])
