@@ -83,7 +83,7 @@ def gaps(qual, fn, doc, *, constructor=False):
     return found
 
 
-def DOCUMENTED(a, *args, b=1, **kwargs):  # noqa: N802 (a target of the delegation self-test)
+def DOCUMENTED(a, *args, b=1, **kwargs):  # noqa: N802 (the self-test's documented function)
     """Something.
 
     Parameters
@@ -136,23 +136,6 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
         """Something."""
         return a
 
-    def documented(a, *args, b=1, **kwargs):
-        """Something.
-
-        Parameters
-        ----------
-        a, b : float
-            Two numbers.
-        *args, **kwargs
-            Passed on.
-
-        Returns
-        -------
-        float
-            ``a``.
-        """
-        return a
-
     assert gaps("f", undocumented, undocumented.__doc__) == [
         "f: parameter a not documented",
         "f: parameter *args not documented",
@@ -160,7 +143,7 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
         "f: parameter **kwargs not documented",
         "f: returns a value but has no Returns section",
     ]
-    assert gaps("f", documented, documented.__doc__) == []
+    assert gaps("f", DOCUMENTED, DOCUMENTED.__doc__) == []
 
     def delegating(a, *args, b=1, **kwargs):
         """Something; the arguments are those of :func:`tests.test_docstrings.DOCUMENTED`."""
