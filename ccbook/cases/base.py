@@ -76,13 +76,11 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
 
         Returns
         -------
         Setting
-            A read-only mapping of every parameter of the case.
 
         Raises
         ------
@@ -98,12 +96,7 @@ class Case:
         Parameters
         ----------
         values : mapping
-            Every parameter's value, each one already admissible on its own.
-
-        Raises
-        ------
-        InvalidInput
-            Naming the parameters whose values do not go together.
+            Every parameter's value, each admissible on its own.
         """
 
     def check_design(self, design: Any, required: bool = False) -> Design | None:
@@ -112,19 +105,11 @@ class Case:
         Parameters
         ----------
         design : Design or None
-            What the caller passed.
         required : bool
-            Whether ``None`` is refused.
 
         Returns
         -------
         Design or None
-            ``design``, unchanged.
-
-        Raises
-        ------
-        InvalidInput
-            If ``design`` is not a :class:`Design`, or the design of another case.
         """
         if design is None and not required:
             return None
@@ -146,7 +131,6 @@ class Case:
         Parameters
         ----------
         key : str
-            A parameter's name.
 
         Returns
         -------
@@ -168,7 +152,6 @@ class Case:
         Returns
         -------
         dict
-            Parameter name → default value.
         """
         return {p.name: p.default for p in self.params}
 
@@ -178,7 +161,6 @@ class Case:
         Parameters
         ----------
         form : str or None
-            A form's name (``"valid"``, ``"thesis"``, ...), or None for the default.
 
         Returns
         -------
@@ -196,16 +178,10 @@ class Case:
         Parameters
         ----------
         controller : str or None
-            One of ``controllers``, or None for the default.
 
         Returns
         -------
         str
-
-        Raises
-        ------
-        InvalidInput
-            For a name the case does not have.
         """
         if controller is None:
             return self.controllers[0]
@@ -221,9 +197,7 @@ class Case:
         Parameters
         ----------
         setting : mapping
-            Its ``form`` value, if it has one, is the second choice.
         form : str, optional
-            The first choice.
 
         Returns
         -------
@@ -238,16 +212,14 @@ class Case:
         Parameters
         ----------
         key : tuple
-            What identifies the object (hashable).
+            Hashable.
         build : callable
-            ``build()`` makes it.
+            ``build()`` makes the object.
         fresh : bool
-            Build a new one and keep nothing.
 
         Returns
         -------
         object
-            What ``build()`` returned (now or for an earlier call with this ``key``).
         """
         if fresh:
             return build()
@@ -262,18 +234,16 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         form : str, optional
-            One of ``forms`` (:meth:`resolve_form` when omitted).
+            One of ``forms``.
         fresh : bool
             Compile anew, keep nothing.
 
         Returns
         -------
         object
-            The case's compiled problem (a ``*Problem`` of :mod:`ccbook.methods`, or what its
-            :meth:`build_problem` makes).
+            What :meth:`build_problem` made (a ``*Problem`` of :mod:`ccbook.methods`).
         """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
@@ -287,8 +257,7 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         form : str, optional
             One of ``forms`` (:meth:`resolve_form` when omitted).
         solver : str
@@ -297,12 +266,7 @@ class Case:
         Returns
         -------
         Design
-            Re-checked with numpy; ``certified`` says whether every hypothesis holds.
-
-        Raises
-        ------
-        InfeasibleDesign
-            If the LMIs have no solution at this setting.
+            Re-checked with numpy; ``certified`` when every hypothesis holds.
         """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
@@ -313,18 +277,12 @@ class Case:
 
         Parameters
         ----------
-        setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
-        form : str, optional
-            One of ``forms`` (:meth:`resolve_form` when omitted).
-        solver : str
-            The cvxpy solver.
+        setting, form, solver
+            As in :meth:`design`.
 
         Returns
         -------
         Design
-            The same design as :meth:`design` gives.
         """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
@@ -336,10 +294,8 @@ class Case:
         Parameters
         ----------
         design : Design
-            A design of this case (:meth:`design`).
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         name : str, optional
             One of ``controllers``.
         **options
@@ -348,7 +304,7 @@ class Case:
         Returns
         -------
         control law
-            A law of :mod:`ccbook.sim.controllers` or of the chapter's method (``law(t, x)`` gives u).
+            ``law(t, x)`` gives u.
         """
         setting = self.parse(setting)
         return self._controller(self.check_design(design, True), setting, name, **options)
@@ -374,7 +330,6 @@ class Case:
         Returns
         -------
         Trajectory
-            t, x, u and the law's signals at every step.
         """
         setting, design = self.parse(setting), self.check_design(design, True)
         return self._run(design, setting, x0, controller=controller, disturbance=disturbance, **options)
@@ -388,12 +343,9 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         controller : str, optional
-            One of ``controllers``.
         design : Design, optional
-            A design of this case (default: solved at ``setting``).
 
         Returns
         -------
@@ -414,13 +366,11 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
 
         Returns
         -------
         dict
-            ``design``, ``setting`` and what the case's view draws.
         """
         return self.compute(self.parse(setting))
 
@@ -430,15 +380,12 @@ class Case:
         Parameters
         ----------
         fig : matplotlib.figure.Figure
-            The panel's figure.
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
 
         Returns
         -------
         object
-            The artists :meth:`explore_render` updates (the view decides their form).
         """
         return self._explore_figure(fig, self.parse(setting))
 
@@ -458,7 +405,6 @@ class Case:
         Returns
         -------
         str
-            The status line's detail (HTML).
         """
         self.check_design(result["design"], True)
         return self._explore_render(artists, result)
@@ -471,15 +417,12 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         data : object, optional
-            What :meth:`figure_data` returned for this setting.
 
         Returns
         -------
         dict
-            Figure name → ``matplotlib.figure.Figure``.
         """
         return self._figures(self.figure_data(self.parse(setting)) if data is None else data)
 
@@ -489,19 +432,12 @@ class Case:
         Parameters
         ----------
         setting : mapping, optional
-            Parameter values by name (text or values, as ``--set`` gives them); the others keep their
-            defaults. A :class:`Setting` of this case is used as it is.
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
         design : Design
-            A design of this case (:meth:`design`).
 
         Returns
         -------
         BatchModel
-
-        Raises
-        ------
-        InvalidInput
-            If the case has no falsification hook.
         """
         setting = self.parse(setting)
         return self._batch_model(setting, self.check_design(design, True))
@@ -513,12 +449,11 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
 
         Returns
         -------
         tuple
-            Hashable values; a new value compiles a new problem (default: the state box ``x_bar``).
         """
         return (tuple(setting["x_bar"]),)
 
@@ -528,14 +463,12 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
         form : str
-            One of ``forms``.
 
         Returns
         -------
         object
-            The compiled problem :meth:`solve_problem` re-solves.
         """
         raise NotImplementedError
 
@@ -547,11 +480,8 @@ class Case:
         problem : object
             What :meth:`build_problem` made.
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
-        form : str
-            One of ``forms``.
-        solver : str
-            The cvxpy solver.
+            Parsed by :meth:`parse`.
+        form, solver : str
 
         Returns
         -------
@@ -565,12 +495,11 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
 
         Returns
         -------
         plant
-            ``plant(t, x, u, w)`` gives ẋ (a kernel plant of :mod:`ccbook.sim`).
         """
         raise NotImplementedError
 
@@ -580,14 +509,12 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
         design : Design, optional
-            The design the run uses (a worst-case disturbance may depend on it).
 
         Returns
         -------
         disturbance or None
-            ``w(t, x)``; None is zero.
         """
         return None
 
@@ -614,7 +541,7 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
 
         Returns
         -------
@@ -634,12 +561,11 @@ class Case:
         Parameters
         ----------
         setting : Setting
-            A setting this case parsed (:meth:`parse`).
+            Parsed by :meth:`parse`.
 
         Returns
         -------
         object
-            What :meth:`figures` draws.
         """
         return self.compute(setting)
 
