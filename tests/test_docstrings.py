@@ -4,7 +4,8 @@ Every public callable reachable from ``ccbook.__all__`` (functions, compiled fun
 ``py_func``, classes through their constructor, and the public methods a class defines) has a numpydoc
 ``Parameters`` section naming every parameter of its signature (``*args`` and ``**kwargs`` as
 ``*args``/``**kwargs``; a class may list its constructor's arguments under ``Attributes``, as the
-records do), and a ``Returns`` (or ``Yields``) section when its body returns a value. A docstring
+records do), no parameter the signature lacks, and a ``Returns`` (or ``Yields``) section when its
+body returns a value. A docstring
 without a Parameters section that says its arguments "are those of :func:`other`" is checked against
 ``other``'s docstring (python-control's "See `other` for" rule, made checkable).
 """
@@ -78,6 +79,10 @@ def gaps(qual, fn, doc, *, constructor=False):
         star = {p.VAR_POSITIONAL: "*", p.VAR_KEYWORD: "**"}.get(p.kind, "")
         if not {star + p.name, p.name} & documented:
             found.append(f"{qual}: parameter {star}{p.name} not documented")
+    signature = inspect.signature(fn).parameters
+    if not any(p.kind == p.VAR_KEYWORD for p in signature.values()):
+        stale = {n.lstrip("*") for n in entry_names(parts.get("Parameters", ""))} - set(signature)
+        found += [f"{qual}: documents {name}, which is not a parameter" for name in sorted(stale)]
     if not constructor and returns_value(fn) and not {"Returns", "Yields"} & parts.keys():
         found.append(f"{qual}: returns a value but has no Returns section")
     return found
@@ -144,6 +149,15 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
         "f: returns a value but has no Returns section",
     ]
     assert gaps("f", DOCUMENTED, DOCUMENTED.__doc__) == []
+    assert gaps("f", undocumented, DOCUMENTED.__doc__.replace("a, b :", "a, b, c :")) == []  # c: in **kwargs
+
+    def narrow(a, b=1):
+        return a
+
+    assert gaps("f", narrow, DOCUMENTED.__doc__) == [
+        "f: documents args, which is not a parameter",
+        "f: documents kwargs, which is not a parameter",
+    ]
 
     def delegating(a, *args, b=1, **kwargs):
         """Something; the arguments are those of :func:`tests.test_docstrings.DOCUMENTED`."""
