@@ -73,6 +73,15 @@ class Case:
         A :class:`Setting` this case parsed is returned unchanged (nothing is read again); any other
         mapping is read value by value, as ``--set`` values are.
 
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+
+        Returns
+        -------
+        Setting
+
         Raises
         ------
         InvalidInput
@@ -82,10 +91,26 @@ class Case:
         return parse_setting(self, setting)
 
     def validate(self, values: Mapping[str, Any]) -> None:
-        """Checks that involve several parameters (override when needed)."""
+        """Checks that involve several parameters (override when needed).
+
+        Parameters
+        ----------
+        values : mapping
+            Every parameter's value, each admissible on its own.
+        """
 
     def check_design(self, design: Any, required: bool = False) -> Design | None:
-        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``)."""
+        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``).
+
+        Parameters
+        ----------
+        design : Design or None
+        required : bool
+
+        Returns
+        -------
+        Design or None
+        """
         if design is None and not required:
             return None
         names = self.design_names or (self.name,)
@@ -101,7 +126,16 @@ class Case:
         return design
 
     def param(self, key: str) -> Param:
-        """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise."""
+        """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise.
+
+        Parameters
+        ----------
+        key : str
+
+        Returns
+        -------
+        Param
+        """
         for p in self.params:
             if p.name == key:
                 return p
@@ -113,11 +147,25 @@ class Case:
         )
 
     def defaults(self) -> dict[str, Any]:
-        """Every parameter at its default."""
+        """Every parameter at its default.
+
+        Returns
+        -------
+        dict
+        """
         return {p.name: p.default for p in self.params}
 
     def check_form(self, form: str | None) -> str:
-        """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown."""
+        """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown.
+
+        Parameters
+        ----------
+        form : str or None
+
+        Returns
+        -------
+        str
+        """
         if form is None:
             return self.forms[0]
         if form not in self.forms:
@@ -125,7 +173,16 @@ class Case:
         return form
 
     def check_controller(self, controller: str | None) -> str:
-        """The controller name to use (the first by default)."""
+        """The controller name to use (the first by default).
+
+        Parameters
+        ----------
+        controller : str or None
+
+        Returns
+        -------
+        str
+        """
         if controller is None:
             return self.controllers[0]
         if controller not in self.controllers:
@@ -135,12 +192,35 @@ class Case:
         return controller
 
     def resolve_form(self, setting: Mapping[str, Any], form: str | None = None) -> str:
-        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
+        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first.
+
+        Parameters
+        ----------
+        setting : mapping
+        form : str, optional
+
+        Returns
+        -------
+        str
+        """
         return self.check_form(form if form is not None else setting.get("form"))
 
     # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing)."""
+        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing).
+
+        Parameters
+        ----------
+        key : tuple
+            Hashable.
+        build : callable
+            ``build()`` makes the object.
+        fresh : bool
+
+        Returns
+        -------
+        object
+        """
         if fresh:
             return build()
         cache = self.__dict__.setdefault("_compiled", {})
@@ -149,7 +229,22 @@ class Case:
         return cache[key]
 
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
-        """The compiled design problem of this form and structural setting (kept on the instance)."""
+        """The compiled design problem of this form and structural setting (kept on the instance).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        form : str, optional
+            One of ``forms``.
+        fresh : bool
+            Compile anew, keep nothing.
+
+        Returns
+        -------
+        object
+            What :meth:`build_problem` made (a ``*Problem`` of :mod:`ccbook.methods`).
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         key = ("problem", form, *self.problem_key(setting))
@@ -157,19 +252,60 @@ class Case:
 
     # The entry points.
     def design(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
-        """Solve (re-solving the compiled problem held by this instance)."""
+        """Solve (re-solving the compiled problem held by this instance).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        form : str, optional
+            One of ``forms`` (:meth:`resolve_form` when omitted).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            Re-checked with numpy; ``certified`` when every hypothesis holds.
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         return self.solve_problem(self.problem(setting, form), setting, form=form, solver=solver)
 
     def rebuild(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
-        """Build the design problem from scratch and solve it (what re-solving avoids)."""
+        """Build the design problem from scratch and solve it (what re-solving avoids).
+
+        Parameters
+        ----------
+        setting, form, solver
+            As in :meth:`design`.
+
+        Returns
+        -------
+        Design
+        """
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
         return self.solve_problem(self.problem(setting, form, fresh=True), setting, form=form, solver=solver)
 
     def controller(self, design: Design, setting=None, name: str | None = None, **options):
-        """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``."""
+        """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``.
+
+        Parameters
+        ----------
+        design : Design
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        name : str, optional
+            One of ``controllers``.
+        **options
+            Case-specific options of the law.
+
+        Returns
+        -------
+        control law
+            ``law(t, x)`` gives u.
+        """
         setting = self.parse(setting)
         return self._controller(self.check_design(design, True), setting, name, **options)
 
@@ -190,6 +326,10 @@ class Case:
             A disturbance object (default: :meth:`disturbance`).
         **options
             Case-specific options of the run (``omr``: ``record``, the laws' signals).
+
+        Returns
+        -------
+        Trajectory
         """
         setting, design = self.parse(setting), self.check_design(design, True)
         return self._run(design, setting, x0, controller=controller, disturbance=disturbance, **options)
@@ -199,6 +339,18 @@ class Case:
 
         The controller defaults to the ``controller`` parameter (if the case has one), then the first;
         the design to ``design(setting)``.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        controller : str, optional
+        design : Design, optional
+
+        Returns
+        -------
+        (Trajectory, dict)
+            The run and its :func:`ccbook.metrics`.
         """
         setting = self.parse(setting)
         name = self.check_controller(controller if controller is not None else setting.get("controller"))
@@ -210,11 +362,31 @@ class Case:
 
         Returns a dict with at least ``"design"`` (the :class:`Design` whose ``solve_time`` the
         status line reports) and ``"setting"`` (the parsed setting).
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+
+        Returns
+        -------
+        dict
         """
         return self.compute(self.parse(setting))
 
     def explore_figure(self, fig, setting=None):
-        """Draw the panel's static parts on ``fig``; returns the artists to update."""
+        """Draw the panel's static parts on ``fig``; returns the artists to update.
+
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+
+        Returns
+        -------
+        object
+        """
         return self._explore_figure(fig, self.parse(setting))
 
     def explore_render(self, artists, result) -> str:
@@ -222,6 +394,17 @@ class Case:
 
         The panel writes the state (certified, not certified with the failed hypotheses, infeasible) and
         the timing itself (:func:`ccbook.views.status.status_html`); the detail is the design's figures.
+
+        Parameters
+        ----------
+        artists : object
+            What :meth:`explore_figure` returned.
+        result : dict
+            What :meth:`explore_compute` returned.
+
+        Returns
+        -------
+        str
         """
         self.check_design(result["design"], True)
         return self._explore_render(artists, result)
@@ -230,33 +413,109 @@ class Case:
         """Every figure of this case, name → matplotlib Figure (Agg canvas).
 
         ``data`` (what :meth:`figure_data` returned) draws them without solving or simulating again.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        data : object, optional
+
+        Returns
+        -------
+        dict
         """
         return self._figures(self.figure_data(self.parse(setting)) if data is None else data)
 
     def falsify_model(self, setting, design: Design):
-        """The hook of :mod:`ccbook.falsification`: the certified loop as a vectorised ``BatchModel``."""
+        """The hook of :mod:`ccbook.falsification`: the certified loop as a vectorised ``BatchModel``.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+            Values by name, text or values (:meth:`parse`); the others keep their defaults.
+        design : Design
+
+        Returns
+        -------
+        BatchModel
+        """
         setting = self.parse(setting)
         return self._batch_model(setting, self.check_design(design, True))
 
     # The hooks: the case-specific part (each receives a parsed setting and a checked design).
     def problem_key(self, setting: Setting) -> tuple:
-        """The values (besides the form) that change the compiled problem's structure."""
+        """The values (besides the form) that change the compiled problem's structure.
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+
+        Returns
+        -------
+        tuple
+        """
         return (tuple(setting["x_bar"]),)
 
     def build_problem(self, setting: Setting, form: str):
-        """Compile the design problem (cvxpy built once, with Parameters for the slider values)."""
+        """Compile the design problem (cvxpy built once, with Parameters for the slider values).
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+        form : str
+
+        Returns
+        -------
+        object
+        """
         raise NotImplementedError
 
     def solve_problem(self, problem, setting: Setting, *, form: str, solver: str) -> Design:
-        """Solve the compiled ``problem`` at ``setting``."""
+        """Solve the compiled ``problem`` at ``setting``.
+
+        Parameters
+        ----------
+        problem : object
+            What :meth:`build_problem` made.
+        setting : Setting
+            Parsed by :meth:`parse`.
+        form, solver : str
+
+        Returns
+        -------
+        Design
+        """
         raise NotImplementedError
 
     def plant(self, setting: Setting):
-        """The simulated plant (the plant protocol of ``ccbook.sim``)."""
+        """The simulated plant (the plant protocol of ``ccbook.sim``).
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+
+        Returns
+        -------
+        plant
+        """
         raise NotImplementedError
 
     def disturbance(self, setting: Setting, design: Design | None = None):
-        """The disturbance of a run (default: none)."""
+        """The disturbance of a run (default: none).
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+        design : Design, optional
+
+        Returns
+        -------
+        disturbance or None
+        """
         return None
 
     def _controller(self, design: Design, setting: Setting, name: str | None = None, **options):
@@ -277,7 +536,17 @@ class Case:
         raise NotImplementedError
 
     def compute(self, setting: Setting) -> dict:
-        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws."""
+        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws.
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+
+        Returns
+        -------
+        dict
+        """
         raise NotImplementedError
 
     def _explore_figure(self, fig, setting: Setting):  # the static parts need the constraints only
@@ -287,7 +556,17 @@ class Case:
         return self.view.explore_render(artists, result)
 
     def figure_data(self, setting: Setting):
-        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s)."""
+        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s).
+
+        Parameters
+        ----------
+        setting : Setting
+            Parsed by :meth:`parse`.
+
+        Returns
+        -------
+        object
+        """
         return self.compute(setting)
 
     def _figures(self, data) -> dict:
@@ -297,5 +576,10 @@ class Case:
         raise InvalidInput("case", self.name, "has no falsification hook (Case._batch_model)")
 
     def slider_params(self) -> Sequence[Param]:
-        """The parameters that get a slider (or a toggle for choices)."""
+        """The parameters that get a slider (or a toggle for choices).
+
+        Returns
+        -------
+        list of Param
+        """
         return [p for p in self.params if p.slider is not None or p.toggle]

@@ -1,6 +1,6 @@
 """The printed form of Lemma 6, (38a) and (38b), kept for reproduction (``form="thesis"``).
 
-Used by :class:`ccbook.methods.interval.feedback.IntervalFeedbackDesign`; the variables are diagonal
+Used by :class:`ccbook.methods.interval.feedback.IntervalFeedbackProblem`; the variables are diagonal
 (X1 = diag(x1), Q̃_i = diag(q_i), R̃_i = diag(r_i)) and the Parameters those of the workbook form plus
 γ. Why the printed pair is not a valid certificate is explained in :mod:`ccbook.methods.interval.feedback`.
 """
@@ -69,6 +69,16 @@ def corrected_printed_lmis(m: int) -> list[Lmi]:
     (38a) keeps the printed block structure (Q̃_i, R̃_i multipliers, X1 = diag(x1)) without the two γ
     rows; (38b) becomes the two inequalities α x1 − q0 − q1 − 2 r1 ≥ 0 and α x1 − q0 − q2 + 2 r2 ≥ 0 the
     sign regions need. The same Parameters as :func:`printed_lmis` (without γ).
+
+    Parameters
+    ----------
+    m : int
+        The plant's size (X1 = diag(x1) is m × m).
+
+    Returns
+    -------
+    list of Lmi
+        (38a) and the two halves of (38b).
     """
     Z = np.zeros((m, m))
 

@@ -48,7 +48,7 @@ from ccbook.methods.interval.pieces import closed_loop_pieces
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import interval_faces
 
-__all__ = ["CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
+__all__ = ["CertifiedIntervalProblem", "CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
 
 #: the values of the S-procedure multiplier λ the bounded 1-D search may try (at most all of them)
 LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
@@ -56,8 +56,10 @@ LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
 KAPPA_STEPS = 4
 
 
-class CertifiedIntervalDesign:
+class CertifiedIntervalProblem:
     """The per-piece invariance design for one plant size and box, compiled once, re-solved per h.
+
+    Deprecated alias: ``CertifiedIntervalDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -130,7 +132,22 @@ class CertifiedIntervalDesign:
         )
 
     def parameter_values(self, sampled: SampledPredictor, lam: float, kappa) -> dict:
-        """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ."""
+        """The numpy value of every Parameter (scaled by T) for one predictor, λ and κ.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor (h, bounds, u_max).
+        lam : float
+            λ of the search.
+        kappa : float or array_like, shape (k,)
+            κ per face of the box: the margin left for the inter-sample excursion.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
         if not 0.0 < lam < 1.0:
@@ -209,6 +226,10 @@ class CertifiedIntervalDesign:
         solver : str
         lam : float, optional
             Use this λ instead of the search over :data:`LAMBDAS`.
+
+        Returns
+        -------
+        Design
 
         Raises
         ------
@@ -290,3 +311,6 @@ def _invariance(v, i, s):
             [None, None, None, None, U],
         ]
     )
+
+
+CertifiedIntervalDesign = CertifiedIntervalProblem  # deprecated alias (the old name), kept for one release

@@ -52,13 +52,15 @@ from ccbook.methods.interval.safe_set import design_record, interval_faces
 from ccbook.thesis.lemma6 import printed_lmis, stack
 from ccbook.validation import as_count, as_scalar
 
-__all__ = ["IntervalFeedbackDesign", "interval_faces"]
+__all__ = ["IntervalFeedbackProblem", "IntervalFeedbackDesign", "interval_faces"]
 
 FORMS = ("dissipation", "thesis")
 
 
-class IntervalFeedbackDesign:
+class IntervalFeedbackProblem:
     """Lemma 6 for one plant size and constraint polytope, compiled once, re-solved per (h, w, α, …).
+
+    Deprecated alias: ``IntervalFeedbackDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -72,10 +74,10 @@ class IntervalFeedbackDesign:
 
     Examples
     --------
-    >>> from ccbook import IntervalFeedbackDesign, get_case
+    >>> from ccbook import IntervalFeedbackProblem, get_case
     >>> case = get_case("ip-example")
     >>> params = case.parse({})
-    >>> lemma6 = IntervalFeedbackDesign(2, 1, case.polytope(params))
+    >>> lemma6 = IntervalFeedbackProblem(2, 1, case.polytope(params))
     >>> design = lemma6.solve(case.sampled(params), params["alpha"], params["r0_bound"])
     >>> design.feasible, design.matrices["X1"].shape
     (True, (4, 4))
@@ -188,7 +190,20 @@ class IntervalFeedbackDesign:
         return lmis
 
     def parameter_values(self, sampled: SampledPredictor, alpha, r0_bound, *, gamma=1e2) -> dict:
-        """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks)."""
+        """The numpy values of every Parameter for one setting (used by :meth:`solve` and re-checks).
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor (h, bounds, u_max).
+        alpha, r0_bound, gamma : float
+            As in :meth:`solve`.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
         alpha = float(alpha)
@@ -235,6 +250,13 @@ class IntervalFeedbackDesign:
         gamma : float
             Weight of φ_k, φ̄ in the printed (38a) (thesis form only).
 
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+
         Raises
         ------
         InvalidInput
@@ -255,7 +277,7 @@ class IntervalFeedbackDesign:
                 params,
                 status=exc.status,
                 hint="the feasible (alpha, r0_bound) window is narrow and moves with h: try "
-                "IntervalFeedbackDesign.tune",
+                "IntervalFeedbackProblem.tune",
             ) from None
         return design_record(self, sampled, sol, values=values, params=params, solver=solver)
 
@@ -265,6 +287,21 @@ class IntervalFeedbackDesign:
         "Best" is the certified design with the smallest discretisation-budget value (the most margin
         for φ̄_k), else the feasible one with the smallest such value. Raises ``InfeasibleDesign`` when
         no grid point is feasible.
+
+        Parameters
+        ----------
+        sampled : SampledPredictor
+            The sampled predictor.
+        alphas, r0_bounds : sequence of float, optional
+            The grid (defaults: the module's).
+        gamma : float
+            As in :meth:`solve`.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
         """
         alphas = np.array([0.005, 0.01, 0.02, 0.03, 0.05]) if alphas is None else np.asarray(alphas, float)
         r0_bounds = np.geomspace(5.0, 640.0, 8) if r0_bounds is None else np.asarray(r0_bounds, float)
@@ -298,3 +335,6 @@ def _ys(v, s, j):
     """Column j of Y_s = Y0 + S Y1 − (I − S) Y2: K_s = Y_sᵀ X1⁻¹ is the gain on orthant s."""
     col = slice(j, j + 1)
     return v["Y0"][:, col] + np.diag(s) @ v["Y1"][:, col] - np.diag(1.0 - s) @ v["Y2"][:, col]
+
+
+IntervalFeedbackDesign = IntervalFeedbackProblem  # deprecated alias (the old name), kept for one release

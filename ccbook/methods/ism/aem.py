@@ -44,7 +44,7 @@ from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.hypotheses import set_checks, valid_at_point
 from ccbook.validation import as_bound, as_matrix, as_positive
 
-__all__ = ["AemDesign", "AemOptions", "FORMS"]
+__all__ = ["AemProblem", "AemDesign", "AemOptions", "FORMS"]
 
 FORMS = ("valid", "thesis")
 _MATCHED_TOL = 1e-10
@@ -52,7 +52,7 @@ _MATCHED_TOL = 1e-10
 
 @dataclass(frozen=True)
 class AemOptions:
-    """How the LMIs of :class:`AemDesign` are written and solved (the designer's formulation).
+    """How the LMIs of :class:`AemProblem` are written and solved (the designer's formulation).
 
     Parameters
     ----------
@@ -78,8 +78,10 @@ class AemOptions:
     disturbance_weight: float = 0.1
 
 
-class AemDesign:
+class AemProblem:
     """The LMIs (23a)–(23d) with max log det X1 (24), compiled once with Parameters.
+
+    Deprecated alias: ``AemDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -320,3 +322,6 @@ class AemDesign:
 
 def _zeros(a, b):
     return np.zeros((a.shape[1], b.shape[1]))
+
+
+AemDesign = AemProblem  # deprecated alias (the old name), kept for one release

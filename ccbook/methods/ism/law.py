@@ -45,6 +45,13 @@ MODES = ("ism", "ism-continuous", "linear")
 def extended_system(A, B, C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Ā, B̄, F of (12) for ẋ = Ax + Bu, y_r = Cx (one regulated output).
 
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+    B : array_like, shape (n, p)
+    C : array_like, shape (1, n)
+        The plant ẋ = Ax + Bu and its regulated output y_r = Cx; x_r integrates y_ref − y_r.
+
     Returns
     -------
     Abar : ndarray, shape (n+1, n+1)
@@ -66,6 +73,23 @@ def sliding_matrix(Bbar, kind: str = "transpose") -> np.ndarray:
     """G of (16): B̄ᵀ (``"transpose"``, [32]) or the left pseudoinverse B̄† (``"pinv"``, [33]).
 
     Raises ``InvalidInput`` if G B̄ is singular (then no sliding mode exists).
+
+    Parameters
+    ----------
+    Bbar : array_like, shape (N, p)
+        B̄ of (12).
+    kind : {"transpose", "pinv"}
+        Which G.
+
+    Returns
+    -------
+    ndarray, shape (p, N)
+        G, with G B̄ non-singular.
+
+    Raises
+    ------
+    InvalidInput
+        For another ``kind``, or if G B̄ is singular.
     """
     Bbar = as_matrix("Bbar", Bbar)
     if kind == "transpose":
@@ -88,7 +112,20 @@ def require_nonsingular(G, Bbar) -> np.ndarray:
 
 
 def projector(Bbar, G) -> np.ndarray:
-    """Γ = I − B̄(GB̄)⁻¹G of (21): what of Δ̄z the sliding mode cannot remove."""
+    """Γ = I − B̄(GB̄)⁻¹G of (21): what of Δ̄z the sliding mode cannot remove.
+
+    Parameters
+    ----------
+    Bbar : array_like, shape (N, p)
+        B̄ of (12).
+    G : array_like, shape (p, N)
+        The sliding matrix (:func:`sliding_matrix`).
+
+    Returns
+    -------
+    ndarray, shape (N, N)
+        Γ (Γ B̄ = 0).
+    """
     Bbar = np.asarray(Bbar, float)
     return np.eye(Bbar.shape[0]) - Bbar @ np.linalg.solve(G @ Bbar, G)
 
@@ -113,7 +150,23 @@ class IsmGain:
 
     @classmethod
     def from_bounds(cls, alpha, w_bar, delta_bar, *, G, Bbar) -> IsmGain:
-        """(19) from α, w̄, δ̄ and G; validates the bounds."""
+        """(19) from α, w̄, δ̄ and G; validates the bounds.
+
+        Parameters
+        ----------
+        alpha : float
+            α > 0.
+        w_bar, delta_bar : float
+            w̄ ≥ 0 and δ̄ ≥ 0.
+        G : array_like, shape (p, N)
+            The sliding matrix.
+        Bbar : array_like, shape (N, p)
+            B̄ of (12).
+
+        Returns
+        -------
+        IsmGain
+        """
         alpha = as_positive("alpha", alpha)
         w_bar = as_nonnegative("w_bar", w_bar)
         delta_bar = as_nonnegative("delta_bar", delta_bar)
@@ -121,11 +174,32 @@ class IsmGain:
         return cls(alpha, w_bar, float(c))
 
     def rho(self, z) -> np.ndarray | float:
-        """ρ(z) for z of shape (N,) or (M, N)."""
+        """ρ(z) for z of shape (N,) or (M, N).
+
+        Parameters
+        ----------
+        z : array_like, shape (N,) or (M, N)
+
+        Returns
+        -------
+        float or ndarray, shape (M,)
+        """
         return self.alpha + self.w_bar + self.c * np.linalg.norm(np.asarray(z, float), axis=-1)
 
     def peak(self, R, end: str = "min") -> float:
-        """Max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``)."""
+        """Max of ρ over ℰ(R) (``end="min"``: with λ_min(R), exact) or the printed (20) (``"max"``).
+
+        Parameters
+        ----------
+        R : array_like, shape (N, N)
+            ℰ(R).
+        end : {"min", "max"}
+            λ_min(R) (exact) or the printed λ_max(R).
+
+        Returns
+        -------
+        float
+        """
         lam = np.linalg.eigvalsh(np.asarray(R, float))
         radius = lam[0] ** -0.5 if end == "min" else lam[-1] ** -0.5
         return float(self.alpha + self.w_bar + self.c * radius)
@@ -269,8 +343,8 @@ def design_law(cls, problem, design, *, r, dt, mode="ism", tau=0.02):
     ----------
     cls : type
         :class:`IsmController` (or a class that takes its arguments).
-    problem : IsmDesign
-        The compiled :class:`~ccbook.methods.ism.theorem1.IsmDesign`: G of (16), Ā, B̄ and F of (12),
+    problem : Theorem1Problem
+        The compiled :class:`~ccbook.methods.ism.theorem1.Theorem1Problem`: G of (16), Ā, B̄ and F of (12),
         and ``gain(design)``, the ρ of (19).
     design : Design
         Its solution: ``matrices["K"]`` and ``scalars["u0max"]``.

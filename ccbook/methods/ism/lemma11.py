@@ -11,7 +11,7 @@ A0 + A_max Γ (A_max a scalar), the shift chapter 5 showed is not a bound.
 Lemma 11 is Lemma 5 without the reference column: after the sliding mode nothing drives (112), and
 the γ-term then asks for a decay V̇ ≤ −γeᵀPe. X2 is unbounded without a link to X1, so ℰ(P) ⊂ ℰ(R)
 (X2 ⪯ X1, the (23d) of chapter 3 with r = 1) closes the problem; it is implemented as a zero
-reference column of :class:`~ccbook.methods.ism.aem.AemDesign` with r = 1.
+reference column of :class:`~ccbook.methods.ism.aem.AemProblem` with r = 1.
 """
 
 from __future__ import annotations
@@ -26,14 +26,14 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram, recheck
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign, AemOptions
+from ccbook.methods.ism.aem import AemProblem, AemOptions
 from ccbook.methods.ism.law import projector, sliding_matrix
 from ccbook.sim.unicycle import B
 from ccbook.sim.unicycle_lpv import SINC_MIN, f_max, umr_lpv
 from ccbook.thesis.ch7 import printed_vertex
 from ccbook.validation import as_positive
 
-__all__ = ["SINC_MIN", "umr_lpv", "a_max", "f_max", "error_polytope", "Lemma11Design"]
+__all__ = ["SINC_MIN", "umr_lpv", "a_max", "f_max", "error_polytope", "Lemma11Problem", "Lemma11Design"]
 
 
 def a_max(model: PolytopicModel, matched: bool = True) -> float:
@@ -41,6 +41,18 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
 
     ``matched=True`` bounds what (108) needs, ‖G Σ α_j A_j e‖ ≤ A_max‖e‖ (max_j ‖GA_j‖, by convexity
     of the norm); ``matched=False`` is the printed definition max_j ‖A_j‖, larger but also a bound.
+
+    Parameters
+    ----------
+    model : PolytopicModel
+        The error system's vertices A_j (:func:`umr_lpv`).
+    matched : bool
+        The bound of the matched part ‖G A_j‖ (True) or the printed max_j ‖A_j‖ (False).
+
+    Returns
+    -------
+    float
+        A_max (1/s).
 
     Examples
     --------
@@ -54,7 +66,22 @@ def a_max(model: PolytopicModel, matched: bool = True) -> float:
 
 
 def error_polytope(xy, e1_bar: float | None = None, e_box: float | None = None) -> Polytope:
-    """The faces of ℰ (102) in e: |e2|, |e3| ≤ xy; optionally |e1| ≤ ē1 and |e_i| ≤ e_box for all i."""
+    """The faces of ℰ (102) in e: |e2|, |e3| ≤ xy; optionally |e1| ≤ ē1 and |e_i| ≤ e_box for all i.
+
+    Parameters
+    ----------
+    xy : float
+        The bound of |e2| and |e3| [m], positive.
+    e1_bar : float, optional
+        The bound ē1 of |e1| [rad] (no face when omitted).
+    e_box : float, optional
+        A bound of every |e_i| (the smaller bound wins).
+
+    Returns
+    -------
+    Polytope
+        ℰ = {e : b e ≤ 1}, two faces per bounded coordinate.
+    """
     upper = np.array([np.inf, float(xy), float(xy)])
     if e1_bar is not None:
         upper[0] = float(e1_bar)
@@ -64,8 +91,10 @@ def error_polytope(xy, e1_bar: float | None = None, e_box: float | None = None) 
     return Polytope(np.array(rows))
 
 
-class Lemma11Design:
+class Lemma11Problem:
     """The LMIs (114) with max log det X1, valid (one LMI per vertex) or printed (A_max shift).
+
+    Deprecated alias: ``Lemma11Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -110,14 +139,30 @@ class Lemma11Design:
         used = self.vertices if form == "valid" else [printed_vertex(model.A0, shift, self.Gamma)]
         common = {"F": np.zeros((3, 1)), "Gamma": self.Gamma, "name": "lemma11"}
         options = AemOptions("valid", through_z0=through_e0, two_stage=two_stage)
-        self.aem = AemDesign(used, B, scaled, options=options, **common)
+        self.aem = AemProblem(used, B, scaled, options=options, **common)
         judge = AemOptions("valid", through_z0=through_e0)
         self.judge = (
-            self.aem if form == "valid" else AemDesign(self.vertices, B, scaled, options=judge, **common)
+            self.aem if form == "valid" else AemProblem(self.vertices, B, scaled, options=judge, **common)
         )
 
     def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:
-        """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one."""
+        """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one.
+
+        Parameters
+        ----------
+        u0max : array_like, shape (2,)
+            (u0_1max, u0_2max), the linear part's budget per channel.
+        gamma : float
+            γ > 0 of (114).
+        e0 : array_like, shape (3,), optional
+            The initial error, required in ℰ(R).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+        """
         k = self.scale
         u0 = np.asarray(u0max, float) / k
         e0 = None if e0 is None else np.asarray(e0, float) / k
@@ -141,6 +186,22 @@ class Lemma11Design:
         """λ_max of the valid vertex LMIs at X1, X2, Y of ``design`` (δ and Z chosen for the best margin).
 
         ``design``, ``u0max`` and ``e0`` are in the solver's units (see ``scale``).
+
+        Parameters
+        ----------
+        design : Design
+            A design of this problem.
+        u0max : array_like, shape (2,)
+        gamma : float
+        e0 : array_like, shape (3,), optional
+            As in :meth:`solve`.
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        float
+            Negative when the valid LMIs hold at the design's X1, X2, Y.
         """
         X1, X2 = design.matrices["X1"], design.matrices["X2"]
         fixed = {"X1": X1, "X2": X2, "Y": design.matrices["K"] @ X1}
@@ -153,3 +214,6 @@ class Lemma11Design:
             return float("inf")
         strict = [m for m in recheck(lmis, point).values() if m.strict]
         return float(max(m.max_eig for m in strict))
+
+
+Lemma11Design = Lemma11Problem  # deprecated alias (the old name), kept for one release

@@ -28,18 +28,20 @@ import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemDesign, AemOptions
+from ccbook.methods.ism.aem import AemProblem, AemOptions
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
 
-__all__ = ["IsmDesign", "SPLITS"]
+__all__ = ["Theorem1Problem", "IsmDesign", "SPLITS"]
 
 SPLITS = ("corrected", "algorithm", "algorithm-corrected", "fixed")
 
 
-class IsmDesign:
+class Theorem1Problem:
     """The chapter-3 design for (10): extended system, G, Lemma 5 LMIs, ISM gain and split.
+
+    Deprecated alias: ``IsmDesign``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -51,7 +53,7 @@ class IsmDesign:
     G : {"transpose", "pinv"}
     form : {"valid", "thesis"}
     through_z0, two_stage : bool
-        See :class:`ccbook.methods.ism.aem.AemDesign`.
+        See :class:`ccbook.methods.ism.aem.AemProblem`.
     D : array_like, shape (N, q), optional
         Where the disturbance w enters ż (z coordinates). Its matched part B̄(GB̄)⁻¹GD w is removed by
         the sliding mode (its bound is checked against ρ, ``matched_bound``); its unmatched part ΓD w
@@ -59,17 +61,19 @@ class IsmDesign:
         no such term: there a non-zero ΓD fails the hypothesis ``matching_condition``.
     disturbance_weight : float
         ε of :mod:`ccbook.methods.ism.aem` (the unmatched disturbance's share of the attractive level).
+    name : str
+        The design's name (``Design.name``, shown in reports and errors).
 
     Examples
     --------
     The pendulum of section 3.4 linearised (u_max = 6, w̄ = 2.19, δ̄ = 0.1734, r = π/18):
 
     >>> import numpy as np
-    >>> from ccbook import IsmDesign, Polytope
+    >>> from ccbook import Theorem1Problem, Polytope
     >>> A, B, C = np.array([[0.0, 1.0], [-6.94, 0.0]]), np.array([[0.0], [2.0]]), np.array([[1.0, 0.0]])
     >>> box = Polytope.box([10 * np.pi / 45, 10 * np.pi / 35, 2.5])
     >>> E, Fu = np.array([[0.0], [1.0], [0.0]]), np.array([[1.0, 0.0, 0.0]])
-    >>> ism = IsmDesign(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
+    >>> ism = Theorem1Problem(A, B, C, polytope=box, uncertainty=(E, Fu), through_z0=False)
     >>> design = ism.solve(6.0, 2.19, 0.1734, r=np.pi / 18, alpha=0.1, gamma=50.0)
     >>> design.feasible, design.matrices["R"].shape
     (True, (3, 3))
@@ -101,7 +105,7 @@ class IsmDesign:
         self.matched = np.linalg.solve(self.G @ self.Bbar, self.G @ self.D)  # (p, q)
         self.unmatched = self.Gamma @ self.D  # (N, q)
         self.has_unmatched = bool(np.linalg.norm(self.unmatched) > 1e-10)
-        self.aem = AemDesign(
+        self.aem = AemProblem(
             [self.Abar],
             self.Bbar,
             polytope,
@@ -143,6 +147,47 @@ class IsmDesign:
         the LMIs and ``matched_bound`` checks ‖(GB̄)⁻¹GD‖ w̄ + ``remainder`` < w_bar + α, the bound of
         the whole matched perturbation, ``remainder`` covering any other matched term such as a
         linearisation error: Lemma 4 then holds with the margin α' = w_bar + α − that bound > 0).
+
+        Parameters
+        ----------
+        u_max : float
+            The actuator bound |u| ≤ u_max of (10), shared as u_Imax + u0max ≤ u_max (Remark 1).
+        w_bar : float
+            w̄ of (19), ≥ 0.
+        delta_bar : float
+            δ̄, the bound of ‖Δ_c‖, ≥ 0.
+        r : float
+            The constant reference y_ref, strictly inside the output constraints.
+        alpha : float
+            α > 0 of (19).
+        gamma : float
+            γ > 0 of the LMIs (23).
+        z0 : array_like, shape (n+1,), optional
+            The initial extended state, required in ℰ(R) when the problem was built ``through_z0``.
+        split : {"corrected", "algorithm", "algorithm-corrected", "fixed"}
+            How u_max is split (module notes).
+        u_Imax : float, optional
+            The sliding-mode budget of ``split="fixed"``.
+        nu : float
+            ν ∈ (0, 1), the step of Algorithm 3.1 (u_Imax ← (1 − ν) u_Imax).
+        solver : str
+            The cvxpy solver.
+        disturbance : float, optional
+            The bound w̄ of the disturbance entering through ``D``.
+        remainder : float
+            Any other matched term's bound (≥ 0).
+
+        Returns
+        -------
+        Design
+            R, K, X1, X2, G, Γ, R_p and the split's scalars; its checks are the hypotheses of Theorem 1.
+
+        Raises
+        ------
+        InvalidInput
+            A bound out of range, r outside the output constraints, an unknown split.
+        InfeasibleDesign
+            No split of u_max leaves the LMIs feasible (the hint names the knob).
         """
         u_max, w_bar = as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
         delta_bar, gamma = as_nonnegative("delta_bar", delta_bar), as_positive("gamma", gamma)
@@ -285,6 +330,19 @@ class IsmDesign:
         return replace(design, name=self.name, matrices=mats, scalars=scalars, checks=checks, params=params)
 
     def gain(self, design: Design) -> IsmGain:
-        """The ρ of (19) a design was made with."""
+        """The ρ of (19) a design was made with.
+
+        Parameters
+        ----------
+        design : Design
+            A design of this problem.
+
+        Returns
+        -------
+        IsmGain
+        """
         s = design.scalars
         return IsmGain(s["alpha"], s["w_bar"], s["rho_c"])
+
+
+IsmDesign = Theorem1Problem  # deprecated alias (the old name), kept for one release

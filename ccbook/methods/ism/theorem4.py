@@ -27,12 +27,12 @@ import numpy as np
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.lemma11 import Lemma11Design, a_max, error_polytope, f_max, umr_lpv
+from ccbook.methods.ism.lemma11 import Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
 from ccbook.sim.unicycle import B
 from ccbook.validation import as_positive
 
-__all__ = ["reference_data", "budget", "Theorem4Design"]
+__all__ = ["reference_data", "budget", "Theorem4Problem", "Theorem4Design"]
 
 _CACHE = 16  # compiled Lemma 11 problems kept per design object (one per bound set met on the sliders)
 
@@ -77,8 +77,10 @@ def budget(p, data) -> tuple:
     return tau, u0max, u_i, fm, am, radius
 
 
-class Theorem4Design:
+class Theorem4Problem:
     """Theorem 4 for one reference: Lemma 11's LMIs, the ISM gain (110) and the checks of (115).
+
+    Deprecated alias: ``Theorem4Design``, this class's old name, stays importable for one release.
 
     Parameters
     ----------
@@ -90,12 +92,34 @@ class Theorem4Design:
         if form not in ("valid", "thesis"):
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.reference, self.form = reference, form
-        self._cache: dict[tuple, Lemma11Design] = {}
+        self._cache: dict[tuple, Lemma11Problem] = {}
 
     def lemma11(
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
-    ) -> Lemma11Design:
-        """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
+    ) -> Lemma11Problem:
+        """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters).
+
+        Parameters
+        ----------
+        v_range : (float, float)
+            The reference's linear velocity range [m/s].
+        omega_max : float
+            The bound of |ω| [rad/s].
+        d_max : float
+            The slips' bound.
+        e1_bar : float
+            The bound of |e1| [rad].
+        polytope_key : (float, float or None, float or None)
+            ``(xy, e1_bar, e_box)`` of :func:`error_polytope`.
+        a_shift : float, optional
+            The printed form's A_max shift.
+        scale : float
+            The solver's unit scale.
+
+        Returns
+        -------
+        Lemma11Problem
+        """
         key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
         if key not in self._cache:
             model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
@@ -103,11 +127,26 @@ class Theorem4Design:
             polytope = error_polytope(xy, e1, box)
             if len(self._cache) >= _CACHE:  # bounded: the oldest compiled problem goes first
                 self._cache.pop(next(iter(self._cache)))
-            self._cache[key] = Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
+            self._cache[key] = Lemma11Problem(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
         return self._cache[key]
 
     def solve(self, p: dict, e0, solver: str = "CLARABEL") -> Design:
-        """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0."""
+        """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0.
+
+        Parameters
+        ----------
+        p : mapping
+            The case's values (bounds, κ, the horizon).
+        e0 : array_like, shape (3,)
+            The initial tracking error (97).
+        solver : str
+            The cvxpy solver.
+
+        Returns
+        -------
+        Design
+            Its checks are Theorem 4's hypotheses (:meth:`checks`).
+        """
         data = reference_data(
             self.reference,
             p["x_bounds"],
@@ -176,7 +215,32 @@ class Theorem4Design:
         return replace(design, name="umr", scalars=scalars, matrices=mats, checks=checks, params=params)
 
     def checks(self, design, gain, lemma, *, data, tau, valid_tau, u0max, u_i, e0, p) -> dict:
-        """Lemma 10 and (115) per channel, e(0) ∈ ℰ(R), workspace, wheel limits, Assumption 9."""
+        """Lemma 10 and (115) per channel, e(0) ∈ ℰ(R), workspace, wheel limits, Assumption 9.
+
+        Parameters
+        ----------
+        design : Design
+            Lemma 11's design.
+        gain : UnitVectorGain
+            The gain (110).
+        lemma : Lemma11Problem
+            The problem that made ``design``.
+        data : dict
+            The reference's bounds (:func:`reference_data`).
+        tau, valid_tau : ndarray, shape (2,)
+            The wheel budget τ̄ and the largest one the wheel limits allow.
+        u0max, u_i : ndarray, shape (2,)
+            The linear and sliding-mode budgets per channel.
+        e0 : array_like, shape (3,)
+            The initial error.
+        p : mapping
+            The case's values.
+
+        Returns
+        -------
+        dict
+            Check name → :class:`Check`.
+        """
         R, X1 = design.matrices["R"], design.matrices["X1"]
         fm_valid = f_max(p["d_max"], p["v_max"], p["omega_max"])
         am_valid = a_max(lemma.model)
@@ -214,3 +278,6 @@ class Theorem4Design:
             "(A0, B) stabilizable: here controllable, rank [B, A0B, A0²B] = 3",
         )
         return out
+
+
+Theorem4Design = Theorem4Problem  # deprecated alias (the old name), kept for one release
