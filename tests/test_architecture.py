@@ -36,23 +36,48 @@ def test_ruff_lint_and_format_are_clean():
     assert fmt.returncode == 0, fmt.stdout[-3000:]
 
 
-#: The soft module budget: a module past BUDGET lines is named in a warning (time to look for a seam
-#: along an idea, not along a line count); past CEILING it fails. Function size is ruff's job
-#: (C901, PLR0912, PLR0913, PLR0915, PLR0917 in pyproject.toml).
+#: The soft module budget, in lines of code (docstrings, comments and blank lines not counted: the
+#: numpydoc documentation of a public class is not a reason to split it): a module past BUDGET is
+#: named in a warning (time to look for a seam along an idea, not along a line count); past CEILING
+#: it fails. Function size is ruff's job (C901, PLR0912, PLR0913, PLR0915, PLR0917 in pyproject.toml).
 BUDGET, CEILING = 300, 500
 
 
+def _code_lines(path) -> int:
+    """Lines of ``path`` that hold code: not blank, not a comment, not inside a docstring."""
+    import ast
+
+    text = path.read_text()
+    doc = set()
+    for node in ast.walk(ast.parse(text)):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            value = body[0].value
+            if isinstance(value, ast.Constant) and isinstance(value.value, str):
+                doc.update(range(body[0].lineno, body[0].end_lineno + 1))
+    lines = text.splitlines()
+    return sum(
+        1
+        for i, line in enumerate(lines, 1)
+        if line.strip() and not line.strip().startswith("#") and i not in doc
+    )
+
+
+def test_the_code_line_count_leaves_out_documentation(tmp_path):
+    module = tmp_path / "m.py"
+    module.write_text('"""Doc.\n\nMore."""\n\n# note\nx = 1\n\n\ndef f():\n    """F."""\n    return x\n')
+    assert _code_lines(module) == 3
+
+
 def test_modules_stay_within_the_budget():
-    lengths = {
-        str(p.relative_to(ROOT)): len(p.read_text().splitlines()) for p in (ROOT / "ccbook").rglob("*.py")
-    }
+    lengths = {str(p.relative_to(ROOT)): _code_lines(p) for p in (ROOT / "ccbook").rglob("*.py")}
     over = {name: n for name, n in sorted(lengths.items()) if n > BUDGET}
     too_long = {name: n for name, n in over.items() if n > CEILING}
     assert not too_long, (
-        f"modules over {CEILING} lines (split along an idea): {too_long}; over {BUDGET}: {over}"
+        f"modules over {CEILING} lines of code (split along an idea): {too_long}; over {BUDGET}: {over}"
     )
     if over:
-        warnings.warn(f"modules over the soft budget of {BUDGET} lines: {over}", stacklevel=1)
+        warnings.warn(f"modules over the soft budget of {BUDGET} lines of code: {over}", stacklevel=1)
 
 
 def test_readme_lists_every_public_name():

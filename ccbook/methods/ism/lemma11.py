@@ -26,7 +26,7 @@ from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.program import LmiProgram, recheck
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemProblem, AemOptions
+from ccbook.methods.ism.aem import AemOptions, AemProblem
 from ccbook.methods.ism.law import projector, sliding_matrix
 from ccbook.sim.unicycle import B
 from ccbook.sim.unicycle_lpv import SINC_MIN, f_max, umr_lpv

@@ -28,7 +28,7 @@ import ccbook.limits as limits
 from ccbook.core.sets import Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
-from ccbook.methods.ism.aem import AemProblem, AemOptions
+from ccbook.methods.ism.aem import AemOptions, AemProblem
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, sliding_matrix
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector

@@ -5,7 +5,7 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.aem import AemProblem, AemOptions
+from ccbook.methods.ism.aem import AemOptions, AemProblem
 from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
 from ccbook.methods.ism.theorem1 import Theorem1Problem
 from ccbook.thesis.ch3 import PENDULUM as THESIS
