@@ -29,12 +29,16 @@ from typing import Any
 
 from ccbook.cases.param import Param
 from ccbook.cases.setting import Setting, parse_setting
+from ccbook.core.lru import Lru
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.loops import simulate
 from ccbook.sim.engine import Trajectory
 
-__all__ = ["Param", "Setting", "Case"]
+__all__ = ["Param", "Setting", "Case", "KEPT"]
+
+#: compiled problems (and other built objects) a case instance keeps, the least recently used going first
+KEPT = 4
 
 
 class Case:
@@ -138,15 +142,24 @@ class Case:
         """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first."""
         return self.check_form(form if form is not None else setting.get("form"))
 
-    # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
+    # Compiled problems: one bounded store per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing)."""
+        """What ``build()`` made for ``key`` on this instance (``fresh``: build, keep nothing).
+
+        The instance keeps the :data:`KEPT` most recently used (:class:`ccbook.core.lru.Lru`): a slider
+        that moves a structural value builds again, and memory stays bounded however long it is moved.
+        """
         if fresh:
             return build()
-        cache = self.__dict__.setdefault("_compiled", {})
-        if key not in cache:
-            cache[key] = build()
-        return cache[key]
+        return self.kept.get(key, build)
+
+    @property
+    def kept(self) -> Lru:
+        """The store of compiled problems of the instance (made on first use)."""
+        kept = self.__dict__.get("_compiled")
+        if kept is None:
+            kept = self.__dict__["_compiled"] = Lru(KEPT)
+        return kept
 
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
         """The compiled design problem of this form and structural setting (kept on the instance)."""

@@ -35,6 +35,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ccbook.core.lru import Lru
 from ccbook.errors import InvalidInput
 from ccbook.sim.kernels import kernel, python
 from ccbook.sim.plants.unicycle import Unicycle, error_rates_kernel, virtual_kernel
@@ -173,21 +174,22 @@ class Reference:
         if not 10 <= int(points) <= 10**6:
             raise InvalidInput("points", points, "must be between 10 and 1e6")
         t_end = self.period if t_final is None else as_positive("t_final", t_final)
-        kept = self.__dict__.setdefault("_bounds", {})  # a umr design asks twice per slider move, ~3 ms each
-        key = (t_end, int(points))
-        if key not in kept:
-            if len(kept) >= _BOUNDS_KEPT:
-                kept.pop(next(iter(kept)))
+        kept = self.__dict__.get("_bounds")  # a umr design asks twice per slider move, ~3 ms each
+        if kept is None:
+            kept = self.__dict__["_bounds"] = Lru(_BOUNDS_KEPT)
+
+        def compute():
             s = self.sample(np.linspace(0.0, self.period, int(points)), heading=False)
             p = self.sample(np.linspace(0.0, t_end, int(points)), heading=False)
-            kept[key] = {
+            return {
                 "v_min": float(s["v"].min()),
                 "v_max": float(s["v"].max()),
                 "omega_max": float(np.abs(s["omega"]).max()),
                 "x": (float(p["x"].min()), float(p["x"].max())),
                 "y": (float(p["y"].min()), float(p["y"].max())),
             }
-        return dict(kept[key])
+
+        return dict(kept.get((t_end, int(points)), compute))
 
 
 class Lemniscate(Reference):

@@ -27,6 +27,7 @@ from typing import Any
 import ipywidgets as widgets
 import matplotlib as mpl
 
+from ccbook.core.lru import Lru
 from ccbook.errors import CcbookError, InvalidInput
 from ccbook.views.controls import Control, find_hint
 from ccbook.views.feasibility import feasibility_grid, map_html
@@ -39,6 +40,7 @@ __all__ = [
 ]  # fmt: skip
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
+MAPS_KEPT = 8  # feasibility maps a panel keeps (one per setting of the other parameters)
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
 
 
@@ -135,7 +137,7 @@ class ExplorePanel:
         self.result = None
         self.error: CcbookError | None = None
         self.state = "infeasible"
-        self._maps: dict[tuple, Any] = {}
+        self._maps: Lru = Lru(MAPS_KEPT)
         self._layout: dict = {}
         self._map_widgets()
         for control in self.controls.values():
@@ -256,23 +258,25 @@ class ExplorePanel:
             return None
         values, spec = self.values(), self.map_spec
         key = self._map_key(values)
-        if key not in self._maps:
+        grid = self._maps.peek(key)
+        if grid is None:
             self.map_progress.value = 0
 
             def progress(done, total):
                 self.map_progress.value = done
 
             setting = self.case.parse(values)
-            self._maps[key] = feasibility_grid(
+            grid = feasibility_grid(
                 self.case, setting, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
             )
+            self._maps.put(key, grid)
         self._show_map(values)
-        return self._maps[key]
+        return grid
 
     def _show_map(self, values) -> None:
         if self.map_spec is None:
             return
-        spec, grid = self.map_spec, self._maps.get(self._map_key(values))
+        spec, grid = self.map_spec, self._maps.peek(self._map_key(values))
         if grid is None:
             self.map_view.value = (
                 "<i style='font-size:85%'>The map is out of date for this setting: press the button.</i>"

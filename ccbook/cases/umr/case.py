@@ -121,16 +121,20 @@ class UmrCase(Case):
         )
 
     def problem_key(self, setting: Mapping[str, Any]) -> tuple:
-        """The reference speed shapes the problem (the LMIs are cached inside per bound set)."""
-        return (setting["omega0"],)
+        """Nothing besides the form: the design object keeps its compiled LMIs per bound set (a few).
+
+        The reference speed ω0 enters through the reference's bounds, which are part of those sets.
+        """
+        return ()
 
     def build_problem(self, setting: Mapping[str, Any], form: str) -> Theorem4Design:
-        """The Theorem 4 design object for this reference."""
+        """The Theorem 4 design object of a form (each solve passes its reference)."""
         return Theorem4Design(self.reference(setting), form)
 
     def solve_problem(self, problem, setting, *, form, solver) -> Design:
         """Theorem 4 at these parameters (see :mod:`ccbook.methods.ism.theorem4`)."""
-        return problem.solve(self._inputs(setting, form), self.initial_error(setting), solver)
+        inputs, e0 = self._inputs(setting, form), self.initial_error(setting)
+        return problem.solve(inputs, e0, solver, reference=self.reference(setting))
 
     def plant(self, setting: Mapping[str, Any]) -> Unicycle:
         """The kinematics (96) with the wheel limits inside the plant."""

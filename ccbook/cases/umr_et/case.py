@@ -18,9 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from ccbook.cases.base import Case, Param
+from ccbook.cases.base import KEPT, Case, Param
 from ccbook.cases.umr_et import view
 from ccbook.cases.umr_et.runs import Slips, tracking_table
+from ccbook.core.lru import Lru
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
@@ -230,10 +231,10 @@ class UmrEt(Case):
         """
         form = self.resolve_form(setting)
         key = ("explore h_bar", form, *self.problem_key(setting))
-        last = self.__dict__.setdefault("_explore_h_bar", {})
-        chain = self.chain(setting, form, start=last.get(key))
+        last = self.__dict__.setdefault("_explore_h_bar", Lru(KEPT))  # one per compiled problem kept
+        chain = self.chain(setting, form, start=last.peek(key))
         design = chain["design"]
-        last[key] = design.scalars["h_bar"]
+        last.put(key, design.scalars["h_bar"])
         return {"design": design, "setting": setting, "chain": chain, "traj": self._run(design, setting)}
 
     def _explore_figure(self, fig, setting):

@@ -25,6 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ccbook.core.lru import Lru
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.lemma11 import Lemma11Design, a_max, error_polytope, f_max, umr_lpv
@@ -34,7 +35,9 @@ from ccbook.validation import as_positive
 
 __all__ = ["reference_data", "budget", "Theorem4Design"]
 
-_CACHE = 16  # compiled Lemma 11 problems kept per design object (one per bound set met on the sliders)
+#: compiled Lemma 11 problems kept per design object, the least recently used going first (about 3.5 MiB
+#: each: nearly every slider moves the vertices or the faces, so nearly every move compiles one)
+KEPT = 4
 
 
 def reference_data(reference, x_bounds, y_bounds, *, v_max, omega_max, t_final) -> dict:
@@ -83,6 +86,8 @@ class Theorem4Design:
     Parameters
     ----------
     reference : ccbook.sim.unicycle.Reference
+        The reference of :meth:`solve` unless a solve names its own (the compiled LMIs are kept per
+        bound set, so one object serves every reference).
     form : {"valid", "thesis"}
     """
 
@@ -90,26 +95,25 @@ class Theorem4Design:
         if form not in ("valid", "thesis"):
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
         self.reference, self.form = reference, form
-        self._cache: dict[tuple, Lemma11Design] = {}
+        self._cache: Lru[Lemma11Design] = Lru(KEPT)
 
     def lemma11(
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
     ) -> Lemma11Design:
         """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
         key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
-        if key not in self._cache:
-            model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
-            xy, e1, box = polytope_key
-            polytope = error_polytope(xy, e1, box)
-            if len(self._cache) >= _CACHE:  # bounded: the oldest compiled problem goes first
-                self._cache.pop(next(iter(self._cache)))
-            self._cache[key] = Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
-        return self._cache[key]
 
-    def solve(self, p: dict, e0, solver: str = "CLARABEL") -> Design:
-        """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0."""
+        def build():
+            model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
+            polytope = error_polytope(*polytope_key)
+            return Lemma11Design(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
+
+        return self._cache.get(key, build)
+
+    def solve(self, p: dict, e0, solver: str = "CLARABEL", reference=None) -> Design:
+        """Design for the case parameters ``p`` (:mod:`ccbook.cases.umr`), initial error e0, ``reference``."""
         data = reference_data(
-            self.reference,
+            self.reference if reference is None else reference,
             p["x_bounds"],
             p["y_bounds"],
             v_max=p["v_max"],
