@@ -13,8 +13,9 @@ hooks share.
 ``from_matrices(method, A=..., B=..., ...)`` (:mod:`ccbook.cases.custom`) makes a chapter 2, 3 or 5
 case of a plant of your own (not registered: the command line knows the thesis's cases only).
 
-``get_case(name)`` returns a fresh instance; a case keeps its compiled design problem on the
-instance, so re-solving with new slider values does not rebuild it, and two instances share nothing.
+``get_case(name)`` returns a fresh instance; a case keeps its compiled design problems on the
+instance (the few used last, :data:`ccbook.cases.base.KEPT`), so re-solving with new slider values does
+not rebuild them, and two instances share nothing.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ unchanged), checks a design it is given (a design of another case is refused), a
 the case's own hook, so no case can bypass parsing:
 
 - ``design(setting, form=None, solver=...)``, ``rebuild`` and ``problem(setting, form)`` →
-  ``problem_key``, ``build_problem``, ``solve_problem`` (the compiled problem is kept on the instance);
+  ``problem_key``, ``build_problem``, ``solve_problem`` (compiled problems are kept: :data:`KEPT`);
 - ``controller(design, setting, name=None)`` → ``_controller``, a control law;
 - ``run(design, setting, x0=None, *, controller=None, disturbance=None)`` → ``_run``, a ``Trajectory``
   (default: the engine on ``plant``, ``_controller`` and ``disturbance``);
@@ -36,9 +36,7 @@ from ccbook.loops import simulate
 from ccbook.sim.engine import Trajectory
 
 __all__ = ["Param", "Setting", "Case", "KEPT"]
-
-#: compiled problems (and other built objects) a case instance keeps, the least recently used going first
-KEPT = 4
+KEPT = 4  #: compiled problems (or other objects built) an instance keeps; the least recently used goes first
 
 
 class Case:
@@ -144,22 +142,8 @@ class Case:
 
     # Compiled problems: one bounded store per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key`` on this instance (``fresh``: build, keep nothing).
-
-        The instance keeps the :data:`KEPT` most recently used (:class:`ccbook.core.lru.Lru`): a slider
-        that moves a structural value builds again, and memory stays bounded however long it is moved.
-        """
-        if fresh:
-            return build()
-        return self.kept.get(key, build)
-
-    @property
-    def kept(self) -> Lru:
-        """The store of compiled problems of the instance (made on first use)."""
-        kept = self.__dict__.get("_compiled")
-        if kept is None:
-            kept = self.__dict__["_compiled"] = Lru(KEPT)
-        return kept
+        """What ``build()`` made for ``key``, kept with the :data:`KEPT` used last (``fresh``: not kept)."""
+        return build() if fresh else self.__dict__.setdefault("_compiled", Lru(KEPT)).get(key, build)
 
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
         """The compiled design problem of this form and structural setting (kept on the instance)."""

@@ -40,7 +40,6 @@ __all__ = [
 ]  # fmt: skip
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
-MAPS_KEPT = 8  # feasibility maps a panel keeps (one per setting of the other parameters)
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
 
 
@@ -137,7 +136,7 @@ class ExplorePanel:
         self.result = None
         self.error: CcbookError | None = None
         self.state = "infeasible"
-        self._maps: Lru = Lru(MAPS_KEPT)
+        self._maps = Lru(8)  # the feasibility maps of the last settings of the other parameters
         self._layout: dict = {}
         self._map_widgets()
         for control in self.controls.values():
@@ -257,19 +256,19 @@ class ExplorePanel:
         if self.map_spec is None:
             return None
         values, spec = self.values(), self.map_spec
-        key = self._map_key(values)
-        grid = self._maps.peek(key)
-        if grid is None:
+
+        def solve():
             self.map_progress.value = 0
 
             def progress(done, total):
                 self.map_progress.value = done
 
             setting = self.case.parse(values)
-            grid = feasibility_grid(
+            return feasibility_grid(
                 self.case, setting, spec["x"], spec["x_values"], spec["y"], spec["y_values"], progress
             )
-            self._maps.put(key, grid)
+
+        grid = self._maps.get(self._map_key(values), solve)
         self._show_map(values)
         return grid
 

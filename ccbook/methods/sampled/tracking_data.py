@@ -140,7 +140,7 @@ class SettingCache:
 def tracking_problem(s: TrackingSetting, setting: Mapping[str, Any], form: str) -> Theorem3Problem:
     """Theorem 3's chain for the robot, compiled: D and the faces are constants of the LMIs.
 
-    A new (ω_max, v_max) or workspace therefore compiles again (the case keeps one per key). The case's
+    A new (ω_max, v_max) or workspace therefore compiles again (the case keeps the few used last). The case's
     ``input_bound`` adds Lemma 9's LMI |K2 e| ≤ τ_max on ℰ(P) (the exact check is made either way); the valid
     Lemma 7 carries the extra channel ``hold_scale``·B of the saturated hold
     (:mod:`ccbook.methods.sampled.tracking`).

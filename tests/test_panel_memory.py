@@ -7,7 +7,9 @@ few moves that change the compiled problem's structure and checks that the store
 """
 
 import gc
+import multiprocessing
 import os
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -17,16 +19,17 @@ from ccbook.cases.base import KEPT
 from ccbook.errors import CcbookError
 from ccbook.methods.ism import theorem4
 
-#: a slider of each panel that changes its compiled problem's structure and the store that fills up
+#: a slider of each panel that changes its compiled problem's structure, the store that fills up and the
+#: direction of the moves (where designs exist; smaller MPC horizons solve faster)
 STRUCTURAL = {
     "saturation-demo": None,  # no slider does
     "pendulum": None,
-    "ip-example": ("N", "compiled"),  # the MPC's horizon
+    "ip-example": ("N", "compiled", -1),  # the MPC's horizon
     "et-example": None,
-    "omr": ("x_max", "compiled"),  # a face of the polytope (95)
-    "umr-lemniscate": ("v_max", "lemma11 valid"),  # the LPV vertices and faces of Lemma 11
-    "umr-sine": ("omega_max", "lemma11 valid"),
-    "umr-et": ("omega_max", "compiled"),  # D = B diag(ω_max, v_max)
+    "omr": ("x_max", "compiled", 1),  # a face of the polytope (95)
+    "umr-lemniscate": ("v_max", "lemma11 valid", 1),  # the LPV vertices and faces of Lemma 11
+    "umr-sine": ("omega_max", "lemma11 valid", 1),
+    "umr-et": ("omega_max", "compiled", 1),  # D = B diag(ω_max, v_max)
 }
 
 
@@ -41,9 +44,9 @@ def _value(param, v):
 
 def _stores(case) -> dict:
     """The size of every bounded store of ``case`` (name → (entries, bound))."""
-    out = {"compiled": (len(case.kept), KEPT)}
-    for key in case.kept:
-        problem = case.kept.peek(key)
+    out = {"compiled": (len(case._compiled), KEPT)}
+    for key in case._compiled:
+        problem = case._compiled.peek(key)
         if isinstance(problem, theorem4.Theorem4Design):
             out[f"lemma11 {key[1]}"] = (len(problem._cache), theorem4.KEPT)
     if "_explore_h_bar" in case.__dict__:
@@ -64,12 +67,12 @@ def test_moving_a_structural_slider_keeps_the_stores_at_their_bound(name):
     case = get_case(name)
     assert _compute(case, {})
     if STRUCTURAL[name] is not None:
-        slider, store = STRUCTURAL[name]
+        slider, store, way = STRUCTURAL[name]
         param = case.param(slider)
         grid = _grid(param)
         start = int(np.argmin(np.abs(grid - param.default)))
         bound = _stores(case)[store][1]
-        steps = [grid[(start - k) % len(grid)] for k in range(1, bound + 2)]  # downwards: smaller N is faster
+        steps = [grid[(start + way * k) % len(grid)] for k in range(1, bound + 2)]
         solved = [_compute(case, {slider: _value(param, v)}) for v in steps]
         assert sum(solved) >= bound  # the moves compiled new problems (evicting the oldest)
         assert _stores(case)[store] == (bound, bound)
@@ -82,7 +85,7 @@ def test_a_problem_evicted_and_built_again_gives_the_same_design():
     first = case.design({"x_max": 1.6})
     for x in (1.65, 1.7, 1.75, 1.8, 1.85):  # KEPT + 1 other boxes push it out
         case.design({"x_max": x})
-    assert ("problem", "valid", *case.problem_key(case.parse({"x_max": 1.6}))) not in case.kept
+    assert ("problem", "valid", *case.problem_key(case.parse({"x_max": 1.6}))) not in case._compiled
     again = case.design({"x_max": 1.6})
     for key, m in first.matrices.items():
         np.testing.assert_array_equal(again.matrices[key], m, err_msg=key)
@@ -98,7 +101,7 @@ def test_the_reference_speed_is_re_solved_in_one_design_object(name):
         assert kept.scalars["v_d_max"] == fresh.scalars["v_d_max"] and kept.certified == fresh.certified
         for key, m in fresh.matrices.items():
             np.testing.assert_array_equal(kept.matrices[key], m, err_msg=key)
-    problems = [key for key in case.kept if key[0] == "problem"]
+    problems = [key for key in case._compiled if key[0] == "problem"]
     assert problems == [("problem", "valid")]
 
 
@@ -124,22 +127,13 @@ def _rss_mib() -> float:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-@pytest.mark.memory
-@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="reads the resident set from /proc")
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_300_distinct_moves_grow_the_process_by_less_than_50_mib(name):
-    """The resident set size after 300 moves exceeds the one after the panel's first drawing by < 50 MiB.
-
-    The resident set, not tracemalloc: it is what runs a shared server out of memory, and it counts what
-    the solvers (Rust) and numba allocate, which tracemalloc does not see. It is read after the first
-    computation (imports, numba's loading of its compiled loops and the first problem are behind it), so
-    the bounded stores filling up are part of the growth measured.
-    """
+def _drive(name: str, count: int) -> tuple[float, int, dict]:
+    """The growth of the resident set [MiB] over ``count`` moves, the moves solved and the stores."""
     case = get_case(name)
     assert _compute(case, {})
     gc.collect()
     before = _rss_mib()
-    moves, solved = _moves(case, 300), 0
+    moves, solved = _moves(case, count), 0
     values = next(moves)
     while True:
         good = _compute(case, values)
@@ -149,8 +143,24 @@ def test_300_distinct_moves_grow_the_process_by_less_than_50_mib(name):
         except StopIteration:
             break
     gc.collect()
-    grown = _rss_mib() - before
+    return _rss_mib() - before, solved, _stores(case)
+
+
+@pytest.mark.memory
+@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="reads the resident set from /proc")
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_300_distinct_moves_grow_the_process_by_less_than_50_mib(name):
+    """The resident set size after 300 moves exceeds the one after the panel's first drawing by < 50 MiB.
+
+    The resident set, not tracemalloc: it is what runs a shared server out of memory, and it counts what
+    the solvers (Rust) and numba allocate, which tracemalloc does not see. It is read after the first
+    computation (imports, numba's loading of its compiled loops and the first problem are behind it), so
+    the bounded stores filling up are part of the growth measured. Each panel runs in a new process: memory
+    another panel freed cannot hide a growth.
+    """
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        grown, solved, stores = pool.submit(_drive, name, 300).result()
     assert solved >= 30, f"{name}: only {solved} of 300 moves solved"
-    for store, (size, bound) in _stores(case).items():
+    for store, (size, bound) in stores.items():
         assert size <= bound, f"{name}: {store} holds {size} > {bound}"
     assert grown < 50, f"{name}: +{grown:.0f} MiB over 300 moves ({solved} solved)"
