@@ -160,6 +160,7 @@ def test_300_distinct_moves_grow_the_process_by_less_than_50_mib(name):
     """
     with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
         grown, solved, stores = pool.submit(_drive, name, 300).result()
+    print(f"{name}: +{grown:.1f} MiB over 300 moves, {solved} solved, stores {stores}")  # shown by -rA
     assert solved >= 30, f"{name}: only {solved} of 300 moves solved"
     for store, (size, bound) in stores.items():
         assert size <= bound, f"{name}: {store} holds {size} > {bound}"

@@ -101,7 +101,7 @@ class Theorem4Design:
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
     ) -> Lemma11Design:
         """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters)."""
-        key = (tuple(np.round(v_range, 12)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
+        key = (tuple(map(float, v_range)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)  # exact
 
         def build():
             model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
