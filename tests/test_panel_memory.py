@@ -33,9 +33,9 @@ STRUCTURAL = {
 }
 
 
-def _grid(param) -> np.ndarray:
+def _grid(param, fine: int = 1) -> np.ndarray:
     low, high, step = param.slider
-    return np.round(np.arange(low, high + step / 2, step), 10)
+    return np.round(np.arange(low, high + step / (2 * fine), step / fine), 10)
 
 
 def _value(param, v):
@@ -106,20 +106,27 @@ def test_the_reference_speed_is_re_solved_in_one_design_object(name):
 
 
 def _moves(case, count: int, seed: int = 0):
-    """``count`` distinct settings, each one slider moved from the last good setting (sent back)."""
+    """``count`` distinct settings, each one slider moved from the last good setting (sent back).
+
+    Values on the slider's grid refined tenfold (the readout takes typed values), so that a panel with
+    one slider has ``count`` distinct settings too.
+    """
     rng = np.random.default_rng(seed)
     sliders = [p for p in case.params if p.slider is not None]
-    values, seen, i = case.defaults(), set(), 0
-    while len(seen) < count:
+    grids = {p.name: _grid(p, 1 if isinstance(_value(p, 0), int) else 10) for p in sliders}
+    values, seen = case.defaults(), set()
+    for i in range(100 * count):  # bounded: a panel without ``count`` distinct settings fails, not hangs
+        if len(seen) == count:
+            return
         param = sliders[i % len(sliders)]
-        i += 1
-        new = dict(values, **{param.name: _value(param, rng.choice(_grid(param)))})
+        new = dict(values, **{param.name: _value(param, rng.choice(grids[param.name]))})
         key = tuple(sorted((k, repr(v)) for k, v in new.items()))
         if key in seen:
             continue
         seen.add(key)
         if (yield new):  # a good setting is the next one's start (after an error the panel moves back)
             values = new
+    raise AssertionError(f"{case.name}: fewer than {count} distinct settings")
 
 
 def _rss_mib() -> float:
