@@ -6,7 +6,7 @@ unchanged), checks a design it is given (a design of another case is refused), a
 the case's own hook, so no case can bypass parsing:
 
 - ``design(setting, form=None, solver=...)``, ``rebuild`` and ``problem(setting, form)`` →
-  ``problem_key``, ``build_problem``, ``solve_problem`` (the compiled problem is kept on the instance);
+  ``problem_key``, ``build_problem``, ``solve_problem`` (compiled problems are kept: :data:`KEPT`);
 - ``controller(design, setting, name=None)`` → ``_controller``, a control law;
 - ``run(design, setting, x0=None, *, controller=None, disturbance=None)`` → ``_run``, a ``Trajectory``
   (default: the engine on ``plant``, ``_controller`` and ``disturbance``);
@@ -29,12 +29,14 @@ from typing import Any
 
 from ccbook.cases.param import Param
 from ccbook.cases.setting import Setting, parse_setting
+from ccbook.core.lru import Lru
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.loops import simulate
 from ccbook.sim.engine import Trajectory
 
-__all__ = ["Param", "Setting", "Case"]
+__all__ = ["Param", "Setting", "Case", "KEPT"]
+KEPT = 4  #: compiled problems (or other objects built) an instance keeps; the least recently used goes first
 
 
 class Case:
@@ -205,9 +207,9 @@ class Case:
         """
         return self.check_form(form if form is not None else setting.get("form"))
 
-    # Compiled problems: one cache per instance, keyed by the form and the structural parameters.
+    # Compiled problems: one bounded store per instance, keyed by the form and the structural parameters.
     def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key`` on this instance (built once; ``fresh``: build, keep nothing).
+        """What ``build()`` made for ``key``, kept with the :data:`KEPT` used last (``fresh``: not kept).
 
         Parameters
         ----------
@@ -221,12 +223,7 @@ class Case:
         -------
         object
         """
-        if fresh:
-            return build()
-        cache = self.__dict__.setdefault("_compiled", {})
-        if key not in cache:
-            cache[key] = build()
-        return cache[key]
+        return build() if fresh else self.__dict__.setdefault("_compiled", Lru(KEPT)).get(key, build)
 
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
         """The compiled design problem of this form and structural setting (kept on the instance).
