@@ -21,12 +21,13 @@ __all__ = ["EllipsoidMonitor", "ellipsoid_monitor"]
 @kernel
 def ellipsoid_checks(mon, t, x, sig, out):
     """The level xᵀRx and max_i b_i x (−∞ without faces)."""
+    b = mon.b  # a field read once: each read of an array field is a reference count
     out[0] = quadratic(mon.R, x)
     top = -np.inf
-    for i in range(mon.b.shape[0]):
+    for i in range(b.shape[0]):
         acc = 0.0
-        for j in range(mon.b.shape[1]):
-            acc += mon.b[i, j] * x[j]
+        for j in range(b.shape[1]):
+            acc += b[i, j] * x[j]
         top = max(top, acc)
     out[1] = top
 
@@ -34,9 +35,9 @@ def ellipsoid_checks(mon, t, x, sig, out):
 @kernel
 def ellipsoid_input(mon, u, sig):
     """max_j |u_j| / u_max,j (0 for a law without inputs)."""
-    top = 0.0
+    u_max, top = mon.u_max, 0.0
     for j in range(u.shape[0]):
-        top = max(top, abs(u[j]) / mon.u_max[j])
+        top = max(top, abs(u[j]) / u_max[j])
     return top
 
 

@@ -137,12 +137,12 @@ def linear_reset(law, state):
 @kernel
 def linear_step(law, state, t, x, u, sig):
     """U = σ(K x) (row by row, σ at ``law.u_max``; ∞ for the unsaturated u = K x); always sends."""
-    K = law.K
+    K, lim = law.K, law.u_max
     for i in range(K.shape[0]):
         acc = 0.0
         for j in range(K.shape[1]):
             acc += K[i, j] * x[j]
-        u[i] = clip(acc, law.u_max[i])
+        u[i] = clip(acc, lim[i])
     return True
 
 

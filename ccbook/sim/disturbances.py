@@ -34,8 +34,9 @@ __all__ = [
 @kernel
 def constant_value(dist, t, x, w):
     """W = the constant vector ``dist.w`` (empty for q = 0)."""
+    value = dist.w
     for j in range(w.shape[0]):
-        w[j] = dist.w[j]
+        w[j] = value[j]
 
 
 class ConstantModel(NamedTuple):
@@ -77,8 +78,9 @@ class Constant(KernelDisturbance):
 @kernel
 def sinusoid_value(dist, t, x, w):
     """w_j = a_j sin(ω_j t + φ_j) + b_j."""
+    a, omega, phase, bias = dist.amplitude, dist.omega, dist.phase, dist.bias
     for j in range(w.shape[0]):
-        w[j] = dist.amplitude[j] * math.sin(dist.omega[j] * t + dist.phase[j]) + dist.bias[j]
+        w[j] = a[j] * math.sin(omega[j] * t + phase[j]) + bias[j]
 
 
 class SinusoidModel(NamedTuple):
@@ -140,12 +142,12 @@ class Sinusoid(KernelDisturbance):
 @kernel
 def worst_value(dist, t, x, w):
     """w_j = bound_j · sign((G x)_j) (0 where (G x)_j = 0)."""
-    G = dist.G
+    G, bound = dist.G, dist.bound
     for j in range(G.shape[0]):
         s = 0.0
         for i in range(G.shape[1]):
             s += G[j, i] * x[i]
-        m = dist.bound[j]
+        m = bound[j]
         w[j] = m if s > 0 else (-m if s < 0 else 0.0)
 
 

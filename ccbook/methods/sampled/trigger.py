@@ -61,9 +61,9 @@ def safe_gap(R, x):
 @kernel
 def rule73_w(trig, x, u):
     """W(t, u) = S_e xᵀRB σ(u) at the state x (x (n,), u (p,))."""
-    acc = 0.0
-    for i in range(trig.BtR.shape[0]):
-        acc += row_dot(trig.BtR, i, x) * clip(u[i], trig.u_max[i])
+    BtR, lim, acc = trig.BtR, trig.u_max, 0.0
+    for i in range(BtR.shape[0]):
+        acc += row_dot(BtR, i, x) * clip(u[i], lim[i])
     return acc / safe_gap(trig.R, x)
 
 
@@ -71,11 +71,12 @@ def rule73_w(trig, x, u):
 def rule73_fires(trig, t, x, held):
     """(73): W(t, u_held) > ρ W(t, σ(K x)), with u_held (p,) the value on the channel."""
     gap = safe_gap(trig.R, x)
+    BtR, K, lim = trig.BtR, trig.K, trig.u_max
     w_held, w_now = 0.0, 0.0
-    for i in range(trig.BtR.shape[0]):
-        s = row_dot(trig.BtR, i, x)
-        w_held += s * clip(held[i], trig.u_max[i])
-        w_now += s * clip(row_dot(trig.K, i, x), trig.u_max[i])
+    for i in range(BtR.shape[0]):
+        s = row_dot(BtR, i, x)
+        w_held += s * clip(held[i], lim[i])
+        w_now += s * clip(row_dot(K, i, x), lim[i])
     return w_held / gap > trig.rho * (w_now / gap)
 
 

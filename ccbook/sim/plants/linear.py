@@ -34,7 +34,7 @@ def require_controllable(A, B, name: str = "(A, B)") -> None:
 @kernel
 def linear_rhs(plant, t, x, u, w, dx):
     """ẋ = A x + B σ(u) + D w + c into ``dx``; σ clips u_j to ±u_max,j (∞ for an ideal actuator)."""
-    A, B, D, lim = plant.A, plant.B, plant.D, plant.u_max
+    A, B, D, lim, c = plant.A, plant.B, plant.D, plant.u_max, plant.c  # each field read once
     for i in range(A.shape[0]):
         acc = 0.0
         for j in range(A.shape[1]):
@@ -43,7 +43,7 @@ def linear_rhs(plant, t, x, u, w, dx):
             acc += B[i, j] * min(max(u[j], -lim[j]), lim[j])
         for j in range(D.shape[1]):
             acc += D[i, j] * w[j]
-        dx[i] = acc + plant.c[i]
+        dx[i] = acc + c[i]
 
 
 class LinearModel(NamedTuple):
