@@ -205,6 +205,8 @@ class Param:
             if not (_INT if integer else _FLOAT).fullmatch(text):
                 hint = None if integer else "write ASCII decimal numbers such as 2, -0.5 or 1e-3"
                 raise InvalidInput(self.name, raw, f"must be {what}", hint=hint)
+            if integer and len(text.lstrip("+-").lstrip("0")) > 15:  # before int(): no 5,000-digit parse
+                raise InvalidInput(self.name, raw, f"must be at most {MAX_MAGNITUDE:g} in absolute value")
             value = int(text) if integer else float(text)
         elif isinstance(item, bool | np.bool_) or not isinstance(
             item, int | float | np.integer | np.floating

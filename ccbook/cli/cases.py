@@ -42,8 +42,13 @@ def _cmd_design(args) -> int:
     from ccbook.lmi.solvers import check_solver
 
     case = get_case(args.case)
-    params = case.parse(overrides(args.set))
+    given = overrides(args.set)
+    params = case.parse(given)
+    if args.form is not None and "form" in given and case.check_form(args.form) != params["form"]:
+        raise InvalidInput("--form", args.form, f"contradicts --set form={params['form']}")
     form = case.check_form(args.form or params.get("form"))
+    if "form" in params:
+        params = case.parse(dict(params, form=form))
     design = case.design(params, form=form, solver=check_solver(args.solver))
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
     status = EXIT_OK if design.certified else EXIT_NOT_CERTIFIED

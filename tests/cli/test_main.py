@@ -190,6 +190,31 @@ def test_sweep_refuses_an_out_whose_picture_is_a_folder_before_solving(capsys, m
     assert not (tmp_path / "map.csv").exists()
 
 
+@pytest.mark.parametrize(
+    "argv, key",
+    [
+        (("design", "ip-example", "--set", "N=" + "9" * 5000), "N"),  # refused before int() parses it
+        (("design", "et-example", "--set", "h_min=1e3", "--set", "h_max=2e3"), "h_min"),  # e^(μ h) overflows
+        (("design", "pendulum", "--form", "valid", "--set", "form=thesis"), "--form"),
+    ],
+)
+def test_inputs_that_raised_tracebacks_are_bad_input(argv, key, capsys):
+    record = _error(capsys, list(argv), 2)
+    assert record["kind"] == "bad_input" and record["key"] == key
+
+
+def test_a_lemma8_without_a_solution_is_a_design_not_a_crash(capsys):
+    code = main(["design", "umr-et", "--set", "gamma2=1e6", "--json"])
+    record = _strict(capsys.readouterr().out)
+    assert code in (0, 3, 4) and record["case"] == "umr-et"
+
+
+def test_the_form_given_is_the_form_recorded(capsys):
+    main(["design", "pendulum", "--form", "thesis", "--json"])
+    record = _strict(capsys.readouterr().out)
+    assert record["form"] == record["params"]["form"] == "thesis"
+
+
 def test_figures_out_must_be_a_folder_we_can_create(tmp_path, capsys):
     afile = tmp_path / "file.png"
     afile.write_text("x")

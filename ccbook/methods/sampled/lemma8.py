@@ -195,7 +195,7 @@ class Lemma8Check:
             scalars={"t": t},
             solver=solver,
             status=sol.status if sol is not None else "infeasible",
-            solve_time=self.program.problem.solver_stats.solve_time or 0.0,
+            solve_time=getattr(self.program.problem.solver_stats, "solve_time", None) or 0.0,
             margins=margins,
             checks=checks,
             params=params,

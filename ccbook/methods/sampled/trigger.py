@@ -50,6 +50,9 @@ __all__ = [
     "threshold_level",
 ]
 
+#: the largest exponent math.expm1 takes (e^709 is the largest float's order)
+_EXP_MAX = 700.0
+
 
 @kernel
 def safe_gap(R, x):
@@ -273,6 +276,12 @@ def excursion_radius(vertex_systems, X1, B, *, D, u_max, w_max: float, h_min: fl
     c = max(np.linalg.norm(A @ root, 2) for A in mats)
     c += np.linalg.norm(B, 2) * np.linalg.norm(lim) + np.linalg.norm(D, 2) * as_positive("w_max", w_max)
     h = as_positive("h_min", h_min)
+    if mu * h > _EXP_MAX:
+        raise InvalidInput(
+            "h_min",
+            h_min,
+            f"the hold's excursion grows as e^(μ h_min) with μ = {mu:.3g}: h_min ≤ {_EXP_MAX / mu:.3g}",
+        )
     growth = h if abs(mu) < 1e-12 else math.expm1(mu * h) / mu
     return float(c * growth)
 
