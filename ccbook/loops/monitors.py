@@ -15,21 +15,26 @@ import numpy as np
 from ccbook.sim.controllers import quadratic
 from ccbook.sim.kernels import kernel
 
-__all__ = ["EllipsoidMonitor", "ellipsoid_monitor"]
+__all__ = ["EllipsoidMonitor", "ellipsoid_monitor", "largest_face"]
 
 
 @kernel
-def ellipsoid_checks(mon, t, x, sig, out):
-    """The level xᵀRx and max_i b_i x (−∞ without faces)."""
-    b = mon.b  # a field read once: each read of an array field is a reference count
-    out[0] = quadratic(mon.R, x)
+def largest_face(b, x):
+    """max_i b_i x over the faces b (k, m) on the first m entries of x (−∞ without faces)."""
     top = -np.inf
     for i in range(b.shape[0]):
         acc = 0.0
         for j in range(b.shape[1]):
             acc += b[i, j] * x[j]
         top = max(top, acc)
-    out[1] = top
+    return top
+
+
+@kernel
+def ellipsoid_checks(mon, t, x, sig, out):
+    """The level xᵀRx and max_i b_i x (−∞ without faces)."""
+    out[0] = quadratic(mon.R, x)
+    out[1] = largest_face(mon.b, x)
 
 
 @kernel

@@ -50,6 +50,7 @@ import numpy as np
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel
+from ccbook.loops.monitors import largest_face
 from ccbook.methods.interval.kernels import PredictorModel, velocity
 from ccbook.methods.interval.law import IN_R
 from ccbook.methods.interval.safe_set import interval_faces
@@ -112,13 +113,7 @@ def interval_checks(mon, t, x, sig, out):
     R, b, x_bar = mon.R, mon.b, mon.x_bar
     n = x_bar.shape[0]
     out[0] = quadratic(R, x[3 * n :])
-    top = -np.inf
-    for i in range(b.shape[0]):
-        acc = 0.0
-        for j in range(b.shape[1]):
-            acc += b[i, j] * x[j]
-        top = max(top, acc)
-    out[1] = top
+    out[1] = largest_face(b, x)
     worst = -np.inf
     for i in range(n):
         worst = max(worst, (x[n + i] - x[i]) / x_bar[i], (x[i] - x[2 * n + i]) / x_bar[i])
