@@ -1,10 +1,12 @@
 """Case ``omr`` (chapter 6, sections 6.2–6.4): the chapter-3 design per axis of the OMR (90)–(95).
 
 The full robot (91a) is simulated (Coriolis coupling included); the design sees the decoupled
-subsystems (93), ż_j = (Ā_j + Δ̄_j) z_j + B̄_j(σ(τ_j) + w̃_j) + F r_j, where w̃_1 = −a2 θ̇ ẏ + w1 and
-w̃_2 = a2 θ̇ ẋ + w2 carry the Coriolis terms. x and y are equal subsystems and share one design.
+subsystems (93), ż_j = (Ā_j + Δ̄_j) z_j + B̄_j(σ(τ_j) + w̃_j) + F r_j, where w̃_1 = −k θ̇ ẏ + w1 and
+w̃_2 = k θ̇ ẋ + w2 carry the Coriolis terms. x and y are equal subsystems and share one design. The
+coefficient k is 2·a2 as (90) prints it (the default, ``coriolis="eq90"``) or a2 as (91) and (93) use
+it (``"eq91"``); the plant and the bound follow the same reading.
 
-The perturbation bound of the xy design is w̄ = w̄_ext + a2 v_c ω_c (:meth:`OmrModel.coriolis_bound`):
+The perturbation bound of the xy design is w̄ = w̄_ext + k v_c ω_c (:meth:`OmrModel.coriolis_bound`):
 it holds only while |ẋ|, |ẏ| ≤ v_c and |θ̇| ≤ ω_c. The design therefore states the hypothesis
 ``coriolis_bound``: the largest |q̇| over ℰ(R_xy) times the largest |θ̇| over ℰ(R_θ) is at most
 v_c ω_c. Each trajectory starting in the safe sets stays in them as long as the bound holds
@@ -107,7 +109,9 @@ class OmrCase(Case):
         refs = self.references(setting)
         x0, y0, th0 = setting["z0"]
         if group == "xy":
-            w_bar = setting["w_bar_xy"] + self.model.coriolis_bound(setting["v_c"], setting["omega_c"])
+            w_bar = setting["w_bar_xy"] + self.model.coriolis_bound(
+                setting["v_c"], setting["omega_c"], setting["coriolis"]
+            )
             c, r_bar, z0 = (
                 self.model.c_xy,
                 max(refs[0].bound(), refs[1].bound()),
@@ -203,7 +207,13 @@ class OmrCase(Case):
     def plant(self, setting: Mapping[str, Any]) -> OmrPlant:
         """The full robot (91a) with the references and the actuator limits."""
         tau = (setting["tau_max_xy"], setting["tau_max_xy"], setting["tau_max_theta"])
-        return OmrPlant(self.model, self.references(setting), tau, delta_I=setting["delta_I"])
+        return OmrPlant(
+            self.model,
+            self.references(setting),
+            tau,
+            delta_I=setting["delta_I"],
+            coriolis=setting["coriolis"],
+        )
 
     def disturbance(self, setting: Mapping[str, Any], design: Design | None = None) -> OmrPerturbation:
         """w1, w2, w3 of section 6.4, scaled by ``w_scale``."""
@@ -248,7 +258,7 @@ class OmrCase(Case):
             )
             for j, axis in enumerate(("x", "y", "theta"))
         }
-        out["certified"] = design.certified
+        out["certified"] = design.certified and controller == "ism"  # the law the certificate covers
         return traj, out
 
     def compute(self, setting) -> dict:

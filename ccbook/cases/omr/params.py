@@ -1,7 +1,8 @@
 """The parameters of case ``omr`` (chapter 6): constraints (92), design per axis group, references, run.
 
-The Coriolis bound a2·v_c·ω_c of the xy design (:mod:`ccbook.cases.omr.hypotheses`) and the references
-of section 6.4 are parameters too.
+The Coriolis bound k·v_c·ω_c of the xy design (:mod:`ccbook.cases.omr.hypotheses`), the reading of
+its coefficient k (``coriolis``: (90)'s 2·a2 or (91)'s a2, the plant follows the same) and the
+references of section 6.4 are parameters too.
 """
 
 from __future__ import annotations
@@ -14,6 +15,10 @@ from ccbook.thesis import ch6
 __all__ = ["PARAMS"]
 
 _PI = float(np.pi)
+#: α of (19) for x and y: Lemma 4 needs only α > 0 and α does not enter the LMIs (23), so it does not
+#: change ℰ(R) or K. With (90)'s Coriolis coefficient 2·a2 the printed α = 60 leaves no room in (20)
+#: (ρ reaches 244.7 > τ_Imax = 188.4); α ≤ 3.7 fits, and 1 (the θ axis's printed α) is used.
+ALPHA_XY = 1.0
 
 PARAMS = (
     Param("x_max", 1.8, "workspace |x|, |y| ≤ x_max [m] (92)", low=0.0, slider=(0.8, 3.0, 0.05)),
@@ -21,7 +26,13 @@ PARAMS = (
     Param("theta_max", _PI, "|θ| ≤ θ_max [rad] (92)", low=0.0),
     Param("omega_max", 3 * _PI, "|θ̇| ≤ ω_max [rad/s] (92)", low=0.0, slider=(2.0, 20.0, 0.1)),
     Param("xr_max", 5.0, "|x_r| ≤ xr_max (a face the thesis does not print)", low=0.0),
-    Param("v_c", 3.0, "|q̇| behind the Coriolis bound a2·v_c·ω_c [m/s]", low=0.0, slider=(0.5, 6.0, 0.1)),
+    Param(
+        "coriolis",
+        "eq90",
+        "Coriolis coefficient k of the plant and of the bound k·v_c·ω_c: 2·a2 of (90), or a2 of (91)",
+        choices=("eq90", "eq91"),
+    ),
+    Param("v_c", 3.0, "|q̇| behind the Coriolis bound k·v_c·ω_c [m/s]", low=0.0, slider=(0.5, 6.0, 0.1)),
     Param("omega_c", 3 * _PI, "|θ̇| behind the Coriolis bound [rad/s]", low=0.0, closed=True),
     Param("w_bar_xy", 2.0, "bound of |w1|, |w2| [N]; the Coriolis bound is added", low=0.0, closed=True),
     Param("w_bar_theta", 3.0, "design bound of |w3| [N m]", low=0.0, closed=True),
@@ -35,7 +46,12 @@ PARAMS = (
         high=1.0,
         slider=(0.0, 0.1, 0.005),
     ),
-    Param("alpha_xy", ch6.DESIGN["xy"]["alpha"], "α of (19), x and y", low=0.0),
+    Param(
+        "alpha_xy",
+        ALPHA_XY,
+        "α of (19), x and y (printed 60: (20) then fails with (90)'s coefficient)",
+        low=0.0,
+    ),
     Param("alpha_theta", ch6.DESIGN["theta"]["alpha"], "α of (19), θ", low=0.0),
     Param("tau_max_xy", ch6.DESIGN["xy"]["tau_max"], "|τ1|, |τ2| ≤ τ_max [N]", low=0.0),
     Param("tau_max_theta", ch6.DESIGN["theta"]["tau_max"], "|τ3| ≤ τ_max [N m]", low=0.0),

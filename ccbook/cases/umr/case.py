@@ -2,8 +2,10 @@
 
 One class, :class:`UmrCase`, holds everything; the two cases differ only in the reference, the
 workspace, the initial pose and the printed numbers. The defaults are the workbook's **certified
-setting**; :meth:`UmrCase.thesis_setting` gives the overrides of the thesis's setting (printed
-d_max = 0.8, κ = 0.5, printed gains and shares, the printed start), which is not certified.
+setting**, with the discontinuous law (109) that Theorem 4's proof covers (the boundary layer (116)
+is solved, not certified: hypothesis ``applied_law``); :meth:`UmrCase.thesis_setting` gives the
+overrides of the thesis's setting (printed d_max = 0.8, κ = 0.5, printed gains and shares, the
+printed start, the law (116) of its experiments), which is not certified.
 
 Why the thesis's setting cannot be certified (worked out in notebook 07): the ISM gain (110) must
 fit the smallest channel budget on the whole safe set, ζ = κ + F_max + A_max‖e‖ ≤ u_I,i max, with
@@ -97,6 +99,7 @@ class UmrCase(Case):
         """Overrides that give the thesis's setting (printed numbers, printed start): not certified."""
         pr = self.printed
         over = {"d_max": BOUNDS["d_max"], "kappa": pr["kappa"], "pose0": pr["pose0"], "form": "thesis"}
+        over["controller"] = "ism-continuous"  # Remark 8: the experiments of section 7.5 ran (116)
         over.update(gains="printed", y_wall=pr["y_bounds"][1])
         if math.isfinite(pr["x_bounds"][1]):
             over["x_wall"] = pr["x_bounds"][1]
@@ -178,7 +181,7 @@ class UmrCase(Case):
         table = run_table(traj)
         out["rms"] = {"e_theta": table["e_theta"][2], "e_xy": table["e_xy"][2]}
         out["table"] = table
-        out["certified"] = design.certified
+        out["certified"] = design.certified and controller == "ism"  # the law the certificate covers
         return traj, out
 
     def runs(self, setting=None) -> dict:

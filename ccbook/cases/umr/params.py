@@ -1,7 +1,9 @@
 """The parameters of cases ``umr-lemniscate`` and ``umr-sine`` (section 7.5): one table, two references.
 
-The defaults are the workbook's certified setting (d_max = 0.03, κ = 0.05, a start near the reference);
-the thesis's setting is ``UmrCase.thesis_setting``.
+The defaults are the workbook's certified setting (d_max = 0.03, κ = 0.05, a start near the reference,
+the discontinuous law (109): the proof of Theorem 4 is one of ideal sliding, which the boundary layer
+(116) does not give); the thesis's setting (with (116), as the experiments of section 7.5) is
+``UmrCase.thesis_setting``.
 """
 
 from __future__ import annotations
@@ -63,7 +65,12 @@ def case_params(printed: dict, walls: tuple, pose0: tuple) -> tuple[Param, ...]:
         ),
         Param("gains", "design", "simulate the solved K or the printed K", choices=("design", "printed")),
         Param("form", "valid", "LMI form", choices=("valid", "thesis"), toggle=True),
-        Param("controller", MODES[0], "controller simulated", choices=MODES),
+        Param(
+            "controller",
+            "ism",
+            "controller simulated: the certified (109), the boundary layer (116) (not certified) or u0 alone",
+            choices=MODES,
+        ),
         Param("t_final", 45.0, "simulated time [s]", low=0.0, high=600.0),
         Param("dt", 1e-3, "Euler step [s] (the QBot2's 1 kHz)", low=0.0, high=0.02),
     )

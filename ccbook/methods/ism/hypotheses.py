@@ -4,6 +4,21 @@
 attractive set inside the safe set and the equilibrium inside the attractive set). ``valid_at_point``
 judges a design in the printed form by the valid conditions: it evaluates the valid (23a) (with the
 γ column, and the unmatched-disturbance column when there is one) at the printed form's point.
+``applied_law`` names the law a certificate covers: the proofs of Theorems 1 and 4 rest on ideal
+sliding, s ≡ 0 from s(0) = 0, which the discontinuous law gives and its boundary-layer version does not.
+
+Notes
+-----
+The boundary layer. With ṡ = u_I + φ, ‖φ‖ ≤ ζ − κ (Lemma 10; Lemma 4: |φ| ≤ ρ − α in the units of
+u), the continuous law u_I = −ζ s/(‖s‖ + ε) of (116) (or (25), ε = τ) gives
+
+    d‖s‖/dt ≤ −ζ‖s‖/(‖s‖ + ε) + ζ − κ = ζε/(‖s‖ + ε) − κ,
+
+negative once ‖s‖ > ε(ζ/κ − 1): from s(0) = 0, ‖s‖ ≤ s̄ = ε(ζ̄/κ − 1) while ζ ≤ ζ̄. The error then obeys
+ė = (sliding dynamics) + Bṡ, with ṡ as large as 2ζ, not ~ s̄: at s = 0 the continuous law is zero, so
+ṡ = φ and a start on ∂ℰ(R) is pushed out at once. What the LMIs prove is the invariance of ℰ(R)
+for ẽ = e − Bs; e itself is only within s̄ of it (e.g. 1.04–1.05 in level on ``umr-lemniscate`` at
+ε = 0.01, issue 18). The check reports s̄ for the continuous law and fails: solved, not certified.
 """
 
 from __future__ import annotations
@@ -14,7 +29,7 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.lmi.program import recheck
 from ccbook.lmi.record import Check, Design
 
-__all__ = ["set_checks", "valid_at_point"]
+__all__ = ["set_checks", "valid_at_point", "applied_law"]
 
 
 def set_checks(aem, design: Design, r=0.0, *, z0=None) -> dict[str, Check]:
@@ -83,3 +98,46 @@ def valid_at_point(aem, point, values, *, lambdas=_LAMBDAS) -> dict[str, Check]:
             f"λ_max of the valid {lmi.name} (γX1, −γX2 column) ≤ {best.bound:.1e}",
         )
     return out
+
+
+#: the equations of the discontinuous law and of its boundary-layer version, by chapter
+LAWS = {3: ("(18)", "(25)", "|s| ≤ τ(ρ̄/α − 1)"), 7: ("(109)", "(116)", "‖s‖ ≤ ε(ζ̄/κ − 1)")}
+
+
+def applied_law(mode: str, *, chapter: int, peak: float, margin: float, width: float) -> Check:
+    """``applied_law``: holds only for the discontinuous ISM, the law the proof of ideal sliding covers.
+
+    Parameters
+    ----------
+    mode : {"ism", "ism-continuous", "linear"}
+        The law simulated.
+    chapter : {3, 7}
+        Which equations the detail names (:data:`LAWS`).
+    peak : float
+        ζ̄ (or ρ̄): the largest gain on the safe set.
+    margin : float
+        κ (or α): the reaching margin.
+    width : float
+        ε of (116) (or τ of (25)).
+
+    Returns
+    -------
+    Check
+        Passed for ``"ism"`` (value 0: s ≡ 0); failed for ``"ism-continuous"`` with value the
+        boundary-layer bound s̄ = ε(ζ̄/κ − 1) of ‖s‖ (module notes), and for ``"linear"`` (no sliding
+        mode, value None).
+    """
+    sharp, smooth, layer = LAWS[chapter]
+    if mode == "ism":
+        detail = f"the law applied is the discontinuous ISM {sharp}: s ≡ 0 from s(0) = 0, as the proof needs"
+        return Check("applied_law", True, 0.0, detail)
+    if mode == "ism-continuous":
+        bound = float(width * (peak / margin - 1.0))
+        detail = (
+            f"the law applied is the boundary layer {smooth}: {layer} = {bound:.3g}, not s ≡ 0, "
+            f"and ė gains Bṡ, which the LMIs do not cover: solved, not certified "
+            f"(the certificate is {sharp}'s)"
+        )
+        return Check("applied_law", False, bound, detail)
+    detail = f"the law applied is u0 = Kz alone: no sliding mode, the certificate is {sharp}'s"
+    return Check("applied_law", False, None, detail)

@@ -12,7 +12,9 @@ Steps (``form="valid"``)
    (then ‖(e_x, e_y)‖ = ‖(e2, e3)‖ ≤ m keeps the robot in the workspace) and |e1| ≤ ē1 < π (the LPV
    vertices need it: with e1 free, sinc e1 < 0 is possible and the vertex LMIs are infeasible).
 4. Lemma 11 (one LMI per vertex), then the checks: Lemma 10 and (115) per channel, e(0) ∈ ℰ(R),
-   ℰ(R) inside the faces, the workspace margin, Assumption 9.
+   ℰ(R) inside the faces, the workspace margin, Assumption 9, and ``applied_law``: the proof is one of
+   ideal sliding, so only the discontinuous law (109) is certified; the boundary layer (116) is
+   solved, not certified (:func:`ccbook.methods.ism.hypotheses.applied_law`).
 
 ``form="thesis"`` uses the printed τ̄, shares, F_max, A_max, xy and the printed (114a); its design is
 judged by the same checks.
@@ -28,6 +30,7 @@ import numpy as np
 from ccbook.core.lru import Lru
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Check, Design
+from ccbook.methods.ism.hypotheses import applied_law
 from ccbook.methods.ism.lemma11 import Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
 from ccbook.methods.ism.unit_vector import UnitVectorGain
 from ccbook.sim.unicycle import B
@@ -251,7 +254,11 @@ class Theorem4Problem:
         fm_valid = f_max(p["d_max"], p["v_max"], p["omega_max"])
         am_valid = a_max(lemma.model)
         peak = UnitVectorGain(gain.kappa, fm_valid, am_valid).peak(R)
-        out = {}
+        out = {
+            "applied_law": applied_law(
+                p["controller"], chapter=7, peak=peak, margin=gain.kappa, width=p["eps"]
+            )
+        }
         for i in range(2):
             out[f"(115)[{i + 1}]"] = Check(
                 f"(115)[{i + 1}]",

@@ -17,10 +17,17 @@ M3 = 3m2L² + I1 + 3I3 + 3a1L²/r², as printed under (91). (91a) is then
     ÿ = −(3a3/(2r²M2)) ẏ + (a2/M2) θ̇ ẋ + (σ(τ2) + w2)/M2,
     θ̈ = −(3L²a3/(r²M3)) θ̇ + (σ(τ3) + w3)/M3.
 
-The printed C(ξ̇) = (4/r²)(I2 + J_m r_e²) θ̇ B has twice the coefficient a2 that f of (91a) uses;
-the plant follows (91a) (and (93), which is built from it). The printed a3 = r_e² t[…] has a stray
-"t". The Coriolis terms ∓a2 θ̇ ẏ, ±a2 θ̇ ẋ are, in the input units of (94), bounded by
-a2 v̄ ω̄ while |ẋ|, |ẏ| ≤ v̄ and |θ̇| ≤ ω̄: :meth:`OmrModel.coriolis_bound`.
+**Two readings of the Coriolis coefficient.** The printed C(ξ̇) = (4/r²)(I2 + J_m r_e²) θ̇ B of (90)
+has the coefficient 2·a2, twice the a2 that f of (91a) (and (93), built from it) uses. The reading is
+explicit, :data:`CORIOLIS` (``"eq90"``: 2·a2, ``"eq91"``: a2); the plant and the design's bound follow
+the same one (:meth:`OmrModel.coriolis_coefficient`). The default is ``"eq90"``, the larger: the text
+does not settle which is right (the derivation is in [67], not reproduced), and a design whose
+perturbation bound covers 2·a2 covers a2 too, while one built on a2 is not a proof for (90). (A
+Newton–Euler derivation with E(θ) turning with the body gives a1·E Ė-type terms of coefficient
+3a1/(2r²) = 0.75·a2, below both printed ones; a different frame convention gives another number, so
+the workbook takes the larger printed coefficient rather than its own.) The printed a3 = r_e² t[…]
+has a stray "t". The Coriolis terms ∓k θ̇ ẏ, ±k θ̇ ẋ (k the coefficient) are, in the input units of
+(94), bounded by k v̄ ω̄ while |ẋ|, |ẏ| ≤ v̄ and |θ̇| ≤ ω̄: :meth:`OmrModel.coriolis_bound`.
 """
 
 from __future__ import annotations
@@ -35,12 +42,14 @@ from ccbook.sim.controllers import clip
 from ccbook.sim.kernels import KernelPlant, kernel
 from ccbook.sim.plants.omr_signals import TanhSteps, steps_value
 
-__all__ = ["OmrModel", "OmrPlant", "OmrPlantModel", "omr_rhs", "AXES", "STATE_NAMES"]
+__all__ = ["OmrModel", "OmrPlant", "OmrPlantModel", "omr_rhs", "AXES", "STATE_NAMES", "CORIOLIS"]
 
 #: The three decoupled subsystems (93), in plant-state order.
 AXES = ("x", "y", "theta")
 #: The plant state: one block z_j = (q_j, q̇_j, x_rj) of (94) per axis.
 STATE_NAMES = ("x", "xdot", "xr_x", "y", "ydot", "xr_y", "theta", "thetadot", "xr_theta")
+#: The readings of the Coriolis coefficient: the equation followed → its multiple of a2 = (2/r²)a1.
+CORIOLIS = {"eq90": 2.0, "eq91": 1.0}
 _TABLE_KEYS = ("m1", "m2", "r", "L", "ka", "kb", "kv", "Ra", "re", "I1", "I2", "I3", "Jm")
 
 
@@ -91,13 +100,39 @@ class OmrModel:
         s, L = math.sqrt(3.0) / 2.0, self.L
         return -1.0 / self.r * np.array([[s, -0.5, -L], [0.0, 1.0, -L], [-s, -0.5, -L]]).T
 
-    def matrices(self, thetadot: float = 0.0) -> dict[str, np.ndarray]:
-        """M, C(ξ̇) (with the coefficient a2 of (91a)), D and B of (90).
+    def coriolis_coefficient(self, reading: str = "eq90") -> float:
+        """The Coriolis coefficient k of C(ξ̇) = k θ̇ B: 2·a2 as (90) prints it, a2 as (91a) uses it.
+
+        Parameters
+        ----------
+        reading : {"eq90", "eq91"}
+            The equation followed (:data:`CORIOLIS`).
+
+        Returns
+        -------
+        float
+            k [kg m²/… : N per (m/s · rad/s)].
+
+        Raises
+        ------
+        InvalidInput
+            For another reading.
+        """
+        if reading not in CORIOLIS:
+            raise InvalidInput(
+                "coriolis", reading, "must be 'eq90' (2·a2, as (90) prints) or 'eq91' (a2, (91a))"
+            )
+        return CORIOLIS[reading] * self.a2
+
+    def matrices(self, thetadot: float = 0.0, coriolis: str = "eq90") -> dict[str, np.ndarray]:
+        """M, C(ξ̇) (with the coefficient of the reading ``coriolis``), D and B of (90).
 
         Parameters
         ----------
         thetadot : float
             θ̇ [rad/s], on which C depends.
+        coriolis : {"eq90", "eq91"}
+            The reading of the Coriolis coefficient (:meth:`coriolis_coefficient`).
 
         Returns
         -------
@@ -109,7 +144,7 @@ class OmrModel:
         B = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
         return {
             "M": Mr + self.a1 * E @ E.T,
-            "C": self.a2 * thetadot * B,
+            "C": self.coriolis_coefficient(coriolis) * thetadot * B,
             "D": self.a3 * E @ E.T,
             "B": B,
         }
@@ -136,8 +171,8 @@ class OmrModel:
         c, m = (self.c_theta, self.M3) if axis == "theta" else (self.c_xy, self.M1)
         return np.array([[0.0, 1.0], [0.0, -c]]), np.array([[0.0], [1.0 / m]]), np.array([[1.0, 0.0]])
 
-    def coriolis_bound(self, v_bound: float, omega_bound: float) -> float:
-        """Sup |a2 θ̇ q̇| for |q̇| ≤ v_bound, |θ̇| ≤ omega_bound: the Coriolis part of w̃ in (93), force units.
+    def coriolis_bound(self, v_bound: float, omega_bound: float, coriolis: str = "eq90") -> float:
+        """Sup |k θ̇ q̇| for |q̇| ≤ v_bound, |θ̇| ≤ omega_bound: the Coriolis part of w̃ in (93), force units.
 
         Parameters
         ----------
@@ -145,6 +180,8 @@ class OmrModel:
             The bound of |q̇| [m/s].
         omega_bound : float
             The bound of |θ̇| [rad/s].
+        coriolis : {"eq90", "eq91"}
+            The reading of k (:meth:`coriolis_coefficient`): 2·a2 or a2.
 
         Returns
         -------
@@ -153,7 +190,7 @@ class OmrModel:
         for name, value in (("v_bound", v_bound), ("omega_bound", omega_bound)):
             if not math.isfinite(value) or value < 0:
                 raise InvalidInput(name, value, "must be a finite number ≥ 0")
-        return self.a2 * v_bound * omega_bound
+        return self.coriolis_coefficient(coriolis) * v_bound * omega_bound
 
 
 @kernel
@@ -162,7 +199,8 @@ def omr_rhs(plant, t, x, u, w, dx):
 
     ẍ = c1 ẋ − k1 θ̇ ẏ + g1 (σ(τ1) + w1), ÿ = c2 ẏ + k2 θ̇ ẋ + g2 (σ(τ2) + w2),
     θ̈ = c3 θ̇ + g3 (σ(τ3) + w3), ẋ_rj = r_j(t) − q_j, with c_j = −(1 + δ_I) × the damping of (91a),
-    g_j = 1/M_j, k_j = a2/M_j and σ the saturation at τ_max,j.
+    g_j = 1/M_j, k_j = k/M_j (k the Coriolis coefficient of the plant's reading) and σ the saturation
+    at τ_max,j.
     """
     xd, yd, thd = x[1], x[4], x[7]
     s1, s2, s3 = clip(u[0], plant.tau1), clip(u[1], plant.tau2), clip(u[2], plant.tau3)
@@ -212,11 +250,13 @@ class OmrPlant(KernelPlant):
     delta_I : float
         Parameter uncertainty of (93): the simulated damping is c_j(1 + δ_I), i.e. A_j + Δ_j with
         Δ_j = diag(0, 1) A_j δ_I.
+    coriolis : {"eq90", "eq91"}
+        The reading of the Coriolis coefficient (:meth:`OmrModel.coriolis_coefficient`): 2·a2 or a2.
     """
 
     n, p, q = 9, 3, 3
 
-    def __init__(self, model: OmrModel, references, tau_max, *, delta_I: float = 0.0):
+    def __init__(self, model: OmrModel, references, tau_max, *, delta_I: float = 0.0, coriolis: str = "eq90"):
         self.model = model
         self.references = tuple(references)
         if len(self.references) != 3 or not all(isinstance(ref, TanhSteps) for ref in self.references):
@@ -227,6 +267,7 @@ class OmrPlant(KernelPlant):
         if not math.isfinite(delta_I) or delta_I <= -1:
             raise InvalidInput("delta_I", delta_I, "must be > −1 (the damping must stay positive)")
         self.tau_max, self.delta_I = lim, float(delta_I)
+        self.coriolis, coef = coriolis, model.coriolis_coefficient(coriolis)
         k = 1.0 + self.delta_I
         self.kernel = OmrPlantModel(
             -model.c_xy * k,
@@ -235,8 +276,8 @@ class OmrPlant(KernelPlant):
             1.0 / model.M1,
             1.0 / model.M2,
             1.0 / model.M3,
-            model.a2 / model.M1,
-            model.a2 / model.M2,
+            coef / model.M1,
+            coef / model.M2,
             *lim,
             *(ref.kernel for ref in self.references),
         )
@@ -260,7 +301,7 @@ class OmrPlant(KernelPlant):
         """
         z = np.asarray(z, float)
         xi_dot = z[[1, 4, 7]]
-        mats = self.model.matrices(thetadot=float(xi_dot[2]))
+        mats = self.model.matrices(thetadot=float(xi_dot[2]), coriolis=self.coriolis)
         tau = np.clip(np.asarray(u, float), -np.array(self.tau_max), np.array(self.tau_max))
         force = tau + np.asarray(w, float) - mats["C"] @ xi_dot - (1 + self.delta_I) * mats["D"] @ xi_dot
         return np.linalg.solve(mats["M"], force)

@@ -42,7 +42,11 @@ def largest_amplitude(value, *, params: Mapping[str, Any] | None = None) -> Feed
 
 
 def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
-    """Exercise 6.3: (v_c, α_xy), v_c ∈ [0.5, 10] m/s, α_xy ∈ [1, 200], certified at v_max = 4 m/s."""
+    """Exercise 6.3: (v_c, α_xy), v_c ∈ [0.5, 10] m/s, α_xy ∈ [1, 200], certified at v_max = 4 m/s under (91).
+
+    Posed in (91)'s reading of the Coriolis coefficient (a2, ``coriolis="eq91"``): under (90)'s 2·a2 no
+    α > 0 fits (20) once v_c covers 4 m/s.
+    """
     pair = vector_of("6.3", answer, 2, "(v_c, α_xy)")
     if isinstance(pair, Feedback):
         return pair
@@ -50,11 +54,11 @@ def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
     if not (0.5 <= v_c <= 10.0 and 1.0 <= alpha <= 200.0):
         return Feedback("6.3", False, f"need v_c in [0.5, 10] and α_xy in [1, 200], got ({v_c:g}, {alpha:g})")
     case, base = _case(params)
-    design, error = attempt(case, {**base, "v_max": 4.0, "v_c": v_c, "alpha_xy": alpha})
+    design, error = attempt(case, {**base, "v_max": 4.0, "v_c": v_c, "alpha_xy": alpha, "coriolis": "eq91"})
     if design is None:
         return Feedback("6.3", False, f"no design: {error}")
     if design.certified:
-        return Feedback("6.3", True, f"certified at v_max = 4 m/s with v_c = {v_c:g}, α_xy = {alpha:g}")
+        return Feedback("6.3", True, f"certified at v_max = 4 m/s with v_c = {v_c:g}, α_xy = {alpha:g} (91)")
     hint = " (raise v_c to the new v_max)" if "coriolis_bound" in design.failures() else ""
     return Feedback("6.3", False, "solved, not certified: " + ", ".join(design.failures()) + hint)
 

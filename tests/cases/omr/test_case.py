@@ -36,12 +36,13 @@ def _refs():
     return [TanhSteps(0.3, 20, 200, steps=ch6.REFERENCE["steps"][a]) for a in ("x", "y", "theta")]
 
 
+@pytest.mark.parametrize("coriolis", ["eq90", "eq91"])
 @pytest.mark.parametrize("compiled", [False, True])
-def test_kernel_plant_equals_the_matrix_form_of_90_with_coriolis(model, compiled):
-    """The kernel (plain Python through the engine's call, or compiled) against M⁻¹ of (90)."""
+def test_kernel_plant_equals_the_matrix_form_of_90_with_coriolis(model, compiled, coriolis):
+    """The kernel (plain Python through the engine's call, or compiled) against M⁻¹ of (90), per reading."""
     from ccbook.sim.plants.omr import omr_rhs
 
-    plant = OmrPlant(model, _refs(), (314.0, 314.0, 48.0), delta_I=0.07)
+    plant = OmrPlant(model, _refs(), (314.0, 314.0, 48.0), delta_I=0.07, coriolis=coriolis)
     rng = np.random.default_rng(3)
     for t in rng.uniform(0.0, 70.0, 20):
         z, u, w = rng.uniform(-3, 3, 9), rng.uniform(-400, 400, 3), rng.uniform(-2, 2, 3)
@@ -55,8 +56,13 @@ def test_kernel_plant_equals_the_matrix_form_of_90_with_coriolis(model, compiled
         refs = np.array([ref.values(t) for ref in plant.references])
         np.testing.assert_allclose(dz[[2, 5, 8]], refs - z[[0, 3, 6]], rtol=0, atol=1e-12)
     coupled = plant(0.0, (0, 1.0, 0, 0, 1.0, 0, 0, 2.0, 0), (0, 0, 0), (0, 0, 0))
-    assert coupled[1] - plant.kernel.c1 == pytest.approx(-model.a2 / model.M1 * 2.0)  # −(a2/M1) θ̇ ẏ
-    assert coupled[4] - plant.kernel.c2 == pytest.approx(model.a2 / model.M2 * 2.0)  # +(a2/M2) θ̇ ẋ
+    k = {"eq90": 2.0, "eq91": 1.0}[coriolis] * model.a2  # (90) prints 2·a2, (91a) uses a2
+    assert coupled[1] - plant.kernel.c1 == pytest.approx(-k / model.M1 * 2.0)  # −(k/M1) θ̇ ẏ
+    assert coupled[4] - plant.kernel.c2 == pytest.approx(k / model.M2 * 2.0)  # +(k/M2) θ̇ ẋ
+    printed = 4.0 / model.r**2 * (model.I2 + model.Jm * model.re**2)  # the C(ξ̇) of (90)
+    assert model.matrices(1.0, coriolis)["C"][0, 1] == pytest.approx(
+        printed if coriolis == "eq90" else printed / 2
+    )
 
 
 def test_tanh_references_step_at_k_phi_over_omega():
@@ -74,12 +80,39 @@ def test_tanh_references_step_at_k_phi_over_omega():
 
 def test_default_design_is_certified_with_the_coriolis_hypothesis(case, design):
     assert design.feasible and design.certified
+    assert case.parse({})["coriolis"] == "eq90"  # the larger coefficient, 2·a2
     cor = design.checks["coriolis_bound"]
-    assert cor.passed and cor.value == pytest.approx(case.model.coriolis_bound(3.0, 3 * math.pi), rel=1e-6)
+    assert cor.passed and cor.value == pytest.approx(2 * case.model.a2 * 3.0 * 3 * math.pi, rel=1e-6)
+    assert "(90)" in cor.detail
+    assert design.checks["applied_law"].passed
     names = {h["name"] for h in design.hypotheses()}
     for needed in ("xy: (20)", "theta: (20)", "xy: x0_in_safe_set", "perturbation_bound", "LMI xy: (23a)"):
         assert needed in names
-    assert design.scalars["w_bar_xy"] == pytest.approx(2.0 + case.model.coriolis_bound(3.0, 3 * math.pi))
+    assert design.scalars["w_bar_xy"] == pytest.approx(2.0 + 2 * case.model.a2 * 3.0 * 3 * math.pi)
+
+
+@pytest.mark.parametrize(
+    ("coriolis", "alpha", "certified"),
+    [("eq90", 1.0, True), ("eq90", 60.0, False), ("eq91", 1.0, True), ("eq91", 60.0, True)],
+)
+def test_coriolis_reading_is_named_and_the_printed_alpha_fails_under_90(case, coriolis, alpha, certified):
+    """(90)'s 2·a2 needs 120.3 N on the safe sets, (91)'s a2 60.1 N; with α = 60, (20) fails under (90)."""
+    d = case.design(case.parse({"coriolis": coriolis, "alpha_xy": alpha}))
+    k = {"eq90": 2.0, "eq91": 1.0}[coriolis] * case.model.a2
+    cor = d.checks["coriolis_bound"]
+    assert cor.passed and cor.value == pytest.approx(k * 3.0 * 3 * math.pi, rel=1e-6)
+    assert ("(90)" if coriolis == "eq90" else "(91a)") in cor.detail
+    assert d.scalars["w_bar_xy"] == pytest.approx(2.0 + k * 3.0 * 3 * math.pi)
+    assert d.feasible and d.certified is certified
+    assert d.failures() == ([] if certified else ["xy: (20)"])
+    assert (d.checks["xy: (20)"].value > 188.4217) is not certified
+    assert case.plant(case.parse({"coriolis": coriolis})).kernel.k1 == pytest.approx(k / case.model.M1)
+
+
+def test_continuous_ism_is_solved_not_certified(case):
+    d = case.design(case.parse({"controller": "ism-continuous"}))
+    assert d.feasible and not d.certified and d.failures() == ["applied_law"]
+    assert "(25)" in d.checks["applied_law"].detail and d.checks["applied_law"].value > 0
 
 
 @pytest.mark.parametrize("setting", [{"v_max": 4.0}, {"omega_max": 12.0}, {"v_c": 2.0}])
