@@ -1,4 +1,4 @@
-"""The law applied is the law certified (issue 18, §1b), attacked from ∂ℰ(R) with solve_ivp.
+"""The law applied is the law certified (issue 18, §1b), attacked from ∂ℰ(R) with solve_ivp (both references).
 
 Theorem 4's proof is one of ideal sliding: the default law (109) is certified; the boundary layer (116)
 is solved, not certified (hypothesis ``applied_law``). The attack integrates the error dynamics (99)
@@ -25,9 +25,9 @@ TOL = {"method": "LSODA", "rtol": 1e-10, "atol": 1e-13, "max_step": 0.01}
 HORIZON = 3.0
 
 
-@pytest.fixture(scope="module")
-def loop():
-    case = get_case("umr-lemniscate")
+@pytest.fixture(scope="module", params=["umr-lemniscate", "umr-sine"])
+def loop(request):
+    case = get_case(request.param)
     p = case.parse({})
     design = case.design(p)
     s = design.scalars
@@ -39,6 +39,7 @@ def loop():
         "u0max": design.matrices["u0max"],
         "gain": (s["kappa"], s["f_max"], s["a_max"]),
         "ref": case.reference(p),
+        "case": case,
     }
 
 
@@ -89,6 +90,19 @@ def _continuous_rhs(lp, t0, d, eps):
     return rhs
 
 
+@pytest.fixture(scope="module")
+def starts(loop):
+    return _starts(loop)
+
+
+def test_the_worst_starts_point_outwards_under_116_and_inwards_in_ideal_sliding(loop, starts):
+    """Why no ε certifies (116) on ℰ(R): at s = 0 its u_I is 0, so V̇(0) is that of u0 alone."""
+    for rate, e0, t0, d in starts:
+        assert rate > 0
+        ideal = _ideal_rhs(loop, t0, d)(0.0, e0)
+        assert 2 * e0 @ loop["R"] @ np.asarray(ideal) < 0
+
+
 def _starts(lp, count=3):
     """Boundary points, reference times and slip corners where (116) starts outwards fastest."""
     rng = np.random.default_rng(7)
@@ -112,7 +126,7 @@ def _levels(R, e):
 
 
 def test_default_law_is_the_discontinuous_one_and_the_boundary_layer_is_not_certified(loop):
-    case = get_case("umr-lemniscate")
+    case = loop["case"]
     assert loop["p"]["controller"] == "ism" and loop["design"].certified
     assert loop["design"].checks["applied_law"].passed
     smooth = case.design(case.parse({"controller": "ism-continuous"}))
@@ -125,9 +139,9 @@ def test_default_law_is_the_discontinuous_one_and_the_boundary_layer_is_not_cert
     assert not linear.certified and linear.failures() == ["applied_law"]
 
 
-def test_certified_default_in_ideal_sliding_stays_in_the_safe_set_from_its_boundary(loop):
+def test_certified_default_in_ideal_sliding_stays_in_the_safe_set_from_its_boundary(loop, starts):
     kappa = loop["gain"][0]
-    for _, e0, t0, d in _starts(loop):
+    for _, e0, t0, d in starts:
         sol = solve_ivp(_ideal_rhs(loop, t0, d), (0.0, HORIZON), e0, **TOL)
         assert sol.success
         lev = _levels(loop["R"], sol.y.T)
@@ -139,11 +153,13 @@ def test_certified_default_in_ideal_sliding_stays_in_the_safe_set_from_its_bound
             assert abs(v) <= loop["p"]["v_max"] and abs(om) <= loop["p"]["omega_max"]
 
 
-def test_boundary_layer_law_leaves_the_safe_set_within_its_reported_layer(loop):
-    eps = loop["p"]["eps"]
+@pytest.mark.parametrize(("eps", "excess"), [(None, 1e-2), (1e-3, 1e-6)])
+def test_boundary_layer_law_leaves_the_safe_set_within_its_reported_layer(loop, starts, eps, excess):
+    """At the default ε and at ε/10: the excess falls with ε but stays (s = 0 gives u_I = 0 at t = 0)."""
+    eps = loop["p"]["eps"] if eps is None else eps
     bound = eps * (loop["design"].scalars["zeta_peak"] / loop["gain"][0] - 1)
     worst = 0.0
-    for _, e0, t0, d in _starts(loop):
+    for _, e0, t0, d in starts:
         sol = solve_ivp(
             _continuous_rhs(loop, t0, d, eps), (0.0, HORIZON), np.r_[e0, 0.0, 0.0], args=(e0,), **TOL
         )
@@ -152,4 +168,4 @@ def test_boundary_layer_law_leaves_the_safe_set_within_its_reported_layer(loop):
         worst = max(worst, _levels(loop["R"], e).max())
         s = e[:, :2] - e0[:2] - sol.y[3:].T
         assert np.linalg.norm(s, axis=1).max() <= bound
-    assert worst > 1.01  # the excess of issue 18: not an integration error
+    assert worst > 1 + excess  # the excess of issue 18: not an integration error
