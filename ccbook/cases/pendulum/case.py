@@ -225,9 +225,9 @@ class PendulumCase(Case):
     def _simulate(self, design, setting, controller):
         """Run from z(0); metrics with the regulation error e_y = r − x1."""
         traj = self._run(design, setting, controller=controller)
-        return traj, metrics(
-            traj, self.polytope(setting), setting["u_max"], error=setting["r"] - traj.x[:, 0]
-        )
+        out = metrics(traj, self.polytope(setting), setting["u_max"], error=setting["r"] - traj.x[:, 0])
+        out["certified"] = design.certified and controller == "ism"  # the law the certificate covers
+        return traj, out
 
     def _batch_model(self, setting, design):
         """The falsification hook (:func:`ccbook.cases.pendulum.batch.pendulum_model`)."""

@@ -98,6 +98,11 @@ def test_cli_design_and_simulate(capsys):
     assert main(["simulate", "pendulum", "--controller", "linear", "--json", "--set", "t_final=3"]) == 0
     m = json.loads(capsys.readouterr().out)["metrics"]
     assert m["max_abs_u"][0] > 0 and m["updates"] == 3000
+    assert m["certified"] is False  # the certificate covers the ISM law (18), not u = Kx
+    for controller, covered in (("ism", True), ("ism-continuous", False)):
+        argv = ["simulate", "pendulum", "--controller", controller, "--json", "--set", "t_final=1"]
+        assert main(argv) == 0
+        assert json.loads(capsys.readouterr().out)["metrics"]["certified"] is covered
 
 
 def test_panel_keeps_the_last_good_design_and_shows_the_map():
