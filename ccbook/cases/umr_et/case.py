@@ -20,18 +20,21 @@ import numpy as np
 
 from ccbook.cases.base import KEPT, Case, Param
 from ccbook.cases.umr_et import view
-from ccbook.cases.umr_et.runs import Slips, tracking_table
+from ccbook.cases.umr_et.runs import Slips, tracking_table, update_counts
 from ccbook.core.lru import Lru
 from ccbook.core.sets import Polytope
-from ccbook.errors import InvalidInput
-from ccbook.lmi.record import Design
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.lmi.farkas import FarkasCertificate, infeasibility_certificate
+from ccbook.lmi.record import Check, Design
 from ccbook.methods.sampled import tracking_data as td
+from ccbook.methods.sampled.tracking_printed import printed_lemma7_checks
 from ccbook.methods.sampled.trigger import Rule73, SwitchedSampler
 from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
 from ccbook.sim.engine import metrics
 from ccbook.sim.error_feedback import ErrorFeedback
 from ccbook.sim.plants.unicycle import Unicycle
 from ccbook.sim.unicycle import B, Lemniscate, tracking_errors
+from ccbook.thesis.ch8 import DATA, LEMMA7, LEMMA9
 
 __all__ = ["UmrEt", "Slips", "tracking_table"]
 
@@ -110,6 +113,60 @@ class UmrEt(Case):
     controllers = ("switched", "event", "periodic", "every-h_min", "switched-wheels")
 
     start = "pose0"
+
+    #: a start in ℰ(R) − ℰ(R_s) outside ℰ(P) at the defaults (e(0) ≈ (0.72, 0.03, −0.03)): rule (73)
+    #: sends first, the periodic law takes over inside ℰ(P) (notebook 08; the default start lies in ℰ(P))
+    outside_start = (0.96, 0.0, 0.85)
+
+    def thesis_start(self) -> dict:
+        """Overrides of section 8.4's data: its slips (d_max = 0.03) and its start (0.5, −1.4, 0)."""
+        return {"d_max": DATA["d_max"], "pose0": DATA["pose0"]}
+
+    def printed_design(self, setting=None) -> Design:
+        """Section 8.4's printed point as a Design, to run the thesis's gains: **not certified**.
+
+        Lemma 7's R, P, K (the trigger (73), ℰ(P)), Lemma 9's K2 and h̄ = 0.2 s, Lemma 7's τ_max =
+        (4.1663, 1.1472). It has no LMI margins (nothing was solved), so it is not feasible; its checks
+        are the necessary condition of (70a), (70c) at the printed point
+        (:func:`ccbook.methods.sampled.tracking_printed.printed_lemma7_checks`) and e(0) ∈ ℰ(R).
+        """
+        setting = self.parse(setting)
+        R = np.array(LEMMA7["R"])
+        e0 = self.initial_error(setting)
+        level = float(e0 @ R @ e0)
+        checks = dict(printed_lemma7_checks())
+        checks["x0_in_safe_set"] = Check("x0_in_safe_set", level <= 1.0, level, "x0ᵀ R x0 ≤ 1 (printed R)")
+        tau = DATA["tau_max_lemma7"]
+        return Design(
+            name=self.name,
+            form="thesis",
+            matrices={
+                "R": R,
+                "P": np.array(LEMMA7["P"]),
+                "K": np.array(LEMMA7["K"]),
+                "K2": np.array(LEMMA9["K2"]),
+            },
+            scalars={"h_bar": LEMMA9["h_bar"], "tau1_max": tau[0], "tau2_max": tau[1]},
+            solver="printed",
+            status="printed",
+            checks=checks,
+            params=dict(setting),
+        )
+
+    def lemma7_certificate(self, setting=None) -> FarkasCertificate:
+        """A Farkas certificate that Lemma 7 has no solution at ``setting`` (:mod:`ccbook.lmi.farkas`).
+
+        Lemma 7 is solved first (it sets the compiled problem's Parameters); ``proof`` is False when it
+        has a solution or when no certificate passes the numpy check.
+        """
+        setting = self.parse(setting)
+        form = self.resolve_form(setting)
+        problem = self.problem(setting, form)
+        try:
+            problem.lemma7_at(td.tracking_data(self.derived(setting), setting, form), setting)
+        except InfeasibleDesign:
+            pass
+        return infeasibility_certificate(problem.lemma7.program.problem)
 
     def validate(self, values: Mapping[str, Any]) -> None:
         """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""
@@ -245,6 +302,8 @@ class UmrEt(Case):
         out["periodic_h_min_updates"] = periodic
         out["bandwidth_saved"] = 1.0 - out["updates"] / periodic
         out["certified"] = design.certified
+        if controller == "switched":
+            out["update_counts"] = update_counts(traj)
         return traj, out
 
     def compute(self, setting) -> dict:

@@ -6,10 +6,11 @@ import math
 
 import numpy as np
 
+from ccbook.errors import InvalidInput
 from ccbook.sim.disturbances import Sinusoid
 from ccbook.sim.unicycle import tracking_errors
 
-__all__ = ["Slips", "tracking_table"]
+__all__ = ["Slips", "tracking_table", "update_modes", "update_counts"]
 
 
 class Slips(Sinusoid):
@@ -46,3 +47,32 @@ def tracking_table(traj, reference) -> dict:
         k: {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean())}
         for k, v in (("e_theta_deg", e_theta), ("e_xy_m", e_xy))
     }
+
+
+def update_modes(traj) -> np.ndarray:
+    """The mode of each update of a run of the switched law (120): 0 event-triggered (73), 1 periodic.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of ``switched`` (it records the signal ``mode``, the mode of the last update).
+
+    Returns
+    -------
+    ndarray of int, shape (m,)
+        One entry per instant of ``traj.updates``.
+    """
+    if "mode" not in traj.signals:
+        raise InvalidInput(
+            "traj", sorted(traj.signals), "has no signal 'mode': not a run of the switched law"
+        )
+    idx = np.searchsorted(traj.t, traj.updates)
+    if idx.size and (idx.max() >= traj.t.size or not np.allclose(traj.t[idx], traj.updates)):
+        raise InvalidInput("traj", traj.updates.size, "has update instants that are not samples of the run")
+    return np.asarray(traj.signals["mode"])[idx].astype(int)
+
+
+def update_counts(traj) -> dict:
+    """``{"event": n, "periodic": m}``: updates sent outside ℰ(P) by (73) and inside it every h̄."""
+    modes = update_modes(traj)
+    return {"event": int(np.sum(modes == 0)), "periodic": int(np.sum(modes == 1))}

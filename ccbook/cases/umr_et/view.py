@@ -14,7 +14,7 @@ from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
 from ccbook.views.steady import nice_ceil, set_steady
 
-__all__ = ["explore_figure", "explore_render", "figures"]
+__all__ = ["explore_figure", "explore_render", "figures", "switching_figure"]
 
 _SETS = (
     ("R", plotting.SAFE, "ℰ(R)"),
@@ -228,4 +228,48 @@ def _updates_figure(traj, setting):
     ax.set_ylabel("updates sent")
     ax.legend(fontsize=8)
     ax.set_title("communication: updates sent")
+    return fig
+
+
+def switching_figure(traj, modes, title: str, t_zoom: float = 0.3):
+    """The switched law (120) at work: the mode and the inter-update times, a zoom and the whole run.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of ``switched`` (signal ``mode``; ``updates``).
+    modes : ndarray of int, shape (m,)
+        The mode of each update (:func:`ccbook.cases.umr_et.runs.update_modes`): 0 rule (73), 1 periodic.
+    title : str
+    t_zoom : float
+        The end of the zoom on the start [s].
+
+    Returns
+    -------
+    Figure
+        Top row: the mode of the last update over time; bottom row: t_{k+1} − t_k at each t_k (log
+        scale), one marker per update, event-triggered and periodic in two colours.
+    """
+    fig = plotting.agg_figure(figsize=(8.4, 4.6), layout="constrained")
+    axes = fig.subplots(2, 2, sharex="col", sharey="row")
+    gaps = np.diff(traj.updates)
+    ups, kinds = traj.updates[:-1], modes[:-1]
+    styles = (
+        (0, plotting.WARNING, "event-triggered (73), outside ℰ(P)"),
+        (1, plotting.ATTRACTIVE, "periodic, inside ℰ(P)"),
+    )
+    for col, end in enumerate((t_zoom, traj.t[-1])):
+        keep = traj.t <= end
+        axes[0, col].step(traj.t[keep], traj.signals["mode"][keep], where="post", color=plotting.TRAJECTORY)
+        for kind, colour, label in styles:
+            sel = (kinds == kind) & (ups <= end)
+            axes[1, col].plot(ups[sel], gaps[sel], ".", ms=4, color=colour, label=label)
+        axes[1, col].set_xlabel("t [s]")
+        axes[0, col].set_title(f"{'first' if col == 0 else 'whole run,'} {end:g} s")
+    axes[0, 0].set_yticks([0, 1], ["event (73)", "periodic"])
+    axes[0, 0].set_ylabel("mode of the last update")
+    axes[1, 0].set_yscale("log")
+    axes[1, 0].set_ylabel("time to the next update [s]")
+    axes[1, 1].legend(fontsize=7, loc="lower right")
+    fig.suptitle(title)
     return fig

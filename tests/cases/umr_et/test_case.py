@@ -9,6 +9,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.cases.bench_settings import bench_of
+from ccbook.cases.umr_et.runs import update_modes
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.unicycle import Lemniscate
 from ccbook.thesis import ch8
@@ -248,3 +249,46 @@ def test_bench_reports_the_panels_design_time_and_solves(case):
     settings = [case.parse(s) for s in bench.settings]
     row = bench.extra(case, settings, 2)
     assert row["panel_chain_ms"] > 0 and row["panel_lemma9_solves"] == 2  # both settings share h̄
+
+
+@pytest.fixture(scope="module")
+def outside_run(case, params):
+    p = case.parse(dict(params, pose0=case.outside_start))
+    d = case.design(p)
+    return p, d, *case.simulate(p, "switched", d)
+
+
+def test_a_start_outside_the_switching_set_runs_both_modes(outside_run):
+    p, d, traj, m = outside_run
+    e0 = get_case("umr-et").initial_error(p)
+    assert d.certified, d.failures()
+    assert e0 @ d.matrices["P"] @ e0 > 1.0  # outside ℰ(P), inside ℰ(R) − ℰ(R_s) (x0_in_threshold_set)
+    counts = m["update_counts"]
+    assert counts["event"] > 0 and counts["periodic"] > 0
+    assert counts["event"] + counts["periodic"] == m["updates"]
+    first_periodic = traj.updates[list(update_modes(traj)).index(1)]
+    assert np.all(update_modes(traj)[traj.updates > first_periodic] == 1)
+    assert np.all(np.diff(traj.updates) >= p["h_min"] * (1 - 1e-9))
+
+
+def test_the_default_start_lies_in_the_switching_set(run, chain, case, params):
+    e0 = case.initial_error(params)
+    assert e0 @ chain["design"].matrices["P"] @ e0 <= 1.0
+    counts = run[1]["update_counts"]
+    assert counts["event"] == 0 and counts["periodic"] == run[1]["updates"]  # rule (73) never acts
+
+
+def test_printed_gains_from_the_thesis_start_are_not_certified(case, params):
+    p = case.parse(dict(params, **case.thesis_start()))
+    d = case.printed_design(p)
+    assert not d.certified and "x0_in_safe_set" in d.failures()
+    assert d.scalars["h_bar"] == ch8.LEMMA9["h_bar"]
+    traj, m = case.simulate(p, "switched", d)
+    assert m["update_counts"]["event"] > 0 and m["update_counts"]["periodic"] > 0
+    assert np.all(np.diff(traj.updates) >= p["h_min"] * (1 - 1e-9))
+
+
+def test_no_lemma7_at_d_max_0_01_has_a_checked_certificate(case, params):
+    cert = case.lemma7_certificate(dict(params, d_max=0.01))
+    assert cert.proof and cert.b_dot_z < 0 and cert.radius > 1e6
+    assert not case.lemma7_certificate(params).proof

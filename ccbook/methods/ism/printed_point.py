@@ -1,0 +1,81 @@
+"""Chapter 7's printed design points judged with numpy: Lemma 11's (114a) and Theorem 4's (115).
+
+The printed R, P, K of section 7.5 (lemniscate and sine) are tested against the **Z-free necessary
+condition** of (114a) (:func:`ccbook.lmi.necessary.zfree_margin`): ψ + γX1PX1 ≺ 0 with X1 = R⁻¹,
+X2 = P⁻¹, Y = KX1. The printed form has the single matrix A0 + A_maxΓ in ψ (A_max = 0.216); the valid
+form one matrix per vertex A0 + ΓA_j. Theorem 4's (115) asks κ + w̄ + F_max + A_max e_max ≤ u_I,i max
+for both channels; with the printed numbers even κ + F_i max alone (w̄, A_max e_max ≥ 0 left out)
+exceeds the printed u_I,i max.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from ccbook.lmi.necessary import zfree_margin
+from ccbook.lmi.record import Check
+from ccbook.methods.ism.law import projector, sliding_matrix
+from ccbook.sim.unicycle import B
+from ccbook.thesis.ch7 import A0, BOUNDS, printed_vertex
+
+__all__ = ["sliding_vertices", "printed_lemma11_checks", "design_zfree_margin"]
+
+
+def sliding_vertices(model) -> list:
+    """The vertices A0 + ΓA_j of the sliding-mode dynamics (112) (Γ = I − BBᵀ), each shape (3, 3)."""
+    Gamma = projector(B, sliding_matrix(B))
+    return [model.A0 + Gamma @ Aj for Aj in model.vertices]
+
+
+def design_zfree_margin(design, model) -> float:
+    """The Z-free condition of the valid (114a) at a design's R, P, K, γ (the vertices of ``model``)."""
+    m = design.matrices
+    return zfree_margin(sliding_vertices(model), m["R"], m["P"], m["K"], B, design.scalars["gamma"])
+
+
+def printed_lemma11_checks(printed: Mapping[str, Any], model=None) -> dict[str, Check]:
+    """The verdicts on one printed point (``ccbook.thesis.ch7.LEMNISCATE`` or ``SINE``), by name.
+
+    Parameters
+    ----------
+    printed : mapping
+        ``R``, ``P``, ``K``, ``gamma``, ``kappa``, ``u_Imax`` as printed.
+    model : PolytopicModel, optional
+        The LPV vertices of the valid form (:func:`ccbook.sim.unicycle_lpv.umr_lpv`); without it the
+        valid-form row is left out.
+
+    Returns
+    -------
+    dict of str → Check
+        ``(114a) printed, Z-free`` (value λ_max, passes when < 0), ``(114a) valid, Z-free`` (with
+        ``model``), ``(115) channel i`` (value κ + F_i max − u_I,i max, passes when ≤ 0).
+    """
+    R, P, K, gamma = printed["R"], printed["P"], printed["K"], printed["gamma"]
+    Gamma = projector(B, sliding_matrix(B))
+    shift = printed_vertex(A0, BOUNDS["A2_max"], Gamma)
+    rows = [
+        ("(114a) printed, Z-free", zfree_margin([shift], R, P, K, B, gamma), "ψ = He{(A0 + A_maxΓ)X1 + BY}")
+    ]
+    if model is not None:
+        rows.append(
+            (
+                "(114a) valid, Z-free",
+                zfree_margin(sliding_vertices(model), R, P, K, B, gamma),
+                "one ψ per A0 + ΓA_j",
+            )
+        )
+    out = {
+        name: Check(name, value < 0, value, f"λ_max(ψ + γX1PX1) at the printed R, P, K, {what}: needs < 0")
+        for name, value, what in rows
+    }
+    for i, f in enumerate((BOUNDS["F1_max"], BOUNDS["F2_max"])):
+        name = f"(115) channel {i + 1}"
+        excess = printed["kappa"] + f - printed["u_Imax"][i]
+        out[name] = Check(
+            name,
+            excess <= 0,
+            excess,
+            f"κ + F_{i + 1}max − u_I{i + 1}max (w̄, A_max e_max left out): needs ≤ 0",
+        )
+    return out
