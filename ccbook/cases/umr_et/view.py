@@ -38,6 +38,8 @@ def _workspace(ax, setting):
 def _draw_sets(ax, design, lines=None) -> dict:
     lines = lines or {}
     for key, colour, label in _SETS:
+        if key not in design.matrices:  # the printed point has no ℰ(P_c)
+            continue
         pts = Ellipsoid(design.matrices[key]).project((1, 2)).boundary(200)
         if key in lines:
             lines[key].set_data(pts[:, 0], pts[:, 1])
