@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.methods.ism.printed_point import printed_lemma11_checks
+from ccbook.methods.ism.printed_point import printed_lemma11_checks, printed_lemma11_rounding
 from ccbook.methods.sampled.tracking_printed import printed_lemma7_checks
 from ccbook.thesis import ch7
 
@@ -89,6 +89,10 @@ def test_chapter_7_numbers():
     claims = [
         ("λ_max = {} (lemniscate)", f"{lem['(114a) printed, Z-free'].value:+.3f}"),
         ("and {} (sine)", f"{sine['(114a) printed, Z-free'].value:+.3f}"),
+        (
+            "satisfies that condition (λ_max = {})",
+            f"{printed_lemma11_rounding(ch7.LEMNISCATE)[0]:.3f}".replace("-", "−"),
+        ),
         ("κ + F_1max = {} > u_I1max", f"{kappa + ch7.BOUNDS['F1_max']:.1f}"),
         ("u_I1max = {},", f"{u_i[0]:.2f}"),
         ("κ + F_2max = {} >", f"{kappa + ch7.BOUNDS['F2_max']:.2f}"),

@@ -17,7 +17,7 @@ import numpy as np
 from ccbook.errors import InvalidInput
 from ccbook.validation import as_matrix, as_square
 
-__all__ = ["zfree_margin"]
+__all__ = ["zfree_margin", "rounding_search"]
 
 
 def zfree_margin(vertices, R, P, K, B, gamma: float, *, order: str = "AX") -> float:
@@ -64,3 +64,60 @@ def zfree_margin(vertices, R, P, K, B, gamma: float, *, order: str = "AX") -> fl
         psi = drift + drift.T + B @ K @ X1 + (B @ K @ X1).T + decay
         worst = max(worst, float(np.linalg.eigvalsh(0.5 * (psi + psi.T))[-1]))
     return worst
+
+
+def rounding_search(
+    vertices, R, P, K, B, gamma: float, *, half, order: str = "AX", starts: int = 8, seed: int = 0
+):
+    """The smallest :func:`zfree_margin` found over the rounding box of a printed point, and where.
+
+    The printed digits fix R, P only to ±half[0], ±half[1] per entry (symmetric perturbations) and K to
+    ±half[2]. A bounded search (Powell's method from ``starts`` seeded points in the box) looks for a point
+    of the box where the necessary condition holds (value < 0). It is a search, not a proof: a positive
+    value says that none was found.
+
+    Parameters
+    ----------
+    vertices, R, P, K, B, gamma, order
+        As in :func:`zfree_margin`.
+    half : (float, float, float)
+        Half the last printed digit of R, P and K.
+    starts : int
+        Number of starting points, at least 1 (the search is bounded by it and by Powell's iteration limit).
+    seed : int
+        Seed of the starting points.
+
+    Returns
+    -------
+    (float, (ndarray, ndarray, ndarray))
+        The smallest value found and the rounded point (R, P, K) where it was found.
+    """
+    from scipy.optimize import minimize
+
+    R, P, K = (np.asarray(M, float) for M in (R, P, K))
+    n, p = R.shape[0], K.shape[0]
+    iu = np.triu_indices(n)
+    m = iu[0].size
+
+    def point(x):
+        def sym(v):
+            S = np.zeros((n, n))
+            S[iu] = v
+            return S + np.triu(S, 1).T
+
+        return R + sym(x[:m]), P + sym(x[m : 2 * m]), K + x[2 * m :].reshape(p, n)
+
+    scale = np.repeat(np.asarray(half, float), [m, m, p * n])
+    rng = np.random.default_rng(seed)
+    best = (zfree_margin(vertices, R, P, K, B, gamma, order=order), np.zeros(scale.size))
+    for _ in range(max(1, int(starts))):
+        res = minimize(
+            lambda x: zfree_margin(vertices, *point(x), B, gamma, order=order),
+            rng.uniform(-1.0, 1.0, scale.size) * scale,
+            bounds=list(zip(-scale, scale, strict=True)),
+            method="Powell",
+            options={"maxiter": 200},
+        )
+        if res.fun < best[0]:
+            best = (float(res.fun), res.x)
+    return best[0], point(best[1])

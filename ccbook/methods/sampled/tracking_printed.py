@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ccbook.lmi.necessary import zfree_margin
+from ccbook.lmi.necessary import rounding_search, zfree_margin
 from ccbook.lmi.record import Check
 from ccbook.sim.unicycle import B
 from ccbook.thesis.ch8 import A0, DATA, LEMMA7
 
-__all__ = ["printed_lemma7_checks"]
+__all__ = ["printed_lemma7_checks", "printed_lemma7_rounding"]
 
 
 def printed_lemma7_checks() -> dict[str, Check]:
@@ -37,3 +37,19 @@ def printed_lemma7_checks() -> dict[str, Check]:
             name, value < 0, value, f"λ_max({text} + He{{BY}} + γX1PX1) at the printed R, P, K: needs < 0"
         )
     return out
+
+
+def printed_lemma7_rounding(order: str = "AX"):
+    """The condition of :func:`printed_lemma7_checks` searched over the rounding box of the printed digits.
+
+    R and P are printed to two decimals (±0.005 per entry), K to four (±0.00005)
+    (:func:`ccbook.lmi.necessary.rounding_search`); ``order`` as in :func:`ccbook.lmi.necessary.zfree_margin`.
+
+    Returns
+    -------
+    (float, (ndarray, ndarray, ndarray))
+        The smallest λ_max found and the rounded point (R, P, K).
+    """
+    A_psi = np.array(A0) + DATA["A_max"] * np.eye(3)
+    R, P, K = (np.array(LEMMA7[k]) for k in ("R", "P", "K"))
+    return rounding_search([A_psi], R, P, K, B, LEMMA7["gamma"], half=(0.005, 0.005, 5e-5), order=order)
