@@ -87,7 +87,7 @@ def _dual_cone_project(z: np.ndarray, dims) -> np.ndarray:
     return out
 
 
-def infeasibility_certificate(problem: cp.Problem, *, min_radius: float = 1e6) -> FarkasCertificate:
+def infeasibility_certificate(problem: cp.Problem, extra=(), *, min_radius: float = 1e6) -> FarkasCertificate:
     """Clarabel's certificate that ``problem``'s constraints have no solution, checked with numpy.
 
     The objective is dropped (a feasibility problem); the constraints keep their Parameter values.
@@ -96,6 +96,8 @@ def infeasibility_certificate(problem: cp.Problem, *, min_radius: float = 1e6) -
     ----------
     problem : cvxpy.Problem
         Its constraints (Parameters set).
+    extra : sequence of cvxpy constraints
+        Constraints added to the problem's (e.g. a margin variable t ≥ 0).
     min_radius : float
         ``proof`` needs −bᵀz/‖Aᵀz‖₂ ≥ min_radius (module notes).
 
@@ -107,7 +109,7 @@ def infeasibility_certificate(problem: cp.Problem, *, min_radius: float = 1e6) -
     import clarabel
     from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import dims_to_solver_cones
 
-    feasibility = cp.Problem(cp.Minimize(0), problem.constraints)
+    feasibility = cp.Problem(cp.Minimize(0), [*problem.constraints, *extra])
     data, _, _ = feasibility.get_problem_data(cp.CLARABEL)
     A, b, dims = data["A"].tocsc(), np.asarray(data["b"], float), data["dims"]
     n = A.shape[1]

@@ -153,20 +153,31 @@ class UmrEt(Case):
             params=dict(setting),
         )
 
-    def lemma7_certificate(self, setting=None) -> FarkasCertificate:
-        """A Farkas certificate that Lemma 7 has no solution at ``setting`` (:mod:`ccbook.lmi.farkas`).
+    def lemma_certificate(self, setting=None, lemma: str = "lemma7") -> FarkasCertificate:
+        """A Farkas certificate that Lemma 7, or Lemma 9's LMIs, have no solution at ``setting``.
 
-        Lemma 7 is solved first (it sets the compiled problem's Parameters); ``proof`` is False when it
-        has a solution or when no certificate passes the numpy check.
+        ``lemma="lemma7"``: Lemma 7 is solved first (it sets the compiled problem's Parameters).
+        ``lemma="lemma9"``: the chain is run, and the certificate concerns the last period Algorithm 5.2
+        tested — h_min when the chain reports that the LMIs fail already there — with the margin t ≥ 0
+        (no solution even without a margin). ``proof`` is False when the LMIs have a solution or when no
+        certificate passes the numpy check (:mod:`ccbook.lmi.farkas`).
         """
+        if lemma not in ("lemma7", "lemma9"):
+            raise InvalidInput("lemma", lemma, "must be 'lemma7' or 'lemma9'")
         setting = self.parse(setting)
         form = self.resolve_form(setting)
         problem = self.problem(setting, form)
         try:
-            problem.lemma7_at(td.tracking_data(self.derived(setting), setting, form), setting)
+            if lemma == "lemma7":
+                problem.lemma7_at(td.tracking_data(self.derived(setting), setting, form), setting)
+            else:
+                self._chain(problem, setting, form, "CLARABEL")
         except InfeasibleDesign:
             pass
-        return infeasibility_certificate(problem.lemma7.program.problem)
+        if lemma == "lemma7":
+            return infeasibility_certificate(problem.lemma7.program.problem)
+        program = problem.lemma9.program
+        return infeasibility_certificate(program.problem, [program.variables["t"] >= 0])
 
     def validate(self, values: Mapping[str, Any]) -> None:
         """h_max above h_min, dt at most h_min; the reference fits the workspace and the wheels (raises)."""

@@ -289,6 +289,13 @@ def test_printed_gains_from_the_thesis_start_are_not_certified(case, params):
 
 
 def test_no_lemma7_at_d_max_0_01_has_a_checked_certificate(case, params):
-    cert = case.lemma7_certificate(dict(params, d_max=0.01))
+    cert = case.lemma_certificate(dict(params, d_max=0.01))
     assert cert.proof and cert.b_dot_z < 0 and cert.radius > 1e6
-    assert not case.lemma7_certificate(params).proof
+    assert not case.lemma_certificate(params).proof
+
+
+def test_the_printed_79_has_no_solution_at_h_min_with_a_checked_certificate(case, params):
+    for eps in (params["epsilon"], ch8.LEMMA9["epsilon"]):
+        assert case.lemma_certificate(dict(params, epsilon=eps, form="thesis"), "lemma9").proof
+    with pytest.raises(InvalidInput, match="lemma"):
+        case.lemma_certificate(params, "lemma8")
