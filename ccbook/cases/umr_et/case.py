@@ -34,7 +34,7 @@ from ccbook.sim.engine import metrics
 from ccbook.sim.error_feedback import ErrorFeedback
 from ccbook.sim.plants.unicycle import Unicycle
 from ccbook.sim.unicycle import B, Lemniscate, tracking_errors
-from ccbook.thesis.ch8 import DATA, LEMMA7, LEMMA9
+from ccbook.thesis.ch8 import DATA, LEMMA7, LEMMA9, THRESHOLD
 
 __all__ = ["UmrEt", "Slips", "tracking_table"]
 
@@ -126,8 +126,8 @@ class UmrEt(Case):
         """Section 8.4's printed point as a Design, to run the thesis's gains: **not certified**.
 
         Lemma 7's R, P, K (the trigger (73), ℰ(P)), Lemma 9's K2 and h̄ = 0.2 s, Lemma 7's τ_max =
-        (4.1663, 1.1472). It has no LMI margins (nothing was solved), so it is not feasible; its checks
-        are the necessary condition of (70a), (70c) at the printed point
+        (4.1663, 1.1472), R_s = 7.1352·I. It has no LMI margins (nothing was solved), so it is not
+        feasible; its checks are the necessary condition of (70a), (70c) at the printed point
         (:func:`ccbook.methods.sampled.tracking_printed.printed_lemma7_checks`) and e(0) ∈ ℰ(R).
         """
         setting = self.parse(setting)
@@ -145,6 +145,7 @@ class UmrEt(Case):
                 "P": np.array(LEMMA7["P"]),
                 "K": np.array(LEMMA7["K"]),
                 "K2": np.array(LEMMA9["K2"]),
+                "R_s": THRESHOLD["R_s"] * np.eye(3),
             },
             scalars={"h_bar": LEMMA9["h_bar"], "tau1_max": tau[0], "tau2_max": tau[1]},
             solver="printed",

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid
+from ccbook.methods.sampled.trigger import erosion_boundary
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
 from ccbook.views.steady import nice_ceil, set_steady
@@ -46,6 +47,22 @@ def _draw_sets(ax, design, lines=None) -> dict:
         else:
             lines[key] = ax.plot(pts[:, 0], pts[:, 1], color=colour, label=label)[0]
     return lines
+
+
+def _draw_threshold_set(ax, design):
+    """ℰ(R) − ℰ(R_s) in e2–e3: the projected ℰ(R) eroded by the ball ℰ(R_s) (R_s = I/radius²).
+
+    The projection of a Pontryagin difference lies inside the difference of the projections, so the
+    curve bounds the projection of ℰ(R) − ℰ(R_s) from outside.
+    """
+    if "R_s" not in design.matrices:
+        return
+    X1 = np.linalg.inv(design.matrices["R"])[1:, 1:]
+    radius = 1.0 / float(np.sqrt(design.matrices["R_s"][0, 0]))
+    edge = erosion_boundary(np.linalg.inv(X1), radius)
+    if edge.size:
+        edge = np.vstack([edge, edge[:1]])
+        ax.plot(edge[:, 0], edge[:, 1], "--", color=plotting.SAFE, lw=1, label="ℰ(R) − ℰ(R_s) (outer bound)")
 
 
 def explore_figure(fig, setting) -> dict:
@@ -193,6 +210,7 @@ def figures(data) -> dict:
     out["fig44"] = fig
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
     _draw_sets(ax, d)
+    _draw_threshold_set(ax, d)
     ax.plot(e[:, 1], e[:, 2], color=plotting.TRAJECTORY, lw=1, label="e(t)")
     ax.plot(e[0, 1], e[0, 2], "o", color=plotting.TRAJECTORY)
     ax.set_xlabel("$e_2$")

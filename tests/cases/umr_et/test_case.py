@@ -299,3 +299,19 @@ def test_the_printed_79_has_no_solution_at_h_min_with_a_checked_certificate(case
         assert case.lemma_certificate(dict(params, epsilon=eps, form="thesis"), "lemma9").proof
     with pytest.raises(InvalidInput, match="lemma"):
         case.lemma_certificate(params, "lemma8")
+
+
+def test_figure_45_draws_the_threshold_set_inside_the_projected_safe_set(case, params):
+    p = case.parse(dict(params, **case.thesis_start()))
+    d = case.printed_design(p)
+    traj, _ = case.simulate(p, "switched", d)
+    fig = case.figures(p, data=dict(design=d, traj=traj, setting=p))["fig45"]
+    (line,) = [ln for ln in fig.axes[0].get_lines() if ln.get_label().startswith("ℰ(R) − ℰ(R_s)")]
+    edge = line.get_xydata()
+    R2 = np.linalg.inv(np.linalg.inv(d.matrices["R"])[1:, 1:])
+    radius = 1.0 / np.sqrt(d.matrices["R_s"][0, 0])
+    ang = np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
+    ball = radius * np.column_stack([np.cos(ang), np.sin(ang)])
+    shifted = edge[:, None, :] + ball[None, :, :]
+    assert edge.shape[0] > 50
+    assert np.einsum("mki,ij,mkj->mk", shifted, R2, shifted).max() <= 1.0 + 1e-6
