@@ -10,11 +10,12 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.core.sets import Ellipsoid
+from ccbook.methods.sampled.trigger import erosion_boundary
 from ccbook.sim.unicycle import Lemniscate, tracking_errors
 from ccbook.views import plotting
 from ccbook.views.steady import nice_ceil, set_steady
 
-__all__ = ["explore_figure", "explore_render", "figures"]
+__all__ = ["explore_figure", "explore_render", "figures", "switching_figure"]
 
 _SETS = (
     ("R", plotting.SAFE, "ℰ(R)"),
@@ -38,12 +39,30 @@ def _workspace(ax, setting):
 def _draw_sets(ax, design, lines=None) -> dict:
     lines = lines or {}
     for key, colour, label in _SETS:
+        if key not in design.matrices:  # the printed point has no ℰ(P_c)
+            continue
         pts = Ellipsoid(design.matrices[key]).project((1, 2)).boundary(200)
         if key in lines:
             lines[key].set_data(pts[:, 0], pts[:, 1])
         else:
             lines[key] = ax.plot(pts[:, 0], pts[:, 1], color=colour, label=label)[0]
     return lines
+
+
+def _draw_threshold_set(ax, design):
+    """ℰ(R) − ℰ(R_s) in e2–e3: the projected ℰ(R) eroded by the ball ℰ(R_s) (R_s = I/radius²).
+
+    The projection of a Pontryagin difference lies inside the difference of the projections, so the
+    curve bounds the projection of ℰ(R) − ℰ(R_s) from outside.
+    """
+    if "R_s" not in design.matrices:
+        return
+    X1 = np.linalg.inv(design.matrices["R"])[1:, 1:]
+    radius = 1.0 / float(np.sqrt(design.matrices["R_s"][0, 0]))
+    edge = erosion_boundary(np.linalg.inv(X1), radius)
+    if edge.size:
+        edge = np.vstack([edge, edge[:1]])
+        ax.plot(edge[:, 0], edge[:, 1], "--", color=plotting.SAFE, lw=1, label="ℰ(R) − ℰ(R_s) (outer bound)")
 
 
 def explore_figure(fig, setting) -> dict:
@@ -191,6 +210,7 @@ def figures(data) -> dict:
     out["fig44"] = fig
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
     _draw_sets(ax, d)
+    _draw_threshold_set(ax, d)
     ax.plot(e[:, 1], e[:, 2], color=plotting.TRAJECTORY, lw=1, label="e(t)")
     ax.plot(e[0, 1], e[0, 2], "o", color=plotting.TRAJECTORY)
     ax.set_xlabel("$e_2$")
@@ -228,4 +248,48 @@ def _updates_figure(traj, setting):
     ax.set_ylabel("updates sent")
     ax.legend(fontsize=8)
     ax.set_title("communication: updates sent")
+    return fig
+
+
+def switching_figure(traj, modes, title: str, t_zoom: float = 0.3):
+    """The switched law (120) at work: the mode and the inter-update times, a zoom and the whole run.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of ``switched`` (signal ``mode``; ``updates``).
+    modes : ndarray of int, shape (m,)
+        The mode of each update (:func:`ccbook.cases.umr_et.runs.update_modes`): 0 rule (73), 1 periodic.
+    title : str
+    t_zoom : float
+        The end of the zoom on the start [s].
+
+    Returns
+    -------
+    Figure
+        Top row: the mode of the last update over time; bottom row: t_{k+1} − t_k at each t_k (log
+        scale), one marker per update, event-triggered and periodic in two colours.
+    """
+    fig = plotting.agg_figure(figsize=(8.4, 4.6), layout="constrained")
+    axes = fig.subplots(2, 2, sharex="col", sharey="row")
+    gaps = np.diff(traj.updates)
+    ups, kinds = traj.updates[:-1], modes[:-1]
+    styles = (
+        (0, plotting.WARNING, "event-triggered (73), outside ℰ(P)"),
+        (1, plotting.ATTRACTIVE, "periodic, inside ℰ(P)"),
+    )
+    for col, end in enumerate((t_zoom, traj.t[-1])):
+        keep = traj.t <= end
+        axes[0, col].step(traj.t[keep], traj.signals["mode"][keep], where="post", color=plotting.TRAJECTORY)
+        for kind, colour, label in styles:
+            sel = (kinds == kind) & (ups <= end)
+            axes[1, col].plot(ups[sel], gaps[sel], ".", ms=4, color=colour, label=label)
+        axes[1, col].set_xlabel("t [s]")
+        axes[0, col].set_title(f"{'first' if col == 0 else 'whole run,'} {end:g} s")
+    axes[0, 0].set_yticks([0, 1], ["event (73)", "periodic"])
+    axes[0, 0].set_ylabel("mode of the last update")
+    axes[1, 0].set_yscale("log")
+    axes[1, 0].set_ylabel("time to the next update [s]")
+    axes[1, 1].legend(fontsize=7, loc="lower right")
+    fig.suptitle(title)
     return fig

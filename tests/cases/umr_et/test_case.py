@@ -9,6 +9,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.cases.bench_settings import bench_of
+from ccbook.cases.umr_et.runs import update_modes
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.unicycle import Lemniscate
 from ccbook.thesis import ch8
@@ -248,3 +249,69 @@ def test_bench_reports_the_panels_design_time_and_solves(case):
     settings = [case.parse(s) for s in bench.settings]
     row = bench.extra(case, settings, 2)
     assert row["panel_chain_ms"] > 0 and row["panel_lemma9_solves"] == 2  # both settings share h̄
+
+
+@pytest.fixture(scope="module")
+def outside_run(case, params):
+    p = case.parse(dict(params, pose0=case.outside_start))
+    d = case.design(p)
+    return p, d, *case.simulate(p, "switched", d)
+
+
+def test_a_start_outside_the_switching_set_runs_both_modes(outside_run):
+    p, d, traj, m = outside_run
+    e0 = get_case("umr-et").initial_error(p)
+    assert d.certified, d.failures()
+    assert e0 @ d.matrices["P"] @ e0 > 1.0  # outside ℰ(P), inside ℰ(R) − ℰ(R_s) (x0_in_threshold_set)
+    counts = m["update_counts"]
+    assert counts["event"] > 0 and counts["periodic"] > 0
+    assert counts["event"] + counts["periodic"] == m["updates"]
+    first_periodic = traj.updates[list(update_modes(traj)).index(1)]
+    assert np.all(update_modes(traj)[traj.updates > first_periodic] == 1)
+    assert np.all(np.diff(traj.updates) >= p["h_min"] * (1 - 1e-9))
+
+
+def test_the_default_start_lies_in_the_switching_set(run, chain, case, params):
+    e0 = case.initial_error(params)
+    assert e0 @ chain["design"].matrices["P"] @ e0 <= 1.0
+    counts = run[1]["update_counts"]
+    assert counts["event"] == 0 and counts["periodic"] == run[1]["updates"]  # rule (73) never acts
+
+
+def test_printed_gains_from_the_thesis_start_are_not_certified(case, params):
+    p = case.parse(dict(params, **case.thesis_start()))
+    d = case.printed_design(p)
+    assert not d.certified and "x0_in_safe_set" in d.failures()
+    assert d.scalars["h_bar"] == ch8.LEMMA9["h_bar"]
+    traj, m = case.simulate(p, "switched", d)
+    assert m["update_counts"]["event"] > 0 and m["update_counts"]["periodic"] > 0
+    assert np.all(np.diff(traj.updates) >= p["h_min"] * (1 - 1e-9))
+
+
+def test_no_lemma7_at_d_max_0_01_has_a_checked_certificate(case, params):
+    cert = case.lemma_certificate(dict(params, d_max=0.01))
+    assert cert.proof and cert.b_dot_z < 0 and cert.radius > 1e6
+    assert not case.lemma_certificate(params).proof
+
+
+def test_the_printed_79_has_no_solution_at_h_min_with_a_checked_certificate(case, params):
+    for eps in (params["epsilon"], ch8.LEMMA9["epsilon"]):
+        assert case.lemma_certificate(dict(params, epsilon=eps, form="thesis"), "lemma9").proof
+    with pytest.raises(InvalidInput, match="lemma"):
+        case.lemma_certificate(params, "lemma8")
+
+
+def test_figure_45_draws_the_threshold_set_inside_the_projected_safe_set(case, params):
+    p = case.parse(dict(params, **case.thesis_start()))
+    d = case.printed_design(p)
+    traj, _ = case.simulate(p, "switched", d)
+    fig = case.figures(p, data=dict(design=d, traj=traj, setting=p))["fig45"]
+    (line,) = [ln for ln in fig.axes[0].get_lines() if ln.get_label().startswith("ℰ(R) − ℰ(R_s)")]
+    edge = line.get_xydata()
+    R2 = np.linalg.inv(np.linalg.inv(d.matrices["R"])[1:, 1:])
+    radius = 1.0 / np.sqrt(d.matrices["R_s"][0, 0])
+    ang = np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
+    ball = radius * np.column_stack([np.cos(ang), np.sin(ang)])
+    shifted = edge[:, None, :] + ball[None, :, :]
+    assert edge.shape[0] > 50
+    assert np.einsum("mki,ij,mkj->mk", shifted, R2, shifted).max() <= 1.0 + 1e-6
