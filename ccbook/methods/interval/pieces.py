@@ -72,36 +72,52 @@ class Pieces:
 
 
 def closed_loop_pieces(sampled: SampledPredictor, gains) -> Pieces:
-    """Every affine piece of (35) under (37) (module notes); ``gains`` maps K0, K1, K2 (and S1, else 0)."""
+    """Every affine piece of (35) under (37) (module notes); ``gains`` maps K0, K1, K2 (and S1, else 0).
+
+    The pieces are computed as stacks, orthant s major and velocity sign σ minor: each one is what
+    :meth:`SampledPredictor.affine_piece` and the solve of the module notes give for its (s, σ), the
+    same operations in the same order (the tests compare them).
+    """
     ip = sampled.ip
     m, p = 2 * ip.n, ip.p
     K0, K1, K2 = (np.asarray(gains[k], dtype=float).reshape(p, m) for k in ("K0", "K1", "K2"))
     S1 = np.asarray(gains["S1"], dtype=float).reshape(p, m) if "S1" in gains else np.zeros((p, m))
-    out = {key: [] for key in ("A", "e", "K", "k", "C", "c0", "s", "sigma")}
-    for s in sign_patterns(m):
-        Ks = K0 + K1 * s - K2 * (1.0 - s)
-        for sigma in sign_patterns(m):
-            F, H, e, C = sampled.affine_piece(s.astype(bool), sigma.astype(bool))
-            PhiS = _phi_sigma(sampled, sigma)
-            lhs = np.eye(p) - S1 @ PhiS @ ip.calB
-            Kp = np.linalg.solve(lhs, Ks + S1 @ PhiS @ C)
-            kp = np.linalg.solve(lhs, S1 @ (sampled.delta_k + PhiS @ ip.delta))
-            out["A"].append(F + H @ Kp)
-            out["e"].append(e + H @ kp)
-            out["K"].append(Kp)
-            out["k"].append(kp)
-            out["C"].append(C + ip.calB @ Kp)
-            out["c0"].append(ip.delta + ip.calB @ kp)
-            out["s"].append(s)
-            out["sigma"].append(sigma)
-    return Pieces(**{key: np.array(val) for key, val in out.items()})
+    patterns = sign_patterns(m)
+    count = len(patterns)
+    s = np.repeat(patterns, count, axis=0)  # (P, m): orthant of each piece
+    sigma = np.tile(patterns, (count, 1))  # (P, m): velocity sign of each piece
+    Gs = ip.calA1 * patterns[:, None, :] - ip.calA2 * (1.0 - patterns[:, None, :])  # per orthant
+    C_s = ip.calA0 + Gs
+    AG_s = sampled.Abar + sampled.G @ Gs
+    K_s = K0 + K1 * patterns[:, None, :] - K2 * (1.0 - patterns[:, None, :])
+    PhiS = _phi_sigma(sampled, patterns)  # per velocity sign
+    H_sig = sampled.Bbar + PhiS @ ip.calB
+    e_sig = sampled.delta_k + PhiS @ ip.delta
+    PhiS_p, C = np.tile(PhiS, (count, 1, 1)), np.repeat(C_s, count, axis=0)
+    F = np.repeat(AG_s, count, axis=0) + PhiS_p @ C
+    H, e = np.tile(H_sig, (count, 1, 1)), np.tile(e_sig, (count, 1))
+    lhs = np.eye(p) - S1 @ PhiS_p @ ip.calB
+    Kp = np.linalg.solve(lhs, np.repeat(K_s, count, axis=0) + S1 @ PhiS_p @ C)
+    rhs = S1 @ (sampled.delta_k + PhiS_p @ ip.delta)[:, :, None]
+    kp = np.linalg.solve(lhs, rhs)[:, :, 0]
+    return Pieces(
+        A=F + H @ Kp,
+        e=e + (H @ kp[:, :, None])[:, :, 0],
+        K=Kp,
+        k=kp,
+        C=C + ip.calB @ Kp,
+        c0=ip.delta + (ip.calB @ kp[:, :, None])[:, :, 0],
+        s=s,
+        sigma=sigma,
+    )
 
 
 def _phi_sigma(sampled: SampledPredictor, sigma) -> np.ndarray:
-    """Φ_σ = diag(−1, …, −1, 1, …, 1) Φ* diag(2σ − 1): φ̄_k = Φ_σ c on velocity sign σ."""
+    """Φ_σ = diag(−1, …, −1, 1, …, 1) Φ* diag(2σ − 1): φ̄_k = Φ_σ c on velocity sign σ (shape (..., m))."""
     n = sampled.n
     sign = np.concatenate([-np.ones(n), np.ones(n)])
-    return (sign[:, None] * sampled.Phi) * np.where(np.asarray(sigma) > 0.5, 1.0, -1.0)
+    flip = np.where(np.asarray(sigma) > 0.5, 1.0, -1.0)
+    return (sign[:, None] * sampled.Phi) * flip[..., None, :]
 
 
 def worst_level(A, e, x) -> tuple[np.ndarray, np.ndarray]:
