@@ -13,15 +13,39 @@ complement and the congruence diag(X, 1, U, I, I) give one LMI per orthant, line
 
     [ λX     0      0       XA_sᵀ + Y_sB̄ᵀ   XC_sᵀ + Y_sℬᵀ ]
     [ ⋆    1 − λ    0          δ_kᵀ              δᵀ       ]
-    [ ⋆      ⋆      U_s        U_sΦ̃ᵀ             0        ]  ⪰ 0,     Y_s = Y0 + S Y1 − (I − S) Y2.
+    [ ⋆      ⋆      U_s        U_sΦ̃ᵀ             0        ]  ⪰ 0,     Y_s = Y0 + S Y1 − (I − S) Y2.   (F)
     [ ⋆      ⋆      ⋆           X                0        ]
     [ ⋆      ⋆      ⋆           ⋆               U_s       ]
+
+The program solves the equivalent 13 × 13 LMI (R) of the Notes, the Schur complement of (F) in its third
+block (``form="full"`` keeps (F), the cross-check of the tests).
 
 With it: every interval of ℛ inside a shrunk box, r_i X r_iᵀ ≤ κ_i² (κ leaves room for the motion
 between samples), |u| ≤ u_max on ℛ (Y_sᵀX⁻¹Y_s ≤ u_max², one LMI per orthant), trace X maximised.
 
 Notes
 -----
+**(F) ⟺ (R), for every value of the variables.** Write M for the matrix of (F) with its blocks in the
+order (a, b, c, d, e) printed there. Block c = U_s is diagonal and its only off-diagonal block is
+(c, d) = U_sΦ̃ᵀ. By the generalised Schur complement, M ⪰ 0 if and only if U_s ⪰ 0,
+(I − U_sU_s⁺)U_sΦ̃ᵀ = 0 and M/U_s ⪰ 0, where M/U_s is M with row and column c removed and its (d, d)
+block X replaced by X − (U_sΦ̃ᵀ)ᵀU_s⁺(U_sΦ̃ᵀ) = X − Φ̃U_sΦ̃ᵀ (U_sU_s⁺U_s = U_s). The range condition
+holds for every U_s (U_sΦ̃ᵀ lies in the range of U_s), and U_s ⪰ 0 is the (e, e) block of M/U_s, so
+M ⪰ 0 ⟺ M/U_s ⪰ 0, i.e.
+
+    [ λX     0       XA_sᵀ + Y_sB̄ᵀ   XC_sᵀ + Y_sℬᵀ ]
+    [ ⋆    1 − λ        δ_kᵀ              δᵀ       ]  ⪰ 0,                                          (R)
+    [ ⋆      ⋆      X − Φ̃U_sΦ̃ᵀ           0        ]
+    [ ⋆      ⋆          ⋆               U_s       ]
+
+still linear in (X, Y_i, U_s): Φ̃U_sΦ̃ᵀ = Σ_j u_j φ̃_jφ̃_jᵀ is entered as Ψu_s, Ψ the Parameter of shape
+(m², m) whose column j is vec(φ̃_jφ̃_jᵀ) (a Parameter times a variable, so the program stays DPP). The
+feasible sets of (F) and (R) are the same, hence so are the optimum and every certificate; only the
+solver's numbers differ, at its tolerance (the tightening 10⁻⁷ is applied to (R) instead of (F), and
+(R) ⪰ 10⁻⁷ I still implies (F) ⪰ 0, since then U_s ⪰ 10⁻⁷ I ≻ 0). (R) has 13 rows instead of 17; with
+Clarabel's chordal decomposition not compacted (``SOLVER_OPTIONS``) one re-solve takes about 0.6 of the
+CPU time of (F) with the default settings, in fewer iterations (``python -m ccbook bench ip-example``).
+
 λ enters as λX, so it is searched: a fixed list of values, stopped early when trace X reaches the cap the
 box allows. κ starts at 1 and is lowered by the measured inter-sample excursion, at most
 ``KAPPA_STEPS`` times. ẑ is scaled by the box (ζ = Tẑ, T = diag(1/x̄, 1/x̄)) so that every block is of
@@ -48,12 +72,24 @@ from ccbook.methods.interval.pieces import closed_loop_pieces
 from ccbook.methods.interval.predictor import SampledPredictor, sign_patterns
 from ccbook.methods.interval.safe_set import interval_faces
 
-__all__ = ["CertifiedIntervalProblem", "CertifiedIntervalDesign", "LAMBDAS", "KAPPA_STEPS"]
+__all__ = [
+    "CertifiedIntervalProblem",
+    "CertifiedIntervalDesign",
+    "LAMBDAS",
+    "KAPPA_STEPS",
+    "FORMS",
+    "SOLVER_OPTIONS",
+]
 
 #: the values of the S-procedure multiplier λ the bounded 1-D search may try (at most all of them)
 LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
 #: most corrections of the box margin κ by the inter-sample excursion
 KAPPA_STEPS = 4
+#: the per-orthant invariance LMI: "reduced" (R) of the module notes (the default) or "full" (F)
+FORMS = ("reduced", "full")
+#: this program's Clarabel settings: the cliques of the chordal decomposition kept apart (not compacted),
+#: which takes fewer interior-point iterations on these LMIs than Clarabel's default
+SOLVER_OPTIONS = {"CLARABEL": {"chordal_decomposition_compact": False}}
 
 
 class CertifiedIntervalProblem:
@@ -67,6 +103,11 @@ class CertifiedIntervalProblem:
         Plant dimensions (the predictor has 2n states).
     polytope : Polytope
         𝒳 of (29); ẑ is scaled by its half-widths (a box is expected, any polytope works).
+    form : {"reduced", "full"}
+        The invariance LMI per orthant: (R) of the module notes (default) or the equivalent (F), kept as
+        the cross-check of the tests.
+    options : mapping, optional
+        The program's solver options (default :data:`SOLVER_OPTIONS`).
 
     Examples
     --------
@@ -78,10 +119,12 @@ class CertifiedIntervalProblem:
     (True, True)
     """
 
-    def __init__(self, n: int, p: int, polytope: Polytope):
+    def __init__(self, n: int, p: int, polytope: Polytope, *, form: str = "reduced", options=None):
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
-        self.n, self.p, self.polytope = n, p, polytope
+        if form not in FORMS:
+            raise InvalidInput("form", form, f"must be one of {FORMS}")
+        self.n, self.p, self.polytope, self.form = n, p, polytope, form
         self.faces = interval_faces(polytope)
         m, k = 2 * n, self.faces.shape[0]
         reach = np.max(np.abs(polytope.b), axis=0)
@@ -89,8 +132,11 @@ class CertifiedIntervalProblem:
         self.Tinv = np.linalg.inv(self.T)
         par = {f"A{i}": cp.Parameter((m, m), name=f"A{i}") for i in range(2**m)}
         par.update({f"C{i}": cp.Parameter((m, m), name=f"C{i}") for i in range(2**m)})
+        if form == "full":
+            par["Phi"] = cp.Parameter((m, m), name="Phi")
+        else:
+            par["Psi"] = cp.Parameter((m * m, m), name="Psi")
         par.update(
-            Phi=cp.Parameter((m, m), name="Phi"),
             Bbar=cp.Parameter((m, p), name="Bbar"),
             calB=cp.Parameter((m, p), name="calB"),
             dk=cp.Parameter((m, 1), name="delta_k"),
@@ -104,11 +150,10 @@ class CertifiedIntervalProblem:
         var.update({f"Y{i}": cp.Variable((m, p), name=f"Y{i}") for i in range(3)})
         var.update({f"U{i}": cp.Variable(m, name=f"U{i}") for i in range(2**m)})
         lmis = []
+        invariance = _invariance if form == "reduced" else _invariance_full
         for i, s in enumerate(sign_patterns(m)):
             lmis.append(
-                Lmi(
-                    f"invariance [{i}]", lambda v, i=i, s=s: _invariance(v, i, s), strict=False, positive=True
-                )
+                Lmi(f"invariance [{i}]", lambda v, i=i, s=s: invariance(v, i, s), strict=False, positive=True)
             )
             lmis.append(
                 Lmi(
@@ -128,7 +173,12 @@ class CertifiedIntervalProblem:
         )
         self.lmis = lmis
         self.program = LmiProgram(
-            "certified interval feedback", var, par, lmis=lmis, objective=lambda v: cp.sum(v["x"])
+            "certified interval feedback",
+            var,
+            par,
+            lmis=lmis,
+            objective=lambda v: cp.sum(v["x"]),
+            options=SOLVER_OPTIONS if options is None else options,
         )
 
     def parameter_values(self, sampled: SampledPredictor, lam: float, kappa) -> dict:
@@ -146,7 +196,7 @@ class CertifiedIntervalProblem:
         Returns
         -------
         dict
-            Parameter name → value.
+            Parameter name → value (both forms' Parameters: ``Phi`` of (F) and ``Psi`` of (R)).
         """
         if sampled.n != self.n or sampled.ip.p != self.p:
             raise InvalidInput("sampled", sampled.n, f"must be a predictor with n = {self.n}, p = {self.p}")
@@ -159,8 +209,10 @@ class CertifiedIntervalProblem:
             values[f"A{i}"] = T @ (sampled.Abar + sampled.G @ Gs) @ Ti
             values[f"C{i}"] = T @ (ip.calA0 + Gs) @ Ti
         sign = np.concatenate([-np.ones(self.n), np.ones(self.n)])
+        Phi = T @ (sign[:, None] * sampled.Phi) @ Ti
         values.update(
-            Phi=T @ (sign[:, None] * sampled.Phi) @ Ti,
+            Phi=Phi,
+            Psi=np.einsum("ij,kj->ikj", Phi, Phi).reshape(-1, Phi.shape[1]),
             Bbar=T @ sampled.Bbar,
             calB=T @ ip.calB,
             dk=(T @ sampled.delta_k).reshape(-1, 1),
@@ -294,13 +346,40 @@ def _ys(v, s):
     return v["Y0"] + np.diag(s) @ v["Y1"] - np.diag(1.0 - s) @ v["Y2"]
 
 
-def _invariance(v, i, s):
-    """The LMI of the module docstring on orthant i (sign pattern s), in the scaled coordinates."""
-    m = len(s)
-    X, U, lam = diag(v["x"]), diag(v[f"U{i}"]), v["lam"]
+def _columns(v, i, s):
+    """(diag x, diag u_s, A_sX + B̄Y_sᵀ, C_sX + ℬY_sᵀ): the blocks (F) and (R) share, on orthant i."""
+    X, U = diag(v["x"]), diag(v[f"U{i}"])
     Ys = _ys(v, s)
-    AX = v[f"A{i}"] @ X + v["Bbar"] @ Ys.T
-    CX = v[f"C{i}"] @ X + v["calB"] @ Ys.T
+    return X, U, v[f"A{i}"] @ X + v["Bbar"] @ Ys.T, v[f"C{i}"] @ X + v["calB"] @ Ys.T
+
+
+def _phi_u_phi(v, i):
+    """Φ̃U_sΦ̃ᵀ = reshape(Ψ u_s), shape (m, m): linear in u_s with the Parameter Ψ (module notes)."""
+    flat = v["Psi"] @ v[f"U{i}"]
+    m = int(round(np.sqrt(flat.shape[0])))
+    if isinstance(flat, np.ndarray):
+        return flat.reshape(m, m)
+    return cp.reshape(flat, (m, m), order="C")
+
+
+def _invariance(v, i, s):
+    """(R) of the module notes on orthant i (sign pattern s), in the scaled coordinates: 13 × 13 for n = 2."""
+    m, lam = len(s), v["lam"]
+    X, U, AX, CX = _columns(v, i, s)
+    return block(
+        [
+            [lam * X, np.zeros((m, 1)), AX.T, CX.T],
+            [None, 1.0 - lam, v["dk"].T, v["delta"].T],
+            [None, None, X - _phi_u_phi(v, i), np.zeros((m, m))],
+            [None, None, None, U],
+        ]
+    )
+
+
+def _invariance_full(v, i, s):
+    """(F) of the module docstring on orthant i (sign pattern s), in the scaled coordinates."""
+    m, lam = len(s), v["lam"]
+    X, U, AX, CX = _columns(v, i, s)
     Z, z = np.zeros((m, m)), np.zeros((m, 1))
     return block(
         [

@@ -1,9 +1,17 @@
-"""The closed-loop pieces of (35)+(37), computed as stacks, against the per-piece formulas."""
+"""The reduced invariance LMI (R) of the certified chapter-4 design against the full (F); the stacked pieces.
+
+(R) is the Schur complement of (F) in its multiplier block (module notes of
+:mod:`ccbook.methods.interval.certified`): the two programs must agree on feasibility and optimum, the
+point of each must satisfy the other's LMIs, and the sign of λ_min must agree at any point.
+"""
 
 import numpy as np
 import pytest
 
 from ccbook.cases import get_case
+from ccbook.errors import InfeasibleDesign, InvalidInput
+from ccbook.methods.interval import certified
+from ccbook.methods.interval.certified import CertifiedIntervalProblem
 from ccbook.methods.interval.pieces import _phi_sigma, closed_loop_pieces
 from ccbook.methods.interval.predictor import sign_patterns
 
@@ -11,6 +19,86 @@ from ccbook.methods.interval.predictor import sign_patterns
 @pytest.fixture(scope="module")
 def case():
     return get_case("ip-example")
+
+
+@pytest.fixture(scope="module")
+def problems(case):
+    box = case.polytope(case.parse({}))
+    return {form: CertifiedIntervalProblem(2, 1, box, form=form) for form in ("reduced", "full")}
+
+
+def lmi_min_eigs(builder, values):
+    """λ_min of the invariance LMI ``builder`` on every orthant at the numpy point ``values``."""
+    return np.array([np.linalg.eigvalsh(builder(values, i, s)).min() for i, s in enumerate(sign_patterns(4))])
+
+
+def solve_or_none(problem, values):
+    try:
+        return problem.program.solve(values)
+    except InfeasibleDesign:
+        return None
+
+
+# (h, λ, κ): feasible at the cap, feasible below it, a shrunk box, a large h, and one infeasible λ
+SETTINGS = [(0.2, 0.98, 1.0), (0.3, 0.97, 1.0), (0.2, 0.99, 0.9), (0.5, 0.98, 1.0), (0.1, 0.97, 1.0)]
+
+
+@pytest.mark.parametrize(("h", "lam", "kappa"), SETTINGS)
+def test_reduced_and_full_programs_agree(case, problems, h, lam, kappa):
+    sampled = case.sampled(case.parse({"h": h}))
+    values = problems["full"].parameter_values(sampled, lam, np.full(4, kappa))
+    full = solve_or_none(problems["full"], values)
+    reduced = solve_or_none(problems["reduced"], values)
+    assert (full is None) == (reduced is None)
+    if (h, lam) == (0.1, 0.97):
+        assert full is None  # the setting that must be infeasible in both
+        return
+    assert reduced.objective == pytest.approx(full.objective, rel=1e-5)
+    # each point satisfies the other form's LMI: (R) ⪰ 0 ⟺ (F) ⪰ 0
+    at_reduced = {**values, **reduced.values}
+    at_full = {**values, **full.values}
+    assert lmi_min_eigs(certified._invariance_full, at_reduced).min() >= -1e-9
+    assert lmi_min_eigs(certified._invariance, at_full).min() >= -1e-9
+
+
+def test_schur_complement_sign_agrees_at_random_points(case, problems, rng):
+    """Around a solution, (F) and (R) are both PSD or both not, orthant by orthant; both kinds occur."""
+    sampled = case.sampled(case.parse({"h": 0.2}))
+    values = problems["full"].parameter_values(sampled, 0.97, np.ones(4))
+    base = problems["reduced"].program.solve(values).values
+    seen = set()
+    for scale in np.geomspace(1e-4, 0.3, 60):
+        point = dict(values)
+        for name in ["x", "Y0", "Y1", "Y2"] + [f"U{i}" for i in range(16)]:
+            point[name] = base[name] * (1.0 + scale * rng.normal(size=base[name].shape))
+            if name[0] in "xU":
+                point[name] = np.abs(point[name])
+        full = lmi_min_eigs(certified._invariance_full, point)
+        reduced = lmi_min_eigs(certified._invariance, point)
+        clear = (np.abs(full) > 1e-9) & (np.abs(reduced) > 1e-9)
+        assert np.array_equal((full >= 0)[clear], (reduced >= 0)[clear])
+        seen.update(bool(v) for v in (full >= 0)[clear])
+    assert seen == {True, False}
+
+
+def test_reduced_and_full_designs_agree_and_both_are_certified(case):
+    """The whole design (λ search, κ steps, checks) with each form, at the default setting."""
+    setting = case.parse({"h": 0.3})
+    sampled = case.sampled(setting)
+    box = case.polytope(setting)
+    designs = {f: CertifiedIntervalProblem(2, 1, box, form=f).solve(sampled) for f in ("reduced", "full")}
+    reduced, full = designs["reduced"], designs["full"]
+    assert reduced.certified and full.certified, (reduced.failures(), full.failures())
+    assert reduced.scalars["lambda"] == full.scalars["lambda"]
+    assert reduced.scalars["kappa_steps"] == full.scalars["kappa_steps"]
+    x_r, x_f = np.diag(reduced.matrices["X1"]), np.diag(full.matrices["X1"])
+    assert np.allclose(x_r, x_f, rtol=2e-3)
+    assert len(reduced.margins) == 33 and all(m.passed for m in reduced.margins.values())
+
+
+def test_unknown_form_is_refused(case):
+    with pytest.raises(InvalidInput, match="form"):
+        CertifiedIntervalProblem(2, 1, case.polytope(case.parse({})), form="half")
 
 
 @pytest.mark.parametrize("h", [0.2, 0.5])
