@@ -236,6 +236,7 @@ class CertifiedIntervalProblem:
 
         Start at the middle value and its upper neighbour, walk in the direction in which trace X grows and
         stop when it falls or the box's cap is reached; if neither start is feasible, try the rest in turn.
+        A start that reaches the cap is returned at once (the walk would not leave it).
         """
         lams = sorted(lams)
         cap = self._cap(kappa) * (1.0 - 1e-6)
@@ -259,6 +260,8 @@ class CertifiedIntervalProblem:
             best = next((j for j in order if value(j) > -np.inf), None)
             if best is None:
                 return None
+        if value(best) >= cap:
+            return lams[best], tried[best]  # the walk below would not move: no solve to choose its direction
         step = 1 if best + 1 < len(lams) and value(best + 1) > value(best - 1 if best > 0 else best) else -1
         j = best
         while value(best) < cap and 0 <= j + step < len(lams) and value(j + step) > value(best):

@@ -125,3 +125,24 @@ def test_stacked_pieces_are_the_per_piece_formulas(case, h, rng):
             np.testing.assert_allclose(pieces.C[j], C + ip.calB @ K, rtol=1e-13, atol=1e-15)
             np.testing.assert_allclose(pieces.c0[j], ip.delta + ip.calB @ k, rtol=1e-13, atol=1e-15)
             j += 1
+
+
+@pytest.mark.parametrize(("h", "solves", "lam"), [(0.3, 2, 0.98), (0.2, 3, 0.99)])
+def test_search_stops_without_a_direction_solve_when_a_start_reaches_the_cap(case, problems, h, solves, lam):
+    """At h = 0.3 the start λ = 0.98 reaches the box's cap: no third solve; at h = 0.2 the walk goes on."""
+    problem = problems["reduced"]
+    sampled = case.sampled(case.parse({"h": h}))
+    calls = []
+    solve = problem.program.solve
+
+    def counted(values, *args, **kwargs):
+        calls.append(values["lam"])
+        return solve(values, *args, **kwargs)
+
+    problem.program.solve = counted
+    try:
+        found, solution = problem._search(sampled, np.ones(4), "CLARABEL", certified.LAMBDAS)
+    finally:
+        del problem.program.solve
+    assert found == lam and len(calls) == solves
+    assert solution.objective >= problem._cap(np.ones(4)) * (1.0 - 1e-6)
