@@ -1,5 +1,9 @@
 r"""Every Markdown table of every notebook renders: each row has as many cells as its header.
 
+That covers the tables a code cell displays: one built from values at run time goes through
+``ccbook.markdown_table`` (which escapes ``|`` in the cells' text and checks every row when the notebook
+runs); only tables typed out as literal text may be written by hand, and those are checked here.
+
 A ``|`` inside a cell's text splits the cell (GitHub-flavoured Markdown, as JupyterLab renders it)
 unless it is escaped as ``\|``. JupyterLab takes ``$…$`` and ``$$…$$`` maths out before it renders
 the Markdown, so a ``|`` inside maths is safe (and must not be escaped: ``\|`` is ‖ in LaTeX).
@@ -62,3 +66,32 @@ def test_tables_written_out_in_code_cells_render(path):
                 width = len(cells(header))
                 bad += [(cell.get("id", k), row) for row in rows if len(cells(row)) != width]
     assert not bad, bad
+
+
+_LITERAL = re.compile(r"(?s)'\'\'.*?'\'\'|\"\"\".*?\"\"\"")
+_DELIMITER_TEXT = re.compile(r"\|\s*:?-{3,}")
+
+
+def _hand_built_tables(source: str) -> bool:
+    """A table delimiter row written in code outside a triple-quoted literal: a table joined by hand."""
+    return bool(_DELIMITER_TEXT.search(_LITERAL.sub("", source)))
+
+
+def test_hand_built_tables_are_found():
+    assert _hand_built_tables('Markdown("| a | b |\\n|---|---|\\n" + rows)')
+    assert not _hand_built_tables("Markdown(markdown_table(['a', 'b'], rows))")
+    assert not _hand_built_tables('Markdown("""\n| a |\n|---|\n| 1 |\n""")')
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_tables_built_at_run_time_go_through_markdown_table(path):
+    """A row joined by hand (``f"| {name} | ..."``) breaks when a value holds ``|`` (``max |G0 z|``)."""
+    nb = json.loads(path.read_text())
+    bad = [
+        cell.get("id", k)
+        for k, cell in enumerate(nb["cells"])
+        if cell["cell_type"] == "code" and _hand_built_tables("".join(cell["source"]))
+    ]
+    assert not bad, (
+        f"{path.name}: tables joined by hand in cells {bad}; build them with ccbook.markdown_table"
+    )

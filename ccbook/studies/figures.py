@@ -15,7 +15,7 @@ from ccbook.cases import cases_of_chapter, get_case
 from ccbook.thesis.figures import CAPTIONS, INFERRED, RESULT_FIGURES
 from ccbook.views.plotting import book_style
 
-__all__ = ["write_figures", "thesis_number"]
+__all__ = ["write_figures", "thesis_number", "figure_problems"]
 
 _NUMBER = re.compile(r"^fig(\d+)")
 
@@ -24,6 +24,44 @@ def thesis_number(name: str) -> int | None:
     """The thesis figure a figure name stands for (``"fig08_error"`` → 8), or None for workbook extras."""
     match = _NUMBER.match(name)
     return int(match.group(1)) if match else None
+
+
+def figure_problems(fig) -> list[str]:
+    """What a reader would miss in a figure: an axis without a label, several labelled lines without a legend.
+
+    A legend anywhere in the figure serves every axes (stacked axes repeat the same lines).
+
+    An x axis shared with an axes below it, or whose tick labels are hidden, may go unlabelled (the label
+    is written once, at the bottom); colour bars are not checked.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+
+    Returns
+    -------
+    list of str
+        One entry per problem (empty when the figure can be read).
+    """
+    problems, most = [], 0
+    bars = {ax for ax in fig.axes if ax.get_label() == "<colorbar>"}
+    for k, ax in enumerate(fig.axes):
+        if ax in bars or not ax.get_visible():
+            continue
+        shared = ax.get_shared_x_axes().get_siblings(ax)
+        hidden = ax.xaxis.get_tick_params(which="major").get("labelbottom") is False  # labelled once, below
+        if not hidden and not any(other.get_xlabel().strip() for other in shared):
+            problems.append(f"axes {k}: no x label")
+        if not ax.get_ylabel().strip():
+            problems.append(f"axes {k}: no y label")
+        named = {
+            a.get_label() for a in (*ax.get_lines(), *ax.collections) if not a.get_label().startswith("_")
+        }
+        most = max(most, len(named))
+    legends = fig.legends or [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    if most > 1 and not legends:
+        problems.append(f"{most} labelled lines in one axes and no legend")
+    return problems
 
 
 def write_figures(chapters: list[int], out: Path, *, dpi: int = 120, progress: bool = True) -> list[dict]:

@@ -17,7 +17,7 @@ import numpy as np
 from ccbook.lmi.record import Design
 from ccbook.thesis import ch6
 
-__all__ = ["printed_check", "printed_rows"]
+__all__ = ["printed_check", "printed_rows", "decay_bound"]
 
 
 def printed_check(case, setting: Mapping[str, Any], group: str, *, form: str) -> dict[str, Any]:
@@ -80,3 +80,40 @@ def printed_rows(case, setting: Mapping[str, Any] | None = None) -> list[dict[st
                 }
             )
     return rows
+
+
+def decay_bound(case, setting: Mapping[str, Any], group: str, gamma: float) -> dict[str, Any]:
+    """A necessary condition of the valid (23) with z(0) ∈ ℰ(R): 3μ² < b·u0max/|q(0)|, μ = γr̄²/2.
+
+    When it fails, no valid design of the group exists at this γ (a proof, not a solver's verdict).
+
+    Parameters
+    ----------
+    case : OmrCase
+    setting : mapping
+        The case's setting (its u0max = τ_max − τ_Imax, r̄ and z(0) are used).
+    group : {"xy", "theta"}
+    gamma : float
+        γ of (23a), > 0.
+
+    Returns
+    -------
+    dict
+        ``mu`` = γr̄²/2, ``needed`` = 3μ², ``available`` = b·u0max/|q(0)| (b = B̄₂), and ``excluded``
+        (True when needed ≥ available: no valid design).
+
+    Notes
+    -----
+    With Z = G0 X1, the Schur complements of the valid (23a) on the δ block and on −γX2 leave at least
+    He((Ā + B̄G0)X1) + γX1PX1 ≺ 0, because for every v the δ terms give
+    (B̄ᵀv)²δ/2 + ((Z − Y)v)²/(2δ) ≥ |B̄ᵀv|·|(Z − Y)v|. (23d) gives P ⪰ r̄²R, so Ā + B̄G0 + μI is Hurwitz.
+    For the extended subsystem (93)–(94), det(sI − Ā − B̄G0) = s³ + (c − bg2)s² − bg1 s + bg3, and with
+    every root λ_i left of −μ the s-coefficient Σ_{i<j} λ_iλ_j = 3μ² − 2μΣν_i + e2(ν) (ν_i = λ_i + μ, a
+    Hurwitz set: Σν_i < 0 < e2(ν)) exceeds 3μ². So −bg1 > 3μ². (23b) and z(0) ∈ ℰ(R) give
+    |G0 z(0)| ≤ u0max, and z(0) = (q(0), 0, 0), so |g1| ≤ u0max/|q(0)|.
+    """
+    setting = case.parse(setting)
+    designer, data = case.designer(setting, group, "valid"), case.group_data(setting, group)
+    mu = float(gamma) * data["r"] ** 2 / 2
+    available = float(designer.Bbar[1, 0]) * (data["u_max"] - data["u_Imax"]) / abs(data["z0"][0])
+    return {"mu": mu, "needed": 3 * mu**2, "available": available, "excluded": 3 * mu**2 >= available}

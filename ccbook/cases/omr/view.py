@@ -23,6 +23,7 @@ _AXES = {
     "theta": (2, "theta", "θ [rad]", "θ̇ [rad/s]"),
 }
 _REF = {"color": "k", "lw": 0.8, "ls": "--"}
+_FORCE_UNIT = {"xy": "N", "theta": "N m"}  # τ_1, τ_2 are forces, τ_3 a torque (generalised forces of (90))
 
 
 def _sets(design, setting, group):
@@ -53,28 +54,55 @@ def _fig_sets(data, axis):
     safe, attractive = _sets(data["design"], data["setting"], group)
     box = data["groups"][group]
     fig, ax = plotting.new_figure(figsize=(6, 4.5), layout="constrained")
-    plotting.plot_polytope(ax, box, coords=(0, 1))
+    plotting.plot_polytope(ax, box, coords=(0, 1), label="constraints (95)")
     plotting.plot_ellipsoid(ax, safe, (0, 1), label="ℰ(R) (shadow)")
     plotting.plot_ellipsoid(ax, attractive, (0, 1), color=plotting.ATTRACTIVE, label="ℰ(P_r) (shadow)")
-    plotting.plot_phase(ax, _block(data["traj"], j), (0, 1), polytope=box, lw=0.8)
+    plotting.plot_phase(ax, _block(data["traj"], j), (0, 1), polytope=box, lw=0.8, label="trajectory")
     ax.set_xlabel(qlabel)
     ax.set_ylabel(vlabel)
-    ax.legend(fontsize=8, loc="upper right")
+    _legend_outside(ax)
     return fig
 
 
+def _legend_outside(ax, below: bool = False):
+    """The legend beside (or below) the axes, where it covers no constraint line."""
+    if below:
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3)
+    else:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+
+
 def _fig_controls(data, axis):
+    """τ_j, τ_jL = σ(u0) and τ_jI with the levels ±τ_max, ±τ_Lmax (u0max) and ±τ_Imax they must stay in.
+
+    τ_jI chatters (the discontinuous ISM switches every step): it is drawn as its min–max band per bin
+    with the bin mean (its equivalent control) as the line, and the legend says so.
+    """
     j, group, _, _ = _AXES[axis]
-    traj = data["traj"]
-    fig, ax = plotting.new_figure(figsize=(7, 3.5), layout="constrained")
-    tau_max = data["setting"][f"tau_max_{group}"]
-    plotting.plot_control(ax, traj.t, traj.u[:, j], u_max=tau_max, label=f"τ_{j + 1}")
+    traj, setting = data["traj"], data["setting"]
+    unit = _FORCE_UNIT[group]
+    fig, ax = plotting.new_figure(figsize=(7.5, 4.2), layout="constrained")
+    tau_max = setting[f"tau_max_{group}"]
+    plotting.plot_control(ax, traj.t, traj.u[:, j], u_max=tau_max, label=f"τ_{j + 1} (limits ±τ_max dashed)")
+    levels = {"L": data["design"].scalars[f"u0max_{group}"], "I": setting[f"tau_Imax_{group}"]}
     for key, name, color in (("u_0", "L", plotting.ATTRACTIVE), ("u_I", "I", "#9467bd")):
         signal = traj.signals.get(f"{key}[{axis}]")
         if signal is not None:
-            plotting.plot_control(ax, traj.t, signal, label=f"τ_{j + 1}{name}", color=color, lw=0.8)
-    ax.set_ylabel(f"τ_{j + 1}L, τ_{j + 1}I, τ_{j + 1}")
-    ax.legend(fontsize=8, ncol=3)
+            label = f"τ_{j + 1}{name}" + (
+                " (band: min–max of the chattering, line: mean)" if name == "I" else ""
+            )
+            plotting.plot_control(ax, traj.t, signal, label=label, color=color, lw=0.8)
+        for sign in (1, -1):
+            ax.axhline(
+                sign * levels[name],
+                color=color,
+                ls=":",
+                lw=1,
+                label=f"±τ_{name}max = {levels[name]:.4g} {unit}" if sign > 0 else "_nolegend_",
+            )
+    ax.set_ylabel(f"τ_{j + 1}L, τ_{j + 1}I, τ_{j + 1} [{unit}]")
+    ax.set_xlabel("t [s]")
+    _legend_outside(ax, below=True)
     return fig
 
 
@@ -86,20 +114,20 @@ def _fig_state(data, axis):
     plotting.plot_state(ax, traj, 3 * j, polytope=data["box"], label=qlabel.split()[0])
     ax.plot(plotting.decimate(traj.t), plotting.decimate(ref.values(traj.t)), label="reference", **_REF)
     ax.set_ylabel(qlabel)
-    ax.legend(fontsize=8)
+    _legend_outside(ax)
     return fig
 
 
 def _fig_plane(data):
     traj, box, refs = data["traj"], data["box"], data["refs"]
     fig, ax = plotting.new_figure(figsize=(5.5, 5), layout="constrained")
-    plotting.plot_polytope(ax, box, coords=(0, 3))
+    plotting.plot_polytope(ax, box, coords=(0, 3), label="workspace (92)")
     ax.plot(refs[0].values(traj.t), refs[1].values(traj.t), label="reference", **_REF)
-    plotting.plot_phase(ax, traj, (0, 3), polytope=box, lw=1.0)
+    plotting.plot_phase(ax, traj, (0, 3), polytope=box, lw=1.0, label="robot")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")
-    ax.legend(fontsize=8)
+    _legend_outside(ax)
     return fig
 
 

@@ -1,6 +1,7 @@
 """Case ``pendulum`` (chapter 3, section 3.4): ISM + attractive-ellipsoid regulation of (26).
 
-The design acts on the linearization of (26) at the upright equilibrium, A = [[0, 1], [−mgl/2J, 0]],
+The design acts on the linearization of (26) as printed at x = 0 (the hanging position: the thesis calls
+it the upright equilibrium, but −(mgl/2J) sin x1 gives eigenvalues ±2.63j), A = [[0, 1], [−mgl/2J, 0]],
 B = [[0], [1/J]], C = [1, 0], with the matched uncertainty Δ = [[0, 0], [−δ_p, 0]] = E Δ_c F_u. The
 simulations use the nonlinear pendulum.
 

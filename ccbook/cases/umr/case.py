@@ -200,7 +200,7 @@ class UmrCase(Case):
 
     def _figures(self, data) -> dict:
         """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure."""
-        return view.figures(data, self.figure_names, self.title, self.reference_class)
+        return view.figures(data, self.figure_names, self.title, self.reference_class, self.printed)
 
     def explore_summary(self, setting) -> str:
         """Theorem 4's budget chain at this setting (no solve): where the certificate ends, and why (HTML)."""

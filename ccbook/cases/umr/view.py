@@ -26,26 +26,25 @@ def workspace_polytope(setting) -> Polytope:
     return Polytope(np.array([[1 / xw, 0, 0], [-1 / xw, 0, 0], [0, 1 / yw, 0], [0, -1 / yw, 0]]))
 
 
-def figures(runs, names, title, reference_class) -> dict:
+def figures(runs, names, title, reference_class, printed=None) -> dict:
     """Counterparts of Figures 33-37 (lemniscate) or 38-41 (sine), name → Figure.
 
     ``runs``: label → (setting, design, trajectory) of the certified and the thesis's setting; ``names``
-    the figure names, ``title`` the case's title, ``reference_class`` its reference curve (of ω0).
+    the figure names, ``title`` the case's title, ``reference_class`` its reference curve (of ω0);
+    ``printed`` the thesis's printed R and P, drawn in the thesis setting's column of the ellipsoid figure
+    (Figures 36, 40 show the printed design's sets).
     """
-    draw = {
-        "states": _fig_states,
-        "path": _fig_path,
-        "controls": _fig_controls,
-        "ellipsoids": _fig_ellipsoids,
-        "norms": _fig_norms,
-    }
+    draw = {"states": _fig_states, "path": _fig_path, "controls": _fig_controls, "norms": _fig_norms}
     kinds = ("states", "path", "controls", "ellipsoids", "norms")
     if len(names) == 4:  # the sine: one figure for the states and the path
         kinds = ("path", "controls", "ellipsoids", "norms")
     figs = {}
     for name, kind in zip(names, kinds):
         fig = plotting.agg_figure(figsize=(_WIDTH, 3.6), dpi=100, layout="constrained")
-        draw[kind](fig, runs, reference_class)
+        if kind == "ellipsoids":
+            _fig_ellipsoids(fig, runs, printed)
+        else:
+            draw[kind](fig, runs, reference_class)
         fig.suptitle(f"{name}: {title}", fontsize=9)
         figs[name] = fig
     return figs
@@ -66,13 +65,17 @@ def _fig_states(fig, runs, reference_class):
         for i, (key, name) in enumerate((("x", "x [m]"), ("y", "y [m]"), ("theta", "θ [rad]"))):
             ax = axes[i, k]
             ax.plot(traj.t, ref[key], color=plotting.CONSTRAINT, ls=":", label="reference")
-            ax.plot(traj.t, traj.x[:, i] if i < 2 else np.unwrap(traj.x[:, 2]), color=plotting.SAFE)
+            ax.plot(
+                traj.t, traj.x[:, i] if i < 2 else np.unwrap(traj.x[:, 2]), color=plotting.SAFE, label="robot"
+            )
             ax.set_ylabel(name)
         for i, wall in ((0, p["x_wall"]), (1, p["y_wall"])):
             if wall < 10:
                 for s in (1, -1):
-                    axes[i, k].axhline(s * wall, color=plotting.WARNING, ls="--", lw=0.8)
+                    label = "workspace wall" if s == 1 else "_nolegend_"
+                    axes[i, k].axhline(s * wall, color=plotting.WARNING, ls="--", lw=0.8, label=label)
         axes[2, k].set_xlabel("t [s]")
+    fig.legend(*axes[0, 0].get_legend_handles_labels(), fontsize=7, loc="outside lower center", ncol=3)
 
 
 def _fig_path(fig, runs, reference_class):
@@ -101,19 +104,48 @@ def _fig_controls(fig, runs, reference_class):
             ax.set_ylim(-top, top)
 
 
-def _fig_ellipsoids(fig, runs, reference_class):
+def _fig_ellipsoids(fig, runs, printed=None):
+    """e(t) in the e2–e3 plane with ℰ(R) (solid) and ℰ(P) (dashed).
+
+    The design's sets, the printed ones in the thesis setting's column when ``printed`` is given.
+    Coincident sets stay distinguishable by their line styles, and the legend says when they coincide.
+    """
     axes = _columns(fig, runs, rows=1)
-    for k, (_, design, traj) in enumerate(runs.values()):
+    for k, (label, (_, design, traj)) in enumerate(runs.items()):
         ax = axes[0, k]
         e = np.column_stack([traj.signals[f"e{i}"] for i in (1, 2, 3)])
-        ax.plot(plotting.decimate(e[:, 1]), plotting.decimate(e[:, 2]), color=plotting.TRAJECTORY, lw=1)
+        ax.plot(
+            plotting.decimate(e[:, 1]),
+            plotting.decimate(e[:, 2]),
+            color=plotting.TRAJECTORY,
+            lw=1,
+            label="e(t)",
+        )
         ax.plot([e[0, 1]], [e[0, 2]], "o", color=plotting.TRAJECTORY, ms=4)
-        plotting.plot_ellipsoid(ax, Ellipsoid(design.matrices["R"]), (1, 2), label="ℰ(R)")
+        use_printed = printed is not None and label.startswith("thesis")
+        R, P = (printed["R"], printed["P"]) if use_printed else (design.matrices["R"], design.matrices["P"])
+        which = "printed " if use_printed else ""
+        gap = _radial_gap(R, P)
+        plotting.plot_ellipsoid(ax, Ellipsoid(R), (1, 2), lw=2.2, label=f"{which}ℰ(R)")
         plotting.plot_ellipsoid(
-            ax, Ellipsoid(design.matrices["P"]), (1, 2), color=plotting.ATTRACTIVE, label="ℰ(P)"
+            ax,
+            Ellipsoid(P),
+            (1, 2),
+            color=plotting.ATTRACTIVE,
+            ls="--",
+            lw=1.2,
+            label=f"{which}ℰ(P)" + (f" = ℰ(R) (radii within {100 * gap:.2g} %)" if gap < 0.02 else ""),
         )
         ax.set(xlabel="e2 [m]", ylabel="e3 [m]")
-        ax.legend(fontsize=7)
+        ax.locator_params(nbins=5)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+
+
+def _radial_gap(R, P) -> float:
+    """Largest relative difference of the radii of the e2–e3 shadows of ℰ(R) and ℰ(P), over 360 directions."""
+    d = np.array([np.cos(np.linspace(0, np.pi, 360)), np.sin(np.linspace(0, np.pi, 360))])
+    radius = [1 / np.sqrt(np.einsum("ik,ij,jk->k", d, Ellipsoid(M).project((1, 2)).P, d)) for M in (R, P)]
+    return float(np.max(np.abs(radius[0] - radius[1]) / radius[0]))
 
 
 def _fig_norms(fig, runs, reference_class):

@@ -170,7 +170,8 @@ def figures(data) -> dict:
     ax.plot(ref[:, 0], ref[:, 1], "--", color="#777777", label="reference")
     ax.plot(traj.x[:, 0], traj.x[:, 1], color=plotting.TRAJECTORY, label="robot (switched (120))")
     ax.set_aspect("equal")
-    ax.legend(fontsize=8)
+    ax.set(xlabel="x [m]", ylabel="y [m]")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title("Figure 42: path in the workspace")
     out["fig42"] = fig
     fig = plotting.agg_figure(figsize=(7, 5), layout="constrained")
@@ -179,23 +180,18 @@ def figures(data) -> dict:
         ax.plot(traj.t, ref[:, i], "--", color="#777777", label="reference")
         ax.plot(traj.t, traj.x[:, i], color=plotting.TRAJECTORY, label="robot")
         ax.set_ylabel(name)
-    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[0].set_title("Figure 43: x, y, θ against the reference")
     out["fig43"] = fig
-    fig = plotting.agg_figure(figsize=(7, 4.5), layout="constrained")
-    axes = fig.subplots(2, 1, sharex=True)
-    for k, (ax, name, lim) in enumerate(zip(axes, ("v", "ω"), (setting["v_max"], setting["omega_max"]))):
-        plotting.plot_control(ax, traj.t, traj.u[:, k], u_max=lim, label=name)
-    axes[1].plot(traj.updates, np.full(traj.updates.size, -1.1 * setting["omega_max"]), "|", color="k")
-    axes[0].set_title("Figure 44: wheel commands (updates marked below)")
-    out["fig44"] = fig
+    out["fig44"] = _commands_figure(traj, setting, d.scalars["h_bar"])
     fig, ax = plotting.new_figure(figsize=(6, 5), layout="constrained")
     _draw_sets(ax, d)
     ax.plot(e[:, 1], e[:, 2], color=plotting.TRAJECTORY, lw=1, label="e(t)")
     ax.plot(e[0, 1], e[0, 2], "o", color=plotting.TRAJECTORY)
-    ax.set_xlabel("$e_2$")
-    ax.set_ylabel("$e_3$")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("$e_2$ [m]")
+    ax.set_ylabel("$e_3$ [m]")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title("Figure 45: tracking error and ellipsoids ($e_2$–$e_3$)")
     out["fig45"] = fig
     out["fig46"] = _error_norms_figure(traj, ref, e)
@@ -212,8 +208,32 @@ def _error_norms_figure(traj, ref, e):
     ax.plot(traj.t, np.hypot(ref[:, 0] - traj.x[:, 0], ref[:, 1] - traj.x[:, 1]), label="‖(e_x, e_y)‖ [m]")
     ax.plot(traj.t, np.abs(e[:, 0]), label="|e_θ| [rad]")
     ax.set_xlabel("t [s]")
+    ax.set_ylabel("error norm [m], [rad]")
     ax.legend(fontsize=8)
     ax.set_title("Figure 46: tracking error norms")
+    return fig
+
+
+def _commands_figure(traj, setting, h_bar: float):
+    """Figure 44: v and ω with their limits, and the time between updates, one dot per update.
+
+    A rug of hundreds of update marks on a 10 s axis is a solid bar; the inter-update time
+    t_{k+1} − t_k against t_k shows every update, and whether it came at h_min or later.
+    """
+    fig = plotting.agg_figure(figsize=(7, 5.5), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True, height_ratios=(1, 1, 0.8))
+    for k, (ax, name, lim) in enumerate(
+        zip(axes, ("v [m/s]", "ω [rad/s]"), (setting["v_max"], setting["omega_max"]))
+    ):
+        plotting.plot_control(ax, traj.t, traj.u[:, k], u_max=lim, label=name)
+        ax.set_xlabel("")
+    gaps = np.diff(traj.updates)
+    axes[2].semilogy(traj.updates[1:], gaps, ".", ms=2, color="k", label="t_{k+1} − t_k, one dot per update")
+    for value, name, style in ((h_bar, "h̄", ":"), (setting["h_min"], "h_min", "--")):
+        axes[2].axhline(value, color=plotting.CONSTRAINT, ls=style, lw=0.8, label=f"{name} = {value:.3g} s")
+    axes[2].set(xlabel="t [s]", ylabel="time to the next update [s]")
+    axes[2].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[0].set_title(f"Figure 44: wheel commands and the {traj.updates.size} updates")
     return fig
 
 

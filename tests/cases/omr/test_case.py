@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from ccbook.cases.omr.printed import printed_rows
+from ccbook.cases.omr.printed import decay_bound, printed_rows
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.sim.plants.omr import OmrModel, OmrPlant
@@ -139,6 +139,16 @@ def test_printed_numbers_beside_the_two_forms(case):
     assert rows[("xy", "thesis")]["max_eig_23a"] > 0 and rows[("xy", "valid")]["max_eig_23a"] > 0
     for row in rows.values():
         assert row["z0_level"] > 1 and "x0_in_safe_set" in row["failed"] and not row["all_pass"]
+
+
+def test_decay_bound_excludes_the_printed_gamma_for_xy_and_never_a_solved_design(case, design):
+    setting = case.parse()
+    at_100 = {g: decay_bound(case, setting, g, 100.0) for g in ("xy", "theta")}
+    assert at_100["xy"]["excluded"] and at_100["xy"]["needed"] > 2 * at_100["xy"]["available"]
+    assert not at_100["theta"]["excluded"]
+    for g in ("xy", "theta"):  # the solved (certified) design at the default γ is not excluded
+        assert not decay_bound(case, setting, g, design.scalars[f"gamma_{g}"])["excluded"]
+    assert decay_bound(case, setting, "theta", 200.0)["excluded"]  # 3μ² grows as γ²
 
 
 def test_thesis_form_is_judged_by_the_valid_lmis(case):
