@@ -31,8 +31,8 @@ def figure_problems(fig) -> list[str]:
 
     A legend anywhere in the figure serves every axes (stacked axes repeat the same lines).
 
-    An x axis shared with an axes below it, or whose tick labels are hidden, may go unlabelled (the label
-    is written once, at the bottom); colour bars are not checked.
+    An axis shared with a labelled one, or whose tick labels are hidden, may go unlabelled (stacked axes
+    write the label once); colour bars are not checked.
 
     Parameters
     ----------
@@ -48,12 +48,9 @@ def figure_problems(fig) -> list[str]:
     for k, ax in enumerate(fig.axes):
         if ax in bars or not ax.get_visible():
             continue
-        shared = ax.get_shared_x_axes().get_siblings(ax)
-        hidden = ax.xaxis.get_tick_params(which="major").get("labelbottom") is False  # labelled once, below
-        if not hidden and not any(other.get_xlabel().strip() for other in shared):
-            problems.append(f"axes {k}: no x label")
-        if not ax.get_ylabel().strip():
-            problems.append(f"axes {k}: no y label")
+        for name in ("x", "y"):
+            if not _labelled(ax, name):
+                problems.append(f"axes {k}: no {name} label")
         named = {
             a.get_label() for a in (*ax.get_lines(), *ax.collections) if not a.get_label().startswith("_")
         }
@@ -62,6 +59,15 @@ def figure_problems(fig) -> list[str]:
     if most > 1 and not legends:
         problems.append(f"{most} labelled lines in one axes and no legend")
     return problems
+
+
+def _labelled(ax, name: str) -> bool:
+    """The axis has a label, or its tick labels are hidden, or an axes sharing it has one (written once)."""
+    axis, side = (ax.xaxis, "labelbottom") if name == "x" else (ax.yaxis, "labelleft")
+    if axis.get_label_text().strip() or axis.get_tick_params(which="major").get(side) is False:
+        return True
+    shared = (ax.get_shared_x_axes() if name == "x" else ax.get_shared_y_axes()).get_siblings(ax)
+    return any((o.xaxis if name == "x" else o.yaxis).get_label_text().strip() for o in shared)
 
 
 def write_figures(chapters: list[int], out: Path, *, dpi: int = 120, progress: bool = True) -> list[dict]:
