@@ -59,8 +59,8 @@ def explore_figure(fig, setting) -> dict:
     ax_path.set_title("path", y=1.0)  # a fixed title height: no search for the room above the ticks
     ax_path.set(xlabel="x [m]", ylabel="y [m]")
     (err_path,) = ax_set.plot([], [], color=plotting.TRAJECTORY, lw=1)
-    ax_set.set_xlabel("$e_2$")
-    ax_set.set_ylabel("$e_3$")
+    ax_set.set_xlabel("$e_2$ [m]")
+    ax_set.set_ylabel("$e_3$ [m]")
     ax_set.set_title("ℰ(R), ℰ(P), ℰ(P_c) in $e_2$–$e_3$", y=1.0)
     (e1,) = ax_e.plot([], [], label="|e1| [rad]")
     (exy,) = ax_e.plot([], [], label="‖e_xy‖ [m]")
@@ -73,7 +73,7 @@ def explore_figure(fig, setting) -> dict:
     ax_u.legend(fontsize=7, loc="lower right")
     ax_u.set_xlabel("t [s]")
     ax_u.set_ylabel("command / limit")
-    ax_e.set_ylabel("error")
+    ax_e.set_ylabel("error [rad], [m]")
     ax_e.tick_params(labelbottom=False)  # the time axis is labelled once, below
     for ax in (ax_path, ax_set, ax_e, ax_u):
         ax.locator_params(nbins=5)
