@@ -17,7 +17,9 @@ Along ẋ = A x + B K x_τ + D w (x_τ = x(t − τ), x_h = x(t − h), A any ve
 
 Split the integral at t − τ, apply Jensen's inequality to each piece and the reciprocally convex bound
 (valid when [R, S12; ⋆, R] ⪰ 0): h ∫ ẋᵀRẋ ≥ [v1; v2]ᵀ[R, S12; ⋆, R][v1; v2], v1 = x − x_τ,
-v2 = x_τ − x_h. Add the descriptor identity 0 = 2[xᵀP2ᵀ + ẋᵀP3ᵀ][A x + BK x_τ + D w − ẋ]. With
+v2 = x_τ − x_h. Add the descriptor identity 0 = 2[xᵀP2ᵀ + ẋᵀP3ᵀ][A x + BK x_τ + D w − ẋ] (P2, P3: free
+multipliers, the thesis's P̃2, P̃3 of Lemma 8; notebook 05 writes them N2, N3, since the P2 printed in
+Lemma 9 is X below). With
 ξ = (x, ẋ, x_τ, x_h, w) and E = e^{−2κh}, V̇ + 2κV − γ wᵀw ≤ ξᵀΦξ, where
 
     Φ = [ 2κP + S − ER + He{P2ᵀA}   P − P2ᵀ + AᵀP3   E(R − S12) + P2ᵀBK   E S12        P2ᵀD ]
