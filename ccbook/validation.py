@@ -40,8 +40,8 @@ def as_array(name: str, value: Any, ndim: int | None = None, allow_inf: bool = F
     Complex values are refused (never cast silently), and so are entries above ``MAX_ENTRY`` in
     absolute value, whose products would overflow.
     """
-    if isinstance(value, str | bytes):
-        raise InvalidInput(name, value, "must be numeric, not text")
+    if value is None or isinstance(value, str | bytes):
+        raise InvalidInput(name, value, "must be numeric, not " + ("None" if value is None else "text"))
     try:
         raw = np.asarray(value)
     except (TypeError, ValueError):
@@ -130,7 +130,9 @@ def as_spd(name: str, value: Any, n: int | None = None) -> np.ndarray:
 
 
 def as_scalar(name: str, value: Any) -> float:
-    """A finite float."""
+    """A finite float (a boolean is refused: ``True`` is not a number here)."""
+    if isinstance(value, bool | np.bool_):
+        raise InvalidInput(name, value, "must be a number, not a boolean")
     arr = as_array(name, value)
     if arr.size != 1:
         raise InvalidInput(name, value, f"must be a scalar, has shape {arr.shape}")

@@ -76,7 +76,7 @@ def get_case(name: str) -> Case:
     """
     from ccbook.errors import InvalidInput
 
-    if name not in CASES:
+    if not isinstance(name, str) or name not in CASES:
         raise InvalidInput("case", name, "unknown case", hint="known cases: " + ", ".join(case_names()))
     return CASES[name]()
 

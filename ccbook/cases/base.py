@@ -28,10 +28,11 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ccbook.cases.param import Param
-from ccbook.cases.setting import Setting, parse_setting
+from ccbook.cases.setting import Setting, blame_changed, parse_setting
 from ccbook.core.lru import Lru
 from ccbook.errors import InvalidInput
 from ccbook.lmi.record import Design
+from ccbook.lmi.solvers import check_design_solver
 from ccbook.loops import simulate
 from ccbook.sim.engine import Trajectory
 
@@ -265,9 +266,7 @@ class Case:
         Design
             Re-checked with numpy; ``certified`` when every hypothesis holds.
         """
-        setting = self.parse(setting)
-        form = self.resolve_form(setting, form)
-        return self.solve_problem(self.problem(setting, form), setting, form=form, solver=solver)
+        return self._solve(setting, form, solver, fresh=False)
 
     def rebuild(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Build the design problem from scratch and solve it (what re-solving avoids).
@@ -281,9 +280,21 @@ class Case:
         -------
         Design
         """
+        return self._solve(setting, form, solver, fresh=True)
+
+    def _solve(self, setting, form: str | None, solver: str, fresh: bool) -> Design:
+        """:meth:`design` or :meth:`rebuild`: the checks first, then the problem and its solve.
+
+        A data check inside the problem that fails names the parameters the reader changed
+        (:func:`~ccbook.cases.setting.blame_changed`), not the internal data it checked.
+        """
+        solver = check_design_solver(solver)
         setting = self.parse(setting)
         form = self.resolve_form(setting, form)
-        return self.solve_problem(self.problem(setting, form, fresh=True), setting, form=form, solver=solver)
+        try:
+            return self.solve_problem(self.problem(setting, form, fresh), setting, form=form, solver=solver)
+        except InvalidInput as exc:
+            raise blame_changed(exc, self, setting) from None
 
     def controller(self, design: Design, setting=None, name: str | None = None, **options):
         """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``.

@@ -8,14 +8,18 @@ stays the word for the declarations (:class:`~ccbook.cases.param.Param`, ``Case.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator, Mapping
 from typing import Any
 
 from ccbook.cases.param import Param
-from ccbook.errors import InvalidInput
+from ccbook.errors import InvalidInput, describe
 from ccbook.limits import check_steps
 
-__all__ = ["Setting", "parse_setting"]
+__all__ = ["Setting", "parse_setting", "blame_changed"]
+
+#: the steps a horizon must hold at least one of: the Euler step, the sampling period, the shortest hold
+_STEPS = {"dt": "one Euler step", "h": "one sampling period", "h_min": "one hold of h_min"}
 
 
 class Setting(Mapping):
@@ -87,14 +91,71 @@ def parse_setting(case, setting: Mapping[str, Any] | None) -> Setting:
         raise InvalidInput(
             "setting", setting.case, f"is a setting of another case: {case.name} needs its own"
         )
-    values = case.defaults()
+    defaults = case.defaults()
+    values = dict(defaults)
     for key, raw in setting.items():
         if not isinstance(key, str):
             raise InvalidInput("key", key, "must be text: a parameter name")
         values[key] = case.param(key).convert(raw)
-    case.validate(values)
-    if "t_final" in values and "dt" in values:  # bounded before any design or run starts
-        check_steps(values["t_final"], values["dt"])
-        if "h" in values:
-            check_steps(values["t_final"], values["h"], "h")
+    try:
+        case.validate(values)
+        if "t_final" in values and "dt" in values:  # bounded before any design or run starts
+            _check_horizon(values)
+    except InvalidInput as exc:
+        raise blame_changed(exc, case, values, defaults) from None
     return Setting(case.name, case.params, values)
+
+
+def _check_horizon(values: Mapping[str, Any]) -> None:
+    """``t_final`` holds at least one step of each of dt, h, h_min, and at most the limits' steps."""
+    t_final = values["t_final"]
+    for key, what in _STEPS.items():
+        if key in values and not t_final >= values[key] * (1.0 - 1e-9):
+            raise InvalidInput(
+                "t_final",
+                t_final,
+                f"must be at least {key} = {values[key]:g}: a run holds at least {what}",
+            )
+    check_steps(t_final, values["dt"])
+    if "h" in values:
+        check_steps(t_final, values["h"], "h")
+
+
+def blame_changed(
+    exc: InvalidInput, case, values: Mapping[str, Any], defaults: Mapping[str, Any] | None = None
+) -> InvalidInput:
+    """``exc`` naming the parameters the reader changed, when it names none of them.
+
+    A check of one parameter (``ref_amp`` inside the workspace ``x_max``) or of internal data (the
+    data of Lemma 7) can fail because the reader changed another one (``x_max``): the error then
+    names the changed parameters (those its message speaks of, if any) and their values, and says
+    what failed. ``exc`` itself is returned
+    when it names a changed parameter, or when nothing was changed.
+
+    Parameters
+    ----------
+    exc : InvalidInput
+    case : Case
+        Whose parameters ``values`` holds.
+    values : mapping
+        Every parameter's value (a parsed or a raw full setting).
+    defaults : mapping, optional
+        The case's defaults (``case.defaults()`` when omitted).
+
+    Returns
+    -------
+    InvalidInput
+    """
+    defaults = case.defaults() if defaults is None else defaults
+    changed = {p.name: values[p.name] for p in case.params if values[p.name] != defaults[p.name]}
+    named = set(str(exc.argument).split("/"))
+    if not changed or named & changed.keys():
+        return exc
+    mentioned = {k: v for k, v in changed.items() if re.search(rf"(?<!\w){re.escape(k)}(?!\w)", exc.problem)}
+    changed = mentioned or changed  # those the failed check speaks of (h_min in "at least h_min = 20")
+    if named <= {p.name for p in case.params}:
+        what = f"{exc.argument} = {describe(exc.value)}"
+    else:  # internal data: its name says where, its value would say nothing to the reader
+        what = str(exc.argument)
+    value = next(iter(changed.values())) if len(changed) == 1 else changed
+    return InvalidInput("/".join(changed), value, f"makes {what} fail: {exc.problem}", hint=exc.hint)

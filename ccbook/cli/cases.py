@@ -39,9 +39,10 @@ def _cmd_cases(args) -> int:
 
 
 def _cmd_design(args) -> int:
-    from ccbook.lmi.solvers import check_solver
+    from ccbook.lmi.solvers import check_design_solver
 
     case = get_case(args.case)
+    solver = check_design_solver(args.solver)
     given = overrides(args.set)
     params = case.parse(given)
     if args.form is not None and "form" in given and case.check_form(args.form) != params["form"]:
@@ -49,7 +50,7 @@ def _cmd_design(args) -> int:
     form = case.check_form(args.form or params.get("form"))
     if "form" in params:
         params = case.parse(dict(params, form=form))
-    design = case.design(params, form=form, solver=check_solver(args.solver))
+    design = case.design(params, form=form, solver=solver)
     record = {"case": case.name, "params": params, **design.to_dict(), "form": form}
     status = EXIT_OK if design.certified else EXIT_NOT_CERTIFIED
     if args.json:

@@ -59,20 +59,24 @@ def overrides(pairs: list[str]) -> dict[str, str]:
     return out
 
 
-def out_dir(text: str) -> Path:
-    """The folder ``--out``: made if missing (its parent must exist); a file or empty name is an error."""
+def out_dir(text: str, option: str = "--out") -> Path:
+    """The folder ``option`` (``--out``) names: made if missing (its parent must exist).
+
+    An empty name, an existing file or a folder that cannot be written is an error naming ``option``.
+    """
     if not text.strip():
-        raise InvalidInput("--out", text, "must name a folder", hint="e.g. --out figures")
+        example = "figures" if option == "--out" else "course"
+        raise InvalidInput(option, text, "must name a folder", hint=f"e.g. {option} {example}")
     out = Path(text)
     if out.exists() and not out.is_dir():
-        raise InvalidInput("--out", text, "exists and is not a folder", hint="name a new or existing folder")
+        raise InvalidInput(option, text, "exists and is not a folder", hint="name a new or existing folder")
     if not out.parent.is_dir():
-        raise InvalidInput("--out", text, f"needs an existing parent folder ({out.parent} does not exist)")
+        raise InvalidInput(option, text, f"needs an existing parent folder ({out.parent} does not exist)")
     try:
         out.mkdir(exist_ok=True)
         probe = out / ".ccbook-write-test"
         probe.touch()
         probe.unlink()
     except OSError as exc:
-        raise InvalidInput("--out", text, f"is not a writable folder ({exc.strerror or exc})") from None
+        raise InvalidInput(option, text, f"is not a writable folder ({exc.strerror or exc})") from None
     return out

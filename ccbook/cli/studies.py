@@ -162,6 +162,31 @@ def _sweep_out(text: str) -> Path:
     return out
 
 
+#: seconds ``sweep --scheduler`` waits for the scheduler to answer
+SCHEDULER_TIMEOUT = 5
+
+
+def _scheduler(text: str) -> str:
+    """``--scheduler``: a ``PROTOCOL://HOST:PORT`` address that accepts a connection, checked at once."""
+    import socket
+
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    allowed = "must be a dask scheduler's address PROTOCOL://HOST:PORT, e.g. tcp://127.0.0.1:8786"
+    try:
+        _, location = parse_address(text.strip(), strict=True)
+        host, port = parse_host_port(location)
+    except (ValueError, TypeError) as exc:
+        raise InvalidInput("--scheduler", text, f"{allowed} ({exc})") from None
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT).close()
+    except OSError as exc:
+        raise InvalidInput(
+            "--scheduler", text, f"cannot be reached at {host}:{port} ({exc.strerror or exc})", hint=allowed
+        ) from None
+    return text.strip()
+
+
 def _cmd_sweep(args) -> int:
     from ccbook.studies.sweeps import MAX_WORKERS, parse_axis, sweep
     from ccbook.validation import as_count
@@ -169,15 +194,19 @@ def _cmd_sweep(args) -> int:
     from ccbook.views.sweep import plot_feasibility_map
 
     out = _sweep_out(args.out)
-    workers = as_count("--workers", args.workers, 1, MAX_WORKERS)
-    if args.scheduler is not None and not args.scheduler.strip():
-        raise InvalidInput("--scheduler", args.scheduler, "must be an address such as tcp://127.0.0.1:8786")
-    x, y = parse_axis(args.x), parse_axis(args.y)
+    workers = as_count("--workers", 2 if args.workers is None else args.workers, 1, MAX_WORKERS)
+    scheduler = None if args.scheduler is None else _scheduler(args.scheduler)
+    x, y = parse_axis(args.x, "--x"), parse_axis(args.y, "--y")
     executor, client = None, None
-    if args.scheduler:
+    if scheduler:
         from distributed import Client
 
-        client = Client(args.scheduler, timeout="10s")
+        try:
+            client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InvalidInput(
+                "--scheduler", scheduler, f"cannot be used as a dask scheduler ({exc})"
+            ) from None
         executor = client.get_executor()
     try:
         result = sweep(
@@ -232,7 +261,7 @@ def _add_sweep(sub) -> None:
     p.add_argument("--y", required=True, metavar="KEY=LO:HI:N")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     group = p.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=int, default=2)
+    group.add_argument("--workers", type=int, default=None, help="local worker processes (default 2)")
     group.add_argument("--scheduler", default=None, metavar="ADDRESS")
     p.add_argument("--out", required=True, metavar="FILE.csv")
 

@@ -21,17 +21,41 @@ EXIT_FAILED = 3
 _NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
 
+def _notebooks(folder: str | None, names: list[str], option: str, pattern: str = "*.ipynb") -> list[Path]:
+    """The notebooks to use: ``names`` (default: every ``pattern`` file) inside the ``--notebooks`` folder.
+
+    A name is a file name in that folder, never a path out of it (``../README.md``, ``/etc/x``), it ends
+    in ``.ipynb`` and the file exists; ``option`` is what an error calls the names.
+    """
+    root = Path(folder) if folder else _NOTEBOOKS
+    if not root.is_dir():
+        raise InvalidInput("--notebooks", str(root), "is not a folder", hint="pass --notebooks DIR")
+    for name in names:
+        if Path(name).name != name or name in ("", ".", "..") or not name.endswith(".ipynb"):
+            raise InvalidInput(
+                option, name, f"must be the file name of a notebook (*.ipynb) in {root}, not a path"
+            )
+        if not (root / name).is_file():
+            raise InvalidInput(option, name, f"is not a notebook in {root}")
+    paths = [root / name for name in names] or sorted(root.glob(pattern))
+    if not paths:
+        raise InvalidInput("--notebooks", str(root), f"holds no notebook ({pattern})")
+    import nbformat
+
+    for path in paths:
+        try:
+            nbformat.read(path, as_version=4)
+        except Exception as exc:  # any reason a file is no notebook: bad input, before any work
+            raise InvalidInput(
+                option, path.name, f"is not a readable notebook ({type(exc).__name__})"
+            ) from None
+    return paths
+
+
 def _cmd_html(args) -> int:
     from ccbook.teaching.export import export_html
 
-    folder = Path(args.notebooks) if args.notebooks else _NOTEBOOKS
-    if not folder.is_dir():
-        raise InvalidInput("--notebooks", str(folder), "is not a folder", hint="pass --notebooks DIR")
-    names = args.only or sorted(p.name for p in folder.glob("*.ipynb"))
-    paths = [folder / name for name in names]
-    missing = [str(p) for p in paths if not p.is_file()]
-    if missing:
-        raise InvalidInput("notebook", missing[0], "does not exist")
+    paths = _notebooks(args.notebooks, args.only, "NOTEBOOK")
     out = out_dir(args.out)
     report = export_html(paths, out)
     failed = [name for name, row in report.items() if row["error"]]
@@ -47,13 +71,8 @@ def _cmd_course(args) -> int:
     from ccbook.teaching.course import build_course, grade
 
     if args.action == "build":
-        folder = Path(args.notebooks) if args.notebooks else _NOTEBOOKS
-        names = args.only or sorted(p.name for p in folder.glob("[0-9][0-9]_*.ipynb"))
-        paths = [folder / name for name in names]
-        missing = [str(p) for p in paths if not p.is_file()]
-        if missing:
-            raise InvalidInput("notebook", missing[0], "does not exist")
-        for name, path in build_course(paths, out_dir(args.course)).items():
+        paths = _notebooks(args.notebooks, args.only, "--only", "[0-9][0-9]_*.ipynb")
+        for name, path in build_course(paths, out_dir(args.course, "--course")).items():
             print(f"{name}: student version {path}")
         return EXIT_OK
     if not args.submissions:

@@ -13,7 +13,7 @@ from scipy import optimize
 from ccbook.core.points import as_points
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_POINTS
-from ccbook.validation import as_count, as_spd, as_vector
+from ccbook.validation import as_count, as_positive, as_spd, as_vector
 
 __all__ = ["Ellipsoid"]
 
@@ -134,9 +134,13 @@ class Ellipsoid:
         Ellipsoid
             In dimension ``len(coords)``.
         """
-        idx = np.asarray(coords, dtype=int).reshape(-1)
+        allowed = f"must be distinct integer indices in 0..{self.n - 1}"
+        raw = np.asarray(coords) if not isinstance(coords, str | bytes) else np.asarray([coords])
+        if raw.dtype.kind not in "iu":  # 0.7, True, "a": never truncated or cast to an index
+            raise InvalidInput("coords", coords, allowed)
+        idx = raw.reshape(-1)
         if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
-            raise InvalidInput("coords", coords, f"must be distinct indices in 0..{self.n - 1}")
+            raise InvalidInput("coords", coords, allowed)
         sub = self._inv[np.ix_(idx, idx)]
         return Ellipsoid(np.linalg.inv(sub), self.center[idx])
 
@@ -153,9 +157,13 @@ class Ellipsoid:
         Ellipsoid
             P / level, the same centre.
         """
-        if not level > 0:
-            raise InvalidInput("level", level, "must be positive")
-        return Ellipsoid(self.P / level, self.center)
+        level = as_positive("level", level)
+        try:
+            return Ellipsoid(self.P / level, self.center)
+        except InvalidInput:
+            raise InvalidInput(
+                "level", level, f"must keep P / level finite and positive definite (P of {self!r})"
+            ) from None
 
     def volume(self) -> float:
         """Lebesgue volume: the unit-ball volume times det(P)^(−½).
@@ -262,6 +270,8 @@ class Ellipsoid:
         min over λ ≥ λ_max(H) of λ + dᵀd + gᵀ(λI − H)⁻¹g, with H = MᵀM and g = Mᵀd: a convex
         one-dimensional problem (written by hand: scipy has no trust-region maximiser).
         """
+        if not isinstance(other, Ellipsoid):
+            raise InvalidInput("other", other, "must be an Ellipsoid (make one with Ellipsoid(P, center))")
         if other.n != self.n:
             raise InvalidInput("other", other.n, f"must be an ellipsoid in dimension {self.n}")
         L = np.linalg.cholesky(self.P)

@@ -10,8 +10,20 @@ __all__ = ["as_points"]
 
 
 def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
-    """Return ``x`` as an ``(N, n)`` array and whether a single point was given."""
-    arr = np.asarray(x, dtype=float)
+    """Return ``x`` as an ``(N, n)`` array and whether a single point was given.
+
+    Text, complex and other non-numeric values are refused (``InvalidInput`` naming ``name``); NaN and
+    ±inf pass, so that a diverged trajectory still has a level.
+    """
+    if isinstance(x, str | bytes):
+        raise InvalidInput(name, x, "must be numeric, not text")
+    try:
+        raw = np.asarray(x)
+        arr = None if np.iscomplexobj(raw) else np.asarray(raw, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInput(name, x, f"must be numeric, of shape ({n},) or (N, {n})") from None
+    if arr is None:
+        raise InvalidInput(name, x, "must be real, not complex")
     single = arr.ndim == 1
     arr = np.atleast_2d(arr)
     if arr.ndim != 2 or arr.shape[1] != n:

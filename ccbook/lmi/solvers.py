@@ -24,6 +24,8 @@ from ccbook.errors import InvalidInput
 __all__ = [
     "usable_solvers",
     "check_solver",
+    "check_design_solver",
+    "CERTIFYING_SOLVERS",
     "set_parameter",
     "solver_options",
     "SOLVER_DEFAULTS",
@@ -42,6 +44,14 @@ SCALE_HINT = "the parameters are too large or too small for double precision (se
 SOLVER_DEFAULTS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
     {"CLARABEL": MappingProxyType({"max_threads": 1})}
 )
+
+
+#: The solvers whose points pass the numpy re-check of a case's design: interior-point solvers. SCS (a
+#: first-order method) solves LMI programs, but its points miss the strict margins of the re-check on
+#: most cases even at eps_abs = eps_rel = 1e-9 and 10⁵ iterations (saturation-demo passes; pendulum,
+#: omr and the unicycle cases end "optimal_inaccurate"; et-example fails its hypotheses): a case's
+#: design refuses it rather than report "infeasible" for a design that exists.
+CERTIFYING_SOLVERS = ("CLARABEL",)
 
 
 @cache
@@ -78,6 +88,30 @@ def check_solver(solver) -> str:
             solver,
             f"{why}: must be one of the installed LMI solvers {', '.join(usable)}",
             hint="the default is CLARABEL",
+        )
+    return name
+
+
+def check_design_solver(solver) -> str:
+    """``solver`` upper-cased if a case's design can be certified with it (:data:`CERTIFYING_SOLVERS`).
+
+    An unknown or unusable name is refused as by :func:`check_solver`; a usable LMI solver that
+    cannot certify (SCS) is refused naming the ones that can. :class:`~ccbook.lmi.program.LmiProgram`
+    itself takes every usable solver, with the caller's options.
+
+    Examples
+    --------
+    >>> check_design_solver("clarabel")
+    'CLARABEL'
+    """
+    name = check_solver(solver)
+    if name not in CERTIFYING_SOLVERS:
+        raise InvalidInput(
+            "solver",
+            solver,
+            "cannot certify a case's design (a first-order solver: its points miss the strict margins "
+            f"of the numpy re-check): must be one of {', '.join(CERTIFYING_SOLVERS)}",
+            hint="the default is CLARABEL; LmiProgram.solve still takes SCS with your own tolerances",
         )
     return name
 

@@ -54,6 +54,7 @@ def simulate(
     >>> traj.x.shape, bool(np.linalg.norm(traj.x[-1]) < 0.05)
     ((1001, 2), True)
     """
+    engine.check_loop(plant, controller, disturbance)
     if not compiled_path(plant, controller, disturbance):
         return engine.simulate(
             plant, controller, x0, t_final=t_final, dt=dt, disturbance=disturbance, method=method

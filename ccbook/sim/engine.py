@@ -21,7 +21,7 @@ from ccbook.limits import check_steps
 from ccbook.sim.disturbances import Zero
 from ccbook.validation import as_positive, as_vector
 
-__all__ = ["Trajectory", "simulate", "metrics"]
+__all__ = ["Trajectory", "simulate", "metrics", "check_loop"]
 
 _BLOW_UP = 1e8
 
@@ -62,6 +62,24 @@ class Trajectory:
     def dt(self) -> float:
         """The fixed step."""
         return float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
+
+
+def check_loop(plant, controller, disturbance=None) -> None:
+    """``InvalidInput`` unless plant, controller and disturbance are the objects a loop calls.
+
+    The plant is callable with an integer ``n``, the controller is callable with ``reset()`` (the
+    controllers of :mod:`ccbook.sim.controllers`), the disturbance is callable or None.
+    """
+    if not callable(plant) or not isinstance(getattr(plant, "n", None), int | np.integer):
+        raise InvalidInput("plant", plant, "must be a plant: plant(t, x, u, w) -> dx with an integer n")
+    if not callable(controller) or not callable(getattr(controller, "reset", None)):
+        raise InvalidInput(
+            "controller",
+            controller,
+            "must be a control law of ccbook.sim.controllers (callable, with reset())",
+        )
+    if disturbance is not None and not callable(disturbance):
+        raise InvalidInput("disturbance", disturbance, "must be a disturbance w(t, x) -> tuple, or None")
 
 
 def simulate(

@@ -120,8 +120,10 @@ def _num(value: float) -> float | None:
     return None if not math.isfinite(value) else float(value)
 
 
-def parse_axis(text: str) -> tuple[str, np.ndarray]:
+def parse_axis(text: str, name: str = "axis") -> tuple[str, np.ndarray]:
     """Parse ``KEY=LO:HI:N`` into the key and ``N`` evenly spaced values from LO to HI.
+
+    ``name`` is what an error calls the axis (``--x`` on the command line).
 
     Examples
     --------
@@ -132,16 +134,45 @@ def parse_axis(text: str) -> tuple[str, np.ndarray]:
     key, sep, spec = str(text).partition("=")
     parts = spec.split(":")
     if not sep or not key or len(parts) != 3:
-        raise InvalidInput("axis", text, "must be KEY=LO:HI:N, e.g. u_max=1:5:9")
+        raise InvalidInput(name, text, "must be KEY=LO:HI:N, e.g. u_max=1:5:9")
     try:
         lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
     except ValueError:
-        raise InvalidInput("axis", text, "LO and HI must be numbers and N an integer") from None
+        raise InvalidInput(name, text, "LO and HI must be numbers and N an integer") from None
     if not (math.isfinite(lo) and math.isfinite(hi)) or n < 1 or (n > 1 and hi <= lo):
-        raise InvalidInput("axis", text, "needs finite LO < HI and N ≥ 1")
+        raise InvalidInput(name, text, "needs finite LO < HI and N ≥ 1")
     if n > MAX_CELLS:
-        raise InvalidInput("axis", text, f"N must be at most {MAX_CELLS} (the cells of a whole grid)")
+        raise InvalidInput(name, text, f"N must be at most {MAX_CELLS} (the cells of a whole grid)")
     return key.strip(), np.linspace(lo, hi, n)
+
+
+def _axis(case, name: str, axis) -> tuple[str, np.ndarray]:
+    """An axis of :func:`sweep`: ``(KEY, values)`` with at least one value, or the text ``KEY=LO:HI:N``."""
+    if isinstance(axis, str):
+        key, values = parse_axis(axis, name)
+    elif isinstance(axis, tuple | list) and len(axis) == 2 and isinstance(axis[0], str):
+        key, values = axis[0].strip(), as_vector(f"{name} values", axis[1])
+    else:
+        raise InvalidInput(
+            name, axis, "must be (KEY, values) or the text 'KEY=LO:HI:N', e.g. ('u_max', [1, 2])"
+        )
+    case.param(key)  # an unknown key lists the case's parameters
+    if values.size == 0:
+        raise InvalidInput(f"{name} values", axis[1], "must hold at least one value")
+    return key, values
+
+
+def _check_grid(case, base: dict, x: tuple[str, np.ndarray], y: tuple[str, np.ndarray]) -> None:
+    """Parse the other values alone, every value of each axis (at the other's first), then the corners."""
+    (x_key, xs), (y_key, ys) = x, y
+    case.parse(base)
+    for value in xs:
+        case.parse({**base, x_key: value, y_key: ys[0]})
+    for value in ys:
+        case.parse({**base, x_key: xs[0], y_key: value})
+    for value in (xs[0], xs[-1]):
+        for other in (ys[0], ys[-1]):
+            case.parse({**base, x_key: value, y_key: other})
 
 
 def _cell(case, setting: dict, form: str | None) -> dict:
@@ -186,8 +217,9 @@ def sweep(
     ----------
     case : str
         A case name (see ``python -m ccbook cases``).
-    x, y : (str, array_like)
-        Parameter name and values of the columns and of the rows.
+    x, y : (str, array_like) or str
+        Parameter name and values of the columns and of the rows (at least one value each), or the
+        text ``KEY=LO:HI:N`` (:func:`parse_axis`).
     params : mapping, optional
         Values of the other parameters (defaults otherwise).
     form : str, optional
@@ -206,22 +238,19 @@ def sweep(
 
     Notes
     -----
-    Every value is validated by the case (``Case.parse``) before any solve, so a bad axis fails at
-    once with ``InvalidInput``; the grid size is bounded by :data:`MAX_CELLS`.
+    Every value of each axis is validated by the case (``Case.parse``, with the other axis's first
+    value, and the four corners) before any solve, so a bad axis fails at once with ``InvalidInput``;
+    the grid size is bounded by :data:`MAX_CELLS`.
     """
     template = get_case(case)
     workers = as_count("workers", workers, 1, MAX_WORKERS)
-    (x_key, xs), (y_key, ys) = x, y
-    xs, ys = as_vector(f"{x_key} values", xs), as_vector(f"{y_key} values", ys)
+    (x_key, xs), (y_key, ys) = _axis(template, "x", x), _axis(template, "y", y)
     if x_key == y_key:
         raise InvalidInput("y", y_key, "must differ from the x parameter")
     if xs.size * ys.size > MAX_CELLS:
         raise InvalidInput("grid", f"{ys.size}×{xs.size}", f"must have at most {MAX_CELLS} cells")
     base = dict(params or {})
-    template.parse(base)  # the other values alone first: a bad one fails before any cell
-    for value in (xs[0], xs[-1]):
-        for other in (ys[0], ys[-1]):
-            template.parse({**base, x_key: value, y_key: other})
+    _check_grid(template, base, (x_key, xs), (y_key, ys))
     template.check_form(form)
     own = executor is None
     pool = ProcessPoolExecutor(max_workers=min(workers, ys.size)) if own else executor

@@ -101,8 +101,10 @@ def grade(course: Path, submissions: Path) -> list[dict[str, object]]:
     list of dict
         ``student``, ``assignment``, ``score``, ``max_score``, sorted by assignment and student.
     """
-    if not (course / "nbgrader_config.py").is_file():
-        raise InvalidInput("course", str(course), "is not a course folder (run `course build` first)")
+    if not (course / "nbgrader_config.py").is_file() or not (course / "source").is_dir():
+        raise InvalidInput(
+            "course", str(course), "is not a course folder with its sources (run `course build` first)"
+        )
     if not submissions.is_dir():
         raise InvalidInput("submissions", str(submissions), "is not a folder of <student>/<notebook>.ipynb")
     assignments = {p.name for p in (course / "source").iterdir() if p.is_dir()}

@@ -151,7 +151,7 @@ _GRID = ("sweep", "pendulum", "--x", "u_max=4:6:2", "--y", "w_bar=1:2:2")
 @pytest.mark.parametrize(
     "argv, key",
     [
-        (("sweep", "pendulum", "--x", "u_max=1:2:10000000000", "--y", "w_bar=1:2:2"), "axis"),
+        (("sweep", "pendulum", "--x", "u_max=1:2:10000000000", "--y", "w_bar=1:2:2"), "--x"),
         ((*_GRID, "--set", "u_max=abc"), "u_max"),
         ((*_GRID, "--workers", "1000"), "--workers"),
         ((*_GRID, "--workers", "0"), "--workers"),
@@ -309,11 +309,14 @@ def test_every_case_honours_the_solver(name, monkeypatch):
 
     monkeypatch.setattr(LmiProgram, "solve", spy)
     case = get_case(name)
-    case.design({}, solver="SCS")
-    assert seen and set(seen) == {"SCS"}
-    monkeypatch.undo()
-    with pytest.raises(InvalidInput, match="solver"):
-        case.design({}, solver="BOGUS")
+    case.design({}, solver="clarabel")
+    assert seen and set(seen) == {"CLARABEL"}
+    seen.clear()
+    for solver in ("BOGUS", "SCS"):  # SCS solves LMIs but cannot certify a design: refused before a solve
+        with pytest.raises(InvalidInput, match="solver") as info:
+            case.design({}, solver=solver)
+        assert info.value.argument == "solver" and "CLARABEL" in info.value.problem
+    assert not seen
 
 
 @pytest.mark.parametrize(

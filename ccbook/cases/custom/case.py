@@ -34,12 +34,20 @@ def _scaled(param: Param, default) -> Param:
 
 
 def case_params(base, values: dict, drop=()) -> tuple[Param, ...]:
-    """The parameters of ``base`` without ``drop``, the defaults in ``values`` validated and set."""
+    """The parameters of ``base`` without ``drop``, the defaults in ``values`` validated and set.
+
+    A vector default of a new length (x0 of a plant with n ≠ 2) sets the parameter's length.
+    """
     out = []
     for p in base:
         if p.name in drop:
             continue
-        out.append(_scaled(p, p.convert(values[p.name])) if p.name in values else p)
+        if p.name in values:
+            value = values[p.name]
+            if p.kind == "vector" and isinstance(value, tuple) and len(value) != len(p.default):
+                p = replace(p, default=value)
+            p = _scaled(p, p.convert(value))
+        out.append(p)
     return tuple(out)
 
 

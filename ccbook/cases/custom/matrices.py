@@ -29,7 +29,7 @@ from ccbook.cases.custom.case import CustomIsm, CustomSampled, CustomSaturation,
 from ccbook.cases.et_example.case import EtExample
 from ccbook.cases.pendulum.case import PendulumCase
 from ccbook.cases.saturation_demo.case import SaturationDemo
-from ccbook.errors import InvalidInput
+from ccbook.errors import InvalidInput, describe
 from ccbook.methods.sampled.box_data import ChainPlant
 from ccbook.sim.plants import require_controllable
 from ccbook.validation import as_matrix, as_nonnegative, as_positive, as_square, as_vector
@@ -50,9 +50,13 @@ class _Plant(NamedTuple):
     w_bar: float
 
 
+#: the parameters each method sets from the plant arguments (x0 and box), never from ``**defaults``
+_FROM_PLANT = {"saturation": ("x0", "x_bar"), "ism": ("z0", "x_bar"), "sampled": ("x0", "x_bar", "w_max")}
+
+
 def _box(box, n: int) -> np.ndarray:
-    raw = np.asarray(box, dtype=float) if np.ndim(box) else np.array([box], float)
-    if raw.ndim == 1 and raw.size == n and np.any(np.isinf(raw)):
+    raw = as_vector("box", box, n, allow_inf=True)
+    if np.any(np.isinf(raw)):
         raise InvalidInput(
             "box", box, "must be bounded: every half-width finite (an ellipsoid must fit in it)"
         )
@@ -60,6 +64,39 @@ def _box(box, n: int) -> np.ndarray:
     if np.any(box <= 0):
         raise InvalidInput("box", box, "must have positive half-widths |x_i| ≤ box_i")
     return box
+
+
+def _check_name(name, defaults: dict, method: str) -> None:
+    """A case name is text (or None), and ``defaults`` holds no parameter set from the plant."""
+    if name is not None and not (isinstance(name, str) and name.strip()):
+        raise InvalidInput("name", name, "must be a non-empty text, or None for custom-<method>")
+    for key in _FROM_PLANT[method]:
+        if key in defaults:
+            source = "box" if key == "x_bar" else ("w_bar" if key == "w_max" else "x0")
+            raise InvalidInput(
+                key, defaults[key], f"is set from the argument {source} for method {method!r}: pass {source}"
+            )
+
+
+def _check_rhs(rhs, x0: np.ndarray, p: int, q: int) -> None:
+    """``rhs(0, x0, 0, 0)`` returns n finite numbers, called once as the simulations will call it."""
+    if rhs is None:
+        return
+    if not callable(rhs):
+        raise InvalidInput("rhs", rhs, "must be a callable rhs(t, x, u, w) -> dx, or None")
+    try:
+        dx = rhs(0.0, tuple(x0.tolist()), (0.0,) * p, (0.0,) * q)
+    except Exception as exc:  # the reader's function: any failure of it is bad input
+        raise InvalidInput(
+            "rhs", rhs, f"failed at rhs(0, x0, u=0, w=0) with {type(exc).__name__}: {exc}"
+        ) from None
+    allowed = f"must return dx, {x0.size} finite numbers (it returned {describe(dx)} at t = 0, x0, u = w = 0)"
+    try:
+        size = as_vector("rhs", dx).size
+    except InvalidInput:
+        raise InvalidInput("rhs", rhs, allowed) from None
+    if size != x0.size:
+        raise InvalidInput("rhs", rhs, allowed)
 
 
 def _one_column(name: str, M, method: str) -> np.ndarray:
@@ -134,16 +171,18 @@ def from_matrices(  # noqa: PLR0913 (public keyword API)
     >>> case.name, case.design(setting).certified
     ('custom-saturation', True)
     """
-    if method not in METHODS:
+    if not isinstance(method, str) or method not in METHODS:
         raise InvalidInput("method", method, "must be one of " + ", ".join(METHODS))
+    _check_name(name, defaults, method)
     A = as_square("A", A)
     n = A.shape[0]
     B = as_matrix("B", B, (n, None))
+    if B.shape[1] == 0:
+        raise InvalidInput("B", B, f"must have at least one column (one input), has shape {B.shape}")
     box, u_max, w_bar = _box(box, n), as_positive("u_max", u_max), as_nonnegative("w_bar", w_bar)
-    if rhs is not None and not callable(rhs):
-        raise InvalidInput("rhs", rhs, "must be a callable rhs(t, x, u, w) -> dx, or None")
     require_controllable(A, B, "(A, B)")
     x0 = np.eye(n)[0] * 0.25 * box[0] if x0 is None else as_vector("x0", x0, n)
+    _check_rhs(rhs, x0, B.shape[1], 0 if method == "saturation" else 1)
     values = {"u_max": u_max, **defaults}
     if method == "saturation":
         case = _saturation(_Plant(A, B, None, box, x0, w_bar), values)
@@ -179,7 +218,9 @@ def _ism(plant: _Plant, values: dict, *, C, r, xr_bar) -> CustomIsm:
     y_bar = float(np.abs(C[0]) @ box)
     case = CustomIsm()
     values.setdefault("gamma", 5.0)
-    values.update(w_bar=w_bar, w_amp=0.5 * w_bar, w_bias=0.5 * w_bar, r=float(r))
+    values.setdefault("w_amp", 0.5 * w_bar)
+    values.setdefault("w_bias", 0.5 * w_bar)
+    values.update(w_bar=w_bar, r=float(r))
     values.update(z0=(*x0, 0.0), x_bar=(*box, y_bar if xr_bar is None else as_positive("xr_bar", xr_bar)))
     drop = ("delta_p", "form", "D")
     case.params = case_params(PendulumCase.params, values, drop)

@@ -37,8 +37,9 @@ PARAMS = (
     ),
     Param("alpha_xy", ch6.DESIGN["xy"]["alpha"], "α of (19), x and y", low=0.0),
     Param("alpha_theta", ch6.DESIGN["theta"]["alpha"], "α of (19), θ", low=0.0),
-    Param("tau_max_xy", ch6.DESIGN["xy"]["tau_max"], "|τ1|, |τ2| ≤ τ_max [N]", low=0.0),
-    Param("tau_max_theta", ch6.DESIGN["theta"]["tau_max"], "|τ3| ≤ τ_max [N m]", low=0.0),
+    # below 1e4, as u_max elsewhere: the LMIs stay well scaled (1e5 fails the numpy re-check by 1e-6)
+    Param("tau_max_xy", ch6.DESIGN["xy"]["tau_max"], "|τ1|, |τ2| ≤ τ_max [N]", low=0.0, high=1e4),
+    Param("tau_max_theta", ch6.DESIGN["theta"]["tau_max"], "|τ3| ≤ τ_max [N m]", low=0.0, high=1e4),
     Param("tau_Imax_xy", ch6.DESIGN["xy"]["tau_Imax"], "τ_Imax of the ISM part, x and y", low=0.0),
     Param("tau_Imax_theta", ch6.DESIGN["theta"]["tau_Imax"], "τ_Imax of the ISM part, θ", low=0.0),
     Param("split", "fixed", "τ_Imax as printed, or the a-priori split", choices=("fixed", "corrected")),

@@ -6,28 +6,49 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ccbook.errors import InvalidInput
+from ccbook.errors import InvalidInput, describe
 from ccbook.sim.kernels import KernelPlant, kernel
 from ccbook.validation import as_bound, as_matrix, as_square, as_vector
 
 __all__ = ["LinearPlant", "LinearModel", "linear_rhs", "require_controllable"]
 
 
-def require_controllable(A, B, name: str = "(A, B)") -> None:
-    """Raise ``InvalidInput`` unless rank[B, AB, …, Aⁿ⁻¹B] = n (python-control's ``ctrb``).
+#: relative tolerance of both controllability tests (of the largest singular value, of ‖[A B]‖₂)
+CONTROLLABILITY_RTOL = 1e-9
 
-    The rank uses the SVD with a relative tolerance of 1e-9 of the largest singular value.
+
+def require_controllable(A, B, name: str = "(A, B)") -> None:
+    """Raise ``InvalidInput`` unless (A, B) is controllable, by a rank test that scaling cannot fool.
+
+    First rank[B, AB, …, Aⁿ⁻¹B] = n (python-control's ``ctrb``; SVD, relative tolerance 1e-9). The
+    powers of A make that matrix ill-conditioned when A's eigenvalues spread (A = diag(1e6, −1e6)
+    with a coupling is controllable, its ctrb has singular values 1e6 and 1e-6), so when it finds a
+    rank below n the Popov–Belevitch–Hautus test decides: (A, B) is controllable iff
+    rank[A − λI, B] = n at every eigenvalue λ of A, here σ_min[A − λI, B] > 1e-9 ‖[A B]‖₂. The error
+    names the mode that B does not reach and that margin (its conditioning).
     """
     from control import ctrb  # imported here: python-control loads matplotlib
 
     A = as_square("A", A)
     B = as_matrix("B", B, (A.shape[0], None))
-    C = ctrb(A, B)
-    sv = np.linalg.svd(C, compute_uv=False)
-    rank = int(np.sum(sv > 1e-9 * max(sv[0], 1e-300)))
-    if rank < A.shape[0]:
+    n = A.shape[0]
+    sv = np.linalg.svd(ctrb(A, B), compute_uv=False) if B.shape[1] else np.zeros(1)
+    if int(np.sum(sv > CONTROLLABILITY_RTOL * max(sv[0], 1e-300))) == n:
+        return
+    AB = np.hstack([A, B])
+    scale = max(float(np.linalg.norm(AB, 2)), 1e-300)
+    margins = [
+        (float(np.linalg.svd(np.hstack([A - lam * np.eye(n), B]), compute_uv=False)[-1]) / scale, lam)
+        for lam in np.linalg.eigvals(A)
+    ]
+    margin, mode = min(margins, key=lambda m: m[0])
+    if margin <= CONTROLLABILITY_RTOL:
         raise InvalidInput(
-            name, np.hstack([A, B]), f"is not controllable: rank of ctrb is {rank} < n = {A.shape[0]}"
+            name,
+            AB,
+            "is not controllable (to working precision): B does not reach the mode "
+            f"λ = {describe(mode)} of A (PBH test: σ_min[A − λI, B] = {margin:.3g} ‖[A B]‖, "
+            f"at most {CONTROLLABILITY_RTOL:g})",
         )
 
 

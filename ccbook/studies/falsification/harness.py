@@ -32,6 +32,7 @@ import numpy as np
 from ccbook.errors import InvalidInput
 from ccbook.studies.falsification.runner import Outcome, check_work, integrate
 from ccbook.studies.falsification.scenarios import draw
+from ccbook.validation import as_scalar
 
 __all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS"]
 
@@ -179,10 +180,10 @@ def falsify(
     >>> report["certified"], sum(report["violations"].values())
     (True, 0)
     """
-    from ccbook.cases import get_case
+    from ccbook.cases import Case, get_case
 
     start_time = time.perf_counter()
-    case = get_case(case) if isinstance(case, str) else case
+    case = case if isinstance(case, Case) else get_case(case)
     p = case.parse(params)
     if replay is not None:
         seed, index = _parse_replay(replay)
@@ -193,8 +194,10 @@ def falsify(
         indices = np.arange(int(runs))
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidInput("seed", seed, "must be a non-negative integer")
-    if not 0.0 <= float(reference_share) <= 1.0:
+    share = as_scalar("reference_share", reference_share)
+    if not 0.0 <= share <= 1.0:
         raise InvalidInput("reference_share", reference_share, "must lie in [0, 1]")
+    reference_share = share
     if not hasattr(case, "falsify_model"):
         raise InvalidInput("case", case.name, "has no falsification hook (Case.falsify_model)")
     if "t_final" in p and "dt" in p:  # the work the runs ask for, before the design and the draws
@@ -206,7 +209,7 @@ def falsify(
     model = case.falsify_model(p, design)
     sc = draw(model, int(seed), indices)
     indices = sc.index
-    every = 0 if reference_share == 0 else max(1, int(round(1.0 / reference_share)))
+    every = 0 if reference_share == 0 else max(1, int(round(min(1.0 / reference_share, 2.0**62))))
     parts = {}
     for label, method, rows in (
         ("engine", "euler", np.arange(indices.size)),
