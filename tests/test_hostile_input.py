@@ -237,3 +237,277 @@ def test_every_error_kind_has_an_exit_status():
         assert exc.kind in KINDS.values()
         assert isinstance(exc, CcbookError)
         assert _strict_json(json.dumps(exc.to_dict()))["kind"] == exc.kind
+
+
+# Issue 18 §4 and issue 21: the commands and entry points added since, and errors that name the key set.
+def _error(capsys, argv, key):
+    """``argv`` exits 2 with one line naming ``key`` (and, with ``--json``, the error object)."""
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    assert code == 2, (argv, code, err)
+    assert err.count("\n") == 1 and f"bad input: {key} = " in err and "Traceback" not in err, err
+    if "--json" in argv:
+        record = _strict_json(out)
+        assert record["kind"] == "bad_input" and record["key"] == key, record
+
+
+@pytest.mark.parametrize("name", case_names())
+@pytest.mark.parametrize("factor", [1e-6, 0.1, 0.4])
+def test_a_horizon_shorter_than_one_step_or_sample_is_refused(name, factor, capsys):
+    case = get_case(name)
+    defaults = case.defaults()
+    t_final = factor * max(defaults[k] for k in ("dt", "h", "h_min") if k in defaults)
+    _error(capsys, ["simulate", name, "--json", "--set", f"t_final={t_final!r}"], "t_final")
+    with pytest.raises(InvalidInput) as info:
+        case.parse({"t_final": t_final})
+    assert info.value.argument == "t_final" and "at least" in info.value.problem
+
+
+def test_a_horizon_of_one_step_or_sample_is_accepted():
+    assert get_case("umr-et").parse({"t_final": 0.004, "h_min": 0.004})["t_final"] == 0.004
+    assert get_case("pendulum").parse({"t_final": 1e-3})["t_final"] == 1e-3
+
+
+@pytest.mark.parametrize(
+    "name, raw, key, words",
+    [
+        ("omr", {"x_max": 1e-3}, "x_max", "ref_amp"),
+        ("umr-lemniscate", {"omega0": 1e6}, "omega0", "v_max"),
+        ("umr-lemniscate", {"x_wall": 1e-3}, "x_wall", "workspace"),
+        ("umr-sine", {"y_wall": 1e-3}, "y_wall", "workspace"),
+        ("et-example", {"h_min": 20.0, "h_max": 30.0}, "h_min", "t_final"),  # the key the check speaks of
+    ],
+)
+def test_an_error_names_the_parameter_the_reader_set(name, raw, key, words, capsys):
+    with pytest.raises(InvalidInput) as info:
+        get_case(name).parse(raw)
+    assert info.value.argument == key and str(info.value).startswith(f"{key} = ")
+    assert words in info.value.problem
+    _error(capsys, _argv("design", name, raw), key)
+
+
+@pytest.mark.parametrize("raw, key", [({"d_max": 1e-9}, "d_max"), ({"gamma3": 1e-9}, "gamma3")])
+def test_a_data_check_inside_a_design_names_the_parameter_set(raw, key, capsys):
+    _error(capsys, _argv("design", "umr-et", raw), key)
+
+
+def test_a_check_that_names_the_changed_key_keeps_its_message():
+    with pytest.raises(InvalidInput) as info:
+        get_case("omr").parse({"ref_amp": 5.0})
+    assert info.value.argument == "ref_amp" and "makes" not in info.value.problem
+
+
+@pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "omr", "umr-lemniscate", "umr-et"])
+def test_scs_is_refused_for_a_design_before_any_solve(name, capsys, monkeypatch):
+    from ccbook.lmi.program import LmiProgram
+
+    monkeypatch.setattr(LmiProgram, "solve", lambda *a, **k: pytest.fail("a solve started"))
+    _error(capsys, ["design", name, "--solver", "SCS", "--json"], "solver")
+    with pytest.raises(InvalidInput) as info:
+        get_case(name).design({}, solver="scs")
+    assert "CLARABEL" in info.value.problem
+
+
+def test_omr_ranges_keep_the_lmis_well_scaled():
+    case = get_case("omr")
+    for key in ("tau_max_xy", "tau_max_theta"):
+        with pytest.raises(InvalidInput) as info:
+            case.parse({key: 1e6})
+        assert info.value.argument == key
+    assert case.design({"ref_amp": 0.0}).certified  # r̄ = 0 has no (23d): designed at r̄ = 1e-9
+    assert case.design({"tau_max_xy": 9e3}).certified
+
+
+_GRID = ("sweep", "pendulum", "--x", "u_max=4:6:2", "--y", "w_bar=1:2:2")
+
+
+@pytest.mark.parametrize(
+    "extra, key",
+    [
+        (("--scheduler", "tcp://127.0.0.1:1"), "--scheduler"),  # nothing listens: refused at once
+        (("--scheduler", "bogus"), "--scheduler"),
+        (("--scheduler", "tcp://127.0.0.1"), "--scheduler"),
+        (("--workers", "2", "--scheduler", "tcp://127.0.0.1:1"), "command line"),  # 2 is the default
+        (("--out", "missing-folder/map.csv"), "--out"),
+    ],
+)
+def test_sweep_refuses_bad_options_before_any_cell(extra, key, capsys, tmp_path, monkeypatch):
+    import ccbook.studies.sweeps as sweeps
+
+    monkeypatch.setattr(sweeps, "sweep", lambda *a, **k: pytest.fail("the sweep started"))
+    monkeypatch.chdir(tmp_path)
+    out = () if "--out" in extra else ("--out", str(tmp_path / "map.csv"))
+    _error(capsys, [*_GRID, *extra, *out], key)
+
+
+AXES = [
+    ("u_max", [4.0, 5.0], "extra"),
+    None,
+    ("u_max", []),
+    ("u_max", "abc"),
+    ("u_max", [4.0, -1.0, 5.0]),  # a bad value inside the axis, not at its ends
+    ("no_such_key", [1.0]),
+    (3, [1.0]),
+    "u_max=1:2",
+]
+
+
+@pytest.mark.parametrize("axis", AXES, ids=repr)
+def test_sweep_api_axes_are_checked_before_any_cell(axis, monkeypatch):
+    import ccbook.studies.sweeps as sweeps
+
+    monkeypatch.setattr(sweeps, "ProcessPoolExecutor", lambda *a, **k: pytest.fail("cells started"))
+    with pytest.raises(InvalidInput) as info:
+        sweeps.sweep("pendulum", axis, ("w_bar", [1.0]))
+    assert info.value.argument in ("x", "x values", "key", "u_max")
+
+
+def test_sweep_api_reads_an_axis_given_as_text(monkeypatch):
+    import ccbook.studies.sweeps as sweeps
+
+    result = sweeps.sweep("saturation-demo", "u_max=1:2:2", ("t_final", [5.0]), executor=_Inline())
+    assert result.xs.tolist() == [1.0, 2.0] and result.feasible.shape == (1, 2)
+
+
+class _Inline:
+    """An executor that runs each task at once, in this process."""
+
+    def submit(self, fn, *args):
+        from concurrent.futures import Future
+
+        future = Future()
+        future.set_result(fn(*args))
+        return future
+
+
+@pytest.mark.parametrize("name", ["../README.md", "/etc/passwd", "x.ipynb", "sub/x.ipynb", ".."])
+def test_html_and_course_take_notebook_names_in_the_folder_only(name, capsys, tmp_path):
+    _error(capsys, ["html", "--out", str(tmp_path / "h"), name], "NOTEBOOK")
+    _error(capsys, ["course", "build", "--course", str(tmp_path / "c"), "--only", name], "--only")
+    assert not (tmp_path / "h").exists() and not (tmp_path / "c").exists()  # nothing was written
+
+
+def test_notebooks_folder_and_files_are_checked(capsys, tmp_path):
+    (tmp_path / "bad.ipynb").write_text("not json")
+    html = ["html", "--out", str(tmp_path / "h"), "--notebooks"]
+    _error(capsys, [*html, str(tmp_path)], "NOTEBOOK")
+    _error(capsys, [*html, str(tmp_path / "nothing-here")], "--notebooks")
+    (tmp_path / "empty").mkdir()
+    _error(capsys, [*html, str(tmp_path / "empty")], "--notebooks")
+
+
+def test_course_errors_name_the_option_set(capsys, tmp_path):
+    _error(capsys, ["course", "build", "--course", "", "--only", "02_preliminaries.ipynb"], "--course")
+    course = tmp_path / "course"  # a configuration but no sources
+    course.mkdir()
+    (course / "nbgrader_config.py").write_text("")
+    (tmp_path / "subs" / "alice").mkdir(parents=True)
+    grade = ["course", "grade", "--course", str(course), "--submissions", str(tmp_path / "subs")]
+    _error(capsys, grade, "course")
+
+
+def test_bench_names_falsify_runs(capsys, monkeypatch):
+    import ccbook.studies.bench as bench
+
+    monkeypatch.setattr(bench, "bench_engine", lambda *a: pytest.fail("the bench started"))
+    _error(capsys, ["bench", "--falsify-runs", "-1", "--json"], "--falsify-runs")
+
+
+def _api_calls():
+    from ccbook import from_matrices, simulate
+    from ccbook.core.sets import Ellipsoid
+    from ccbook.sim.plants import LinearPlant
+    from ccbook.studies.falsification import falsify
+
+    E = Ellipsoid(np.eye(2))
+    sat = {"A": [[0.0, 1.0], [0.0, -1.0]], "B": [[0.0], [1.0]], "box": [2.0, 2.0], "u_max": 1.0}
+    pendulum = get_case("pendulum")
+
+    def fm(**changes):
+        return from_matrices("saturation", **{**sat, **changes})
+
+    def fz(**options):
+        return falsify(pendulum, 2, **options)
+
+    return {
+        "level('abc')": (lambda: E.level("abc"), "x"),
+        "level(complex)": (lambda: E.level([1j, 0.0]), "x"),
+        "project(['a'])": (lambda: E.project(["a"]), "coords"),
+        "project([0.7])": (lambda: E.project([0.7]), "coords"),  # never truncated to index 0
+        "project([True])": (lambda: E.project([True]), "coords"),
+        "contains_ellipsoid(array)": (lambda: E.contains_ellipsoid(np.eye(2)), "other"),
+        "scaled(inf)": (lambda: E.scaled(np.inf), "level"),
+        "scaled(1e-320)": (lambda: E.scaled(1e-320), "level"),
+        "scaled('abc')": (lambda: E.scaled("abc"), "level"),
+        "get_case(['pendulum'])": (lambda: get_case(["pendulum"]), "case"),
+        "simulate(controller=None)": (
+            lambda: simulate(LinearPlant(np.eye(2), [[0.0], [1.0]]), None, [0.0, 0.0], t_final=1.0),
+            "controller",
+        ),
+        "falsify(None)": (lambda: falsify(None, 2), "case"),
+        "falsify(42)": (lambda: falsify(42, 2), "case"),
+        "falsify(reference_share='0.5')": (lambda: fz(reference_share="0.5"), "reference_share"),
+        "falsify(reference_share=None)": (lambda: fz(reference_share=None), "reference_share"),
+        "falsify(reference_share=2)": (lambda: fz(reference_share=2.0), "reference_share"),
+        "falsify(design='abc')": (lambda: fz(design="abc"), "design"),
+        "from_matrices(B empty)": (lambda: fm(B=np.zeros((2, 0))), "B"),
+        "from_matrices(box complex)": (lambda: fm(box=[2 + 1j, 2]), "box"),
+        "from_matrices(u_max=True)": (lambda: fm(u_max=True), "u_max"),
+        "from_matrices(name=42)": (lambda: fm(name=42), "name"),
+        "from_matrices(rhs short)": (
+            lambda: fm(rhs=lambda t, x, u, w: [0.0]),
+            "rhs",
+        ),
+        "from_matrices(rhs raises)": (
+            lambda: fm(rhs=lambda t, x, u, w: w[0]),
+            "rhs",
+        ),
+        "from_matrices(x_bar with box)": (lambda: fm(x_bar=(1.0, 1.0)), "x_bar"),
+        "from_matrices(method=[])": (lambda: from_matrices([], **sat), "method"),
+    }
+
+
+@pytest.mark.parametrize("label", sorted(_api_calls()))
+def test_api_entry_points_refuse_bad_arguments_by_name(label):
+    call, key = _api_calls()[label]
+    with pytest.raises(InvalidInput) as info:
+        call()
+    assert info.value.argument == key and str(info.value).startswith(f"{key} = "), info.value
+
+
+def test_falsify_takes_a_tiny_reference_share_and_another_cases_design_is_refused():
+    from ccbook.studies.falsification import falsify
+
+    report = falsify("saturation-demo", 2, params={"t_final": 0.5}, reference_share=1e-300)
+    assert report["reference"]["runs"] == 1  # run 0: every k-th run, k beyond any index
+    other = get_case("saturation-demo").design({})
+    with pytest.raises(InvalidInput) as info:
+        falsify("pendulum", 2, design=other)
+    assert info.value.argument == "design"
+
+
+@pytest.mark.parametrize("method", ["saturation", "ism"])
+def test_from_matrices_gives_x0_the_plant_length(method):
+    from ccbook import from_matrices
+
+    A = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, -2.0, -3.0]]
+    extra = {"C": [[1.0, 0.0, 0.0]]} if method == "ism" else {}
+    case = from_matrices(method, A=A, B=[[0.0], [0.0], [1.0]], box=[2.0, 2.0, 2.0], u_max=5.0, **extra)
+    setting = case.parse()
+    start = setting["z0"] if method == "ism" else setting["x0"]
+    assert len(start) == (4 if method == "ism" else 3) and start[0] == 0.5
+    assert case.design(setting).feasible
+
+
+def test_controllability_is_decided_by_pbh_when_ctrb_is_ill_conditioned():
+    from control import ctrb
+
+    from ccbook.sim.plants import require_controllable
+
+    A, B = np.diag(np.arange(1.0, 11.0)), np.ones((10, 1))  # distinct modes, each reached by B
+    sv = np.linalg.svd(ctrb(A, B), compute_uv=False)
+    assert sv[-1] < 1e-9 * sv[0]  # the rank test alone would call it uncontrollable
+    require_controllable(A, B)
+    with pytest.raises(InvalidInput, match="λ = 2") as info:
+        require_controllable(np.diag([1.0, 2.0]), np.array([[1.0], [0.0]]))
+    assert "PBH" in info.value.problem

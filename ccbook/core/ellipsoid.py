@@ -159,7 +159,9 @@ class Ellipsoid:
         """
         level = as_positive("level", level)
         try:
-            return Ellipsoid(self.P / level, self.center)
+            with np.errstate(over="ignore"):  # an overflow is refused below, naming level
+                scaled = self.P / level
+            return Ellipsoid(scaled, self.center)
         except InvalidInput:
             raise InvalidInput(
                 "level", level, f"must keep P / level finite and positive definite (P of {self!r})"
