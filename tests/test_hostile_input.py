@@ -415,7 +415,7 @@ def test_bench_names_falsify_runs(capsys, monkeypatch):
 
 def _api_calls():
     from ccbook import from_matrices, simulate
-    from ccbook.core.sets import Ellipsoid
+    from ccbook.core.sets import Ellipsoid, Polytope
     from ccbook.sim.plants import LinearPlant
     from ccbook.studies.falsification import falsify
 
@@ -436,6 +436,11 @@ def _api_calls():
         "project([0.7])": (lambda: E.project([0.7]), "coords"),  # never truncated to index 0
         "project([True])": (lambda: E.project([True]), "coords"),
         "contains_ellipsoid(array)": (lambda: E.contains_ellipsoid(np.eye(2)), "other"),
+        "Polytope.project([0.7])": (lambda: Polytope.box([1.0, 1.0]).project([0.7]), "coords"),
+        "Polytope.contains_ellipsoid(array)": (
+            lambda: Polytope.box([1.0, 1.0]).contains_ellipsoid(np.eye(2)),
+            "ellipsoid",
+        ),
         "scaled(inf)": (lambda: E.scaled(np.inf), "level"),
         "scaled(1e-320)": (lambda: E.scaled(1e-320), "level"),
         "scaled('abc')": (lambda: E.scaled("abc"), "level"),

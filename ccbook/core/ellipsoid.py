@@ -10,7 +10,7 @@ from math import gamma, pi
 import numpy as np
 from scipy import optimize
 
-from ccbook.core.points import as_points
+from ccbook.core.points import as_indices, as_points
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_POINTS
 from ccbook.validation import as_count, as_positive, as_spd, as_vector
@@ -134,13 +134,7 @@ class Ellipsoid:
         Ellipsoid
             In dimension ``len(coords)``.
         """
-        allowed = f"must be distinct integer indices in 0..{self.n - 1}"
-        raw = np.asarray(coords) if not isinstance(coords, str | bytes) else np.asarray([coords])
-        if raw.dtype.kind not in "iu":  # 0.7, True, "a": never truncated or cast to an index
-            raise InvalidInput("coords", coords, allowed)
-        idx = raw.reshape(-1)
-        if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
-            raise InvalidInput("coords", coords, allowed)
+        idx = as_indices("coords", coords, self.n)
         sub = self._inv[np.ix_(idx, idx)]
         return Ellipsoid(np.linalg.inv(sub), self.center[idx])
 

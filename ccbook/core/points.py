@@ -6,7 +6,7 @@ import numpy as np
 
 from ccbook.errors import InvalidInput
 
-__all__ = ["as_points"]
+__all__ = ["as_points", "as_indices"]
 
 
 def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
@@ -29,3 +29,24 @@ def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
     if arr.ndim != 2 or arr.shape[1] != n:
         raise InvalidInput(name, x, f"must have shape ({n},) or (N, {n})")
     return arr, single
+
+
+def as_indices(name: str, coords, n: int) -> np.ndarray:
+    """``coords`` as distinct integer indices in 0..n−1, shape (k,), k ≥ 1 (never a float truncated).
+
+    Examples
+    --------
+    >>> as_indices("coords", [1, 0], 3).tolist()
+    [1, 0]
+    """
+    raw = np.asarray([coords] if isinstance(coords, str | bytes) else coords)
+    idx = raw.reshape(-1)
+    if (
+        raw.dtype.kind not in "iu"  # 0.7, True, "a": refused, not cast to an index
+        or idx.size == 0
+        or np.any(idx < 0)
+        or np.any(idx >= n)
+        or len(set(idx.tolist())) != idx.size
+    ):
+        raise InvalidInput(name, coords, f"must be distinct integer indices in 0..{n - 1}")
+    return idx

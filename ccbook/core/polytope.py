@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import optimize, spatial
 
-from ccbook.core.points import as_points
+from ccbook.core.points import as_indices, as_points
 from ccbook.errors import InvalidInput
 from ccbook.validation import as_matrix, as_vector
 
@@ -145,6 +145,8 @@ class Polytope:
         -------
         ndarray, shape (k,)
         """
+        if not hasattr(ellipsoid, "support") or not isinstance(getattr(ellipsoid, "n", None), int):
+            raise InvalidInput("ellipsoid", ellipsoid, "must be an Ellipsoid, e.g. Ellipsoid(P, center)")
         if ellipsoid.n != self.n:
             raise InvalidInput("ellipsoid", ellipsoid.n, f"must have dimension {self.n}")
         return np.asarray(ellipsoid.support(self.b), dtype=float).reshape(-1)
@@ -182,9 +184,7 @@ class Polytope:
         Polytope
             In dimension ``len(coords)``.
         """
-        idx = np.asarray(coords, dtype=int).reshape(-1)
-        if idx.size == 0 or np.any(idx < 0) or np.any(idx >= self.n) or len(set(idx)) != idx.size:
-            raise InvalidInput("coords", coords, f"must be distinct indices in 0..{self.n - 1}")
+        idx = as_indices("coords", coords, self.n)
         other = np.setdiff1d(np.arange(self.n), idx)
         kept = np.any(self.b[:, idx] != 0, axis=1)
         dropped = np.any(self.b[:, other] != 0, axis=1) if other.size else np.zeros(self.k, bool)
