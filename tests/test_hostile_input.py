@@ -337,7 +337,7 @@ def test_sweep_refuses_bad_options_before_any_cell(extra, key, capsys, tmp_path,
     monkeypatch.setattr(sweeps, "sweep", lambda *a, **k: pytest.fail("the sweep started"))
     monkeypatch.chdir(tmp_path)
     out = () if "--out" in extra else ("--out", str(tmp_path / "map.csv"))
-    _error(capsys, [*_GRID, *extra, *out], key)
+    _error(capsys, [*_GRID, *extra, *out, "--json"], key)
 
 
 AXES = [
@@ -382,8 +382,8 @@ class _Inline:
 
 @pytest.mark.parametrize("name", ["../README.md", "/etc/passwd", "x.ipynb", "sub/x.ipynb", ".."])
 def test_html_and_course_take_notebook_names_in_the_folder_only(name, capsys, tmp_path):
-    _error(capsys, ["html", "--out", str(tmp_path / "h"), name], "NOTEBOOK")
-    _error(capsys, ["course", "build", "--course", str(tmp_path / "c"), "--only", name], "--only")
+    _error(capsys, ["html", "--out", str(tmp_path / "h"), name, "--json"], "NOTEBOOK")
+    _error(capsys, ["course", "build", "--course", str(tmp_path / "c"), "--only", name, "--json"], "--only")
     assert not (tmp_path / "h").exists() and not (tmp_path / "c").exists()  # nothing was written
 
 
@@ -403,7 +403,7 @@ def test_course_errors_name_the_option_set(capsys, tmp_path):
     (course / "nbgrader_config.py").write_text("")
     (tmp_path / "subs" / "alice").mkdir(parents=True)
     grade = ["course", "grade", "--course", str(course), "--submissions", str(tmp_path / "subs")]
-    _error(capsys, grade, "course")
+    _error(capsys, [*grade, "--json"], "course")
 
 
 def test_bench_names_falsify_runs(capsys, monkeypatch):

@@ -227,10 +227,21 @@ def _cmd_sweep(args) -> int:
         plot_feasibility_map(ax, result)
         fig.savefig(out.with_suffix(".png"), dpi=120)
     n = result.feasible.size
+    summary = {
+        "case": result.case,
+        "cells": n,
+        "certified": int(result.certified.sum()),
+        "feasible": int(result.feasible.sum()),
+        "errors": len(result.errors),
+        "csv": str(out),
+        "png": str(out.with_suffix(".png")),
+    }
+    if args.json:
+        emit(summary)
+        return EXIT_OK
     print(
-        f"{result.case}: {int(result.certified.sum())} of {n} cells certified, "
-        f"{int(result.feasible.sum())} feasible, {len(result.errors)} errors; "
-        f"wrote {out} and {out.with_suffix('.png')}"
+        f"{result.case}: {summary['certified']} of {n} cells certified, {summary['feasible']} feasible, "
+        f"{summary['errors']} errors; wrote {out} and {summary['png']}"
     )
     return EXIT_OK
 
@@ -264,6 +275,7 @@ def _add_sweep(sub) -> None:
     group.add_argument("--workers", type=int, default=None, help="local worker processes (default 2)")
     group.add_argument("--scheduler", default=None, metavar="ADDRESS")
     p.add_argument("--out", required=True, metavar="FILE.csv")
+    p.add_argument("--json", action="store_true", help="a JSON summary (and a JSON error object)")
 
 
 def _add_bench(sub) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ccbook.cli.io import EXIT_OK, out_dir
+from ccbook.cli.io import EXIT_OK, emit, out_dir
 from ccbook.errors import InvalidInput
 
 __all__ = ["COMMANDS", "EXIT_FAILED"]
@@ -59,6 +59,9 @@ def _cmd_html(args) -> int:
     out = out_dir(args.out)
     report = export_html(paths, out)
     failed = [name for name, row in report.items() if row["error"]]
+    if args.json:
+        emit({"index": str(out / "index.html"), "notebooks": report})
+        return EXIT_FAILED if failed else EXIT_OK
     for row in report.values():
         print(
             f"{out / row['html']}  ({row['seconds']} s{', FAILED: ' + row['error'] if row['error'] else ''})"
@@ -72,12 +75,19 @@ def _cmd_course(args) -> int:
 
     if args.action == "build":
         paths = _notebooks(args.notebooks, args.only, "--only", "[0-9][0-9]_*.ipynb")
-        for name, path in build_course(paths, out_dir(args.course, "--course")).items():
+        released = build_course(paths, out_dir(args.course, "--course"))
+        if args.json:
+            emit({name: str(path) for name, path in released.items()})
+            return EXIT_OK
+        for name, path in released.items():
             print(f"{name}: student version {path}")
         return EXIT_OK
     if not args.submissions:
         raise InvalidInput("--submissions", None, "is required for `course grade`")
     rows = grade(Path(args.course), Path(args.submissions))
+    if args.json:
+        emit(rows)
+        return EXIT_OK
     for row in rows:
         print(f"{row['assignment']}  {row['student']}  {row['score']:g} / {row['max_score']:g}")
     print(Path(args.course) / "scores.md")
@@ -91,6 +101,7 @@ def _add_course(sub) -> None:
     p.add_argument("--notebooks", default=None, metavar="DIR", help="source notebooks (build)")
     p.add_argument("--submissions", default=None, metavar="DIR", help="<student>/<notebook>.ipynb (grade)")
     p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK", help="build only this file")
+    p.add_argument("--json", action="store_true", help="the result (or the error) as JSON")
 
 
 def _add_html(sub) -> None:
@@ -98,6 +109,7 @@ def _add_html(sub) -> None:
     p.add_argument("--out", required=True)
     p.add_argument("--notebooks", default=None, metavar="DIR")
     p.add_argument("only", nargs="*", metavar="NOTEBOOK", help="file names in that folder (default: all)")
+    p.add_argument("--json", action="store_true", help="the report (or the error) as JSON")
 
 
 #: command name → (add its sub-parser, its handler)
