@@ -67,11 +67,12 @@ class Trajectory:
 def check_loop(plant, controller, disturbance=None) -> None:
     """``InvalidInput`` unless plant, controller and disturbance are the objects a loop calls.
 
-    The plant is callable with an integer ``n``, the controller is callable with ``reset()`` (the
-    controllers of :mod:`ccbook.sim.controllers`), the disturbance is callable or None.
+    The plant is callable (with an integer ``n``, if it has one: a plain function may be a plant), the
+    controller is callable with ``reset()`` (the controllers of :mod:`ccbook.sim.controllers`), the
+    disturbance is callable or None.
     """
-    if not callable(plant) or not isinstance(getattr(plant, "n", None), int | np.integer):
-        raise InvalidInput("plant", plant, "must be a plant: plant(t, x, u, w) -> dx with an integer n")
+    if not callable(plant) or not isinstance(getattr(plant, "n", 0), int | np.integer):
+        raise InvalidInput("plant", plant, "must be a plant: plant(t, x, u, w) -> dx (an integer n, if any)")
     if not callable(controller) or not callable(getattr(controller, "reset", None)):
         raise InvalidInput(
             "controller",
