@@ -516,3 +516,43 @@ def test_controllability_is_decided_by_pbh_when_ctrb_is_ill_conditioned():
     with pytest.raises(InvalidInput, match="λ = 2") as info:
         require_controllable(np.diag([1.0, 2.0]), np.array([[1.0], [0.0]]))
     assert "PBH" in info.value.problem
+
+
+class _Started(Exception):
+    """Raised by a stub where the work would start: every check must have come before it."""
+
+
+def _stop(*args, **kwargs):
+    raise _Started
+
+
+def _axes(case, raw):
+    """Two float parameters of ``case`` not in ``raw``, each a one-value axis at its default."""
+    keys = [p.name for p in case.params if p.kind == "float" and p.name not in raw][:2]
+    return [w for flag, k in zip(("--x", "--y"), keys) for w in (flag, f"{k}={case.param(k).default!r}:0:1")]
+
+
+@pytest.mark.parametrize("name", case_names())
+@settings(max_examples=6, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_sweep_and_falsify_check_hostile_settings_before_any_work(name, data, capsys, monkeypatch, tmp_path):
+    import ccbook.studies.sweeps as sweeps
+    from ccbook.cases.base import Case
+
+    monkeypatch.setattr(sweeps, "ProcessPoolExecutor", _stop)
+    monkeypatch.setattr(Case, "design", _stop)
+    case = get_case(name)
+    raw = data.draw(settings_of(case, max_keys=1))
+    sets = [w for k, v in raw.items() for w in ("--set", f"{k}={_text(v)}")]
+    for argv in (
+        ["sweep", name, *_axes(case, raw), *sets, "--out", str(tmp_path / "map.csv"), "--json"],
+        ["falsify", name, "--runs", "2", *sets, "--json"],
+    ):
+        try:
+            code = main(argv)
+        except _Started:
+            capsys.readouterr()
+            continue
+        out, err = capsys.readouterr()
+        assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, (argv, code, err)
+        assert _strict_json(out)["kind"] == "bad_input"
