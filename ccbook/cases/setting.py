@@ -129,8 +129,8 @@ def blame_changed(
     A check of one parameter (``ref_amp`` inside the workspace ``x_max``) or of internal data (the
     data of Lemma 7) can fail because the reader changed another one (``x_max``): the error then
     names the changed parameters (those its message speaks of, if any) and their values, and says
-    what failed. ``exc`` itself is returned
-    when it names a changed parameter, or when nothing was changed.
+    what failed. ``exc`` itself is returned when it names a changed parameter, or when nothing was
+    changed.
 
     Parameters
     ----------
