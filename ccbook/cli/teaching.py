@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ccbook.cli.io import EXIT_OK, out_dir
+from ccbook.cli.io import EXIT_OK, emit, out_dir
 from ccbook.errors import InvalidInput
 
 __all__ = ["COMMANDS", "EXIT_FAILED"]
@@ -21,20 +21,47 @@ EXIT_FAILED = 3
 _NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
 
+def _notebooks(folder: str | None, names: list[str], option: str, pattern: str = "*.ipynb") -> list[Path]:
+    """The notebooks to use: ``names`` (default: every ``pattern`` file) inside the ``--notebooks`` folder.
+
+    A name is a file name in that folder, never a path out of it (``../README.md``, ``/etc/x``), it ends
+    in ``.ipynb`` and the file exists; ``option`` is what an error calls the names.
+    """
+    root = Path(folder) if folder else _NOTEBOOKS
+    if not root.is_dir():
+        raise InvalidInput("--notebooks", str(root), "is not a folder", hint="pass --notebooks DIR")
+    for name in names:
+        if Path(name).name != name or name in ("", ".", "..") or not name.endswith(".ipynb"):
+            raise InvalidInput(
+                option, name, f"must be the file name of a notebook (*.ipynb) in {root}, not a path"
+            )
+        if not (root / name).is_file():
+            raise InvalidInput(option, name, f"is not a notebook in {root}")
+    paths = [root / name for name in names] or sorted(root.glob(pattern))
+    if not paths:
+        raise InvalidInput("--notebooks", str(root), f"holds no notebook ({pattern})")
+    import nbformat
+
+    for path in paths:
+        try:
+            nbformat.read(path, as_version=4)
+        except Exception as exc:  # any reason a file is no notebook: bad input, before any work
+            raise InvalidInput(
+                option, path.name, f"is not a readable notebook ({type(exc).__name__})"
+            ) from None
+    return paths
+
+
 def _cmd_html(args) -> int:
     from ccbook.teaching.export import export_html
 
-    folder = Path(args.notebooks) if args.notebooks else _NOTEBOOKS
-    if not folder.is_dir():
-        raise InvalidInput("--notebooks", str(folder), "is not a folder", hint="pass --notebooks DIR")
-    names = args.only or sorted(p.name for p in folder.glob("*.ipynb"))
-    paths = [folder / name for name in names]
-    missing = [str(p) for p in paths if not p.is_file()]
-    if missing:
-        raise InvalidInput("notebook", missing[0], "does not exist")
+    paths = _notebooks(args.notebooks, args.only, "NOTEBOOK")
     out = out_dir(args.out)
     report = export_html(paths, out)
     failed = [name for name, row in report.items() if row["error"]]
+    if args.json:
+        emit({"index": str(out / "index.html"), "notebooks": report})
+        return EXIT_FAILED if failed else EXIT_OK
     for row in report.values():
         print(
             f"{out / row['html']}  ({row['seconds']} s{', FAILED: ' + row['error'] if row['error'] else ''})"
@@ -47,18 +74,20 @@ def _cmd_course(args) -> int:
     from ccbook.teaching.course import build_course, grade
 
     if args.action == "build":
-        folder = Path(args.notebooks) if args.notebooks else _NOTEBOOKS
-        names = args.only or sorted(p.name for p in folder.glob("[0-9][0-9]_*.ipynb"))
-        paths = [folder / name for name in names]
-        missing = [str(p) for p in paths if not p.is_file()]
-        if missing:
-            raise InvalidInput("notebook", missing[0], "does not exist")
-        for name, path in build_course(paths, out_dir(args.course)).items():
+        paths = _notebooks(args.notebooks, args.only, "--only", "[0-9][0-9]_*.ipynb")
+        released = build_course(paths, out_dir(args.course, "--course"))
+        if args.json:
+            emit({name: str(path) for name, path in released.items()})
+            return EXIT_OK
+        for name, path in released.items():
             print(f"{name}: student version {path}")
         return EXIT_OK
     if not args.submissions:
         raise InvalidInput("--submissions", None, "is required for `course grade`")
     rows = grade(Path(args.course), Path(args.submissions))
+    if args.json:
+        emit(rows)
+        return EXIT_OK
     for row in rows:
         print(f"{row['assignment']}  {row['student']}  {row['score']:g} / {row['max_score']:g}")
     print(Path(args.course) / "scores.md")
@@ -72,6 +101,7 @@ def _add_course(sub) -> None:
     p.add_argument("--notebooks", default=None, metavar="DIR", help="source notebooks (build)")
     p.add_argument("--submissions", default=None, metavar="DIR", help="<student>/<notebook>.ipynb (grade)")
     p.add_argument("--only", action="append", default=[], metavar="NOTEBOOK", help="build only this file")
+    p.add_argument("--json", action="store_true", help="the result (or the error) as JSON")
 
 
 def _add_html(sub) -> None:
@@ -79,6 +109,7 @@ def _add_html(sub) -> None:
     p.add_argument("--out", required=True)
     p.add_argument("--notebooks", default=None, metavar="DIR")
     p.add_argument("only", nargs="*", metavar="NOTEBOOK", help="file names in that folder (default: all)")
+    p.add_argument("--json", action="store_true", help="the report (or the error) as JSON")
 
 
 #: command name → (add its sub-parser, its handler)
