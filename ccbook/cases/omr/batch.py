@@ -18,7 +18,10 @@ import numpy as np
 from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel, ellipsoid_boundary
 from ccbook.loops.monitors import ellipsoid_input
+from ccbook.methods.ism.law import IsmController
+from ccbook.sim.decoupled import Decoupled
 from ccbook.sim.kernels import kernel
+from ccbook.sim.plants.omr import AXES
 
 __all__ = ["ProductMonitor", "product_monitor", "omr_model"]
 
@@ -104,6 +107,12 @@ def _product_boundary(Rs, rng, count: int) -> np.ndarray:
     return out
 
 
+def _law(case, design: Design, setting, mode: str, step: float) -> Decoupled:
+    """The case's three laws (14), their integrals of (16) accumulated with ``step`` (dt/16 too)."""
+    laws = [IsmController(**dict(case.law_arguments(design, setting, mode, axis), dt=step)) for axis in AXES]
+    return Decoupled(laws, (3, 3, 3), AXES)
+
+
 def omr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     """The hook of the falsification harness for case ``omr`` (module notes).
 
@@ -125,7 +134,7 @@ def omr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
         b=b,
         plants=plants,
         thetas=((-delta,), (delta,)),
-        law=lambda step: case.controller(design, dict(setting, dt=step), mode),
+        law=lambda step: _law(case, design, setting, mode, step),
         monitor=product_monitor(Rs, [case.polytope(setting, g).b for g in _GROUPS], tau, ds),
         w_bound=w_bar,
         dt=setting["dt"],

@@ -11,13 +11,13 @@ Tolerances (``TOLERANCES``): a run violates
   (``CHECK_TOLERANCE``); they are not refined (the model states them for its own integration).
 
 A fixed-step simulation of a certificate can overshoot a level set by O(dt) per step, above all under
-the discontinuous ISM sign law. Before an excess is called integration error, the run is repeated at
-dt/2 and dt/4 (the law's step too). An excess e(dt) that does not grow from dt to dt/2, is at most
-``SHRINK`` (one half) of e(dt) at dt/4, and whose first-order Richardson limit 2e(dt/4) − e(dt/2)
-(the excess as dt → 0 if it is O(dt)) is at most ``LIMIT`` (5 %) of e(dt) is reported under
-``integration`` (with the three values); anything else is a violation. When only the level is
-exceeded, the three runs stop 0.5 s after the latest peak of xᵀRx at dt (all three measured on that
-same horizon, so the largest excess is in it).
+the discontinuous ISM sign law. A flagged run is therefore examined before it is called a violation
+(:mod:`.refine`, each stage bounded): repeated at dt/2, dt/4 (an excess that shrinks as O(dt) is
+``integration`` error), the rest at dt/8, dt/16 (the same test one octave down), and the rest of a
+discontinuous ISM law's runs integrated in ideal sliding by ``solve_ivp`` (:mod:`.sliding`: the
+equivalent control; an excess that shrinks with dt while the ideal motion exists and stays within
+1 + 1e-7 is ``chattering``). Anything else is a violation. The report lists each dismissed run with
+the rule that dismissed it (``dismissed``) and the ideal-sliding runs (``ideal_sliding``).
 The h_min kind is a property of the law, not of the step: never refined.
 """
 
@@ -30,17 +30,18 @@ from typing import Any
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.studies.falsification.held import covers, held_report
+from ccbook.studies.falsification.refine import FACTORS, IDEAL_TOL, LIMIT, RULES, SHRINK, refine
 from ccbook.studies.falsification.runner import Outcome, check_work, integrate
 from ccbook.studies.falsification.scenarios import draw
 
-__all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS"]
+__all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS", "MAX_HELD"]
 
 TOLERANCES = {"level": 1e-9, "state": 1e-9, "input": 1e-9, "h_min": 1e-9}
 CHECK_TOLERANCE = 1e-9
-SHRINK = 0.5
-LIMIT = 0.05
 MAX_RUNS = 100_000
-_MAX_REFINED = 2000
+MAX_HELD = 8
+_LISTED = 200
 _KINDS = ("level", "state", "input", "h_min", "diverged")
 
 
@@ -61,24 +62,6 @@ def _violations(ex: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: v > TOLERANCES.get(k, CHECK_TOLERANCE) for k, v in ex.items()}
 
 
-def _refine(model, sc, rows, method, viol, out):
-    """Repeat ``rows`` at dt, dt/2 and dt/4: which excesses shrink with dt (module notes)."""
-    rows = rows[:_MAX_REFINED]
-    sub = sc.take(rows)
-    horizon = None
-    if not (viol["state"][rows].any() or viol["input"][rows].any()):
-        horizon = min(model.t_final, float(out.peak[rows].max()) + 0.5)
-    runs = [
-        _excess(model, integrate(model, sub, model.dt / f, method=method, t_final=horizon)) for f in (1, 2, 4)
-    ]
-    shrinks = {}
-    for kind in ("level", "state", "input"):
-        e1, e2, e4 = (r[kind] for r in runs)
-        ok = (e2 <= np.maximum(e1, 0.0) + 1e-12) & (e4 <= SHRINK * e1) & (2.0 * e4 - e2 <= LIMIT * e1)
-        shrinks[kind] = (rows, ok, np.column_stack([e1, e2, e4]))
-    return shrinks
-
-
 def _finite(value) -> float | None:
     """A float for the report, None where there is no finite value (strict JSON has no ±inf)."""
     value = float(value)
@@ -95,16 +78,32 @@ def _parse_replay(replay: str) -> tuple[int, int]:
     return seed, index
 
 
-def _summary(model, sc, ex, viol, shrink, label) -> dict[str, Any]:
-    counts, integration, worst, violating = {}, {}, {}, {}
+def _runs(runs, seed, replay) -> tuple[int, np.ndarray]:
+    """The seed and the run indices asked for (``replay``: one run), checked."""
+    if replay is not None:
+        seed, index = _parse_replay(replay)
+        indices = np.array([index])
+    else:
+        if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or not 1 <= runs <= MAX_RUNS:
+            raise InvalidInput("runs", runs, f"must be an integer in [1, {MAX_RUNS}]")
+        indices = np.arange(int(runs))
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInput("seed", seed, "must be a non-negative integer")
+    return seed, indices
+
+
+def _summary(model, sc, ex, viol, verdicts, label) -> dict[str, Any]:
+    counts, integration, chattering, worst, violating = {}, {}, {}, {}, {}
     for kind in _KINDS + tuple(k for k in viol if k not in _KINDS):
         if kind not in viol:
             continue
         bad = viol[kind].copy()
-        if kind in shrink:
-            rows, ok, values = shrink[kind]
-            integration[kind] = int(np.sum(bad[rows] & ok))
-            bad[rows[ok]] = False
+        if kind in verdicts:
+            v = verdicts[kind]
+            flagged = bad[v.rows]
+            integration[kind] = int(np.sum(flagged & (v.dismissed(RULES[0]) | v.dismissed(RULES[1]))))
+            chattering[kind] = int(np.sum(flagged & v.dismissed(RULES[2])))
+            bad[v.rows[v.dismissed()]] = False
         counts[kind] = int(bad.sum())
         if bad.any():
             row = int(np.flatnonzero(bad)[np.argmax(ex[kind][bad])])
@@ -113,23 +112,57 @@ def _summary(model, sc, ex, viol, shrink, label) -> dict[str, Any]:
                 violating.setdefault(sc.describe(int(r))["id"], []).append(kind)
         else:
             worst[kind] = {"excess": _finite(np.max(ex[kind])) if ex[kind].size else None}
-    shrunk = {
-        kind: [
-            {"id": sc.describe(int(r))["id"], "excess_dt_dt2_dt4": [_finite(e) for e in v]}
-            for r, o, v in zip(rows, ok, values)
-            if o and viol[kind][r]
-        ][:5]
-        for kind, (rows, ok, values) in shrink.items()
-    }
     return {
         "integrator": label,
         "runs": int(sc.index.size),
         "violations": counts,
         "integration": integration,
+        "chattering": chattering,
         "worst": worst,
         "violating_runs": [{"id": k, "kinds": v} for k, v in violating.items()],
-        "shrinking_examples": {k: v for k, v in shrunk.items() if v},
+        "shrinking_examples": _examples(sc, viol, verdicts),
+        "dismissed": _dismissed(sc, viol, verdicts),
+        "ideal_sliding": _ideal(sc, verdicts),
     }
+
+
+def _examples(sc, viol, verdicts) -> dict[str, list]:
+    """Up to five runs per kind dismissed as integration error, with their excesses at dt, dt/2, dt/4."""
+    out = {}
+    for kind, v in verdicts.items():
+        rows = [i for i in np.flatnonzero(v.dismissed(RULES[0])) if viol[kind][v.rows[i]]][:5]
+        if rows:
+            out[kind] = [
+                {
+                    "id": sc.describe(int(v.rows[i]))["id"],
+                    "excess_dt_dt2_dt4": [_finite(e) for e in v.values[i, :3]],
+                }
+                for i in rows
+            ]
+    return out
+
+
+def _dismissed(sc, viol, verdicts) -> dict[str, Any]:
+    """Each flagged run not called a violation (the first 200), with the rule and its excesses at dt/f."""
+    listed = [
+        {
+            "id": sc.describe(int(v.rows[i]))["id"],
+            "kind": kind,
+            "rule": str(v.rule[i]),
+            "excess_at_dt_over": {str(f): _finite(e) for f, e in zip(FACTORS, v.values[i]) if np.isfinite(e)},
+        }
+        for kind, v in verdicts.items()
+        for i in np.flatnonzero(v.dismissed())
+        if viol[kind][v.rows[i]]
+    ]
+    by_rule = {rule: sum(item["rule"] == rule for item in listed) for rule in RULES}
+    return {"by_rule": by_rule, "runs": listed[:_LISTED], "listed": min(len(listed), _LISTED)}
+
+
+def _ideal(sc, verdicts) -> list[dict]:
+    """The runs integrated in ideal sliding, what they reached."""
+    v = verdicts.get("level")
+    return [{"id": sc.describe(r)["id"], **report} for r, report in (v.ideal.items() if v else ())]
 
 
 def falsify(
@@ -142,6 +175,7 @@ def falsify(
     reference_share: float = 0.1,
     replay: str | None = None,
     form: str | None = None,
+    held_share: float = 0.01,
 ) -> dict[str, Any]:
     """Attack the design of ``case`` (a name or a :class:`~ccbook.cases.Case`) with ``runs`` simulations.
 
@@ -162,15 +196,21 @@ def falsify(
         A run id ``"SEED:INDEX"``: run only that scenario (same ``params`` as the report).
     form : str, optional
         The LMI form (default: the case's ``form`` parameter or its first form).
+    held_share : float
+        Share of the runs (every k-th, at most :data:`MAX_HELD`) of a sampled law also integrated by
+        ``solve_ivp`` with the input held between the law's instants (:mod:`.held`; report ``ivp``).
 
     Returns
     -------
     dict
         ``case``, ``params``, ``form``, ``certified``, ``failed_hypotheses``, ``runs``, ``seed``,
         ``tolerances``, ``engine`` and ``reference`` (each: ``violations`` kind → count,
-        ``integration`` kind → count of excesses that shrink with dt, ``worst`` per kind with the
-        scenario, ``violating_runs`` with their ids), ``violations`` (engine and reference together),
-        ``seconds``.
+        ``integration`` kind → count of excesses that shrink with dt, ``chattering`` kind → count of
+        excesses the ideal-sliding reference dismissed, ``worst`` per kind with the scenario,
+        ``violating_runs`` with their ids, ``dismissed`` (the count by rule and each dismissed run with
+        its rule and excesses at dt/f), ``ideal_sliding`` (the runs integrated in ideal sliding)),
+        ``ivp`` for a sampled law (:func:`~ccbook.studies.falsification.held.held_report`),
+        ``violations`` (all parts together), ``seconds``.
 
     Examples
     --------
@@ -184,17 +224,10 @@ def falsify(
     start_time = time.perf_counter()
     case = get_case(case) if isinstance(case, str) else case
     p = case.parse(params)
-    if replay is not None:
-        seed, index = _parse_replay(replay)
-        indices = np.array([index])
-    else:
-        if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or not 1 <= runs <= MAX_RUNS:
-            raise InvalidInput("runs", runs, f"must be an integer in [1, {MAX_RUNS}]")
-        indices = np.arange(int(runs))
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInput("seed", seed, "must be a non-negative integer")
-    if not 0.0 <= float(reference_share) <= 1.0:
-        raise InvalidInput("reference_share", reference_share, "must lie in [0, 1]")
+    seed, indices = _runs(runs, seed, replay)
+    for name, share in (("reference_share", reference_share), ("held_share", held_share)):
+        if not 0.0 <= float(share) <= 1.0:
+            raise InvalidInput(name, share, "must lie in [0, 1]")
     if not hasattr(case, "falsify_model"):
         raise InvalidInput("case", case.name, "has no falsification hook (Case.falsify_model)")
     if "t_final" in p and "dt" in p:  # the work the runs ask for, before the design and the draws
@@ -207,7 +240,7 @@ def falsify(
     sc = draw(model, int(seed), indices)
     indices = sc.index
     every = 0 if reference_share == 0 else max(1, int(round(1.0 / reference_share)))
-    parts = {}
+    parts, levels = {}, {}
     for label, method, rows in (
         ("engine", "euler", np.arange(indices.size)),
         ("reference", "rk4", np.flatnonzero(indices % every == 0) if every else np.array([], int)),
@@ -219,8 +252,12 @@ def falsify(
         ex = _excess(model, out)
         viol = _violations(ex)
         flagged = np.flatnonzero(viol["level"] | viol["state"] | viol["input"])
-        shrink = _refine(model, sub, flagged, method, viol, out) if flagged.size else {}
-        parts[label] = _summary(model, sub, ex, viol, shrink, label)
+        verdicts = refine(model, sub, flagged, method, viol, out) if flagged.size else {}
+        parts[label] = _summary(model, sub, ex, viol, verdicts, label)
+        levels[label] = dict(zip(sub.index.tolist(), out.level.tolist()))
+    if held_share > 0 and covers(model):
+        rows = np.flatnonzero(indices % max(1, int(round(1.0 / held_share))) == 0)[:MAX_HELD]
+        parts["ivp"] = held_report(model, sc, rows, levels)
     total = {
         k: sum(part["violations"].get(k, 0) for part in parts.values()) for k in parts["engine"]["violations"]
     }
@@ -240,6 +277,7 @@ def falsify(
             **dict.fromkeys(model.checks, CHECK_TOLERANCE),
             "shrink": SHRINK,
             "richardson_limit": LIMIT,
+            "ideal_sliding_level": IDEAL_TOL,
         },
         "violations": total,
         **parts,
