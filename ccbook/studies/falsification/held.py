@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ccbook.loops.compiled import BLOW_UP
 from ccbook.loops.model import BatchModel
 from ccbook.sim.kernels import part, python
 from ccbook.studies.falsification.scenarios import Scenarios
@@ -47,6 +48,7 @@ class HeldRun:
     gap: float
     evaluations: int
     error: str | None
+    diverged: bool = False
 
 
 def covers(model: BatchModel) -> bool:
@@ -93,7 +95,7 @@ def held_input(model: BatchModel, sc: Scenarios, row: int) -> HeldRun:
     law = _Law(model)
     loop = _Loop(model, sc, row, law.m)
     steps = int(round(model.t_final / model.dt))
-    x, k, top, error = sc.X0[row].astype(float), 0, None, None
+    x, k, top, error, diverged = sc.X0[row].astype(float), 0, None, None, False
     law.call(model, 0.0, x)
     while k < steps:
         loop.u = law.u.copy()
@@ -102,15 +104,28 @@ def held_input(model: BatchModel, sc: Scenarios, row: int) -> HeldRun:
         end = min(end, int(np.ceil(after[0] / model.dt))) if after.size else end
         span = (k * model.dt, end * model.dt)
         try:
-            sol = solve_ivp(loop, span, x, method="DOP853", rtol=RTOL, atol=ATOL, dense_output=True)
+            sol = solve_ivp(loop, span, x, "DOP853", rtol=RTOL, atol=ATOL, dense_output=True, events=_blow_up)
         except _Budget:
             error = (
                 f"MAX_EVALUATIONS = {MAX_EVALUATIONS} right-hand-side evaluations spent before {span[1]:g} s"
             )
             break
+        if sol.status != 0:  # blew up (the event) or failed: diverged, as the engine marks it
+            diverged = True
+            break
         k, x, top = _segment(model, law, sol, (k, end, steps), top)
     level, constraint, ratio, *extra = top if top is not None else [np.nan] * (3 + len(model.checks))
-    return HeldRun(level, constraint, ratio, tuple(extra), law.gap, loop.count, error)
+    level = np.inf if diverged else level
+    return HeldRun(level, constraint, ratio, tuple(extra), law.gap, loop.count, error, diverged)
+
+
+def _blow_up(t, x):
+    """Zero where the state leaves |x_i| < 1e8 (the engine's divergence), or is not finite."""
+    top = float(np.max(np.abs(x)))
+    return BLOW_UP - top if np.isfinite(top) else -1.0
+
+
+_blow_up.terminal = True
 
 
 class _Law:
@@ -185,6 +200,7 @@ def held_report(model: BatchModel, sc: Scenarios, rows, levels: dict) -> dict:
             kinds[kind].append(value > 1.0 + tol)
     violations = {k: int(np.sum(v)) for k, v in kinds.items()}
     violations["h_min"] = int(sum(run.gap < model.h_min * (1 - tol) for _, run in done))
+    violations["diverged"] = int(sum(run.diverged for _, run in done))
     compared, differences = [], {label: 0.0 for label in levels}
     for r, run in runs:
         index = int(sc.index[r])
@@ -195,7 +211,8 @@ def held_report(model: BatchModel, sc: Scenarios, rows, levels: dict) -> dict:
         compared.append(
             {
                 "id": sc.describe(r)["id"],
-                "level": run.level,
+                "level": float(run.level) if np.isfinite(run.level) else None,
+                "diverged": run.diverged,
                 **{f"level_{label}": value for label, value in there.items()},
                 "constraint": float(run.constraint) if np.isfinite(run.constraint) else None,
                 "input": run.input,
