@@ -9,10 +9,10 @@ on the runs the stage before did not dismiss, each bounded:
    **integration** error.
 2. **dt/8, dt/16** (at most :data:`MAX_FURTHER` runs): the same test on e(dt/4), e(dt/8), e(dt/16),
    with the Richardson limit 2e(dt/16) − e(dt/8) ≤ ``LIMIT`` · e(dt) and e(dt/4) ≤ e(dt).
-3. **ideal sliding** (the discontinuous ISM law (14) only, level and constraint only, at most
-   :data:`MAX_IDEAL` runs): the run is integrated in ideal sliding, s ≡ 0 with the equivalent control,
-   by ``solve_ivp`` at rtol 1e-10 (:mod:`.sliding`). An excess that shrinks over the ladder
-   (e(dt/16) < e(dt)) of a run whose ideal sliding motion exists all along (|u_eq| ≤ ρ, the actuator
+3. **ideal sliding** (the discontinuous ISM law (14) only, level and constraint only, an excess with
+   e(dt/16) < e(dt) only, at most :data:`MAX_IDEAL` runs): the run is integrated in ideal sliding,
+   s ≡ 0 with the equivalent control, by ``solve_ivp`` at rtol 1e-10 (:mod:`.sliding`). An excess of a
+   run whose ideal sliding motion exists all along (|u_eq| ≤ ρ, the actuator
    reaches it) and stays within 1 + :data:`IDEAL_TOL` is **chattering** of the fixed-step law.
 
 Everything else is a violation (also a run beyond a cap, or one whose ideal-sliding integration ran
@@ -127,8 +127,11 @@ def _sliding(model, sc, out, viol, verdicts) -> None:
         return
     rows = verdicts["level"].rows
     kept = np.zeros(rows.size, bool)
-    for kind in _SLIDING_KINDS:
-        kept |= viol[kind][rows] & ~verdicts[kind].dismissed()
+    for kind in _SLIDING_KINDS:  # only an excess that shrinks with dt can be chattering
+        v = verdicts[kind]
+        kept |= (
+            viol[kind][rows] & ~v.dismissed() & (np.nan_to_num(v.values[:, 4], nan=np.inf) < v.values[:, 0])
+        )
     for i in np.flatnonzero(kept)[:MAX_IDEAL]:
         r = int(rows[i])
         horizon = model.t_final if viol["state"][r] else min(model.t_final, float(out.peak[r]) + 0.5)

@@ -58,8 +58,11 @@ def test_a_real_exit_of_an_uncertified_design_is_kept_although_sliding_exists():
     engine = report["engine"]
     assert not report["certified"] and engine["violations"]["level"] > 0
     assert engine["chattering"]["level"] == 0
-    left = [r for r in engine["ideal_sliding"] if r["sliding_exists"] and r["level"] > 1.01]
-    assert left, engine["ideal_sliding"]
+    kept = {r["id"] for r in engine["violating_runs"] if "level" in r["kinds"]}
+    for run in engine[
+        "ideal_sliding"
+    ]:  # examined (its excess shrank a little), and it leaves in ideal sliding
+        assert run["id"] in kept and run["level"] > 1.0 + rule.IDEAL_TOL
 
 
 def test_the_dt8_dt16_step_dismisses_an_excess_that_becomes_first_order_late(monkeypatch):
