@@ -107,6 +107,7 @@ def refine(model, sc, flagged, method, viol, out: Outcome) -> dict[str, Verdict]
     ok = np.column_stack([_shrinks(*first[k].T, first[k][:, 0]) for k in _KINDS])
     rule = np.where(ok, RULES[0], "").astype(object)
     need = (~ok) & np.column_stack([viol[k][rows] for k in _KINDS])
+    need &= values[:, 2, :] <= values[:, 0, :]  # stage 2 asks e(dt/4) ≤ e(dt): the others cannot pass
     rest = np.flatnonzero(need.any(axis=1))[:MAX_FURTHER]
     if rest.size:
         more = _excesses(model, sc, rows[rest], method, FACTORS[3:], _horizon(model, out, rows[rest], viol))
