@@ -47,7 +47,8 @@ def _cmd_falsify(args) -> int:
         row = report[part]
         print(
             f"  {part} ({row['runs']} runs): violations {row['violations']}; "
-            f"excesses that shrink with dt (integration error) {row['integration']}"
+            f"excesses that shrink with dt (integration error) {row['integration']}; "
+            f"chattering in ideal sliding {row['chattering']}"
         )
         for kind, worst in row["worst"].items():
             if row["violations"].get(kind):
@@ -61,6 +62,12 @@ def _cmd_falsify(args) -> int:
                 f"    {kind} excess at dt, dt/2, dt/4: {e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g} "
                 f"(run {examples[0]['id']})"
             )
+    if "ivp" in report:
+        held = report["ivp"]
+        print(
+            f"  solve_ivp, input held ({held['runs']} runs): violations {held['violations']}, "
+            f"undecided {held['undecided']}; largest level difference {held['largest_level_difference']}"
+        )
     print(
         f"  {'NO VIOLATION' if not found else f'{found} VIOLATIONS'}"
         + ("" if not found else "; replay one with --replay ID and the same --set")

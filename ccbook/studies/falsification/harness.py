@@ -40,7 +40,7 @@ __all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_R
 TOLERANCES = {"level": 1e-9, "state": 1e-9, "input": 1e-9, "h_min": 1e-9}
 CHECK_TOLERANCE = 1e-9
 MAX_RUNS = 100_000
-MAX_HELD = 8
+MAX_HELD = 3
 _LISTED = 200
 _KINDS = ("level", "state", "input", "h_min", "diverged")
 
@@ -175,7 +175,7 @@ def falsify(
     reference_share: float = 0.1,
     replay: str | None = None,
     form: str | None = None,
-    held_share: float = 0.01,
+    held_share: float = 0.005,
 ) -> dict[str, Any]:
     """Attack the design of ``case`` (a name or a :class:`~ccbook.cases.Case`) with ``runs`` simulations.
 

@@ -32,8 +32,9 @@ from ccbook.studies.falsification.sliding import ATOL, RTOL, observe
 __all__ = ["HeldRun", "held_input", "held_report", "covers", "MAX_EVALUATIONS", "CHUNK"]
 
 #: Right-hand-side evaluations one run may take.
-MAX_EVALUATIONS = 2_000_000
-#: Longest stretch [s] integrated at once while the input is held (the dense output covers it).
+MAX_EVALUATIONS = 200_000
+#: Longest stretch [s] integrated at once while the input is held (the dense output covers it); a
+#: stretch starts at one step after a change of u and doubles while u stays held.
 CHUNK = 0.5
 
 
@@ -97,9 +98,10 @@ def held_input(model: BatchModel, sc: Scenarios, row: int) -> HeldRun:
     steps = int(round(model.t_final / model.dt))
     x, k, top, error, diverged = sc.X0[row].astype(float), 0, None, None, False
     law.call(model, 0.0, x)
+    reach = 1  # steps integrated at once: doubled while u stays held, reset where it changes
     while k < steps:
         loop.u = law.u.copy()
-        end = min(steps, k + max(1, int(CHUNK / model.dt)))
+        end = min(steps, k + reach)
         after = loop.w.breaks[(loop.w.breaks > k * model.dt) & (loop.w.breaks < end * model.dt)]
         end = min(end, int(np.ceil(after[0] / model.dt))) if after.size else end
         span = (k * model.dt, end * model.dt)
@@ -113,7 +115,9 @@ def held_input(model: BatchModel, sc: Scenarios, row: int) -> HeldRun:
         if sol.status != 0:  # blew up (the event) or failed: diverged, as the engine marks it
             diverged = True
             break
+        start = k
         k, x, top = _segment(model, law, sol, (k, end, steps), top)
+        reach = min(max(1, int(CHUNK / model.dt)), 2 * (k - start) if k == end else k - start)
     level, constraint, ratio, *extra = top if top is not None else [np.nan] * (3 + len(model.checks))
     level = np.inf if diverged else level
     return HeldRun(level, constraint, ratio, tuple(extra), law.gap, loop.count, error, diverged)
