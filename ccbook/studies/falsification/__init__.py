@@ -4,8 +4,11 @@
 on the boundary of the certified set, at x(0) and at extreme points of the set ∩ the constraints,
 drives them with disturbances at their bound (constant ±, bang-bang, greedy worst case, sinusoids)
 and uncertain parameters at their extremes, steps them all together as arrays (runs, n) with the
-case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10, and counts
-the violations by kind (:mod:`ccbook.studies.falsification.harness` states each tolerance), a case's further
+case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10 (and, for
+a sampled law, a few with ``solve_ivp`` and the input held between the law's instants, :mod:`.held`),
+examines every excess before calling it a violation (dt/2 … dt/16 and, for the discontinuous ISM law,
+the ideal sliding motion by ``solve_ivp``: :mod:`.refine`, :mod:`.sliding`), and counts the violations
+by kind (:mod:`ccbook.studies.falsification.harness` states each tolerance), a case's further
 checks among them (``ip-example``: the enclosure x̲ ≤ x ≤ x̄ of its interval predictor,
 :mod:`ccbook.cases.ip_example.batch`). A case takes part by implementing
 ``Case.falsify_model(params, design)``, which returns a :class:`ccbook.loops.model.BatchModel` (see the
