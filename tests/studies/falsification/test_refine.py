@@ -7,6 +7,7 @@ import pytest
 
 from ccbook import falsify, get_case
 from ccbook.studies.falsification import refine as rule
+from ccbook.studies.falsification import sliding
 from ccbook.studies.falsification.harness import _excess, _violations
 from ccbook.studies.falsification.held import held_report
 from ccbook.studies.falsification.runner import integrate
@@ -33,6 +34,14 @@ def test_chattering_of_the_sign_law_is_dismissed_by_its_ideal_sliding():
     (ideal,) = engine["ideal_sliding"]
     assert ideal["sliding_exists"] and ideal["level"] <= 1.0 + rule.IDEAL_TOL
     assert ideal["max_ueq_over_rho"] < 1.0 and ideal["residual"] < 1e-9
+
+
+def test_an_ideal_sliding_run_out_of_its_budget_names_the_limit_and_keeps_the_alarm(monkeypatch):
+    monkeypatch.setattr(sliding, "MAX_EVALUATIONS", 50)
+    report = falsify("pendulum", replay="0:118", params={"D": "0,2", "t_final": 1.0}, reference_share=0)
+    (ideal,) = report["engine"]["ideal_sliding"]
+    assert not ideal["sliding_exists"] and "MAX_EVALUATIONS = 50" in ideal["error"]
+    assert report["violations"]["level"] == 1
 
 
 def test_a_real_exit_is_kept_when_the_disturbance_exceeds_the_design_bound():
