@@ -40,7 +40,11 @@ CHUNK = 0.5
 
 @dataclass(frozen=True)
 class HeldRun:
-    """What one run reached: level, constraint, input ratio, the further checks, the smallest gap."""
+    """What one run reached: level, constraint, input ratio, the further checks, the smallest gap.
+
+    Also the right-hand-side ``evaluations``, the ``error`` that stopped it (None), whether it
+    ``diverged`` and the instant ``peak`` [s] of its largest level (0: at the start).
+    """
 
     level: float
     constraint: float
@@ -50,6 +54,7 @@ class HeldRun:
     evaluations: int
     error: str | None
     diverged: bool = False
+    peak: float = 0.0
 
 
 def covers(model: BatchModel) -> bool:
@@ -120,7 +125,7 @@ def held_input(model: BatchModel, sc: Scenarios, row: int) -> HeldRun:
         reach = min(max(1, int(CHUNK / model.dt)), 2 * (k - start) if k == end else k - start)
     level, constraint, ratio, *extra = top if top is not None else [np.nan] * (3 + len(model.checks))
     level = np.inf if diverged else level
-    return HeldRun(level, constraint, ratio, tuple(extra), law.gap, loop.count, error, diverged)
+    return HeldRun(level, constraint, ratio, tuple(extra), law.gap, loop.count, error, diverged, law.peak[1])
 
 
 def _blow_up(t, x):
@@ -144,6 +149,7 @@ class _Law:
         python(type(self.kern).reset)(self.kern, self.state)
         self.u, self.sig = np.zeros(controller.p), np.zeros(self.m)
         self.last, self.gap, self.ratio = -np.inf, np.inf, 0.0
+        self.peak = (-np.inf, 0.0)  # the largest level and its instant
 
     def call(self, model, t, x) -> bool:
         """The law at (t, x); whether its output changed."""
@@ -172,6 +178,9 @@ def _segment(model, law, sol, where, top):
     obs = observe(model, when, seen)
     now = np.concatenate([[obs[:, 0].max(), obs[:, 1].max(), law.ratio], obs[:, 2:].max(axis=0)])
     top = now if top is None else np.maximum(top, now)
+    i = int(np.argmax(obs[:, 0]))
+    if obs[i, 0] > law.peak[0]:
+        law.peak = (float(obs[i, 0]), float(when[i]))
     return k + stop + 1, points[stop].copy(), top
 
 
@@ -217,6 +226,7 @@ def held_report(model: BatchModel, sc: Scenarios, rows, levels: dict) -> dict:
                 "id": sc.describe(r)["id"],
                 "level": float(run.level) if np.isfinite(run.level) else None,
                 "diverged": run.diverged,
+                "peak_time": run.peak,
                 **{f"level_{label}": value for label, value in there.items()},
                 "constraint": float(run.constraint) if np.isfinite(run.constraint) else None,
                 "input": run.input,
