@@ -19,6 +19,7 @@ condition (20) on u_Imax needs the safe set they return. Three ways to close tha
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -36,6 +37,7 @@ from ccbook.validation import as_nonnegative, as_positive, as_scalar, as_vector
 __all__ = ["Theorem1Problem", "IsmDesign", "SPLITS"]
 
 SPLITS = ("corrected", "algorithm", "algorithm-corrected", "fixed")
+R_FLOOR = 1e-3  # the smallest |r̄| the LMIs use, as a share of the output range's half-width
 
 
 class Theorem1Problem:
@@ -123,6 +125,31 @@ class Theorem1Problem:
         high = -linprog(-c_out, A_ub=polytope.b, b_ub=ones, bounds=(None, None)).fun
         self.r_range = (float(low), float(high))
 
+    def design_reference(self, r: float) -> float:
+        """The reference r̄ the LMIs use: r, or ±``R_FLOOR`` of the output range where |r| is smaller.
+
+        Parameters
+        ----------
+        r : float
+            The reference y_ref.
+
+        Returns
+        -------
+        float
+            r̄ with |r̄| ≥ |r| and the sign of r (+ for r = 0).
+
+        Notes
+        -----
+        The reference enters the proof of (23) through the S-procedure term γ(r² − zᵀPz) with
+        ℰ(P_r) = ℰ(P/r²) and the link (23d) r²X2 ⪰ X1, which has no solution X2 at r = 0 and is badly
+        scaled for tiny r (Clarabel stops ``optimal_inaccurate``). A design for r̄ holds for every
+        |r| ≤ r̄: the term only needs r² ≤ r̄², and the equilibrium z_c is linear in r, so
+        z_c(r)ᵀ P_r̄ z_c(r) ≤ z_c(r̄)ᵀ P_r̄ z_c(r̄). The floor is ``R_FLOOR`` of the output range's
+        half-width.
+        """
+        floor = R_FLOOR * 0.5 * (self.r_range[1] - self.r_range[0])
+        return float(math.copysign(max(abs(r), floor), r))
+
     def solve(  # noqa: PLR0913 (public keyword API)
         self,
         u_max,
@@ -194,6 +221,7 @@ class Theorem1Problem:
         r = as_scalar("r", r)
         if not self.r_range[0] < r < self.r_range[1]:
             raise InvalidInput("r", r, f"must lie strictly inside the output constraints {self.r_range}")
+        r_design = self.design_reference(r)
         if z0 is not None:
             z0 = as_vector("z0", z0, self.Abar.shape[0])
         if split not in SPLITS:
@@ -215,7 +243,7 @@ class Theorem1Problem:
         Dw = self.unmatched * w_dist if self.has_unmatched else None
 
         def attempt(u_i):
-            return self.aem.solve(u_max - u_i, gamma, r, dbar=delta_bar, z0=z0, solver=solver, Dw=Dw)
+            return self.aem.solve(u_max - u_i, gamma, r_design, dbar=delta_bar, z0=z0, solver=solver, Dw=Dw)
 
         iterations = 1
         if split in ("corrected", "fixed"):

@@ -1,6 +1,7 @@
 """The pendulum case: certificate by simulation, the controllers' behaviour, CLI and panel."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -144,3 +145,19 @@ def test_the_disturbance_input_d_is_part_of_the_certificate(case, capsys):
     capsys.readouterr()
     small = case.design(case.parse({"D": "0.02,1", "gamma": "20"}))
     assert small.certified and small.checks["attractive_in_safe_set"].passed
+
+
+@pytest.mark.parametrize("r", [0.0, 1e-9, -1e-7])
+def test_a_reference_at_or_near_zero_is_designed_for_the_floor(case, r):
+    """r = 0 has no (23d) r²X2 ⪰ X1; the LMIs use r̄ = ±R_FLOOR of the range, which covers every |r| ≤ r̄."""
+    from ccbook.methods.ism.theorem1 import R_FLOOR
+
+    setting = case.parse({"r": r})
+    problem = case.build_problem(setting, "valid")
+    r_bar = problem.design_reference(r)
+    assert abs(r_bar) == pytest.approx(R_FLOOR * 0.5 * (problem.r_range[1] - problem.r_range[0]))
+    assert math.copysign(1.0, r_bar) == math.copysign(1.0, r)
+    assert problem.design_reference(math.pi / 18) == math.pi / 18  # the default is used as it is
+    design = case.design(setting)
+    assert design.certified, design.failures()
+    assert design.params["r"] == r  # the record keeps the user's reference
