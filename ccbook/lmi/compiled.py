@@ -225,11 +225,11 @@ class ClarabelPath:
         clock.record(result.solve_time)
         solution = self.chain.solver.invert(_Primal.of(result), self.inverse[-1])
         problem._solver_stats = SolverStats.from_dict(solution.attr, self._solver_name)
-        if solution.status != cp.OPTIMAL:
+        if solution.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
             problem.unpack_results(result, self.chain, self.inverse)  # cvxpy's statuses and errors
             return problem.status, None
-        x = np.asarray(result.x, dtype=float)
-        return cp.OPTIMAL, {name: m.read(x) for name, m in self.maps.items()}
+        x = np.asarray(result.x, dtype=float)  # an inaccurate point too: the caller re-checks it
+        return solution.status, {name: m.read(x) for name, m in self.maps.items()}
 
     def _clarabel(self, data, A, b, options):
         import clarabel

@@ -182,8 +182,10 @@ class LmiProgram:
         Raises
         ------
         InfeasibleDesign
-            On a SolverError, any status but ``optimal``, or (with ``require``) a point that fails
-            the re-check.
+            On a SolverError, any status but ``optimal`` or ``optimal_inaccurate``, an inaccurate point
+            that fails the re-check (or is not required to pass it), or (with ``require``) any point that
+            fails the re-check. An inaccurate point whose every LMI passes the numpy re-check with its
+            margin is a proof like any other; its ``status`` says it was inaccurate.
         """
         solver = check_solver(solver)
         for key, par in self.parameters.items():
@@ -213,13 +215,18 @@ class LmiProgram:
                 status="solver_error",
             ) from None
         elapsed = time.perf_counter() - start
-        if status != cp.OPTIMAL:
+        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or point is None:
             raise InfeasibleDesign(
                 self.name, f"solver {solver} returned status {status!r}", params, hint=hint, status=status
             )
         point.update({k: _as_numpy(p.value) for k, p in self.parameters.items()})
         margins = recheck(self.lmis, point, self.margin)
         failed = [m for m in margins.values() if not m.passed]
+        if status == cp.OPTIMAL_INACCURATE and (failed or not require):
+            # an inaccurate point is kept only as a proof: every LMI re-checked with its margin
+            raise InfeasibleDesign(
+                self.name, f"solver {solver} returned status {status!r}", params, hint=hint, status=status
+            )
         if failed and require:
             worst = max(failed, key=lambda m: m.max_eig - m.bound)
             raise InfeasibleDesign(
@@ -241,7 +248,7 @@ class LmiProgram:
         path = self._path(solver, opts)
         if path is not None:
             status, point = path.solve(opts)
-            if status != cp.OPTIMAL:
+            if point is None:
                 return status, None, None
             return status, point, lambda: self._objective_at(point)  # the objective has no Parameter
         with self._lock:
@@ -251,7 +258,7 @@ class LmiProgram:
                 if solver == cp.CLARABEL:
                     self._clarabel_solves += 1  # cvxpy now holds the compiled program
             status = self.problem.status
-            if status != cp.OPTIMAL:
+            if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
                 return status, None, None
             point = {k: _as_numpy(v.value) for k, v in self.variables.items()}
             return status, point, float(self.problem.value)

@@ -128,6 +128,28 @@ def test_program_rejects_a_point_that_fails_the_recheck(monkeypatch):
     assert info.value.status == "recheck_failed"
 
 
+@pytest.mark.parametrize("scale, accepted", [(1.0, True), (0.0, False)])
+def test_an_inaccurate_point_is_kept_only_when_it_passes_the_recheck(monkeypatch, scale, accepted):
+    """``optimal_inaccurate`` is no verdict either way: the numpy re-check of the point decides."""
+    prog = _lyapunov_program()
+    real_run = prog._run
+
+    def inaccurate(solver, opts):
+        status, point, objective = real_run(solver, opts)
+        return cp.OPTIMAL_INACCURATE, {"X": point["X"] * scale}, objective
+
+    monkeypatch.setattr(prog, "_run", inaccurate)
+    if accepted:
+        sol = prog.solve({"a": 0.2})
+        assert sol.status == cp.OPTIMAL_INACCURATE and all(m.passed for m in sol.margins.values())
+    else:
+        with pytest.raises(InfeasibleDesign, match="optimal_inaccurate") as info:
+            prog.solve({"a": 0.2})
+        assert info.value.status == cp.OPTIMAL_INACCURATE
+    with pytest.raises(InfeasibleDesign, match="optimal_inaccurate"):
+        prog.solve({"a": 0.2}, require=False)  # not re-checked as a proof: refused
+
+
 def test_scs_results_are_only_accepted_when_the_recheck_passes():
     prog = _lyapunov_program()
     try:

@@ -44,9 +44,6 @@ from ccbook.thesis import ch6
 __all__ = ["OmrCase"]
 
 _AXIS_GROUP = {"x": "xy", "y": "xy", "theta": "theta"}
-#: smallest reference bound r̄ designed for [m, rad]: (23d) r̄²X2 ⪰ X1 has no solution at r̄ = 0, and a
-#: design for r̄ holds for every |r| ≤ r̄ (the S-procedure term γ(r̄² − |r|²) ≥ 0), so ref_amp = 0 gets it
-_R_BAR_MIN = 1e-9
 _UNCERTAINTY = (np.array([[0.0], [1.0], [0.0]]), np.array([[0.0, 1.0, 0.0]]))  # Δ̄ = e2 Δ_c e2ᵀ
 
 
@@ -131,7 +128,7 @@ class OmrCase(Case):
             "u_max": setting[f"tau_max_{group}"],
             "w_bar": w_bar,
             "delta_bar": setting["delta_I"] * c,
-            "r": max(r_bar, _R_BAR_MIN),
+            "r": r_bar,  # r̄ = 0 (ref_amp = 0) is floored by Theorem1Problem.design_reference
             "alpha": setting[f"alpha_{group}"],
             "u_Imax": setting[f"tau_Imax_{group}"],
             "z0": z0,

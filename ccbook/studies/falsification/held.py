@@ -67,7 +67,8 @@ class _Loop:
 
     def __init__(self, model, sc, row, signals):
         self.plant = model.plants[int(sc.plant[row])]
-        self.rhs = python(type(self.plant.kernel).rhs)
+        kernel = getattr(self.plant, "kernel", None)  # a user's f (RhsPlant) has none: it is called as it is
+        self.rhs = None if kernel is None else python(type(kernel).rhs)
         self.w = run_signal(model, sc, row, signals)
         self.n, self.count, self.u = model.n, 0, None
 
@@ -75,6 +76,8 @@ class _Loop:
         self.count += 1
         if self.count > MAX_EVALUATIONS:
             raise _Budget
+        if self.rhs is None:
+            return np.asarray(self.plant(float(t), x, self.u, self.w(t, x)), dtype=float)
         dx = np.empty(self.n)
         self.rhs(self.plant.kernel, float(t), x, self.u, self.w(t, x), dx)
         return dx
