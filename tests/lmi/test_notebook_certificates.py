@@ -76,3 +76,14 @@ def test_umr_et_lemma7_at_the_thesis_data_has_a_certificate():
     thesis = dict(params, d_max=ch8.DATA["d_max"], pose0=ch8.DATA["pose0"], e1_bar=1.8)
     assert case.lemma_certificate(thesis).proof
     assert not case.lemma_certificate(params).proof
+
+
+def test_omr_printed_form_with_the_uncertainty_term_has_a_certificate_for_xy():
+    case = get_case("omr")
+    printed = case.parse({"form": "thesis"})
+    with pytest.raises(InfeasibleDesign, match="omr-xy"):
+        case.design(printed)
+    assert infeasibility_certificate(case.designer(printed, "xy", "thesis").aem.program.problem).proof
+    params = case.parse({})
+    assert case.design(params).certified
+    assert not infeasibility_certificate(case.designer(params, "xy", "valid").aem.program.problem).proof
