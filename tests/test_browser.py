@@ -1,12 +1,15 @@
 """A real browser: JupyterLab and Voila on 127.0.0.1, driven by Playwright in Debian's headless Chromium.
 
-The test runs a chapter notebook as a student would (Run All), moves the u_max slider of its Explore
-panel by typing into the slider's readout, and checks that the status line and the drawn canvas
-change; then it asks for an infeasible setting and checks that the message appears and the kernel is
-alive. The time from the key press to the changed canvas is printed (a figure, not an assertion).
-Without Chromium the test is skipped with the command that installs it.
+Every chapter notebook's Explore panel (00, 02-08) is opened in JupyterLab from a notebook of its two
+cells (the chapter's own notebook, run whole, is nbval's business), then moved ten times by typing a
+slider value into the slider's number box: each move must change the status line and the picture. The
+time from the key release to the new status line and to the new picture is printed per panel, median and
+worst (a figure, not an assertion: the README's browser table). The pendulum's panel is then asked for
+an infeasible setting: the message appears and the kernel is alive. Without Chromium the test is skipped
+with the command that installs it.
 """
 
+import json
 import os
 import secrets
 import shutil
@@ -16,7 +19,9 @@ import sys
 import time
 import urllib.request
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
+from statistics import median
 
 import pytest
 
@@ -86,10 +91,9 @@ def browser():
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    """JupyterLab serving a copy of the notebooks (it saves what it runs; the repository stays clean)."""
+    """JupyterLab serving a temporary folder, where each test writes the notebook it opens."""
     port, token = _free_port(), secrets.token_hex(16)
-    served = tmp_path_factory.mktemp("served") / "notebooks"
-    shutil.copytree(ROOT / "notebooks", served)
+    served = tmp_path_factory.mktemp("served")
     args = [
         "jupyter",
         "lab",
@@ -105,7 +109,7 @@ def lab(tmp_path_factory):
     ]
     log = tmp_path_factory.mktemp("lab") / "lab.log"
     with _server(args, f"http://127.0.0.1:{port}/api/status?token={token}", log):
-        yield f"http://127.0.0.1:{port}", token
+        yield f"http://127.0.0.1:{port}", token, served
 
 
 def _run_all(page):
@@ -122,70 +126,294 @@ def _run_all(page):
     page.wait_for_selector(IDLE, state="attached", timeout=180_000)
 
 
-# In-page watcher: the time from now to the first frame in which the canvas's pixels differ.
-WATCH = """sel => {
-    const canvas = document.querySelector(sel);
-    const before = canvas.toDataURL();
-    const start = performance.now();
-    window.__ccbookChanged = null;
-    const tick = () => {
-        if (canvas.toDataURL() !== before) { window.__ccbookChanged = performance.now() - start; }
-        else if (performance.now() - start < 30000) { requestAnimationFrame(tick); }
+# In-page watcher of one move: from the release of the Enter key in the slider's number box to the first
+# frame whose status text, and the first frame whose picture, differ from before the move. The picture
+# is the panel's canvas (ipympl: a sample of its pixels), its image (a PNG in an Output widget) or the
+# SVG paths of a browser-side renderer (their "d" attributes).
+WATCH = """([statusSel, pictureSel]) => {
+    const picture = () => {
+        const els = document.querySelectorAll(pictureSel);
+        if (els.length === 0) { return ""; }
+        const el = els[0];
+        if (el.tagName === "IMG") { return el.getAttribute("src") || ""; }
+        if (el.tagName !== "CANVAS") { return Array.from(els, e => e.getAttribute("d")).join("|"); }
+        const data = el.getContext("2d").getImageData(0, 0, el.width, el.height).data;
+        let sum = 0;
+        for (let i = 0; i < data.length; i += 7) { sum = (sum * 31 + data[i]) % 2147483647; }
+        return String(sum);
+    };
+    const w = {release: null, status: null, picture: null};
+    window.__ccbookMove = w;
+    const text = document.querySelector(statusSel).innerText, before = picture();
+    const onKey = e => { if (e.key === "Enter" && w.release === null) { w.release = performance.now(); } };
+    document.addEventListener("keyup", onKey, true);
+    const tick = now => {
+        if (w.release !== null) {
+            if (w.status === null && document.querySelector(statusSel).innerText !== text) {
+                w.status = now - w.release;
+            }
+            if (w.picture === null && picture() !== before) { w.picture = now - w.release; }
+        }
+        if ((w.status === null || w.picture === null) && (w.release === null || now - w.release < 60000)) {
+            requestAnimationFrame(tick);
+        } else { document.removeEventListener("keyup", onKey, true); }
     };
     requestAnimationFrame(tick);
 }"""
+DONE = "() => window.__ccbookMove.status !== null && window.__ccbookMove.picture !== null"
 
 
-def _set_readout(page, name, value):
+def _set_readout(page, name, value, within=""):
     """Type a value into the number box beside the slider (what a student does for an exact value)."""
-    box = page.locator(f".ccbook-control-{name} input").first
+    box = page.locator(f"{within} .ccbook-control-{name} input".strip()).first
     box.scroll_into_view_if_needed()
     box.fill(str(value))
     box.press("Enter")
 
 
-#: (notebook, (slider, good value, bad value)); served from a copy: JupyterLab saves what it runs
-NOTEBOOKS = [("03_ism_linear.ipynb", ("u_max", 5.5, 2.0))]
-if (ROOT / "notebooks" / "07_umr_tracking.ipynb").exists():
-    NOTEBOOKS.append(("07_umr_tracking.ipynb", ("v_max", None, None)))
+@dataclass(frozen=True)
+class Panel:
+    """The Explore panel of a chapter notebook, as the notebook makes it, and the moves the test makes.
+
+    ``values`` are settings of ``slider`` that have a design (visited in turn, each one once, so every
+    move changes the picture); ``bad`` a value without one (the message is checked) or None.
+    """
+
+    notebook: str
+    case: str
+    slider: str
+    values: tuple
+    figsize: tuple | None = None
+    backend: str = "widget"
+    bad: float | None = None
+
+    def cells(self) -> list[str]:
+        size = "" if self.figsize is None else f", figsize={self.figsize}"
+        return [
+            f"%matplotlib {self.backend}\nfrom ccbook import explore_case",
+            f"panel = explore_case({self.case!r}{size})\npanel",
+        ]
 
 
-@pytest.mark.parametrize(("notebook", "move"), NOTEBOOKS, ids=[name for name, _ in NOTEBOOKS])
-def test_slider_redraws_and_infeasible_setting_is_explained(browser, lab, notebook, move, capsys):
-    slider, good, bad = move
-    base, token = lab
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
-    page.goto(f"{base}/lab/tree/{notebook}?reset&token={token}")  # this notebook alone: no restored tabs
-    _run_all(page)
-    status = page.locator(".ccbook-status").first
-    canvas = page.locator(".ccbook-canvas canvas").first
-    canvas.scroll_into_view_if_needed()
-    text, picture = status.inner_text(), canvas.screenshot()
-    current = float(page.locator(f".ccbook-control-{slider} input").first.input_value().replace("−", "-"))
-    target = good if good is not None else round(current * 0.8, 3)
-    page.evaluate(WATCH, ".ccbook-canvas canvas")
-    _set_readout(page, slider, target)
-    page.wait_for_function("() => window.__ccbookChanged !== null", timeout=30_000)
-    changed = page.evaluate("() => window.__ccbookChanged") / 1e3
-    assert canvas.screenshot() != picture
-    page.wait_for_function(
-        "([sel, old]) => document.querySelector(sel).innerText !== old",
-        arg=[".ccbook-status", text],
-        timeout=30_000,
+def _steps(start, step, count):
+    return tuple(round(start + k * step, 6) for k in range(count))
+
+
+#: every chapter notebook's Explore panel (00 and 02 show the same saturation-demo panel; 07 shows
+#: umr-lemniscate, umr-sine is the same panel on the other reference), each moved MOVES times
+MOVES = 10
+PANELS = [
+    Panel("00, 02", "saturation-demo", "u_max", _steps(1.05, 0.05, MOVES)),
+    Panel("03", "pendulum", "u_max", _steps(5.5, 0.1, MOVES), bad=2.0),
+    Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES)),
+    Panel("05", "et-example", "u_max", _steps(1.9, 0.1, MOVES)),
+    Panel("06", "omr", "v_max", _steps(2.5, 0.1, MOVES), figsize=(8.4, 3.0)),
+    Panel("07", "umr-lemniscate", "v_max", _steps(0.7, 0.05, MOVES)),
+    Panel("07", "umr-sine", "v_max", _steps(0.7, 0.05, MOVES)),
+    Panel("08", "umr-et", "v_max", _steps(0.6, 0.05, MOVES), figsize=(8.4, 4.0), backend="inline"),
+]
+
+
+def _notebook(folder: Path, panel: Panel) -> str:
+    """A notebook of the panel's two cells (the chapter's own notebook runs whole under nbval)."""
+    import nbformat
+
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in panel.cells()])
+    nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
+    name = f"panel_{panel.case}.ipynb"
+    nbformat.write(nb, folder / name)
+    return name
+
+
+def _stop_kernels(base, token):
+    """Shut down every kernel the served notebooks started (closing a tab leaves its kernel running)."""
+    with urllib.request.urlopen(f"{base}/api/sessions?token={token}", timeout=10) as answer:
+        sessions = json.load(answer)
+    for session in sessions:
+        url = f"{base}/api/sessions/{session['id']}?token={token}"
+        urllib.request.urlopen(urllib.request.Request(url, method="DELETE"), timeout=30).close()
+
+
+def _picture_selector(panel: Panel) -> str:
+    return ".ccbook-canvas canvas" if panel.backend == "widget" else ".jp-OutputArea-output img"
+
+
+def _move(page, panel: Panel, value, within="", picture=None) -> tuple[float, float]:
+    """One move; (release → status changed, release → picture changed) in ms."""
+    picture = picture or _picture_selector(panel)
+    page.evaluate(WATCH, [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()])
+    _set_readout(page, panel.slider, value, within)
+    page.wait_for_function(DONE, timeout=90_000)
+    times = page.evaluate("() => [window.__ccbookMove.status, window.__ccbookMove.picture]")
+    page.wait_for_selector(IDLE, state="attached", timeout=60_000)
+    return times[0], times[1]
+
+
+def _row(panel: Panel, times) -> str:
+    status, picture = sorted(t[0] for t in times), sorted(t[1] for t in times)
+    return (
+        f"| {panel.notebook} | {panel.case} | {panel.slider} | {len(times)} | "
+        f"{median(status):.0f} / {status[-1]:.0f} | {median(picture):.0f} / {picture[-1]:.0f} |"
     )
-    with capsys.disabled():
-        ms = 1e3 * changed
-        print(f"\n[browser] {notebook}: {slider} → {target}: canvas changed {ms:.0f} ms after the release")
-    if bad is not None:
-        _set_readout(page, slider, bad)
-        page.wait_for_function(
-            "sel => /nfeasible|not certified|nvalid/.test(document.querySelector(sel).innerText)",
-            arg=".ccbook-status",
-            timeout=30_000,
-        )
-        page.wait_for_selector(IDLE, state="attached", timeout=30_000)
-        assert "Dead" not in page.locator(".jp-StatusBar-Item").all_inner_texts().__str__()
-    page.close()
+
+
+@pytest.mark.parametrize("panel", PANELS, ids=[p.case for p in PANELS])
+def test_every_panel_redraws_in_the_browser(browser, lab, panel, capsys):
+    """Ten moves of one panel: each changes the status line and the picture; the times are printed.
+
+    The printed row is the README's browser table: median / worst ms from the key release to the new
+    status line and to the new picture. A figure, not an assertion.
+    """
+    base, token, served = lab
+    name = _notebook(served, panel)
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    try:
+        page.goto(f"{base}/lab/tree/{name}?reset&token={token}")  # this notebook alone: no restored tabs
+        _run_all(page)
+        page.locator(_picture_selector(panel)).first.scroll_into_view_if_needed()
+        times = [_move(page, panel, value) for value in panel.values]
+        assert all(status is not None and picture is not None for status, picture in times)
+        with capsys.disabled():
+            if panel is PANELS[0]:
+                print(
+                    "\n[browser] | notebook | panel | slider | moves | status ms (median / worst) "
+                    "| picture ms (median / worst) |"
+                )
+            print(f"\n[browser] {_row(panel, times)}")
+        if panel.bad is not None:
+            _set_readout(page, panel.slider, panel.bad)
+            page.wait_for_function(
+                "sel => /nfeasible|not certified|nvalid/.test(document.querySelector(sel).innerText)",
+                arg=".ccbook-status",
+                timeout=60_000,
+            )
+            page.wait_for_selector(IDLE, state="attached", timeout=30_000)
+            assert "Dead" not in page.locator(".jp-StatusBar-Item").all_inner_texts().__str__()
+    finally:
+        page.close()
+        _stop_kernels(base, token)
+
+
+# The renderers compared on one panel in one run (README, "Live in the browser"): the pendulum's panel
+# four times in one notebook, each its own slider, moved in turn to the same settings.
+RENDERER_SETUP = """%matplotlib widget
+import ipywidgets as widgets
+from ccbook import get_case
+from ccbook.views.panel import ExplorePanel, prepare_draw
+
+case = get_case("pendulum")
+
+
+class AsBefore(ExplorePanel):
+    # the redraw before blitting: draw_idle, then the browser asks the kernel for the picture
+    def _redraw(self):
+        prepare_draw(self.fig, self._layout)
+        self.fig.canvas.draw_idle()
+
+
+def fewer_pixels(panel, dpi=75):
+    panel.fig.set_dpi(dpi)  # 8.4 in at 75 dpi: 630 px wide
+    return panel
+
+
+def boxed(panel, name):
+    box = widgets.VBox([widgets.HTML(f"<b>{name}</b>"), panel.widget])
+    box.add_class(f"variant-{name}")
+    return box
+
+
+variants = {
+    "as-before": AsBefore(case),
+    "blit": ExplorePanel(case),
+    "blit-75dpi": fewer_pixels(ExplorePanel(case)),
+}
+"""
+
+# bqplot draws the panel's lines in the browser from their arrays (the kernel computes and moves the
+# matplotlib artists as for every panel, draws no pixels and sends the arrays)
+RENDERER_BQPLOT = """import bqplot as bq
+from matplotlib.colors import to_hex
+
+
+class InBrowser(ExplorePanel):
+    def _redraw(self):
+        if not hasattr(self, "marks"):
+            self.scales = [(bq.LinearScale(), bq.LinearScale()) for _ in self.fig.axes]
+            self.figures = [
+                bq.Figure(marks=[], axes=[bq.Axis(scale=sx), bq.Axis(scale=sy, orientation="vertical")],
+                          fig_margin=dict(top=10, bottom=30, left=45, right=5),
+                          layout=widgets.Layout(width=f"{840 // len(self.fig.axes)}px", height="360px"))
+                for sx, sy in self.scales
+            ]
+            self.marks = [[] for _ in self.fig.axes]
+        for ax, (sx, sy), figure, marks in zip(self.fig.axes, self.scales, self.figures, self.marks):
+            lines = [line for line in ax.get_lines() if line.get_visible()]
+            while len(marks) < len(lines):
+                marks.append(bq.Lines(x=[0.0], y=[0.0], scales={"x": sx, "y": sy}))
+            with figure.hold_sync():
+                (sx.min, sx.max), (sy.min, sy.max) = map(float, ax.get_xlim()), map(float, ax.get_ylim())
+                for line, mark in zip(lines, marks):
+                    xy = line.get_xydata()
+                    with mark.hold_sync():
+                        mark.x, mark.y = xy[:, 0], xy[:, 1]
+                        mark.colors = [to_hex(line.get_color())]
+                        mark.stroke_width = float(line.get_linewidth())
+                if len(figure.marks) != len(marks):
+                    figure.marks = list(marks)
+
+
+browser_side = InBrowser(case)
+rows = list(browser_side.widget.children)
+rows[2] = widgets.HBox(browser_side.figures)
+browser_side.widget.children = rows
+variants["bqplot"] = browser_side
+"""
+
+RENDERER_SHOW = "widgets.VBox([boxed(panel, name) for name, panel in variants.items()])"
+
+
+@pytest.mark.renderers
+def test_renderers_compared_on_one_panel(browser, lab, capsys):
+    """The pendulum panel drawn by ipympl as before, ipympl blitting at 100 and at 75 dpi, and bqplot.
+
+    Moves interleaved (each setting shown by every renderer in turn), ten per renderer; the medians are
+    the README's renderer table. bqplot joins when it is installed (it is not in environment.txt).
+    """
+    from importlib.util import find_spec
+
+    import nbformat
+
+    base, token, served = lab
+    cells = [RENDERER_SETUP] + ([RENDERER_BQPLOT] if find_spec("bqplot") else []) + [RENDERER_SHOW]
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
+    nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
+    nbformat.write(nb, served / "renderers.ipynb")
+    pictures = {"as-before": ".ccbook-canvas canvas", "blit": ".ccbook-canvas canvas"}
+    pictures |= {"blit-75dpi": ".ccbook-canvas canvas", "bqplot": "svg path.line"}
+    names = list(pictures) if find_spec("bqplot") else list(pictures)[:3]
+    panel = Panel("03", "pendulum", "u_max", _steps(5.5, 0.1, MOVES))
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    try:
+        page.goto(f"{base}/lab/tree/renderers.ipynb?reset&token={token}")
+        _run_all(page)
+        times = {name: [] for name in names}
+        for value in panel.values:
+            for name in names:
+                within = f".variant-{name}"
+                page.locator(f"{within} .ccbook-status").first.scroll_into_view_if_needed()
+                times[name].append(_move(page, panel, value, within, pictures[name]))
+        header = "| renderer | moves | status ms (median / worst) | picture ms (median / worst) |"
+        with capsys.disabled():
+            print(f"\n[renderers] {header}")
+            for name, rows in times.items():
+                status, picture = sorted(t[0] for t in rows), sorted(t[1] for t in rows)
+                print(
+                    f"[renderers] | {name} | {len(rows)} | {median(status):.0f} / {status[-1]:.0f} | "
+                    f"{median(picture):.0f} / {picture[-1]:.0f} |"
+                )
+    finally:
+        page.close()
+        _stop_kernels(base, token)
 
 
 def test_voila_serves_an_explore_panel(browser, tmp_path):

@@ -7,7 +7,12 @@ The panel pattern (README, "Architecture"), the same for every case:
   nothing in the current mode (``Param.active_when``) is disabled, its tooltip says when it matters;
 - a pure compute step, ``case.explore_compute(setting)``, that tests call without any widget;
 - an in-place render, ``case.explore_render(artists, result)``, that moves existing artists
-  (``set_data``) and lets the canvas ``draw_idle``;
+  (``set_data``); the panel then redraws by blitting (:class:`ccbook.views.blit.Blitter`: the axes'
+  frames, ticks and titles are kept as a background, only the data artists are drawn again) and sends
+  the picture at once (no ``draw_idle`` round trip through the browser);
+- moves faster than the panel answers are coalesced: inside a kernel a change only records that the
+  sliders moved, and one worker thread solves and draws the latest setting, then the next latest; a
+  burst of moves costs the solve under way and one more, never a queue of stale solves;
 - a status line of fixed height, three lines (:func:`ccbook.views.status.status_html`) in one of four states:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
@@ -15,12 +20,13 @@ The panel pattern (README, "Architecture"), the same for every case:
 - optionally (``case.explore_map``) a feasibility map over two parameters, on a button, kept per setting.
 
 The figure is 8.4 in wide at 100 dpi (840 px) with a constrained layout: a live ipympl canvas updated in
-place under ``%matplotlib widget``, else a PNG re-displayed in an Output widget.
+place under ``%matplotlib widget``, else a PNG of the canvas's buffer re-displayed in an Output widget.
 """
 
 from __future__ import annotations
 
 import io
+import threading
 import time
 from typing import Any
 
@@ -29,6 +35,7 @@ import matplotlib as mpl
 
 from ccbook.core.lru import Lru
 from ccbook.errors import CcbookError, InvalidInput
+from ccbook.views.blit import Blitter
 from ccbook.views.controls import Control, find_hint
 from ccbook.views.feasibility import feasibility_grid, map_html
 from ccbook.views.plotting import agg_figure
@@ -90,6 +97,30 @@ def _interactive_backend() -> bool:
     return "ipympl" in backend or backend == "widget"
 
 
+def _in_kernel() -> bool:
+    """Whether this runs in a Jupyter kernel (where slider moves arrive as messages from a browser)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return False
+    shell = get_ipython()
+    return shell is not None and getattr(shell, "kernel", None) is not None
+
+
+#: ipympl's handlers of the browser's requests that draw or resize the canvas (run under the panel's lock)
+_CANVAS_HANDLERS = ("draw", "refresh", "resize", "set_device_pixel_ratio", "set_dpi_ratio")
+
+
+def _png(fig) -> bytes:
+    """The canvas's buffer as PNG bytes (what ``savefig`` would draw, without drawing it again)."""
+    import numpy as np
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).save(buf, format="png")
+    return buf.getvalue()
+
+
 #: the status line's heading for each error kind: a value that is not admissible is not "infeasible"
 _ERROR_TITLES = {"bad_input": "Invalid input", "infeasible": "Infeasible"}
 
@@ -103,6 +134,9 @@ class ExplorePanel:
         The case whose parameters become sliders (the panel reads it, it never imports ``cases``).
     figsize : (float, float), optional
         At most 8.4 in wide (840 px at 100 dpi); default ``case.explore_figsize``.
+    coalesce : bool, optional
+        Solve on a worker thread, only the latest setting (see the module docstring); default: inside a
+        Jupyter kernel. Without it every change is solved at once, in the caller's thread.
     **overrides
         Starting values of any case parameter (sliders included).
 
@@ -120,13 +154,22 @@ class ExplorePanel:
         Why the current setting has no design, if it has none.
     state : str
         ``"certified"``, ``"not certified"``, ``"infeasible"`` or ``"invalid"``.
+    solves : int
+        How many settings the panel has solved (``explore_compute`` calls).
+    blitter : ccbook.views.blit.Blitter
+        Redraws the figure (it counts full draws and blits).
     map_button, map_progress, map_view : ipywidgets or None
         The feasibility map's button, progress bar and table (cases with ``explore_map``).
     widget : ipywidgets.VBox
     """
 
-    def __init__(self, case, figsize=None, **overrides):
+    def __init__(self, case, figsize=None, coalesce=None, **overrides):
         self.case = case
+        self.coalesce = _in_kernel() if coalesce is None else bool(coalesce)
+        self.solves = 0
+        self._lock = threading.RLock()  # the figure: one drawer at a time (the worker, ipympl's handlers)
+        self._pending = threading.Lock()  # guards _moved and _worker
+        self._moved, self._worker = False, None
         setting = self.case.parse(overrides)
         self.fixed = dict(setting)
         self.controls = {p.name: Control(p, setting[p.name]) for p in self.case.slider_params()}
@@ -137,6 +180,7 @@ class ExplorePanel:
             control.box.add_class(f"ccbook-control-{name}")
         self.interactive = _interactive_backend()
         self.fig = self._figure(figsize)
+        self.blitter = Blitter(self.fig)
         self.artists = self.case.explore_figure(self.fig, setting)
         self.output = None if self.interactive else widgets.Output()
         self.result = None
@@ -171,8 +215,19 @@ class ExplorePanel:
             fig.canvas.header_visible = False
             fig.canvas.toolbar_visible = False
             fig.canvas.add_class("ccbook-canvas")
+            for name in _CANVAS_HANDLERS:
+                handler = getattr(fig.canvas, f"handle_{name}", None)
+                if handler is not None:  # a browser's request draws under the panel's lock
+                    setattr(fig.canvas, f"handle_{name}", self._locked(handler))
             return fig
         return panel_figure(figsize)
+
+    def _locked(self, handler):
+        def run(*args, **kwargs):
+            with self._lock:
+                return handler(*args, **kwargs)
+
+        return run
 
     def values(self) -> dict[str, Any]:
         """The current parameter values: fixed ones and the sliders'."""
@@ -189,11 +244,49 @@ class ExplorePanel:
         return setting_text(values, names)
 
     def _changed(self, change) -> None:
-        self.update()
+        if not self.coalesce:
+            self.update()
+            return
+        with self._pending:
+            self._moved = True
+            if self._worker is None:
+                self._worker = threading.Thread(target=self._work, name="ccbook-panel", daemon=True)
+                self._worker.start()
+
+    def _work(self) -> None:
+        """Solve the latest setting until no move came in meanwhile (the coalescing worker)."""
+        try:
+            while True:
+                with self._pending:
+                    if not self._moved:
+                        return
+                    self._moved = False
+                self.update()
+        finally:
+            with self._pending:
+                self._worker = None
+
+    def wait(self, timeout: float = 60.0) -> bool:
+        """Wait (at most ``timeout`` s) until no solve is under way or pending; returns whether none is."""
+        deadline = time.monotonic() + timeout
+        while True:
+            with self._pending:
+                worker = self._worker
+            if worker is None:
+                return True
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
+            worker.join(left)
 
     def update(self) -> bool:
         """Re-solve and redraw for the current values; returns whether the setting was feasible."""
+        with self._lock:
+            return self._update()
+
+    def _update(self) -> bool:
         start = time.perf_counter()
+        self.solves += 1
         values = self.values()
         for control in self.controls.values():
             control.sync(values)
@@ -225,17 +318,21 @@ class ExplorePanel:
         return True
 
     def _redraw(self) -> None:
-        prepare_draw(self.fig, self._layout)
+        """Draw (blitting when the background still holds) and show the picture at once."""
+        again = prepare_draw(self.fig, self._layout)
+        canvas = self.fig.canvas
+        if self.interactive and getattr(canvas, "syncing_data_url", False):
+            canvas.draw_idle()  # no browser has shown the canvas yet: it draws it when it does
+            return
+        self.blitter.draw(force=again)
         if self.interactive:
-            self.fig.canvas.draw_idle()
+            canvas.blit(self.fig.bbox)  # ipympl sends the changed pixels now
             return
         from IPython.display import Image, display
 
-        buf = io.BytesIO()
-        self.fig.savefig(buf, format="png")
         with self.output:
             self.output.clear_output(wait=True)
-            display(Image(data=buf.getvalue()))
+            display(Image(data=_png(self.fig)))
 
     # The feasibility map: on a button, with a progress bar, kept per setting.
     def _map_widgets(self) -> None:
@@ -299,7 +396,8 @@ class ExplorePanel:
 
     def snapshot_html(self) -> str:
         """The panel as static HTML (status line and a PNG of the drawing), see :func:`snapshot_html`."""
-        return snapshot_html(self.fig, self.status.value)
+        with self._lock:
+            return snapshot_html(self.fig, self.status.value)
 
     def _repr_mimebundle_(self, **kwargs):
         bundle = dict(self.widget._repr_mimebundle_(**kwargs))
