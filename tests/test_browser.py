@@ -1,12 +1,13 @@
 """A real browser: JupyterLab and Voila on 127.0.0.1, driven by Playwright in Debian's headless Chromium.
 
-Every chapter notebook's Explore panel (00, 02-08) is opened in JupyterLab from a notebook of its two
-cells (the chapter's own notebook, run whole, is nbval's business), then moved ten times by typing a
-slider value into the slider's number box: each move must change the status line and the picture. The
-time from the key release to the new status line and to the new picture is printed per panel, median and
-worst (a figure, not an assertion: the README's browser table). The pendulum's panel is then asked for
-an infeasible setting: the message appears and the kernel is alive. Without Chromium the test is skipped
-with the command that installs it.
+Every chapter notebook's Explore panel (00, 02-08) is made in one notebook, one cell per panel as its
+chapter makes it (the chapter's own notebook, run whole, is nbval's business), run in one kernel; each
+panel is then moved ten times by typing a slider value into the slider's number box, and each move
+must change the status line and the picture. The time from the key release to the new status line and
+to the new picture is printed per panel, median and worst (a figure, not an assertion: the README's
+browser table). The pendulum's panel is then asked for an infeasible setting: the message appears and
+the kernel is alive. ``-m renderers`` compares the renderers on one panel (the README's renderer
+table). Without Chromium the tests are skipped with the command that installs it.
 """
 
 import json
@@ -187,12 +188,20 @@ class Panel:
     backend: str = "widget"
     bad: float | None = None
 
-    def cells(self) -> list[str]:
+    @property
+    def within(self) -> str:
+        """The CSS class the notebook gives this panel's widget (the page shows every panel)."""
+        return f".under-test-{self.case}"
+
+    def cell(self) -> str:
+        """The notebook's cell of this panel: as the chapter makes it, in the chapter's backend."""
         size = "" if self.figsize is None else f", figsize={self.figsize}"
-        return [
-            f"%matplotlib {self.backend}\nfrom ccbook import explore_case",
-            f"panel = explore_case({self.case!r}{size})\npanel",
-        ]
+        return (
+            f"%matplotlib {self.backend}\n"
+            f"panel = explore_case({self.case!r}{size})\n"
+            f"panel.widget.add_class({self.within[1:]!r})\n"
+            "panel"
+        )
 
 
 def _steps(start, step, count):
@@ -208,19 +217,18 @@ PANELS = [
     Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES)),
     Panel("05", "et-example", "u_max", _steps(1.9, 0.1, MOVES)),
     Panel("06", "omr", "v_max", _steps(2.5, 0.1, MOVES), figsize=(8.4, 3.0)),
-    Panel("07", "umr-lemniscate", "v_max", _steps(0.7, 0.05, MOVES)),
-    Panel("07", "umr-sine", "v_max", _steps(0.7, 0.05, MOVES)),
+    Panel("07", "umr-lemniscate", "v_max", _steps(0.75, 0.05, MOVES)),
+    Panel("07", "umr-sine", "v_max", _steps(0.75, 0.05, MOVES)),
     Panel("08", "umr-et", "v_max", _steps(0.6, 0.05, MOVES), figsize=(8.4, 4.0), backend="inline"),
 ]
 
 
-def _notebook(folder: Path, panel: Panel) -> str:
-    """A notebook of the panel's two cells (the chapter's own notebook runs whole under nbval)."""
+def _notebook(folder: Path, cells, name: str) -> str:
+    """A notebook of the given cells, written where JupyterLab serves it."""
     import nbformat
 
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in panel.cells()])
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
     nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
-    name = f"panel_{panel.case}.ipynb"
     nbformat.write(nb, folder / name)
     return name
 
@@ -257,41 +265,51 @@ def _row(panel: Panel, times) -> str:
     )
 
 
+@pytest.fixture(scope="module")
+def panels_page(browser, lab):
+    """One notebook, one kernel: a cell per panel (the chapter's own notebooks run whole under nbval)."""
+    base, token, served = lab
+    cells = ["from ccbook import explore_case"] + [panel.cell() for panel in PANELS]
+    name = _notebook(served, cells, "panels.ipynb")
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    try:
+        page.goto(f"{base}/lab/tree/{name}?reset&token={token}")  # this notebook alone: no restored tabs
+        _run_all(page)
+        page.wait_for_selector(f"{PANELS[-1].within} .ccbook-status", state="attached", timeout=300_000)
+        page.wait_for_selector(IDLE, state="attached", timeout=300_000)
+        yield page
+    finally:
+        page.close()
+        _stop_kernels(base, token)
+
+
 @pytest.mark.parametrize("panel", PANELS, ids=[p.case for p in PANELS])
-def test_every_panel_redraws_in_the_browser(browser, lab, panel, capsys):
+def test_every_panel_redraws_in_the_browser(panels_page, panel, capsys):
     """Ten moves of one panel: each changes the status line and the picture; the times are printed.
 
     The printed row is the README's browser table: median / worst ms from the key release to the new
     status line and to the new picture. A figure, not an assertion.
     """
-    base, token, served = lab
-    name = _notebook(served, panel)
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
-    try:
-        page.goto(f"{base}/lab/tree/{name}?reset&token={token}")  # this notebook alone: no restored tabs
-        _run_all(page)
-        page.locator(_picture_selector(panel)).first.scroll_into_view_if_needed()
-        times = [_move(page, panel, value) for value in panel.values]
-        assert all(status is not None and picture is not None for status, picture in times)
-        with capsys.disabled():
-            if panel is PANELS[0]:
-                print(
-                    "\n[browser] | notebook | panel | slider | moves | status ms (median / worst) "
-                    "| picture ms (median / worst) |"
-                )
-            print(f"\n[browser] {_row(panel, times)}")
-        if panel.bad is not None:
-            _set_readout(page, panel.slider, panel.bad)
-            page.wait_for_function(
-                "sel => /nfeasible|not certified|nvalid/.test(document.querySelector(sel).innerText)",
-                arg=".ccbook-status",
-                timeout=60_000,
+    page = panels_page
+    page.locator(f"{panel.within} .ccbook-status").first.scroll_into_view_if_needed()
+    times = [_move(page, panel, value, panel.within) for value in panel.values]
+    assert all(status is not None and picture is not None for status, picture in times)
+    with capsys.disabled():
+        if panel is PANELS[0]:
+            print(
+                "\n[browser] | notebook | panel | slider | moves | status ms (median / worst) "
+                "| picture ms (median / worst) |"
             )
-            page.wait_for_selector(IDLE, state="attached", timeout=30_000)
-            assert "Dead" not in page.locator(".jp-StatusBar-Item").all_inner_texts().__str__()
-    finally:
-        page.close()
-        _stop_kernels(base, token)
+        print(f"\n[browser] {_row(panel, times)}")
+    if panel.bad is not None:
+        _set_readout(page, panel.slider, panel.bad, panel.within)
+        page.wait_for_function(
+            "sel => /nfeasible|not certified|nvalid/.test(document.querySelector(sel).innerText)",
+            arg=f"{panel.within} .ccbook-status",
+            timeout=60_000,
+        )
+        page.wait_for_selector(IDLE, state="attached", timeout=30_000)
+        assert "Dead" not in page.locator(".jp-StatusBar-Item").all_inner_texts().__str__()
 
 
 # The renderers compared on one panel in one run (README, "Live in the browser"): the pendulum's panel
@@ -381,13 +399,9 @@ def test_renderers_compared_on_one_panel(browser, lab, capsys):
     """
     from importlib.util import find_spec
 
-    import nbformat
-
     base, token, served = lab
     cells = [RENDERER_SETUP] + ([RENDERER_BQPLOT] if find_spec("bqplot") else []) + [RENDERER_SHOW]
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
-    nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}
-    nbformat.write(nb, served / "renderers.ipynb")
+    _notebook(served, cells, "renderers.ipynb")
     pictures = {"as-before": ".ccbook-canvas canvas", "blit": ".ccbook-canvas canvas"}
     pictures |= {"blit-75dpi": ".ccbook-canvas canvas", "bqplot": "svg path.line"}
     names = list(pictures) if find_spec("bqplot") else list(pictures)[:3]

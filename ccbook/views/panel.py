@@ -25,9 +25,12 @@ place under ``%matplotlib widget``, else a PNG of the canvas's buffer re-display
 
 from __future__ import annotations
 
+import base64
 import io
+import sys
 import threading
 import time
+import traceback
 from typing import Any
 
 import ipywidgets as widgets
@@ -262,6 +265,9 @@ class ExplorePanel:
                         return
                     self._moved = False
                 self.update()
+        except Exception as exc:  # a bug, not a setting: say so where the student looks, and in the log
+            traceback.print_exc(file=sys.__stderr__)
+            self.status.value = status_html("invalid", self.setting(), f"unexpected error {exc!r}")
         finally:
             with self._pending:
                 self._worker = None
@@ -307,13 +313,13 @@ class ExplorePanel:
             return False
         text = self.case.explore_render(self.artists, result)
         self.result, self.error = result, None
-        self._redraw()
         design = result["design"]
         self.state = state_of(design)
         timing = (
             f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
         )
         self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
+        self._redraw()  # after the status line, which the browser then shows while the picture comes
         self._show_map(values)
         return True
 
@@ -328,11 +334,10 @@ class ExplorePanel:
         if self.interactive:
             canvas.blit(self.fig.bbox)  # ipympl sends the changed pixels now
             return
-        from IPython.display import Image, display
-
-        with self.output:
-            self.output.clear_output(wait=True)
-            display(Image(data=_png(self.fig)))
+        # one assignment of the Output's outputs: the way ipywidgets documents to show from any thread
+        picture = base64.b64encode(_png(self.fig)).decode("ascii")
+        data = {"image/png": picture, "text/plain": "<the panel's picture>"}
+        self.output.outputs = ({"output_type": "display_data", "data": data, "metadata": {}},)
 
     # The feasibility map: on a button, with a progress bar, kept per setting.
     def _map_widgets(self) -> None:
