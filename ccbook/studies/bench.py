@@ -25,6 +25,7 @@ from ccbook.loops import simulate
 from ccbook.sim.controllers import SaturatedLinear
 from ccbook.sim.plants import LinearPlant
 from ccbook.validation import as_count
+from ccbook.views.blit import Blitter
 from ccbook.views.panel import panel_figure, prepare_draw
 
 __all__ = ["bench_case", "bench_engine", "bench_falsify", "check_runs", "solver_clock", "FALSIFY", "TARGETS"]
@@ -88,7 +89,8 @@ def bench_case(name: str, runs: int = 20) -> dict:
         ``first_design_ms`` (one cold build and solve, including compilation), ``resolve_ms`` and
         beside it ``solver_ms`` (the solver's own time in the same re-solves) and their ratio
         ``resolve_over_solver``, ``rebuild_ms``, ``simulate_ms`` (10 s, the case's step), ``cycle_ms``
-        (re-solve, simulate and redraw on the panel's Agg figure, 840 px wide),
+        (re-solve, simulate and redraw on the panel's Agg figure, 840 px wide, as the panel redraws:
+        :class:`~ccbook.views.blit.Blitter`),
         ``rebuild_over_resolve``, the case's own figures (``extra``), ``runs`` and ``targets`` (the
         issues' targets for some of these keys).
     """
@@ -105,11 +107,12 @@ def bench_case(name: str, runs: int = 20) -> dict:
     fig = panel_figure(case.explore_figsize)
     artists = case.explore_figure(fig, settings[0])
     memo: dict = {}
+    blitter = Blitter(fig)
 
     def cycle(i):
         case.explore_render(artists, case.explore_compute(settings[i % len(settings)]))
-        prepare_draw(fig, memo)  # as the panel does: lay out again only when the text needs it
-        fig.canvas.draw()
+        # as the panel does: lay out again only when the text needs it, blit when the frame holds
+        blitter.draw(force=prepare_draw(fig, memo))
 
     cyc = _times(cycle, runs + 1)[1:]
     row = {
