@@ -312,14 +312,14 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, capsys):
         assert "Dead" not in page.locator(".jp-StatusBar-Item").all_inner_texts().__str__()
 
 
-# The renderers compared on one panel in one run (README, "Live in the browser"): the pendulum's panel
-# four times in one notebook, each its own slider, moved in turn to the same settings.
+# The renderers compared on one panel in one run (README, "Live in the browser"): a panel four times in
+# one notebook, each its own slider, moved in turn to the same settings.
 RENDERER_SETUP = """%matplotlib widget
 import ipywidgets as widgets
 from ccbook import get_case
 from ccbook.views.panel import ExplorePanel, prepare_draw
 
-case = get_case("pendulum")
+case = get_case(CASE)
 
 
 class AsBefore(ExplorePanel):
@@ -391,8 +391,9 @@ RENDERER_SHOW = "widgets.VBox([boxed(panel, name) for name, panel in variants.it
 
 
 @pytest.mark.renderers
-def test_renderers_compared_on_one_panel(browser, lab, capsys):
-    """The pendulum panel drawn by ipympl as before, ipympl blitting at 100 and at 75 dpi, and bqplot.
+@pytest.mark.parametrize("panel", [PANELS[1], PANELS[5]], ids=["pendulum", "umr-lemniscate"])
+def test_renderers_compared_on_one_panel(browser, lab, panel, capsys):
+    """A panel drawn by ipympl as before, ipympl blitting at 100 and at 75 dpi, and bqplot.
 
     Moves interleaved (each setting shown by every renderer in turn), ten per renderer; the medians are
     the README's renderer table. bqplot joins when it is installed (it is not in environment.txt).
@@ -400,15 +401,15 @@ def test_renderers_compared_on_one_panel(browser, lab, capsys):
     from importlib.util import find_spec
 
     base, token, served = lab
-    cells = [RENDERER_SETUP] + ([RENDERER_BQPLOT] if find_spec("bqplot") else []) + [RENDERER_SHOW]
-    _notebook(served, cells, "renderers.ipynb")
+    setup = RENDERER_SETUP.replace("CASE", repr(panel.case))
+    cells = [setup] + ([RENDERER_BQPLOT] if find_spec("bqplot") else []) + [RENDERER_SHOW]
+    name = _notebook(served, cells, f"renderers_{panel.case}.ipynb")
     pictures = {"as-before": ".ccbook-canvas canvas", "blit": ".ccbook-canvas canvas"}
     pictures |= {"blit-75dpi": ".ccbook-canvas canvas", "bqplot": "svg path.line"}
     names = list(pictures) if find_spec("bqplot") else list(pictures)[:3]
-    panel = Panel("03", "pendulum", "u_max", _steps(5.5, 0.1, MOVES))
     page = browser.new_page(viewport={"width": 1280, "height": 1000})
     try:
-        page.goto(f"{base}/lab/tree/renderers.ipynb?reset&token={token}")
+        page.goto(f"{base}/lab/tree/{name}?reset&token={token}")
         _run_all(page)
         times = {name: [] for name in names}
         for value in panel.values:
@@ -418,7 +419,7 @@ def test_renderers_compared_on_one_panel(browser, lab, capsys):
                 times[name].append(_move(page, panel, value, within, pictures[name]))
         header = "| renderer | moves | status ms (median / worst) | picture ms (median / worst) |"
         with capsys.disabled():
-            print(f"\n[renderers] {header}")
+            print(f"\n[renderers] {panel.case} {header}")
             for name, rows in times.items():
                 status, picture = sorted(t[0] for t in rows), sorted(t[1] for t in rows)
                 print(
