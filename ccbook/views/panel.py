@@ -287,10 +287,6 @@ class ExplorePanel:
 
     def update(self) -> bool:
         """Re-solve and redraw for the current values; returns whether the setting was feasible."""
-        with self._lock:
-            return self._update()
-
-    def _update(self) -> bool:
         start = time.perf_counter()
         self.solves += 1
         values = self.values()
@@ -311,15 +307,16 @@ class ExplorePanel:
                 self.status.value = status_html("infeasible", self.setting(values), detail, hint=hint)
             self._show_map(values)
             return False
-        text = self.case.explore_render(self.artists, result)
-        self.result, self.error = result, None
-        design = result["design"]
-        self.state = state_of(design)
-        timing = (
-            f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
-        )
-        self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
-        self._redraw()  # after the status line, which the browser then shows while the picture comes
+        with self._lock:  # the figure, which ipympl may be drawing for the browser meanwhile
+            text = self.case.explore_render(self.artists, result)
+            self.result, self.error = result, None
+            design = result["design"]
+            self.state = state_of(design)
+            timing = (
+                f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
+            )
+            self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
+            self._redraw()  # after the status line, which the browser then shows while the picture comes
         self._show_map(values)
         return True
 
