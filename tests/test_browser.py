@@ -131,8 +131,7 @@ def _run_all(page):
 # frame whose status text, and the first frame whose picture, differ from before the move. The picture
 # is the panel's canvas (ipympl: a sample of its pixels), its image (a PNG in an Output widget) or the
 # SVG paths of a browser-side renderer (their "d" attributes).
-WATCH = """([statusSel, pictureSel]) => {
-    const picture = () => {
+PICTURE = """const picture = pictureSel => {
         const els = document.querySelectorAll(pictureSel);
         if (els.length === 0) { return ""; }
         const el = els[0];
@@ -143,9 +142,16 @@ WATCH = """([statusSel, pictureSel]) => {
         for (let i = 0; i < data.length; i += 7) { sum = (sum * 31 + data[i]) % 2147483647; }
         return String(sum);
     };
+"""
+
+WATCH = (
+    """([statusSel, pictureSel]) => {
+    """
+    + PICTURE
+    + """
     const w = {release: null, status: null, picture: null};
     window.__ccbookMove = w;
-    const text = document.querySelector(statusSel).innerText, before = picture();
+    const text = document.querySelector(statusSel).innerText, before = picture(pictureSel);
     const onKey = e => { if (e.key === "Enter" && w.release === null) { w.release = performance.now(); } };
     document.addEventListener("keyup", onKey, true);
     const tick = now => {
@@ -153,7 +159,7 @@ WATCH = """([statusSel, pictureSel]) => {
             if (w.status === null && document.querySelector(statusSel).innerText !== text) {
                 w.status = now - w.release;
             }
-            if (w.picture === null && picture() !== before) { w.picture = now - w.release; }
+            if (w.picture === null && picture(pictureSel) !== before) { w.picture = now - w.release; }
         }
         if ((w.status === null || w.picture === null) && (w.release === null || now - w.release < 60000)) {
             requestAnimationFrame(tick);
@@ -161,6 +167,26 @@ WATCH = """([statusSel, pictureSel]) => {
     };
     requestAnimationFrame(tick);
 }"""
+)
+
+# Before a move: wait (at most 30 s) until the status text and the picture have stayed the same for
+# ``quiet`` ms, so a late update of the move before is not taken for this move's.
+SETTLE = (
+    """async ([statusSel, pictureSel, quiet]) => {
+    """
+    + PICTURE
+    + """
+    const state = () => document.querySelector(statusSel).innerText + "#" + picture(pictureSel);
+    let last = state(), since = performance.now();
+    const start = since;
+    while (performance.now() - since < quiet && performance.now() - start < 30000) {
+        await new Promise(done => setTimeout(done, 100));
+        const now = state();
+        if (now !== last) { last = now; since = performance.now(); }
+    }
+}"""
+)
+
 DONE = "() => window.__ccbookMove.status !== null && window.__ccbookMove.picture !== null"
 
 
@@ -246,12 +272,23 @@ def _picture_selector(panel: Panel) -> str:
     return ".ccbook-canvas canvas" if panel.backend == "widget" else ".jp-OutputArea-output img"
 
 
-def _move(page, panel: Panel, value, within="", picture=None) -> tuple[float, float]:
-    """One move; (release → status changed, release → picture changed) in ms."""
+def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple[float, float]:
+    """One move; (release → status changed, release → picture changed) in ms.
+
+    ``before`` is what the move before took: the panel must have been quiet for longer than that
+    (1.5 times, at least 0.4 s, at most 3 s) before this move starts.
+    """
     picture = picture or _picture_selector(panel)
-    page.evaluate(WATCH, [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()])
+    selectors = [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()]
+    page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before)))])
+    page.evaluate(WATCH, selectors)
     _set_readout(page, panel.slider, value, within)
-    page.wait_for_function(DONE, timeout=90_000)
+    try:
+        page.wait_for_function(DONE, timeout=90_000)
+    except sync_api.TimeoutError:
+        seen = page.evaluate("() => JSON.stringify(window.__ccbookMove)")
+        status = page.locator(f"{within} .ccbook-status".strip()).first.inner_text()
+        pytest.fail(f"{panel.case}: {panel.slider} = {value}: no new status and picture ({seen}): {status}")
     times = page.evaluate("() => [window.__ccbookMove.status, window.__ccbookMove.picture]")
     page.wait_for_selector(IDLE, state="attached", timeout=60_000)
     return times[0], times[1]
@@ -291,8 +328,13 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, capsys):
     status line and to the new picture. A figure, not an assertion.
     """
     page = panels_page
-    page.locator(f"{panel.within} .ccbook-status").first.scroll_into_view_if_needed()
-    times = [_move(page, panel, value, panel.within) for value in panel.values]
+    # the picture in view: JupyterLab may not render an ipympl canvas off screen, and a canvas that no
+    # browser has shown draws only when it is shown
+    page.locator(f"{panel.within} {_picture_selector(panel)}").first.scroll_into_view_if_needed()
+    times = [(0.0, 0.0)]
+    for value in panel.values:
+        times.append(_move(page, panel, value, panel.within, before=times[-1]))
+    times = times[1:]
     assert all(status is not None and picture is not None for status, picture in times)
     with capsys.disabled():
         if panel is PANELS[0]:
@@ -416,7 +458,8 @@ def test_renderers_compared_on_one_panel(browser, lab, panel, capsys):
             for name in names:
                 within = f".variant-{name}"
                 page.locator(f"{within} .ccbook-status").first.scroll_into_view_if_needed()
-                times[name].append(_move(page, panel, value, within, pictures[name]))
+                before = times[name][-1] if times[name] else (0.0, 0.0)
+                times[name].append(_move(page, panel, value, within, pictures[name], before))
         header = "| renderer | moves | status ms (median / worst) | picture ms (median / worst) |"
         with capsys.disabled():
             print(f"\n[renderers] {panel.case} {header}")
