@@ -43,3 +43,28 @@ def no_leaked_global_state():
 def rng():
     """A seeded generator (tests that draw random numbers take it)."""
     return np.random.default_rng(20261213)
+
+
+@pytest.fixture
+def printed(record_property):
+    """``printed(line)``: a figure the test reports (a time, not an assertion), shown after the run.
+
+    The line travels in the test's report (``user_properties``), so it is shown in the terminal summary
+    under pytest-xdist too, where a worker's own output is not.
+    """
+
+    def report(line: str) -> None:
+        record_property("printed", str(line))
+
+    return report
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The lines the tests reported with ``printed``, in the order the tests ran."""
+    groups = terminalreporter.stats.values()
+    reports = [r for group in groups for r in group if getattr(r, "when", "") == "call"]
+    lines = [value for r in reports for key, value in getattr(r, "user_properties", ()) if key == "printed"]
+    if lines:
+        terminalreporter.section("figures printed by the tests")
+        for line in lines:
+            terminalreporter.write_line(line)

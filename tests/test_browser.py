@@ -321,7 +321,7 @@ def panels_page(browser, lab):
 
 
 @pytest.mark.parametrize("panel", PANELS, ids=[p.case for p in PANELS])
-def test_every_panel_redraws_in_the_browser(panels_page, panel, capsys):
+def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
     """Ten moves of one panel: each changes the status line and the picture; the times are printed.
 
     The printed row is the README's browser table: median / worst ms from the key release to the new
@@ -336,13 +336,12 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, capsys):
         times.append(_move(page, panel, value, panel.within, before=times[-1]))
     times = times[1:]
     assert all(status is not None and picture is not None for status, picture in times)
-    with capsys.disabled():
-        if panel is PANELS[0]:
-            print(
-                "\n[browser] | notebook | panel | slider | moves | status ms (median / worst) "
-                "| picture ms (median / worst) |"
-            )
-        print(f"\n[browser] {_row(panel, times)}")
+    if panel is PANELS[0]:
+        printed(
+            "[browser] | notebook | panel | slider | moves | status ms (median / worst) "
+            "| picture ms (median / worst) |"
+        )
+    printed(f"[browser] {_row(panel, times)}")
     if panel.bad is not None:
         _set_readout(page, panel.slider, panel.bad, panel.within)
         page.wait_for_function(
@@ -434,7 +433,7 @@ RENDERER_SHOW = "widgets.VBox([boxed(panel, name) for name, panel in variants.it
 
 @pytest.mark.renderers
 @pytest.mark.parametrize("panel", [PANELS[1], PANELS[5]], ids=["pendulum", "umr-lemniscate"])
-def test_renderers_compared_on_one_panel(browser, lab, panel, capsys):
+def test_renderers_compared_on_one_panel(browser, lab, panel, printed):
     """A panel drawn by ipympl as before, ipympl blitting at 100 and at 75 dpi, and bqplot.
 
     Moves interleaved (each setting shown by every renderer in turn), ten per renderer; the medians are
@@ -461,14 +460,13 @@ def test_renderers_compared_on_one_panel(browser, lab, panel, capsys):
                 before = times[name][-1] if times[name] else (0.0, 0.0)
                 times[name].append(_move(page, panel, value, within, pictures[name], before))
         header = "| renderer | moves | status ms (median / worst) | picture ms (median / worst) |"
-        with capsys.disabled():
-            print(f"\n[renderers] {panel.case} {header}")
-            for name, rows in times.items():
-                status, picture = sorted(t[0] for t in rows), sorted(t[1] for t in rows)
-                print(
-                    f"[renderers] | {name} | {len(rows)} | {median(status):.0f} / {status[-1]:.0f} | "
-                    f"{median(picture):.0f} / {picture[-1]:.0f} |"
-                )
+        printed(f"[renderers] {panel.case} {header}")
+        for name, rows in times.items():
+            status, picture = sorted(t[0] for t in rows), sorted(t[1] for t in rows)
+            printed(
+                f"[renderers] | {name} | {len(rows)} | {median(status):.0f} / {status[-1]:.0f} | "
+                f"{median(picture):.0f} / {picture[-1]:.0f} |"
+            )
     finally:
         page.close()
         _stop_kernels(base, token)
