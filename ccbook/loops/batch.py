@@ -7,9 +7,10 @@ disturbance drawn per run (:mod:`ccbook.studies.falsification.scenarios` draws t
 them over the cores (one thread per core, each a share of the runs; the compiled loop releases the
 GIL).
 
-The scheme (:func:`attack`), per run: at t_k = k dt the law may restart part of the state (``jump``)
-and then sends u_k, held over the step; the plant is integrated over [t_k, t_k + dt] by ``substeps``
-sub-steps of length h, each with w evaluated at its start and held over it, by explicit Euler
+The scheme (:func:`attack`), per run: at t_k = t0 + k dt (t0 the run's start: 0 but for an aimed start)
+the law may restart part of the state (``jump``) and then sends u_k, held over the step; the plant is
+integrated over [t_k, t_k + dt] by ``substeps`` sub-steps of length h, each with w evaluated at its start
+and held over it, by explicit Euler
 (``substeps = 1``: the case's own engine) or by classical RK4 (the reference, ten sub-steps of dt/10).
 After every sub-step (and every restart) the monitor's ``checks`` are taken; after every law call its
 ``input``; sends closer than h_min are measured. A run whose state leaves |x_i| < 1e8 (or becomes NaN)
@@ -29,7 +30,8 @@ call costs an atomic reference count: read at every step, it made the loop 1.5 t
 
 Disturbance kinds (``kind`` per run, the order of ``scenarios.DIST_KINDS``): 0 constant +, 1 constant −,
 2 bang-bang (the sign flips at the drawn switching instants), 3 greedy (the monitor's signs, 0 → +1),
-4 sinusoid (sin(ωt + φ)); w = offset + bound ⊙ s with s the kind's signal.
+4 sinusoid (sin(ωt + φ)), 5 corner (constant, the signs ``sign0``); w = offset + bound ⊙ s with s the
+kind's signal.
 """
 
 from __future__ import annotations
@@ -74,7 +76,7 @@ class Attack(NamedTuple):
     ``x0`` (runs, n) the starts; ``plant`` (runs,) indexes the tuple of plants; ``kind`` (runs,) the
     disturbance kind; ``sign0`` (runs, q) the first sign; ``switch`` (runs, q, S) the bang-bang switching
     instants; ``omega``, ``phase`` (runs, q) the sinusoids; ``bound``, ``offset`` (q,) give
-    w = offset + bound ⊙ s.
+    w = offset + bound ⊙ s; ``t0`` (runs,) the instant each run starts at (its steps t0 + k dt).
     """
 
     x0: np.ndarray
@@ -86,6 +88,7 @@ class Attack(NamedTuple):
     phase: np.ndarray
     bound: np.ndarray
     offset: np.ndarray
+    t0: np.ndarray
 
 
 class Loop(NamedTuple):
@@ -99,8 +102,8 @@ class Loop(NamedTuple):
 class Outcome(NamedTuple):
     """What each run reached (arrays of shape (runs,); ``extra`` (runs, e) for the further checks).
 
-    The largest level and its instant ``peak``, the largest constraint and input ratio, the smallest
-    interval between two sends (inf without two), whether the run diverged.
+    The largest level and its instant ``peak`` (the time since the run's start), the largest constraint
+    and input ratio, the smallest interval between two sends (inf without two), whether the run diverged.
     """
 
     level: np.ndarray
@@ -144,10 +147,11 @@ def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one
     nxt = np.full(q, np.inf)
     ptr = np.zeros(q, np.int64)
     kind = sc.kind[r]
+    t0 = sc.t0[r]
     if kind == 2:
         for j in range(q):
             nxt[j] = sc.switch[r, j, 0]
-    checks(mon, 0.0, x, sig, obs)
+    checks(mon, t0, x, sig, obs)
     out_level[r], out_peak[r] = obs[0], 0.0
     for i in range(1 + e):
         out_max[r, 1 + i] = obs[1 + i]
@@ -155,9 +159,9 @@ def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one
     last = -np.inf
     h = dt / substeps
     for k in range(steps):
-        t = k * dt
+        t = t0 + k * dt
         if jump(law, state, t, x):
-            _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e)
+            _observe(mon, t, t0, x, sig, obs, out_level, out_peak, out_max, r, e)
         if step(law, state, t, x, u, sig):
             gap[r] = min(gap[r], t - last)
             last = t
@@ -186,15 +190,15 @@ def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one
                     return True
             for i in range(n):
                 x[i] = y[i]
-            _observe(mon, s + h, x, sig, obs, out_level, out_peak, out_max, r, e)
+            _observe(mon, s + h, t0, x, sig, obs, out_level, out_peak, out_max, r, e)
     return False
 
 
 @twin
-def _observe(mon, t, x, sig, obs, out_level, out_peak, out_max, r, e):  # noqa: PLR0913, PLR0917 (hot path)
+def _observe(mon, t, t0, x, sig, obs, out_level, out_peak, out_max, r, e):  # noqa: PLR0913, PLR0917 (hot path)
     checks(mon, t, x, sig, obs)
     if obs[0] > out_level[r]:
-        out_level[r], out_peak[r] = obs[0], t
+        out_level[r], out_peak[r] = obs[0], t - t0
     for i in range(1 + e):
         out_max[r, 1 + i] = max(out_max[r, 1 + i], obs[1 + i])
 

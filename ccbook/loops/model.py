@@ -52,6 +52,11 @@ class BatchModel:
         Names of the monitor's further checks (``out[2:]``), e.g. ``("enclosure",)`` in chapter 4.
     setting : dict
         The case parameters, for the report.
+    starts_at : callable or None
+        ``starts_at(rng, times) -> ndarray (len(times), n)``: points on the same boundary for runs that
+        start at the instants ``times`` (a loop whose reference moves); None: runs start at t = 0.
+    start_span : float
+        The aimed starts' instants are drawn in [0, start_span) (0 with ``starts_at`` None).
     """
 
     name: str
@@ -69,6 +74,8 @@ class BatchModel:
     h_min: float | None = None
     checks: Sequence[str] = ()
     setting: Mapping = field(default_factory=dict)
+    starts_at: Callable[[np.random.Generator, np.ndarray], np.ndarray] | None = None
+    start_span: float = 0.0
 
     @property
     def n(self) -> int:

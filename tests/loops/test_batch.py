@@ -21,7 +21,8 @@ def _table(X0, kind, sign=1.0, bound=0.2):
     switch = np.cumsum(np.full((runs, 1, 64), 0.25), axis=2)
     signs, sines = np.full((runs, 1), sign), (np.full((runs, 1), 3.0), np.zeros((runs, 1)))
     kinds = np.full(runs, kind, np.int64)
-    return Attack(X0, np.zeros(runs, np.int64), kinds, signs, switch, *sines, np.array([bound]), np.zeros(1))
+    plant, start = np.zeros(runs, np.int64), np.zeros(runs)
+    return Attack(X0, plant, kinds, signs, switch, *sines, np.array([bound]), np.zeros(1), start)
 
 
 def _run(X0, kind, plants, *, sign=1.0, compiled=True, steps=2000, substeps=1):

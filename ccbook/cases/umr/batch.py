@@ -6,7 +6,9 @@ inside the plant, the tracking law (106) of the case's controller, the slips as 
 reads them off the pose and the reference at t with the one error kernel (97),
 :func:`ccbook.sim.unicycle.pose_errors`: the level eᵀRe of ℰ(R), the workspace faces on (x, y), the
 commanded wheel speeds over (v_max, ω_max), and the greedy slips, the signs that raise eᵀRe fastest.
-Runs start on the boundary of ℰ(R), mapped to poses at t = 0 (:func:`ccbook.sim.unicycle.pose_of_errors`).
+Runs start on the boundary of ℰ(R), mapped to poses at t = 0 (:func:`ccbook.sim.unicycle.pose_of_errors`),
+the aimed ones at an instant of the reference's period (``starts_at``: (99) moves with v_d, ω_d, and
+the law pushes outwards only where the reference turns).
 
 Notes
 -----
@@ -105,6 +107,10 @@ def umr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
     def starts(rng, count):
         return pose_of_errors(ellipsoid_boundary(R, rng, count), ref0)
 
+    def starts_at(rng, times):
+        errors = ellipsoid_boundary(R, rng, len(times))
+        return np.vstack([pose_of_errors(e, ref(float(t))[:3]) for e, t in zip(errors, times)])
+
     return BatchModel(
         name=case.name,
         x0=np.asarray(setting["pose0"], float),
@@ -117,4 +123,6 @@ def umr_model(case, setting: Mapping[str, Any], design: Design) -> BatchModel:
         dt=setting["dt"],
         t_final=setting["t_final"],
         setting=dict(setting),
+        starts_at=starts_at,
+        start_span=float(ref.period),
     )

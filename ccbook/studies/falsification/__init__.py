@@ -1,9 +1,11 @@
 """The falsification harness: adversarial, vectorised simulations of a case's certified design.
 
 ``falsify(case, runs=..., seed=..., params=...)`` (also ``python -m ccbook falsify CASE``) starts runs
-on the boundary of the certified set, at x(0) and at extreme points of the set ∩ the constraints,
-drives them with disturbances at their bound (constant ±, bang-bang, greedy worst case, sinusoids)
-and uncertain parameters at their extremes, steps them all together as arrays (runs, n) with the
+on the boundary of the certified set, at x(0), at extreme points of the set ∩ the constraints and
+(aimed, :func:`~ccbook.studies.falsification.scenarios.aim`) at the boundary points, instants and
+disturbance corners where the applied law drives the level outwards fastest, drives them with
+disturbances at their bound (constant ±, bang-bang, greedy worst case, sinusoids) and uncertain
+parameters at their extremes, steps them all together as arrays (runs, n) with the
 case's engine (explicit Euler at its dt) and a share of them with an RK4 reference at dt/10 (and, for
 a sampled law, a few with ``solve_ivp`` and the input held between the law's instants, :mod:`.held`),
 examines every excess before calling it a violation (dt/2 … dt/16 and, for the discontinuous ISM law,

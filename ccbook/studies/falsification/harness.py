@@ -1,5 +1,11 @@
 """The falsification harness: attack a case's design with many vectorised worst-case runs.
 
+The runs (:mod:`.scenarios`) start at x(0), on the boundary of the certified set, at its extreme points
+and, aimed, at the boundary points (and instants, for a loop that moves with its reference) and
+disturbance corners where the applied law raises the level fastest at the start (V̇ = 2 xᵀR ẋ, the
+case's own kernels): a law that is not certified, such as the boundary layer (116), is caught where
+it leaves the set (issue 18 §1b), which random boundary starts miss.
+
 Tolerances (``TOLERANCES``): a run violates
 
 - ``level``      when max xᵀRx over the horizon exceeds 1 + 1e-9 (it left the certified set);
@@ -260,7 +266,8 @@ def falsify(
         parts[label] = _summary(model, sub, ex, viol, verdicts, label)
         levels[label] = dict(zip(sub.index.tolist(), out.level.tolist()))
     if held_share > 0 and covers(model):
-        rows = np.flatnonzero(indices % max(1, int(round(min(1.0 / held_share, 2.0**62)))) == 0)[:MAX_HELD]
+        every = max(1, int(round(min(1.0 / held_share, 2.0**62))))
+        rows = np.flatnonzero((indices % every == 0) & (sc.t0 == 0.0))[:MAX_HELD]  # held starts at t = 0
         parts["ivp"] = held_report(model, sc, rows, levels)
     total = {
         k: sum(part["violations"].get(k, 0) for part in parts.values()) for k in parts["engine"]["violations"]

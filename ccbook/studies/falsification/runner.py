@@ -16,6 +16,7 @@ constraints.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,7 +25,9 @@ from ccbook.loops.batch import Attack, Loop, attack
 from ccbook.loops.compiled import Horizon, Sizes
 from ccbook.loops.model import BatchModel
 from ccbook.sim.kernels import KernelPlant, PythonPlant, compiled, part
-from ccbook.studies.falsification.scenarios import Scenarios
+
+if TYPE_CHECKING:  # the scenarios call integrate() to aim their starts
+    from ccbook.studies.falsification.scenarios import Scenarios
 
 __all__ = ["Outcome", "integrate", "check_work", "MAX_WORK"]
 
@@ -38,8 +41,8 @@ class Outcome:
 
     The largest xᵀRx, max_i b_i x and max_j |u_j|/u_max,j over the horizon, the smallest interval
     between two updates (inf without updates), and whether the state blew up (|x| > 1e8 or not
-    finite; the run is frozen there), the time ``peak`` at which xᵀRx was largest, and the largest
-    value of each of the model's further ``checks`` (name → (runs,)).
+    finite; the run is frozen there), the time ``peak`` (since the run's start) at which xᵀRx was
+    largest, and the largest value of each of the model's further ``checks`` (name → (runs,)).
     """
 
     level: np.ndarray
@@ -94,6 +97,7 @@ def _compiled(model: BatchModel, sc: Scenarios, dt: float, steps: int, sub: int)
         np.ascontiguousarray(sc.phase, dtype=float),
         np.ascontiguousarray(model.w_bound, dtype=float),
         np.ascontiguousarray(offset, dtype=float),
+        np.ascontiguousarray(sc.t0, dtype=float),
     )
     sizes = Sizes(law.p, model.q, len(law.signal_names), law.state_size, len(model.checks))
     fast = compiled(law) and all(isinstance(p, KernelPlant) for p in model.plants)

@@ -11,6 +11,14 @@ constant −w_max, bang-bang with exponential switching intervals (mean τ log-u
 [0.02, 2] s), the greedy worst case w = w_max sign(Dᵀ R x) (the sign that raises xᵀRx, hence V,
 fastest; or the model's own ``greedy`` signs), and sinusoids w_max sin(ωt + φ) with ω log-uniform in
 [0.1, 60] rad/s. Each run takes one extreme of the uncertain parameters at random.
+
+The boundary runs with a constant disturbance (two in fifteen) are **aimed** instead (:func:`aim`):
+once per attack, :data:`AIM_POINTS` points of the boundary (at instants drawn in [0, start_span) when
+the model's loop moves with time, ``starts_at``), each with every corner of the disturbance box
+(w = offset + bound ⊙ s, s ∈ {−1, 1}^q, kind ``corner``) and every extreme plant, are stepped once by
+the case's own engine; they are ranked by the rate of the level over that step, (V(dt) − V(0))/dt =
+V̇(0) + O(dt) (V̇ = 2 xᵀR ẋ under the applied law), and the k-th aimed run starts at the k-th fastest
+outward one (modulo :data:`AIM_TOP`). The other runs draw exactly what they drew without aiming.
 """
 
 from __future__ import annotations
@@ -20,14 +28,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ccbook.errors import InvalidInput
 from ccbook.loops.model import BatchModel
+from ccbook.studies.falsification.runner import integrate
 
-__all__ = ["Scenarios", "draw", "extreme_points", "START_KINDS", "DIST_KINDS"]
+__all__ = ["Scenarios", "aim", "draw", "extreme_points", "START_KINDS", "DIST_KINDS", "AIM_POINTS", "MAX_AIM"]
 
-START_KINDS = ("x0", "boundary", "extreme")
-DIST_KINDS = ("constant+", "constant-", "bang-bang", "greedy", "sinusoid")
+START_KINDS = ("x0", "boundary", "extreme", "aimed")
+DIST_KINDS = ("constant+", "constant-", "bang-bang", "greedy", "sinusoid", "corner")
+_CYCLE = (3, 5)  # the start and disturbance kinds runs cycle over (aimed and corner replace some)
 _SWITCHES = 64
 _POOL = 4000
+#: Candidate points of an aimed attack (fewer if corners × plants would pass :data:`MAX_AIM`).
+AIM_POINTS = 1024
+#: Largest number of candidates (points × corners × plants) an attack aims with.
+MAX_AIM = 32_768
+#: The fastest outward candidates the aimed runs go through, in order.
+AIM_TOP = 256
+_AIM_MIN = 64
 
 
 @dataclass(frozen=True)
@@ -36,7 +54,7 @@ class Scenarios:
 
     ``index``, ``start`` and ``dist`` kinds, ``X0`` (runs, n), the disturbance's ``sign0`` (runs, q),
     ``switch`` times (runs, q, 64), ``omega`` and ``phase`` (runs, q), ``theta`` (runs, m) and the index
-    of that extreme of the uncertain parameters, ``plant`` (runs,).
+    of that extreme of the uncertain parameters, ``plant`` (runs,), the start instant ``t0`` (runs,).
     """
 
     seed: int
@@ -50,6 +68,7 @@ class Scenarios:
     phase: np.ndarray
     theta: np.ndarray
     plant: np.ndarray
+    t0: np.ndarray
 
     def describe(self, row: int) -> dict:
         """The scenario of one row, JSON-ready."""
@@ -62,6 +81,8 @@ class Scenarios:
         }
         if DIST_KINDS[self.dist[row]] == "sinusoid":
             out["omega"] = self.omega[row].tolist()
+        if START_KINDS[self.start[row]] == "aimed":
+            out.update(t0=float(self.t0[row]), signs=self.sign0[row].tolist())
         return out
 
     def take(self, rows) -> Scenarios:
@@ -69,7 +90,7 @@ class Scenarios:
         return Scenarios(self.seed, *(getattr(self, k)[rows] for k in _FIELDS))
 
 
-_FIELDS = ("index", "start", "dist", "X0", "sign0", "switch", "omega", "phase", "theta", "plant")
+_FIELDS = ("index", "start", "dist", "X0", "sign0", "switch", "omega", "phase", "theta", "plant", "t0")
 
 
 def extreme_points(model: BatchModel, seed: int) -> np.ndarray:
@@ -86,14 +107,78 @@ def extreme_points(model: BatchModel, seed: int) -> np.ndarray:
     return np.array(points)
 
 
+def aim(model: BatchModel, seed: int) -> tuple[Scenarios, np.ndarray]:
+    """The candidates of the aimed starts of ``seed``, fastest outward first, and their rates (module notes).
+
+    Parameters
+    ----------
+    model : BatchModel
+    seed : int
+        The candidates come from ``default_rng([seed, 0, 1])``: the same for every run of the attack.
+
+    Returns
+    -------
+    Scenarios
+        At most :data:`AIM_TOP` rows (start ``aimed``, disturbance ``corner``), sorted by rate.
+    ndarray, shape (rows,)
+        Their rates (V(dt) − V(0))/dt, clipped below at 0 (an inward candidate has rate 0).
+    """
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=model.q)), float).reshape(
+        2**model.q, model.q
+    )
+    per_point = len(corners) * len(model.plants)
+    if per_point * _AIM_MIN > MAX_AIM:
+        raise InvalidInput(
+            "disturbances",
+            model.q,
+            f"× {len(model.plants)} plants: {per_point} corners a point exceed {MAX_AIM} / {_AIM_MIN}",
+        )
+    points = min(AIM_POINTS, MAX_AIM // per_point)
+    rng = np.random.default_rng([seed, 0, 1])
+    if model.starts_at is None:
+        t0, X = np.zeros(points), model.starts(rng, points)
+    else:
+        t0 = rng.integers(0, max(1, int(model.start_span / model.dt)), points) * model.dt
+        X = model.starts_at(rng, t0)
+    point, plant, corner = (a.ravel() for a in np.indices((points, len(model.plants), len(corners))))
+    rows = point.size
+    thetas = (
+        np.array(model.thetas, float).reshape(len(model.plants), -1) if model.thetas else np.zeros((1, 0))
+    )
+    cand = Scenarios(
+        seed,
+        np.arange(rows),
+        np.full(rows, START_KINDS.index("aimed")),
+        np.full(rows, DIST_KINDS.index("corner")),
+        X[point],
+        corners[corner],
+        np.zeros((rows, model.q, _SWITCHES)),
+        np.zeros((rows, model.q)),
+        np.zeros((rows, model.q)),
+        thetas[plant],
+        plant.astype(np.int64),
+        t0[point],
+    )
+    before = integrate(model, cand, t_final=0.0).level
+    rate = (integrate(model, cand, t_final=model.dt).level - before) / model.dt
+    order = np.argsort(-rate, kind="stable")[:AIM_TOP]
+    return cand.take(order), rate[order]
+
+
+def _aimed(indices: np.ndarray, start: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Which runs are aimed (the boundary ones with a constant disturbance), shape (runs,) of bool."""
+    constant = (dist == DIST_KINDS.index("constant+")) | (dist == DIST_KINDS.index("constant-"))
+    return (start == START_KINDS.index("boundary")) & constant
+
+
 def draw(model: BatchModel, seed: int, indices) -> Scenarios:
     """The scenarios of the runs ``indices`` of ``seed`` (module notes)."""
     indices = np.asarray(indices, dtype=int)
     runs, q = indices.size, model.q
     m = len(model.thetas[0]) if model.thetas else 0
     extremes = extreme_points(model, seed)
-    start = indices % len(START_KINDS)
-    dist = (indices // len(START_KINDS)) % len(DIST_KINDS)
+    start = indices % _CYCLE[0]
+    dist = (indices // _CYCLE[0]) % _CYCLE[1]
     X0 = np.empty((runs, model.n))
     sign0 = np.empty((runs, q))
     switch = np.empty((runs, q, _SWITCHES))
@@ -120,4 +205,14 @@ def draw(model: BatchModel, seed: int, indices) -> Scenarios:
             theta[row] = model.thetas[plant[row]]
     sign0[dist == DIST_KINDS.index("constant+")] = 1.0
     sign0[dist == DIST_KINDS.index("constant-")] = -1.0
-    return Scenarios(seed, indices, start, dist, X0, sign0, switch, omega, phase, theta, plant)
+    sc = Scenarios(seed, indices, start, dist, X0, sign0, switch, omega, phase, theta, plant, np.zeros(runs))
+    aimed = np.flatnonzero(_aimed(indices, start, dist))
+    if aimed.size == 0:
+        return sc
+    top, _ = aim(model, seed)
+    block = _CYCLE[0] * _CYCLE[1]  # two aimed runs in each block of fifteen
+    ordinal = 2 * (indices[aimed] // block) + dist[aimed]
+    pick = top.take(ordinal % top.index.size)
+    for name in ("start", "dist", "X0", "sign0", "theta", "plant", "t0"):
+        getattr(sc, name)[aimed] = getattr(pick, name)
+    return sc

@@ -143,7 +143,7 @@ class SlidingRun:
 
 
 def ideal_sliding(model: BatchModel, law: SlidingLaw, sc: Scenarios, row: int, t_final: float) -> SlidingRun:
-    """Integrate row ``row`` of ``sc`` in ideal sliding over [0, t_final] (module notes).
+    """Integrate row ``row`` of ``sc`` in ideal sliding over [t0, t0 + t_final] (module notes; t0 its start).
 
     Parameters
     ----------
@@ -154,7 +154,7 @@ def ideal_sliding(model: BatchModel, law: SlidingLaw, sc: Scenarios, row: int, t
     sc : Scenarios
         The scenario table; ``row`` the run.
     t_final : float
-        The horizon [s].
+        The horizon [s] from the run's start.
 
     Returns
     -------
@@ -184,7 +184,9 @@ def ideal_sliding(model: BatchModel, law: SlidingLaw, sc: Scenarios, row: int, t
         worst[0], worst[1] = max(worst[0], ratio), max(worst[1], residual)
         return f(t, z, u, w)
 
-    edges = np.concatenate(([0.0], w_of.breaks[(w_of.breaks > 0) & (w_of.breaks < t_final)], [t_final]))
+    t0 = float(sc.t0[row])
+    end = t0 + t_final
+    edges = np.concatenate(([t0], w_of.breaks[(w_of.breaks > t0) & (w_of.breaks < end)], [end]))
     z = sc.X0[row].astype(float)
     level, constraint, error = -np.inf, -np.inf, None
     for a, b in zip(edges[:-1], edges[1:]):
