@@ -87,3 +87,16 @@ def test_omr_printed_form_with_the_uncertainty_term_has_a_certificate_for_xy():
     params = case.parse({})
     assert case.design(params).certified
     assert not infeasibility_certificate(case.designer(params, "xy", "valid").aem.program.problem).proof
+
+
+def test_ip_example_printed_alpha_has_a_certificate_and_the_printed_default_none():
+    """Notebook 04: the printed α = 10⁴ leaves the thesis form of Lemma 6 without a solution."""
+    case = get_case("ip-example")
+    printed_alpha = case.parse({"form": "thesis", "alpha": 1e4})
+    with pytest.raises(InfeasibleDesign):
+        case.design(printed_alpha)
+    cert = infeasibility_certificate(case.problem(printed_alpha, "thesis").program.problem)
+    assert cert.proof and cert.b_dot_z < 0 and cert.radius > 1e6
+    default = case.parse({"form": "thesis"})
+    assert case.design(default).feasible
+    assert not infeasibility_certificate(case.problem(default, "thesis").program.problem).proof
