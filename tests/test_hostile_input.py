@@ -283,6 +283,7 @@ def test_an_error_names_the_parameter_the_reader_set(name, raw, key, words, caps
         get_case(name).parse(raw)
     assert info.value.argument == key and str(info.value).startswith(f"{key} = ")
     assert words in info.value.problem
+    assert not any(inner in str(info.value) for inner in ("x_bounds", "y_bounds"))  # not parameters
     _error(capsys, _argv("design", name, raw), key)
 
 

@@ -153,9 +153,8 @@ def blame_changed(
         return exc
     mentioned = {k: v for k, v in changed.items() if re.search(rf"(?<!\w){re.escape(k)}(?!\w)", exc.problem)}
     changed = mentioned or changed  # those the failed check speaks of (h_min in "at least h_min = 20")
+    problem = exc.problem  # internal data (x_bounds, Lemma 7's gq): the reader knows only what failed
     if named <= {p.name for p in case.params}:
-        what = f"{exc.argument} = {describe(exc.value)}"
-    else:  # internal data: its name says where, its value would say nothing to the reader
-        what = str(exc.argument)
+        problem = f"makes {exc.argument} = {describe(exc.value)} fail: {exc.problem}"
     value = next(iter(changed.values())) if len(changed) == 1 else changed
-    return InvalidInput("/".join(changed), value, f"makes {what} fail: {exc.problem}", hint=exc.hint)
+    return InvalidInput("/".join(changed), value, problem, hint=exc.hint)

@@ -143,14 +143,15 @@ def test_budget_failure_is_explained():
         ({"v_max": 0.0}, "v_max"),
         ({"v_max": 0.3}, "v_max"),
         ({"d_max": 1.0}, "d_max"),
-        ({"x_wall": 0.9}, "x_bounds"),
+        ({"x_wall": 0.9}, "x_wall"),  # the parameter set, not the internal x_bounds
         ({"omega_max": 0.5}, "omega_max"),
         ({"omega0": -0.1}, "omega0"),
     ],
 )
 def test_bad_input(over, key):
-    with pytest.raises(InvalidInput, match=key):
+    with pytest.raises(InvalidInput, match=key) as info:
         get_case("umr-lemniscate").parse(over)
+    assert "x_bounds" not in str(info.value) and "y_bounds" not in str(info.value)
 
 
 def test_cli_simulate_reports_rms_keys():
