@@ -1,4 +1,4 @@
-"""Every chapter 7/8 number the README's findings state is computed here and compared with the README text.
+"""Every chapter 6, 7 and 8 number the README's findings state, computed and compared with the README text.
 
 Each claim is a phrase of the README with one number left open; the test computes the number with the code
 the notebooks run, formats it as the README does and requires the phrase in the chapter's paragraph.
@@ -117,3 +117,33 @@ def test_tables_numbers():
     wrong = [(phrase, value) for phrase, value in claims if not _states("Tables 2–4", phrase, value)]
     assert not wrong, wrong
     assert math.isclose(ch7.TABLES["sine"]["e_xy"][0], abs(start[0] - ref0[0]))
+
+
+def test_chapter_6_numbers():
+    from ccbook.cases.omr.printed import decay_bound, printed_rows
+    from ccbook.thesis import ch6
+
+    case = get_case("omr")
+    p = case.parse({})
+    table = {(r["group"], r["form"]): r for r in printed_rows(case, p)}
+    d_xy = case.designer(p, "xy", "valid")
+    X1 = np.linalg.inv(ch6.PRINTED["xy"]["R"])
+    he = d_xy.Abar @ X1 + d_xy.Bbar @ (ch6.PRINTED["xy"]["K"] @ X1)
+    decay = decay_bound(case, p, "xy", ch6.PRINTED["xy"]["gamma"])
+    eq90 = case.design(p)
+    eq91 = case.design(case.parse({"coriolis": "eq91"}))
+    printed_alpha = case.design(case.parse({"alpha_xy": 60.0}))
+    claims = [
+        ("z(0)ᵀRz(0) = {} for x/y", f"{table[('xy', 'thesis')]['z0_level']:.2f}"),
+        ("{} for θ)", f"{table[('theta', 'thesis')]['z0_level']:.2f}"),
+        ("alone has eigenvalue {})", f"{np.linalg.eigvalsh(he + he.T)[-1]:+.1f}"),
+        ("|q(0)|; {} >", f"{decay['needed']:.2f}"),
+        ("> {}),", f"{decay['available']:.2f}"),
+        ("the bound needed on the safe sets is {} N", f"{eq90.checks['coriolis_bound'].value:.1f}"),
+        ("({} N under (91))", f"{eq91.checks['coriolis_bound'].value:.1f}"),
+        ("(ρ reaches {} >", f"{printed_alpha.checks['xy: (20)'].value:.1f}"),
+        ("τ_Imax = {})", f"{p['tau_Imax_xy']:.1f}"),
+    ]
+    wrong = [(phrase, value) for phrase, value in claims if not _states("Chapter 6.", phrase, value)]
+    assert not wrong, f"README chapter 6 states other numbers than the code computes: {wrong}"
+    assert decay["excluded"] and not printed_alpha.checks["xy: (20)"].passed and eq90.certified
