@@ -30,6 +30,11 @@ def _states(section: str, phrase: str, value: str) -> bool:
     return phrase.format(value) in _section(section)
 
 
+def _unstated(section: str, claims) -> list:
+    """The (phrase, value) claims the README's paragraph ``section`` does not state."""
+    return [(phrase, value) for phrase, value in claims if not _states(section, phrase, value)]
+
+
 @pytest.fixture(scope="module")
 def ch8_runs():
     case = get_case("umr-et")
@@ -75,7 +80,7 @@ def test_chapter_8_numbers(ch8_runs):
         ("λ_max = {} with He{{X1A_ψ}}", f"{checks['(70a),(70c) He{X1 A_psi}'].value:+.3f}"),
         ("printed, {} with He{{A_ψX1}}", f"{checks['(70a),(70c) He{A_psi X1}'].value:+.3f}"),
     ]
-    wrong = [(phrase, value) for phrase, value in claims if not _states("Chapter 8.", phrase, value)]
+    wrong = _unstated("Chapter 8.", claims)
     assert not wrong, f"README chapter 8 states other numbers than the code computes: {wrong}"
     assert r["level"] <= 1 < r["level_out"] and r["outside"]["update_counts"]["event"] > 0
 
@@ -101,7 +106,7 @@ def test_chapter_7_numbers():
         ("mm and {}° off the reference", f"{math.degrees(abs(off[2])):.2f}"),
         ("the sine's hallway |y| ≤ {} instead", f"{get_case('umr-sine').parse({})['y_wall']:g}"),
     ]
-    wrong = [(phrase, value) for phrase, value in claims if not _states("Chapter 7.", phrase, value)]
+    wrong = _unstated("Chapter 7.", claims)
     assert not wrong, f"README chapter 7 states other numbers than the code computes: {wrong}"
     assert lem["(115) channel 1"].value > 0 and lem["(115) channel 2"].value > 0
 
@@ -114,7 +119,7 @@ def test_tables_numbers():
         ("Table 3's maximum {} m is |e_x(0)|", f"{ch7.TABLES['sine']['e_xy'][0]:g}"),
         ("not the {} m distance", f"{np.hypot(*(start - ref0)):.3f}"),
     ]
-    wrong = [(phrase, value) for phrase, value in claims if not _states("Tables 2–4", phrase, value)]
+    wrong = _unstated("Tables 2–4", claims)
     assert not wrong, wrong
     assert math.isclose(ch7.TABLES["sine"]["e_xy"][0], abs(start[0] - ref0[0]))
 
@@ -144,6 +149,6 @@ def test_chapter_6_numbers():
         ("(ρ reaches {} >", f"{printed_alpha.checks['xy: (20)'].value:.1f}"),
         ("τ_Imax = {})", f"{p['tau_Imax_xy']:.1f}"),
     ]
-    wrong = [(phrase, value) for phrase, value in claims if not _states("Chapter 6.", phrase, value)]
+    wrong = _unstated("Chapter 6.", claims)
     assert not wrong, f"README chapter 6 states other numbers than the code computes: {wrong}"
     assert decay["excluded"] and not printed_alpha.checks["xy: (20)"].passed and eq90.certified

@@ -256,21 +256,29 @@ class ExplorePanel:
                 self._worker = threading.Thread(target=self._work, name="ccbook-panel", daemon=True)
                 self._worker.start()
 
+    def _next_move(self) -> bool:
+        """Take the pending move, or retire the worker in the same locked step (no move is lost between)."""
+        with self._pending:
+            if not self._moved:
+                self._worker = None
+                return False
+            self._moved = False
+            return True
+
     def _work(self) -> None:
-        """Solve the latest setting until no move came in meanwhile (the coalescing worker)."""
+        """Solve the latest setting until no move came in meanwhile (the coalescing worker).
+
+        Each pass takes one pending move; the loop ends when a pass finds none, so it runs only as long as
+        the reader keeps moving.
+        """
         try:
-            while True:
-                with self._pending:
-                    if not self._moved:
-                        return
-                    self._moved = False
+            while self._next_move():
                 self.update()
         except Exception as exc:  # a bug, not a setting: say so where the student looks, and in the log
-            traceback.print_exc(file=sys.__stderr__)
-            self.status.value = status_html("invalid", self.setting(), f"unexpected error {exc!r}")
-        finally:
             with self._pending:
                 self._worker = None
+            traceback.print_exc(file=sys.__stderr__)
+            self.status.value = status_html("invalid", self.setting(), f"unexpected error {exc!r}")
 
     def wait(self, timeout: float = 60.0) -> bool:
         """Wait (at most ``timeout`` s) until no solve is under way or pending; returns whether none is."""
