@@ -7,7 +7,10 @@ modified in place: the caller's arrays are copied.
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+import warnings
+from collections.abc import Callable
+from typing import Any, ParamSpec, TypeVar
 
 import numpy as np
 
@@ -25,6 +28,7 @@ __all__ = [
     "as_bound",
     "as_count",
     "as_name",
+    "setting_keyword",
 ]
 
 _SYMMETRY_RTOL = 1e-9
@@ -199,6 +203,47 @@ def as_name(name: str, value: Any, choices) -> str:
     if not isinstance(value, str) or value not in choices:
         raise InvalidInput(name, value, "must be one of " + ", ".join(map(str, choices)))
     return value
+
+
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def setting_keyword(func: Callable[_P, _R]) -> Callable[_P, _R]:
+    """``func`` also taking its keyword ``setting`` under the old name ``params`` (for one release).
+
+    ``params=`` (a mapping of values) is passed on as ``setting=`` with a ``DeprecationWarning`` that
+    names the new keyword; both given raise :class:`~ccbook.errors.InvalidInput`. ``params`` stays the
+    name of a case's declarations (``Case.params``) and of the JSON reports' key.
+
+    Parameters
+    ----------
+    func : callable
+        A function with a keyword parameter ``setting``.
+
+    Returns
+    -------
+    callable
+        ``func`` with the alias (its signature, read by :func:`inspect.signature`, is ``func``'s).
+    """
+
+    @functools.wraps(func)
+    def taking_params(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        if "params" in kwargs:
+            value = kwargs.pop("params")
+            if "setting" in kwargs:
+                raise InvalidInput(
+                    "params", value, "was given with setting: give setting only (params is its old name)"
+                )
+            warnings.warn(
+                f"{func.__name__}(params=...) is deprecated: use setting=... (params names the declarations)",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+            kwargs["setting"] = value
+        return func(*args, **kwargs)
+
+    return taking_params
 
 
 def _shape_text(shape: tuple[int | None, int | None]) -> str:

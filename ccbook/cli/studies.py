@@ -25,7 +25,7 @@ def _cmd_falsify(args) -> int:
     from ccbook.studies.falsification import falsify
 
     case = get_case(args.case)
-    report = falsify(case, args.runs, args.seed, params=overrides(args.set), replay=args.replay)
+    report = falsify(case, args.runs, args.seed, setting=overrides(args.set), replay=args.replay)
     found = sum(report["violations"].values())
     if args.json:
         emit(report)
@@ -220,7 +220,7 @@ def _cmd_sweep(args) -> int:
             args.case,
             x,
             y,
-            params=overrides(args.set),
+            setting=overrides(args.set),
             executor=executor,
             workers=workers,
             progress=True,

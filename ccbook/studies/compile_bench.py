@@ -40,7 +40,7 @@ def warm_every_loop() -> float:
     start = time.perf_counter()
     for case, setting, design in prepared:
         case.run(design, setting)
-        falsify(case, runs=2, seed=0, params=dict(setting), design=design, reference_share=1.0)
+        falsify(case, runs=2, seed=0, setting=dict(setting), design=design, reference_share=1.0)
     return time.perf_counter() - start
 
 

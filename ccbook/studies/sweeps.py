@@ -28,7 +28,7 @@ from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.studies.feasibility import MAX_CELLS, attempt
-from ccbook.validation import as_count, as_vector
+from ccbook.validation import as_count, as_vector, setting_keyword
 
 __all__ = ["SweepResult", "sweep", "parse_axis", "MAX_CELLS", "MAX_WORKERS"]
 
@@ -193,19 +193,20 @@ def _cell(case, setting: dict, form: str | None) -> dict:
     return cell
 
 
-def _row(case_name: str, params: dict, form: str | None, x: tuple[str, list], y: tuple[str, float]):
+def _row(case_name: str, setting: dict, form: str | None, x: tuple[str, list], y: tuple[str, float]):
     """Solve one row of the grid, ``x`` = (name, values) at ``y`` = (name, value), in a worker."""
     case = get_case(case_name)
     (x_key, xs), (y_key, y) = x, y
-    return [_cell(case, {**params, x_key: x, y_key: y}, form) for x in xs]
+    return [_cell(case, {**setting, x_key: x, y_key: y}, form) for x in xs]
 
 
+@setting_keyword
 def sweep(
     case: str,
     x: tuple[str, Any],
     y: tuple[str, Any],
     *,
-    params: Mapping[str, Any] | None = None,
+    setting: Mapping[str, Any] | None = None,
     form: str | None = None,
     executor: Executor | None = None,
     workers: int = 2,
@@ -220,8 +221,9 @@ def sweep(
     x, y : (str, array_like) or str
         Parameter name and values of the columns and of the rows (at least one value each), or the
         text ``KEY=LO:HI:N`` (:func:`parse_axis`).
-    params : mapping, optional
-        Values of the other parameters (defaults otherwise).
+    setting : mapping, optional
+        Values of the other parameters (defaults otherwise; ``params`` is the keyword's old name,
+        deprecated).
     form : str, optional
         The LMI form (the case's default when omitted).
     executor : concurrent.futures.Executor, optional
@@ -249,7 +251,7 @@ def sweep(
         raise InvalidInput("y", y_key, "must differ from the x parameter")
     if xs.size * ys.size > MAX_CELLS:
         raise InvalidInput("grid", f"{ys.size}×{xs.size}", f"must have at most {MAX_CELLS} cells")
-    base = dict(params or {})
+    base = dict(setting or {})
     _check_grid(template, base, (x_key, xs), (y_key, ys))
     template.check_form(form)
     own = executor is None

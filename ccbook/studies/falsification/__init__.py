@@ -1,6 +1,6 @@
 """The falsification harness: adversarial, vectorised simulations of a case's certified design.
 
-``falsify(case, runs=..., seed=..., params=...)`` (also ``python -m ccbook falsify CASE``) starts runs
+``falsify(case, runs=..., seed=..., setting=...)`` (also ``python -m ccbook falsify CASE``) starts runs
 on the boundary of the certified set, at x(0), at extreme points of the set ∩ the constraints and
 (aimed, :func:`~ccbook.studies.falsification.scenarios.aim`) at the boundary points, instants and
 disturbance corners where the applied law drives the level outwards fastest, drives them with
@@ -13,7 +13,7 @@ the ideal sliding motion by ``solve_ivp``: :mod:`.refine`, :mod:`.sliding`), and
 by kind (:mod:`ccbook.studies.falsification.harness` states each tolerance), a case's further
 checks among them (``ip-example``: the enclosure x̲ ≤ x ≤ x̄ of its interval predictor,
 :mod:`ccbook.cases.ip_example.batch`). A case takes part by implementing
-``Case.falsify_model(params, design)``, which returns a :class:`ccbook.loops.model.BatchModel` (see the
+``Case.falsify_model(setting, design)``, which returns a :class:`ccbook.loops.model.BatchModel` (see the
 :class:`ccbook.cases.base.Case` docstring).
 
 This layer sits between ``cases`` and ``cli``/``bench``: it imports the cases, never the reverse.

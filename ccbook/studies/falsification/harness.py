@@ -40,7 +40,7 @@ from ccbook.studies.falsification.held import covers, held_report
 from ccbook.studies.falsification.refine import FACTORS, IDEAL_TOL, LIMIT, RULES, SHRINK, refine
 from ccbook.studies.falsification.runner import Outcome, check_work, integrate
 from ccbook.studies.falsification.scenarios import draw
-from ccbook.validation import as_scalar
+from ccbook.validation import as_scalar, setting_keyword
 
 __all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS", "MAX_HELD"]
 
@@ -172,12 +172,13 @@ def _ideal(sc, verdicts) -> list[dict]:
     return [{"id": sc.describe(r)["id"], **report} for r, report in (v.ideal.items() if v else ())]
 
 
+@setting_keyword
 def falsify(
     case,
     runs: int = 200,
     seed: int = 0,
     *,
-    params: Mapping[str, Any] | None = None,
+    setting: Mapping[str, Any] | None = None,
     design=None,
     reference_share: float = 0.1,
     replay: str | None = None,
@@ -193,14 +194,15 @@ def falsify(
         Number of runs (1 … 100 000), all stepped together as arrays (runs, n).
     seed : int
         Run i draws its scenario from ``default_rng([seed, i])`` (:mod:`.scenarios`).
-    params : mapping, optional
-        Case parameters (overrides of the defaults, text or values).
+    setting : mapping, optional
+        Values of the case's parameters (overrides of the defaults, text or values; ``params`` is the
+        keyword's old name, deprecated).
     design : Design, optional
-        The design to attack (default: ``case.design(params)``).
+        The design to attack (default: ``case.design(setting)``).
     reference_share : float
         Share of the runs (every k-th) also integrated by the RK4 reference at dt/10.
     replay : str, optional
-        A run id ``"SEED:INDEX"``: run only that scenario (same ``params`` as the report).
+        A run id ``"SEED:INDEX"``: run only that scenario (same ``setting`` as the report).
     form : str, optional
         The LMI form (default: the case's ``form`` parameter or its first form).
     held_share : float
@@ -222,7 +224,7 @@ def falsify(
     Examples
     --------
     >>> from ccbook import falsify
-    >>> report = falsify("saturation-demo", runs=6, params={"t_final": 2.0})
+    >>> report = falsify("saturation-demo", runs=6, setting={"t_final": 2.0})
     >>> report["certified"], sum(report["violations"].values())
     (True, 0)
     """
@@ -230,7 +232,7 @@ def falsify(
 
     start_time = time.perf_counter()
     case = case if isinstance(case, Case) else get_case(case)
-    p = case.parse(params)
+    p = case.parse(setting)
     seed, indices = _runs(runs, seed, replay)
     shares = {}
     for name, share in (("reference_share", reference_share), ("held_share", held_share)):

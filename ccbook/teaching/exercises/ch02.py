@@ -15,16 +15,18 @@ from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
 from ccbook.sim.controllers import dead_zone
 from ccbook.teaching.exercises.feedback import Feedback, number_in, smallest_with_design, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["smallest_u_max", "outside_start", "sector_counterexample", "projection_bound"]
 
 
-def _case(params: Mapping[str, Any] | None):
+def _case(setting: Mapping[str, Any] | None):
     case = get_case("saturation-demo")
-    return case, case.parse(dict(params or {}))
+    return case, case.parse(dict(setting or {}))
 
 
-def smallest_u_max(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def smallest_u_max(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 2.1: ``value`` is the smallest u_max (to 1 %) with a design through x0.
 
     Property: a design exists at 1.01·value and none at 0.99·value. Range: 0.05 ≤ value ≤ 3.
@@ -32,11 +34,12 @@ def smallest_u_max(value, *, params: Mapping[str, Any] | None = None) -> Feedbac
     number = number_in("2.1", value, 0.05, 3.0, "u_max")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     return smallest_with_design("2.1", case, base, "u_max", number, unit="")
 
 
-def outside_start(x, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def outside_start(x, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 2.2: a start x ∉ ℰ(R) with x₁ < 0 from which σ(Kx) reaches the origin inside the box.
 
     Property: xᵀRx > 1, x₁ < 0, the run (10 s, the case's step) stays in the box and ends with ‖x‖ < 1e-3.
@@ -44,7 +47,7 @@ def outside_start(x, *, params: Mapping[str, Any] | None = None) -> Feedback:
     start = vector_of("2.2", x, 2, "the start")
     if isinstance(start, Feedback):
         return start
-    case, base = _case({**dict(params or {}), "u_max": 1.0})
+    case, base = _case({**dict(setting or {}), "u_max": 1.0})
     design = case.design(base)
     safe = Ellipsoid(design.matrices["R"])
     if safe.contains(start):
@@ -81,7 +84,8 @@ def sector_counterexample(alpha, beta, *, u_max: float = 1.0) -> Feedback:
     return Feedback("2.3", False, f"φ(ᾱ)(φ(ᾱ) + β̄) = {value:g} ≤ 0: the inequality still holds")
 
 
-def projection_bound(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def projection_bound(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 2.4 (pen and paper): the largest x₁ + x₂ on ℰ(R) for the design at u_max = 1, to 0.1 %.
 
     The derivation gives the support function √(cᵀR⁻¹c), c = (1, 1); the checker compares with the
@@ -90,7 +94,7 @@ def projection_bound(value, *, params: Mapping[str, Any] | None = None) -> Feedb
     number = number_in("2.4", value, 0.0, 100.0, "max (x₁ + x₂)")
     if isinstance(number, Feedback):
         return number
-    case, base = _case({**dict(params or {}), "u_max": 1.0})
+    case, base = _case({**dict(setting or {}), "u_max": 1.0})
     safe = Ellipsoid(case.design(base).matrices["R"])
     sampled = float(safe.boundary(20_000).sum(axis=1).max())
     if abs(number - sampled) <= 1e-3 * sampled:

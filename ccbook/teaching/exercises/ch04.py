@@ -1,6 +1,6 @@
 """Checkers of notebook 04 (chapter 4: the interval predictor and the switched law, ``ip-example``).
 
-All use the ``ip-example`` case (section 4.4, read with c₂₁ = 0.02) at its defaults unless ``params``
+All use the ``ip-example`` case (section 4.4, read with c₂₁ = 0.02) at its defaults unless ``setting``
 overrides them.
 """
 
@@ -17,15 +17,16 @@ from ccbook.cases import get_case
 from ccbook.cases.ip_example import inclusion_violations
 from ccbook.studies.feasibility import certified_at, design_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["smallest_h", "tuning", "smallest_bias", "steady_width"]
 
 TUNING_H = 0.15
 
 
-def _case(params: Mapping[str, Any] | None):
+def _case(setting: Mapping[str, Any] | None):
     case = get_case("ip-example")
-    return case, case.parse(dict(params or {}))
+    return case, case.parse(dict(setting or {}))
 
 
 def _has_design(case, base: Mapping[str, Any], h: float) -> bool:
@@ -33,7 +34,8 @@ def _has_design(case, base: Mapping[str, Any], h: float) -> bool:
     return certified_at(case, {**base, "form": "dissipation", "h": h}, need="feasible", retries=2)
 
 
-def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def smallest_h(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 4.1: the smallest h (a multiple of 10⁻³ in (0, 0.5]) with a dissipation-form design.
 
     Property: at the case's α and μ, the form ``"dissipation"`` has a design at h and none at h − 10⁻³,
@@ -45,7 +47,7 @@ def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     steps = round(number * 1e3)
     if abs(number * 1e3 - steps) > 1e-6:
         return Feedback("4.1", False, f"h must be a multiple of 10⁻³, got {number:g}")
-    case, base = _case(params)
+    case, base = _case(setting)
     here = _has_design(case, base, steps * 1e-3)
     below = steps > 1 and _has_design(case, base, (steps - 1) * 1e-3)
     if here and not below:
@@ -65,7 +67,8 @@ def smallest_h(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     )
 
 
-def tuning(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def tuning(answer, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 4.2: (α, μ), α ∈ [10⁻³, 0.5], μ ∈ [1, 10³], with a dissipation design at h = 0.15 and ℛ ⊂ 𝒳.
 
     Property: the design of the form ``"dissipation"`` exists (LMIs solved and re-checked; an inaccurate
@@ -77,7 +80,7 @@ def tuning(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
     alpha, mu = (float(v) for v in pair)
     if not (1e-3 <= alpha <= 0.5 and 1.0 <= mu <= 1e3):
         return Feedback("4.2", False, f"need α in [0.001, 0.5] and μ in [1, 1000], got ({alpha:g}, {mu:g})")
-    case, base = _case(params)
+    case, base = _case(setting)
     values = {**base, "form": "dissipation", "h": TUNING_H, "alpha": alpha, "r0_bound": mu}
     design = design_at(case, values, retries=2)
     if design is None or not design.feasible:
@@ -93,7 +96,8 @@ def _breaks(case, design, base, bias: float) -> bool:
     return inclusion_violations(run) > 0
 
 
-def smallest_bias(value, *, design=None, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def smallest_bias(value, *, design=None, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 4.3: the smallest w_bias > 0 (to 5 %, in (0, 5]) that breaks the inclusion at h = 0.2 in 4 s.
 
     Property: the switched run with the certified design at h = 0.2 (``design``, solved here if not
@@ -102,7 +106,7 @@ def smallest_bias(value, *, design=None, params: Mapping[str, Any] | None = None
     number = number_in("4.3", value, 1e-6, 5.0, "w_bias")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     base = {**base, "h": 0.2}
     design = design if design is not None else case.design(base)
     here, below = _breaks(case, design, base, number), _breaks(case, design, base, 0.95 * number)
@@ -119,7 +123,8 @@ def smallest_bias(value, *, design=None, params: Mapping[str, Any] | None = None
     )
 
 
-def steady_width(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def steady_width(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 4.4 (pen and paper): the width x̄₁ − x̲₁ the predictor (31) approaches while it contains 0.
 
     The derivation gives e∞ = −(A₀ + ΔA⁺ + ΔA⁻)⁻¹|D|(w̄ − w̲); the checker instead integrates the
@@ -128,7 +133,7 @@ def steady_width(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     number = number_in("4.4", value, 0.0, 1e3, "x̄₁ − x̲₁")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     ip = case.predictor(base)
     n = ip.n
     start = np.concatenate([-np.ones(n), np.ones(n)])

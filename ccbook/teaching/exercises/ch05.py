@@ -1,6 +1,6 @@
 """Checkers of notebook 05 (chapter 5: event-triggered and periodic sampled control, ``et-example``).
 
-All use the ``et-example`` case at its defaults (the workbook's nearest feasible setting) unless ``params``
+All use the ``et-example`` case at its defaults (the workbook's nearest feasible setting) unless ``setting``
 overrides them.
 """
 
@@ -15,18 +15,20 @@ from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
 from ccbook.studies.feasibility import attempt, certified_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["largest_w_max", "largest_rho", "faster_decay", "disturbance_reach"]
 
 UPDATES = 100
 
 
-def _case(params: Mapping[str, Any] | None):
+def _case(setting: Mapping[str, Any] | None):
     case = get_case("et-example")
-    return case, case.parse(dict(params or {}))
+    return case, case.parse(dict(setting or {}))
 
 
-def largest_w_max(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_w_max(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 5.1: the largest w_max ∈ [0.01, 1] (to 1 %) for which the chain (Lemmas 7–9) has a design.
 
     Property: a design exists at 0.99·value and none at 1.01·value (an inaccurate solver status is
@@ -35,7 +37,7 @@ def largest_w_max(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     number = number_in("5.1", value, 0.01, 1.0, "w_max")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     below = certified_at(case, {**base, "w_max": 0.99 * number}, need="feasible", retries=2)
     above = certified_at(case, {**base, "w_max": 1.01 * number}, need="feasible", retries=2)
     if below and not above:
@@ -50,7 +52,8 @@ def _updates(case, base, design, rho: float) -> tuple[int, float]:
     return int(m["updates"]), float(m["max_safe_level"])
 
 
-def largest_rho(value, *, design=None, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_rho(value, *, design=None, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 5.2: the largest ρ ∈ [0.2, 1.5] (to 5 %) with at most 100 updates of the event law in 10 s.
 
     Property: the run of controller ``"event"`` from x(0) with ρ = value stays in ℰ(R) and sends at most
@@ -59,7 +62,7 @@ def largest_rho(value, *, design=None, params: Mapping[str, Any] | None = None) 
     number = number_in("5.2", value, 0.2, 1.5, "ρ")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     design = design if design is not None else case.design(base)
     here, level = _updates(case, base, design, number)
     if level > 1 + 1e-9:
@@ -72,7 +75,8 @@ def largest_rho(value, *, design=None, params: Mapping[str, Any] | None = None) 
     return Feedback("5.2", True, f"{here} updates at ρ = {number:g}, {beyond} at 1.05·ρ")
 
 
-def faster_decay(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def faster_decay(answer, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 5.3: (κ2, γ3), κ2 ∈ [0.4, 1], γ3 ∈ [0.5, 20], for which Algorithm 5.2 gives h̄ ≥ 0.16 s.
 
     Property: the chain's design at these values has ``h_bar`` ≥ 0.16 and its independent
@@ -86,7 +90,7 @@ def faster_decay(answer, *, params: Mapping[str, Any] | None = None) -> Feedback
         return Feedback(
             "5.3", False, f"need κ2 in [0.4, 1] and γ3 in [0.5, 20], got ({kappa2:g}, {gamma3:g})"
         )
-    case, base = _case(params)
+    case, base = _case(setting)
     design, error = attempt(case, {**base, "kappa2": kappa2, "gamma3": gamma3})
     if design is None:
         return Feedback("5.3", False, f"no design: {error}")
@@ -98,7 +102,8 @@ def faster_decay(answer, *, params: Mapping[str, Any] | None = None) -> Feedback
     return Feedback("5.3", True, f"h̄ = {h_bar:.4f} s ≥ 0.16 s at κ2 = {kappa2:g}, and the check passes")
 
 
-def disturbance_reach(value, *, design=None, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def disturbance_reach(value, *, design=None, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 5.4 (pen and paper): max (x₁ + x₂) = max Dᵀx over ℰ(R) of the default design, to 0.1 %.
 
     The derivation gives √(DᵀR⁻¹D) (the support function of ℰ(R) in the direction D = (1, 1)); the
@@ -107,7 +112,7 @@ def disturbance_reach(value, *, design=None, params: Mapping[str, Any] | None = 
     number = number_in("5.4", value, 0.0, 100.0, "max (x₁ + x₂)")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     design = design if design is not None else case.design(base)
     R = np.asarray(design.matrices["R"], dtype=float)
     sampled = float(Ellipsoid(R).boundary(20_000).sum(axis=1).max())

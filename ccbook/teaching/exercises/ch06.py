@@ -1,6 +1,6 @@
 """Checkers of notebook 06 (chapter 6: the omnidirectional robot, case ``omr``).
 
-All use the ``omr`` case at its defaults unless ``params`` overrides them.
+All use the ``omr`` case at its defaults unless ``setting`` overrides them.
 """
 
 from __future__ import annotations
@@ -14,34 +14,38 @@ from scipy.optimize import brentq
 from ccbook.cases import get_case
 from ccbook.studies.feasibility import attempt
 from ccbook.teaching.exercises.feedback import Feedback, largest_certified, number_in, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["largest_delta", "largest_amplitude", "fast_robot", "rise_time"]
 
 
-def _case(params: Mapping[str, Any] | None):
+def _case(setting: Mapping[str, Any] | None):
     case = get_case("omr")
-    return case, case.parse(dict(params or {}))
+    return case, case.parse(dict(setting or {}))
 
 
-def largest_delta(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_delta(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 6.1: the largest damping uncertainty δ_I (to 1 %, in (0, 1]) with a certified design."""
     number = number_in("6.1", value, 1e-6, 1.0, "δ_I")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     return largest_certified("6.1", case, base, "delta_I", number, rel=0.01)
 
 
-def largest_amplitude(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_amplitude(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 6.2: the largest reference amplitude A (to 1 %, in (0, 0.6]) with a certified design."""
     number = number_in("6.2", value, 1e-6, 0.6, "A")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     return largest_certified("6.2", case, base, "ref_amp", number, rel=0.01)
 
 
-def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def fast_robot(answer, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 6.3: (v_c, α_xy), v_c ∈ [0.5, 10] m/s, α_xy ∈ [1, 200], certified at v_max = 4 m/s under (91).
 
     Posed in (91)'s reading of the Coriolis coefficient (a2, ``coriolis="eq91"``): under (90)'s 2·a2 no
@@ -53,7 +57,7 @@ def fast_robot(answer, *, params: Mapping[str, Any] | None = None) -> Feedback:
     v_c, alpha = (float(v) for v in pair)
     if not (0.5 <= v_c <= 10.0 and 1.0 <= alpha <= 200.0):
         return Feedback("6.3", False, f"need v_c in [0.5, 10] and α_xy in [1, 200], got ({v_c:g}, {alpha:g})")
-    case, base = _case(params)
+    case, base = _case(setting)
     design, error = attempt(case, {**base, "v_max": 4.0, "v_c": v_c, "alpha_xy": alpha, "coriolis": "eq91"})
     if design is None:
         return Feedback("6.3", False, f"no design: {error}")

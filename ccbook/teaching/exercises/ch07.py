@@ -1,6 +1,6 @@
 """Checkers of notebook 07 (chapter 7: unicycle tracking with the unit-vector ISM, ``umr-lemniscate``).
 
-All use the ``umr-lemniscate`` case at its defaults unless ``params`` overrides them.
+All use the ``umr-lemniscate`` case at its defaults unless ``setting`` overrides them.
 """
 
 from __future__ import annotations
@@ -15,16 +15,18 @@ from ccbook.cases import get_case
 from ccbook.sim.unicycle import Lemniscate
 from ccbook.studies.feasibility import attempt, certified_at, design_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["largest_share", "certified_start", "largest_dmax"]
 
 
-def _case(params: Mapping[str, Any] | None):
+def _case(setting: Mapping[str, Any] | None):
     case = get_case("umr-lemniscate")
-    return case, case.parse(dict(params or {}))
+    return case, case.parse(dict(setting or {}))
 
 
-def largest_share(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_share(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 7.1: the largest share s ∈ [0.01, 0.99] of τ̄ᵢ for u₀ (both channels) to within 0.01.
 
     Property: the design with ``u0_share = (s, s)`` is certified and the one at s + 0.01 is not.
@@ -32,7 +34,7 @@ def largest_share(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     number = number_in("7.1", value, 0.01, 0.99, "the share s")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     here = certified_at(case, {**base, "u0_share": (number, number)})
     beyond = certified_at(case, {**base, "u0_share": (number + 0.01, number + 0.01)})
     if here and not beyond:
@@ -42,7 +44,8 @@ def largest_share(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     return Feedback("7.1", False, f"still certified at s = {number + 0.01:.3f}: the largest share is larger")
 
 
-def certified_start(pose, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def certified_start(pose, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 7.2: a start pose (x, y, θ), |x|, |y| ≤ 3, with e(0) in ℰ(R).
 
     The pose must differ by at least 10⁻³ (in some entry) from the default start and from the reference's
@@ -55,7 +58,7 @@ def certified_start(pose, *, params: Mapping[str, Any] | None = None) -> Feedbac
         return start
     if np.max(np.abs(start[:2])) > 3.0:
         return Feedback("7.2", False, f"x and y must lie in [−3, 3], got {start[:2].tolist()}")
-    case, base = _case(params)
+    case, base = _case(setting)
     if np.max(np.abs(start - np.asarray(base["pose0"]))) < 1e-3:
         return Feedback("7.2", False, "that is (within 10⁻³) the default start: choose another one")
     reference = np.asarray(case.reference(base)(0.0)[:3])
@@ -74,7 +77,8 @@ def _exists(case, base, d_max: float) -> bool:
     return design_at(case, {**base, "d_max": d_max}) is not None
 
 
-def largest_dmax(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_dmax(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 7.3 (pen and paper): the largest d_max ∈ [0, 0.5] with a design, to within 0.005.
 
     The derivation sets r_e = ((1 − s)τ̄₂ − κ − d_max√(v_max² + ω_max²))/((1 + d_max)ω_max) to 0; the
@@ -83,7 +87,7 @@ def largest_dmax(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
     number = number_in("7.3", value, 0.0, 0.5, "d_max")
     if isinstance(number, Feedback):
         return number
-    case, base = _case(params)
+    case, base = _case(setting)
     below, above = _exists(case, base, max(number - 0.005, 0.0)), _exists(case, base, number + 0.005)
     if below and not above:
         return Feedback(

@@ -1,6 +1,6 @@
 """Checkers of notebook 08 (chapter 8: unicycle tracking with the event-triggered law, ``umr-et``).
 
-All use the ``umr-et`` case at its defaults unless ``params`` overrides them.
+All use the ``umr-et`` case at its defaults unless ``setting`` overrides them.
 """
 
 from __future__ import annotations
@@ -15,11 +15,13 @@ from ccbook.cases import get_case
 from ccbook.sim.unicycle import Lemniscate
 from ccbook.studies.feasibility import attempt, certified_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
+from ccbook.validation import setting_keyword
 
 __all__ = ["largest_h_min", "wheel_safe", "speed_budget"]
 
 
-def largest_h_min(value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def largest_h_min(value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """Exercise 8.1: the largest h_min ∈ [10⁻⁴, 0.01] s (to within 5 %) with a certified design.
 
     Property: certified at h_min = value, and at 1.05·value the check ``saturated_hold_covered`` fails
@@ -29,7 +31,7 @@ def largest_h_min(value, *, params: Mapping[str, Any] | None = None) -> Feedback
     if isinstance(number, Feedback):
         return number
     case = get_case("umr-et")
-    base = case.parse(dict(params or {}))
+    base = case.parse(dict(setting or {}))
     if not certified_at(case, {**base, "h_min": number}):
         return Feedback("8.1", False, f"not certified at h_min = {number:g} s: the largest h_min is smaller")
     design, error = attempt(case, {**base, "h_min": 1.05 * number})

@@ -77,14 +77,14 @@ def vector_of(exercise: str, value: Any, size: int, what: str) -> Feedback | np.
     return arr
 
 
-def smallest_with_design(exercise: str, case, params, key: str, value: float, *, unit: str = "") -> Feedback:
+def smallest_with_design(exercise: str, case, setting, key: str, value: float, *, unit: str = "") -> Feedback:
     """Feedback on ``value`` as the smallest ``key`` (to 1 %) at which ``case`` has a design.
 
     Property: a design exists at 1.01·value and none at 0.99·value (a solve that stops at an inaccurate
     status is re-tried, see :func:`ccbook.studies.feasibility.attempt`).
     """
-    above = certified_at(case, {**params, key: 1.01 * value}, need="feasible", retries=2)
-    below = certified_at(case, {**params, key: 0.99 * value}, need="feasible", retries=2)
+    above = certified_at(case, {**setting, key: 1.01 * value}, need="feasible", retries=2)
+    below = certified_at(case, {**setting, key: 0.99 * value}, need="feasible", retries=2)
     if above and not below:
         return Feedback(
             exercise, True, f"a design exists at 1.01·{value:.4g}{unit} and none at 0.99·{value:.4g}"
@@ -97,14 +97,14 @@ def smallest_with_design(exercise: str, case, params, key: str, value: float, *,
 
 
 def largest_certified(
-    exercise: str, case, params, key: str, value: float, *, rel: float, unit: str = ""
+    exercise: str, case, setting, key: str, value: float, *, rel: float, unit: str = ""
 ) -> Feedback:
     """Feedback on ``value`` as the largest ``key`` with a certified design, to the relative ``rel``.
 
     Property: certified at (1 − rel)·value and not at (1 + rel)·value.
     """
     lo, hi = (1 - rel) * value, (1 + rel) * value
-    below, above = certified_at(case, {**params, key: lo}), certified_at(case, {**params, key: hi})
+    below, above = certified_at(case, {**setting, key: lo}), certified_at(case, {**setting, key: hi})
     if below and not above:
         return Feedback(exercise, True, f"certified at {lo:.4g}{unit}, not at {hi:.4g}{unit}")
     if above:

@@ -17,6 +17,7 @@ import numpy as np
 from ccbook.cases.custom import from_matrices
 from ccbook.studies.feasibility import certified_at
 from ccbook.teaching.exercises.feedback import Feedback, number_in
+from ccbook.validation import setting_keyword
 
 __all__ = ["MOTOR", "SETTINGS", "motor", "smallest_u_max"]
 
@@ -46,11 +47,12 @@ def motor(method: str, **overrides: Any):
     return from_matrices(method, **{**MOTOR, **SETTINGS[method][0], **overrides})
 
 
-def smallest_u_max(method: str, value, *, params: Mapping[str, Any] | None = None) -> Feedback:
+@setting_keyword
+def smallest_u_max(method: str, value, *, setting: Mapping[str, Any] | None = None) -> Feedback:
     """The smallest u_max (to 1 %) for which the ``method`` design of the motor is certified.
 
     Property: certified at 1.01·value and not at 0.99·value. Range: 0.05 ≤ value ≤ 6 (the supply).
-    ``params`` override other parameters of the setting.
+    ``setting`` override other parameters of the setting.
     """
     exercise = SETTINGS[method][1] if method in SETTINGS else "own plant"
     if method not in SETTINGS:
@@ -59,7 +61,7 @@ def smallest_u_max(method: str, value, *, params: Mapping[str, Any] | None = Non
     if isinstance(number, Feedback):
         return number
     case = motor(method)
-    base = case.parse(dict(params or {}))
+    base = case.parse(dict(setting or {}))
     above = certified_at(case, {**base, "u_max": 1.01 * number}, retries=2)
     below = certified_at(case, {**base, "u_max": 0.99 * number}, retries=2)
     if above and not below:

@@ -34,7 +34,7 @@ def setting(case):
 
 def test_no_violation_of_the_certified_design(case, setting):
     params, design, _ = setting
-    report = falsify(case, runs=30, seed=3, params={"t_final": 1.5}, design=design)
+    report = falsify(case, runs=30, seed=3, setting={"t_final": 1.5}, design=design)
     assert report["certified"], report["failed_hypotheses"]
     assert KINDS <= set(report["violations"]) and sum(report["violations"].values()) == 0
     assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 3
@@ -49,7 +49,7 @@ def test_no_violation_of_the_certified_design(case, setting):
 @pytest.mark.parametrize("h", [0.1, 0.3, 0.5])
 def test_no_violation_of_the_certified_design_at_the_thesis_periods(case, h):
     params = {"h": h, "t_final": 1.5}
-    report = falsify(case, runs=15, seed=1, params=params)
+    report = falsify(case, runs=15, seed=1, setting=params)
     assert report["certified"], report["failed_hypotheses"]
     assert KINDS <= set(report["violations"]) and sum(report["violations"].values()) == 0
     assert report["engine"]["worst"]["level"]["excess"] == pytest.approx(0.0, abs=1e-12)
@@ -147,11 +147,11 @@ def test_a_disturbance_beyond_its_bounds_breaks_the_enclosure(setting):
 def test_finds_the_interval_leaving_the_box_when_the_handover_fails(case):
     params = {"z0": "3.2,3.2,6.98,6.9", "t_final": 0.3}
     design = case.design(case.parse(params))
-    report = falsify(case, runs=15, seed=0, params=params, design=design)
+    report = falsify(case, runs=15, seed=0, setting=params, design=design)
     assert not report["certified"] and report["failed_hypotheses"] == ["mpc_phase_in_constraints"]
     worst = report["engine"]["worst"]["state"]
     assert report["violations"]["state"] >= 3 and worst["excess"] > 0.005 and worst["start"] == "x0"
-    again = falsify(case, replay=worst["id"], params=params, design=design)
+    again = falsify(case, replay=worst["id"], setting=params, design=design)
     assert again["engine"]["worst"]["state"]["excess"] == pytest.approx(worst["excess"])
 
 
@@ -164,13 +164,13 @@ def test_finds_the_predictor_leaving_a_safe_set_that_is_not_invariant(case, sett
     )
     shrunk = replace(design, matrices=m, checks={**design.checks, **checks})
     assert shrunk.failures() == ["per_piece_worst_level"]
-    report = falsify(case, runs=30, seed=0, params={"t_final": 0.6}, design=shrunk)
+    report = falsify(case, runs=30, seed=0, setting={"t_final": 0.6}, design=shrunk)
     assert report["violations"]["level"] >= 5 and report["engine"]["worst"]["level"]["excess"] > 0.2
     assert report["violations"]["state"] == report["violations"]["enclosure"] == 0
 
 
 def test_finds_the_violations_of_the_printed_form(case):
-    report = falsify(case, runs=15, seed=0, params={"form": "thesis", "t_final": 0.3})
+    report = falsify(case, runs=15, seed=0, setting={"form": "thesis", "t_final": 0.3})
     assert not report["certified"] and "safe_set_in_constraints" in report["failed_hypotheses"]
     assert report["violations"]["state"] > 0 and report["violations"]["input"] > 0
     assert report["engine"]["worst"]["state"]["excess"] > 1.0

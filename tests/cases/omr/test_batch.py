@@ -52,7 +52,7 @@ def test_the_plants_disturbance_and_law_of_the_hook(case, design):
 
 
 def test_falsify_finds_no_violation_of_the_certified_design(case, design):
-    report = falsify(case, runs=9, params={"t_final": 1.0}, design=design)
+    report = falsify(case, runs=9, setting={"t_final": 1.0}, design=design)
     assert report["certified"] and report["runs"] == 9
     assert sum(report["violations"].values()) == 0
 
@@ -60,7 +60,7 @@ def test_falsify_finds_no_violation_of_the_certified_design(case, design):
 def test_falsify_finds_the_input_excess_of_an_uncertified_setting(case):
     """With v_max = v_c = 6, ω_max = 20 the gain (19) exceeds τ_Imax: (20) fails and |τ| > τ_max occurs."""
     setting = {"t_final": 0.5, "v_max": 6.0, "omega_max": 20.0, "v_c": 6.0}
-    report = falsify(case, runs=9, params=setting)
+    report = falsify(case, runs=9, setting=setting)
     assert not report["certified"] and "xy: (20)" in report["failed_hypotheses"]
     assert report["violations"]["input"] > 0
     assert report["engine"]["worst"]["input"]["excess"] > 0.05

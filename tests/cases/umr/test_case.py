@@ -225,7 +225,7 @@ def test_greedy_slips_raise_the_level_fastest():
 
 
 def test_falsify_finds_nothing_against_the_certified_default():
-    report = falsify("umr-sine", runs=24, seed=3, params={"t_final": 3.0})
+    report = falsify("umr-sine", runs=24, seed=3, setting={"t_final": 3.0})
     assert report["certified"] and report["reference"]["runs"] == 3
     assert {"level", "state", "input"} <= set(report["violations"])
     assert sum(report["violations"].values()) == 0, report["engine"]["worst"]
@@ -233,7 +233,7 @@ def test_falsify_finds_nothing_against_the_certified_default():
 
 def test_falsify_finds_the_violations_of_the_thesis_setting():
     case = get_case("umr-lemniscate")
-    report = falsify(case, runs=24, seed=0, params=dict(case.thesis_setting(), t_final=3.0))
+    report = falsify(case, runs=24, seed=0, setting=dict(case.thesis_setting(), t_final=3.0))
     assert not report["certified"] and "workspace" in report["failed_hypotheses"]
     assert report["violations"]["level"] > 0 and report["violations"]["state"] > 0
     assert report["engine"]["worst"]["level"]["excess"] > 1.0

@@ -165,7 +165,7 @@ def test_falsify_hook_finds_no_violation(case, params, chain):
     from ccbook.studies.falsification import falsify
 
     p = dict(params, t_final=5.0)
-    out = falsify(case, runs=24, seed=2, params=p, design=chain["design"])
+    out = falsify(case, runs=24, seed=2, setting=p, design=chain["design"])
     assert set(out["violations"]) >= {"level", "state", "input", "h_min"}
     assert sum(out["violations"].values()) == 0, out["violations"]
 
@@ -197,7 +197,7 @@ def test_falsify_finds_the_input_violations_of_the_printed_forms(case):
     from ccbook.studies.falsification import falsify
 
     thesis = {"form": "thesis", "kappa2": 0.001, "gamma3": 200.0, "p_ratio": 1.2, "t_final": 5.0}
-    out = falsify(case, runs=24, seed=0, params=thesis)
+    out = falsify(case, runs=24, seed=0, setting=thesis)
     assert not out["certified"] and "Lemma 9 input_bound" in out["failed_hypotheses"]
     assert out["violations"]["input"] > 0 and out["engine"]["worst"]["input"]["excess"] > 1.0
 

@@ -55,7 +55,7 @@ def test_aiming_is_bounded_before_work():
 
 @pytest.fixture(scope="module")
 def boundary_layer():
-    return falsify("umr-lemniscate", runs=5, params={"controller": "ism-continuous", **SHORT})
+    return falsify("umr-lemniscate", runs=5, setting={"controller": "ism-continuous", **SHORT})
 
 
 def test_aimed_starts_find_the_exit_of_the_boundary_layer_law(boundary_layer):
@@ -70,12 +70,12 @@ def test_aimed_starts_find_the_exit_of_the_boundary_layer_law(boundary_layer):
 def test_replay_of_an_aimed_run_reproduces_it(boundary_layer):
     worst = boundary_layer["engine"]["worst"]["level"]
     params = {"controller": "ism-continuous", **SHORT}
-    again = falsify("umr-lemniscate", params=params, replay=worst["id"], reference_share=0)
+    again = falsify("umr-lemniscate", setting=params, replay=worst["id"], reference_share=0)
     same = again["engine"]["worst"]["level"]
     assert same["excess"] == worst["excess"] and same["x0"] == worst["x0"] and same["t0"] == worst["t0"]
 
 
 @pytest.mark.parametrize("name", ["umr-lemniscate", "pendulum"])
 def test_aimed_starts_find_no_violation_of_a_certified_design(name):
-    report = falsify(name, runs=5, params=SHORT)
+    report = falsify(name, runs=5, setting=SHORT)
     assert report["certified"] and sum(report["violations"].values()) == 0

@@ -24,7 +24,7 @@ def _flagged(model, sc):
 def test_chattering_of_the_sign_law_is_dismissed_by_its_ideal_sliding():
     """Pendulum D = (0, 2), run 0:118: a first-step overshoot of 8.5e-4 that shrinks too slowly for the
     dt ladder; in ideal sliding (the equivalent control) the run stays on level 1."""
-    report = falsify("pendulum", replay="0:118", params={"D": "0,2", "t_final": 1.0}, reference_share=0)
+    report = falsify("pendulum", replay="0:118", setting={"D": "0,2", "t_final": 1.0}, reference_share=0)
     engine = report["engine"]
     assert report["certified"] and sum(report["violations"].values()) == 0
     assert engine["chattering"]["level"] == 1 and engine["integration"]["level"] == 0
@@ -38,7 +38,7 @@ def test_chattering_of_the_sign_law_is_dismissed_by_its_ideal_sliding():
 
 def test_an_ideal_sliding_run_out_of_its_budget_names_the_limit_and_keeps_the_alarm(monkeypatch):
     monkeypatch.setattr(sliding, "MAX_EVALUATIONS", 50)
-    report = falsify("pendulum", replay="0:118", params={"D": "0,2", "t_final": 1.0}, reference_share=0)
+    report = falsify("pendulum", replay="0:118", setting={"D": "0,2", "t_final": 1.0}, reference_share=0)
     (ideal,) = report["engine"]["ideal_sliding"]
     assert not ideal["sliding_exists"] and "MAX_EVALUATIONS = 50" in ideal["error"]
     assert report["violations"]["level"] == 1
@@ -63,7 +63,7 @@ def test_a_real_exit_is_kept_when_the_disturbance_exceeds_the_design_bound():
 
 def test_a_real_exit_of_an_uncertified_design_is_kept_although_sliding_exists():
     """The printed (23a) with w unmatched (D = (0.3, 1)): ideal sliding exists and leaves ℰ(R)."""
-    report = falsify("pendulum", runs=12, seed=0, params={"form": "thesis", "D": "0.3,1", "t_final": 2.0})
+    report = falsify("pendulum", runs=12, seed=0, setting={"form": "thesis", "D": "0.3,1", "t_final": 2.0})
     engine = report["engine"]
     assert not report["certified"] and engine["violations"]["level"] > 0
     assert engine["chattering"]["level"] == 0
@@ -77,7 +77,7 @@ def test_a_real_exit_of_an_uncertified_design_is_kept_although_sliding_exists():
 def test_the_dt8_dt16_step_dismisses_an_excess_that_becomes_first_order_late(monkeypatch):
     """omr run 0:1312 (bang-bang): e(dt), e(dt/2), e(dt/4) fail the Richardson test, e(dt/4 … dt/16) pass."""
     params = {"t_final": 0.5}
-    report = falsify("omr", replay="0:1312", params=params, reference_share=0)
+    report = falsify("omr", replay="0:1312", setting=params, reference_share=0)
     (run,) = report["engine"]["dismissed"]["runs"]
     e = [run["excess_at_dt_over"][k] for k in ("1", "2", "4", "8", "16")]
     assert run["rule"] == "dt/8, dt/16" and sum(report["violations"].values()) == 0
@@ -85,14 +85,14 @@ def test_the_dt8_dt16_step_dismisses_an_excess_that_becomes_first_order_late(mon
     assert e[3] <= e[2] and e[4] <= rule.SHRINK * e[2] and 2 * e[4] - e[3] <= rule.LIMIT * e[0]
     monkeypatch.setattr(rule, "MAX_FURTHER", 0)  # without the second stage (and no ISM reference
     monkeypatch.setattr(rule, "sliding_law", lambda model: None)  # to fall back on): a violation
-    again = falsify("omr", replay="0:1312", params=params, reference_share=0)
+    again = falsify("omr", replay="0:1312", setting=params, reference_share=0)
     assert again["violations"]["level"] == 1 and again["engine"]["dismissed"]["runs"] == []
 
 
 def test_the_held_input_reference_agrees_and_finds_a_held_law_exit():
     case = get_case("et-example")
     setting = case.parse(dict(ET_CERTIFIED, t_final=2.0))
-    report = falsify(case, runs=4, params=setting, held_share=0.5)
+    report = falsify(case, runs=4, setting=setting, held_share=0.5)
     ivp = report["ivp"]
     assert ivp["runs"] == 2 and ivp["undecided"] == 0 and sum(ivp["violations"].values()) == 0
     assert all(r["level_engine"] == pytest.approx(r["level"], abs=1e-3) for r in ivp["compared"])

@@ -39,7 +39,7 @@ def _clean(report):
     ],
 )
 def test_no_violation_of_a_certified_design_at_its_defaults(name, params):
-    report = falsify(name, runs=30, seed=11, params=params)
+    report = falsify(name, runs=30, seed=11, setting=params)
     _clean(report)
     assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 3
     kinds = {"level", "state", "input"} | ({"h_min"} if name == "et-example" else set())
@@ -58,7 +58,7 @@ def test_no_violation_at_random_slider_settings():
             "t_final": 1.5,
         }
         try:
-            report = falsify(case, runs=20, seed=int(rng.integers(1000)), params=setting)
+            report = falsify(case, runs=20, seed=int(rng.integers(1000)), setting=setting)
         except InfeasibleDesign:
             continue
         _clean(report)
@@ -67,16 +67,16 @@ def test_no_violation_at_random_slider_settings():
             break
     assert tried == 2
     demo = get_case("saturation-demo")
-    _clean(falsify(demo, runs=20, seed=2, params={"u_max": float(rng.uniform(0.8, 2.5)), "t_final": 2.0}))
+    _clean(falsify(demo, runs=20, seed=2, setting={"u_max": float(rng.uniform(0.8, 2.5)), "t_final": 2.0}))
 
 
 def test_finds_the_violations_of_an_uncertified_design():
     # the printed form of (23a) with an unmatched D (w also in ẋ1): solved, not certified
-    report = falsify("pendulum", runs=30, seed=0, params={"form": "thesis", "D": "0.3,1", "t_final": 4.0})
+    report = falsify("pendulum", runs=30, seed=0, setting={"form": "thesis", "D": "0.3,1", "t_final": 4.0})
     assert not report["certified"] and "matching_condition" in report["failed_hypotheses"]
     assert report["violations"]["level"] > 0 and report["engine"]["worst"]["level"]["excess"] > 0.05
     worst = report["engine"]["worst"]["level"]
-    again = falsify("pendulum", replay=worst["id"], params={"form": "thesis", "D": "0.3,1", "t_final": 4.0})
+    again = falsify("pendulum", replay=worst["id"], setting={"form": "thesis", "D": "0.3,1", "t_final": 4.0})
     assert again["runs"] == 1 and again["engine"]["worst"]["level"]["excess"] == pytest.approx(
         worst["excess"]
     )
