@@ -106,10 +106,26 @@ def DOCUMENTED(a, *args, b=1, **kwargs):  # noqa: N802 (the self-test's document
 
 
 def _methods(cls):
-    for name, member in vars(cls).items():
-        member = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
-        if not name.startswith("_") and inspect.isfunction(member):
-            yield name, member
+    """The public methods ``cls`` defines, and those of the parts it was split into.
+
+    A part is a direct base that ccbook defines in another module under no public name (``Case`` is its
+    entry points over ``CaseDeclarations``, ``ProblemStore`` and ``CaseHooks``), so splitting a class
+    across modules hides none of its methods from the check; a method ``cls`` overrides is its own.
+    """
+    parts = [
+        b
+        for b in cls.__bases__
+        if b.__module__.startswith("ccbook.")
+        and b.__module__ != cls.__module__
+        and b.__name__ not in ccbook.__all__
+    ]
+    seen = set()
+    for owner in (cls, *parts):
+        for name, member in vars(owner).items():
+            member = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
+            if name not in seen and not name.startswith("_") and inspect.isfunction(member):
+                seen.add(name)
+                yield name, member
 
 
 def public_callables():
@@ -170,6 +186,8 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
 def test_the_check_covers_the_public_face():
     names = {qual for qual, *_ in public_callables()}
     assert {"simulate", "Ellipsoid", "Ellipsoid.contains", "Theorem3Problem.solve", "get_case"} <= names
+    # the case protocol's parts, split across modules: the entry points, checks, store and hooks
+    assert {"Case.design", "Case.parse", "Case.compiled", "Case.plant", "Case.figure_data"} <= names
     assert len(names) > 150
 
 

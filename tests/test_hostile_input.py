@@ -287,6 +287,34 @@ def test_an_error_names_the_parameter_the_reader_set(name, raw, key, words, caps
     _error(capsys, _argv("design", name, raw), key)
 
 
+@pytest.mark.parametrize(
+    "name, raw, reason",
+    [
+        ("umr-lemniscate", {"kappa": 2.0}, "budget"),  # Theorem 4's data: x_bounds, u0max_printed, ...
+        ("umr-sine", {"u0_share": (0.99, 0.99)}, "budget"),
+        ("umr-et", {"x_max": 1.05}, "Lemma 7"),  # Lemma 7's data: u_max, w_max, delta, x0_ball
+    ],
+)
+def test_a_missing_design_names_the_parameters_the_reader_set(name, raw, reason):
+    with pytest.raises(InfeasibleDesign) as info:
+        get_case(name).design(raw)
+    assert info.value.params == raw and reason in str(info.value)
+    shown = str(info.value).split("[")[1].split("]")[0]
+    assert all(inner not in shown for inner in ("x_bounds", "y_bounds", "u0max_printed", "w_max", "delta"))
+    plain = {k: list(v) if isinstance(v, tuple) else v for k, v in raw.items()}
+    assert info.value.to_dict()["value"] == plain  # what --json shows
+
+
+def test_a_missing_design_at_the_defaults_keeps_the_method_data():
+    from ccbook.cases.setting import blame_infeasible
+
+    case = get_case("umr-lemniscate")
+    inner = InfeasibleDesign("umr", "a reason", {"x_bounds": (-1.0, 1.0)})
+    assert blame_infeasible(inner, case, case.parse({})) is inner  # nothing changed: the data is all there is
+    mine = InfeasibleDesign("umr", "a reason", {"kappa": 2.0})
+    assert blame_infeasible(mine, case, case.parse({"kappa": 2.0})) is mine  # already the reader's names
+
+
 @pytest.mark.parametrize("raw, key", [({"d_max": 1e-9}, "d_max"), ({"gamma3": 1e-9}, "gamma3")])
 def test_a_data_check_inside_a_design_names_the_parameter_set(raw, key, capsys):
     _error(capsys, _argv("design", "umr-et", raw), key)
@@ -484,7 +512,7 @@ def test_api_entry_points_refuse_bad_arguments_by_name(label):
 def test_falsify_takes_a_tiny_reference_share_and_another_cases_design_is_refused():
     from ccbook.studies.falsification import falsify
 
-    report = falsify("saturation-demo", 2, params={"t_final": 0.5}, reference_share=1e-300)
+    report = falsify("saturation-demo", 2, setting={"t_final": 0.5}, reference_share=1e-300)
     assert report["reference"]["runs"] == 1  # run 0: every k-th run, k beyond any index
     other = get_case("saturation-demo").design({})
     with pytest.raises(InvalidInput) as info:

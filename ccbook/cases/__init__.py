@@ -7,8 +7,11 @@ panel. Notebooks, the command line, the benchmark and the tests all use the same
 A case is a folder, ``cases/<name>/``: ``case.py`` (the case class: parameters, design, runs),
 ``view.py`` (its figures and Explore drawing), ``batch.py`` (its falsification hook) and, where they
 fit, modules of one idea each (``omr/printed.py``: the thesis's printed designs judged by the LMIs).
-``base`` holds the protocol, ``param`` the parameter declaration, ``hooks`` what the falsification
-hooks share.
+``base`` holds the protocol's entry points (parse once, check the design, call the hook) over three
+parts: ``declarations`` (a case's class attributes and the checks against them), ``store`` (the
+compiled problems an instance keeps) and ``hook_defaults`` (the hooks and their defaults); ``param``
+is the parameter declaration, ``setting`` the parsed values, ``hooks`` what the falsification hooks
+share.
 
 ``from_matrices(method, A=..., B=..., ...)`` (:mod:`ccbook.cases.custom`) makes a chapter 2, 3 or 5
 case of a plant of your own (not registered: the command line knows the thesis's cases only).

@@ -17,215 +17,41 @@ the case's own hook, so no case can bypass parsing:
 - ``figures(setting, data=None)`` → ``figure_data``, then ``_figures`` (the view's, on that data);
 - ``falsify_model(setting, design)`` → ``_batch_model`` (the case's ``batch`` module).
 
-The hooks receive a parsed setting (and a checked design); ``plant``, ``polytope`` and
-``disturbance`` are hooks too. ``params`` names the declarations (``Case.params``), ``setting`` a
-mapping of values.
+:class:`Case` is these entry points over three parts, one idea each: what a case declares and the
+checks against it (:mod:`ccbook.cases.declarations`: the class attributes, ``parse``,
+``check_design``, ``check_form``, ...), the bounded store of compiled problems
+(:mod:`ccbook.cases.store`) and the hooks with their defaults (:mod:`ccbook.cases.hook_defaults`;
+``plant``, ``polytope`` and ``disturbance`` are hooks too). ``params`` names the declarations
+(``Case.params``), ``setting`` a mapping of values.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
+from ccbook.cases.declarations import CaseDeclarations
+from ccbook.cases.hook_defaults import CaseHooks
 from ccbook.cases.param import Param
-from ccbook.cases.setting import Setting, blame_changed, parse_setting
-from ccbook.core.lru import Lru
-from ccbook.errors import InvalidInput
+from ccbook.cases.setting import Setting, blame_changed, blame_infeasible
+from ccbook.cases.store import KEPT, ProblemStore
+from ccbook.errors import InfeasibleDesign, InvalidInput
 from ccbook.lmi.record import Design
 from ccbook.lmi.solvers import check_design_solver
-from ccbook.loops import simulate
-from ccbook.sim.engine import Trajectory
 
 __all__ = ["Param", "Setting", "Case", "KEPT"]
-KEPT = 4  #: compiled problems (or other objects built) an instance keeps; the least recently used goes first
 
 
-class Case:
-    """The interface every thesis example implements: class attributes, then hooks (module notes).
+class Case(CaseDeclarations, ProblemStore, CaseHooks):
+    """The interface every thesis example implements: class attributes, entry points, hooks (module notes).
 
-    ``_batch_model`` → :class:`ccbook.loops.model.BatchModel` (the case's plant and law kernels, the
-    monitor of its certificate, boundary ``starts``, the disturbance's bounds, dt, h_min).
+    The class attributes and checks are :class:`~ccbook.cases.declarations.CaseDeclarations`'s, the
+    hooks :class:`~ccbook.cases.hook_defaults.CaseHooks`'s; ``_batch_model`` →
+    :class:`ccbook.loops.model.BatchModel` (the case's plant and law kernels, the monitor of its
+    certificate, boundary ``starts``, the disturbance's bounds, dt, h_min).
     """
 
-    name: str = ""
-    chapter: int = 0
-    title: str = ""
-    params: tuple[Param, ...] = ()
-    forms: tuple[str, ...] = ("valid",)
-    controllers: tuple[str, ...] = ()
-    #: the Explore panel's feasibility map or None: ``x``, ``y`` (parameter names), ``x_values``, ``y_values``
-    explore_map: Mapping[str, Any] | None = None
-    #: size of the Explore panel's figure in inches (at most 8.4 wide: 840 px at 100 dpi)
-    explore_figsize: tuple[float, float] = (8.4, 3.6)
-    #: toggles (besides the sliders) whose other choices the panel tries when it looks for a hint
-    hint_toggles: tuple[str, ...] = ()
-    #: parameters that change the simulation but no design: the panel's hints do not try them and its
-    #: feasibility map is kept when they move
-    design_free: tuple[str, ...] = ()
-    #: the ``Design.name`` values this case's designs carry (default: the case name)
-    design_names: tuple[str, ...] = ()
-    #: the parameter holding the initial state of :meth:`run`
-    start: str = "x0"
-    #: the case's drawing module (its folder's ``view``: ``explore_figure``, ``explore_render``, ``figures``)
-    view: Any = None
-
-    # The boundary: values are parsed once, designs checked.
-    def parse(self, setting: Mapping[str, Any] | None = None) -> Setting:
-        """The defaults updated with the validated values of ``setting`` (text or values).
-
-        A :class:`Setting` this case parsed is returned unchanged (nothing is read again); any other
-        mapping is read value by value, as ``--set`` values are.
-
-        Parameters
-        ----------
-        setting : mapping, optional
-            Values by name, text or values (:meth:`parse`); the others keep their defaults.
-
-        Returns
-        -------
-        Setting
-
-        Raises
-        ------
-        InvalidInput
-            ``setting`` is not a mapping or is a setting of another case, a key is unknown, or a value
-            is not admissible.
-        """
-        return parse_setting(self, setting)
-
-    def validate(self, values: Mapping[str, Any]) -> None:
-        """Checks that involve several parameters (override when needed).
-
-        Parameters
-        ----------
-        values : mapping
-            Every parameter's value, each admissible on its own.
-        """
-
-    def check_design(self, design: Any, required: bool = False) -> Design | None:
-        """``design`` if it is a :class:`Design` of this case (None passes unless ``required``).
-
-        Parameters
-        ----------
-        design : Design or None
-        required : bool
-
-        Returns
-        -------
-        Design or None
-        """
-        if design is None and not required:
-            return None
-        names = self.design_names or (self.name,)
-        if not isinstance(design, Design):
-            raise InvalidInput("design", design, f"must be a Design of case {self.name}")
-        if design.name not in names:
-            raise InvalidInput(
-                "design",
-                design.name,
-                f"is a design of {design.name!r}; case {self.name} needs one of its own ({', '.join(names)})",
-                hint=f"make it with get_case({self.name!r}).design(setting)",
-            )
-        return design
-
-    def param(self, key: str) -> Param:
-        """The parameter called ``key``; ``InvalidInput`` listing the keys otherwise.
-
-        Parameters
-        ----------
-        key : str
-
-        Returns
-        -------
-        Param
-        """
-        for p in self.params:
-            if p.name == key:
-                return p
-        raise InvalidInput(
-            "key",
-            key,
-            f"is not a parameter of case {self.name}",
-            hint="keys: " + ", ".join(p.name for p in self.params),
-        )
-
-    def defaults(self) -> dict[str, Any]:
-        """Every parameter at its default.
-
-        Returns
-        -------
-        dict
-        """
-        return {p.name: p.default for p in self.params}
-
-    def check_form(self, form: str | None) -> str:
-        """The form to use: the first of ``forms`` by default; ``InvalidInput`` if unknown.
-
-        Parameters
-        ----------
-        form : str or None
-
-        Returns
-        -------
-        str
-        """
-        if form is None:
-            return self.forms[0]
-        if form not in self.forms:
-            raise InvalidInput("form", form, f"case {self.name} has forms: " + ", ".join(self.forms))
-        return form
-
-    def check_controller(self, controller: str | None) -> str:
-        """The controller name to use (the first by default).
-
-        Parameters
-        ----------
-        controller : str or None
-
-        Returns
-        -------
-        str
-        """
-        if controller is None:
-            return self.controllers[0]
-        if controller not in self.controllers:
-            raise InvalidInput(
-                "controller", controller, f"case {self.name} has controllers: " + ", ".join(self.controllers)
-            )
-        return controller
-
-    def resolve_form(self, setting: Mapping[str, Any], form: str | None = None) -> str:
-        """An explicit ``form`` wins, then the ``form`` parameter (the Explore toggle), then the first.
-
-        Parameters
-        ----------
-        setting : mapping
-        form : str, optional
-
-        Returns
-        -------
-        str
-        """
-        return self.check_form(form if form is not None else setting.get("form"))
-
-    # Compiled problems: one bounded store per instance, keyed by the form and the structural parameters.
-    def compiled(self, key: tuple, build, fresh: bool = False):
-        """What ``build()`` made for ``key``, kept with the :data:`KEPT` used last (``fresh``: not kept).
-
-        Parameters
-        ----------
-        key : tuple
-            Hashable.
-        build : callable
-            ``build()`` makes the object.
-        fresh : bool
-
-        Returns
-        -------
-        object
-        """
-        return build() if fresh else self.__dict__.setdefault("_compiled", Lru(KEPT)).get(key, build)
-
+    # The entry points: each parses, checks a design it is given, then calls the hook.
     def problem(self, setting: Mapping[str, Any] | None = None, form: str | None = None, fresh: bool = False):
         """The compiled design problem of this form and structural setting (kept on the instance).
 
@@ -248,7 +74,6 @@ class Case:
         key = ("problem", form, *self.problem_key(setting))
         return self.compiled(key, lambda: self.build_problem(setting, form), fresh)
 
-    # The entry points.
     def design(self, setting=None, form: str | None = None, solver: str = "CLARABEL") -> Design:
         """Solve (re-solving the compiled problem held by this instance).
 
@@ -285,8 +110,9 @@ class Case:
     def _solve(self, setting, form: str | None, solver: str, fresh: bool) -> Design:
         """:meth:`design` or :meth:`rebuild`: the checks first, then the problem and its solve.
 
-        A data check inside the problem that fails names the parameters the reader changed
-        (:func:`~ccbook.cases.setting.blame_changed`), not the internal data it checked.
+        A data check inside the problem that fails, or a design that does not exist, names the
+        parameters the reader changed (:func:`~ccbook.cases.setting.blame_changed`,
+        :func:`~ccbook.cases.setting.blame_infeasible`), not the internal data it checked.
         """
         solver = check_design_solver(solver)
         setting = self.parse(setting)
@@ -295,6 +121,8 @@ class Case:
             return self.solve_problem(self.problem(setting, form, fresh), setting, form=form, solver=solver)
         except InvalidInput as exc:
             raise blame_changed(exc, self, setting) from None
+        except InfeasibleDesign as exc:
+            raise blame_infeasible(exc, self, setting) from None
 
     def controller(self, design: Design, setting=None, name: str | None = None, **options):
         """The control law ``name`` (one of ``controllers``; default the case's) built from ``design``.
@@ -449,145 +277,3 @@ class Case:
         """
         setting = self.parse(setting)
         return self._batch_model(setting, self.check_design(design, True))
-
-    # The hooks: the case-specific part (each receives a parsed setting and a checked design).
-    def problem_key(self, setting: Setting) -> tuple:
-        """The values (besides the form) that change the compiled problem's structure.
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-
-        Returns
-        -------
-        tuple
-        """
-        return (tuple(setting["x_bar"]),)
-
-    def build_problem(self, setting: Setting, form: str):
-        """Compile the design problem (cvxpy built once, with Parameters for the slider values).
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-        form : str
-
-        Returns
-        -------
-        object
-        """
-        raise NotImplementedError
-
-    def solve_problem(self, problem, setting: Setting, *, form: str, solver: str) -> Design:
-        """Solve the compiled ``problem`` at ``setting``.
-
-        Parameters
-        ----------
-        problem : object
-            What :meth:`build_problem` made.
-        setting : Setting
-            Parsed by :meth:`parse`.
-        form, solver : str
-
-        Returns
-        -------
-        Design
-        """
-        raise NotImplementedError
-
-    def plant(self, setting: Setting):
-        """The simulated plant (the plant protocol of ``ccbook.sim``).
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-
-        Returns
-        -------
-        plant
-        """
-        raise NotImplementedError
-
-    def disturbance(self, setting: Setting, design: Design | None = None):
-        """The disturbance of a run (default: none).
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-        design : Design, optional
-
-        Returns
-        -------
-        disturbance or None
-        """
-        return None
-
-    def _controller(self, design: Design, setting: Setting, name: str | None = None, **options):
-        raise NotImplementedError
-
-    def _run(self, design, setting, x0=None, *, controller=None, disturbance=None) -> Trajectory:
-        """The generic engine on ``plant``, the law and ``disturbance``, from ``setting[start]``."""
-        law = controller
-        if law is None or isinstance(law, str):
-            law = self._controller(design, setting, law)
-        w = self.disturbance(setting, design) if disturbance is None else disturbance
-        start = setting[self.start] if x0 is None else x0
-        return simulate(
-            self.plant(setting), law, start, t_final=setting["t_final"], dt=setting["dt"], disturbance=w
-        )
-
-    def _simulate(self, design: Design, setting: Setting, controller: str) -> tuple[Trajectory, dict]:
-        raise NotImplementedError
-
-    def compute(self, setting: Setting) -> dict:
-        """The data of :meth:`explore_compute`: ``design``, ``setting`` and what the view draws.
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-
-        Returns
-        -------
-        dict
-        """
-        raise NotImplementedError
-
-    def _explore_figure(self, fig, setting: Setting):  # the static parts need the constraints only
-        return self.view.explore_figure(fig, self.polytope(setting))
-
-    def _explore_render(self, artists, result) -> str:
-        return self.view.explore_render(artists, result)
-
-    def figure_data(self, setting: Setting):
-        """The designs and runs :meth:`figures` draws (default: :meth:`compute`'s).
-
-        Parameters
-        ----------
-        setting : Setting
-            Parsed by :meth:`parse`.
-
-        Returns
-        -------
-        object
-        """
-        return self.compute(setting)
-
-    def _figures(self, data) -> dict:
-        return self.view.figures(data)
-
-    def _batch_model(self, setting: Setting, design: Design):
-        raise InvalidInput("case", self.name, "has no falsification hook (Case._batch_model)")
-
-    def slider_params(self) -> Sequence[Param]:
-        """The parameters that get a slider (or a toggle for choices).
-
-        Returns
-        -------
-        list of Param
-        """
-        return [p for p in self.params if p.slider is not None or p.toggle]

@@ -13,10 +13,10 @@ from collections.abc import Iterator, Mapping
 from typing import Any
 
 from ccbook.cases.param import Param
-from ccbook.errors import InvalidInput, describe
+from ccbook.errors import InfeasibleDesign, InvalidInput, describe
 from ccbook.limits import check_steps
 
-__all__ = ["Setting", "parse_setting", "blame_changed"]
+__all__ = ["Setting", "parse_setting", "blame_changed", "blame_infeasible"]
 
 #: the steps a horizon must hold at least one of: the Euler step, the sampling period, the shortest hold
 _STEPS = {"dt": "one Euler step", "h": "one sampling period", "h_min": "one hold of h_min"}
@@ -146,8 +146,7 @@ def blame_changed(
     -------
     InvalidInput
     """
-    defaults = case.defaults() if defaults is None else defaults
-    changed = {p.name: values[p.name] for p in case.params if values[p.name] != defaults[p.name]}
+    changed = _changed(case, values, defaults)
     named = set(str(exc.argument).split("/"))
     if not changed or named & changed.keys():
         return exc
@@ -158,3 +157,41 @@ def blame_changed(
         problem = f"makes {exc.argument} = {describe(exc.value)} fail: {exc.problem}"
     value = next(iter(changed.values())) if len(changed) == 1 else changed
     return InvalidInput("/".join(changed), value, problem, hint=exc.hint)
+
+
+def _changed(case, values: Mapping[str, Any], defaults: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The parameters of ``case`` whose value in ``values`` is not the default."""
+    defaults = case.defaults() if defaults is None else defaults
+    return {p.name: values[p.name] for p in case.params if values[p.name] != defaults[p.name]}
+
+
+def blame_infeasible(
+    exc: InfeasibleDesign, case, values: Mapping[str, Any], defaults: Mapping[str, Any] | None = None
+) -> InfeasibleDesign:
+    """``exc`` showing the parameters the reader changed instead of a method's internal data.
+
+    A method raises :class:`InfeasibleDesign` with the data it solved (the workspace bounds of
+    Theorem 4, the bounds Lemma 7 was given): names the reader never set. When ``exc`` carries such a
+    name and the reader changed parameters, the error shows those (with the same reason, hint and
+    status); otherwise ``exc`` itself is returned.
+
+    Parameters
+    ----------
+    exc : InfeasibleDesign
+    case : Case
+        Whose parameters ``values`` holds.
+    values : mapping
+        Every parameter's value (a parsed setting).
+    defaults : mapping, optional
+        The case's defaults (``case.defaults()`` when omitted).
+
+    Returns
+    -------
+    InfeasibleDesign
+    """
+    if exc.params.keys() <= {p.name for p in case.params}:
+        return exc
+    changed = _changed(case, values, defaults)
+    if not changed:
+        return exc
+    return InfeasibleDesign(exc.case, exc.reason, changed, hint=exc.hint, status=exc.status)

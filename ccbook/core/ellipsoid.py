@@ -10,7 +10,7 @@ from math import gamma, pi
 import numpy as np
 from scipy import optimize
 
-from ccbook.core.points import as_indices, as_points
+from ccbook.core.points import as_indices, as_points, level_limit
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_POINTS
 from ccbook.validation import as_count, as_positive, as_spd, as_vector
@@ -100,8 +100,8 @@ class Ellipsoid:
         -------
         bool or ndarray of bool, shape (N,)
         """
-        val = self.level(x)
-        return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
+        val, limit = self.level(x), level_limit(tol)
+        return bool(val <= limit) if np.ndim(val) == 0 else val <= limit
 
     def support(self, d) -> np.ndarray | float:
         """Max over ℰ of dᵀx = dᵀc + (dᵀ P⁻¹ d)^½ for a direction ``(n,)`` or rows ``(k, n)``.
@@ -244,7 +244,7 @@ class Ellipsoid:
         -------
         bool
         """
-        return self.max_level_on(other) <= 1.0 + tol
+        return self.max_level_on(other) <= level_limit(tol)
 
     def max_level_on(self, other: Ellipsoid) -> float:
         """Max of (x − c)ᵀ P (x − c) over x in ``other``: a trust-region problem solved exactly.

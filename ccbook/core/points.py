@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ccbook.errors import InvalidInput
+from ccbook.validation import as_scalar
 
-__all__ = ["as_points", "as_indices"]
+__all__ = ["as_points", "as_indices", "level_limit"]
 
 
 def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
@@ -29,6 +30,23 @@ def as_points(name: str, x, n: int) -> tuple[np.ndarray, bool]:
     if arr.ndim != 2 or arr.shape[1] != n:
         raise InvalidInput(name, x, f"must have shape ({n},) or (N, {n})")
     return arr, single
+
+
+def level_limit(tol) -> float:
+    """``1 + tol``, the level a point of a set may reach, for a finite real ``tol``.
+
+    A finite float passes at once (``contains`` is on hot paths); anything else is read by
+    :func:`~ccbook.validation.as_scalar`, so text, None, a boolean, NaN or ±inf raise ``InvalidInput``
+    naming ``tol`` and the value.
+
+    Examples
+    --------
+    >>> level_limit(1e-9) > 1.0, level_limit(0)
+    (True, 1.0)
+    """
+    if type(tol) is float and tol - tol == 0.0:  # finite (NaN and ±inf give NaN)
+        return 1.0 + tol
+    return 1.0 + as_scalar("tol", tol)
 
 
 def as_indices(name: str, coords, n: int) -> np.ndarray:

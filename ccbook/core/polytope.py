@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import optimize, spatial
 
-from ccbook.core.points import as_indices, as_points
+from ccbook.core.points import as_indices, as_points, level_limit
 from ccbook.errors import InvalidInput
 from ccbook.validation import as_matrix, as_vector
 
@@ -128,8 +128,8 @@ class Polytope:
         -------
         bool or ndarray of bool, shape (N,)
         """
-        val = self.max_constraint(x)
-        return bool(val <= 1.0 + tol) if np.ndim(val) == 0 else val <= 1.0 + tol
+        val, limit = self.max_constraint(x), level_limit(tol)
+        return bool(val <= limit) if np.ndim(val) == 0 else val <= limit
 
     def ellipsoid_margins(self, ellipsoid: Ellipsoid) -> np.ndarray:
         """Max over the ellipsoid of b_i x for each face: b_i c + (b_i P⁻¹ b_iᵀ)^½, shape (k,).
@@ -165,7 +165,7 @@ class Polytope:
         -------
         bool
         """
-        return bool(np.all(self.ellipsoid_margins(ellipsoid) <= 1.0 + tol))
+        return bool(np.all(self.ellipsoid_margins(ellipsoid) <= level_limit(tol)))
 
     def project(self, coords) -> Polytope:
         """The projection onto ``coords`` when every face involves only kept or only dropped coordinates.

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from ccbook.core.sets import Ellipsoid, Polytope
-from ccbook.errors import InvalidInput
+from ccbook.errors import InvalidInput, describe
 from ccbook.lmi.inscribed import inscribed_ellipsoid
 
 finite = st.integers(-20, 20).map(lambda v: v / 10)  # no subnormal or huge entries
@@ -230,6 +230,39 @@ def test_box_bad_input():
         Polytope.box([1.0, -1.0])
     with pytest.raises(InvalidInput, match="shape"):
         Ellipsoid(np.eye(2)).contains(np.zeros(3))
+
+
+@pytest.mark.parametrize(
+    "tol, match",
+    [
+        ("a", "numeric, not text"),
+        (None, "not None"),
+        (np.nan, "NaN"),
+        (np.inf, "infinity"),
+        (True, "boolean"),
+    ],
+)
+def test_a_bad_tol_is_named_with_its_value(tol, match):
+    E, box = Ellipsoid(np.eye(2)), Polytope.box([1.0, 1.0])
+    calls = (
+        lambda: E.contains([0.1, 0.2], tol=tol),
+        lambda: E.contains(np.zeros((3, 2)), tol),
+        lambda: box.contains([0.1, 0.2], tol=tol),
+        lambda: box.contains_ellipsoid(Ellipsoid(4 * np.eye(2)), tol=tol),
+        lambda: E.contains_ellipsoid(Ellipsoid(4 * np.eye(2)), tol=tol),
+    )
+    for call in calls:
+        with pytest.raises(InvalidInput, match=match) as info:
+            call()
+        assert info.value.argument == "tol" and info.value.value is tol
+        assert str(info.value).startswith(f"tol = {describe(tol)}: ")
+
+
+def test_tol_widens_the_level_for_any_real_number():
+    E, box, x = Ellipsoid(np.eye(2)), Polytope.box([1.0, 1.0]), [0.8, 0.61]  # level 1.0121, max face 0.8
+    assert not E.contains(x) and E.contains(x, tol=0.02) and E.contains(x, tol=np.float64(0.02))
+    assert E.contains(x, tol=1) and not E.contains([0.6, 0.6], tol=-0.5)
+    assert box.contains(x, tol=0) and not box.contains(x, tol=-0.25)
 
 
 def test_sets_do_not_alias_caller_arrays():
