@@ -275,6 +275,7 @@ def test_a_horizon_of_one_step_or_sample_is_accepted():
         ("umr-lemniscate", {"omega0": 1e6}, "omega0", "v_max"),
         ("umr-lemniscate", {"x_wall": 1e-3}, "x_wall", "workspace"),
         ("umr-sine", {"y_wall": 1e-3}, "y_wall", "workspace"),
+        ("umr-et", {"x_max": 0.5}, "x_max", "reference path"),  # not x_max/y_max: y_max is the default
         ("et-example", {"h_min": 20.0, "h_max": 30.0}, "h_min", "t_final"),  # the key the check speaks of
     ],
 )
@@ -285,6 +286,16 @@ def test_an_error_names_the_parameter_the_reader_set(name, raw, key, words, caps
     assert words in info.value.problem
     assert not any(inner in str(info.value) for inner in ("x_bounds", "y_bounds"))  # not parameters
     _error(capsys, _argv("design", name, raw), key)
+
+
+def test_an_error_on_several_keys_names_those_the_reader_set():
+    case = get_case("umr-et")
+    with pytest.raises(InvalidInput) as info:
+        case.parse({"x_max": 0.5, "y_max": 0.5})
+    assert info.value.argument == "x_max/y_max" and info.value.value == (0.5, 0.5)
+    with pytest.raises(InvalidInput) as info:
+        case.parse({"dt": 1e-9})  # a ratio names both keys whichever was set
+    assert info.value.argument == "t_final/dt"
 
 
 @pytest.mark.parametrize(

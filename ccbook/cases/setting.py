@@ -130,7 +130,8 @@ def blame_changed(
     data of Lemma 7) can fail because the reader changed another one (``x_max``): the error then
     names the changed parameters (those its message speaks of, if any) and their values, and says
     what failed. ``exc`` itself is returned when it names a changed parameter, or when nothing was
-    changed.
+    changed; an error naming several parameters with their values (``x_max/y_max = [0.5, 1.5]``) of
+    which the reader changed only some names those (``x_max = 0.5``).
 
     Parameters
     ----------
@@ -148,8 +149,10 @@ def blame_changed(
     """
     changed = _changed(case, values, defaults)
     named = set(str(exc.argument).split("/"))
-    if not changed or named & changed.keys():
+    if not changed:
         return exc
+    if named & changed.keys():
+        return _changed_part(exc, changed)
     mentioned = {k: v for k, v in changed.items() if re.search(rf"(?<!\w){re.escape(k)}(?!\w)", exc.problem)}
     changed = mentioned or changed  # those the failed check speaks of (h_min in "at least h_min = 20")
     problem = exc.problem  # internal data (x_bounds, Lemma 7's gq): the reader knows only what failed
@@ -157,6 +160,22 @@ def blame_changed(
         problem = f"makes {exc.argument} = {describe(exc.value)} fail: {exc.problem}"
     value = next(iter(changed.values())) if len(changed) == 1 else changed
     return InvalidInput("/".join(changed), value, problem, hint=exc.hint)
+
+
+def _changed_part(exc: InvalidInput, changed: Mapping[str, Any]) -> InvalidInput:
+    """``exc`` naming only the changed ones of the parameters it names with their values, in order."""
+    keys = str(exc.argument).split("/")
+    value = exc.value
+    if (
+        len(keys) < 2
+        or not isinstance(value, list | tuple)
+        or len(value) != len(keys)
+        or changed.keys() >= set(keys)
+    ):
+        return exc  # one key, a ratio (t_final/dt) or every named key changed
+    kept = [(k, v) for k, v in zip(keys, value) if k in changed]
+    shown = kept[0][1] if len(kept) == 1 else dict(kept)
+    return InvalidInput("/".join(k for k, _ in kept), shown, exc.problem, hint=exc.hint)
 
 
 def _changed(case, values: Mapping[str, Any], defaults: Mapping[str, Any] | None) -> dict[str, Any]:

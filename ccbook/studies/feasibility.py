@@ -49,7 +49,7 @@ def attempt(case, setting: Mapping[str, Any], *, form: str | None = None, retrie
     Parameters
     ----------
     case : ccbook.cases.Case or str
-        A case (anything with ``name``, ``parse(values)`` and ``design(params, form=None)``) or its name.
+        A case (anything with ``name``, ``parse(values)`` and ``design(setting, form=None)``) or its name.
     setting : mapping
         Values of the case's parameters (raw or parsed; the others keep their defaults).
     form : str, optional
