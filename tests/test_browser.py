@@ -149,10 +149,15 @@ WATCH = (
     """
     + PICTURE
     + """
-    const w = {release: null, status: null, picture: null};
+    const w = {release: null, status: null, picture: null, epoch: null};
     window.__ccbookMove = w;
     const text = document.querySelector(statusSel).innerText, before = picture(pictureSel);
-    const onKey = e => { if (e.key === "Enter" && w.release === null) { w.release = performance.now(); } };
+    const onKey = e => {
+        if (e.key === "Enter" && w.release === null) {
+            w.release = performance.now();
+            w.epoch = Date.now();  // the system clock, as the kernel's time.time() and the messages' dates
+        }
+    };
     document.addEventListener("keyup", onKey, true);
     const tick = now => {
         if (w.release !== null) {
@@ -219,13 +224,19 @@ class Panel:
         """The CSS class the notebook gives this panel's widget (the page shows every panel)."""
         return f".under-test-{self.case}"
 
+    @property
+    def trace(self) -> str:
+        """The file (in the served folder) where the kernel writes this panel's updates' timestamps."""
+        return f"trace-{self.case}.jsonl"
+
     def cell(self) -> str:
-        """The notebook's cell of this panel: as the chapter makes it, in the chapter's backend."""
+        """The notebook's cell of this panel: as the chapter makes it, in the chapter's backend, traced."""
         size = "" if self.figsize is None else f", figsize={self.figsize}"
         return (
             f"%matplotlib {self.backend}\n"
             f"panel = explore_case({self.case!r}{size})\n"
             f"panel.widget.add_class({self.within[1:]!r})\n"
+            f"traced(panel, {self.trace!r})\n"
             "panel"
         )
 
@@ -247,6 +258,92 @@ PANELS = [
     Panel("07", "umr-sine", "v_max", _steps(0.75, 0.05, MOVES)),
     Panel("08", "umr-et", "v_max", _steps(0.6, 0.05, MOVES), figsize=(8.4, 4.0), backend="inline"),
 ]
+
+
+# The kernel's side of the breakdown: after each update of a panel, the panel's timestamps of it
+# (``ExplorePanel.trace``) and the spans of the simulations it ran (the case's ``_run``, timed by this
+# test's notebook only) as one JSON line of a file the test reads.
+TRACE_SETUP = """import json, time
+
+
+def traced(panel, path):
+    runs, run, update = [], panel.case._run, panel.update
+
+    def timed_run(*args, **kwargs):
+        begin = time.time()
+        try:
+            return run(*args, **kwargs)
+        finally:
+            runs.append((begin, time.time()))
+
+    def traced_update():
+        runs.clear()
+        try:
+            return update()
+        finally:
+            with open(path, "a") as out:
+                out.write(json.dumps(dict(panel.trace[-1], runs=list(runs))) + "\\n")
+
+    panel.case._run, panel.update = timed_run, traced_update
+"""
+
+#: the breakdown's columns: (heading, the ms of one move from the release and that move's first update)
+BREAKDOWN = (
+    ("msg sent", lambda r, u: _since(r, u.get("sent"))),
+    ("received", lambda r, u: _since(r, u["received"])),
+    ("start", lambda r, u: _since(r, u["start"])),
+    ("solve", lambda r, u: _span(u, "start", "computed") - _simulated(u)),
+    ("simulate", lambda r, u: _simulated(u)),
+    ("render", lambda r, u: _span(u, "computed", "rendered")),
+    ("status sent", lambda r, u: _since(r, u.get("status"))),
+    ("draw", lambda r, u: _span(u, "status", "drawn")),
+    ("image sent", lambda r, u: _since(r, u.get("image"))),
+)
+
+
+def _since(release_ms, stamp):
+    return None if stamp is None else 1e3 * stamp - release_ms
+
+
+def _span(update, begin, end):
+    if update.get(begin) is None or update.get(end) is None:
+        return None
+    return 1e3 * (update[end] - update[begin])
+
+
+def _simulated(update):
+    return 1e3 * sum(end - begin for begin, end in update["runs"])
+
+
+def _breakdown(panel: Panel, moves, updates) -> str:
+    """One row of the breakdown: medians over the moves, ms (from the key release unless a span).
+
+    Each move's updates are those the kernel received after its release and before the next move's;
+    the row times the first, counts them all, and how many moves drew the figure whole.
+    """
+    releases = [m[2] for m in moves] + [float("inf")]
+    cells, counts, whole = {name: [] for name, _ in BREAKDOWN}, [], 0
+    for (_, _, release), following in zip(moves, releases[1:]):
+        mine = [u for u in updates if release - 100 <= 1e3 * u["received"] < following - 100]
+        counts.append(len(mine))
+        if not mine:
+            continue
+        whole += bool(mine[0].get("whole"))
+        for name, column in BREAKDOWN:
+            value = column(release, mine[0])
+            if value is not None:
+                cells[name].append(value)
+    shown = {"status shown": [m[0] for m in moves], "picture shown": [m[1] for m in moves]}
+    order = [*list(cells)[:7], "status shown", "draw", "image sent", "picture shown"]
+    values = {**cells, **shown}
+    text = [f"{median(values[k]):.0f}" if values[k] else "-" for k in order]
+    return f"| {panel.case} | {' | '.join(text)} | {whole}/{len(moves)} | {min(counts)}-{max(counts)} |"
+
+
+BREAKDOWN_HEADER = (
+    "| panel | msg sent | received | start | solve | simulate | render | status sent | status shown "
+    "| draw | image sent | picture shown | drawn whole | updates/move |"
+)
 
 
 def _notebook(folder: Path, cells, name: str) -> str:
@@ -272,15 +369,15 @@ def _picture_selector(panel: Panel) -> str:
     return ".ccbook-canvas canvas" if panel.backend == "widget" else ".jp-OutputArea-output img"
 
 
-def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple[float, float]:
-    """One move; (release → status changed, release → picture changed) in ms.
+def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple:
+    """One move; (release → status changed, release → picture changed) in ms, and the release (epoch ms).
 
     ``before`` is what the move before took: the panel must have been quiet for longer than that
     (1.5 times, at least 0.4 s, at most 3 s) before this move starts.
     """
     picture = picture or _picture_selector(panel)
     selectors = [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()]
-    page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before)))])
+    page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before[:2])))])
     page.evaluate(WATCH, selectors)
     _set_readout(page, panel.slider, value, within)
     try:
@@ -289,9 +386,9 @@ def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0))
         seen = page.evaluate("() => JSON.stringify(window.__ccbookMove)")
         status = page.locator(f"{within} .ccbook-status".strip()).first.inner_text()
         pytest.fail(f"{panel.case}: {panel.slider} = {value}: no new status and picture ({seen}): {status}")
-    times = page.evaluate("() => [window.__ccbookMove.status, window.__ccbookMove.picture]")
+    times = page.evaluate("() => ['status', 'picture', 'epoch'].map(key => window.__ccbookMove[key])")
     page.wait_for_selector(IDLE, state="attached", timeout=60_000)
-    return times[0], times[1]
+    return times[0], times[1], times[2]
 
 
 def _row(panel: Panel, times) -> str:
@@ -306,7 +403,7 @@ def _row(panel: Panel, times) -> str:
 def panels_page(browser, lab):
     """One notebook, one kernel: a cell per panel (the chapter's own notebooks run whole under nbval)."""
     base, token, served = lab
-    cells = ["from ccbook import explore_case"] + [panel.cell() for panel in PANELS]
+    cells = ["from ccbook import explore_case", TRACE_SETUP] + [panel.cell() for panel in PANELS]
     name = _notebook(served, cells, "panels.ipynb")
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     try:
@@ -314,10 +411,17 @@ def panels_page(browser, lab):
         _run_all(page)
         page.wait_for_selector(f"{PANELS[-1].within} .ccbook-status", state="attached", timeout=300_000)
         page.wait_for_selector(IDLE, state="attached", timeout=300_000)
-        yield page
+        yield page, served
     finally:
         page.close()
         _stop_kernels(base, token)
+
+
+def _updates(path: Path) -> list[dict]:
+    """The kernel's traced updates of a panel (one JSON object a line)."""
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
 @pytest.mark.parametrize("panel", PANELS, ids=[p.case for p in PANELS])
@@ -327,7 +431,7 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
     The printed row is the README's browser table: median / worst ms from the key release to the new
     status line and to the new picture. A figure, not an assertion.
     """
-    page = panels_page
+    page, served = panels_page
     # the picture in view: JupyterLab may not render an ipympl canvas off screen, and a canvas that no
     # browser has shown draws only when it is shown
     page.locator(f"{panel.within} {_picture_selector(panel)}").first.scroll_into_view_if_needed()
@@ -335,13 +439,16 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
     for value in panel.values:
         times.append(_move(page, panel, value, panel.within, before=times[-1]))
     times = times[1:]
-    assert all(status is not None and picture is not None for status, picture in times)
+    assert all(status is not None and picture is not None for status, picture, _ in times)
     if panel is PANELS[0]:
         printed(
             "[browser] | notebook | panel | slider | moves | status ms (median / worst) "
             "| picture ms (median / worst) |"
         )
     printed(f"[browser] {_row(panel, times)}")
+    if panel is PANELS[0]:
+        printed(f"[breakdown] {BREAKDOWN_HEADER}")
+    printed(f"[breakdown] {_breakdown(panel, times, _updates(served / panel.trace))}")
     if panel.bad is not None:
         _set_readout(page, panel.slider, panel.bad, panel.within)
         page.wait_for_function(

@@ -17,7 +17,10 @@ The panel pattern (README, "Architecture"), the same for every case:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
   invalid input;
-- optionally (``case.explore_map``) a feasibility map over two parameters, on a button, kept per setting.
+- optionally (``case.explore_map``) a feasibility map over two parameters, on a button, kept per setting;
+- each update's timestamps (:attr:`ExplorePanel.trace`: the move's message sent by the browser and
+  received, the compute, the status line sent, the picture drawn and sent), which the browser test joins
+  with the browser's own times (README, "Live in the browser").
 
 The figure is 8.4 in wide at 100 dpi (840 px) with a constrained layout: a live ipympl canvas updated in
 place under ``%matplotlib widget``, else a PNG of the canvas's buffer re-displayed in an Output widget.
@@ -31,6 +34,7 @@ import sys
 import threading
 import time
 import traceback
+from collections import deque
 from typing import Any
 
 import ipywidgets as widgets
@@ -57,6 +61,8 @@ __all__ = [
 
 PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
 PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
+#: how many updates' timestamps a panel keeps (:attr:`ExplorePanel.trace`)
+TRACE_LENGTH = 64
 
 
 def panel_figure(figsize=PANEL_SIZE):
@@ -110,6 +116,18 @@ def _in_kernel() -> bool:
     return shell is not None and getattr(shell, "kernel", None) is not None
 
 
+def _message_sent() -> float | None:
+    """When the browser sent the message being handled (its header's date, epoch seconds), if known."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    kernel = getattr(get_ipython(), "kernel", None)
+    parent = kernel.get_parent() if kernel is not None and hasattr(kernel, "get_parent") else {}
+    date = (parent or {}).get("header", {}).get("date")
+    return date.timestamp() if hasattr(date, "timestamp") else None
+
+
 #: ipympl's handlers of the browser's requests that draw or resize the canvas (run under the panel's lock)
 _CANVAS_HANDLERS = ("draw", "refresh", "resize", "set_device_pixel_ratio", "set_dpi_ratio")
 
@@ -161,6 +179,13 @@ class ExplorePanel:
         How many settings the panel has solved (``explore_compute`` calls).
     blitter : ccbook.views.blit.Blitter
         Redraws the figure (it counts full draws and blits).
+    trace : collections.deque of dict
+        The last ``TRACE_LENGTH`` updates' timestamps (epoch seconds, ``time.time``): ``sent`` (the
+        browser sent the move's message; None outside a kernel), ``received`` (the kernel handled it),
+        ``start``, ``computed`` (``explore_compute`` returned), ``rendered`` (the artists moved),
+        ``status`` (the status line handed to the kernel's IOPub thread), ``drawn`` (the canvas drawn;
+        ``whole``: drawn whole, not blitted) and ``image`` (the picture sent); ``solver`` is the
+        solver's own time (s).
     map_button, map_progress, map_view : ipywidgets or None
         The feasibility map's button, progress bar and table (cases with ``explore_map``).
     widget : ipywidgets.VBox
@@ -173,6 +198,9 @@ class ExplorePanel:
         self._lock = threading.RLock()  # the figure: one drawer at a time (the worker, ipympl's handlers)
         self._pending = threading.Lock()  # guards _moved and _worker
         self._moved, self._worker = False, None
+        self.trace: deque = deque(maxlen=TRACE_LENGTH)
+        self._arrival: tuple = (None, None)  # (sent, received) of the latest move
+        self._marks: dict = {}  # the timestamps of the update under way
         setting = self.case.parse(overrides)
         self.fixed = dict(setting)
         self.controls = {p.name: Control(p, setting[p.name]) for p in self.case.slider_params()}
@@ -247,6 +275,7 @@ class ExplorePanel:
         return setting_text(values, names)
 
     def _changed(self, change) -> None:
+        self._arrival = (_message_sent(), time.time())
         if not self.coalesce:
             self.update()
             return
@@ -296,12 +325,16 @@ class ExplorePanel:
     def update(self) -> bool:
         """Re-solve and redraw for the current values; returns whether the setting was feasible."""
         start = time.perf_counter()
+        sent, received = self._arrival
+        self._marks = {"sent": sent, "received": received, "start": time.time()}
+        self.trace.append(self._marks)
         self.solves += 1
         values = self.values()
         for control in self.controls.values():
             control.sync(values)
         try:
             result = self.case.explore_compute(values)
+            self._marks["computed"] = time.time()
         except InvalidInput as exc:
             self.error, self.state = exc, "invalid"
             self.status.value = status_html("invalid", self.setting(values), str(exc))
@@ -317,6 +350,7 @@ class ExplorePanel:
             return False
         with self._lock:  # the figure, which ipympl may be drawing for the browser meanwhile
             text = self.case.explore_render(self.artists, result)
+            self._marks["rendered"] = time.time()
             self.result, self.error = result, None
             design = result["design"]
             self.state = state_of(design)
@@ -324,6 +358,7 @@ class ExplorePanel:
                 f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
             )
             self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
+            self._marks.update(status=time.time(), solver=design.solve_time)
             self._redraw()  # after the status line, which the browser then shows while the picture comes
         self._show_map(values)
         return True
@@ -335,14 +370,17 @@ class ExplorePanel:
         if self.interactive and getattr(canvas, "syncing_data_url", False):
             canvas.draw_idle()  # no browser has shown the canvas yet: it draws it when it does
             return
-        self.blitter.draw(force=again)
+        self._marks["whole"] = self.blitter.draw(force=again)
+        self._marks["drawn"] = time.time()
         if self.interactive:
             canvas.blit(self.fig.bbox)  # ipympl sends the changed pixels now
+            self._marks["image"] = time.time()
             return
         # one assignment of the Output's outputs: the way ipywidgets documents to show from any thread
         picture = base64.b64encode(_png(self.fig)).decode("ascii")
         data = {"image/png": picture, "text/plain": "<the panel's picture>"}
         self.output.outputs = ({"output_type": "display_data", "data": data, "metadata": {}},)
+        self._marks["image"] = time.time()
 
     # The feasibility map: on a button, with a progress bar, kept per setting.
     def _map_widgets(self) -> None:

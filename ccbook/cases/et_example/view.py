@@ -13,6 +13,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 from ccbook.views.status import fixed, number
+from ccbook.views.steady import set_steady_data
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -83,9 +84,11 @@ def explore_render(artists, result) -> str:
     u_max = setting["u_max"]
     artists["u"] = plotting.plot_control(ax_u, traj.t, traj.u[:, 0], u_max=u_max, artists=artists["u"])
     artists["rug"].set_data(full.updates, np.full(full.updates.size, -1.1 * u_max))
-    for ax in (ax_phase, ax_x, ax_u):
-        ax.relim()
-        ax.autoscale_view()
+    # round view limits (views.steady): a slider step rarely moves them, so the panel blits
+    set_steady_data(ax_phase)
+    for ax in (ax_x, ax_u):
+        set_steady_data(ax, x=False)
+        ax.autoscale_view()  # the time axis
     return _status(result)
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
+from ccbook.views.steady import set_steady_data
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -207,9 +208,11 @@ def explore_render(artists, result) -> str:
     for ax, (xl, yl) in zip((ax_p, ax_s), (("x [m]", "y [m]"), ("x [m]", "ẋ [m/s]"))):
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
-    for ax in (ax_p, ax_e, ax_s):
-        ax.relim()
-        ax.autoscale_view()
+    # round view limits (views.steady): a slider step rarely moves them, so the panel blits
+    for ax in (ax_p, ax_s):
+        set_steady_data(ax)
+    ax_e.relim()
+    ax_e.autoscale_view()  # the time axis
     ax_e.set_ylim(*_steady_limits(err))
     return (
         f"{design.form} form. K_xy = {np.round(design.matrices['K_xy'][0], 2).tolist()}, "

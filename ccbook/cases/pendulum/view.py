@@ -11,6 +11,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 from ccbook.views.status import fixed
+from ccbook.views.steady import set_steady, set_steady_data
 
 __all__ = ["explore_figure", "explore_render", "figures", "sliding_figure"]
 
@@ -79,14 +80,13 @@ def explore_render(artists, result) -> str:
         artists[key] = plotting.plot_control(
             ax_u, traj.t, traj.signals[signal], artists=artists[key], label=signal, color=color, lw=0.8
         )
-    for ax in (ax_p, ax_e):
-        ax.relim()
-        ax.autoscale_view()
-    top = 1.1 * max(
-        setting["u_max"], float(np.max(np.abs(traj.u))), float(np.max(np.abs(traj.signals["u_I"])))
-    )
+    # round view limits (views.steady): a slider step rarely moves them, so the panel blits
+    set_steady_data(ax_p)
+    set_steady_data(ax_e, x=False)
+    ax_e.autoscale_view()  # the time axis
+    top = max(setting["u_max"], float(np.max(np.abs(traj.u))), float(np.max(np.abs(traj.signals["u_I"]))))
     ax_u.set_xlim(traj.t[0], traj.t[-1])
-    ax_u.set_ylim(-top, top)
+    set_steady(ax_u, y=top, margin=1.1)
     ax_u.set_ylabel("u [N m]")
     ax_p.set_xlabel("x₁ [rad]")
     ax_p.set_ylabel("x₂ [rad/s]")

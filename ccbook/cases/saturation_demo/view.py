@@ -9,6 +9,7 @@ from __future__ import annotations
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 from ccbook.views.status import fixed
+from ccbook.views.steady import set_steady_data
 
 __all__ = ["explore_figure", "explore_render", "figures"]
 
@@ -43,10 +44,10 @@ def explore_render(artists, result) -> str:
     artists["x0"] = plotting.plot_phase(ax_phase, x0_run, polytope=box, artists=artists["x0"], color="k")
     u = x0_run.u[:, 0]
     artists["u"] = plotting.plot_control(ax_u, x0_run.t, u, u_max=setting["u_max"], artists=artists["u"])
-    ax_u.relim()
-    ax_u.autoscale_view()
-    ax_phase.relim()
-    ax_phase.autoscale_view()
+    # round view limits (views.steady): a slider step rarely moves them, so the panel blits
+    set_steady_data(ax_u, x=False)
+    ax_u.autoscale_view()  # the time axis
+    set_steady_data(ax_phase)
     K = design.matrices["K"][0]
     return (
         f"K = {fixed(K, 3)}, area of ℰ(R) = {design.scalars['volume']:.3f}, "

@@ -272,7 +272,7 @@ def explore_render(artists, result) -> str:
     ax_e.set_xlim(traj.t[0], traj.t[-1])
     ax_e.set_ylim(0.0, nice_ceil(1.05 * max(float(exy.max()), float(eth.max()))))
     ax_u.set_xlim(traj.t[0], traj.t[-1])
-    ax_u.set_ylim(-1.3 * setting["v_max"], 1.3 * setting["v_max"])
+    set_steady(ax_u, y=setting["v_max"], margin=1.3)  # the v_max slider moves no view limit at each step
     s = design.scalars
     return (
         f"{design.form} form; ζ peak {s['zeta_peak']:.3g}, "
