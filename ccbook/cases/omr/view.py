@@ -168,6 +168,35 @@ def explore_figure(fig) -> dict:
     }
 
 
+def _shadow_key(polytope, coords) -> bytes:
+    """What decides the shadow of ``polytope`` on ``coords``.
+
+    When no face involves both these coordinates and others, the shadow is the polygon of the faces on
+    these coordinates alone (the other faces hold at 0, which every ``Polytope`` contains), and those
+    faces decide it; otherwise every face does.
+    """
+    involved = polytope.b != 0
+    inside = involved[:, list(coords)].any(axis=1)
+    outside = np.delete(involved, list(coords), axis=1).any(axis=1)
+    faces = polytope.b if np.any(inside & outside) else polytope.b[inside]
+    return faces.tobytes()
+
+
+def _draw_shadows(artists, shadows) -> None:
+    """Draw each (axes, polytope, coords) shadow again only when it changed (a slider moves few of them).
+
+    ``artists["box"]`` holds the patches, ``artists["box_key"]`` what decided each.
+    """
+    patches = artists["box"] = artists["box"] or [None] * len(shadows)
+    keys = artists["box_key"] = artists["box_key"] or [None] * len(shadows)
+    for k, (ax, polytope, coords) in enumerate(shadows):
+        key = _shadow_key(polytope, coords)
+        if keys[k] != key:
+            if patches[k] is not None:
+                patches[k].remove()
+            patches[k], keys[k] = plotting.plot_polytope(ax, polytope, coords=coords), key
+
+
 def explore_render(artists, result) -> str:
     """Update the drawing in place; returns the gains and the worst face (the panel names the state)."""
     ax_p, ax_e, ax_s = artists["axes"]
@@ -177,14 +206,7 @@ def explore_render(artists, result) -> str:
     # breaches are looked for (on the full run) only when a face is broken; the xy faces on z_x
     # are faces of the box, so a run inside the box breaks none of them either
     broken = worst > 1.0 + 1e-12
-    if artists["box_key"] != box.b.tobytes():  # the workspace moved: draw it again
-        for patch in artists["box"] or ():
-            patch.remove()
-        artists["box"] = [
-            plotting.plot_polytope(ax_p, box, coords=(0, 3)),
-            plotting.plot_polytope(ax_s, xy_box, coords=(0, 1)),
-        ]
-        artists["box_key"] = box.b.tobytes()
+    _draw_shadows(artists, ((ax_p, box, (0, 3)), (ax_s, xy_box, (0, 1))))
     artists["path"] = plotting.plot_phase(
         ax_p, traj, (0, 3), polytope=box if broken else None, artists=artists["path"], lw=1
     )

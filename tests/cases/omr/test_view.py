@@ -33,6 +33,11 @@ def test_breaches_are_drawn_when_the_run_leaves_the_workspace(case):
     assert float(text.rsplit("=", 1)[1]) > 1.0
     assert _marked(artists["path"]["breach"]) > 0 and _marked(artists["zx"]["breach"]) > 0
     assert artists["box"] == patches  # the same workspace is not drawn again
+    faster = case.parse({"t_final": 2.0, "v_max": 2.7})  # new velocity faces: only the x–ẋ box is new
+    case.explore_render(artists, case.explore_compute(faster))
+    assert artists["box"][0] is patches[0] and artists["box"][1] is not patches[1]
+    assert patches[1].axes is None
+    patches = list(artists["box"])
     moved = case.parse({"t_final": 2.0, "x_max": 2.5})
     case.explore_render(artists, case.explore_compute(moved))
     assert artists["box"] != patches and all(p.axes is None for p in patches)  # the old box is removed
