@@ -5,9 +5,11 @@ chapter makes it (the chapter's own notebook, run whole, is nbval's business), r
 panel is then moved ten times by typing a slider value into the slider's number box, and each move
 must change the status line and the picture. The time from the key release to the new status line and
 to the new picture is printed per panel, median and worst (a figure, not an assertion: the README's
-browser table). The pendulum's panel is then asked for an infeasible setting: the message appears and
-the kernel is alive. ``-m renderers`` compares the renderers on one panel (the README's renderer
-table). Without Chromium the tests are skipped with the command that installs it.
+browser table), and beside it a breakdown: the kernel's timestamps of each move's update
+(``ExplorePanel.trace``, written to a file by the notebook) joined with the browser's times. The
+pendulum's panel is then asked for an infeasible setting: the message appears and the kernel is alive.
+``-m renderers`` compares the renderers on one panel (the README's renderer table). Without Chromium the
+tests are skipped with the command that installs it.
 """
 
 import json
@@ -292,13 +294,17 @@ BREAKDOWN = (
     ("msg sent", lambda r, u: _since(r, u.get("sent"))),
     ("received", lambda r, u: _since(r, u["received"])),
     ("start", lambda r, u: _since(r, u["start"])),
-    ("solve", lambda r, u: _span(u, "start", "computed") - _simulated(u)),
+    ("solve", lambda r, u: _minus(_span(u, "start", "computed"), _simulated(u))),
     ("simulate", lambda r, u: _simulated(u)),
     ("render", lambda r, u: _span(u, "computed", "rendered")),
     ("status sent", lambda r, u: _since(r, u.get("status"))),
     ("draw", lambda r, u: _span(u, "status", "drawn")),
     ("image sent", lambda r, u: _since(r, u.get("image"))),
 )
+
+
+def _minus(a, b):
+    return None if a is None else a - b
 
 
 def _since(release_ms, stamp):
