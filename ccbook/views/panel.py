@@ -13,10 +13,14 @@ The panel pattern (README, "Architecture"), the same for every case:
 - moves faster than the panel answers are coalesced: inside a kernel a change only records that the
   sliders moved, and one worker thread solves and draws the latest setting, then the next latest; a
   burst of moves costs the solve under way and one more, never a queue of stale solves;
+- a case whose certificate takes long may compute in two stages (``case.explore_stages``: a first
+  result drawn at once, "certifying…" unless it carries a certificate checked at this setting, and a
+  continuation for the final one; :meth:`ExplorePanel.update`); a stage of a superseded setting is
+  never drawn after a newer move;
 - a status line of fixed height, three lines (:func:`ccbook.views.status.status_html`) in one of four states:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
-  invalid input;
+  invalid input (and "certifying…" between the stages of a two-stage case);
 - optionally (``case.explore_map``) a feasibility map over two parameters, on a button, kept per setting.
 
 The figure is 8.4 in wide at 100 dpi (840 px) with a constrained layout: a live ipympl canvas updated in
@@ -152,11 +156,12 @@ class ExplorePanel:
     status : ipywidgets.HTML
     fig : matplotlib Figure
     result : object
-        What ``explore_compute`` returned for the last feasible setting (the one drawn).
+        What ``explore_compute`` (or a first stage) returned for the last feasible setting (the one drawn).
     error : CcbookError or None
         Why the current setting has no design, if it has none.
     state : str
-        ``"certified"``, ``"not certified"``, ``"infeasible"`` or ``"invalid"``.
+        ``"certified"``, ``"not certified"``, ``"infeasible"`` or ``"invalid"`` (and ``"certifying"``
+        between the two stages of a two-stage case).
     solves : int
         How many settings the panel has solved (``explore_compute`` calls).
     blitter : ccbook.views.blit.Blitter
@@ -187,6 +192,7 @@ class ExplorePanel:
         self.artists = self.case.explore_figure(self.fig, setting)
         self.output = None if self.interactive else widgets.Output()
         self.result = None
+        self._finished = None  # the last final result (explore_stages's ``previous``)
         self.error: CcbookError | None = None
         self.state = "infeasible"
         self._maps = Lru(8)  # the feasibility maps of the last settings of the other parameters
@@ -294,39 +300,86 @@ class ExplorePanel:
             worker.join(left)
 
     def update(self) -> bool:
-        """Re-solve and redraw for the current values; returns whether the setting was feasible."""
+        """Re-solve and redraw for the current values; returns whether the setting was feasible.
+
+        A case with ``explore_stages(setting, previous)`` (``previous``: the last result of a finished
+        setting, or None) is drawn in two stages: the ``first`` result it returns at once, in the state
+        ``"certified"`` only if that result's ``state`` says so (a certificate checked at this setting),
+        else ``"certifying"``; then ``rest()``, the final result, as any case's. Under coalescing, a
+        move that comes meanwhile supersedes the setting: ``rest`` is not called, or its result not
+        drawn, and the worker's next pass takes the latest setting. A setting ``rest`` finds infeasible
+        draws the last finished result again (the last good drawing).
+        """
         start = time.perf_counter()
         self.solves += 1
         values = self.values()
         for control in self.controls.values():
             control.sync(values)
+        first = None
         try:
-            result = self.case.explore_compute(values)
+            first, rest = self._stages(values)
+            if first is not None:
+                self._show(first, start, final=False)
+                if self._superseded():
+                    return True
+            result = rest()
         except InvalidInput as exc:
-            self.error, self.state = exc, "invalid"
-            self.status.value = status_html("invalid", self.setting(values), str(exc))
+            self._fail(first, exc, "invalid", values)
             return False
         except CcbookError as exc:
-            self.error, self.state = exc, "infeasible"
-            detail = f"{exc.case}: {exc.reason}" if hasattr(exc, "reason") else str(exc)
-            self.status.value = status_html("infeasible", self.setting(values), detail)
-            hint = find_hint(self.case, values, list(self.controls.values()))
-            if hint:
-                self.status.value = status_html("infeasible", self.setting(values), detail, hint=hint)
-            self._show_map(values)
+            self._fail(first, exc, "infeasible", values)
             return False
+        if self._superseded():
+            return True  # a newer setting came: its own pass draws it, this result is stale
+        self._show(result, start, final=True)
+        self._show_map(values)
+        return True
+
+    def _stages(self, values):
+        """``(first, rest)``: the case's ``explore_stages``, else (None, its ``explore_compute``)."""
+        staged = getattr(self.case, "explore_stages", None)
+        if staged is None:
+            return None, lambda: self.case.explore_compute(values)
+        return staged(values, self._finished)
+
+    def _superseded(self) -> bool:
+        """Whether a move came after this pass began (only the coalescing worker sees that)."""
+        with self._pending:
+            return self.coalesce and self._moved
+
+    def _show(self, result, start: float, *, final: bool) -> None:
+        """Draw ``result`` and write its status line (the state of a first stage: module notes)."""
         with self._lock:  # the figure, which ipympl may be drawing for the browser meanwhile
             text = self.case.explore_render(self.artists, result)
             self.result, self.error = result, None
             design = result["design"]
-            self.state = state_of(design)
-            timing = (
-                f"solve {1e3 * design.solve_time:.1f} ms, update {1e3 * (time.perf_counter() - start):.0f} ms"
-            )
-            self.status.value = status_html(self.state, "", text, design.failures(), timing=timing)
+            if final:
+                self.state, self._finished = state_of(design), result
+            else:
+                self.state = "certified" if result.get("state") == "certified" else "certifying"
+            took = f"{'solve' if final else 'check'} {1e3 * design.solve_time:.1f} ms"
+            timing = f"{took}, update {1e3 * (time.perf_counter() - start):.0f} ms"
+            failed = design.failures() if final else ()
+            self.status.value = status_html(self.state, "", text, failed, timing=timing)
             self._redraw()  # after the status line, which the browser then shows while the picture comes
+
+    def _fail(self, first, exc, state: str, values) -> None:
+        """The status of a setting without a design; a first stage drawn gives way to the last good one."""
+        if first is not None and self._finished is not None:
+            with self._lock:
+                self.case.explore_render(self.artists, self._finished)
+                self.result = self._finished
+                self._redraw()
+        self.error, self.state = exc, state
+        if state == "invalid":
+            self.status.value = status_html("invalid", self.setting(values), str(exc))
+            return
+        detail = f"{exc.case}: {exc.reason}" if hasattr(exc, "reason") else str(exc)
+        self.status.value = status_html("infeasible", self.setting(values), detail)
+        hint = find_hint(self.case, values, list(self.controls.values()))
+        if hint:
+            self.status.value = status_html("infeasible", self.setting(values), detail, hint=hint)
         self._show_map(values)
-        return True
 
     def _redraw(self) -> None:
         """Draw (blitting when the background still holds) and show the picture at once."""

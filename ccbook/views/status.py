@@ -3,8 +3,10 @@
 Four states, each in its own colour: a design that is **certified** (feasible and every hypothesis of
 its theorem holds), **solved, not certified** (feasible, naming the failed hypotheses), **infeasible**
 (no design; the drawing keeps the last feasible setting) and **invalid input** (a value the case does
-not admit). Numbers are written as numbers (``u_max = 2``, never ``u_max=[2.]``) with an ASCII minus,
-and the setting is written with the parameter names and values the sliders show.
+not admit); and a fifth, **certifying…**, the first picture of a two-stage panel while the
+certificate of its setting is being solved (``ExplorePanel.update``). Numbers are written as numbers
+(``u_max = 2``, never ``u_max=[2.]``) with an ASCII minus, and the setting is written with the
+parameter names and values the sliders show.
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ STATUS_HEIGHT = f"{3 * LINE_HEIGHT + 0.2:.1f}em"
 #: state → (heading, colour)
 STATES = {
     "certified": ("Certified", "#2ca02c"),
+    # a two-stage panel's first picture, while its certificate is being solved (ExplorePanel.update)
+    "certifying": ("Certifying…", "#1f77b4"),
     "not certified": ("Solved, not certified", "#b8860b"),
     "infeasible": ("Infeasible", "#d62728"),
     "invalid": ("Invalid input", "#7f7f7f"),
@@ -98,7 +102,7 @@ def status_html(
 
     Parameters
     ----------
-    state : {"certified", "not certified", "infeasible", "invalid"}
+    state : {"certified", "certifying", "not certified", "infeasible", "invalid"}
     setting : str
         The current setting in the sliders' names and values (:func:`setting_text`).
     detail : str

@@ -90,9 +90,9 @@ def test_numbers_are_written_as_numbers():
     assert setting_text({"u_max": np.array([2.0]), "w_bar": 4.0}) == "u_max = 2, w_bar = 4"
 
 
-def test_status_has_four_states_in_four_colours():
+def test_status_has_five_states_in_five_colours():
     colours = {STATES[s][1] for s in STATES}
-    assert len(colours) == 4
+    assert len(colours) == len(STATES) == 5 and "certifying" in STATES
     html = status_html("not certified", detail="K = (1, 2)", failures=["Lemma 8 (72)"], timing="2 ms")
     assert "Solved, not certified (fails Lemma 8 (72))" in html and STATES["not certified"][1] in html
     assert "2 ms" in html and "K = (1, 2)" in html

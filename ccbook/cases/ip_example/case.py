@@ -26,6 +26,8 @@ import numpy as np
 from ccbook.cases.base import Case
 from ccbook.cases.ip_example import view
 from ccbook.cases.ip_example.params import PARAMS
+from ccbook.cases.ip_example.recheck import recheck
+from ccbook.cases.setting import blame_changed
 from ccbook.core.lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -71,6 +73,7 @@ class IpExample(Case):
     design_free = ("N", "W", "H", "M", "x0", "w_amp", "w_omega", "w_bias", "t_final")
     explore_figsize = (8.4, 4.6)
     design_names = ("certified interval feedback", "lemma 6 (dissipation)", "lemma 6 (thesis)")
+    handover_steps = HANDOVER_STEPS
 
     def validate(self, values: Mapping[str, Any]) -> None:
         """w̲ ≤ w̄, z0 an interval containing x0, h a multiple of dt."""
@@ -118,6 +121,15 @@ class IpExample(Case):
 
     def solve_problem(self, problem, setting, *, form, solver):
         """Re-solve for the sampled predictor of these parameters; the hand-over checks are added."""
+        return self._handed_over(problem, setting, form=form, solver=solver)[0]
+
+    def _handed_over(self, problem, setting, *, form, solver):
+        """``(design, law)``: the solved design with its hand-over checks and the switched law that made them.
+
+        The law keeps the MPC inputs of the hand-over phase, so a run with it replays them instead of
+        solving the same MPC steps again (:class:`IntervalPredictorController`: the controller measures
+        nothing, so a run from z0 needs the same inputs).
+        """
         sampled = self.sampled(setting)
         if form == "valid":
             design = problem.solve(sampled, solver=solver)
@@ -128,7 +140,8 @@ class IpExample(Case):
                 sampled, setting["alpha"], setting["r0_bound"], gamma=setting["gamma"], solver=solver
             )
         law = self.controller(design, setting, "switched")
-        return with_handover(design, law, interval_faces(self.polytope(setting)), max_steps=HANDOVER_STEPS)
+        faces = interval_faces(self.polytope(setting))
+        return with_handover(design, law, faces, max_steps=self.handover_steps), law
 
     def _batch_model(self, setting, design):
         """The falsification hook (:func:`ccbook.cases.ip_example.batch.ip_model`)."""
@@ -175,17 +188,59 @@ class IpExample(Case):
         return traj, out
 
     def compute(self, setting) -> dict:
-        """Design, the switched run, its sample log and its inclusion violations."""
-        design = self.design(setting)
-        traj, log = self.logged_run(design, setting, "switched")
+        """Design, the switched run, its sample log and its inclusion violations.
+
+        The run uses the law of the design's hand-over check (its MPC inputs are those of the run).
+        """
+        form = self.resolve_form(setting, None)
+        try:
+            problem = self.problem(setting, form)
+            design, law = self._handed_over(problem, setting, form=form, solver="CLARABEL")
+        except InvalidInput as exc:
+            raise blame_changed(exc, self, setting) from None
+        return self._drawing(design, setting, law)
+
+    def _drawing(self, design, setting, law) -> dict:
+        """What the panel draws: ``design`` and the run of ``law`` (its switched law) from x0."""
+        traj = self.run(design, setting, controller=law)
         return {
             "design": design,
             "setting": setting,
             "box": self.polytope(setting),
             "traj": traj,
-            "log": log,
+            "log": law.log,
             "inclusion_violations": inclusion_violations(traj),
         }
+
+    def explore_stages(self, setting=None, previous=None):
+        """The panel's two stages: the previous design re-checked at ``setting`` at once, then the solve.
+
+        Parameters
+        ----------
+        setting : mapping, optional
+        previous : dict, optional
+            The panel's last drawing of a solved setting (what :meth:`explore_compute` returned).
+
+        Returns
+        -------
+        first : dict or None
+            None without a previous certified-form design or when ``setting`` is not of the certified
+            form; else :func:`ccbook.cases.ip_example.recheck.recheck` of the previous design at
+            ``setting``, whose ``state`` is ``"certified"`` only when every hypothesis holds there.
+        rest : callable
+            ``rest()`` is :meth:`explore_compute` of ``setting``: the design of this setting.
+        """
+        setting = self.parse(setting)
+
+        def rest():
+            return self.explore_compute(setting)
+
+        if previous is None or self.resolve_form(setting, None) != "valid":
+            return None, rest
+        old = self.check_design(previous["design"], True)
+        if old.form != "valid":
+            return None, rest
+        return recheck(self, old, previous["setting"], setting), rest
 
     def open_loop(self, setting, c21: float):
         """The plant with u = 0 and coefficient c21, from x0 (Figure 15)."""

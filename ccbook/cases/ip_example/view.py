@@ -12,6 +12,7 @@ import numpy as np
 from ccbook.core.sets import Ellipsoid
 from ccbook.views import plotting
 from ccbook.views.intervals import MPC_COLOUR, plot_tube, shade_mpc, tube
+from ccbook.views.status import setting_text
 
 __all__ = ["explore_figure", "explore_render", "chapter4_figures"]
 
@@ -70,10 +71,20 @@ def explore_render(artists, result) -> str:
         ax.relim()
         ax.autoscale_view()
     share = 1.0 - float(np.mean(log["mode"]))
-    return (
+    text = (
         f"{design.form} form; MPC on {share:.0%} of the samples; inclusion violations "
         f"{result['inclusion_violations']}; max |u| = {np.max(np.abs(result['traj'].u)):.2f}"
     )
+    return text if "designed_at" not in result else f"{_shown(result)}; {text}"
+
+
+def _shown(result) -> str:
+    """Which design a re-check result shows: the previous setting's, judged at this one."""
+    old, new = result["designed_at"], result["setting"]
+    changed = [k for k in new if not np.array_equal(np.asarray(old[k]), np.asarray(new[k]))]
+    where = setting_text(old, changed) or "the previous setting"
+    verdict = "certified here too" if result["state"] == "certified" else "re-checked here"
+    return f"design of {where} (previous), {verdict}; this setting's design is being solved"
 
 
 def chapter4_figures(runs: dict, open_loop: dict, polytope, *, u_max: float) -> dict:
