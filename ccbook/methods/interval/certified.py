@@ -18,7 +18,8 @@ complement and the congruence diag(X, 1, U, I, I) give one LMI per orthant, line
     [ ⋆      ⋆      ⋆           ⋆               U_s       ]
 
 The program solves the equivalent 13 × 13 LMI (R) of the Notes, the Schur complement of (F) in its third
-block (``form="full"`` keeps (F), the cross-check of the tests).
+block (``form="full"`` keeps (F), the cross-check of the tests), on the 3^n orthants that hold intervals
+((O) of the Notes; the checks still cover all 256 pieces).
 
 With it: every interval of ℛ inside a shrunk box, r_i X r_iᵀ ≤ κ_i² (κ leaves room for the motion
 between samples), |u| ≤ u_max on ℛ (Y_sᵀX⁻¹Y_s ≤ u_max², one LMI per orthant), trace X maximised.
@@ -45,6 +46,32 @@ solver's numbers differ, at its tolerance (the tightening 10⁻⁷ is applied to
 (R) ⪰ 10⁻⁷ I still implies (F) ⪰ 0, since then U_s ⪰ 10⁻⁷ I ≻ 0). (R) has 13 rows instead of 17; with
 Clarabel's chordal decomposition not compacted (``SOLVER_OPTIONS``) one re-solve takes about 0.6 of the
 CPU time of (F) with the default settings, in fewer iterations (``python -m ccbook bench ip-example``).
+
+**(O) The LMIs on the orthants that hold intervals.** The controller's ẑ = (x̲, x̄) is an interval,
+x̲ ≤ x̄ (it contains x). An orthant s with s_i = 1 (x̲_i ≥ 0) and s_{n+i} = 0 (x̄_i < 0) holds no
+interval, so of the 2^{2n} orthants 3^n matter (:func:`interval_orthants`: 9 of 16 for n = 2). The
+program imposes (R) and |u| ≤ u_max on those 3^n only (``orthants="intervals"``, the default): 18 LMIs
+instead of 32. That program is a relaxation of the one on all 2^{2n} orthants (every point feasible
+there is feasible here), so its trace X is at least as large. The certificate is not relaxed: the
+checks still evaluate all 4^{2n} = 256 pieces of (35)+(37) over the whole of ℛ, the 112 pieces of the
+dropped orthants included, so a design that passes them is certified by the same argument as before,
+without using x̲ ≤ x̄ at all. When the reduced program's design is not certified, :meth:`solve` solves the
+program on all orthants (``orthants="all"``, compiled on first use) and returns that design: the
+certified state of a setting is never lost to the reduction. On the Explore sliders' range (20 settings
+of h, u_max, w̲, w̄ and pairs) the reduced program certified wherever the full one did, trace X larger
+by at most 5·10⁻⁴ (relative), each re-solve about 40 % faster.
+
+**Why ẑ → −ẑ halves nothing here.** Orthant s carries A_s = Ā0 + 𝒢G_s + B̄K_s and C_s = 𝒜0 + G_s
+(module docstring; G_s = 𝒜1S − 𝒜2(I − S), K_s likewise); −ẑ lies in orthant 1 − s. The congruences
+diag(I, −1, I, I) and diag(−I, 1, I, I) of (R) flip the signs of (δ_k, δ) and of the blocks
+(A_sX + B̄Y_sᵀ, C_sX + ℬY_sᵀ), so the LMI of 1 − s is that of s, for every X, Y_i, with U_{1−s} = U_s,
+when A_{1−s} = ±A_s and C_{1−s} = ±C_s for the design's gains. The + sign needs
+(𝒢(𝒜1 + 𝒜2) + B̄(K1 + K2))(I − 2S) = 0, i.e. 𝒢(𝒜1 + 𝒜2) = −B̄(K1 + K2), impossible with the rank-p
+B̄ when 𝒢(𝒜1 + 𝒜2) has rank above p (rank 2 here, p = 1); the − sign needs A_s + A_{1−s} =
+2Ā0 + 𝒢(𝒜1 − 𝒜2) + B̄(2K0 + K1 − K2) = 0, impossible for the same reason (Ā0 = e^{𝒜0h} is invertible).
+The symmetry of the interval predictor itself is Π: (x̲, x̄) ↦ (−x̄, −x̲); it maps δ to Πδ, which is ±δ
+only for symmetric disturbance bounds w̲ = −w̄ (and it needs a Π-invariant X), not for the default
+(−0.15, 0.25). Neither halves the program for every setting, so it keeps one LMI pair per orthant of (O).
 
 λ enters as λX, so it is searched: a fixed list of values, stopped early when trace X reaches the cap the
 box allows. κ starts at 1 and is lowered by the measured inter-sample excursion, at most
@@ -78,7 +105,9 @@ __all__ = [
     "LAMBDAS",
     "KAPPA_STEPS",
     "FORMS",
+    "ORTHANTS",
     "SOLVER_OPTIONS",
+    "interval_orthants",
 ]
 
 #: the values of the S-procedure multiplier λ the bounded 1-D search may try (at most all of them)
@@ -87,6 +116,8 @@ LAMBDAS = (0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 0.998)
 KAPPA_STEPS = 4
 #: the per-orthant invariance LMI: "reduced" (R) of the module notes (the default) or "full" (F)
 FORMS = ("reduced", "full")
+#: the orthants of ẑ the LMIs are imposed on (module notes, (O)): those holding intervals, or all
+ORTHANTS = ("intervals", "all")
 #: this program's Clarabel settings: the cliques of the chordal decomposition kept apart (not compacted),
 #: which takes fewer interior-point iterations on these LMIs than Clarabel's default
 SOLVER_OPTIONS = {"CLARABEL": {"chordal_decomposition_compact": False}}
@@ -108,6 +139,9 @@ class CertifiedIntervalProblem:
         the cross-check of the tests.
     options : mapping, optional
         The program's solver options (default :data:`SOLVER_OPTIONS`).
+    orthants : {"intervals", "all"}
+        The orthants of ẑ the program imposes its LMIs on: the 3^n that hold intervals x̲ ≤ x̄ (default,
+        with the 2^{2n} as the fallback of :meth:`solve`) or all 2^{2n} (module notes, (O)).
 
     Examples
     --------
@@ -119,19 +153,26 @@ class CertifiedIntervalProblem:
     (True, True)
     """
 
-    def __init__(self, n: int, p: int, polytope: Polytope, *, form: str = "reduced", options=None):
+    def __init__(
+        self, n: int, p: int, polytope: Polytope, *, form: str = "reduced", options=None, orthants="intervals"
+    ):
         if polytope.n != n:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {n}")
         if form not in FORMS:
             raise InvalidInput("form", form, f"must be one of {FORMS}")
+        if orthants not in ORTHANTS:
+            raise InvalidInput("orthants", orthants, f"must be one of {ORTHANTS}")
         self.n, self.p, self.polytope, self.form = n, p, polytope, form
+        self.options, self.orthant_set, self._complete = options, orthants, None
         self.faces = interval_faces(polytope)
         m, k = 2 * n, self.faces.shape[0]
         reach = np.max(np.abs(polytope.b), axis=0)
         self.T = np.diag(np.concatenate([reach, reach]))  # ζ = T ẑ: the box becomes |ζ| ≤ 1
         self.Tinv = np.linalg.inv(self.T)
-        par = {f"A{i}": cp.Parameter((m, m), name=f"A{i}") for i in range(2**m)}
-        par.update({f"C{i}": cp.Parameter((m, m), name=f"C{i}") for i in range(2**m)})
+        self.orthants = sign_patterns(m) if orthants == "all" else interval_orthants(n)
+        count = len(self.orthants)
+        par = {f"A{i}": cp.Parameter((m, m), name=f"A{i}") for i in range(count)}
+        par.update({f"C{i}": cp.Parameter((m, m), name=f"C{i}") for i in range(count)})
         if form == "full":
             par["Phi"] = cp.Parameter((m, m), name="Phi")
         else:
@@ -148,10 +189,10 @@ class CertifiedIntervalProblem:
         )
         var = {"x": cp.Variable(m, name="x")}
         var.update({f"Y{i}": cp.Variable((m, p), name=f"Y{i}") for i in range(3)})
-        var.update({f"U{i}": cp.Variable(m, name=f"U{i}") for i in range(2**m)})
+        var.update({f"U{i}": cp.Variable(m, name=f"U{i}") for i in range(count)})
         lmis = []
         invariance = _invariance if form == "reduced" else _invariance_full
-        for i, s in enumerate(sign_patterns(m)):
+        for i, s in enumerate(self.orthants):
             lmis.append(
                 Lmi(f"invariance [{i}]", lambda v, i=i, s=s: invariance(v, i, s), strict=False, positive=True)
             )
@@ -204,7 +245,7 @@ class CertifiedIntervalProblem:
             raise InvalidInput("lam", lam, "must lie in (0, 1): the multiplier λ of the S-procedure")
         ip, T, Ti = sampled.ip, self.T, self.Tinv
         values = {}
-        for i, s in enumerate(sign_patterns(2 * self.n)):
+        for i, s in enumerate(self.orthants):
             Gs = ip.calA1 * s - ip.calA2 * (1.0 - s)
             values[f"A{i}"] = T @ (sampled.Abar + sampled.G @ Gs) @ Ti
             values[f"C{i}"] = T @ (ip.calA0 + Gs) @ Ti
@@ -312,7 +353,18 @@ class CertifiedIntervalProblem:
                 hint="narrow the disturbance bounds (w_lo, w_hi), lower h or raise u_max",
             )
         lam, sol, kappa = found
-        return self._record(sampled, lam, sol, kappa, steps)
+        design = self._record(sampled, lam, sol, kappa, steps)
+        if design.certified or self.orthant_set == "all":
+            return design
+        return self._all_orthants().solve(sampled, solver=solver, lam=lam if len(lams) == 1 else None)
+
+    def _all_orthants(self) -> CertifiedIntervalProblem:
+        """The same program on all 2^{2n} orthants (the fallback of (O)), compiled on first use."""
+        if self._complete is None:
+            self._complete = CertifiedIntervalProblem(
+                self.n, self.p, self.polytope, form=self.form, options=self.options, orthants="all"
+            )
+        return self._complete
 
     def _x(self, sol) -> np.ndarray:
         """The diagonal of X in the predictor's own coordinates (X = T⁻¹ X_ζ T⁻¹)."""
@@ -342,6 +394,22 @@ class CertifiedIntervalProblem:
         return sol.to_design(
             "certified interval feedback", "valid", mats, scalars=scal, checks=checks, params={"h": sampled.h}
         )
+
+
+def interval_orthants(n: int) -> np.ndarray:
+    """The orthants of ẑ = (x̲, x̄) ∈ ℝ^{2n} that hold an interval x̲ ≤ x̄: 3^n of the 2^{2n} (notes, (O)).
+
+    Rows of :func:`~ccbook.methods.interval.predictor.sign_patterns` (1 for ẑ_i ≥ 0), in its order,
+    without those with x̲_i ≥ 0 > x̄_i for some i.
+
+    Examples
+    --------
+    >>> interval_orthants(2).shape
+    (9, 4)
+    """
+    patterns = sign_patterns(2 * n)
+    empty = np.any((patterns[:, :n] == 1.0) & (patterns[:, n:] == 0.0), axis=1)
+    return patterns[~empty]
 
 
 def _ys(v, s):

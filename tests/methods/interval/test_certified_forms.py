@@ -5,6 +5,8 @@
 point of each must satisfy the other's LMIs, and the sign of λ_min must agree at any point.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -23,13 +25,21 @@ def case():
 
 @pytest.fixture(scope="module")
 def problems(case):
+    """(R) and (F) on all 16 orthants (the reduction (O) to 9 is tested on its own below)."""
     box = case.polytope(case.parse({}))
-    return {form: CertifiedIntervalProblem(2, 1, box, form=form) for form in ("reduced", "full")}
+    return {
+        form: CertifiedIntervalProblem(2, 1, box, form=form, orthants="all") for form in ("reduced", "full")
+    }
 
 
 def lmi_min_eigs(builder, values):
     """λ_min of the invariance LMI ``builder`` on every orthant at the numpy point ``values``."""
     return np.array([np.linalg.eigvalsh(builder(values, i, s)).min() for i, s in enumerate(sign_patterns(4))])
+
+
+def _smallest(point, orthants):
+    """The smallest λ_min of (R) over ``orthants`` at the numpy point ``point``."""
+    return min(np.linalg.eigvalsh(certified._invariance(point, i, s)).min() for i, s in enumerate(orthants))
 
 
 def solve_or_none(problem, values):
@@ -86,7 +96,10 @@ def test_reduced_and_full_designs_agree_and_both_are_certified(case):
     setting = case.parse({"h": 0.3})
     sampled = case.sampled(setting)
     box = case.polytope(setting)
-    designs = {f: CertifiedIntervalProblem(2, 1, box, form=f).solve(sampled) for f in ("reduced", "full")}
+    designs = {
+        f: CertifiedIntervalProblem(2, 1, box, form=f, orthants="all").solve(sampled)
+        for f in ("reduced", "full")
+    }
     reduced, full = designs["reduced"], designs["full"]
     assert reduced.certified and full.certified, (reduced.failures(), full.failures())
     assert reduced.scalars["lambda"] == full.scalars["lambda"]
@@ -99,6 +112,55 @@ def test_reduced_and_full_designs_agree_and_both_are_certified(case):
 def test_unknown_form_is_refused(case):
     with pytest.raises(InvalidInput, match="form"):
         CertifiedIntervalProblem(2, 1, case.polytope(case.parse({})), form="half")
+    with pytest.raises(InvalidInput, match="orthants"):
+        CertifiedIntervalProblem(2, 1, case.polytope(case.parse({})), orthants="half")
+
+
+def test_the_dropped_orthants_hold_no_interval(rng):
+    """(O): 9 of the 16 orthants of (x̲1, x̲2, x̄1, x̄2) hold intervals; every interval lies in one of them."""
+    kept = certified.interval_orthants(2)
+    assert kept.shape == (9, 4) and len({tuple(s) for s in kept}) == 9
+    dropped = [s for s in sign_patterns(4) if not any(np.array_equal(s, k) for k in kept)]
+    assert len(dropped) == 7 and all(np.any((s[:2] == 1) & (s[2:] == 0)) for s in dropped)
+    lo = rng.normal(size=(5000, 2))
+    z = np.hstack([lo, lo + np.abs(rng.normal(size=(5000, 2)))])  # x̲ ≤ x̄
+    signs = (z >= 0).astype(float)
+    assert all(any(np.array_equal(s, k) for k in kept) for s in signs)
+
+
+def test_the_program_on_interval_orthants_relaxes_the_one_on_all(case, problems):
+    """The point of the 16-orthant program satisfies the 9-orthant one: its optimum is at least as large."""
+    box = case.polytope(case.parse({}))
+    nine = CertifiedIntervalProblem(2, 1, box)
+    assert len(nine.orthants) == 9 and len(nine.lmis) == 19
+    sampled = case.sampled(case.parse({"h": 0.2}))
+    values = problems["reduced"].parameter_values(sampled, 0.97, np.ones(4))
+    full = problems["reduced"].program.solve(values)
+    mine = nine.parameter_values(sampled, 0.97, np.ones(4))
+    index = [int(np.flatnonzero((sign_patterns(4) == s).all(axis=1))[0]) for s in nine.orthants]
+    point = {**mine, **{k: v for k, v in full.values.items() if not k.startswith("U")}}
+    point.update({f"U{i}": full.values[f"U{j}"] for i, j in enumerate(index)})
+    assert _smallest(point, nine.orthants) >= -1e-9
+    assert nine.program.solve(mine).objective >= full.objective * (1.0 - 1e-6)
+
+
+def test_the_reduced_design_is_checked_on_all_256_pieces_and_falls_back_when_not_certified(case, monkeypatch):
+    setting = case.parse({"h": 0.3})
+    sampled, box = case.sampled(setting), case.polytope(setting)
+    problem = CertifiedIntervalProblem(2, 1, box)
+    design = problem.solve(sampled)
+    assert design.certified and "256 affine pieces" in design.checks["per_piece_worst_level"].detail
+    assert len(design.margins) == 19 and problem._complete is None
+    record = problem._record
+
+    def failing(*args):  # as if a piece of a dropped orthant failed its check
+        made = record(*args)
+        bad = replace(made.checks["per_piece_worst_level"], passed=False)
+        return replace(made, checks={**made.checks, "per_piece_worst_level": bad})
+
+    monkeypatch.setattr(problem, "_record", failing)
+    fallback = problem.solve(sampled)
+    assert problem._complete is not None and len(fallback.margins) == 33 and fallback.certified
 
 
 @pytest.mark.parametrize("h", [0.2, 0.5])
