@@ -145,23 +145,25 @@ PICTURE = """const picture = pictureSel => {
 """
 
 WATCH = (
-    """([statusSel, pictureSel]) => {
+    """([statusSel, pictureSel, pending]) => {
     """
     + PICTURE
     + """
-    const w = {release: null, status: null, picture: null};
+    const w = {release: null, status: null, picture: null, final: null};
+    const settled = now => !(pending && new RegExp(pending).test(now));
     window.__ccbookMove = w;
     const text = document.querySelector(statusSel).innerText, before = picture(pictureSel);
     const onKey = e => { if (e.key === "Enter" && w.release === null) { w.release = performance.now(); } };
     document.addEventListener("keyup", onKey, true);
     const tick = now => {
         if (w.release !== null) {
-            if (w.status === null && document.querySelector(statusSel).innerText !== text) {
-                w.status = now - w.release;
-            }
+            const shown = document.querySelector(statusSel).innerText;
+            if (w.status === null && shown !== text) { w.status = now - w.release; }
+            if (w.final === null && shown !== text && settled(shown)) { w.final = now - w.release; }
             if (w.picture === null && picture(pictureSel) !== before) { w.picture = now - w.release; }
         }
-        if ((w.status === null || w.picture === null) && (w.release === null || now - w.release < 60000)) {
+        const open = w.status === null || w.picture === null || w.final === null;
+        if (open && (w.release === null || now - w.release < 60000)) {
             requestAnimationFrame(tick);
         } else { document.removeEventListener("keyup", onKey, true); }
     };
@@ -187,7 +189,7 @@ SETTLE = (
 }"""
 )
 
-DONE = "() => window.__ccbookMove.status !== null && window.__ccbookMove.picture !== null"
+DONE = "() => ['status', 'picture', 'final'].every(k => window.__ccbookMove[k] !== null)"
 
 
 def _set_readout(page, name, value, within=""):
@@ -203,7 +205,9 @@ class Panel:
     """The Explore panel of a chapter notebook, as the notebook makes it, and the moves the test makes.
 
     ``values`` are settings of ``slider`` that have a design (visited in turn, each one once, so every
-    move changes the picture); ``bad`` a value without one (the message is checked) or None.
+    move changes the picture); ``bad`` a value without one (the message is checked) or None;
+    ``pending`` (a two-stage panel) a pattern of its first stage's status line: the move's certificate
+    state is the first status line after the release that does not match it.
     """
 
     notebook: str
@@ -213,6 +217,7 @@ class Panel:
     figsize: tuple | None = None
     backend: str = "widget"
     bad: float | None = None
+    pending: str | None = None
 
     @property
     def within(self) -> str:
@@ -240,7 +245,7 @@ MOVES = 10
 PANELS = [
     Panel("00, 02", "saturation-demo", "u_max", _steps(1.05, 0.05, MOVES)),
     Panel("03", "pendulum", "u_max", _steps(5.5, 0.1, MOVES), bad=2.0),
-    Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES)),
+    Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES), pending="being solved"),
     Panel("05", "et-example", "u_max", _steps(1.9, 0.1, MOVES)),
     Panel("06", "omr", "v_max", _steps(2.5, 0.1, MOVES), figsize=(8.4, 3.0)),
     Panel("07", "umr-lemniscate", "v_max", _steps(0.75, 0.05, MOVES)),
@@ -272,8 +277,8 @@ def _picture_selector(panel: Panel) -> str:
     return ".ccbook-canvas canvas" if panel.backend == "widget" else ".jp-OutputArea-output img"
 
 
-def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple[float, float]:
-    """One move; (release → status changed, release → picture changed) in ms.
+def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple[float, ...]:
+    """One move; (release → status changed, release → picture changed, release → certificate state) in ms.
 
     ``before`` is what the move before took: the panel must have been quiet for longer than that
     (1.5 times, at least 0.4 s, at most 3 s) before this move starts.
@@ -281,7 +286,7 @@ def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0))
     picture = picture or _picture_selector(panel)
     selectors = [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()]
     page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before)))])
-    page.evaluate(WATCH, selectors)
+    page.evaluate(WATCH, [*selectors, panel.pending])
     _set_readout(page, panel.slider, value, within)
     try:
         page.wait_for_function(DONE, timeout=90_000)
@@ -289,16 +294,22 @@ def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0))
         seen = page.evaluate("() => JSON.stringify(window.__ccbookMove)")
         status = page.locator(f"{within} .ccbook-status".strip()).first.inner_text()
         pytest.fail(f"{panel.case}: {panel.slider} = {value}: no new status and picture ({seen}): {status}")
-    times = page.evaluate("() => [window.__ccbookMove.status, window.__ccbookMove.picture]")
+    times = page.evaluate(
+        "() => [window.__ccbookMove.status, window.__ccbookMove.picture, window.__ccbookMove.final]"
+    )
     page.wait_for_selector(IDLE, state="attached", timeout=60_000)
-    return times[0], times[1]
+    return tuple(times)
 
 
 def _row(panel: Panel, times) -> str:
     status, picture = sorted(t[0] for t in times), sorted(t[1] for t in times)
-    return (
+    row = (
         f"| {panel.notebook} | {panel.case} | {panel.slider} | {len(times)} | "
         f"{median(status):.0f} / {status[-1]:.0f} | {median(picture):.0f} / {picture[-1]:.0f} |"
+    )
+    final = sorted(t[2] for t in times)
+    return (
+        row if panel.pending is None else f"{row} certificate state {median(final):.0f} / {final[-1]:.0f} |"
     )
 
 
@@ -331,11 +342,11 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
     # the picture in view: JupyterLab may not render an ipympl canvas off screen, and a canvas that no
     # browser has shown draws only when it is shown
     page.locator(f"{panel.within} {_picture_selector(panel)}").first.scroll_into_view_if_needed()
-    times = [(0.0, 0.0)]
+    times = [(0.0, 0.0, 0.0)]
     for value in panel.values:
         times.append(_move(page, panel, value, panel.within, before=times[-1]))
     times = times[1:]
-    assert all(status is not None and picture is not None for status, picture in times)
+    assert all(None not in move for move in times)
     if panel is PANELS[0]:
         printed(
             "[browser] | notebook | panel | slider | moves | status ms (median / worst) "

@@ -94,7 +94,8 @@ def test_per_piece_worst_case_recomputed_independently(case, designs, h, rng):
 
 def test_every_lmi_passes_its_numpy_recheck(designs):
     for d in designs.values():
-        assert len(d.margins) == 33 and all(m.passed for m in d.margins.values())
+        # 2 LMIs on each of the 9 orthants that hold intervals, and the box
+        assert len(d.margins) == 19 and all(m.passed for m in d.margins.values())
 
 
 @pytest.mark.parametrize("h", [0.2, 0.5])
