@@ -116,3 +116,14 @@ def test_a_move_during_the_solve_makes_its_result_stale():
     assert all(s["state"] != "certified" or s["holds"] for s in seen)
     fresh = explore_case("ip-example", **dict(SHORT, u_max=2.5))
     assert _text(panel.status.value) == _text(fresh.status.value)
+
+
+def test_compute_replays_the_handover_inputs_and_draws_what_a_fresh_run_gives():
+    """The panel's run uses the hand-over check's law (its MPC inputs); a fresh law gives the same run."""
+    case = get_case("ip-example")
+    setting = case.parse(SHORT)
+    result = case.compute(setting)
+    traj, log = case.logged_run(result["design"], setting, "switched")
+    np.testing.assert_array_equal(result["traj"].x, traj.x)
+    np.testing.assert_array_equal(result["traj"].u, traj.u)
+    assert result["log"]["mode"] == log["mode"] and np.array_equal(result["log"]["u"], log["u"])
