@@ -221,6 +221,10 @@ class ExplorePanel:
             panel_figure(figsize)  # checks the width
             with plt.ioff():
                 fig = plt.figure(figsize=figsize, dpi=PANEL_DPI, layout="constrained")
+            # no pyplot auto-draw: under %matplotlib widget (interactive) every artist a render moves would
+            # send the browser a "draw" event (a whole redraw it asks the kernel for, before the status
+            # line); the panel draws once, when everything has moved (_redraw)
+            fig.stale_callback = None
             fig.canvas.header_visible = False
             fig.canvas.toolbar_visible = False
             fig.canvas.add_class("ccbook-canvas")
