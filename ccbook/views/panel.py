@@ -306,6 +306,8 @@ class ExplorePanel:
     def update(self) -> bool:
         """Re-solve and redraw for the current values; returns whether the setting was feasible.
 
+        (True also for a setting that a newer move superseded before its design was known.)
+
         A case with ``explore_stages(setting, previous)`` (``previous``: the last result of a finished
         setting, or None) is drawn in two stages: the ``first`` result it returns at once, in the state
         ``"certified"`` only if that result's ``state`` says so (a certificate checked at this setting),
