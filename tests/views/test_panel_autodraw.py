@@ -10,6 +10,7 @@ import json
 import os
 import subprocess
 import sys
+from importlib.util import find_spec
 from pathlib import Path
 
 import pytest
@@ -36,8 +37,8 @@ print(json.dumps([panel.interactive, events]))
 """
 
 
+@pytest.mark.skipif(find_spec("ipympl") is None, reason="needs ipympl (the notebook extra)")
 def test_a_move_sends_the_status_line_then_one_picture():
-    pytest.importorskip("ipympl")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     done = subprocess.run(
         [sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=300, check=True
