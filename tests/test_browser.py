@@ -147,11 +147,12 @@ PICTURE = """const picture = pictureSel => {
 """
 
 WATCH = (
-    """([statusSel, pictureSel]) => {
+    """([statusSel, pictureSel, pending]) => {
     """
     + PICTURE
     + """
-    const w = {release: null, status: null, picture: null, epoch: null};
+    const w = {release: null, status: null, picture: null, final: null, epoch: null};
+    const settled = now => !(pending && new RegExp(pending).test(now));
     window.__ccbookMove = w;
     const text = document.querySelector(statusSel).innerText, before = picture(pictureSel);
     const onKey = e => {
@@ -163,12 +164,13 @@ WATCH = (
     document.addEventListener("keyup", onKey, true);
     const tick = now => {
         if (w.release !== null) {
-            if (w.status === null && document.querySelector(statusSel).innerText !== text) {
-                w.status = now - w.release;
-            }
+            const shown = document.querySelector(statusSel).innerText;
+            if (w.status === null && shown !== text) { w.status = now - w.release; }
+            if (w.final === null && shown !== text && settled(shown)) { w.final = now - w.release; }
             if (w.picture === null && picture(pictureSel) !== before) { w.picture = now - w.release; }
         }
-        if ((w.status === null || w.picture === null) && (w.release === null || now - w.release < 60000)) {
+        const open = w.status === null || w.picture === null || w.final === null;
+        if (open && (w.release === null || now - w.release < 60000)) {
             requestAnimationFrame(tick);
         } else { document.removeEventListener("keyup", onKey, true); }
     };
@@ -194,7 +196,7 @@ SETTLE = (
 }"""
 )
 
-DONE = "() => window.__ccbookMove.status !== null && window.__ccbookMove.picture !== null"
+DONE = "() => ['status', 'picture', 'final'].every(k => window.__ccbookMove[k] !== null)"
 
 
 def _set_readout(page, name, value, within=""):
@@ -210,7 +212,9 @@ class Panel:
     """The Explore panel of a chapter notebook, as the notebook makes it, and the moves the test makes.
 
     ``values`` are settings of ``slider`` that have a design (visited in turn, each one once, so every
-    move changes the picture); ``bad`` a value without one (the message is checked) or None.
+    move changes the picture); ``bad`` a value without one (the message is checked) or None;
+    ``pending`` (a two-stage panel) a pattern of its first stage's status line: the move's certificate
+    state is the first status line after the release that does not match it.
     """
 
     notebook: str
@@ -220,6 +224,7 @@ class Panel:
     figsize: tuple | None = None
     backend: str = "widget"
     bad: float | None = None
+    pending: str | None = None
 
     @property
     def within(self) -> str:
@@ -253,7 +258,7 @@ MOVES = 10
 PANELS = [
     Panel("00, 02", "saturation-demo", "u_max", _steps(1.05, 0.05, MOVES)),
     Panel("03", "pendulum", "u_max", _steps(5.5, 0.1, MOVES), bad=2.0),
-    Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES)),
+    Panel("04", "ip-example", "u_max", _steps(3.0, 0.25, MOVES), pending="being solved"),
     Panel("05", "et-example", "u_max", _steps(1.9, 0.1, MOVES)),
     Panel("06", "omr", "v_max", _steps(2.5, 0.1, MOVES), figsize=(8.4, 3.0)),
     Panel("07", "umr-lemniscate", "v_max", _steps(0.75, 0.05, MOVES)),
@@ -327,9 +332,9 @@ def _breakdown(panel: Panel, moves, updates) -> str:
     Each move's updates are those the kernel received after its release and before the next move's;
     the row times the first, counts them all, and how many moves drew the figure whole.
     """
-    releases = [m[2] for m in moves] + [float("inf")]
+    releases = [m[3] for m in moves] + [float("inf")]
     cells, counts, whole = {name: [] for name, _ in BREAKDOWN}, [], 0
-    for (_, _, release), following in zip(moves, releases[1:]):
+    for (*_, release), following in zip(moves, releases[1:]):
         mine = [u for u in updates if release - 100 <= 1e3 * u["received"] < following - 100]
         counts.append(len(mine))
         if not mine:
@@ -376,15 +381,15 @@ def _picture_selector(panel: Panel) -> str:
 
 
 def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0)) -> tuple:
-    """One move; (release → status changed, release → picture changed) in ms, and the release (epoch ms).
+    """One move; release → new status, → new picture, → certificate state (ms), and the release (epoch ms).
 
     ``before`` is what the move before took: the panel must have been quiet for longer than that
     (1.5 times, at least 0.4 s, at most 3 s) before this move starts.
     """
     picture = picture or _picture_selector(panel)
     selectors = [f"{within} .ccbook-status".strip(), f"{within} {picture}".strip()]
-    page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before[:2])))])
-    page.evaluate(WATCH, selectors)
+    page.evaluate(SETTLE, [*selectors, min(3000.0, max(400.0, 1.5 * max(before[:3])))])
+    page.evaluate(WATCH, [*selectors, panel.pending])
     _set_readout(page, panel.slider, value, within)
     try:
         page.wait_for_function(DONE, timeout=90_000)
@@ -392,16 +397,22 @@ def _move(page, panel: Panel, value, within="", picture=None, before=(0.0, 0.0))
         seen = page.evaluate("() => JSON.stringify(window.__ccbookMove)")
         status = page.locator(f"{within} .ccbook-status".strip()).first.inner_text()
         pytest.fail(f"{panel.case}: {panel.slider} = {value}: no new status and picture ({seen}): {status}")
-    times = page.evaluate("() => ['status', 'picture', 'epoch'].map(key => window.__ccbookMove[key])")
+    times = page.evaluate(
+        "() => ['status', 'picture', 'final', 'epoch'].map(key => window.__ccbookMove[key])"
+    )
     page.wait_for_selector(IDLE, state="attached", timeout=60_000)
-    return times[0], times[1], times[2]
+    return tuple(times)
 
 
 def _row(panel: Panel, times) -> str:
     status, picture = sorted(t[0] for t in times), sorted(t[1] for t in times)
-    return (
+    row = (
         f"| {panel.notebook} | {panel.case} | {panel.slider} | {len(times)} | "
         f"{median(status):.0f} / {status[-1]:.0f} | {median(picture):.0f} / {picture[-1]:.0f} |"
+    )
+    final = sorted(t[2] for t in times)
+    return (
+        row if panel.pending is None else f"{row} certificate state {median(final):.0f} / {final[-1]:.0f} |"
     )
 
 
@@ -441,11 +452,11 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
     # the picture in view: JupyterLab may not render an ipympl canvas off screen, and a canvas that no
     # browser has shown draws only when it is shown
     page.locator(f"{panel.within} {_picture_selector(panel)}").first.scroll_into_view_if_needed()
-    times = [(0.0, 0.0)]
+    times = [(0.0, 0.0, 0.0, 0.0)]
     for value in panel.values:
         times.append(_move(page, panel, value, panel.within, before=times[-1]))
     times = times[1:]
-    assert all(status is not None and picture is not None for status, picture, _ in times)
+    assert all(None not in move for move in times)
     if panel is PANELS[0]:
         printed(
             "[browser] | notebook | panel | slider | moves | status ms (median / worst) "
