@@ -27,8 +27,8 @@ STRUCTURAL = {
     "ip-example": ("N", "compiled", -1),  # the MPC's horizon
     "et-example": None,
     "omr": ("x_max", "compiled", 1),  # a face of the polytope (95)
-    "umr-lemniscate": ("v_max", "lemma11 valid", 1),  # the LPV vertices and faces of Lemma 11
-    "umr-sine": ("omega_max", "lemma11 valid", 1),
+    "umr-lemniscate": None,  # the vertices and faces of Lemma 11 are Parameters (tests/methods/ism)
+    "umr-sine": None,
     "umr-et": ("omega_max", "compiled", 1),  # D = B diag(ω_max, v_max)
 }
 

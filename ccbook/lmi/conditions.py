@@ -1,6 +1,7 @@
 """LMI forms of the set conditions every design needs, in terms of X = R⁻¹.
 
-- ℰ(R) ⊂ 𝒫 = {b z ≤ 1}:  b_i X b_iᵀ ≤ 1 for every face (section 3.3, (23c), (70e), (114c)).
+- ℰ(R) ⊂ 𝒫 = {b z ≤ 1}:  b_i X b_iᵀ ≤ 1 for every face (section 3.3, (23c), (70e), (114c)); for a
+  face b_i = ±e_k/c_i this is X_kk/c_i² ≤ 1, with 1/c_i² a Parameter (``inside_box``).
 - ℰ(R) ⊂ {|G0_j z| ≤ u_j}:  [X, Z_jᵀ; Z_j, u_j²] ⪰ 0 with Z = G0 X (Schur complement of
   G0_j X G0_jᵀ ≤ u_j²; (23b), (70b), (114b)): where Lemma 3's sector condition applies.
 - z0 ∈ ℰ(R):  [1, z0ᵀ; z0, X] ⪰ 0 (Schur complement of z0ᵀ X⁻¹ z0 ≤ 1).
@@ -16,7 +17,7 @@ import numpy as np
 
 from ccbook.lmi.program import Lmi, block
 
-__all__ = ["inside_polytope", "sector_region", "contains_point", "contains_ball"]
+__all__ = ["inside_polytope", "inside_box", "sector_region", "contains_point", "contains_ball"]
 
 
 def inside_polytope(b, X: str = "X1", label: str = "(23c)") -> list[Lmi]:
@@ -24,6 +25,22 @@ def inside_polytope(b, X: str = "X1", label: str = "(23c)") -> list[Lmi]:
     return [
         Lmi(f"{label}[{i}]", lambda v, b_i=b_i: b_i @ v[X] @ b_i - 1.0, strict=False, elementwise=True)
         for i, b_i in enumerate(b)
+    ]
+
+
+def inside_box(axes, X: str = "X1", faces: str = "faces", label: str = "(23c)") -> list[Lmi]:
+    """b_i X b_iᵀ ≤ 1 for faces b_i = ±e_k/c_i bounding coordinate ``axes[i]``, as w_i X_kk ≤ 1.
+
+    ``v[faces]`` holds w_i = 1/c_i² (a Parameter: the bounds move without a new compile).
+    """
+    return [
+        Lmi(
+            f"{label}[{i}]",
+            lambda v, i=i, k=k: v[faces][i] * v[X][k, k] - 1.0,
+            strict=False,
+            elementwise=True,
+        )
+        for i, k in enumerate(axes)
     ]
 
 

@@ -124,9 +124,10 @@ class UmrCase(Case):
         )
 
     def problem_key(self, setting: Mapping[str, Any]) -> tuple:
-        """Nothing besides the form: the design object keeps its compiled LMIs per bound set (a few).
+        """Nothing besides the form: the design object keeps its compiled LMIs (a few).
 
-        The reference speed ω0 enters through the reference's bounds, which are part of those sets.
+        The valid form keeps one per structure (the bounds are Parameters); the printed form one per
+        bound set, into which the reference speed ω0 enters through the reference's bounds.
         """
         return ()
 

@@ -31,6 +31,7 @@ such term.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, replace
 
 import cvxpy as cp
@@ -38,7 +39,7 @@ import numpy as np
 
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi.conditions import contains_point, inside_box, inside_polytope, sector_region
 from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet
 from ccbook.lmi.record import Check, Design
 from ccbook.methods.ism.hypotheses import set_checks, valid_at_point
@@ -68,6 +69,11 @@ class AemOptions:
         The strict LMIs' margin.
     disturbance_weight : float
         ε, the unmatched disturbance's share of the attractive level (module notes).
+    parametric : bool
+        The vertices and the faces' bounds are Parameters: one compiled problem serves every set of
+        numbers of the same structure (the number of vertices and which coordinate each face bounds),
+        and :meth:`AemProblem.rebind` gives the problem for new numbers. Each face must bound one
+        coordinate (b_i = ±e_k/c_i), so that b_i X b_iᵀ = (1/c_i²) X_kk stays DPP.
     """
 
     form: str = "valid"
@@ -76,6 +82,7 @@ class AemOptions:
     tolerance: float = 1e-3
     margin: float = 1e-6
     disturbance_weight: float = 0.1
+    parametric: bool = False
 
 
 class AemProblem:
@@ -127,6 +134,8 @@ class AemProblem:
         if polytope.n != N:
             raise InvalidInput("polytope", polytope.b, f"must be a polytope in dimension {N}")
         self.polytope, self.form, self.name = polytope, form, name
+        self.parametric = options.parametric
+        self.axes = _face_axes(polytope.b) if self.parametric else None
         self.through_z0, self.two_stage, self.tolerance = through_z0, two_stage, tolerance
         self.Gamma = np.eye(N) if Gamma is None else as_matrix("Gamma", Gamma, (N, N))
         self.E, self.Fu = (
@@ -159,6 +168,9 @@ class AemProblem:
             par["z0"] = cp.Parameter((N, 1))
         if self.q and form == "valid":
             par["Dw"] = cp.Parameter((N, self.q), name="Gamma D w_bar")
+        if self.parametric:
+            par.update({f"A{k}": cp.Parameter((N, N), name=f"A{k}") for k in range(len(self.vertices))})
+            par["faces"] = cp.Parameter(len(self.axes), nonneg=True, name="faces")
         self.lmis = self._lmis(N, p, form)
         self.valid_lmis = self.lmis if form == "valid" else self._lmis(N, p, "valid")
         self.program = LmiProgram(
@@ -189,7 +201,7 @@ class AemProblem:
 
         def build(v):
             X1, S = v["X1"], diag(v["s"])
-            psi = he(A @ X1 + B @ v["Y"])
+            psi = he((v[A] if isinstance(A, str) else A) @ X1 + B @ v["Y"])
             if self.E is not None and thesis:
                 psi = psi + v["dbar"] * he(Gam @ X1)
             if young:
@@ -220,11 +232,14 @@ class AemProblem:
 
     def _lmis(self, N: int, p: int, form: str) -> list[Lmi]:
         lmis = [
-            Lmi(f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)", self._decrease(A, form))
+            Lmi(
+                f"(23a)[{k}]" if len(self.vertices) > 1 else "(23a)",
+                self._decrease(f"A{k}" if self.parametric else A, form),
+            )
             for k, A in enumerate(self.vertices)
         ]
         lmis += sector_region(p)
-        lmis += inside_polytope(self.polytope.b)
+        lmis += inside_box(self.axes) if self.parametric else inside_polytope(self.polytope.b)
         if self.F is not None:
             lmis.append(Lmi("(23d)", lambda v: v["r2"] * v["X2"] - v["X1"]))
         if self.through_z0:
@@ -249,6 +264,35 @@ class AemProblem:
             if z0 is None:
                 raise InvalidInput("z0", z0, "is required: the design was built through z0")
             out["z0"] = np.asarray(z0, float).reshape(-1, 1)
+        if self.parametric:
+            out.update({f"A{k}": A for k, A in enumerate(self.vertices)})
+            out["faces"] = self.polytope.b[np.arange(len(self.axes)), self.axes] ** 2
+        return out
+
+    def rebind(self, vertices, polytope: Polytope) -> AemProblem:
+        """The same problem for other vertices and faces of its structure, sharing the compiled programs.
+
+        Parameters
+        ----------
+        vertices : sequence of ndarray, shape (N, N)
+            As many as this problem's.
+        polytope : Polytope
+            Faces bounding the same coordinates, in the same order.
+
+        Returns
+        -------
+        AemProblem
+            A shallow copy whose solves feed these numbers to the Parameters (``parametric`` only).
+        """
+        vertices = [as_matrix("vertices", V, self.vertices[0].shape) for V in vertices]
+        if not self.parametric:
+            raise InvalidInput("parametric", False, "rebind needs a problem built with parametric=True")
+        if len(vertices) != len(self.vertices):
+            raise InvalidInput("vertices", len(vertices), f"must be {len(self.vertices)} matrices")
+        if polytope.n != self.polytope.n or _face_axes(polytope.b) != self.axes:
+            raise InvalidInput("polytope", polytope.b, f"must bound the coordinates {self.axes} in order")
+        out = copy.copy(self)
+        out.vertices, out.polytope = vertices, polytope
         return out
 
     def solve(self, u0max, gamma, r=0.0, *, dbar=0.0, z0=None, solver: str = "CLARABEL", Dw=None) -> Design:
@@ -318,6 +362,15 @@ class AemProblem:
             {}, solver, require=False
         )
         return sol.margins, {**fixed, **sol.values}
+
+
+def _face_axes(b) -> tuple[int, ...]:
+    """The coordinate each face b_i = ±e_k/c_i bounds; ``InvalidInput`` for any other face."""
+    b = np.asarray(b, float)
+    axes = tuple(int(k) for k in np.argmax(np.abs(b), axis=1))
+    if np.count_nonzero(b) != len(axes) or not np.all(b[np.arange(len(axes)), axes] != 0):
+        raise InvalidInput("polytope", b, "parametric faces must each bound one coordinate (b_i = ±e_k/c_i)")
+    return axes
 
 
 def _zeros(a, b):

@@ -16,6 +16,7 @@ reference column of :class:`~ccbook.methods.ism.aem.AemProblem` with r = 1.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import replace
 
 import cvxpy as cp
@@ -113,6 +114,11 @@ class Lemma11Problem:
         The LMIs are solved for ẽ = e/scale (faces, u0_max and e(0) divided by it), so that a small
         safe set meets the absolute LMI margin of 1e-6 with the same relative accuracy; X1, X2 are
         multiplied by scale², R, P divided by it; K and G0 are unchanged (u0 = K̃ẽ·scale = K̃e).
+    parametric : bool
+        The vertices and the faces' bounds are Parameters (:class:`~ccbook.methods.ism.aem.AemOptions`
+        ``parametric``), and :meth:`rebind` re-uses the compiled LMIs for other numbers. Off for the
+        printed form: its single shifted vertex as a Parameter leaves Clarabel inaccurate on the UMR
+        cases, and no slider but the structural ones moves its LMIs.
     """
 
     def __init__(
@@ -125,25 +131,60 @@ class Lemma11Problem:
         through_e0=False,
         two_stage=True,
         scale=1.0,
+        parametric=False,
     ):
         if form not in ("valid", "thesis"):
             raise InvalidInput("form", form, "must be 'valid' or 'thesis'")
-        self.model, self.form, self.polytope = model, form, polytope
-        self.scale = as_positive("scale", scale)
-        scaled = Polytope(polytope.b * self.scale)
+        self.form = form
         self.G = sliding_matrix(B)
         self.Gamma = projector(B, self.G)
-        self.vertices = [model.A0 + self.Gamma @ Aj for Aj in model.vertices]
-        shift = a_max(model, matched=False) if a_max_printed is None else float(a_max_printed)
-        self.shift = shift
-        used = self.vertices if form == "valid" else [printed_vertex(model.A0, shift, self.Gamma)]
+        self._bind(model, polytope, a_max_printed, scale)
         common = {"F": np.zeros((3, 1)), "Gamma": self.Gamma, "name": "lemma11"}
-        options = AemOptions("valid", through_z0=through_e0, two_stage=two_stage)
-        self.aem = AemProblem(used, B, scaled, options=options, **common)
-        judge = AemOptions("valid", through_z0=through_e0)
+        options = AemOptions("valid", through_z0=through_e0, two_stage=two_stage, parametric=parametric)
+        self.aem = AemProblem(self._used(), B, self._scaled(), options=options, **common)
+        judge = AemOptions("valid", through_z0=through_e0, parametric=parametric)
         self.judge = (
-            self.aem if form == "valid" else AemProblem(self.vertices, B, scaled, options=judge, **common)
+            self.aem
+            if form == "valid"
+            else AemProblem(self.vertices, B, self._scaled(), options=judge, **common)
         )
+
+    def _bind(self, model, polytope, a_max_printed, scale) -> None:
+        self.model, self.polytope = model, polytope
+        self.scale = as_positive("scale", scale)
+        self.vertices = [model.A0 + self.Gamma @ Aj for Aj in model.vertices]
+        self.shift = a_max(model, matched=False) if a_max_printed is None else float(a_max_printed)
+
+    def _scaled(self) -> Polytope:
+        return Polytope(self.polytope.b * self.scale)
+
+    def _used(self) -> list:
+        return (
+            self.vertices if self.form == "valid" else [printed_vertex(self.model.A0, self.shift, self.Gamma)]
+        )
+
+    def rebind(self, model, polytope, *, a_max_printed=None, scale=1.0) -> Lemma11Problem:
+        """The same problem for another model and faces of its structure, without a new compile.
+
+        The vertices and the faces' bounds are Parameters of the compiled LMIs
+        (a problem built ``parametric``): a model with as many vertices and a polytope bounding the
+        same coordinates re-solve the same programs.
+
+        Parameters
+        ----------
+        model, polytope, a_max_printed, scale
+            As in the constructor.
+
+        Returns
+        -------
+        Lemma11Problem
+            A shallow copy sharing the compiled programs.
+        """
+        out = copy.copy(self)
+        out._bind(model, polytope, a_max_printed, scale)
+        out.aem = self.aem.rebind(out._used(), out._scaled())
+        out.judge = out.aem if self.form == "valid" else self.judge.rebind(out.vertices, out._scaled())
+        return out
 
     def solve(self, u0max, gamma, e0=None, *, solver: str = "CLARABEL") -> Design:
         """Solve (114) for u0_max = (u0_1max, u0_2max) and γ; the printed form is judged by the valid one.

@@ -38,8 +38,8 @@ from ccbook.validation import as_positive
 
 __all__ = ["reference_data", "budget", "Theorem4Problem", "Theorem4Design"]
 
-#: compiled Lemma 11 problems kept per design object, the least recently used going first (about 3.5 MiB
-#: each: nearly every slider moves the vertices or the faces, so nearly every move compiles one)
+#: compiled Lemma 11 problems kept per design object, one per structure (which coordinates the faces
+#: bound), the least recently used going first (about 3.5 MiB each; the bounds are Parameters)
 KEPT = 4
 
 
@@ -105,7 +105,12 @@ class Theorem4Problem:
     def lemma11(
         self, v_range, omega_max, d_max, *, e1_bar, polytope_key, a_shift=None, scale=1.0
     ) -> Lemma11Problem:
-        """The compiled LMIs for these bounds (kept per bound set: the vertices are data, not Parameters).
+        """The compiled LMIs for these bounds; in the valid form kept per structure, the bounds Parameters.
+
+        In the valid form the vertices and the faces' bounds are Parameters (:meth:`Lemma11Problem.rebind`),
+        so the store key is the structure alone, which coordinates the faces bound: a move of v_max,
+        ω_max, d_max, κ or the shares re-solves the compiled problem. The printed form is kept per bound
+        set (its LMIs do not depend on v_max, κ or the shares).
 
         Parameters
         ----------
@@ -128,14 +133,21 @@ class Theorem4Problem:
         -------
         Lemma11Problem
         """
-        key = (tuple(map(float, v_range)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)  # exact
+        model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
+        polytope = error_polytope(*polytope_key)
+        parametric = self.form == "valid"
+        if parametric:  # the structure: which coordinate each face bounds
+            key = tuple(int(k) for k in np.argmax(np.abs(polytope.b), axis=1))
+        else:  # exact
+            key = (tuple(map(float, v_range)), omega_max, d_max, e1_bar, polytope_key, a_shift, scale)
 
         def build():
-            model = umr_lpv(v_range, omega_max, d_max, e1_bar=e1_bar)
-            polytope = error_polytope(*polytope_key)
-            return Lemma11Problem(model, polytope, self.form, a_max_printed=a_shift, scale=scale)
+            return Lemma11Problem(
+                model, polytope, self.form, a_max_printed=a_shift, scale=scale, parametric=parametric
+            )
 
-        return self._cache.get(key, build)
+        kept = self._cache.get(key, build)
+        return kept.rebind(model, polytope, a_max_printed=a_shift, scale=scale) if parametric else kept
 
     def solve(self, p: dict, e0, solver: str = "CLARABEL", reference=None) -> Design:
         """Design for the case parameters ``p`` (see :mod:`ccbook.cases.umr`) and initial error e0.
