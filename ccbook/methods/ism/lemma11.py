@@ -118,7 +118,7 @@ class Lemma11Problem:
         The vertices and the faces' bounds are Parameters (:class:`~ccbook.methods.ism.aem.AemOptions`
         ``parametric``), and :meth:`rebind` re-uses the compiled LMIs for other numbers. Off for the
         printed form: its single shifted vertex as a Parameter leaves Clarabel inaccurate on the UMR
-        cases, and no slider but the structural ones moves its LMIs.
+        cases (v_max, κ and the shares do not enter its LMIs; ω_max and d_max do, and compile).
     """
 
     def __init__(
