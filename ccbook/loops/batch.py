@@ -24,9 +24,16 @@ The monitor protocol (a NamedTuple class, as the kernels of :mod:`ccbook.sim.ker
 - ``greedy(mon, t, x, sig, g)``: the signs in [−1, 1] of the greedy worst-case disturbance.
 
 The loop's numbers come in records (:class:`Loop`, :class:`Attack`, the ``Horizon`` and ``Sizes`` of
-:mod:`ccbook.loops.compiled`, :class:`Record`); a run reads each once and steps its own local arrays,
-passed one by one to the helpers it calls at every sub-step (a field of a record read inside a compiled
-call costs an atomic reference count: read at every step, it made the loop 1.5 to 2.5 times slower).
+:mod:`ccbook.loops.compiled`, :class:`Record`); a run reads each once, steps its own local arrays and
+keeps its running maxima locally, written to its row of the record when it ends. What it does at every
+sub-step is written so that numba keeps no reference counts there: a compiled function that calls
+another function keeps a count of every array it takes (two atomic operations per array and call, since
+the call may raise), one that calls nothing keeps none. So the sub-step calls only such leaves (the
+plant's ``rhs``, the monitor's ``checks`` with its helpers inlined, :func:`_keep`, the disturbance's
+helpers), never a helper that takes the records or calls a kernel in turn, and the piecewise-constant
+disturbances are recomputed only when a switching instant passes (the values are the same as if
+recomputed at every sub-step). The per-step cost of the pendulum fell from 0.33 to about 0.12 µs
+(``python -m ccbook bench``), with the same results bit for bit.
 
 Disturbance kinds (``kind`` per run, the order of ``scenarios.DIST_KINDS``): 0 constant +, 1 constant −,
 2 bang-bang (the sign flips at the drawn switching instants), 3 greedy (the monitor's signs, 0 → +1),
@@ -134,41 +141,48 @@ def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one
     """One run r of the batch (module notes); writes row r of ``rec``; whether it diverged."""
     plants, law, mon = loop.plants, loop.law, loop.monitor
     steps, dt, substeps, rk4 = horizon.steps, horizon.dt, horizon.substeps, horizon.rk4
-    out_level, out_peak, out_max, gap = rec.level, rec.peak, rec.top, rec.gap
     n, p, q, m, size, e = sc.x0.shape[1], sizes.p, sizes.q, sizes.m, sizes.state, sizes.e
     plant = plants[sc.plant[r]]
     x = sc.x0[r].copy()
     state = np.zeros(size)
     reset(law, state)
     u, w, sig, g = np.zeros(p), np.zeros(q), np.zeros(m), np.zeros(q)
-    obs = np.zeros(2 + e)
+    obs, best = np.zeros(2 + e), np.zeros(4 + e)
     k1, k2, k3, k4, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    sign = sc.sign0[r].copy()
+    kind, t0 = sc.kind[r], sc.t0[r]
+    sign, switch, omega, phase = sc.sign0[r].copy(), sc.switch[r], sc.omega[r], sc.phase[r]
+    bound, offset = sc.bound, sc.offset
     nxt = np.full(q, np.inf)
     ptr = np.zeros(q, np.int64)
-    kind = sc.kind[r]
-    t0 = sc.t0[r]
     if kind == 2:
         for j in range(q):
-            nxt[j] = sc.switch[r, j, 0]
+            nxt[j] = switch[j, 0]
+    flip = _soonest(nxt)
+    _held(sign, bound, offset, w)
     checks(mon, t0, x, sig, obs)
-    out_level[r], out_peak[r] = obs[0], 0.0
-    for i in range(1 + e):
-        out_max[r, 1 + i] = obs[1 + i]
-    out_max[r, 0] = 0.0
-    last = -np.inf
-    h = dt / substeps
+    best[0] = obs[0]
+    for i in range(1, 2 + e):
+        best[2 + i] = obs[i]
+    gap, last, h, diverged = np.inf, -np.inf, dt / substeps, False
     for k in range(steps):
         t = t0 + k * dt
         if jump(law, state, t, x):
-            _observe(mon, t, t0, x, sig, obs, out_level, out_peak, out_max, r, e)
+            checks(mon, t, x, sig, obs)
+            _keep(obs, t - t0, best)
         if step(law, state, t, x, u, sig):
-            gap[r] = min(gap[r], t - last)
+            gap = min(gap, t - last)
             last = t
-        out_max[r, 0] = max(out_max[r, 0], input_ratio(mon, u, sig))
+        best[2] = max(best[2], input_ratio(mon, u, sig))
         for j in range(substeps):
             s = t + j * h
-            _disturbance(sc, mon, r, kind, s, x, sig, sign, nxt, ptr, g, w)
+            if kind == 3:
+                greedy(mon, s, x, sig, g)
+                _greedy_w(g, bound, offset, w)
+            elif kind == 4:
+                _sinusoid(s, omega, phase, bound, offset, w)
+            elif s >= flip:
+                flip = _flip(switch, s, sign, nxt, ptr)
+                _held(sign, bound, offset, w)
             rhs(plant, s, x, u, w, k1)
             if rk4:
                 for i in range(n):
@@ -186,44 +200,74 @@ def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one
                 for i in range(n):
                     y[i] = x[i] + h * k1[i]
             for i in range(n):
-                if not abs(y[i]) < BLOW_UP:
-                    return True
+                diverged = diverged or not abs(y[i]) < BLOW_UP
+            if diverged:
+                break
             for i in range(n):
                 x[i] = y[i]
-            _observe(mon, s + h, t0, x, sig, obs, out_level, out_peak, out_max, r, e)
-    return False
+            checks(mon, s + h, x, sig, obs)
+            _keep(obs, s + h - t0, best)
+        if diverged:
+            break
+    rec.level[r], rec.peak[r], rec.gap[r] = best[0], best[1], gap
+    for i in range(2 + e):
+        rec.top[r, i] = best[2 + i]
+    return diverged
+
+
+# The helpers below call nothing: numba keeps no reference counts of a function that calls nothing
+# (one that calls another keeps an atomic count of each array it takes, at every call: module notes).
 
 
 @twin
-def _observe(mon, t, t0, x, sig, obs, out_level, out_peak, out_max, r, e):  # noqa: PLR0913, PLR0917 (hot path)
-    checks(mon, t, x, sig, obs)
-    if obs[0] > out_level[r]:
-        out_level[r], out_peak[r] = obs[0], t - t0
-    for i in range(1 + e):
-        out_max[r, 1 + i] = max(out_max[r, 1 + i], obs[1 + i])
+def _keep(obs, t, best):
+    """The running maxima ``best`` (level, its instant, input ratio, obs[1:]) after the checks obs at t."""
+    if obs[0] > best[0]:
+        best[0], best[1] = obs[0], t
+    for i in range(1, obs.shape[0]):
+        best[2 + i] = max(best[2 + i], obs[i])
 
 
 @twin
-def _disturbance(sc, mon, r, kind, t, x, sig, sign, nxt, ptr, g, w):  # noqa: PLR0913, PLR0917 (hot path)
-    """W at t for run r (module notes): one bang-bang flip per call, as the switching instants pass."""
-    q = w.shape[0]
-    if kind == 2:
-        for j in range(q):
-            if t >= nxt[j]:
-                sign[j] = -sign[j]
-                ptr[j] += 1
-                last = sc.switch.shape[2]
-                nxt[j] = np.inf if ptr[j] >= last else sc.switch[r, j, min(ptr[j], last - 1)]
-    if kind == 3:
-        greedy(mon, t, x, sig, g)
-        for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * (1.0 if g[j] == 0.0 else g[j])
-    elif kind == 4:
-        for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * math.sin(sc.omega[r, j] * t + sc.phase[r, j])
-    else:
-        for j in range(q):
-            w[j] = sc.offset[j] + sc.bound[j] * sign[j]
+def _soonest(nxt):
+    """The earliest of the switching instants ``nxt`` (∞ without one)."""
+    soonest = np.inf
+    for j in range(nxt.shape[0]):
+        soonest = min(soonest, nxt[j])
+    return soonest
+
+
+@twin
+def _flip(switch, t, sign, nxt, ptr):
+    """The bang-bang signs at t: one flip per channel whose switching instant has passed; the next instant."""
+    last = switch.shape[1]
+    for j in range(sign.shape[0]):
+        if t >= nxt[j]:
+            sign[j] = -sign[j]
+            ptr[j] += 1
+            nxt[j] = np.inf if ptr[j] >= last else switch[j, min(ptr[j], last - 1)]
+    return _soonest(nxt)
+
+
+@twin
+def _held(sign, bound, offset, w):
+    """W = offset + bound ⊙ sign (the constant, corner and bang-bang kinds)."""
+    for j in range(w.shape[0]):
+        w[j] = offset[j] + bound[j] * sign[j]
+
+
+@twin
+def _greedy_w(g, bound, offset, w):
+    """W = offset + bound ⊙ g with the greedy signs g (0 taken as +1)."""
+    for j in range(w.shape[0]):
+        w[j] = offset[j] + bound[j] * (1.0 if g[j] == 0.0 else g[j])
+
+
+@twin
+def _sinusoid(t, omega, phase, bound, offset, w):  # noqa: PLR0913, PLR0917 (hot path)
+    """W = offset + bound ⊙ sin(ωt + φ)."""
+    for j in range(w.shape[0]):
+        w[j] = offset[j] + bound[j] * math.sin(omega[j] * t + phase[j])
 
 
 @functools.cache

@@ -18,7 +18,7 @@ from ccbook.sim.kernels import kernel
 __all__ = ["EllipsoidMonitor", "ellipsoid_monitor", "largest_face"]
 
 
-@kernel
+@kernel(inline=True)
 def largest_face(b, x):
     """max_i b_i x over the faces b (k, m) on the first m entries of x (−∞ without faces)."""
     top = -np.inf
