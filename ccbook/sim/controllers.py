@@ -111,7 +111,7 @@ def clip(v, m):
     return min(max(v, -m), m)
 
 
-@kernel(inline=True)
+@kernel
 def row_dot(M, i, x):
     """(M x)_i for M (m, n) and x (n,) (x may be longer: its first n entries)."""
     acc = 0.0
@@ -120,7 +120,7 @@ def row_dot(M, i, x):
     return acc
 
 
-@kernel(inline=True)
+@kernel
 def quadratic(R, x):
     """xᵀ R x for x (n,), R (n, n) (R may cover only the first rows of a longer x)."""
     acc = 0.0

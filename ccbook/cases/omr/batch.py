@@ -17,7 +17,7 @@ import numpy as np
 
 from ccbook.lmi.record import Design
 from ccbook.loops.model import BatchModel, ellipsoid_boundary
-from ccbook.loops.monitors import ellipsoid_input
+from ccbook.loops.monitors import block_face, block_level, ellipsoid_input, nested
 from ccbook.methods.ism.law import IsmController
 from ccbook.sim.decoupled import Decoupled
 from ccbook.sim.kernels import kernel
@@ -35,19 +35,8 @@ def product_checks(mon, t, x, sig, out):
     size = len(R[0])
     level, face = -np.inf, -np.inf
     for j in range(len(R)):
-        o, Rj, Fj = j * size, R[j], F[j]
-        acc = 0.0
-        for a in range(size):
-            row = 0.0
-            for c in range(size):
-                row += Rj[a][c] * x[o + c]
-            acc += x[o + a] * row
-        level = max(level, acc)
-        for i in range(len(Fj)):
-            acc = 0.0
-            for c in range(size):
-                acc += Fj[i][c] * x[o + c]
-            face = max(face, acc)
+        level = max(level, block_level(R[j], x, j * size))
+        face = max(face, block_face(F[j], x, j * size))
     out[0] = level
     out[1] = face
 
@@ -81,19 +70,13 @@ class ProductMonitor(NamedTuple):
     greedy = product_greedy
 
 
-def _nested(values) -> tuple:
-    """A tuple of floats, nested as the array ``values``."""
-    values = np.asarray(values, dtype=float)
-    return tuple(_nested(v) for v in values) if values.ndim else float(values)
-
-
 def product_monitor(Rs, faces, u_max, ds) -> ProductMonitor:
     """The monitor of the product of ℰ(R_j) (each (r, r)) inside the faces F_j (k, r) of each block.
 
     ``u_max`` (p,) bounds the input; w_j enters block j along ``ds[j]`` (r,).
     """
     RD = [np.asarray(R, dtype=float) @ np.asarray(d, dtype=float) for R, d in zip(Rs, ds)]
-    return ProductMonitor(_nested(Rs), _nested(faces), _nested(np.atleast_1d(u_max)), _nested(RD))
+    return ProductMonitor(nested(Rs), nested(faces), nested(np.atleast_1d(u_max)), nested(RD))
 
 
 def _product_boundary(Rs, rng, count: int) -> np.ndarray:
