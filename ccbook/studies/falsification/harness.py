@@ -39,7 +39,7 @@ from ccbook.errors import InvalidInput
 from ccbook.studies.falsification.held import covers, held_report
 from ccbook.studies.falsification.refine import FACTORS, IDEAL_TOL, LIMIT, RULES, SHRINK, refine
 from ccbook.studies.falsification.runner import Outcome, check_work, integrate
-from ccbook.studies.falsification.scenarios import draw
+from ccbook.studies.falsification.scenarios import draw, referenced
 from ccbook.validation import as_scalar
 
 __all__ = ["falsify", "TOLERANCES", "CHECK_TOLERANCE", "SHRINK", "LIMIT", "MAX_RUNS", "MAX_HELD"]
@@ -198,7 +198,8 @@ def falsify(
     design : Design, optional
         The design to attack (default: ``case.design(params)``).
     reference_share : float
-        Share of the runs (every k-th) also integrated by the RK4 reference at dt/10.
+        Share of the runs (every k-th, and every k-th aimed run: :func:`.scenarios.referenced`) also
+        integrated by the RK4 reference at dt/10.
     replay : str, optional
         A run id ``"SEED:INDEX"``: run only that scenario (same ``params`` as the report).
     form : str, optional
@@ -240,20 +241,21 @@ def falsify(
     reference_share, held_share = shares["reference_share"], shares["held_share"]
     if not hasattr(case, "falsify_model"):
         raise InvalidInput("case", case.name, "has no falsification hook (Case.falsify_model)")
+    every = 0 if reference_share == 0 else max(1, int(round(min(1.0 / reference_share, 2.0**62))))
+    checked = referenced(indices, every)
     if "t_final" in p and "dt" in p:  # the work the runs ask for, before the design and the draws
         steps = int(round(p["t_final"] / p["dt"]))
         check_work(indices.size, steps, 1)
-        check_work(int(np.ceil(indices.size * float(reference_share))), steps, 10)
+        check_work(checked.size, steps, 10)
     form = case.check_form(form if form is not None else p.get("form"))
     design = design if design is not None else case.design(p, form=form)
     model = case.falsify_model(p, design)
     sc = draw(model, int(seed), indices)
     indices = sc.index
-    every = 0 if reference_share == 0 else max(1, int(round(min(1.0 / reference_share, 2.0**62))))
     parts, levels = {}, {}
     for label, method, rows in (
         ("engine", "euler", np.arange(indices.size)),
-        ("reference", "rk4", np.flatnonzero(indices % every == 0) if every else np.array([], int)),
+        ("reference", "rk4", checked),
     ):
         if rows.size == 0:
             continue

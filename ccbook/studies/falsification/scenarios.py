@@ -32,7 +32,17 @@ from ccbook.errors import InvalidInput
 from ccbook.loops.model import BatchModel
 from ccbook.studies.falsification.runner import integrate
 
-__all__ = ["Scenarios", "aim", "draw", "extreme_points", "START_KINDS", "DIST_KINDS", "AIM_POINTS", "MAX_AIM"]
+__all__ = [
+    "Scenarios",
+    "aim",
+    "draw",
+    "referenced",
+    "extreme_points",
+    "START_KINDS",
+    "DIST_KINDS",
+    "AIM_POINTS",
+    "MAX_AIM",
+]
 
 START_KINDS = ("x0", "boundary", "extreme", "aimed")
 DIST_KINDS = ("constant+", "constant-", "bang-bang", "greedy", "sinusoid", "corner")
@@ -165,6 +175,25 @@ def aim(model: BatchModel, seed: int) -> tuple[Scenarios, np.ndarray]:
     return cand.take(order), rate[order]
 
 
+def _rank(indices: np.ndarray) -> np.ndarray:
+    """The rank of each aimed run among the aimed runs (two in each block of fifteen): its candidate."""
+    return 2 * (indices // (_CYCLE[0] * _CYCLE[1])) + (indices // _CYCLE[0]) % _CYCLE[1]
+
+
+def referenced(indices, every: int) -> np.ndarray:
+    """The positions in ``indices`` of the runs the RK4 reference integrates too (every ``every``-th).
+
+    The runs whose index is a multiple of ``every``, and the aimed runs whose rank among the aimed
+    runs is (the fastest outward start first): an aimed run's index is 1 or 4 modulo 15, never a
+    multiple of 10, so by index alone the reference would see none. None for ``every`` = 0.
+    """
+    indices = np.asarray(indices, dtype=int)
+    if not every:
+        return np.array([], dtype=int)
+    aimed = _aimed(indices, indices % _CYCLE[0], (indices // _CYCLE[0]) % _CYCLE[1])
+    return np.flatnonzero((indices % every == 0) | (aimed & (_rank(indices) % every == 0)))
+
+
 def _aimed(indices: np.ndarray, start: np.ndarray, dist: np.ndarray) -> np.ndarray:
     """Which runs are aimed (the boundary ones with a constant disturbance), shape (runs,) of bool."""
     constant = (dist == DIST_KINDS.index("constant+")) | (dist == DIST_KINDS.index("constant-"))
@@ -210,9 +239,7 @@ def draw(model: BatchModel, seed: int, indices) -> Scenarios:
     if aimed.size == 0:
         return sc
     top, _ = aim(model, seed)
-    block = _CYCLE[0] * _CYCLE[1]  # two aimed runs in each block of fifteen
-    ordinal = 2 * (indices[aimed] // block) + dist[aimed]
-    pick = top.take(ordinal % top.index.size)
+    pick = top.take(_rank(indices[aimed]) % top.index.size)
     for name in ("start", "dist", "X0", "sign0", "theta", "plant", "t0"):
         getattr(sc, name)[aimed] = getattr(pick, name)
     return sc

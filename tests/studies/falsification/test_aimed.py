@@ -12,7 +12,15 @@ import pytest
 from ccbook import falsify
 from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
-from ccbook.studies.falsification.scenarios import AIM_TOP, DIST_KINDS, MAX_AIM, START_KINDS, aim, draw
+from ccbook.studies.falsification.scenarios import (
+    AIM_TOP,
+    DIST_KINDS,
+    MAX_AIM,
+    START_KINDS,
+    aim,
+    draw,
+    referenced,
+)
 
 SHORT = {"t_final": 3.0}
 
@@ -44,6 +52,19 @@ def test_aimed_runs_replace_the_boundary_runs_with_a_constant_disturbance_only()
     assert np.allclose(model.level(sc.X0[aimed]), 1.0)
     top, _ = aim(model, 0)
     assert np.array_equal(sc.X0[aimed], top.X0[:4])  # the k-th aimed run at the k-th fastest candidate
+
+
+def test_the_reference_sees_every_tenth_aimed_run_as_it_sees_every_tenth_run():
+    model = _model("pendulum", {})
+    indices = np.arange(300)
+    sc = draw(model, 0, indices)
+    rows = referenced(indices, 10)
+    aimed = np.flatnonzero(sc.start == START_KINDS.index("aimed"))
+    assert set(range(0, 300, 10)) <= set(rows.tolist())  # the runs it saw before, all of them
+    picked = [int(i) for i in rows if i % 10]
+    assert picked and set(picked) <= set(aimed.tolist())
+    assert picked == aimed[::10].tolist()  # the fastest outward candidate first, every tenth after it
+    assert referenced(indices, 0).size == 0 and referenced(np.array([1]), 10).tolist() == [0]
 
 
 def test_aiming_is_bounded_before_work():

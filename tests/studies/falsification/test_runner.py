@@ -41,7 +41,7 @@ def _clean(report):
 def test_no_violation_of_a_certified_design_at_its_defaults(name, params):
     report = falsify(name, runs=30, seed=11, params=params)
     _clean(report)
-    assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 3
+    assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 4  # 0, 10, 20 and aimed 1
     kinds = {"level", "state", "input"} | ({"h_min"} if name == "et-example" else set())
     assert kinds <= set(report["violations"])
 
