@@ -485,7 +485,7 @@ def test_falsify_takes_a_tiny_reference_share_and_another_cases_design_is_refuse
     from ccbook.studies.falsification import falsify
 
     report = falsify("saturation-demo", 2, params={"t_final": 0.5}, reference_share=1e-300)
-    assert report["reference"]["runs"] == 1  # run 0: every k-th run, k beyond any index
+    assert report["reference"]["runs"] == 2  # runs 0 and 1 (the first aimed): k beyond any index or rank
     other = get_case("saturation-demo").design({})
     with pytest.raises(InvalidInput) as info:
         falsify("pendulum", 2, design=other)

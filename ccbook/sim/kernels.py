@@ -76,10 +76,10 @@ def kernel(function=None, *, inline: bool = False):
     """Compile ``function`` with numba (no Python objects, cached on disk); Python calls its body.
 
     ``@kernel(inline=True)`` is for the small helpers that the step functions call at every step
-    (``quadratic``): numba compiles the body into each compiled caller. A compiled function that calls
-    another keeps a reference count of each array it takes (two atomic operations per array and call,
-    because the call may raise); one that calls nothing keeps none, so its callers pay nothing for the
-    arrays they pass.
+    (``loops.monitors.block_level``): numba compiles the body into each compiled caller. A compiled
+    function that calls another keeps a reference count of each array it takes (two atomic operations
+    per array and call, because the call may raise); one that calls nothing keeps none, so its callers
+    pay nothing for the arrays they pass.
     """
     if function is None:
         return functools.partial(kernel, inline=inline)

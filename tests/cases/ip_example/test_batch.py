@@ -37,7 +37,7 @@ def test_no_violation_of_the_certified_design(case, setting):
     report = falsify(case, runs=30, seed=3, params={"t_final": 1.5}, design=design)
     assert report["certified"], report["failed_hypotheses"]
     assert KINDS <= set(report["violations"]) and sum(report["violations"].values()) == 0
-    assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 3
+    assert report["engine"]["runs"] == 30 and report["reference"]["runs"] == 4  # 0, 10, 20 and aimed 1
     worst = report["engine"]["worst"]
     # the attack is tight: runs start on ∂ℛ with x(0) at a vertex of its interval, the MPC uses all of u_max
     assert worst["level"]["excess"] == pytest.approx(0.0, abs=1e-12)

@@ -226,7 +226,7 @@ def test_greedy_slips_raise_the_level_fastest():
 
 def test_falsify_finds_nothing_against_the_certified_default():
     report = falsify("umr-sine", runs=24, seed=3, params={"t_final": 3.0})
-    assert report["certified"] and report["reference"]["runs"] == 3
+    assert report["certified"] and report["reference"]["runs"] == 4  # 0, 10, 20 and aimed 1
     assert {"level", "state", "input"} <= set(report["violations"])
     assert sum(report["violations"].values()) == 0, report["engine"]["worst"]
 
