@@ -32,8 +32,9 @@ the call may raise), one that calls nothing keeps none. So the sub-step calls on
 plant's ``rhs``, the monitor's ``checks`` with its helpers inlined, :func:`_keep`, the disturbance's
 helpers), never a helper that takes the records or calls a kernel in turn, and the piecewise-constant
 disturbances are recomputed only when a switching instant passes (the values are the same as if
-recomputed at every sub-step). The per-step cost of the pendulum fell from 0.33 to about 0.12 µs
-(``python -m ccbook bench``), with the same results bit for bit.
+recomputed at every sub-step); a monitor holds its numbers in tuples of floats
+(:class:`~ccbook.loops.monitors.EllipsoidMonitor`). The pendulum's cost per step and core fell from 0.33
+to about 0.09 µs (CPU time, loaded machine), with the same results bit for bit.
 
 Disturbance kinds (``kind`` per run, the order of ``scenarios.DIST_KINDS``): 0 constant +, 1 constant −,
 2 bang-bang (the sign flips at the drawn switching instants), 3 greedy (the monitor's signs, 0 → +1),
