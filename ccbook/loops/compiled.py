@@ -15,7 +15,10 @@ slower (measured with ``python -m ccbook bench``), so the step is one body and i
 
 numba compiles the loop once per combination of kernel types (the first run of a case, a few
 seconds) and caches it on disk under :func:`ccbook.sim.kernels.kernel_stamp`, so a kernel edited
-anywhere is compiled again on its next run and nothing else is needed.
+anywhere is compiled again on its next run and nothing else is needed. The loop is compiled with the
+flags of the batch loop (:mod:`ccbook.loops.batch`, ``nogil``): numba keys each kernel it compiles
+on the caller's flags too, so with the same flags a case's kernels are compiled once for both loops
+(and the helpers, :func:`ccbook.sim.kernels.twin`, are inlined, so their calls share that context).
 """
 
 from __future__ import annotations
@@ -133,7 +136,7 @@ def _loop():  # noqa: C901 (the compiled body inside: module notes)
                         return k + 2, True
         return steps + 1, False
 
-    return numba.njit(cache=True)(loop)
+    return numba.njit(cache=True, nogil=True)(loop)  # the batch's flags: the kernels are shared
 
 
 def closed_loop(plant, law, dist, x0, horizon: Horizon, sizes: Sizes):

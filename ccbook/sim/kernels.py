@@ -93,9 +93,14 @@ def quiet_compile():
 def twin(function):
     """``function`` as written, callable from plain Python and from compiled code alike.
 
-    For helpers of the compiled loops that call the dispatching functions of this module: numba
-    compiles ``function`` itself wherever compiled code calls it (an overload whose implementation is
-    ``function``, compiled once per signature), and Python calls it as it is, so one body serves both.
+    For helpers of the compiled loops that call the dispatching functions of this module. Python
+    calls ``function`` as it is; in compiled code numba inlines its body where it is called, before
+    typing (numba's untyped inliner reads the ``targetoptions`` and ``py_func`` a jitted function has),
+    so the helper is no compiled unit of its own: its code is generated once, in its caller, and the
+    kernels it calls are typed in the caller's context, shared with the caller's own calls (a unit of
+    its own would be optimised and emitted again inside every caller, and its calls typed a second
+    time under the nested unit's flags). An overload whose implementation is ``function`` stays as the
+    fallback where numba cannot inline the call.
     """
 
     def typer(*args):
@@ -103,6 +108,8 @@ def twin(function):
 
     typer.__signature__ = inspect.signature(function)
     overload(function)(typer)
+    function.py_func = function
+    function.targetoptions = {"inline": "always"}
     return function
 
 
