@@ -129,7 +129,7 @@ class Record(NamedTuple):
     diverged: np.ndarray
 
 
-@twin
+@twin(inline=True)
 def _run(loop, sc, r, horizon, sizes, rec):  # noqa: C901, PLR0912, PLR0915 (one compiled body: module notes)
     """One run r of the batch (module notes); writes row r of ``rec``; whether it diverged."""
     plants, law, mon = loop.plants, loop.law, loop.monitor

@@ -16,9 +16,9 @@ slower (measured with ``python -m ccbook bench``), so the step is one body and i
 numba compiles the loop once per combination of kernel types (the first run of a case, a few
 seconds) and caches it on disk under :func:`ccbook.sim.kernels.kernel_stamp`, so a kernel edited
 anywhere is compiled again on its next run and nothing else is needed. The loop is compiled with the
-flags of the batch loop (:mod:`ccbook.loops.batch`, ``nogil``): numba keys each kernel it compiles
-on the caller's flags too, so with the same flags a case's kernels are compiled once for both loops
-(and the helpers, :func:`ccbook.sim.kernels.twin`, are inlined, so their calls share that context).
+flags of the batch loop (:mod:`ccbook.loops.batch`, ``nogil``, whose run body is inlined into it):
+numba keys each kernel it compiles on the caller's flags too, so with the same flags the kernels both
+loops call are compiled once for both.
 """
 
 from __future__ import annotations

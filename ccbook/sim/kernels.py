@@ -90,21 +90,33 @@ def quiet_compile():
         yield
 
 
-def twin(function):
+def twin(function=None, *, inline: bool = False):
     """``function`` as written, callable from plain Python and from compiled code alike.
 
-    For helpers of the compiled loops that call the dispatching functions of this module. Python
-    calls ``function`` as it is; in compiled code numba inlines its body where it is called, before
-    typing (numba's untyped inliner reads the ``targetoptions`` and ``py_func`` a jitted function has),
-    so the helper is no compiled unit of its own: its code is generated once, in its caller, and the
-    kernels it calls are typed in the caller's context, shared with the caller's own calls (a unit of
-    its own would be optimised and emitted again inside every caller, and its calls typed a second
-    time under the nested unit's flags). An overload whose implementation is ``function`` stays as the
-    fallback where numba cannot inline the call.
+    For helpers of the compiled loops that call the dispatching functions of this module: numba
+    compiles ``function`` itself wherever compiled code calls it (an overload whose implementation is
+    ``function``, compiled once per signature), and Python calls it as it is, so one body serves both.
+
+    ``inline=True`` (``@twin(inline=True)``) is for the body of a loop, called once per run: numba then
+    inlines it where it is called, before typing (its untyped inliner reads the ``targetoptions`` and
+    ``py_func`` a jitted function has), so it is no compiled unit of its own: its code is optimised and
+    emitted once, in its caller, not again inside it, and the kernels it calls are typed in the
+    caller's context, shared with the caller's other calls. A helper called at every step stays a unit:
+    inlined, each call would count references to its array arguments (measured: ``falsify`` of 1 000
+    pendulum runs took 1.7 times as long with the step helpers inlined).
     """
+    if function is None:
+        return functools.partial(twin, inline=inline)
 
     def typer(*args):
         return function
+
+    typer.__signature__ = inspect.signature(function)
+    overload(function)(typer)
+    if inline:
+        function.py_func = function
+        function.targetoptions = {"inline": "always"}
+    return function
 
     typer.__signature__ = inspect.signature(function)
     overload(function)(typer)
