@@ -23,7 +23,7 @@ Subpackages are layers; each imports only the layers below it (``lint-imports`` 
 
 ``validation``, ``limits`` and ``errors`` sit under everything. The data flow is
 model (``sim.plants``) → design (``methods``, solved with ``lmi``) → certificate (``Design.checks``)
-→ simulation (``sim.engine``) → picture (``views``) → panel (``views.panel`` via ``cases``).
+→ simulation (``sim._engine``) → picture (``views``) → panel (``views._panel`` via ``cases``).
 
 Public imports
 --------------
@@ -35,8 +35,9 @@ heavy; ``from ccbook import Ellipsoid`` loads only ``ccbook.core.sets``)::
 The names and where they live are listed once, in the stub ``ccbook/__init__.pyi``, which type checkers
 and editors read and which ``lazy_loader.attach_stub`` reads at run time (scikit-image's pattern).
 ``ccbook.__all__`` lists these names (grouped in the README, "Public imports"); the printed numbers
-are also ``from ccbook.thesis import ch3`` (``ch4``, ``ch5``). Deeper module paths are the package's own
-business and may move. The README's "Architecture" section is the long form of this docstring.
+are also ``from ccbook.thesis import ch3`` (``ch4``, ``ch5``). The modules inside the subpackages are
+private (``_name.py``): every public name is importable from its package (``ccbook/<pkg>/__init__.pyi``)
+or the top. The README's "Architecture" section is the long form of this docstring.
 """
 
 import lazy_loader as _lazy

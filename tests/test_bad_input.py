@@ -5,9 +5,9 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput
-from ccbook.methods.saturation import SaturationProblem
-from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase
+from ccbook.methods._saturation import SaturationProblem
+from ccbook.sim._controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase
 from ccbook.sim.plants import LinearPlant
 
 NAN2 = np.array([[1.0, np.nan], [0.0, 1.0]])
@@ -54,14 +54,14 @@ def _sat_case():
 
 
 def _lemma7(vertices):
-    from ccbook.methods.sampled.lemma7 import Lemma7Problem
+    from ccbook.methods.sampled._lemma7 import Lemma7Problem
     from ccbook.sim.plants import EtExamplePlant as P
 
     return Lemma7Problem(P.A0, P.B, P.D, polytope=Polytope.box([2.0, 1.0]), vertices=vertices)
 
 
 def _interval(n):
-    from ccbook.methods.interval.feedback import IntervalFeedbackProblem
+    from ccbook.methods.interval._feedback import IntervalFeedbackProblem
 
     return IntervalFeedbackProblem(n, 1, Polytope.box([7.0, 7.0]))
 
@@ -105,7 +105,7 @@ def test_issue10_api_errors_name_argument_value_and_allowed(make, argument, word
 
 
 def test_simulate_refuses_a_controller_or_disturbance_of_the_wrong_size():
-    from ccbook.sim.engine import simulate
+    from ccbook.sim._engine import simulate
 
     plant = LinearPlant(A, B, D=B)
     with pytest.raises(InvalidInput, match="controller"):
@@ -150,8 +150,8 @@ def test_param_reads_text_strictly_and_counts_vector_entries():
 
 
 def test_bisection_and_steps_are_bounded_before_work_starts():
-    from ccbook.methods.sampled.algorithm52 import largest_feasible
-    from ccbook.sim.engine import simulate
+    from ccbook.methods.sampled._algorithm52 import largest_feasible
+    from ccbook.sim._engine import simulate
 
     calls = []
 
@@ -171,7 +171,7 @@ def test_bisection_and_steps_are_bounded_before_work_starts():
 
 
 def test_sample_and_hold_faster_than_the_step_samples_every_step():
-    from ccbook.sim.engine import simulate
+    from ccbook.sim._engine import simulate
 
     traj = simulate(
         LinearPlant(A, B), SampleAndHold(Linear([[-2.0, -2.0]]), 1e-5), [0.1, 0.0], t_final=0.01, dt=1e-3

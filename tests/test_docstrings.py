@@ -180,7 +180,9 @@ def test_the_check_sees_a_missing_parameter_and_a_missing_returns():
         return a
 
     assert gaps("f", delegating, delegating.__doc__) == []
-    assert len(gaps("g", undocumented, "The arguments are those of :func:`ccbook.sim.engine.simulate`.")) == 4
+    assert (
+        len(gaps("g", undocumented, "The arguments are those of :func:`ccbook.sim._engine.simulate`.")) == 4
+    )
 
 
 def test_the_check_covers_the_public_face():

@@ -198,9 +198,9 @@ MATRICES = st.one_of(
 
 def _constructors():
     from ccbook.core.sets import Ellipsoid, Polytope
-    from ccbook.methods.saturation import SaturationProblem
-    from ccbook.sim.controllers import Linear, SaturatedLinear
-    from ccbook.sim.disturbances import Constant, WorstCase
+    from ccbook.methods._saturation import SaturationProblem
+    from ccbook.sim._controllers import Linear, SaturatedLinear
+    from ccbook.sim._disturbances import Constant, WorstCase
     from ccbook.sim.plants import LinearPlant
 
     A = [[0.0, 1.0], [1.0, 0.0]]
@@ -317,7 +317,7 @@ def test_a_missing_design_names_the_parameters_the_reader_set(name, raw, reason)
 
 
 def test_a_missing_design_at_the_defaults_keeps_the_method_data():
-    from ccbook.cases.setting import blame_infeasible
+    from ccbook.cases._setting import blame_infeasible
 
     case = get_case("umr-lemniscate")
     inner = InfeasibleDesign("umr", "a reason", {"x_bounds": (-1.0, 1.0)})
@@ -339,7 +339,7 @@ def test_a_check_that_names_the_changed_key_keeps_its_message():
 
 @pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "omr", "umr-lemniscate", "umr-et"])
 def test_scs_is_refused_for_a_design_before_any_solve(name, capsys, monkeypatch):
-    from ccbook.lmi.program import LmiProgram
+    from ccbook.lmi._program import LmiProgram
 
     monkeypatch.setattr(LmiProgram, "solve", lambda *a, **k: pytest.fail("a solve started"))
     _error(capsys, ["design", name, "--solver", "SCS", "--json"], "solver")
@@ -372,7 +372,7 @@ _GRID = ("sweep", "pendulum", "--x", "u_max=4:6:2", "--y", "w_bar=1:2:2")
     ],
 )
 def test_sweep_refuses_bad_options_before_any_cell(extra, key, capsys, tmp_path, monkeypatch):
-    import ccbook.studies.sweeps as sweeps
+    import ccbook.studies._sweeps as sweeps
 
     monkeypatch.setattr(sweeps, "sweep", lambda *a, **k: pytest.fail("the sweep started"))
     monkeypatch.chdir(tmp_path)
@@ -394,7 +394,7 @@ AXES = [
 
 @pytest.mark.parametrize("axis", AXES, ids=repr)
 def test_sweep_api_axes_are_checked_before_any_cell(axis, monkeypatch):
-    import ccbook.studies.sweeps as sweeps
+    import ccbook.studies._sweeps as sweeps
 
     monkeypatch.setattr(sweeps, "ProcessPoolExecutor", lambda *a, **k: pytest.fail("cells started"))
     with pytest.raises(InvalidInput) as info:
@@ -403,7 +403,7 @@ def test_sweep_api_axes_are_checked_before_any_cell(axis, monkeypatch):
 
 
 def test_sweep_api_reads_an_axis_given_as_text(monkeypatch):
-    import ccbook.studies.sweeps as sweeps
+    import ccbook.studies._sweeps as sweeps
 
     result = sweeps.sweep("saturation-demo", "u_max=1:2:2", ("t_final", [5.0]), executor=_Inline())
     assert result.xs.tolist() == [1.0, 2.0] and result.feasible.shape == (1, 2)
@@ -447,7 +447,7 @@ def test_course_errors_name_the_option_set(capsys, tmp_path):
 
 
 def test_bench_names_falsify_runs(capsys, monkeypatch):
-    import ccbook.studies.bench as bench
+    import ccbook.studies._bench as bench
 
     monkeypatch.setattr(bench, "bench_engine", lambda *a: pytest.fail("the bench started"))
     _error(capsys, ["bench", "--falsify-runs", "-1", "--json"], "--falsify-runs")
@@ -576,8 +576,8 @@ def _axes(case, raw):
 @settings(max_examples=6, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_sweep_and_falsify_check_hostile_settings_before_any_work(name, data, capsys, monkeypatch, tmp_path):
-    import ccbook.studies.sweeps as sweeps
-    from ccbook.cases.base import Case
+    import ccbook.studies._sweeps as sweeps
+    from ccbook.cases._base import Case
 
     monkeypatch.setattr(sweeps, "ProcessPoolExecutor", _stop)
     monkeypatch.setattr(Case, "design", _stop)

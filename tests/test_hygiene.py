@@ -47,20 +47,20 @@ def test_import_ccbook_loads_nothing_heavy():
 
 
 def test_only_widgets_imports_ipywidgets():
-    for module in ("ccbook.cases", "ccbook.cli", "ccbook.views.plotting", "ccbook.methods.saturation"):
+    for module in ("ccbook.cases", "ccbook.cli", "ccbook.views.plotting", "ccbook.methods._saturation"):
         assert "ipywidgets" not in _probe(HEAVY, module), module
 
 
 def test_no_module_writes_printoptions_filters_or_rcparams_at_import():
     modules = [
-        "ccbook.lmi.program",
-        "ccbook.methods.saturation",
-        "ccbook.sim.engine",
+        "ccbook.lmi._program",
+        "ccbook.methods._saturation",
+        "ccbook.sim._engine",
         "ccbook.views.plotting",
         "ccbook.cases",
-        "ccbook.views.panel",
+        "ccbook.views._panel",
         "ccbook.cli",
-        "ccbook.studies.bench",
+        "ccbook.studies._bench",
     ]
     report = _probe(STATE, repr(modules))
     assert report == {name: [True, True, True] for name in modules}

@@ -34,7 +34,7 @@ def test_the_check_can_fail():
 
 
 def test_chapter_6_results_are_printed_not_typed():
-    from ccbook.cases.omr.printed import printed_rows
+    from ccbook.cases.omr._printed import printed_rows
     from ccbook.thesis import ch6
 
     case = get_case("omr")
@@ -59,9 +59,9 @@ def test_chapter_6_results_are_printed_not_typed():
 
 
 def test_chapter_3_and_7_results_are_printed_not_typed():
-    from ccbook.methods.ism.lemma11 import a_max
-    from ccbook.sim.unicycle import Lemniscate
-    from ccbook.sim.unicycle_lpv import umr_lpv
+    from ccbook.methods.ism._lemma11 import a_max
+    from ccbook.sim._unicycle import Lemniscate
+    from ccbook.sim._unicycle_lpv import umr_lpv
     from ccbook.thesis import ch7
 
     case = get_case("pendulum")

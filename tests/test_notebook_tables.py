@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from ccbook.views.tables import markdown_table, markdown_tables, table_cells
+from ccbook.views._tables import markdown_table, markdown_tables, table_cells
 
 NOTEBOOKS = sorted((Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
 cells, tables = table_cells, markdown_tables

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from ccbook.cases import CASES, get_case
-from ccbook.cases.base import KEPT
+from ccbook.cases._base import KEPT
 from ccbook.errors import CcbookError
-from ccbook.methods.ism import theorem4
+from ccbook.methods.ism import _theorem4 as theorem4
 
 #: a slider of each panel that changes its compiled problem's structure, the store that fills up and the
 #: direction of the moves (where designs exist; smaller MPC horizons solve faster)

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.methods.ism.printed_point import printed_lemma11_checks, printed_lemma11_rounding
-from ccbook.methods.sampled.tracking_printed import printed_lemma7_checks
+from ccbook.methods.ism._printed_point import printed_lemma11_checks, printed_lemma11_rounding
+from ccbook.methods.sampled._tracking_printed import printed_lemma7_checks
 from ccbook.thesis import ch7
 
 README = (Path(__file__).parent.parent / "README.md").read_text()
@@ -125,7 +125,7 @@ def test_tables_numbers():
 
 
 def test_chapter_6_numbers():
-    from ccbook.cases.omr.printed import decay_bound, printed_rows
+    from ccbook.cases.omr._printed import decay_bound, printed_rows
     from ccbook.thesis import ch6
 
     case = get_case("omr")

@@ -14,9 +14,9 @@ import pytest
 import ccbook
 import ccbook.teaching.exercises as exercises
 from ccbook import falsify, sweep
+from ccbook._validation import setting_keyword
 from ccbook.errors import InvalidInput
 from ccbook.teaching.exercises import ch02
-from ccbook.validation import setting_keyword
 
 SHORT = {"t_final": 0.5}
 
@@ -44,7 +44,7 @@ def test_falsify_takes_setting_and_params_is_its_deprecated_alias():
 
 
 def test_falsify_refuses_both_keywords_before_any_run(monkeypatch):
-    import ccbook.studies.falsification.harness as harness
+    import ccbook.studies.falsification._harness as harness
 
     monkeypatch.setattr(harness, "integrate", lambda *a, **k: pytest.fail("runs started"))
     with pytest.raises(InvalidInput, match="give setting only") as info:

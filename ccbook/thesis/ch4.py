@@ -1,7 +1,7 @@
 """What chapter 4 printed: the numbers of section 4.4 (the interval-predictor example).
 
 Plain, read-only data for notebook 04's side-by-side tables; the printed form of Lemma 6's LMIs is
-:mod:`ccbook.thesis.lemma6`.
+:mod:`ccbook.thesis._lemma6`.
 
 Examples
 --------
@@ -60,7 +60,7 @@ LEMMA6 = MappingProxyType(
 
 
 def lemma6_point() -> dict[str, np.ndarray]:
-    """The printed solution of Lemma 6 as a point of the printed LMIs (:mod:`ccbook.thesis.lemma6`).
+    """The printed solution of Lemma 6 as a point of the printed LMIs (:mod:`ccbook.thesis._lemma6`).
 
     x1 = 1/P (X1 = P⁻¹, shape (4,)), the multipliers q0, q1, q2, r0, r1, r2 as printed, r3 = 0 (not
     printed), and Y0…Y3 = X1 K0, X1 K1, X1 K2, X1 S1 (shape (4, 1)).

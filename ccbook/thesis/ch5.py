@@ -23,7 +23,7 @@ import numpy as np
 
 from ccbook.errors import InvalidInput
 from ccbook.limits import bisection_budget
-from ccbook.lmi.program import Lmi, LmiProgram, block, he
+from ccbook.lmi._program import Lmi, LmiProgram, block, he
 
 __all__ = [
     "VERTICES",
@@ -192,7 +192,7 @@ def printed_79_margin(Y, A, *, B, D, kappa2: float, h: float = 0.2, eps_d: float
 def algorithm_5_2_as_printed(test, h_lo: float, h_hi: float, *, tol: float) -> float:
     """Algorithm 5.2 with its branches as printed: a feasible midpoint lowers the upper end.
 
-    ``test(h) -> (t, found)`` as for :func:`ccbook.methods.sampled.algorithm52.largest_feasible`. The
+    ``test(h) -> (t, found)`` as for :func:`ccbook.methods.sampled._algorithm52.largest_feasible`. The
     loop stops when the bracket is shorter than ``tol`` (the printed test never ends); it halves the
     bracket each time, so it runs at most log2((h_hi − h_lo)/tol) + 1 times. Returns the last midpoint,
     which walks to h_hi or to h_lo instead of to the boundary of feasibility.

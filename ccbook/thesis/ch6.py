@@ -1,7 +1,7 @@
 """Chapter 6 as printed: Table 1, the data of section 6.4 and the printed designs per axis.
 
 Plain data with the thesis's equation and table numbers; the model that uses them is
-:mod:`ccbook.sim.plants.omr`, the design :mod:`ccbook.cases.omr`. Axes: ``"xy"`` is the shared design of the
+:mod:`ccbook.sim.plants._omr`, the design :mod:`ccbook.cases.omr`. Axes: ``"xy"`` is the shared design of the
 subsystems z̄1 = (x, ẋ) and z̄2 = (y, ẏ) of (93); ``"theta"`` is z̄3 = (θ, θ̇).
 """
 
@@ -42,7 +42,7 @@ TABLE1 = {
 
 
 def table1() -> dict[str, float]:
-    """Table 1 as ``symbol → value`` (the keyword arguments of :class:`ccbook.sim.plants.omr.OmrModel`)."""
+    """Table 1 as ``symbol → value`` (the keyword arguments of :class:`ccbook.sim.plants._omr.OmrModel`)."""
     return {key: value for key, (value, _, _) in TABLE1.items()}
 
 

@@ -2,7 +2,7 @@
 
 Plain data with the equation and table numbers, plus the printed form of Lemma 11's (114a): one
 sliding-mode matrix A0 + A_max·Γ (the A_max shift). Which of these numbers follow from the stated
-data, and which do not, is worked out in notebook 07 and :mod:`ccbook.methods.ism.lemma11`.
+data, and which do not, is worked out in notebook 07 and :mod:`ccbook.methods.ism._lemma11`.
 """
 
 from __future__ import annotations

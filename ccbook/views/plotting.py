@@ -3,7 +3,7 @@
 Every ``plot_*`` takes ``ax`` first and returns its artists. Functions that draw data which a
 slider changes accept ``artists=`` (what an earlier call returned) and then update those artists in
 place with ``set_data`` instead of drawing new ones; the caller then redraws (the Explore panel blits:
-:mod:`ccbook.views.blit`).
+:mod:`ccbook.views._blit`).
 Parts of a trajectory that break a state constraint, and parts of a control signal outside the
 saturation band, are drawn again on top in :data:`WARNING`. Nothing here calls ``plt.show()`` or
 writes ``rcParams``; :func:`book_style` is a context manager.

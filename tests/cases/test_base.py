@@ -3,10 +3,10 @@
 import pytest
 
 from ccbook.cases import Case, Param, case_names, get_case
-from ccbook.cases.setting import Setting
+from ccbook.cases._setting import Setting
 from ccbook.errors import InvalidInput
-from ccbook.lmi.record import Design
-from ccbook.sim.controllers import Linear
+from ccbook.lmi._record import Design
+from ccbook.sim._controllers import Linear
 from ccbook.sim.plants import LinearPlant
 
 
@@ -92,7 +92,7 @@ def test_every_case_has_a_raw_partial_setting_here():
 
 @pytest.mark.parametrize("name", sorted(RAW))
 def test_explore_compute_parses_a_raw_partial_mapping_once(name, monkeypatch):
-    from ccbook.views.panel import panel_figure
+    from ccbook.views._panel import panel_figure
 
     case = get_case(name)
     calls = _counting_validate(case, monkeypatch)
@@ -166,7 +166,7 @@ def test_a_setting_of_another_case_is_refused():
 
 def test_no_case_overrides_an_entry_point():
     from ccbook.cases import CASES
-    from ccbook.cases.custom.case import CustomIsm, CustomSampled, CustomSaturation
+    from ccbook.cases.custom._case import CustomIsm, CustomSampled, CustomSaturation
 
     for cls in (*CASES.values(), CustomSaturation, CustomIsm, CustomSampled):
         own = [n for n in ENTRY_POINTS if getattr(cls, n) is not getattr(Case, n)]

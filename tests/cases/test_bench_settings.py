@@ -3,8 +3,8 @@
 import pytest
 
 from ccbook.cases import CASES, case_names, get_case
-from ccbook.cases.base import Case
-from ccbook.cases.bench_settings import BENCH, BenchSettings, bench_of
+from ccbook.cases._base import Case
+from ccbook.cases._bench_settings import BENCH, BenchSettings, bench_of
 
 
 @pytest.mark.parametrize("name", case_names())

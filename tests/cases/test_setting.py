@@ -7,7 +7,7 @@ import pytest
 
 from ccbook import from_matrices
 from ccbook.cases import get_case
-from ccbook.cases.setting import Setting
+from ccbook.cases._setting import Setting
 from ccbook.errors import InvalidInput, plain
 
 

@@ -162,9 +162,9 @@ _GRID = ("sweep", "pendulum", "--x", "u_max=4:6:2", "--y", "w_bar=1:2:2")
     ],
 )
 def test_work_is_refused_before_it_starts(argv, key, capsys, monkeypatch, tmp_path):
-    import ccbook.studies.bench as bench
-    import ccbook.studies.sweeps as sweeps
-    from ccbook.cases.base import Case
+    import ccbook.studies._bench as bench
+    import ccbook.studies._sweeps as sweeps
+    from ccbook.cases._base import Case
 
     def started(*args, **kwargs):
         pytest.fail(f"work started before {key} was checked")
@@ -180,7 +180,7 @@ def test_work_is_refused_before_it_starts(argv, key, capsys, monkeypatch, tmp_pa
 
 
 def test_sweep_refuses_an_out_whose_picture_is_a_folder_before_solving(capsys, monkeypatch, tmp_path):
-    import ccbook.studies.sweeps as sweeps
+    import ccbook.studies._sweeps as sweeps
 
     monkeypatch.setattr(sweeps, "ProcessPoolExecutor", lambda *a, **k: pytest.fail("the sweep started"))
     (tmp_path / "map.png").mkdir()
@@ -298,7 +298,7 @@ def test_an_unusable_solver_is_bad_input_listing_the_usable_ones(name, solver, c
 @pytest.mark.parametrize("name", ["saturation-demo", "pendulum", "ip-example", "et-example"])
 def test_every_case_honours_the_solver(name, monkeypatch):
     from ccbook.cases import get_case
-    from ccbook.lmi.program import LmiProgram
+    from ccbook.lmi._program import LmiProgram
 
     seen = []
     solve = LmiProgram.solve
@@ -391,8 +391,8 @@ def test_solved_but_not_certified_exits_4_with_the_failed_hypothesis(capsys):
 
 
 def test_figures_index_names_thesis_numbers_and_captions(tmp_path):
-    from ccbook.studies.figures import thesis_number
-    from ccbook.thesis.figures import CAPTIONS, chapter_of
+    from ccbook.studies._figures import thesis_number
+    from ccbook.thesis._figures import CAPTIONS, chapter_of
 
     out = tmp_path / "folder"  # created if missing (its parent must exist)
     assert main(["figures", "3", "--out", str(out)]) == 0
@@ -406,7 +406,7 @@ def test_figures_index_names_thesis_numbers_and_captions(tmp_path):
 
 
 def test_bench_has_the_falsify_figure():
-    from ccbook.studies.bench import bench_falsify
+    from ccbook.studies._bench import bench_falsify
 
     row = bench_falsify(12, case="saturation-demo")
     assert row["runs"] == 12 and row["t_final"] == 10.0 and row["seconds"] > 0
@@ -415,7 +415,7 @@ def test_bench_has_the_falsify_figure():
 
 
 def test_the_compile_figures_come_from_two_fresh_processes_sharing_one_cache(monkeypatch):
-    from ccbook.studies import compile_bench
+    from ccbook.studies import _compile_bench as compile_bench
 
     probe = (
         "import os; cache = os.environ['NUMBA_CACHE_DIR']; print(len(os.listdir(cache))); "
@@ -435,7 +435,7 @@ def test_bench_refuses_a_negative_attack_before_any_work(capsys):
 def test_design_records_are_strict_json_and_never_round_a_failure_up():
     import numpy as np
 
-    from ccbook.lmi.record import Check, Design, Margin
+    from ccbook.lmi._record import Check, Design, Margin
 
     design = Design(
         "demo",

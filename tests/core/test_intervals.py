@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from ccbook.core.intervals import (
+from ccbook.core._intervals import (
     interval_product_bounds,
     is_metzler,
     neg,

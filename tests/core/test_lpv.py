@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ccbook.core.lpv import Scheduling, affine_range, polytopic_model
+from ccbook.core._lpv import Scheduling, affine_range, polytopic_model
 from ccbook.errors import InvalidInput
 
 E12 = np.array([[0.0, 1.0], [0.0, 0.0]])

@@ -4,7 +4,7 @@ import pickle
 
 import pytest
 
-from ccbook.core.lru import Lru
+from ccbook.core._lru import Lru
 from ccbook.errors import InvalidInput
 
 

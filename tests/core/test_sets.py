@@ -8,7 +8,7 @@ from hypothesis.extra.numpy import arrays
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InvalidInput, describe
-from ccbook.lmi.inscribed import inscribed_ellipsoid
+from ccbook.lmi._inscribed import inscribed_ellipsoid
 
 finite = st.integers(-20, 20).map(lambda v: v / 10)  # no subnormal or huge entries
 

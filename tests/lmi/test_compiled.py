@@ -1,16 +1,16 @@
-"""The compiled Clarabel path of re-solves (ccbook.lmi.compiled): cvxpy's numbers, errors and options."""
+"""The compiled Clarabel path of re-solves (ccbook.lmi._compiled): cvxpy's numbers, errors and options."""
 
 import cvxpy as cp
 import numpy as np
 import pytest
 
 from ccbook.errors import CcbookError, InfeasibleDesign, InvalidInput
-from ccbook.lmi.blocks import _assemble
-from ccbook.lmi.clock import solver_clock
-from ccbook.lmi.compiled import ClarabelPath
-from ccbook.lmi.conditions import contains_point, inside_polytope, sector_region
-from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, recheck
-from ccbook.lmi.record import Margin
+from ccbook.lmi._blocks import _assemble
+from ccbook.lmi._clock import solver_clock
+from ccbook.lmi._compiled import ClarabelPath
+from ccbook.lmi._conditions import contains_point, inside_polytope, sector_region
+from ccbook.lmi._program import Lmi, LmiProgram, block, diag, he, recheck
+from ccbook.lmi._record import Margin
 
 A = np.array([[0.0, 1.0], [1.0, 0.0]])
 B = np.array([[0.0, 0.5], [1.0, 0.0]])  # two inputs: Y, Z of shape (2, 2) are stored column-major by cvxpy
@@ -263,7 +263,7 @@ def test_assembly_equals_numpy_block(rng):
 
 
 def test_parameter_values_are_stored_as_cvxpy_stores_them():
-    from ccbook.lmi.solvers import set_parameter
+    from ccbook.lmi._solvers import set_parameter
 
     near = np.array([[1.0, 2.0], [2.0 + 1e-12, 1.0]])  # cvxpy accepts it, unprojected
     cases = [

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.lmi.farkas import infeasibility_certificate
-from ccbook.lmi.necessary import zfree_margin
+from ccbook.lmi._farkas import infeasibility_certificate
+from ccbook.lmi._necessary import zfree_margin
 
 B = np.array([[1.0], [0.0]])
 

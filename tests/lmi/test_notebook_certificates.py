@@ -1,15 +1,15 @@
 """The "no design" claims of notebooks 03, 05, 06 and A rest on Farkas certificates checked with numpy.
 
 Each claim is re-made here as the notebook makes it: the solve fails, and the compiled problem (its
-Parameters at that solve) has a certificate that passes :func:`ccbook.lmi.farkas.infeasibility_certificate`'s
+Parameters at that solve) has a certificate that passes :func:`ccbook.lmi._farkas.infeasibility_certificate`'s
 numpy check. Beside each, a feasible neighbour of the same problem must have none, so the check can fail.
 """
 
 import pytest
 
 from ccbook import EtExamplePlant, InfeasibleDesign, Lemma7Problem, Polytope, et_example_lpv, get_case
-from ccbook.lmi.farkas import infeasibility_certificate
-from ccbook.methods.ism.theorem1 import Theorem1Problem
+from ccbook.lmi._farkas import infeasibility_certificate
+from ccbook.methods.ism._theorem1 import Theorem1Problem
 from ccbook.thesis import ch8
 
 A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D

@@ -1,4 +1,4 @@
-"""Two LMI solves at once (ccbook.lmi.parallel.beside): the serial results, the caller's warning filters."""
+"""Two LMI solves at once (ccbook.lmi._parallel.beside): the serial results, the caller's warning filters."""
 
 import warnings
 
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InfeasibleDesign
-from ccbook.lmi.parallel import beside
-from ccbook.lmi.program import Lmi, LmiProgram, he
+from ccbook.lmi._parallel import beside
+from ccbook.lmi._program import Lmi, LmiProgram, he
 
 
 def _lyapunov_program():

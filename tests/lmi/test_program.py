@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from ccbook.errors import CcbookError, InfeasibleDesign
-from ccbook.lmi.program import Lmi, LmiProgram, block, diag, he, logdet, recheck
-from ccbook.lmi.record import Check, Design, Margin
+from ccbook.lmi._program import Lmi, LmiProgram, block, diag, he, logdet, recheck
+from ccbook.lmi._record import Check, Design, Margin
 
 
 def _random_values(variables, rng):
@@ -219,8 +219,8 @@ def test_solver_defaults_are_passed_and_the_caller_overrides_them(monkeypatch):
     import clarabel
     from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL
 
-    from ccbook.lmi.compiled import ClarabelPath
-    from ccbook.lmi.solvers import SOLVER_DEFAULTS, solver_options
+    from ccbook.lmi._compiled import ClarabelPath
+    from ccbook.lmi._solvers import SOLVER_DEFAULTS, solver_options
 
     program = _lyapunov_program()
     seen = []

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from ccbook.loops.batch import Attack, Loop, attack
-from ccbook.loops.compiled import Horizon, Sizes
-from ccbook.loops.monitors import ellipsoid_monitor
-from ccbook.loops.simulate import simulate
-from ccbook.sim.controllers import SaturatedLinear
-from ccbook.sim.disturbances import Constant
-from ccbook.sim.kernels import PythonPlant
+from ccbook.loops._batch import Attack, Loop, attack
+from ccbook.loops._compiled import Horizon, Sizes
+from ccbook.loops._monitors import ellipsoid_monitor
+from ccbook.loops._simulate import simulate
+from ccbook.sim._controllers import SaturatedLinear
+from ccbook.sim._disturbances import Constant
+from ccbook.sim._kernels import PythonPlant
 from ccbook.sim.plants import LinearPlant
 
 A, B, D = np.array([[0.0, 1.0], [-1.0, -0.5]]), np.array([[0.0], [1.0]]), np.array([[0.0], [1.0]])

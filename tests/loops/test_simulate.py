@@ -6,10 +6,10 @@ import pytest
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_STEPS
 from ccbook.loops import compiled_path, simulate
-from ccbook.methods.ism.law import IsmController, IsmGain, extended_system
-from ccbook.sim import engine
-from ccbook.sim.controllers import Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.disturbances import Constant, Sinusoid
+from ccbook.methods.ism._law import IsmController, IsmGain, extended_system
+from ccbook.sim import _engine as engine
+from ccbook.sim._controllers import Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._disturbances import Constant, Sinusoid
 from ccbook.sim.plants import LinearPlant, Pendulum
 
 

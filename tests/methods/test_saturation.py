@@ -6,9 +6,9 @@ import pytest
 from ccbook.cases.saturation_demo import A, B
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.saturation import SaturationProblem
-from ccbook.sim.controllers import SaturatedLinear, dead_zone
-from ccbook.sim.engine import simulate
+from ccbook.methods._saturation import SaturationProblem
+from ccbook.sim._controllers import SaturatedLinear, dead_zone
+from ccbook.sim._engine import simulate
 from ccbook.sim.plants import LinearPlant
 
 BOX = Polytope.box([2.0, 2.0])

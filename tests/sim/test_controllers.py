@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.sim.controllers import (
+from ccbook.sim._controllers import (
     EventTriggered,
     Linear,
     SampleAndHold,

@@ -8,10 +8,10 @@ import pytest
 from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
 from ccbook.loops import compiled_path, simulate
-from ccbook.sim import engine
-from ccbook.sim.controllers import Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.decoupled import Decoupled, DecoupledLaw
-from ccbook.sim.kernels import KernelLaw
+from ccbook.sim import _engine as engine
+from ccbook.sim._controllers import Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._decoupled import Decoupled, DecoupledLaw
+from ccbook.sim._kernels import KernelLaw
 from ccbook.sim.plants import LinearPlant
 
 _A = np.array([[0.0, 1.0, 0.0, 0.0], [-2.0, -0.5, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -1.0, -0.3]])

@@ -6,9 +6,9 @@ from scipy.linalg import expm
 
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.sim.controllers import Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
-from ccbook.sim.engine import metrics, simulate
+from ccbook.sim._controllers import Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
+from ccbook.sim._engine import metrics, simulate
 from ccbook.sim.plants import LinearPlant
 
 A = np.array([[0.0, 1.0], [-2.0, -0.5]])

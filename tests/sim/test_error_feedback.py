@@ -5,11 +5,11 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.loops import compiled_path, simulate
-from ccbook.sim import engine
-from ccbook.sim.controllers import SampleAndHold, SaturatedLinear
-from ccbook.sim.error_feedback import FEEDBACK_SIGNALS, ErrorFeedback
-from ccbook.sim.plants.unicycle import Unicycle
-from ccbook.sim.unicycle import Lemniscate, tracking_errors
+from ccbook.sim import _engine as engine
+from ccbook.sim._controllers import SampleAndHold, SaturatedLinear
+from ccbook.sim._error_feedback import FEEDBACK_SIGNALS, ErrorFeedback
+from ccbook.sim._unicycle import Lemniscate, tracking_errors
+from ccbook.sim.plants._unicycle import Unicycle
 
 #: a setting where the printed (thesis) forms of Lemmas 7-9 have a solution (not certified)
 ET_THESIS = {"form": "thesis", "kappa2": 0.001, "gamma3": 200.0, "p_ratio": 1.2}

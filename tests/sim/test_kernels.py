@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.methods.ism.law import IsmController, IsmGain, extended_system, norm
-from ccbook.sim import kernels
-from ccbook.sim.controllers import Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
+from ccbook.methods.ism._law import IsmController, IsmGain, extended_system, norm
+from ccbook.sim import _kernels as kernels
+from ccbook.sim._controllers import Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._disturbances import Constant, RandomPiecewise, Sinusoid, WorstCase, Zero
 from ccbook.sim.plants import EtExamplePlant, LinearPlant, Pendulum
 
 
@@ -184,7 +184,7 @@ def test_the_stamp_covers_every_kernel_module():
     root = Path(kernels.__file__).resolve().parents[1]
     marked = [p for p in root.rglob("*.py") if kernels.MARKER in p.read_text()]
     names = {p.relative_to(root).as_posix() for p in marked}
-    assert {"sim/plants/pendulum.py", "methods/ism/law.py", "sim/controllers.py"} <= names
+    assert {"sim/plants/_pendulum.py", "methods/ism/_law.py", "sim/_controllers.py"} <= names
 
 
 def _misnamed_rhs(plant, t, e, u, w, de):

@@ -7,11 +7,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from ccbook.errors import InvalidInput
-from ccbook.sim.controllers import Linear
-from ccbook.sim.disturbances import Sinusoid
-from ccbook.sim.engine import simulate
-from ccbook.sim.plants.unicycle import TrackingErrorPlant, Unicycle, tracking_error_rhs, unicycle_rhs
-from ccbook.sim.unicycle import (
+from ccbook.sim._controllers import Linear
+from ccbook.sim._disturbances import Sinusoid
+from ccbook.sim._engine import simulate
+from ccbook.sim._unicycle import (
     B,
     Lemniscate,
     Sine,
@@ -27,6 +26,7 @@ from ccbook.sim.unicycle import (
     virtual_inputs,
     wrap_angle,
 )
+from ccbook.sim.plants._unicycle import TrackingErrorPlant, Unicycle, tracking_error_rhs, unicycle_rhs
 
 REFS = [Lemniscate(), Sine(), Lemniscate(omega0=0.3, a=1.2, b=0.8), Sine(omega0=0.1, b=0.5, x_start=-1.0)]
 

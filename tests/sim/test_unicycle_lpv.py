@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.methods.ism.lemma11 import umr_lpv
-from ccbook.methods.sampled.tracking import tracking_model
-from ccbook.sim.unicycle import Lemniscate, error_matrix, sinc
-from ccbook.sim.unicycle_lpv import E1, E2, rho_ranges, vertex_model
+from ccbook.methods.ism._lemma11 import umr_lpv
+from ccbook.methods.sampled._tracking import tracking_model
+from ccbook.sim._unicycle import Lemniscate, error_matrix, sinc
+from ccbook.sim._unicycle_lpv import E1, E2, rho_ranges, vertex_model
 
 LEM = Lemniscate(0.15).bounds()
 V = (LEM["v_min"], LEM["v_max"])

@@ -1,4 +1,4 @@
-"""ccbook.studies.feasibility: a design here, over a grid, the largest and smallest value with one."""
+"""ccbook.studies._feasibility: a design here, over a grid, the largest and smallest value with one."""
 
 import math
 from types import SimpleNamespace
@@ -8,7 +8,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.studies.feasibility import (
+from ccbook.studies._feasibility import (
     CERTIFIED,
     INFEASIBLE,
     MAX_CELLS,
@@ -20,7 +20,7 @@ from ccbook.studies.feasibility import (
     largest,
     smallest,
 )
-from ccbook.views.feasibility import feasibility_grid as panel_grid
+from ccbook.views._feasibility import feasibility_grid as panel_grid
 
 
 class Threshold:

@@ -9,7 +9,7 @@ import re
 import pytest
 
 from ccbook.cases import case_names, get_case
-from ccbook.studies.figures import figure_problems
+from ccbook.studies._figures import figure_problems
 from ccbook.views.plotting import agg_figure, book_style
 
 PHYSICAL = ("pendulum", "omr", "umr-lemniscate", "umr-sine", "umr-et")

@@ -1,4 +1,4 @@
-"""ccbook.studies.sweeps: grid order, failed cells reported, serial = process pool = dask cluster, CLI."""
+"""ccbook.studies._sweeps: grid order, failed cells reported, serial = process pool = dask cluster, CLI."""
 
 import csv
 import json
@@ -9,7 +9,7 @@ import pytest
 
 from ccbook.cli import main
 from ccbook.errors import InvalidInput
-from ccbook.studies.sweeps import MAX_CELLS, parse_axis, sweep
+from ccbook.studies._sweeps import MAX_CELLS, parse_axis, sweep
 
 GRID = (("u_max", [3.0, 6.0]), ("w_bar", [1.0, 3.0, 5.0]))
 

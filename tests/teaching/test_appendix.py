@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.teaching.appendix import (
+from ccbook.teaching._appendix import (
     comparison_rows,
     fmt,
     heading_link,

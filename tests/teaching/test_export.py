@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from ccbook.cli import main
-from ccbook.teaching.export import WIDGET_VIEW
+from ccbook.teaching._export import WIDGET_VIEW
 
 NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.views.animation import body_outline, robot_animation
+from ccbook.views._animation import body_outline, robot_animation
 
 
 def _path(n=400):

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from ccbook.views.blit import Blitter, data_artists
-from ccbook.views.panel import panel_figure
+from ccbook.views._blit import Blitter, data_artists
+from ccbook.views._panel import panel_figure
 
 
 def _pixels(fig):

@@ -6,7 +6,7 @@ import pytest
 
 from ccbook import plotting
 from ccbook.core.sets import Ellipsoid, Polytope
-from ccbook.sim.engine import Trajectory
+from ccbook.sim._engine import Trajectory
 
 
 def _traj(x, u=None):

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ccbook.cases import explore_case
-from ccbook.views.steady import nice_ceil, steady_span
+from ccbook.views._steady import nice_ceil, steady_span
 
 finite = st.floats(-1e6, 1e6, allow_nan=False)
 

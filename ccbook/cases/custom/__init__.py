@@ -1,9 +1,9 @@
 """Your own plant: the chapter 2, 3 and 5 cases with plant data the thesis does not have.
 
-``matrices`` (:func:`from_matrices`), ``case`` (the case classes it makes), ``batch`` (their
+``_matrices`` (:func:`from_matrices`), ``_case`` (the case classes it makes), ``_batch`` (their
 falsification hooks).
 """
 
-from ccbook.cases.custom.matrices import METHODS, from_matrices
+import lazy_loader as _lazy
 
-__all__ = ["from_matrices", "METHODS"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,9 +1,9 @@
 """Case ``et-example`` (chapter 5, section 5.4): event-triggered and periodic sampled control.
 
-``case`` (parameters, the chain of Lemmas 7–9, runs), ``view`` (Figures 20–22 and the Explore drawing),
-``batch`` (the falsification hook).
+``_case`` (parameters, the chain of Lemmas 7–9, runs), ``_view`` (Figures 20–22 and the Explore drawing),
+``_batch`` (the falsification hook).
 """
 
-from ccbook.cases.et_example.case import EtExample
+import lazy_loader as _lazy
 
-__all__ = ["EtExample"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

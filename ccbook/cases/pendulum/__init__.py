@@ -1,9 +1,9 @@
 """Case ``pendulum`` (chapter 3, section 3.4): ISM + attractive ellipsoids on the perturbed pendulum.
 
-``case`` (parameters, design, runs), ``view`` (Figures 5–13 and the Explore drawing), ``batch`` (the
+``_case`` (parameters, design, runs), ``_view`` (Figures 5–13 and the Explore drawing), ``_batch`` (the
 falsification hook).
 """
 
-from ccbook.cases.pendulum.case import PendulumCase
+import lazy_loader as _lazy
 
-__all__ = ["PendulumCase"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,8 +1,8 @@
 """Case ``saturation-demo`` (chapter 2): the largest invariant ellipsoid under input saturation.
 
-``case`` (parameters, design, runs, figures and the Explore drawing), ``batch`` (the falsification hook).
+``_case`` (parameters, design, runs, figures and the Explore drawing), ``_batch`` (the falsification hook).
 """
 
-from ccbook.cases.saturation_demo.case import A, B, SaturationDemo
+import lazy_loader as _lazy
 
-__all__ = ["SaturationDemo", "A", "B"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

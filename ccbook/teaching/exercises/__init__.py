@@ -7,6 +7,6 @@ message. ``feedback.require()`` prints it and raises ``AssertionError`` when the
 how nbgrader's autograder cells award the points.
 """
 
-from ccbook.teaching.exercises.feedback import NOT_ATTEMPTED, Feedback, number_in, vector_of
+import lazy_loader as _lazy
 
-__all__ = ["Feedback", "NOT_ATTEMPTED", "number_in", "vector_of"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.sim.controllers import dead_zone
-from ccbook.teaching.exercises.feedback import Feedback, number_in, smallest_with_design, vector_of
-from ccbook.validation import setting_keyword
+from ccbook.sim._controllers import dead_zone
+from ccbook.teaching.exercises._feedback import Feedback, number_in, smallest_with_design, vector_of
 
 __all__ = ["smallest_u_max", "outside_start", "sector_counterexample", "projection_bound"]
 

@@ -10,10 +10,10 @@ from typing import Any
 
 import numpy as np
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.teaching.exercises.feedback import Feedback, number_in, smallest_with_design
-from ccbook.validation import setting_keyword
+from ccbook.teaching.exercises._feedback import Feedback, number_in, smallest_with_design
 
 __all__ = ["smallest_u_max", "tau_for_pinv", "unmatched_d1", "norm_bound"]
 

@@ -13,11 +13,11 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
 from ccbook.cases.ip_example import inclusion_violations
-from ccbook.studies.feasibility import certified_at, design_at
-from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
-from ccbook.validation import setting_keyword
+from ccbook.studies._feasibility import certified_at, design_at
+from ccbook.teaching.exercises._feedback import Feedback, number_in, vector_of
 
 __all__ = ["smallest_h", "tuning", "smallest_bias", "steady_width"]
 

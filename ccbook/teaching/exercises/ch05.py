@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
-from ccbook.studies.feasibility import attempt, certified_at
-from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
-from ccbook.validation import setting_keyword
+from ccbook.studies._feasibility import attempt, certified_at
+from ccbook.teaching.exercises._feedback import Feedback, number_in, vector_of
 
 __all__ = ["largest_w_max", "largest_rho", "faster_decay", "disturbance_reach"]
 
@@ -32,7 +32,7 @@ def largest_w_max(value, *, setting: Mapping[str, Any] | None = None) -> Feedbac
     """Exercise 5.1: the largest w_max ∈ [0.01, 1] (to 1 %) for which the chain (Lemmas 7–9) has a design.
 
     Property: a design exists at 0.99·value and none at 1.01·value (an inaccurate solver status is
-    re-tried, see :func:`ccbook.studies.feasibility.attempt`).
+    re-tried, see :func:`ccbook.studies._feasibility.attempt`).
     """
     number = number_in("5.1", value, 0.01, 1.0, "w_max")
     if isinstance(number, Feedback):

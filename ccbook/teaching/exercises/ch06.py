@@ -11,10 +11,10 @@ from typing import Any
 
 from scipy.optimize import brentq
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
-from ccbook.studies.feasibility import attempt
-from ccbook.teaching.exercises.feedback import Feedback, largest_certified, number_in, vector_of
-from ccbook.validation import setting_keyword
+from ccbook.studies._feasibility import attempt
+from ccbook.teaching.exercises._feedback import Feedback, largest_certified, number_in, vector_of
 
 __all__ = ["largest_delta", "largest_amplitude", "fast_robot", "rise_time"]
 

@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
+from ccbook._validation import setting_keyword
 from ccbook.cases import get_case
-from ccbook.sim.unicycle import Lemniscate
-from ccbook.studies.feasibility import attempt, certified_at, design_at
-from ccbook.teaching.exercises.feedback import Feedback, number_in, vector_of
-from ccbook.validation import setting_keyword
+from ccbook.sim._unicycle import Lemniscate
+from ccbook.studies._feasibility import attempt, certified_at, design_at
+from ccbook.teaching.exercises._feedback import Feedback, number_in, vector_of
 
 __all__ = ["largest_share", "certified_start", "largest_dmax"]
 

@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
+from ccbook._validation import setting_keyword
 from ccbook.cases.custom import from_matrices
-from ccbook.studies.feasibility import certified_at
-from ccbook.teaching.exercises.feedback import Feedback, number_in
-from ccbook.validation import setting_keyword
+from ccbook.studies._feasibility import certified_at
+from ccbook.teaching.exercises._feedback import Feedback, number_in
 
 __all__ = ["MOTOR", "SETTINGS", "motor", "smallest_u_max"]
 

@@ -11,7 +11,7 @@ from ccbook.cases import get_case
 from ccbook.cli import main
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.disturbances import WorstCase
+from ccbook.sim._disturbances import WorstCase
 from ccbook.sim.plants import EtExamplePlant
 
 

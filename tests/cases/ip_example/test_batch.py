@@ -11,11 +11,11 @@ from ccbook import falsify, get_case
 from ccbook.cli import main
 from ccbook.errors import InvalidInput
 from ccbook.loops import simulate
-from ccbook.methods.interval.certificate import invariance_checks
-from ccbook.methods.interval.safe_set import interval_faces
-from ccbook.sim.disturbances import Constant
-from ccbook.studies.falsification.runner import integrate
-from ccbook.studies.falsification.scenarios import DIST_KINDS, START_KINDS, draw
+from ccbook.methods.interval._certificate import invariance_checks
+from ccbook.methods.interval._safe_set import interval_faces
+from ccbook.sim._disturbances import Constant
+from ccbook.studies.falsification._runner import integrate
+from ccbook.studies.falsification._scenarios import DIST_KINDS, START_KINDS, draw
 
 KINDS = {"level", "state", "input", "enclosure"}
 

@@ -9,7 +9,7 @@ from ccbook.cases import explore_case, get_case
 from ccbook.cases.ip_example import inclusion_violations
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.disturbances import RandomPiecewise
+from ccbook.sim._disturbances import RandomPiecewise
 
 HS = [0.1, 0.2, 0.3, 0.5]
 

@@ -6,9 +6,9 @@ import numpy as np
 
 from ccbook import get_case
 from ccbook.cases import explore_case
-from ccbook.cases.ip_example.recheck import recheck
-from ccbook.methods.interval.certificate import invariance_checks
-from ccbook.methods.interval.safe_set import interval_faces
+from ccbook.cases.ip_example._recheck import recheck
+from ccbook.methods.interval._certificate import invariance_checks
+from ccbook.methods.interval._safe_set import interval_faces
 
 SHORT = {"t_final": 1.0}
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ccbook.cli import main
-from ccbook.loops.model import BatchModel
+from ccbook.loops._model import BatchModel
 from ccbook.studies.falsification import falsify
 
 

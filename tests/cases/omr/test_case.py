@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from ccbook.cases.omr.printed import decay_bound, printed_rows
+from ccbook.cases.omr._printed import decay_bound, printed_rows
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.plants.omr import OmrModel, OmrPlant
-from ccbook.sim.plants.omr_signals import OmrPerturbation, TanhSteps
+from ccbook.sim.plants._omr import OmrModel, OmrPlant
+from ccbook.sim.plants._omr_signals import OmrPerturbation, TanhSteps
 from ccbook.thesis import ch6
 
 
@@ -40,7 +40,7 @@ def _refs():
 @pytest.mark.parametrize("compiled", [False, True])
 def test_kernel_plant_equals_the_matrix_form_of_90_with_coriolis(model, compiled, coriolis):
     """The kernel (plain Python through the engine's call, or compiled) against M⁻¹ of (90), per reading."""
-    from ccbook.sim.plants.omr import omr_rhs
+    from ccbook.sim.plants._omr import omr_rhs
 
     plant = OmrPlant(model, _refs(), (314.0, 314.0, 48.0), delta_I=0.07, coriolis=coriolis)
     rng = np.random.default_rng(3)
@@ -277,7 +277,7 @@ def test_figures_23_to_30(case):
 
 
 def test_explore_panel_shows_the_certificate_state(case):
-    from ccbook.views.panel import ExplorePanel
+    from ccbook.views._panel import ExplorePanel
 
     panel = ExplorePanel(case, t_final=2.0)
     assert panel.state == "certified" and "Certified" in panel.status.value and "K_xy" in panel.status.value

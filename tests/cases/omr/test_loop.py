@@ -6,8 +6,8 @@ import pytest
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_STEPS
 from ccbook.loops import compiled_path
-from ccbook.sim import engine
-from ccbook.sim.plants.omr_signals import OmrPerturbation
+from ccbook.sim import _engine as engine
+from ccbook.sim.plants._omr_signals import OmrPerturbation
 from ccbook.thesis import ch6
 
 #: a thesis-form design the LMIs admit (the printed γ = 100, no damping uncertainty)

@@ -10,7 +10,7 @@ from ccbook.cases import get_case
 from ccbook.cli import main
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.disturbances import Constant, RandomPiecewise, WorstCase
+from ccbook.sim._disturbances import Constant, RandomPiecewise, WorstCase
 from ccbook.thesis.ch3 import PENDULUM as THESIS
 
 
@@ -150,7 +150,7 @@ def test_the_disturbance_input_d_is_part_of_the_certificate(case, capsys):
 @pytest.mark.parametrize("r", [0.0, 1e-9, -1e-7])
 def test_a_reference_at_or_near_zero_is_designed_for_the_floor(case, r):
     """r = 0 has no (23d) r²X2 ⪰ X1; the LMIs use r̄ = ±R_FLOOR of the range, which covers every |r| ≤ r̄."""
-    from ccbook.methods.ism.theorem1 import R_FLOOR
+    from ccbook.methods.ism._theorem1 import R_FLOOR
 
     setting = case.parse({"r": r})
     problem = case.build_problem(setting, "valid")

@@ -11,9 +11,9 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cases.umr import run_table
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.lemma11 import SINC_MIN, Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
-from ccbook.methods.ism.unit_vector import UnitVectorGain
-from ccbook.sim.unicycle import Lemniscate, Sine, error_matrix, sinc
+from ccbook.methods.ism._lemma11 import SINC_MIN, Lemma11Problem, a_max, error_polytope, f_max, umr_lpv
+from ccbook.methods.ism._unit_vector import UnitVectorGain
+from ccbook.sim._unicycle import Lemniscate, Sine, error_matrix, sinc
 from ccbook.thesis import ch7
 
 LEM = Lemniscate(0.15).bounds()
@@ -202,8 +202,8 @@ def test_falsify_hook_runs_the_cases_own_loop_and_reads_the_errors():
 
 
 def test_greedy_slips_raise_the_level_fastest():
-    from ccbook.cases.umr.batch import tracking_greedy
-    from ccbook.sim.unicycle import error_rates
+    from ccbook.cases.umr._batch import tracking_greedy
+    from ccbook.sim._unicycle import error_rates
 
     case = get_case("umr-sine")
     p = case.parse({})

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.cases.bench_settings import bench_of
-from ccbook.cases.umr_et.runs import update_modes
+from ccbook.cases._bench_settings import bench_of
+from ccbook.cases.umr_et._runs import update_modes
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.sim.unicycle import Lemniscate
+from ccbook.sim._unicycle import Lemniscate
 from ccbook.thesis import ch8
 
 
@@ -171,9 +171,9 @@ def test_falsify_hook_finds_no_violation(case, params, chain):
 
 
 def test_falsify_hook_is_the_error_plant_at_the_corners_under_the_switched_kernel(case, params, chain):
-    from ccbook.methods.sampled.trigger import SwitchedSampler
-    from ccbook.sim.plants.unicycle import TrackingErrorPlant
-    from ccbook.sim.unicycle import error_rates
+    from ccbook.methods.sampled._trigger import SwitchedSampler
+    from ccbook.sim._unicycle import error_rates
+    from ccbook.sim.plants._unicycle import TrackingErrorPlant
 
     d = chain["design"]
     model = case.falsify_model(params, d)
@@ -203,8 +203,8 @@ def test_falsify_finds_the_input_violations_of_the_printed_forms(case):
 
 
 def test_threshold_surface_lies_in_the_threshold_set(chain):
-    from ccbook.cases.umr_et.batch import threshold_surface
-    from ccbook.methods.sampled.trigger import threshold_level
+    from ccbook.cases.umr_et._batch import threshold_surface
+    from ccbook.methods.sampled._trigger import threshold_level
 
     d = chain["design"]
     pts = threshold_surface(d.matrices["R"], d.scalars["varepsilon"], np.random.default_rng(0), 50)

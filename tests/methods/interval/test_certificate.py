@@ -7,10 +7,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from ccbook.cases import get_case
-from ccbook.methods.interval.controller import IntervalPredictorController
-from ccbook.methods.interval.intersample import InterSample
-from ccbook.methods.interval.predictor import sign_patterns
-from ccbook.methods.interval.safe_set import interval_faces
+from ccbook.methods.interval._controller import IntervalPredictorController
+from ccbook.methods.interval._intersample import InterSample
+from ccbook.methods.interval._predictor import sign_patterns
+from ccbook.methods.interval._safe_set import interval_faces
 
 HS = [0.1, 0.2, 0.3, 0.5]
 HYPOTHESES = (

@@ -1,7 +1,7 @@
 """The reduced invariance LMI (R) of the certified chapter-4 design against the full (F); the stacked pieces.
 
 (R) is the Schur complement of (F) in its multiplier block (module notes of
-:mod:`ccbook.methods.interval.certified`): the two programs must agree on feasibility and optimum, the
+:mod:`ccbook.methods.interval._certified`): the two programs must agree on feasibility and optimum, the
 point of each must satisfy the other's LMIs, and the sign of λ_min must agree at any point.
 """
 
@@ -12,10 +12,10 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.interval import certified
-from ccbook.methods.interval.certified import CertifiedIntervalProblem
-from ccbook.methods.interval.pieces import _phi_sigma, closed_loop_pieces
-from ccbook.methods.interval.predictor import sign_patterns
+from ccbook.methods.interval import _certified as certified
+from ccbook.methods.interval._certified import CertifiedIntervalProblem
+from ccbook.methods.interval._pieces import _phi_sigma, closed_loop_pieces
+from ccbook.methods.interval._predictor import sign_patterns
 
 
 @pytest.fixture(scope="module")

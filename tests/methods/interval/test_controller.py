@@ -5,8 +5,8 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.loops import simulate
-from ccbook.loops.compiled import Horizon, Sizes, closed_loop
-from ccbook.sim import engine
+from ccbook.loops._compiled import Horizon, Sizes, closed_loop
+from ccbook.sim import _engine as engine
 
 
 @pytest.fixture(scope="module")

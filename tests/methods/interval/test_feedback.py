@@ -6,10 +6,10 @@ import pytest
 from ccbook.cases import get_case
 from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.lmi.program import recheck
-from ccbook.methods.interval.controller import feedback_law
-from ccbook.methods.interval.feedback import IntervalFeedbackProblem
-from ccbook.methods.interval.safe_set import orthant_gains
+from ccbook.lmi._program import recheck
+from ccbook.methods.interval._controller import feedback_law
+from ccbook.methods.interval._feedback import IntervalFeedbackProblem
+from ccbook.methods.interval._safe_set import orthant_gains
 from ccbook.thesis.ch4 import LEMMA6
 
 # The printed solution of section 4.4 (h = 0.2, gamma = 1e2, alpha = 1e4), from ccbook.thesis

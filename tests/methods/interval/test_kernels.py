@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.methods.interval.controller import feedback_law
-from ccbook.methods.interval.kernels import feedback_gains, feedback_input, sampled_step, velocity
-from ccbook.sim.controllers import quadratic
-from ccbook.sim.kernels import python
+from ccbook.methods.interval._controller import feedback_law
+from ccbook.methods.interval._kernels import feedback_gains, feedback_input, sampled_step, velocity
+from ccbook.sim._controllers import quadratic
+from ccbook.sim._kernels import python
 
 
 @pytest.fixture(scope="module")

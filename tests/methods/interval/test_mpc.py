@@ -7,7 +7,7 @@ import pytest
 
 from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
-from ccbook.methods.interval.mpc import IntervalMPC
+from ccbook.methods.interval._mpc import IntervalMPC
 
 
 @pytest.fixture(scope="module")

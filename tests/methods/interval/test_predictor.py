@@ -5,9 +5,9 @@ import pytest
 from control import c2d, ss
 from scipy.integrate import solve_ivp
 
-from ccbook.core.lpv import polytopic_model
+from ccbook.core._lpv import polytopic_model
 from ccbook.errors import InvalidInput
-from ccbook.methods.interval.predictor import IntervalPredictor
+from ccbook.methods.interval._predictor import IntervalPredictor
 from ccbook.sim.plants import IpExamplePlant
 
 PRINTED_AJ = [

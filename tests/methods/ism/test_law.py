@@ -5,9 +5,9 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.ism.aem import AemOptions, AemProblem
-from ccbook.methods.ism.law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
-from ccbook.methods.ism.theorem1 import Theorem1Problem
+from ccbook.methods.ism._aem import AemOptions, AemProblem
+from ccbook.methods.ism._law import IsmGain, extended_system, projector, require_nonsingular, sliding_matrix
+from ccbook.methods.ism._theorem1 import Theorem1Problem
 from ccbook.thesis.ch3 import PENDULUM as THESIS
 
 C_P = 1.0 * 9.815 * 0.707 / (2 * 0.5)

@@ -8,10 +8,10 @@ import pytest
 from ccbook import get_case
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
-from ccbook.methods.ism.aem import AemOptions, AemProblem
-from ccbook.methods.ism.lemma11 import Lemma11Problem, error_polytope, umr_lpv
-from ccbook.methods.ism.theorem4 import Theorem4Problem, budget, reference_data
-from ccbook.sim.unicycle import B
+from ccbook.methods.ism._aem import AemOptions, AemProblem
+from ccbook.methods.ism._lemma11 import Lemma11Problem, error_polytope, umr_lpv
+from ccbook.methods.ism._theorem4 import Theorem4Problem, budget, reference_data
+from ccbook.sim._unicycle import B
 
 
 def _lemma_inputs(case, p):

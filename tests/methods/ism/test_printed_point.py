@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.methods.ism.printed_point import design_zfree_margin, printed_lemma11_checks
-from ccbook.sim.unicycle import Lemniscate
-from ccbook.sim.unicycle_lpv import umr_lpv
+from ccbook.methods.ism._printed_point import design_zfree_margin, printed_lemma11_checks
+from ccbook.sim._unicycle import Lemniscate
+from ccbook.sim._unicycle_lpv import umr_lpv
 from ccbook.thesis import ch7
 
 
@@ -37,10 +37,10 @@ def test_the_workbooks_design_passes_the_same_condition():
 
 
 def test_rounding_decides_the_lemniscate_but_not_the_sine():
-    from ccbook.lmi.necessary import zfree_margin
-    from ccbook.methods.ism.law import projector, sliding_matrix
-    from ccbook.methods.ism.printed_point import printed_lemma11_rounding
-    from ccbook.sim.unicycle import B
+    from ccbook.lmi._necessary import zfree_margin
+    from ccbook.methods.ism._law import projector, sliding_matrix
+    from ccbook.methods.ism._printed_point import printed_lemma11_rounding
+    from ccbook.sim._unicycle import B
 
     value, (R, P, K) = printed_lemma11_rounding(ch7.LEMNISCATE)
     assert value < 0  # some rounding of the printed digits satisfies the condition
@@ -56,7 +56,7 @@ def test_rounding_decides_the_lemniscate_but_not_the_sine():
 
 @pytest.mark.parametrize("printed", [ch7.LEMNISCATE, ch7.SINE], ids=["lemniscate", "sine"])
 def test_no_z_and_delta_satisfy_the_printed_114a_at_the_printed_or_the_rounded_point(printed):
-    from ccbook.methods.ism.printed_point import printed_lemma11_full, printed_lemma11_rounding
+    from ccbook.methods.ism._printed_point import printed_lemma11_full, printed_lemma11_rounding
 
     assert printed_lemma11_full(printed).proof
     assert printed_lemma11_full(printed, printed_lemma11_rounding(printed)[1]).proof
@@ -65,8 +65,8 @@ def test_no_z_and_delta_satisfy_the_printed_114a_at_the_printed_or_the_rounded_p
 def test_the_full_check_finds_no_certificate_where_a_solution_exists():
     from scipy.linalg import solve_continuous_lyapunov
 
-    from ccbook.methods.ism.printed_point import printed_lemma11_full
-    from ccbook.sim.unicycle import B
+    from ccbook.methods.ism._printed_point import printed_lemma11_full
+    from ccbook.sim._unicycle import B
 
     A = ch7.A0 + ch7.BOUNDS["A2_max"] * np.diag([0.0, 0.0, 1.0])  # the printed A0 + A_max Γ
     K = np.array([[-10.0, 0.0, -10.0], [0.0, -10.0, 0.0]])

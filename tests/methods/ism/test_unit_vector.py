@@ -7,9 +7,9 @@ from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
 from ccbook.limits import MAX_STEPS
 from ccbook.loops import compiled_path, simulate
-from ccbook.methods.ism.unit_vector import SIGNALS, TrackingIsm, UnitVectorGain
-from ccbook.sim import engine
-from ccbook.sim.plants.unicycle import Unicycle
+from ccbook.methods.ism._unit_vector import SIGNALS, TrackingIsm, UnitVectorGain
+from ccbook.sim import _engine as engine
+from ccbook.sim.plants._unicycle import Unicycle
 
 
 def _same(fast, ref, atol=1e-12):

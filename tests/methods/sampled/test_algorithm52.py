@@ -1,10 +1,10 @@
-"""Algorithm 5.2 (ccbook.methods.sampled.algorithm52): the bracket search, the grid cold and warm."""
+"""Algorithm 5.2 (ccbook.methods.sampled._algorithm52): the bracket search, the grid cold and warm."""
 
 import numpy as np
 import pytest
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.algorithm52 import grid_boundary, largest_feasible
+from ccbook.methods.sampled._algorithm52 import grid_boundary, largest_feasible
 
 
 def _threshold(limit, calls):

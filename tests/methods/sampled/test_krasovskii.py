@@ -1,14 +1,14 @@
-"""The descriptor-method LMIs (ccbook.methods.sampled.krasovskii): a benchmark and the solver options."""
+"""The descriptor-method LMIs (ccbook.methods.sampled._krasovskii): a benchmark and the solver options."""
 
 import cvxpy as cp
 import numpy as np
 
-from ccbook.lmi.program import Lmi, LmiProgram
-from ccbook.methods.sampled.algorithm52 import largest_feasible
-from ccbook.methods.sampled.krasovskii import OPTIONS, margin_test
-from ccbook.methods.sampled.lemma8 import Lemma8Check, lemma8_lmis
-from ccbook.methods.sampled.lemma9 import Lemma9Problem
-from ccbook.methods.sampled.zoh import spectral_radii
+from ccbook.lmi._program import Lmi, LmiProgram
+from ccbook.methods.sampled._algorithm52 import largest_feasible
+from ccbook.methods.sampled._krasovskii import OPTIONS, margin_test
+from ccbook.methods.sampled._lemma8 import Lemma8Check, lemma8_lmis
+from ccbook.methods.sampled._lemma9 import Lemma9Problem
+from ccbook.methods.sampled._zoh import spectral_radii
 from ccbook.sim.plants import EtExamplePlant
 
 # Fridman's benchmark: ẋ = Ax + BKx(t_k) is stable under periodic sampling up to h ≈ 1.72 only.

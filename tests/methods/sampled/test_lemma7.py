@@ -1,4 +1,4 @@
-"""Lemma 7 (ccbook.methods.sampled.lemma7): the valid vertex form, the printed shift form, checks and bad
+"""Lemma 7 (ccbook.methods.sampled._lemma7): the valid vertex form, the printed shift form, checks and bad
 input."""
 
 import numpy as np
@@ -6,10 +6,10 @@ import pytest
 
 from ccbook.core.sets import Ellipsoid, Polytope
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.lemma7 import Lemma7Problem
-from ccbook.sim.controllers import SaturatedLinear
-from ccbook.sim.disturbances import WorstCase
-from ccbook.sim.engine import simulate
+from ccbook.methods.sampled._lemma7 import Lemma7Problem
+from ccbook.sim._controllers import SaturatedLinear
+from ccbook.sim._disturbances import WorstCase
+from ccbook.sim._engine import simulate
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 A0, B, D = EtExamplePlant.A0, EtExamplePlant.B, EtExamplePlant.D

@@ -1,10 +1,10 @@
-"""Lemma 8 (ccbook.methods.sampled.lemma8): the hold h_min, (72) scaled or not, and the largest hold."""
+"""Lemma 8 (ccbook.methods.sampled._lemma8): the hold h_min, (72) scaled or not, and the largest hold."""
 
 import numpy as np
 import pytest
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.lemma8 import Lemma8Check
+from ccbook.methods.sampled._lemma8 import Lemma8Check
 from ccbook.sim.plants import EtExamplePlant
 
 

@@ -1,4 +1,4 @@
-"""Lemma 9 and Algorithm 5.2 (ccbook.methods.sampled.lemma9): certified periods pass the exact check."""
+"""Lemma 9 and Algorithm 5.2 (ccbook.methods.sampled._lemma9): certified periods pass the exact check."""
 
 import numpy as np
 import pytest
@@ -6,8 +6,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.methods.sampled.lemma9 import Lemma9Problem
-from ccbook.methods.sampled.zoh import sampled_check
+from ccbook.methods.sampled._lemma9 import Lemma9Problem
+from ccbook.methods.sampled._zoh import sampled_check
 from ccbook.sim.plants import EtExamplePlant, et_example_lpv
 
 

@@ -1,4 +1,4 @@
-"""Theorem 3's chain (ccbook.methods.sampled.theorem3), one for both plants: the designs of before, exactly.
+"""Theorem 3's chain (ccbook.methods.sampled._theorem3), one for both plants: the designs of before, exactly.
 
 ``theorem3_reference.json`` was captured from the two chains that lived in ``cases/et_chain.py`` and
 ``cases/umr_et_chain.py`` before they became this one (issue 17): for each setting, a SHA-256 digest of
@@ -18,10 +18,10 @@ import pytest
 
 from ccbook import from_matrices, get_case
 from ccbook.errors import CcbookError, InvalidInput
-from ccbook.methods.sampled import tracking_data as td
-from ccbook.methods.sampled.box_data import SECTION54, box_data, box_problem
-from ccbook.methods.sampled.theorem3 import Theorem3Problem
-from ccbook.methods.sampled.theorem3_data import ChainOptions
+from ccbook.methods.sampled import _tracking_data as td
+from ccbook.methods.sampled._box_data import SECTION54, box_data, box_problem
+from ccbook.methods.sampled._theorem3 import Theorem3Problem
+from ccbook.methods.sampled._theorem3_data import ChainOptions
 
 REFERENCE = json.loads((Path(__file__).with_name("theorem3_reference.json")).read_text())
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from ccbook.methods.sampled.tracking_printed import printed_lemma7_checks
+from ccbook.methods.sampled._tracking_printed import printed_lemma7_checks
 
 
 def test_printed_lemma7_point_fails_in_both_readings():
@@ -14,6 +14,6 @@ def test_printed_lemma7_point_fails_in_both_readings():
 
 @pytest.mark.parametrize("order", ["XA", "AX"])
 def test_no_rounding_of_the_printed_digits_rescues_it(order):
-    from ccbook.methods.sampled.tracking_printed import printed_lemma7_rounding
+    from ccbook.methods.sampled._tracking_printed import printed_lemma7_rounding
 
     assert printed_lemma7_rounding(order)[0] > 1.5

@@ -7,7 +7,7 @@ from ccbook.core.sets import Ellipsoid
 from ccbook.errors import InvalidInput
 from ccbook.loops import compiled_path
 from ccbook.loops import simulate as loop_simulate
-from ccbook.methods.sampled.trigger import (
+from ccbook.methods.sampled._trigger import (
     Rule73,
     SwitchedSampler,
     erosion_boundary,
@@ -16,10 +16,10 @@ from ccbook.methods.sampled.trigger import (
     thesis_epsilon,
     threshold_level,
 )
-from ccbook.methods.sampled.zoh import c2d_check, sampled_check, spectral_radii, transition
-from ccbook.sim.controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
-from ccbook.sim.disturbances import Constant, RandomPiecewise, Sinusoid
-from ccbook.sim.engine import simulate
+from ccbook.methods.sampled._zoh import c2d_check, sampled_check, spectral_radii, transition
+from ccbook.sim._controllers import EventTriggered, Linear, SampleAndHold, SaturatedLinear
+from ccbook.sim._disturbances import Constant, RandomPiecewise, Sinusoid
+from ccbook.sim._engine import simulate
 from ccbook.sim.plants import EtExamplePlant, LinearPlant, et_example_lpv
 
 B, D, A0 = EtExamplePlant.B, EtExamplePlant.D, EtExamplePlant.A0

@@ -1,9 +1,9 @@
-"""The exact discretisation check (ccbook.methods.sampled.zoh): the grid from powers of one expm."""
+"""The exact discretisation check (ccbook.methods.sampled._zoh): the grid from powers of one expm."""
 
 import numpy as np
 import pytest
 
-from ccbook.methods.sampled.zoh import sampled_check, spectral_radii
+from ccbook.methods.sampled._zoh import sampled_check, spectral_radii
 from ccbook.sim.plants import EtExamplePlant
 
 

@@ -12,7 +12,7 @@ import pytest
 from ccbook import falsify
 from ccbook.cases import get_case
 from ccbook.errors import InvalidInput
-from ccbook.studies.falsification.scenarios import (
+from ccbook.studies.falsification._scenarios import (
     AIM_TOP,
     DIST_KINDS,
     MAX_AIM,

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from ccbook import falsify, get_case
-from ccbook.studies.falsification import refine as rule
-from ccbook.studies.falsification import sliding
-from ccbook.studies.falsification.harness import _excess, _violations
-from ccbook.studies.falsification.held import held_report
-from ccbook.studies.falsification.runner import integrate
-from ccbook.studies.falsification.scenarios import draw
+from ccbook.studies.falsification import _refine as rule
+from ccbook.studies.falsification import _sliding as sliding
+from ccbook.studies.falsification._harness import _excess, _violations
+from ccbook.studies.falsification._held import held_report
+from ccbook.studies.falsification._runner import integrate
+from ccbook.studies.falsification._scenarios import draw
 from tests.studies.falsification.test_runner import ET_CERTIFIED
 
 

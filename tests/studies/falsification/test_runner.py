@@ -9,8 +9,8 @@ import pytest
 from ccbook import falsify, get_case
 from ccbook.cli import main
 from ccbook.errors import InfeasibleDesign, InvalidInput
-from ccbook.studies.falsification.runner import integrate
-from ccbook.studies.falsification.scenarios import DIST_KINDS, START_KINDS, draw
+from ccbook.studies.falsification._runner import integrate
+from ccbook.studies.falsification._scenarios import DIST_KINDS, START_KINDS, draw
 
 #: a certified setting of et-example (the defaults are not certified: see test_et_example)
 ET_CERTIFIED = {
@@ -107,7 +107,7 @@ def test_vectorised_engine_matches_the_case_engine():
     for row in range(8):
         if DIST_KINDS[sc.dist[row]] not in ("constant+", "constant-"):
             continue
-        from ccbook.sim.disturbances import Constant
+        from ccbook.sim._disturbances import Constant
 
         w = Constant([float(sc.sign0[row, 0]) * params["w_bar"]])
         setting = dict(params, delta_p=float(sc.theta[row, 0]))

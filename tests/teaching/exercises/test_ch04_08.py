@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.sim.unicycle import Lemniscate
-from ccbook.studies.feasibility import certified_at, largest, smallest
+from ccbook.sim._unicycle import Lemniscate
+from ccbook.studies._feasibility import certified_at, largest, smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, ch04, ch05, ch06, ch07, ch08
 
 OUT_OF_RANGE = [

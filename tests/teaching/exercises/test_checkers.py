@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ccbook.cases import get_case
-from ccbook.studies.feasibility import smallest
+from ccbook.studies._feasibility import smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, Feedback, ch02, ch03
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ccbook.errors import InvalidInput
-from ccbook.studies.feasibility import smallest
+from ccbook.studies._feasibility import smallest
 from ccbook.teaching.exercises import NOT_ATTEMPTED, own_plant
 
 
