@@ -13,10 +13,10 @@ The panel pattern (README, "Architecture"), the same for every case:
 - moves faster than the panel answers are coalesced: inside a kernel a change only records that the
   sliders moved, and one worker thread solves and draws the latest setting, then the next latest; a
   burst of moves costs the solve under way and one more, never a queue of stale solves;
-- a case whose certificate takes long may compute in two stages (``case.explore_stages``: a first
-  result drawn at once, "certifying…" unless it carries a certificate checked at this setting, and a
-  continuation for the final one; :meth:`ExplorePanel.update`); a stage of a superseded setting is
-  never drawn after a newer move;
+- a case whose certificate takes long may compute in stages (``case.explore_stages``: first results
+  drawn at once, one after the other, "certifying…" unless one carries a certificate checked at this
+  setting, and a continuation for the final one; :meth:`ExplorePanel.update`); a stage of a
+  superseded setting is never drawn after a newer move;
 - a status line of fixed height, three lines (:func:`ccbook.views._status.status_html`) in one of four states:
   certified, solved but not certified (naming the failed hypotheses), infeasible (the drawing keeps the
   last good design; a hint names a neighbouring setting that has a design, when one is found) and
@@ -39,6 +39,7 @@ import threading
 import time
 import traceback
 from collections import deque
+from collections.abc import Mapping
 from typing import Any
 
 import ipywidgets as widgets
@@ -338,11 +339,12 @@ class ExplorePanel:
         (True also for a setting that a newer move superseded before its design was known.)
 
         A case with ``explore_stages(setting, previous)`` (``previous``: the last result of a finished
-        setting, or None) is drawn in two stages: the ``first`` result it returns at once, in the state
+        setting, or None) is drawn in stages: the ``first`` result it returns at once (or each result of
+        an iterator ``first``, in turn, each computed after the one before is drawn), in the state
         ``"certified"`` only if that result's ``state`` says so (a certificate checked at this setting),
         else ``"certifying"``; then ``rest()``, the final result, as any case's. Under coalescing, a
-        move that comes meanwhile supersedes the setting: ``rest`` is not called, or its result not
-        drawn, and the worker's next pass takes the latest setting. A setting ``rest`` finds infeasible
+        move that comes meanwhile supersedes the setting: no later stage is computed or drawn, and
+        the worker's next pass takes the latest setting. A setting ``rest`` finds infeasible
         draws the last finished result again (the last good drawing).
         """
         start = time.perf_counter()
@@ -353,20 +355,20 @@ class ExplorePanel:
         values = self.values()
         for control in self.controls.values():
             control.sync(values)
-        first = None
+        drawn = None
         try:
             first, rest = self._stages(values)
-            if first is not None:
-                self._show(first, start, final=False)
+            for drawn in _first_stages(first):  # each computed after the one before is drawn
+                self._show(drawn, start, final=False)
                 if self._superseded():
                     return True
             result = rest()
             self._marks["computed"] = time.time()
         except InvalidInput as exc:
-            self._fail(first, exc, "invalid", values)
+            self._fail(drawn, exc, "invalid", values)
             return False
         except CcbookError as exc:
-            self._fail(first, exc, "infeasible", values)
+            self._fail(drawn, exc, "infeasible", values)
             return False
         if self._superseded():
             return True  # a newer setting came: its own pass draws it, this result is stale
@@ -404,9 +406,9 @@ class ExplorePanel:
             self._marks.update(status=time.time(), solver=design.solve_time)
             self._redraw()  # after the status line, which the browser then shows while the picture comes
 
-    def _fail(self, first, exc, state: str, values) -> None:
+    def _fail(self, drawn, exc, state: str, values) -> None:
         """The status of a setting without a design; a first stage drawn gives way to the last good one."""
-        if first is not None and self._finished is not None:
+        if drawn is not None and self._finished is not None:
             with self._lock:
                 self.case.explore_render(self.artists, self._finished)
                 self.result = self._finished
@@ -510,6 +512,13 @@ class ExplorePanel:
         bundle = dict(self.widget._repr_mimebundle_(**kwargs))
         bundle["text/html"] = self.snapshot_html()
         return bundle
+
+
+def _first_stages(first):
+    """The first stages of ``explore_stages``: none (None), one (a result mapping) or an iterator's."""
+    if first is None:
+        return ()
+    return (first,) if isinstance(first, Mapping) else first
 
 
 def explore(case, **overrides) -> ExplorePanel:

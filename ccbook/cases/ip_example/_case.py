@@ -27,7 +27,7 @@ from ccbook.cases._base import Case
 from ccbook.cases._setting import blame_changed
 from ccbook.cases.ip_example import _view as view
 from ccbook.cases.ip_example._params import PARAMS
-from ccbook.cases.ip_example._recheck import recheck
+from ccbook.cases.ip_example._recheck import recheck_stages
 from ccbook.core._lpv import polytopic_model
 from ccbook.core.sets import Polytope
 from ccbook.errors import InvalidInput
@@ -139,7 +139,7 @@ class IpExample(Case):
             design = problem.solve(
                 sampled, setting["alpha"], setting["r0_bound"], gamma=setting["gamma"], solver=solver
             )
-        law = self.controller(design, setting, "switched")
+        law = self.controller(design, setting, "switched", sampled=sampled)
         faces = interval_faces(self.polytope(setting))
         return with_handover(design, law, faces, max_steps=self.handover_steps), law
 
@@ -165,11 +165,18 @@ class IpExample(Case):
             ),
         )
 
-    def _controller(self, design, setting, name: str | None = None) -> IntervalPredictorController:
-        """The IP-based controller in mode ``name`` (switched, mpc or feedback); it keeps the sample log."""
+    def _controller(
+        self, design, setting, name: str | None = None, sampled=None
+    ) -> IntervalPredictorController:
+        """The IP-based controller in mode ``name`` (switched, mpc or feedback); it keeps the sample log.
+
+        ``sampled`` is :meth:`sampled` of ``setting`` when the caller has it already (it is not computed
+        again).
+        """
         name = self.check_controller(name)
         mpc = None if name == "feedback" else self.mpc(setting)
-        return IntervalPredictorController(self.sampled(setting), setting["z0"], name, design=design, mpc=mpc)
+        sampled = self.sampled(setting) if sampled is None else sampled
+        return IntervalPredictorController(sampled, setting["z0"], name, design=design, mpc=mpc)
 
     def disturbance(self, setting, design=None) -> Sinusoid:
         """The true w(t)."""
@@ -213,7 +220,7 @@ class IpExample(Case):
         }
 
     def explore_stages(self, setting=None, previous=None):
-        """The panel's two stages: the previous design re-checked at ``setting`` at once, then the solve.
+        """The panel's stages: the previous design's run at ``setting``, its re-check there, then the solve.
 
         Parameters
         ----------
@@ -223,10 +230,11 @@ class IpExample(Case):
 
         Returns
         -------
-        first : dict or None
+        first : iterator of dict, or None
             None without a previous certified-form design or when ``setting`` is not of the certified
-            form; else :func:`ccbook.cases.ip_example._recheck.recheck` of the previous design at
-            ``setting``, whose ``state`` is ``"certified"`` only when every hypothesis holds there.
+            form; else :func:`ccbook.cases.ip_example._recheck.recheck_stages` of the previous design at
+            ``setting`` (computed as it is iterated): its run, ``"certifying"``, then its re-check, whose
+            ``state`` is ``"certified"`` only when every hypothesis holds there.
         rest : callable
             ``rest()`` is :meth:`explore_compute` of ``setting``: the design of this setting.
         """
@@ -240,7 +248,7 @@ class IpExample(Case):
         old = self.check_design(previous["design"], True)
         if old.form != "valid":
             return None, rest
-        return recheck(self, old, previous["setting"], setting), rest
+        return recheck_stages(self, old, previous["setting"], setting), rest
 
     def open_loop(self, setting, c21: float):
         """The plant with u = 0 and coefficient c21, from x0 (Figure 15)."""

@@ -79,11 +79,14 @@ def explore_render(artists, result) -> str:
 
 
 def _shown(result) -> str:
-    """Which design a re-check result shows: the previous setting's, judged at this one."""
+    """Which design a re-check result shows: the previous setting's, judged at this one (or not yet)."""
     old, new = result["designed_at"], result["setting"]
     changed = [k for k in new if not np.array_equal(np.asarray(old[k]), np.asarray(new[k]))]
     where = setting_text(old, changed) or "the previous setting"
-    verdict = "certified here too" if result["state"] == "certified" else "re-checked here"
+    if not result["design"].checks:
+        verdict = "being re-checked here"
+    else:
+        verdict = "certified here too" if result["state"] == "certified" else "re-checked here"
     return f"design of {where} (previous), {verdict}; this setting's design is being solved"
 
 

@@ -1,4 +1,4 @@
-"""The ip-example panel in two stages: the previous design re-checked at once, then the solve."""
+"""The ip-example panel in stages: the previous design's run, its re-check, then the solve."""
 
 import re
 
@@ -6,7 +6,7 @@ import numpy as np
 
 from ccbook import get_case
 from ccbook.cases import explore_case
-from ccbook.cases.ip_example._recheck import recheck
+from ccbook.cases.ip_example._recheck import recheck, recheck_stages
 from ccbook.methods.interval._certificate import invariance_checks
 from ccbook.methods.interval._safe_set import interval_faces
 
@@ -65,8 +65,12 @@ def test_a_move_draws_the_recheck_first_and_the_solved_design_last():
         seen.clear()
         value = 3.0 if change == "u_max" else 0.25
         panel.controls[change].value = value
-        assert [s["first"] for s in seen] == [True, False]
-        first, last = seen
+        assert [s["first"] for s in seen] == [True, True, False]
+        run, first, last = seen
+        # the run is drawn before any check: never "Certified", the record has no check yet
+        assert run["state"] == "certifying" and run["text"].startswith("Certifying…")
+        assert "Certified" not in run["text"] and "being re-checked" in run["text"]
+        assert run["setting"][change] == value
         assert first["state"] == first_state and first["setting"][change] == value
         assert ("Certified" in first["text"]) == first["holds"] == (first_state == "certified")
         assert "previous" in first["text"] and "being solved" in first["text"]
@@ -127,3 +131,54 @@ def test_compute_replays_the_handover_inputs_and_draws_what_a_fresh_run_gives():
     np.testing.assert_array_equal(result["traj"].x, traj.x)
     np.testing.assert_array_equal(result["traj"].u, traj.u)
     assert result["log"]["mode"] == log["mode"] and np.array_equal(result["log"]["u"], log["u"])
+
+
+def test_the_run_is_drawn_first_and_the_recheck_replays_its_inputs():
+    """Stage one draws the old design's run unchecked; stage two judges it, with the same run."""
+    case = get_case("ip-example")
+    old = case.parse(SHORT)
+    design = case.design(old)
+    new = case.parse(dict(SHORT, u_max=3.0))
+    run, checked = list(recheck_stages(case, design, old, new))
+    assert run["state"] == "certifying" and not run["design"].checks and run["designed_at"] == old
+    assert checked["traj"] is run["traj"] and checked["design"].checks
+    # the drawn run is what a fresh law of the old design gives at the new setting
+    traj, log = case.logged_run(design, new, "switched")
+    np.testing.assert_array_equal(run["traj"].x, traj.x)
+    np.testing.assert_array_equal(run["traj"].u, traj.u)
+    assert run["log"]["mode"] == log["mode"]
+    again = recheck(case, design, old, new)
+    assert again["state"] == checked["state"]
+    assert {k: (c.passed, c.value) for k, c in again["design"].checks.items()} == {
+        k: (c.passed, c.value) for k, c in checked["design"].checks.items()
+    }
+
+
+def test_a_move_after_the_drawn_run_skips_the_recheck():
+    """A move that comes as the run is drawn supersedes the setting: its re-check is never computed."""
+    panel = explore_case("ip-example", coalesce=True, **SHORT)
+    staged = panel.case.explore_stages
+    computed = []
+
+    def interrupted(values, previous):
+        first, rest = staged(values, previous)
+        if first is None:
+            return first, rest
+
+        def stages():
+            for k, result in enumerate(first):
+                computed.append((values["u_max"], k))
+                if values["u_max"] == 3.0:
+                    panel.controls["u_max"].value = 2.5  # the reader moves on as the run is drawn
+                yield result
+
+        return stages(), rest
+
+    panel.case.explore_stages = interrupted
+    seen = _recorder(panel)
+    panel.controls["u_max"].value = 3.0
+    assert panel.wait(300.0)
+    assert (3.0, 0) in computed and (3.0, 1) not in computed
+    assert [s["setting"]["u_max"] for s in seen if s["first"]][0] == 3.0
+    assert [s["setting"]["u_max"] for s in seen if not s["first"]] == [2.5]
+    assert all(s["state"] != "certified" or s["holds"] for s in seen)
