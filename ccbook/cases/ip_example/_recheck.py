@@ -86,13 +86,7 @@ def recheck_stages(case, design: Design, designed_at, setting) -> Iterator[dict]
 def recheck(case, design: Design, designed_at, setting) -> dict:
     """The old ``design`` (solved at ``designed_at``) re-checked at ``setting``, with the run drawn there.
 
-    Parameters
-    ----------
-    case : IpExample
-    design : Design
-        A certified-form design of the case, solved at ``designed_at``.
-    designed_at, setting : Setting
-        The setting the design was solved at and the one it is judged at (both parsed).
+    The parameters are those of :func:`recheck_stages`.
 
     Returns
     -------
