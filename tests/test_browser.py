@@ -482,7 +482,8 @@ def test_every_panel_redraws_in_the_browser(panels_page, panel, printed):
 RENDERER_SETUP = """%matplotlib widget
 import ipywidgets as widgets
 from ccbook import get_case
-from ccbook.views._panel import ExplorePanel, prepare_draw
+from ccbook.views._canvas import prepare_draw
+from ccbook.views._panel import ExplorePanel
 
 case = get_case(CASE)
 

@@ -26,7 +26,7 @@ from ccbook.loops import simulate
 from ccbook.sim._controllers import SaturatedLinear
 from ccbook.sim.plants import LinearPlant
 from ccbook.views._blit import Blitter
-from ccbook.views._panel import panel_figure, prepare_draw
+from ccbook.views._canvas import panel_figure, prepare_draw
 
 __all__ = ["bench_case", "bench_engine", "bench_falsify", "check_runs", "solver_clock", "FALSIFY", "TARGETS"]
 

@@ -33,7 +33,6 @@ place under ``%matplotlib widget``, else a PNG of the canvas's buffer re-display
 from __future__ import annotations
 
 import base64
-import io
 import sys
 import threading
 import time
@@ -43,108 +42,32 @@ from collections.abc import Mapping
 from typing import Any
 
 import ipywidgets as widgets
-import matplotlib as mpl
 
 from ccbook.core._lru import Lru
 from ccbook.errors import CcbookError, InvalidInput
 from ccbook.views._blit import Blitter
+from ccbook.views._canvas import (
+    PANEL_DPI,
+    PANEL_SIZE,
+    in_kernel,
+    interactive_backend,
+    message_sent,
+    panel_figure,
+    png_bytes,
+    prepare_draw,
+)
 from ccbook.views._controls import Control, find_hint
 from ccbook.views._feasibility import feasibility_grid, map_html
 from ccbook.views._snapshot import snapshot_html
 from ccbook.views._status import STATUS_HEIGHT, setting_text, state_of, status_html
-from ccbook.views.plotting import agg_figure
 
-__all__ = [
-    "ExplorePanel",
-    "explore",
-    "panel_figure",
-    "prepare_draw",
-    "PANEL_WIDTH_IN",
-    "PANEL_DPI",
-    "PANEL_SIZE",
-]
+__all__ = ["ExplorePanel", "explore"]
 
-PANEL_WIDTH_IN, PANEL_DPI = 8.4, 100
-PANEL_SIZE = (PANEL_WIDTH_IN, 3.6)
 #: how many updates' timestamps a panel keeps (:attr:`ExplorePanel.trace`)
 TRACE_LENGTH = 64
 
-
-def panel_figure(figsize=PANEL_SIZE):
-    """An Agg figure as the panel draws on: 840 px wide at most, constrained layout (bench, tests)."""
-    if figsize[0] > PANEL_WIDTH_IN:
-        raise InvalidInput("figsize", figsize, f"must be at most {PANEL_WIDTH_IN} in wide (840 px)")
-    return agg_figure(figsize=figsize, dpi=PANEL_DPI, layout="constrained")
-
-
-def _text_signature(fig) -> tuple:
-    """What decides the room the axes' text needs.
-
-    The title and label texts, and for each view limit the length of its short form and its sign (the
-    tick labels grow with them).
-    """
-    sig = []
-    for ax in fig.axes:
-        sig.append((ax.get_title(), ax.get_xlabel(), ax.get_ylabel()))
-        for lo, hi in (ax.get_xlim(), ax.get_ylim()):
-            sig.append(tuple((len(f"{abs(v):.2g}"), v < 0) for v in (lo, hi)))
-    return tuple(sig)
-
-
-def prepare_draw(fig, memo: dict) -> bool:
-    """Lay the figure out again only when its text may need other room; returns whether it will.
-
-    A constrained layout costs about as much as the rest of a redraw. The panel lays its figure out at
-    the first draw and again whenever a title, an axis label or the size or sign of a view limit (so
-    the width of the tick labels) changes; otherwise the axes keep their places (``memo`` holds the
-    last signature).
-    """
-    sig = _text_signature(fig)
-    again = sig != memo.get("signature")
-    memo["signature"] = sig
-    fig.set_layout_engine("constrained" if again else "none")
-    return again
-
-
-def _interactive_backend() -> bool:
-    backend = mpl.get_backend().lower()
-    return "ipympl" in backend or backend == "widget"
-
-
-def _in_kernel() -> bool:
-    """Whether this runs in a Jupyter kernel (where slider moves arrive as messages from a browser)."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
-        return False
-    shell = get_ipython()
-    return shell is not None and getattr(shell, "kernel", None) is not None
-
-
-def _message_sent() -> float | None:
-    """When the browser sent the message being handled (its header's date, epoch seconds), if known."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
-        return None
-    kernel = getattr(get_ipython(), "kernel", None)
-    parent = kernel.get_parent() if kernel is not None and hasattr(kernel, "get_parent") else {}
-    date = (parent or {}).get("header", {}).get("date")
-    return date.timestamp() if hasattr(date, "timestamp") else None
-
-
 #: ipympl's handlers of the browser's requests that draw or resize the canvas (run under the panel's lock)
 _CANVAS_HANDLERS = ("draw", "refresh", "resize", "set_device_pixel_ratio", "set_dpi_ratio")
-
-
-def _png(fig) -> bytes:
-    """The canvas's buffer as PNG bytes (what ``savefig`` would draw, without drawing it again)."""
-    import numpy as np
-    from PIL import Image
-
-    buf = io.BytesIO()
-    Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).save(buf, format="png")
-    return buf.getvalue()
 
 
 #: the status line's heading for each error kind: a value that is not admissible is not "infeasible"
@@ -199,7 +122,7 @@ class ExplorePanel:
 
     def __init__(self, case, figsize=None, coalesce=None, **overrides):
         self.case = case
-        self.coalesce = _in_kernel() if coalesce is None else bool(coalesce)
+        self.coalesce = in_kernel() if coalesce is None else bool(coalesce)
         self.solves = 0
         self._lock = threading.RLock()  # the figure: one drawer at a time (the worker, ipympl's handlers)
         self._pending = threading.Lock()  # guards _moved and _worker
@@ -215,7 +138,7 @@ class ExplorePanel:
         self.status.add_class("ccbook-status")
         for name, control in self.controls.items():
             control.box.add_class(f"ccbook-control-{name}")
-        self.interactive = _interactive_backend()
+        self.interactive = interactive_backend()
         self.fig = self._figure(figsize)
         self.blitter = Blitter(self.fig)
         self.artists = self.case.explore_figure(self.fig, setting)
@@ -286,7 +209,7 @@ class ExplorePanel:
         return setting_text(values, names)
 
     def _changed(self, change) -> None:
-        self._arrival = (_message_sent(), time.time())
+        self._arrival = (message_sent(), time.time())
         if not self.coalesce:
             self.update()
             return
@@ -438,7 +361,7 @@ class ExplorePanel:
             self._marks["image"] = time.time()
             return
         # one assignment of the Output's outputs: the way ipywidgets documents to show from any thread
-        picture = base64.b64encode(_png(self.fig)).decode("ascii")
+        picture = base64.b64encode(png_bytes(self.fig)).decode("ascii")
         data = {"image/png": picture, "text/plain": "<the panel's picture>"}
         self.output.outputs = ({"output_type": "display_data", "data": data, "metadata": {}},)
         self._marks["image"] = time.time()

@@ -1,7 +1,7 @@
 """Steady view limits for the Explore panels: round numbers, so a slider step rarely moves them.
 
 The panel lays its figure out again whenever a view limit changes the width of its tick labels
-(:func:`ccbook.views._panel.prepare_draw`), and draws it whole, not blitting
+(:func:`ccbook.views._canvas.prepare_draw`), and draws it whole, not blitting
 (:class:`ccbook.views._blit.Blitter`), whenever a view limit changes at all; autoscaled limits do both at
 almost every step. Limits taken from :func:`nice_ceil` change only when the data cross a step of 1, 2,
 3, 5 (times a power of ten), and keep the length of their short form within a decade. They hold the

@@ -92,7 +92,7 @@ def test_every_case_has_a_raw_partial_setting_here():
 
 @pytest.mark.parametrize("name", sorted(RAW))
 def test_explore_compute_parses_a_raw_partial_mapping_once(name, monkeypatch):
-    from ccbook.views._panel import panel_figure
+    from ccbook.views._canvas import panel_figure
 
     case = get_case(name)
     calls = _counting_validate(case, monkeypatch)

@@ -3,7 +3,7 @@
 import numpy as np
 
 from ccbook.views._blit import Blitter, data_artists
-from ccbook.views._panel import panel_figure
+from ccbook.views._canvas import panel_figure
 
 
 def _pixels(fig):

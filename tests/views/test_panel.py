@@ -7,9 +7,9 @@ import pytest
 
 from ccbook.cases import CASES, Param, explore_case, get_case
 from ccbook.errors import InfeasibleDesign
+from ccbook.views._canvas import panel_figure
 from ccbook.views._controls import Control, find_hint, neighbours
 from ccbook.views._feasibility import CERTIFIED, INFEASIBLE, feasibility_grid
-from ccbook.views._panel import panel_figure
 from ccbook.views._status import LINE_HEIGHT, STATES, number, setting_text, status_html
 
 
@@ -246,7 +246,7 @@ def test_ip_example_defaults_have_room_one_step_each_way(key):
 
 
 def test_the_layout_is_recomputed_only_when_the_text_needs_other_room():
-    from ccbook.views._panel import prepare_draw
+    from ccbook.views._canvas import prepare_draw
 
     fig = panel_figure()
     ax = fig.subplots()

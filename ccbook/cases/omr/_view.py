@@ -37,7 +37,7 @@ def _steady_limits(err) -> tuple[float, float]:
     """Limits ±L of the error plot: L ≥ 1.05 max|e| rounded up to a tenth, never a whole number.
 
     Between 0.1 and 10 every such L prints with three characters ("0.7", "2.1"), so the panel's
-    layout (:func:`ccbook.views._panel.prepare_draw`) stays while a slider moves the run.
+    layout (:func:`ccbook.views._canvas.prepare_draw`) stays while a slider moves the run.
     """
     finite = np.abs(err[np.isfinite(err)])
     peak = 1.05 * float(np.max(finite)) if finite.size else 1.0

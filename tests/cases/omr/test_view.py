@@ -46,7 +46,7 @@ def test_breaches_are_drawn_when_the_run_leaves_the_workspace(case):
 
 
 def test_the_layout_stays_while_the_bench_sliders_move(case):
-    from ccbook.views._panel import panel_figure, prepare_draw
+    from ccbook.views._canvas import panel_figure, prepare_draw
 
     settings = [case.parse(dict(s, t_final=20.0)) for s in bench_of("omr").settings]
     fig = panel_figure(case.explore_figsize)
