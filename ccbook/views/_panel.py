@@ -357,7 +357,10 @@ class ExplorePanel:
         self._marks["whole"] = self.blitter.draw(force=again)
         self._marks["drawn"] = time.time()
         if self.interactive:
-            canvas.blit(self.fig.bbox)  # ipympl sends the changed pixels now
+            # each frame whole, not a diff against the last one sent: the browser drops a frame that a newer
+            # one replaces while it is still decoding, and after a dropped diff the picture would stay stale
+            canvas._force_full = True
+            canvas.blit(self.fig.bbox)  # ipympl sends the picture now
             self._marks["image"] = time.time()
             return
         # one assignment of the Output's outputs: the way ipywidgets documents to show from any thread
