@@ -66,6 +66,9 @@ __all__ = ["ExplorePanel", "explore"]
 #: how many updates' timestamps a panel keeps (:attr:`ExplorePanel.trace`)
 TRACE_LENGTH = 64
 
+#: seconds after which the panel sends its last frame again (a lost frame repaired: _send_again_later)
+RESEND_S = 0.3
+
 #: ipympl's handlers of the browser's requests that draw or resize the canvas (run under the panel's lock)
 _CANVAS_HANDLERS = ("draw", "refresh", "resize", "set_device_pixel_ratio", "set_dpi_ratio")
 
@@ -125,6 +128,7 @@ class ExplorePanel:
         self.coalesce = in_kernel() if coalesce is None else bool(coalesce)
         self.solves = 0
         self._lock = threading.RLock()  # the figure: one drawer at a time (the worker, ipympl's handlers)
+        self._frames = 0  # frames sent to the browser (the last one is sent again: _send_again_later)
         self._pending = threading.Lock()  # guards _moved and _worker
         self._moved, self._worker = False, None
         self.trace: deque = deque(maxlen=TRACE_LENGTH)
@@ -362,12 +366,35 @@ class ExplorePanel:
             canvas._force_full = True
             canvas.blit(self.fig.bbox)  # ipympl sends the picture now
             self._marks["image"] = time.time()
+            self._send_again_later()
             return
         # one assignment of the Output's outputs: the way ipywidgets documents to show from any thread
         picture = base64.b64encode(png_bytes(self.fig)).decode("ascii")
         data = {"image/png": picture, "text/plain": "<the panel's picture>"}
         self.output.outputs = ({"output_type": "display_data", "data": data, "metadata": {}},)
         self._marks["image"] = time.time()
+
+    def _send_again_later(self) -> None:
+        """Send the last frame once more after :data:`RESEND_S`, unless a newer one was sent meanwhile.
+
+        ipympl's front end keeps one image: a frame that arrives while the one before is still decoding
+        replaces it, and a frame can be lost so (a status line with no new picture, about 1 move in 100
+        in the browser test). The same whole frame sent again a moment later repairs that; when nothing was
+        lost it draws the same pixels.
+        """
+        self._frames += 1
+        frame = self._frames
+
+        def again():
+            with self._lock:
+                if frame == self._frames:
+                    canvas = self.fig.canvas
+                    canvas._force_full = True
+                    canvas.blit(self.fig.bbox)
+
+        timer = threading.Timer(RESEND_S, again)
+        timer.daemon = True
+        timer.start()
 
     # The feasibility map: on a button, with a progress bar, kept per setting.
     def _map_widgets(self) -> None:
